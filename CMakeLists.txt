@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(formation VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Leader-follower APF formation control on Box2D")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FORMATION_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FORMATION_BUILD_BENCHMARKS "Build the Google Benchmark target (run on purpose, never by ctest)" OFF)
+
+# Every dependency is a Debian 12 package found through its CMake config.
+find_package(box2d 2.4 CONFIG REQUIRED)
+find_package(Eigen3 3.3 CONFIG REQUIRED)
+find_package(yaml-cpp CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
+
+# The core library: world loading, controller, Box2D adapter, recorders.
+add_library(formation_core
+  src/world_loader.cpp
+  src/world_compiler.cpp
+  src/controller.cpp
+  src/simulation.cpp
+  src/metrics.cpp
+  src/output.cpp
+  src/run.cpp
+  src/version.cpp
+)
+add_library(formation::core ALIAS formation_core)
+target_include_directories(formation_core
+  PUBLIC  ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(formation_core
+  PUBLIC  Eigen3::Eigen
+  PRIVATE box2d::box2d yaml-cpp nlohmann_json::nlohmann_json)
+target_compile_definitions(formation_core PUBLIC FORMATION_VERSION="${PROJECT_VERSION}"
+  PRIVATE FORMATION_BOX2D_VERSION="${box2d_VERSION}" FORMATION_YAML_CPP_VERSION="${yaml-cpp_VERSION}")
+# Same arithmetic in every build type, so golden hashes hold for Debug and Release alike.
+target_compile_options(formation_core PRIVATE -Wall -Wextra -ffp-contract=off)
+
+add_executable(formation src/cli/main.cpp)
+target_link_libraries(formation PRIVATE formation_core CLI11::CLI11)
+target_compile_options(formation PRIVATE -Wall -Wextra)
+
+if(FORMATION_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(FORMATION_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

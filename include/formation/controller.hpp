@@ -1,0 +1,92 @@
+#pragma once
+/// @file controller.hpp
+/// The APF leader-follower controller of MODEL.md: a pure function of one state
+/// snapshot (no Box2D), evaluated for every robot before any is moved.
+
+#include <formation/state.hpp>
+#include <formation/world.hpp>
+
+#include <cstddef>
+#include <limits>
+#include <memory>
+#include <vector>
+
+namespace formation {
+
+/// Clearances at or below this are treated as this (contact or overlap), m.
+inline constexpr double kClearanceEpsilon = 1e-6;
+
+/// Smallest surface gaps in one state, m; +infinity where there is no such pair.
+struct Clearances {
+  double robot_robot = std::numeric_limits<double>::infinity();
+  double robot_obstacle = std::numeric_limits<double>::infinity();
+};
+
+/// Single terms of MODEL.md, per unit mass (accelerations, m/s^2), and their potentials
+/// (m^2/s^2). Exposed so each can be tested against its potential and reused.
+namespace apf {
+
+/// Attraction of robot i at p_i toward robot j at p_j: alpha_r * (p_j - p_i) (eq 0.8).
+Vec2 robot_attraction(const ControllerParams& c, const Vec2& p_i, const Vec2& p_j);
+/// U = alpha_r/2 |p_i - p_j|^2 (eq 0.7).
+double robot_attraction_potential(const ControllerParams& c, const Vec2& p_i, const Vec2& p_j);
+
+/// Repulsion of robot i (index i) from robot j (index j), zero beyond robot_range
+/// clearance (eq 0.11 with direction n_ij). Coincident centres push along +x for i < j.
+Vec2 robot_repulsion(const ControllerParams& c, const Vec2& p_i, double r_i, std::size_t i,
+                     const Vec2& p_j, double r_j, std::size_t j);
+/// U = beta_r/2 (1/s - 1/rho0_r)^2 for s <= rho0_r, else 0 (eq 0.10, clearance s).
+double robot_repulsion_potential(const ControllerParams& c, const Vec2& p_i, double r_i,
+                                 const Vec2& p_j, double r_j);
+
+/// Repulsion of a robot at p_i (radius r_i) from an obstacle, in the mode of
+/// c.obstacle_force (eq 0.14, or the full gradient of eq 0.13).
+Vec2 obstacle_repulsion(const ControllerParams& c, const Vec2& p_i, double r_i,
+                        const Obstacle& o, const Vec2& goal);
+/// U = beta_o/2 (1/s - 1/rho0_o)^2 rho_g^sigma for s <= rho0_o, else 0 (eq 0.13).
+double obstacle_potential(const ControllerParams& c, const Vec2& p_i, double r_i,
+                          const Obstacle& o, const Vec2& goal);
+
+/// Leader's goal attraction alpha_g (p_g - p_L) (eq 0.16).
+Vec2 goal_attraction(const ControllerParams& c, const Vec2& p_leader, const Vec2& goal);
+/// U = alpha_g/2 |p_L - p_g|^2 (eq 0.15).
+double goal_potential(const ControllerParams& c, const Vec2& p_leader, const Vec2& goal);
+
+/// Steps 2-3 of the discrete step: saturation to max_accel, then the speed limit
+/// on v + h*a. Returns the commanded u.
+Vec2 limit(const ControllerParams& c, const Vec2& a, const Vec2& v, double h);
+
+}  // namespace apf
+
+/// Total potential U that robot `i` would feel at `at`, every other robot where
+/// `state` has it (attraction, repulsion, obstacles, and the goal for the leader).
+double potential(const World& world, const State& state, std::size_t i, const Vec2& at);
+
+/// Computes u_i for every robot from one snapshot. Repulsion uses a uniform grid
+/// (O(N) for bounded density); attraction uses the O(N) sum identity of MODEL.md.
+/// Holds only scratch memory: compute() depends on the world and state alone.
+class Controller {
+ public:
+  /// `world` must outlive the controller.
+  explicit Controller(const World& world);
+  ~Controller();
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
+
+  /// Fills u (resized to the robot count) with the commanded accelerations, m/s^2.
+  /// If `clearances` is given, it receives the exact smallest gaps in `state`.
+  void compute(const State& state, std::vector<Vec2>& u, Clearances* clearances = nullptr);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The same controller by direct O(N^2 + N*M) sums: the reference and baseline.
+void compute_controls_naive(const World& world, const State& state, std::vector<Vec2>& u,
+                            Clearances* clearances = nullptr);
+
+/// Exact smallest gaps by direct O(N^2 + N*M) search.
+Clearances clearances_naive(const World& world, const State& state);
+
+}  // namespace formation

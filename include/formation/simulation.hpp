@@ -1,0 +1,56 @@
+#pragma once
+/// @file simulation.hpp
+/// The Box2D adapter: robots as dynamic discs, obstacles as static discs, one
+/// fixed-dt Box2D step per call, and Box2D's contact detection as the collision check.
+/// No Box2D type appears here.
+
+#include <formation/state.hpp>
+#include <formation/world.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace formation {
+
+/// Kind of contact: between two robots, or a robot and an obstacle.
+enum class ContactKind { RobotRobot, RobotObstacle };
+
+/// A contact that Box2D saw begin.
+struct Contact {
+  std::int64_t step;  ///< index of the first state in which the two discs touch
+  ContactKind kind;
+  std::size_t a;      ///< robot index (the smaller one for robot-robot)
+  std::size_t b;      ///< robot index, or obstacle index for RobotObstacle
+};
+
+/// Owns the Box2D world built from a World. The World must outlive it.
+class Simulation {
+ public:
+  explicit Simulation(const World& world);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  const World& world() const;
+  /// The current state, read back from Box2D (its single-precision values, exactly).
+  const State& state() const;
+
+  /// Applies the force m_i * u_i (N) to every robot and advances one step of time.dt.
+  /// Contacts touching in the state before the step are detected by it.
+  void step(const std::vector<Vec2>& u);
+
+  /// Detects contacts in the current state without advancing time (Box2D step of 0 s).
+  /// Call it once after the last step so the final state is checked too.
+  void detect_contacts();
+
+  /// Every contact begun so far, in the order Box2D reported them.
+  const std::vector<Contact>& contacts() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace formation

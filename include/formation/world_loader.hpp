@@ -1,0 +1,36 @@
+#pragma once
+/// @file world_loader.hpp
+/// Loading world files: YAML -> spec with source positions -> validated World.
+
+#include <formation/world.hpp>
+
+#include <stdexcept>
+#include <string>
+
+namespace formation {
+
+/// A problem in a world file. what() is "FILE:LINE:COL: error: MESSAGE" with 1-based
+/// line and column, the form compilers and editors understand.
+class LoadError : public std::runtime_error {
+ public:
+  LoadError(std::string file, int line, int column, std::string message);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }      ///< 1-based
+  int column() const { return column_; }  ///< 1-based
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string file_;
+  int line_;
+  int column_;
+  std::string message_;
+};
+
+/// Reads, validates and compiles a world file. Throws LoadError on any problem,
+/// including a file that cannot be read, is empty, or is not YAML.
+World load_world_file(const std::string& path);
+
+/// Same as load_world_file for YAML text; `source_name` is used in messages.
+World load_world_string(const std::string& yaml, const std::string& source_name = "<string>");
+
+}  // namespace formation

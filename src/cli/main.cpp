@@ -1,0 +1,228 @@
+// The `formation` command: run, check and validate world files.
+#include <formation/run.hpp>
+#include <formation/version.hpp>
+#include <formation/world_loader.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <unistd.h>
+
+namespace {
+
+// Documented exit codes.
+enum Exit : int { kOk = 0, kExpectFailed = 1, kBadInput = 2, kInternal = 3 };
+
+const char* kExitCodes =
+    "Exit codes:\n"
+    "  0  ran, and every expectation in the world's expect block holds (or it has none)\n"
+    "  1  an expectation failed\n"
+    "  2  bad input or usage: the world file, an option, or the --out folder\n"
+    "  3  internal failure, such as a non-finite value in the state (nothing is written)\n";
+
+std::string fmt(double v, int precision = 4) {
+  std::ostringstream o;
+  o.precision(precision);
+  o << v;
+  return o.str();
+}
+
+// A one-line bar on stderr, only for a terminal and only once a run has taken a moment.
+class Progress {
+ public:
+  explicit Progress(bool enabled) : enabled_(enabled && ::isatty(STDERR_FILENO)) {}
+  ~Progress() { clear(); }
+  void operator()(std::int64_t done, std::int64_t total) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    if (elapsed < 0.5 || now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    const double f = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
+    const int width = 30, filled = static_cast<int>(f * width);
+    const double eta = f > 0 ? elapsed * (1 - f) / f : 0;
+    std::fprintf(stderr, "\r[%s%s] %3d%%  step %lld/%lld  %.0f steps/s  ETA %.0f s ",
+                 std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
+                 static_cast<int>(f * 100), static_cast<long long>(done), static_cast<long long>(total),
+                 done / elapsed, eta);
+    shown_ = true;
+  }
+  void clear() {
+    if (shown_) std::fprintf(stderr, "\r%80s\r", "");
+    shown_ = false;
+  }
+
+ private:
+  bool enabled_;
+  bool shown_ = false;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_ = start_;
+};
+
+void print_summary(const formation::World& w, const formation::Summary& s, const std::string& out) {
+  std::cout << w.name << ": " << s.steps << " steps (" << fmt(s.sim_time) << " s simulated) in "
+            << fmt(s.wall_seconds, 3) << " s wall, " << fmt(s.steps_per_second, 3) << " steps/s\n";
+  std::cout << "  goal        ";
+  if (s.time_to_goal) std::cout << "reached at t = " << fmt(*s.time_to_goal) << " s";
+  else std::cout << "not reached";
+  std::cout << "; leader " << fmt(s.final_goal_distance, 3) << " m from it at the end\n";
+  const auto total = s.contacts_robot_robot + s.contacts_robot_obstacle;
+  std::cout << "  contacts    " << (total == 0 ? "none" : std::to_string(total)) << " (robot-robot "
+            << s.contacts_robot_robot << ", robot-obstacle " << s.contacts_robot_obstacle << ")\n";
+  std::cout << "  clearance   robot-robot "
+            << (s.min_clearance_robot_robot ? fmt(*s.min_clearance_robot_robot, 3) + " m" : std::string("n/a"))
+            << ", robot-obstacle "
+            << (s.min_clearance_robot_obstacle ? fmt(*s.min_clearance_robot_obstacle, 3) + " m" : std::string("n/a"))
+            << " (smallest surface gaps)\n";
+  if (s.max_follower_distance)
+    std::cout << "  formation   followers within " << fmt(*s.max_follower_distance, 3) << " m of the leader at the end\n";
+  std::cout << "  expect      ";
+  if (!w.expect.collision_free && !w.expect.reach_goal_within) std::cout << "none given\n";
+  else if (s.expect_passed) std::cout << "PASS\n";
+  else {
+    std::cout << "FAIL\n";
+    for (const auto& f : s.expect_failures) std::cout << "              " << f << "\n";
+  }
+  if (!out.empty()) std::cout << "  outputs     " << out << "/{summary.json, trajectory.csv, contacts.csv}\n";
+}
+
+struct RunArgs {
+  std::string world;
+  std::string out;
+  bool force = false;
+  bool quiet = false;
+};
+
+void setup_run(CLI::App& app, int& code) {
+  auto args = std::make_shared<RunArgs>();
+  auto* cmd = app.add_subcommand("run", "Run one world headless and report what happened");
+  cmd->footer(
+      "Prints a short summary. With --out DIR it also writes:\n"
+      "  summary.json    the measurements (goal, contacts, clearances, path lengths, effort, expect)\n"
+      "  trajectory.csv  step,t,robot,x,y,vx,vy,ux,uy every record.every steps and the last state\n"
+      "  contacts.csv    step,t,a,b,kind for every contact that began\n"
+      "Files appear only when the run completes. Example:\n"
+      "  formation run worlds/paper.yaml --out out/paper\n");
+  cmd->add_option("world", args->world, "World file (YAML); see README for its keys")->required();
+  cmd->add_option("-o,--out", args->out, "Folder for the output files (created if missing)");
+  cmd->add_flag("-f,--force", args->force, "Write into a non-empty --out folder");
+  cmd->add_flag("-q,--quiet", args->quiet, "No summary and no progress bar");
+  cmd->callback([args, &code] {
+    const formation::World w = formation::load_world_file(args->world);
+    Progress progress(!args->quiet);
+    formation::RunOptions opt;
+    opt.out_dir = args->out;
+    opt.force = args->force;
+    opt.progress = [&progress](std::int64_t d, std::int64_t t) { progress(d, t); };
+    const formation::Summary s = formation::run_world(w, opt);
+    progress.clear();
+    if (!args->quiet) print_summary(w, s, args->out);
+    code = s.expect_passed ? kOk : kExpectFailed;
+  });
+}
+
+void setup_check(CLI::App& app, int& code) {
+  auto worlds = std::make_shared<std::vector<std::string>>();
+  auto* cmd = app.add_subcommand("check", "Run worlds as tests of their expect blocks: one PASS/FAIL line each");
+  cmd->footer("Exits 0 when every world passes, 1 when any expectation failed, 2 when a world file is bad.\n"
+              "Example, as a CI step:\n  formation check worlds/*.yaml\n");
+  cmd->add_option("worlds", *worlds, "World files (YAML)")->required();
+  cmd->callback([worlds, &code] {
+    int worst = kOk;
+    for (const std::string& path : *worlds) {
+      try {
+        const formation::World w = formation::load_world_file(path);
+        const formation::Summary s = formation::run_world(w);
+        if (!w.expect.collision_free && !w.expect.reach_goal_within) {
+          std::cout << "PASS " << path << " (no expectations; ran " << s.steps << " steps)\n";
+        } else if (s.expect_passed) {
+          std::cout << "PASS " << path << " (" << s.steps << " steps";
+          if (w.expect.collision_free) std::cout << (*w.expect.collision_free ? ", no contact" : ", contact seen");
+          if (s.time_to_goal) std::cout << ", goal at t=" << fmt(*s.time_to_goal) << " s";
+          std::cout << ")\n";
+        } else {
+          std::cout << "FAIL " << path << ": ";
+          for (std::size_t k = 0; k < s.expect_failures.size(); ++k)
+            std::cout << (k ? "; " : "") << s.expect_failures[k];
+          std::cout << "\n";
+          worst = std::max(worst, static_cast<int>(kExpectFailed));
+        }
+      } catch (const formation::LoadError& e) {
+        std::cerr << e.what() << "\n";
+        std::cout << "FAIL " << path << ": bad world file\n";
+        worst = std::max(worst, static_cast<int>(kBadInput));
+      } catch (const formation::SimulationError& e) {
+        std::cout << "FAIL " << path << ": internal failure: " << e.what() << "\n";
+        worst = std::max(worst, static_cast<int>(kInternal));
+      }
+      std::cout.flush();
+    }
+    code = worst;
+  });
+}
+
+void setup_validate(CLI::App& app, int& code) {
+  auto worlds = std::make_shared<std::vector<std::string>>();
+  auto* cmd = app.add_subcommand("validate", "Check world files without running them");
+  cmd->add_option("worlds", *worlds, "World files (YAML)")->required();
+  cmd->callback([worlds, &code] {
+    int worst = kOk;
+    for (const std::string& path : *worlds) {
+      try {
+        const formation::World w = formation::load_world_file(path);
+        std::cout << "OK " << path << ": " << w.robots.size() << " robots, " << w.obstacles.size()
+                  << " obstacles, " << w.time.steps << " steps of " << fmt(w.time.dt) << " s\n";
+      } catch (const formation::LoadError& e) {
+        std::cerr << e.what() << "\n";
+        worst = kBadInput;
+      }
+    }
+    code = worst;
+  });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"formation: leader-follower formation control with artificial potential fields, on Box2D.\n"
+               "Runs YAML world files headless, checks them for collisions, and records what happened."};
+  app.footer(std::string("Examples:\n"
+                         "  formation run worlds/paper.yaml --out out/paper\n"
+                         "  formation check worlds/*.yaml\n"
+                         "  formation validate my_world.yaml\n\n") +
+             kExitCodes + "\nErrors in world files are reported as FILE:LINE:COL: error: MESSAGE.");
+  app.set_version_flag("-V,--version", std::string("formation ") + formation::version() + " (" +
+                                           formation::dependency_versions() + ")");
+  app.require_subcommand(1);
+  int code = kOk;
+  setup_run(app, code);
+  setup_check(app, code);
+  setup_validate(app, code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kBadInput;
+  } catch (const formation::LoadError& e) {
+    std::cerr << e.what() << "\n";
+    return kBadInput;
+  } catch (const formation::OutputError& e) {
+    std::cerr << "formation: error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const formation::SimulationError& e) {
+    std::cerr << "formation: internal error: " << e.what() << " (no output written)\n";
+    return kInternal;
+  } catch (const std::exception& e) {
+    std::cerr << "formation: internal error: " << e.what() << "\n";
+    return kInternal;
+  }
+  return code;
+}

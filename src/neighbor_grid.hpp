@@ -1,0 +1,166 @@
+#pragma once
+// Uniform grids for the repulsion neighbour searches.
+
+#include <formation/world.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace formation::detail {
+
+// Points bucketed by a counting sort into square cells of side >= min_cell. Every
+// pair closer than min_cell lies in the same or adjacent cells. The cell side grows
+// when the points spread, so the cell count stays O(N).
+class PointGrid {
+ public:
+  void build(const std::vector<Vec2>& points, const std::vector<double>& radius, double min_cell) {
+    const std::size_t n = points.size();
+    double lo_x = 0, lo_y = 0, hi_x = 0, hi_y = 0;
+    if (n > 0) {
+      lo_x = hi_x = points[0].x();
+      lo_y = hi_y = points[0].y();
+    }
+    for (const Vec2& p : points) {
+      lo_x = std::min(lo_x, p.x());
+      hi_x = std::max(hi_x, p.x());
+      lo_y = std::min(lo_y, p.y());
+      hi_y = std::max(hi_y, p.y());
+    }
+    const double max_cells = std::max<double>(4.0 * static_cast<double>(n), 1024.0);
+    cell_ = min_cell;
+    auto count = [&](double c) {
+      return (std::floor((hi_x - lo_x) / c) + 1) * (std::floor((hi_y - lo_y) / c) + 1);
+    };
+    while (count(cell_) > max_cells) cell_ *= 2;
+    inv_cell_ = 1.0 / cell_;
+    ox_ = lo_x;
+    oy_ = lo_y;
+    nx_ = static_cast<int>(std::floor((hi_x - lo_x) * inv_cell_)) + 1;
+    ny_ = static_cast<int>(std::floor((hi_y - lo_y) * inv_cell_)) + 1;
+
+    start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
+    cell_of_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      cell_of_[i] = cell_index(points[i]);
+      ++start_[cell_of_[i] + 1];
+    }
+    for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    fill_ = start_;
+    id_.resize(n);
+    x_.resize(n);
+    y_.resize(n);
+    r_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t slot = fill_[cell_of_[i]]++;
+      id_[slot] = static_cast<std::uint32_t>(i);
+      x_[slot] = points[i].x();
+      y_[slot] = points[i].y();
+      r_[slot] = radius[i];
+    }
+  }
+
+  // Calls f(j, xj, yj, rj) for every point j != i in i's cell and the eight around it,
+  // in a fixed order.
+  template <class F>
+  void for_each_near(std::size_t i, F&& f) const {
+    const int c = static_cast<int>(cell_of_[i]);
+    const int cx = c % nx_, cy = c / nx_;
+    const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nx_ - 1);
+    for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y) {
+      const std::uint32_t b = start_[y * nx_ + x0], e = start_[y * nx_ + x1 + 1];
+      for (std::uint32_t s = b; s < e; ++s) {
+        if (id_[s] == i) continue;
+        f(static_cast<std::size_t>(id_[s]), x_[s], y_[s], r_[s]);
+      }
+    }
+  }
+
+ private:
+  std::uint32_t cell_index(const Vec2& p) const {
+    int cx = static_cast<int>((p.x() - ox_) * inv_cell_);
+    int cy = static_cast<int>((p.y() - oy_) * inv_cell_);
+    cx = std::clamp(cx, 0, nx_ - 1);
+    cy = std::clamp(cy, 0, ny_ - 1);
+    return static_cast<std::uint32_t>(cy * nx_ + cx);
+  }
+
+  double cell_ = 1, inv_cell_ = 1, ox_ = 0, oy_ = 0;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::uint32_t> start_, fill_, cell_of_, id_;
+  std::vector<double> x_, y_, r_;
+};
+
+// Static obstacles, each listed in every cell its influence disc (radius R_o + reach)
+// touches, so a robot needs to look in its own cell only.
+class ObstacleGrid {
+ public:
+  void build(const std::vector<Obstacle>& obstacles, double reach) {
+    empty_ = obstacles.empty();
+    if (empty_) return;
+    double lo_x = 1e300, lo_y = 1e300, hi_x = -1e300, hi_y = -1e300, biggest = 0;
+    for (const Obstacle& o : obstacles) {
+      const double r = o.radius + reach;
+      biggest = std::max(biggest, r);
+      lo_x = std::min(lo_x, o.position.x() - r);
+      hi_x = std::max(hi_x, o.position.x() + r);
+      lo_y = std::min(lo_y, o.position.y() - r);
+      hi_y = std::max(hi_y, o.position.y() + r);
+    }
+    const double max_cells = std::max<double>(16.0 * obstacles.size(), 1024.0);
+    cell_ = biggest;
+    auto count = [&](double c) { return std::ceil((hi_x - lo_x) / c) * std::ceil((hi_y - lo_y) / c); };
+    while (count(cell_) > max_cells) cell_ *= 2;
+    ox_ = lo_x;
+    oy_ = lo_y;
+    hx_ = hi_x;
+    hy_ = hi_y;
+    nx_ = std::max(1, static_cast<int>(std::ceil((hi_x - lo_x) / cell_)));
+    ny_ = std::max(1, static_cast<int>(std::ceil((hi_y - lo_y) / cell_)));
+    std::vector<std::vector<std::uint32_t>> lists(static_cast<std::size_t>(nx_) * ny_);
+    for (std::size_t k = 0; k < obstacles.size(); ++k) {
+      const Obstacle& o = obstacles[k];
+      const double r = o.radius + reach;
+      const int x0 = clampx(std::floor((o.position.x() - r - ox_) / cell_));
+      const int x1 = clampx(std::floor((o.position.x() + r - ox_) / cell_));
+      const int y0 = clampy(std::floor((o.position.y() - r - oy_) / cell_));
+      const int y1 = clampy(std::floor((o.position.y() + r - oy_) / cell_));
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+          // Keep only cells the influence disc really reaches.
+          const double nx = std::clamp(o.position.x(), ox_ + x * cell_, ox_ + (x + 1) * cell_);
+          const double ny = std::clamp(o.position.y(), oy_ + y * cell_, oy_ + (y + 1) * cell_);
+          const double dx = nx - o.position.x(), dy = ny - o.position.y();
+          if (dx * dx + dy * dy <= r * r) lists[y * nx_ + x].push_back(static_cast<std::uint32_t>(k));
+        }
+    }
+    start_.assign(lists.size() + 1, 0);
+    for (std::size_t c = 0; c < lists.size(); ++c) start_[c + 1] = start_[c] + lists[c].size();
+    ids_.clear();
+    for (const auto& l : lists) ids_.insert(ids_.end(), l.begin(), l.end());
+  }
+
+  // Obstacles whose influence disc may contain p, as [begin, end) into ids().
+  template <class F>
+  void for_each_near(const Vec2& p, F&& f) const {
+    if (empty_ || p.x() < ox_ || p.y() < oy_ || p.x() > hx_ || p.y() > hy_) return;
+    const int cx = clampx(std::floor((p.x() - ox_) / cell_));
+    const int cy = clampy(std::floor((p.y() - oy_) / cell_));
+    const std::size_t c = static_cast<std::size_t>(cy) * nx_ + cx;
+    for (std::size_t s = start_[c]; s < start_[c + 1]; ++s) f(static_cast<std::size_t>(ids_[s]));
+  }
+
+ private:
+  int clampx(double v) const { return std::clamp(static_cast<int>(v), 0, nx_ - 1); }
+  int clampy(double v) const { return std::clamp(static_cast<int>(v), 0, ny_ - 1); }
+
+  bool empty_ = true;
+  double cell_ = 1, ox_ = 0, oy_ = 0, hx_ = 0, hy_ = 0;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::size_t> start_;
+  std::vector<std::uint32_t> ids_;
+};
+
+}  // namespace formation::detail

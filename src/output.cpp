@@ -1,0 +1,111 @@
+#include "output.hpp"
+
+#include <formation/run.hpp>
+
+#include <charconv>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace formation::detail {
+
+void append_number(std::string& out, double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + "\"";
+}
+
+OutputDir::OutputDir(const std::string& dir, bool force) : dir_(dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) throw OutputError("--out " + dir + ": exists and is not a folder");
+    if (!force && !fs::is_empty(dir, ec))
+      throw OutputError("--out " + dir + ": folder exists and is not empty; pass --force to write into it");
+  } else {
+    if (!fs::create_directories(dir, ec) || ec)
+      throw OutputError("--out " + dir + ": cannot create folder: " + ec.message());
+    created_ = true;
+  }
+}
+
+OutputDir::~OutputDir() {
+  if (committed_) return;
+  for (Pending& p : files_) {
+    if (p.file) std::fclose(p.file);
+    std::remove(p.temp.c_str());
+  }
+  std::error_code ec;
+  if (created_) fs::remove(dir_, ec);  // only removes it if it is still empty
+}
+
+std::FILE* OutputDir::open(const std::string& name) {
+  Pending p;
+  p.final_path = (fs::path(dir_) / name).string();
+  p.temp = (fs::path(dir_) / ("." + name + ".partial-" + std::to_string(::getpid()))).string();
+  p.file = std::fopen(p.temp.c_str(), "wb");
+  if (!p.file) throw OutputError("cannot write " + p.temp + ": " + std::strerror(errno));
+  files_.push_back(p);
+  return p.file;
+}
+
+void OutputDir::commit() {
+  for (Pending& p : files_) {
+    const bool ok = std::fflush(p.file) == 0 && !std::ferror(p.file);
+    const int closed = std::fclose(p.file);
+    p.file = nullptr;
+    if (!ok || closed != 0) throw OutputError("cannot write " + p.final_path + ": " + std::strerror(errno));
+  }
+  for (Pending& p : files_)
+    if (std::rename(p.temp.c_str(), p.final_path.c_str()) != 0)
+      throw OutputError("cannot rename into " + p.final_path + ": " + std::strerror(errno));
+  committed_ = true;
+}
+
+TrajectoryWriter::TrajectoryWriter(std::FILE* f, const World& w) : f_(f), w_(w) {
+  for (const Robot& r : w.robots) names_.push_back(csv_field(r.name));
+  std::fputs("step,t,robot,x,y,vx,vy,ux,uy\n", f_);
+}
+
+void TrajectoryWriter::write(const State& s, const std::vector<Vec2>& u) {
+  buf_.clear();
+  std::string prefix = std::to_string(s.step) + ",";
+  append_number(prefix, s.time);
+  prefix += ',';
+  for (std::size_t i = 0; i < names_.size(); ++i) {
+    buf_ += prefix;
+    buf_ += names_[i];
+    for (double v : {s.position[i].x(), s.position[i].y(), s.velocity[i].x(), s.velocity[i].y(), u[i].x(), u[i].y()}) {
+      buf_ += ',';
+      append_number(buf_, v);
+    }
+    buf_ += '\n';
+  }
+  std::fwrite(buf_.data(), 1, buf_.size(), f_);
+}
+
+std::string contacts_csv(const World& w, const std::vector<Contact>& contacts) {
+  std::string out = "step,t,a,b,kind\n";
+  for (const Contact& c : contacts) {
+    out += std::to_string(c.step) + ",";
+    append_number(out, static_cast<double>(c.step) * w.time.dt);
+    out += "," + csv_field(w.robots[c.a].name) + ",";
+    if (c.kind == ContactKind::RobotRobot) out += csv_field(w.robots[c.b].name) + ",robot-robot\n";
+    else out += csv_field(w.obstacles[c.b].name) + ",robot-obstacle\n";
+  }
+  return out;
+}
+
+}  // namespace formation::detail

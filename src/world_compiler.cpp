@@ -1,0 +1,435 @@
+// Stage two of loading: WorldSpec -> World. Checks every value against its valid
+// range, runs the generators, and checks the initial configuration.
+#include "world_spec.hpp"
+
+#include <formation/world_loader.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <sstream>
+#include <unordered_map>
+
+namespace formation {
+
+double World::max_robot_radius() const {
+  double m = 0;
+  for (const Robot& r : robots) m = std::max(m, r.radius);
+  return m;
+}
+
+double World::max_obstacle_radius() const {
+  double m = 0;
+  for (const Obstacle& o : obstacles) m = std::max(m, o.radius);
+  return m;
+}
+
+namespace detail {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+std::string pt(const Vec2& p) { return "(" + num(p.x()) + ", " + num(p.y()) + ")"; }
+
+// Bodies already placed, hashed by centre, for overlap and separation checks.
+class PlacedHash {
+ public:
+  explicit PlacedHash(double cell) : cell_(cell) {}
+  void add(std::size_t id, const Vec2& p, double r) {
+    cells_[key(cell_of(p.x()), cell_of(p.y()))].push_back(Item{id, p, r});
+  }
+  // Calls f(id, centre, radius) for bodies whose centre is within one cell of p.
+  template <class F>
+  void near(const Vec2& p, F&& f) const {
+    const std::int64_t cx = cell_of(p.x()), cy = cell_of(p.y());
+    for (std::int64_t y = cy - 1; y <= cy + 1; ++y)
+      for (std::int64_t x = cx - 1; x <= cx + 1; ++x) {
+        auto it = cells_.find(key(x, y));
+        if (it == cells_.end()) continue;
+        for (const Item& item : it->second) f(item.id, item.p, item.r);
+      }
+  }
+
+ private:
+  struct Item {
+    std::size_t id;
+    Vec2 p;
+    double r;
+  };
+  std::int64_t cell_of(double v) const { return static_cast<std::int64_t>(std::floor(v / cell_)); }
+  static std::int64_t key(std::int64_t x, std::int64_t y) { return x * 0x9E3779B1LL + y; }
+  double cell_;
+  std::unordered_map<std::int64_t, std::vector<Item>> cells_;
+};
+
+// A portable uniform stream: mt19937_64 is specified bit-for-bit, std distributions are not.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : engine_(seed) {}
+  double uniform(double lo, double hi) {
+    const double u = static_cast<double>(engine_() >> 11) * 0x1.0p-53;
+    return lo + (hi - lo) * u;
+  }
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+struct Placed {
+  Vec2 position;
+  double radius;
+};
+
+class Compiler {
+ public:
+  explicit Compiler(const WorldSpec& s) : s_(s), f_(s.file) {}
+
+  World run() {
+    World w;
+    w.source = f_;
+    w.name = s_.name.set ? *s_.name : std::filesystem::path(f_).stem().string();
+    if (w.name.empty()) w.name = "world";
+    if (s_.seed.set && *s_.seed < 0) fail(f_, s_.seed.at, "seed must be >= 0, got " + std::to_string(*s_.seed));
+    w.seed = static_cast<std::uint64_t>(s_.seed.get_or(0));
+    compile_time(w);
+    compile_controller(w.controller);
+    if (!s_.has_goal) fail(f_, s_.root, "missing required key 'goal' (goal: {position: [x, y], tolerance: m})");
+    if (!s_.goal_position.set) fail(f_, s_.goal_at, "goal needs 'position: [x, y]'");
+    w.goal.position = *s_.goal_position;
+    w.goal.tolerance = positive(s_.goal_tolerance, 0.5, "goal.tolerance", "m");
+    default_radius_ = positive(s_.default_radius, 0.5, "robot_defaults.radius", "m");
+    default_mass_ = positive(s_.default_mass, 1.0, "robot_defaults.mass", "kg");
+    if (s_.has_arena) {
+      Arena a{*s_.arena_min, *s_.arena_max};
+      if (!(a.min.x() < a.max.x() && a.min.y() < a.max.y()))
+        fail(f_, s_.arena_max.at, "arena.max " + pt(a.max) + " must be above and right of arena.min " + pt(a.min));
+      w.arena = a;
+    }
+    rng_ = std::make_unique<Rng>(w.seed);
+    compile_bodies(w);
+    check_start(w);
+    check_step_size(w);
+    if (s_.record_every.set && *s_.record_every < 1)
+      fail(f_, s_.record_every.at, "record.every must be >= 1, got " + std::to_string(*s_.record_every));
+    w.record_every = s_.record_every.get_or(1);
+    if (s_.expect_collision_free.set) w.expect.collision_free = *s_.expect_collision_free;
+    if (s_.expect_reach_goal_within.set)
+      w.expect.reach_goal_within = positive(s_.expect_reach_goal_within, 0, "expect.reach_goal_within", "s");
+    return w;
+  }
+
+ private:
+  double positive(const Field<double>& f, double fallback, const std::string& key, const std::string& unit) const {
+    if (!f.set) return fallback;
+    if (!(*f > 0)) fail(f_, f.at, key + " must be > 0 " + unit + ", got " + num(*f));
+    return *f;
+  }
+  double non_negative(const Field<double>& f, double fallback, const std::string& key) const {
+    if (!f.set) return fallback;
+    if (*f < 0) fail(f_, f.at, key + " must be >= 0, got " + num(*f));
+    return *f;
+  }
+
+  void compile_time(World& w) {
+    TimeSpec& t = w.time;
+    t.dt = positive(s_.dt, 0.01, "time.dt", "s");
+    t.duration = positive(s_.duration, 60.0, "time.duration", "s");
+    t.stop_at_goal = s_.stop_at_goal.get_or(false);
+    const double steps = std::round(t.duration / t.dt);
+    const Loc at = s_.duration.set ? s_.duration.at : (s_.dt.set ? s_.dt.at : s_.root);
+    if (steps < 1) fail(f_, at, "time.duration / time.dt rounds to 0 steps; the run needs at least one");
+    if (steps > 1e9) fail(f_, at, "time.duration / time.dt is " + num(steps) + " steps; at most 1e9 are allowed");
+    t.steps = static_cast<std::int64_t>(steps);
+  }
+
+  void compile_controller(ControllerParams& c) {
+    if (s_.controller_type.set && *s_.controller_type != "apf")
+      fail(f_, s_.controller_type.at, "controller.type '" + *s_.controller_type + "' is unknown (known: apf)");
+    if (s_.obstacle_force.set) {
+      if (*s_.obstacle_force == "paper") c.obstacle_force = ObstacleForce::Paper;
+      else if (*s_.obstacle_force == "gradient") c.obstacle_force = ObstacleForce::Gradient;
+      else fail(f_, s_.obstacle_force.at, "controller.obstacle_force must be 'paper' or 'gradient', got '" +
+                                              *s_.obstacle_force + "'");
+    }
+    const ControllerParams d;
+    c.alpha = non_negative(s_.alpha, d.alpha, "controller.alpha");
+    c.beta = non_negative(s_.beta, d.beta, "controller.beta");
+    c.rho0 = positive(s_.rho0, d.rho0, "controller.rho0", "m");
+    c.sigma = non_negative(s_.sigma, d.sigma, "controller.sigma");
+    c.damping = non_negative(s_.damping, d.damping, "controller.damping");
+    c.max_accel = positive(s_.max_accel, d.max_accel, "controller.max_accel", "m/s^2");
+    c.max_speed = positive(s_.max_speed, d.max_speed, "controller.max_speed", "m/s");
+    c.goal_gain = non_negative(s_.goal_gain, c.alpha, "controller.goal_gain");
+    c.robot_attraction = non_negative(s_.robot_attraction, c.alpha, "controller.robot_attraction");
+    c.robot_repulsion = non_negative(s_.robot_repulsion, c.beta, "controller.robot_repulsion");
+    c.robot_range = positive(s_.robot_range, c.rho0, "controller.robot_range", "m");
+    c.obstacle_repulsion = non_negative(s_.obstacle_repulsion, c.beta, "controller.obstacle_repulsion");
+    c.obstacle_range = positive(s_.obstacle_range, c.rho0, "controller.obstacle_range", "m");
+  }
+
+  // ---- bodies ----
+
+  void compile_bodies(World& w) {
+    if (!s_.has_robots) fail(f_, s_.root, "missing required key 'robots' (a list with exactly one leader)");
+    // Explicit bodies are known before any generator runs, so random ones avoid them all.
+    for (std::size_t k = 0; k < s_.obstacles.size(); ++k)
+      if (!s_.obstacles[k].generated)
+        placed_.push_back({*s_.obstacles[k].body.position,
+                           positive(s_.obstacles[k].body.radius, 0, "obstacles[" + std::to_string(k) + "].radius", "m")});
+    for (std::size_t k = 0; k < s_.robots.size(); ++k)
+      if (!s_.robots[k].generated)
+        placed_.push_back({*s_.robots[k].body.position,
+                           positive(s_.robots[k].body.radius, default_radius_, "robots[" + std::to_string(k) + "].radius", "m")});
+
+    std::size_t index = 0;
+    for (const EntrySpec& e : s_.obstacles) {
+      const std::string where = "obstacles[" + std::to_string(index++) + "]";
+      if (!e.generated) {
+        const BodySpec& b = e.body;
+        w.obstacles.push_back(Obstacle{b.name.get_or("obstacle" + std::to_string(w.obstacles.size())),
+                                       *b.position, *b.radius});
+        obstacle_at_.push_back(b.position.at);
+        name_at_.push_back(b.name.set ? b.name.at : b.at);
+      } else {
+        Body tmpl{default_radius_, default_mass_};
+        for (const Placed& p : generate(e.gen, where, "obstacle", tmpl)) {
+          w.obstacles.push_back(Obstacle{prefix(e.gen, "obstacle") + std::to_string(gen_index_++), p.position, p.radius});
+          obstacle_at_.push_back(e.gen.at);
+          name_at_.push_back(e.gen.at);
+        }
+      }
+    }
+    index = 0;
+    std::size_t leaders = 0;
+    Loc first_leader_at;
+    for (const EntrySpec& e : s_.robots) {
+      const std::string where = "robots[" + std::to_string(index++) + "]";
+      if (!e.generated) {
+        const BodySpec& b = e.body;
+        Robot r{b.name.get_or("robot" + std::to_string(w.robots.size())), *b.position,
+                b.velocity.get_or(Vec2::Zero()), positive(b.radius, default_radius_, where + ".radius", "m"),
+                positive(b.mass, default_mass_, where + ".mass", "kg")};
+        if (b.leader.get_or(false)) {
+          if (leaders++ > 0)
+            fail(f_, b.leader.at, "a second leader '" + r.name + "': exactly one robot may have leader: true "
+                                  "(the first is on line " + std::to_string(first_leader_at.line + 1) + ")");
+          first_leader_at = b.leader.at;
+          w.leader = w.robots.size();
+        }
+        w.robots.push_back(r);
+        robot_at_.push_back(b.position.at);
+        name_at_.push_back(b.name.set ? b.name.at : b.at);
+      } else {
+        const GeneratorSpec& g = e.gen;
+        Body tmpl{positive(g.radius, default_radius_, where + ".radius", "m"),
+                  positive(g.mass, default_mass_, where + ".mass", "kg")};
+        for (const Placed& p : generate(g, where, "robot", tmpl)) {
+          w.robots.push_back(Robot{prefix(g, "robot") + std::to_string(gen_index_++), p.position,
+                                   g.velocity.get_or(Vec2::Zero()), p.radius, tmpl.mass});
+          robot_at_.push_back(g.at);
+          name_at_.push_back(g.at);
+        }
+      }
+    }
+    if (w.robots.empty()) fail(f_, s_.robots_at, "robots is empty; a world needs at least its leader");
+    if (leaders == 0)
+      fail(f_, s_.robots_at, "no robot is the leader; mark exactly one robot with 'leader: true'");
+    check_names(w);
+  }
+
+  struct Body {
+    double radius;
+    double mass;
+  };
+
+  static std::string prefix(const GeneratorSpec& g, const char* kind) { return g.name.get_or(kind); }
+
+  std::int64_t count_of(const Field<std::int64_t>& f, const std::string& key, Loc at) const {
+    if (!f.set) fail(f_, at, key + " is required");
+    if (*f < 1 || *f > 10000000) fail(f_, f.at, key + " must be from 1 to 10000000, got " + std::to_string(*f));
+    return *f;
+  }
+
+  template <class T>
+  const T& need(const Field<T>& f, const std::string& key, Loc at) const {
+    if (!f.set) fail(f_, at, key + " is required for this generator");
+    return f.value;
+  }
+
+  std::vector<Placed> generate(const GeneratorSpec& g, const std::string& where, const char* kind, const Body& tmpl) {
+    const std::string type = *g.kind;
+    std::vector<Placed> out;
+    gen_index_ = 0;
+    const double r = kind == std::string("obstacle") ? need(g.radius, where + ".radius", g.at) : tmpl.radius;
+    if (!(r > 0)) fail(f_, g.radius.at, where + ".radius must be > 0 m, got " + num(r));
+    if (type == "grid") {
+      const Vec2 origin = need(g.origin, where + ".origin", g.at);
+      const std::int64_t rows = count_of(g.rows, where + ".rows", g.at);
+      const std::int64_t cols = count_of(g.cols, where + ".cols", g.at);
+      const Vec2 sp = need(g.spacing, where + ".spacing", g.at);
+      if (!(sp.x() > 0 && sp.y() > 0)) fail(f_, g.spacing.at, where + ".spacing must be > 0 m");
+      if (rows * cols > 10000000) fail(f_, g.rows.at, where + " makes more than 10000000 bodies");
+      for (std::int64_t i = 0; i < rows; ++i)
+        for (std::int64_t j = 0; j < cols; ++j)
+          out.push_back({origin + Vec2(static_cast<double>(j) * sp.x(), static_cast<double>(i) * sp.y()), r});
+    } else if (type == "ring") {
+      const Vec2 c = need(g.center, where + ".center", g.at);
+      const double R = need(g.ring_radius, where + ".ring_radius", g.at);
+      if (!(R > 0)) fail(f_, g.ring_radius.at, where + ".ring_radius must be > 0 m, got " + num(R));
+      const std::int64_t n = count_of(g.count, where + ".count", g.at);
+      const double a0 = g.start_angle.get_or(0.0) * kPi / 180.0;
+      for (std::int64_t k = 0; k < n; ++k) {
+        const double a = a0 + 2.0 * kPi * static_cast<double>(k) / static_cast<double>(n);
+        out.push_back({c + R * Vec2(std::cos(a), std::sin(a)), r});
+      }
+    } else if (type == "random") {
+      const Vec2 lo = need(g.region_min, where + ".region", g.at);
+      const Vec2 hi = need(g.region_max, where + ".region", g.at);
+      if (!(lo.x() < hi.x() && lo.y() < hi.y()))
+        fail(f_, g.region_max.at, where + ".region.max must be above and right of region.min");
+      const std::int64_t n = count_of(g.count, where + ".count", g.at);
+      const double sep = g.min_separation.get_or(0.0);
+      if (sep < 0) fail(f_, g.min_separation.at, where + ".min_separation must be >= 0 m");
+      const std::int64_t attempts = g.max_attempts.get_or(1000);
+      if (attempts < 1) fail(f_, g.max_attempts.at, where + ".max_attempts must be >= 1");
+      double biggest = r;
+      for (const Placed& p : placed_) biggest = std::max(biggest, p.radius);
+      PlacedHash hash(r + biggest + sep);
+      for (std::size_t k = 0; k < placed_.size(); ++k) hash.add(k, placed_[k].position, placed_[k].radius);
+      for (std::int64_t k = 0; k < n; ++k) {
+        bool ok = false;
+        Vec2 p;
+        for (std::int64_t a = 0; a < attempts && !ok; ++a) {
+          const double x = rng_->uniform(lo.x() + r, hi.x() - r);
+          const double y = rng_->uniform(lo.y() + r, hi.y() - r);
+          p = Vec2(x, y);
+          ok = true;
+          hash.near(p, [&](std::size_t, const Vec2& q, double rq) {
+            const double gap = (p - q).norm() - r - rq;
+            if (gap <= 0 || gap < sep) ok = false;
+          });
+        }
+        if (!ok)
+          fail(f_, g.at, "could not place " + std::string(kind) + " " + std::to_string(k + 1) + " of " +
+                             std::to_string(n) + " in " + where + ".region with min_separation " + num(sep) +
+                             " m after " + std::to_string(attempts) +
+                             " attempts; enlarge the region, lower count or min_separation");
+        hash.add(placed_.size(), p, r);
+        placed_.push_back({p, r});
+        out.push_back({p, r});
+      }
+    } else {
+      fail(f_, g.kind.at, where + ".generate must be grid, ring or random, got '" + type + "'");
+    }
+    if (type != "random")
+      for (const Placed& p : out) placed_.push_back(p);
+    return out;
+  }
+
+  void check_names(const World& w) {
+    std::map<std::string, std::size_t> seen;
+    std::vector<const std::string*> names;
+    for (const Obstacle& o : w.obstacles) names.push_back(&o.name);
+    for (const Robot& r : w.robots) names.push_back(&r.name);
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      auto [it, fresh] = seen.emplace(*names[k], k);
+      if (!fresh)
+        fail(f_, name_at_[k], "duplicate name '" + *names[k] + "' (first used on line " +
+                                  std::to_string(name_at_[it->second].line + 1) +
+                                  "); give generators distinct 'name' prefixes");
+    }
+  }
+
+  void check_start(const World& w) {
+    const double rmax = w.max_robot_radius();
+    PlacedHash robots(2 * rmax);
+    for (std::size_t i = 0; i < w.robots.size(); ++i) {
+      const Robot& a = w.robots[i];
+      std::size_t hit = SIZE_MAX;
+      double gap = 0;
+      robots.near(a.position, [&](std::size_t j, const Vec2& q, double rq) {
+        const double s = (a.position - q).norm() - a.radius - rq;
+        if (s <= 0 && j < hit) {
+          hit = j;
+          gap = s;
+        }
+      });
+      if (hit != SIZE_MAX)
+        fail(f_, robot_at_[i], "robot '" + a.name + "' at " + pt(a.position) + " overlaps robot '" +
+                                   w.robots[hit].name + "' at the start (surface gap " + num(gap) + " m)");
+      robots.add(i, a.position, a.radius);
+    }
+    PlacedHash obstacles(rmax + std::max(w.max_obstacle_radius(), 1e-9));
+    for (std::size_t k = 0; k < w.obstacles.size(); ++k)
+      obstacles.add(k, w.obstacles[k].position, w.obstacles[k].radius);
+    for (std::size_t i = 0; i < w.robots.size(); ++i) {
+      const Robot& a = w.robots[i];
+      // A hash cell is rmax + Rmax wide: bodies further than that cannot touch.
+      std::size_t hit = SIZE_MAX;
+      double gap = 0;
+      obstacles.near(a.position, [&](std::size_t k, const Vec2& q, double rq) {
+        const double s = (a.position - q).norm() - a.radius - rq;
+        if (s <= 0 && k < hit) {
+          hit = k;
+          gap = s;
+        }
+      });
+      if (hit != SIZE_MAX)
+        fail(f_, robot_at_[i], "robot '" + a.name + "' at " + pt(a.position) + " overlaps obstacle '" +
+                                   w.obstacles[hit].name + "' at the start (surface gap " + num(gap) + " m)");
+    }
+    const Robot& leader = w.robots[w.leader];
+    for (const Obstacle& o : w.obstacles)
+      if ((w.goal.position - o.position).norm() < o.radius + leader.radius)
+        fail(f_, s_.goal_position.at, "goal " + pt(w.goal.position) + " lies inside obstacle '" + o.name +
+                                          "' (the leader's centre cannot get there)");
+    if (w.arena) {
+      auto inside = [&](const Vec2& p) {
+        return p.x() >= w.arena->min.x() && p.y() >= w.arena->min.y() && p.x() <= w.arena->max.x() &&
+               p.y() <= w.arena->max.y();
+      };
+      for (std::size_t i = 0; i < w.robots.size(); ++i)
+        if (!inside(w.robots[i].position))
+          fail(f_, robot_at_[i], "robot '" + w.robots[i].name + "' at " + pt(w.robots[i].position) +
+                                     " starts outside the arena");
+      if (!inside(w.goal.position)) fail(f_, s_.goal_position.at, "goal " + pt(w.goal.position) + " is outside the arena");
+    }
+  }
+
+  // Box2D detects contacts between steps only: a robot moving less than its radius per
+  // step cannot pass through anything unseen, and Box2D clamps moves above 2 m a step.
+  void check_step_size(const World& w) {
+    double rmin = w.robots.front().radius;
+    for (const Robot& r : w.robots) rmin = std::min(rmin, r.radius);
+    const double move = w.time.dt * w.controller.max_speed;
+    const Loc at = s_.dt.set ? s_.dt.at : (s_.max_speed.set ? s_.max_speed.at : s_.root);
+    if (move >= rmin || move >= 2.0)
+      fail(f_, at, "time.dt * controller.max_speed = " + num(move) +
+                       " m per step must be below the smallest robot radius (" + num(rmin) +
+                       " m) and below 2 m, or contacts could be missed; lower time.dt");
+  }
+
+  const WorldSpec& s_;
+  const std::string f_;
+  double default_radius_ = 0.5, default_mass_ = 1.0;
+  std::unique_ptr<Rng> rng_;
+  std::vector<Placed> placed_;
+  std::vector<Loc> robot_at_, obstacle_at_, name_at_;
+  std::int64_t gen_index_ = 0;
+};
+
+}  // namespace
+
+World compile(const WorldSpec& spec) { return Compiler(spec).run(); }
+
+}  // namespace detail
+}  // namespace formation

@@ -1,0 +1,356 @@
+// Stage one of loading: YAML text -> WorldSpec, checking structure, keys and types.
+#include <formation/world_loader.hpp>
+
+#include "world_spec.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <set>
+#include <sstream>
+
+namespace formation {
+
+LoadError::LoadError(std::string file, int line, int column, std::string message)
+    : std::runtime_error(file + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                         ": error: " + message),
+      file_(std::move(file)),
+      line_(line),
+      column_(column),
+      message_(std::move(message)) {}
+
+namespace detail {
+
+void fail(const std::string& file, Loc at, const std::string& message) {
+  throw LoadError(file, at.line + 1, at.col + 1, message);
+}
+
+namespace {
+
+Loc loc(const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  return Loc{std::max(m.line, 0), std::max(m.column, 0)};
+}
+
+std::string kind_of(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Null: return "nothing";
+    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a mapping";
+    default: return "an undefined value";
+  }
+}
+
+class Parser {
+ public:
+  explicit Parser(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void error(const YAML::Node& n, const std::string& msg) const { fail(file_, loc(n), msg); }
+
+  // The keys of a mapping, each checked against `allowed`; unknown and repeated keys are errors.
+  std::vector<std::pair<std::string, YAML::Node>> keys(const YAML::Node& map, const std::string& where,
+                                                       std::initializer_list<const char*> allowed) const {
+    if (!map.IsMap()) error(map, where + " must be a mapping of keys, got " + kind_of(map));
+    std::vector<std::pair<std::string, YAML::Node>> out;
+    std::set<std::string> seen;
+    for (const auto& kv : map) {
+      const YAML::Node& k = kv.first;
+      if (!k.IsScalar()) error(k, "keys in " + where + " must be plain names");
+      const std::string key = k.Scalar();
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || key == a;
+      if (!ok) {
+        std::string list;
+        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+        error(k, "unknown key '" + key + "' in " + where + " (allowed: " + list + ")");
+      }
+      if (!seen.insert(key).second) error(k, "key '" + key + "' appears twice in " + where);
+      out.emplace_back(key, kv.second);
+    }
+    return out;
+  }
+
+  template <class T, class F>
+  void set(Field<T>& f, const YAML::Node& n, F&& convert) const {
+    f.value = convert(n);
+    f.at = loc(n);
+    f.set = true;
+  }
+
+  double number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) error(n, key + " must be a number, got " + kind_of(n));
+    std::string s = n.Scalar();
+    std::string low;
+    for (char ch : s) low += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    for (const char* bad : {".inf", "+.inf", "-.inf", ".nan", "inf", "-inf", "+inf", "nan", "infinity",
+                            "-infinity"})
+      if (low == bad) error(n, key + " must be a finite number, got '" + s + "'");
+    if (s.empty()) error(n, key + " must be a number, got nothing");
+    if (low.find("0x") != std::string::npos) error(n, key + " must be a decimal number, got '" + s + "'");
+    errno = 0;
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    if (end == s.c_str() || *end != '\0') error(n, key + " must be a number, got '" + s + "'");
+    if (!std::isfinite(v) || errno == ERANGE) error(n, key + " must be a finite number, got '" + s + "'");
+    return v;
+  }
+
+  std::int64_t integer(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) error(n, key + " must be a whole number, got " + kind_of(n));
+    const std::string& s = n.Scalar();
+    errno = 0;
+    char* end = nullptr;
+    const long long v = std::strtoll(s.c_str(), &end, 10);
+    if (s.empty() || end == s.c_str() || *end != '\0') error(n, key + " must be a whole number, got '" + s + "'");
+    if (errno == ERANGE) error(n, key + " is out of range: '" + s + "'");
+    return v;
+  }
+
+  bool boolean(const YAML::Node& n, const std::string& key) const {
+    if (n.IsScalar()) {
+      const std::string& s = n.Scalar();
+      if (s == "true" || s == "True" || s == "TRUE") return true;
+      if (s == "false" || s == "False" || s == "FALSE") return false;
+    }
+    error(n, key + " must be true or false, got " + kind_of(n));
+  }
+
+  std::string string(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar() || n.Scalar().empty()) error(n, key + " must be a non-empty text, got " + kind_of(n));
+    return n.Scalar();
+  }
+
+  Vec2 vec2(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsSequence() || n.size() != 2) error(n, key + " must be a pair [x, y], got " + kind_of(n));
+    return Vec2(number(n[0], key + "[0]"), number(n[1], key + "[1]"));
+  }
+
+  // A number s or a pair [sx, sy].
+  Vec2 spacing(const YAML::Node& n, const std::string& key) const {
+    if (n.IsScalar()) {
+      const double v = number(n, key);
+      return Vec2(v, v);
+    }
+    return vec2(n, key);
+  }
+
+  void parse(const YAML::Node& root, WorldSpec& w) const {
+    w.root = loc(root);
+    for (auto& [key, v] : keys(root, "the world", {"name", "seed", "time", "arena", "controller", "goal",
+                                                   "robot_defaults", "robots", "obstacles", "record", "expect"})) {
+      if (key == "name") set(w.name, v, [&](auto& n) { return string(n, "name"); });
+      else if (key == "seed") set(w.seed, v, [&](auto& n) { return integer(n, "seed"); });
+      else if (key == "time") parse_time(v, w);
+      else if (key == "arena") parse_arena(v, w);
+      else if (key == "controller") parse_controller(v, w);
+      else if (key == "goal") parse_goal(v, w);
+      else if (key == "robot_defaults") parse_defaults(v, w);
+      else if (key == "robots") {
+        w.has_robots = true;
+        w.robots_at = loc(v);
+        parse_entries(v, "robots", true, w.robots);
+      } else if (key == "obstacles") {
+        w.obstacles_at = loc(v);
+        parse_entries(v, "obstacles", false, w.obstacles);
+      } else if (key == "record") {
+        for (auto& [k, x] : keys(v, "record", {"every"}))
+          if (k == "every") set(w.record_every, x, [&](auto& n) { return integer(n, "record.every"); });
+      } else if (key == "expect") {
+        for (auto& [k, x] : keys(v, "expect", {"collision_free", "reach_goal_within"})) {
+          if (k == "collision_free")
+            set(w.expect_collision_free, x, [&](auto& n) { return boolean(n, "expect.collision_free"); });
+          else set(w.expect_reach_goal_within, x, [&](auto& n) { return number(n, "expect.reach_goal_within"); });
+        }
+      }
+    }
+  }
+
+ private:
+  void parse_time(const YAML::Node& v, WorldSpec& w) const {
+    w.time_at = loc(v);
+    for (auto& [k, x] : keys(v, "time", {"dt", "duration", "stop_at_goal"})) {
+      if (k == "dt") set(w.dt, x, [&](auto& n) { return number(n, "time.dt"); });
+      else if (k == "duration") set(w.duration, x, [&](auto& n) { return number(n, "time.duration"); });
+      else set(w.stop_at_goal, x, [&](auto& n) { return boolean(n, "time.stop_at_goal"); });
+    }
+  }
+
+  void parse_arena(const YAML::Node& v, WorldSpec& w) const {
+    w.has_arena = true;
+    w.arena_at = loc(v);
+    for (auto& [k, x] : keys(v, "arena", {"min", "max"})) {
+      if (k == "min") set(w.arena_min, x, [&](auto& n) { return vec2(n, "arena.min"); });
+      else set(w.arena_max, x, [&](auto& n) { return vec2(n, "arena.max"); });
+    }
+    if (!w.arena_min.set) error(v, "arena needs 'min: [x, y]'");
+    if (!w.arena_max.set) error(v, "arena needs 'max: [x, y]'");
+  }
+
+  void parse_controller(const YAML::Node& v, WorldSpec& w) const {
+    struct Num {
+      const char* key;
+      Field<double>* field;
+    };
+    const Num nums[] = {{"alpha", &w.alpha},
+                        {"beta", &w.beta},
+                        {"rho0", &w.rho0},
+                        {"sigma", &w.sigma},
+                        {"damping", &w.damping},
+                        {"max_accel", &w.max_accel},
+                        {"max_speed", &w.max_speed},
+                        {"goal_gain", &w.goal_gain},
+                        {"robot_attraction", &w.robot_attraction},
+                        {"robot_repulsion", &w.robot_repulsion},
+                        {"robot_range", &w.robot_range},
+                        {"obstacle_repulsion", &w.obstacle_repulsion},
+                        {"obstacle_range", &w.obstacle_range}};
+    for (auto& [k, x] : keys(v, "controller",
+                             {"type", "alpha", "beta", "rho0", "sigma", "damping", "max_accel", "max_speed",
+                              "obstacle_force", "goal_gain", "robot_attraction", "robot_repulsion",
+                              "robot_range", "obstacle_repulsion", "obstacle_range"})) {
+      if (k == "type") set(w.controller_type, x, [&](auto& n) { return string(n, "controller.type"); });
+      else if (k == "obstacle_force")
+        set(w.obstacle_force, x, [&](auto& n) { return string(n, "controller.obstacle_force"); });
+      else
+        for (const Num& num : nums)
+          if (k == num.key) set(*num.field, x, [&](auto& n) { return number(n, "controller." + k); });
+    }
+  }
+
+  void parse_goal(const YAML::Node& v, WorldSpec& w) const {
+    w.has_goal = true;
+    w.goal_at = loc(v);
+    for (auto& [k, x] : keys(v, "goal", {"position", "tolerance"})) {
+      if (k == "position") set(w.goal_position, x, [&](auto& n) { return vec2(n, "goal.position"); });
+      else set(w.goal_tolerance, x, [&](auto& n) { return number(n, "goal.tolerance"); });
+    }
+  }
+
+  void parse_defaults(const YAML::Node& v, WorldSpec& w) const {
+    for (auto& [k, x] : keys(v, "robot_defaults", {"radius", "mass"})) {
+      if (k == "radius") set(w.default_radius, x, [&](auto& n) { return number(n, "robot_defaults.radius"); });
+      else set(w.default_mass, x, [&](auto& n) { return number(n, "robot_defaults.mass"); });
+    }
+  }
+
+  void parse_entries(const YAML::Node& v, const std::string& list, bool robots, std::vector<EntrySpec>& out) const {
+    if (v.IsNull()) return;
+    if (!v.IsSequence()) error(v, list + " must be a list, got " + kind_of(v));
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const YAML::Node e = v[i];
+      const std::string where = list + "[" + std::to_string(i) + "]";
+      if (!e.IsMap()) error(e, where + " must be a mapping, got " + kind_of(e));
+      EntrySpec entry;
+      entry.generated = static_cast<bool>(e["generate"]);
+      if (entry.generated) parse_generator(e, where, robots, entry.gen);
+      else parse_body(e, where, robots, entry.body);
+      out.push_back(std::move(entry));
+    }
+  }
+
+  void parse_body(const YAML::Node& e, const std::string& where, bool robot, BodySpec& b) const {
+    b.at = loc(e);
+    const auto ks = robot ? keys(e, where, {"name", "position", "velocity", "radius", "mass", "leader"})
+                          : keys(e, where, {"name", "position", "radius"});
+    for (auto& [k, x] : ks) {
+      const std::string key = where + "." + k;
+      if (k == "name") set(b.name, x, [&](auto& n) { return string(n, key); });
+      else if (k == "position") set(b.position, x, [&](auto& n) { return vec2(n, key); });
+      else if (k == "velocity") set(b.velocity, x, [&](auto& n) { return vec2(n, key); });
+      else if (k == "radius") set(b.radius, x, [&](auto& n) { return number(n, key); });
+      else if (k == "mass") set(b.mass, x, [&](auto& n) { return number(n, key); });
+      else set(b.leader, x, [&](auto& n) { return boolean(n, key); });
+    }
+    if (!b.position.set) error(e, where + " needs 'position: [x, y]'");
+    if (!robot && !b.radius.set) error(e, where + " needs 'radius'");
+  }
+
+  void parse_generator(const YAML::Node& e, const std::string& where, bool robot, GeneratorSpec& g) const {
+    g.at = loc(e);
+    std::vector<std::pair<std::string, YAML::Node>> ks;
+    if (robot)
+      ks = keys(e, where, {"generate", "name", "origin", "rows", "cols", "spacing", "center", "ring_radius",
+                           "start_angle", "count", "region", "min_separation", "max_attempts", "radius", "mass",
+                           "velocity"});
+    else
+      ks = keys(e, where, {"generate", "name", "origin", "rows", "cols", "spacing", "center", "ring_radius",
+                           "start_angle", "count", "region", "min_separation", "max_attempts", "radius"});
+    for (auto& [k, x] : ks) {
+      const std::string key = where + "." + k;
+      if (k == "generate") set(g.kind, x, [&](auto& n) { return string(n, key); });
+      else if (k == "name") set(g.name, x, [&](auto& n) { return string(n, key); });
+      else if (k == "origin") set(g.origin, x, [&](auto& n) { return vec2(n, key); });
+      else if (k == "center") set(g.center, x, [&](auto& n) { return vec2(n, key); });
+      else if (k == "velocity") set(g.velocity, x, [&](auto& n) { return vec2(n, key); });
+      else if (k == "spacing") set(g.spacing, x, [&](auto& n) { return spacing(n, key); });
+      else if (k == "rows") set(g.rows, x, [&](auto& n) { return integer(n, key); });
+      else if (k == "cols") set(g.cols, x, [&](auto& n) { return integer(n, key); });
+      else if (k == "count") set(g.count, x, [&](auto& n) { return integer(n, key); });
+      else if (k == "max_attempts") set(g.max_attempts, x, [&](auto& n) { return integer(n, key); });
+      else if (k == "ring_radius") set(g.ring_radius, x, [&](auto& n) { return number(n, key); });
+      else if (k == "start_angle") set(g.start_angle, x, [&](auto& n) { return number(n, key); });
+      else if (k == "min_separation") set(g.min_separation, x, [&](auto& n) { return number(n, key); });
+      else if (k == "radius") set(g.radius, x, [&](auto& n) { return number(n, key); });
+      else if (k == "mass") set(g.mass, x, [&](auto& n) { return number(n, key); });
+      else if (k == "region") {
+        for (auto& [rk, rx] : keys(x, key, {"min", "max"})) {
+          if (rk == "min") set(g.region_min, rx, [&](auto& n) { return vec2(n, key + ".min"); });
+          else set(g.region_max, rx, [&](auto& n) { return vec2(n, key + ".max"); });
+        }
+        if (!g.region_min.set || !g.region_max.set) error(x, key + " needs both 'min' and 'max'");
+      }
+    }
+  }
+
+  std::string file_;
+};
+
+}  // namespace
+
+WorldSpec parse_world(const std::string& text, const std::string& file) {
+  WorldSpec spec;
+  spec.file = file;
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    fail(file, Loc{std::max(e.mark.line, 0), std::max(e.mark.column, 0)}, "not valid YAML: " + e.msg);
+  }
+  if (!root || root.IsNull()) fail(file, Loc{}, "the world file is empty; it needs at least 'goal' and 'robots'");
+  if (!root.IsMap())
+    fail(file, loc(root), "the top level must be a mapping with keys such as name, time, goal, robots; got " +
+                              kind_of(root));
+  try {
+    Parser(file).parse(root, spec);
+  } catch (const YAML::Exception& e) {
+    fail(file, Loc{std::max(e.mark.line, 0), std::max(e.mark.column, 0)}, e.msg);
+  }
+  return spec;
+}
+
+}  // namespace detail
+
+World load_world_string(const std::string& yaml, const std::string& source_name) {
+  return detail::compile(detail::parse_world(yaml, source_name));
+}
+
+World load_world_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw LoadError(path, 1, 1, "cannot read the world file: it is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw LoadError(path, 1, 1, std::string("cannot read the world file: ") + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw LoadError(path, 1, 1, std::string("cannot read the world file: ") + std::strerror(errno));
+  return load_world_string(text.str(), path);
+}
+
+}  // namespace formation

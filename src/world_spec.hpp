@@ -1,0 +1,90 @@
+#pragma once
+// The editable middle stage of loading: what a world file says, each value with the
+// place in the file it came from, before validation and generation.
+
+#include <formation/world.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace formation::detail {
+
+// 0-based, as yaml-cpp's Mark.
+struct Loc {
+  int line = 0;
+  int col = 0;
+};
+
+template <class T>
+struct Field {
+  T value{};
+  Loc at;
+  bool set = false;
+  const T& operator*() const { return value; }
+  T get_or(const T& fallback) const { return set ? value : fallback; }
+};
+
+// One entry of robots: or obstacles: an explicit body.
+struct BodySpec {
+  Loc at;
+  Field<std::string> name;
+  Field<Vec2> position;
+  Field<Vec2> velocity;
+  Field<double> radius;
+  Field<double> mass;
+  Field<bool> leader;
+};
+
+// One entry of robots: or obstacles: a generator (`generate: grid|ring|random`).
+struct GeneratorSpec {
+  Loc at;
+  Field<std::string> kind;
+  Field<std::string> name;  // name prefix
+  Field<Vec2> origin, center, region_min, region_max, velocity, spacing;
+  Field<std::int64_t> rows, cols, count, max_attempts;
+  Field<double> ring_radius, start_angle, min_separation, radius, mass;
+};
+
+struct EntrySpec {
+  bool generated = false;
+  BodySpec body;
+  GeneratorSpec gen;
+};
+
+struct WorldSpec {
+  std::string file;
+  Loc root;
+  Field<std::string> name;
+  Field<std::int64_t> seed;
+  Loc time_at;
+  Field<double> dt, duration;
+  Field<bool> stop_at_goal;
+  bool has_arena = false;
+  Loc arena_at;
+  Field<Vec2> arena_min, arena_max;
+  Field<std::string> controller_type, obstacle_force;
+  Field<double> alpha, beta, rho0, sigma, damping, max_accel, max_speed, goal_gain,
+      robot_attraction, robot_repulsion, robot_range, obstacle_repulsion, obstacle_range;
+  Loc goal_at;
+  bool has_goal = false;
+  Field<Vec2> goal_position;
+  Field<double> goal_tolerance;
+  Field<double> default_radius, default_mass;
+  bool has_robots = false;
+  Loc robots_at;
+  std::vector<EntrySpec> robots;
+  Loc obstacles_at;
+  std::vector<EntrySpec> obstacles;
+  Field<std::int64_t> record_every;
+  Field<bool> expect_collision_free;
+  Field<double> expect_reach_goal_within;
+};
+
+// Raises LoadError at `at` in `file`.
+[[noreturn]] void fail(const std::string& file, Loc at, const std::string& message);
+
+// Validation and generation: spec -> World (generators.cpp).
+World compile(const WorldSpec& spec);
+
+}  // namespace formation::detail
