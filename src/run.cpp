@@ -38,6 +38,8 @@ Summary run_world(const World& world, const RunOptions& options) {
   if (!options.out_dir.empty()) {
     out = std::make_unique<detail::OutputDir>(options.out_dir, options.force);
     summary_file = out->open("summary.json");
+    const std::string compiled = world_json(world);
+    std::fwrite(compiled.data(), 1, compiled.size(), out->open("world.json"));
     trajectory = std::make_unique<detail::TrajectoryWriter>(out->open("trajectory.csv"), world);
     contacts_file = out->open("contacts.csv");
   }
@@ -77,6 +79,45 @@ Summary run_world(const World& world, const RunOptions& options) {
     out->commit();
   }
   return summary;
+}
+
+std::string world_json(const World& w) {
+  using nlohmann::ordered_json;
+  auto vec = [](const Vec2& v) { return ordered_json::array({v.x(), v.y()}); };
+  const ControllerParams& c = w.controller;
+  ordered_json j;
+  j["name"] = w.name;
+  j["source"] = w.source;
+  j["seed"] = w.seed;
+  j["time"] = {{"dt", w.time.dt}, {"duration", w.time.duration}, {"steps", w.time.steps},
+               {"stop_at_goal", w.time.stop_at_goal}};
+  j["arena"] = w.arena ? ordered_json{{"min", vec(w.arena->min)}, {"max", vec(w.arena->max)}} : ordered_json(nullptr);
+  j["controller"] = {{"type", "apf"},
+                     {"obstacle_force", c.obstacle_force == ObstacleForce::Paper ? "paper" : "gradient"},
+                     {"sigma", c.sigma},
+                     {"damping", c.damping},
+                     {"max_accel", c.max_accel},
+                     {"max_speed", c.max_speed},
+                     {"goal_gain", c.goal_gain},
+                     {"robot_attraction", c.robot_attraction},
+                     {"robot_repulsion", c.robot_repulsion},
+                     {"robot_range", c.robot_range},
+                     {"obstacle_repulsion", c.obstacle_repulsion},
+                     {"obstacle_range", c.obstacle_range}};
+  j["goal"] = {{"position", vec(w.goal.position)}, {"tolerance", w.goal.tolerance}};
+  ordered_json robots = ordered_json::array();
+  for (std::size_t i = 0; i < w.robots.size(); ++i) {
+    const Robot& r = w.robots[i];
+    robots.push_back({{"name", r.name}, {"leader", i == w.leader}, {"position", vec(r.position)},
+                      {"velocity", vec(r.velocity)}, {"radius", r.radius}, {"mass", r.mass}});
+  }
+  j["robots"] = robots;
+  ordered_json obstacles = ordered_json::array();
+  for (const Obstacle& o : w.obstacles)
+    obstacles.push_back({{"name", o.name}, {"position", vec(o.position)}, {"radius", o.radius}});
+  j["obstacles"] = obstacles;
+  j["record_every"] = w.record_every;
+  return j.dump(2) + "\n";
 }
 
 std::string summary_json(const Summary& s) {

@@ -3,6 +3,7 @@
 #include <box2d/box2d.h>
 
 #include <cmath>
+#include <string>
 
 namespace formation {
 
@@ -17,6 +18,14 @@ State State::initial(const World& world) {
 }
 
 namespace {
+
+float to_float(double v, const std::string& what) {
+  const auto f = static_cast<float>(v);
+  if (!std::isfinite(f)) throw SimulationError(what + " is not finite in single precision");
+  return f;
+}
+
+b2Vec2 to_b2(const Vec2& v, const std::string& what) { return b2Vec2(to_float(v.x(), what), to_float(v.y(), what)); }
 
 // Fixture user data: robots are 1..N, obstacles are -1..-M.
 std::intptr_t tag_robot(std::size_t i) { return static_cast<std::intptr_t>(i) + 1; }
@@ -48,6 +57,7 @@ struct Simulation::Impl {
   const World& world;
   b2World b2{b2Vec2(0.0f, 0.0f)};
   std::vector<b2Body*> bodies;
+  std::vector<b2Vec2> forces;
   State state;
   std::vector<Contact> contacts;
   Listener listener;
@@ -64,10 +74,10 @@ struct Simulation::Impl {
       const Obstacle& o = w.obstacles[k];
       b2BodyDef bd;
       bd.type = b2_staticBody;
-      bd.position.Set(static_cast<float>(o.position.x()), static_cast<float>(o.position.y()));
+      bd.position = to_b2(o.position, "position of obstacle '" + o.name + "'");
       b2Body* body = b2.CreateBody(&bd);
       b2CircleShape shape;
-      shape.m_radius = static_cast<float>(o.radius);
+      shape.m_radius = to_float(o.radius, "radius of obstacle '" + o.name + "'");
       b2FixtureDef fd;
       fd.shape = &shape;
       fd.friction = 0.0f;
@@ -79,8 +89,8 @@ struct Simulation::Impl {
       const Robot& r = w.robots[i];
       b2BodyDef bd;
       bd.type = b2_dynamicBody;
-      bd.position.Set(static_cast<float>(r.position.x()), static_cast<float>(r.position.y()));
-      bd.linearVelocity.Set(static_cast<float>(r.velocity.x()), static_cast<float>(r.velocity.y()));
+      bd.position = to_b2(r.position, "position of robot '" + r.name + "'");
+      bd.linearVelocity = to_b2(r.velocity, "velocity of robot '" + r.name + "'");
       bd.fixedRotation = true;
       bd.allowSleep = false;
       bd.awake = true;
@@ -89,7 +99,7 @@ struct Simulation::Impl {
       bd.gravityScale = 0.0f;
       b2Body* body = b2.CreateBody(&bd);
       b2CircleShape shape;
-      shape.m_radius = static_cast<float>(r.radius);
+      shape.m_radius = to_float(r.radius, "radius of robot '" + r.name + "'");
       b2FixtureDef fd;
       fd.shape = &shape;
       fd.density = 1.0f;
@@ -99,7 +109,7 @@ struct Simulation::Impl {
       body->CreateFixture(&fd);
       // The mass is the world's, not density * area.
       b2MassData md;
-      md.mass = static_cast<float>(r.mass);
+      md.mass = to_float(r.mass, "mass of robot '" + r.name + "'");
       md.center.SetZero();
       md.I = 0.0f;
       body->SetMassData(&md);
@@ -126,11 +136,16 @@ const std::vector<Contact>& Simulation::contacts() const { return impl_->contact
 
 void Simulation::step(const std::vector<Vec2>& u) {
   Impl& m = *impl_;
+  m.forces.resize(m.bodies.size());
   for (std::size_t i = 0; i < m.bodies.size(); ++i) {
-    const double mass = m.world.robots[i].mass;
-    m.bodies[i]->ApplyForceToCenter(
-        b2Vec2(static_cast<float>(mass * u[i].x()), static_cast<float>(mass * u[i].y())), false);
+    const Vec2 f = m.world.robots[i].mass * u[i];
+    const auto fx = static_cast<float>(f.x()), fy = static_cast<float>(f.y());
+    if (!std::isfinite(fx) || !std::isfinite(fy))
+      throw SimulationError("force on robot '" + m.world.robots[i].name + "' at step " +
+                            std::to_string(m.state.step) + " is not finite in single precision");
+    m.forces[i] = b2Vec2(fx, fy);
   }
+  for (std::size_t i = 0; i < m.bodies.size(); ++i) m.bodies[i]->ApplyForceToCenter(m.forces[i], false);
   // b2World::Step updates contacts on the current positions before it integrates.
   m.listener.step = m.state.step;
   m.b2.Step(static_cast<float>(m.world.time.dt), 8, 3);

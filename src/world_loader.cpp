@@ -129,7 +129,11 @@ class Parser {
 
   Vec2 vec2(const YAML::Node& n, const std::string& key) const {
     if (!n.IsSequence() || n.size() != 2) error(n, key + " must be a pair [x, y], got " + kind_of(n));
-    return Vec2(number(n[0], key + "[0]"), number(n[1], key + "[1]"));
+    const Vec2 v(number(n[0], key + "[0]"), number(n[1], key + "[1]"));
+    // Box2D holds single precision: beyond this, steps of a centimetre are lost.
+    if (std::abs(v.x()) > 1e5 || std::abs(v.y()) > 1e5)
+      error(n, key + " must lie within +-1e5 (Box2D computes in single precision)");
+    return v;
   }
 
   // A number s or a pair [sx, sy].

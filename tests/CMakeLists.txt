@@ -1,1 +1,58 @@
+find_package(GTest CONFIG REQUIRED)
+# Debian's GTest config exports gtest only; gmock (for matchers) comes from libgmock-dev.
+if(NOT TARGET GTest::gmock)
+  find_library(FORMATION_GMOCK_LIBRARY gmock REQUIRED)
+  add_library(GTest::gmock UNKNOWN IMPORTED)
+  set_target_properties(GTest::gmock PROPERTIES IMPORTED_LOCATION ${FORMATION_GMOCK_LIBRARY}
+                        INTERFACE_LINK_LIBRARIES GTest::gtest)
+endif()
+include(GoogleTest)
 
+add_executable(formation_tests
+  world_loader_test.cpp
+  controller_test.cpp
+  simulation_test.cpp
+  run_test.cpp
+)
+target_link_libraries(formation_tests PRIVATE formation_core GTest::gmock GTest::gtest_main)
+target_compile_definitions(formation_tests PRIVATE
+  FORMATION_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
+  FORMATION_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_options(formation_tests PRIVATE -Wall -Wextra)
+gtest_discover_tests(formation_tests DISCOVERY_TIMEOUT 60)
+
+# The command line, through ctest: exit codes and messages.
+set(EXPECT_EXIT ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+function(cli_test name code regex)
+  add_test(NAME cli.${name}
+           COMMAND ${CMAKE_COMMAND} -DEXPECTED=${code} "-DREGEX=${regex}" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
+                   -P ${EXPECT_EXIT} -- $<TARGET_FILE:formation> ${ARGN})
+endfunction()
+
+cli_test(help 0 "Usage:.*run.*check.*Exit codes" --help)
+cli_test(run_help 0 "Usage:.*--out.*trajectory.csv" run --help)
+cli_test(version 0 "formation ${PROJECT_VERSION} \\(Box2D" --version)
+cli_test(no_subcommand 2 "subcommand is required")
+cli_test(unknown_option 2 "--bogus" run --bogus ${PROJECT_SOURCE_DIR}/worlds/paper.yaml)
+cli_test(missing_file 2 "no_such_world.yaml:1:1: error: cannot read" run no_such_world.yaml)
+cli_test(bad_world 2 "unknown_key.yaml:7:3: error: unknown key 'alpah' in controller"
+         run ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown_key.yaml)
+cli_test(check_fails 1 "FAIL .*expect_fail.yaml: expected collision_free"
+         check ${CMAKE_CURRENT_SOURCE_DIR}/data/expect_fail.yaml)
+cli_test(check_bad_world 2 "FAIL .*unknown_key.yaml: bad world file"
+         check ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown_key.yaml)
+cli_test(validate 0 "OK .*paper.yaml: 4 robots, 3 obstacles" validate ${PROJECT_SOURCE_DIR}/worlds/paper.yaml)
+
+# Refuses a non-empty --out folder (the test data folder is never empty) and writes nothing.
+cli_test(out_not_empty 2 "not empty; pass --force"
+         run ${PROJECT_SOURCE_DIR}/worlds/open_field.yaml --out ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# Every shipped world with an expect block is a test of itself.
+file(GLOB shipped_worlds ${PROJECT_SOURCE_DIR}/worlds/*.yaml)
+foreach(world ${shipped_worlds})
+  file(READ ${world} text)
+  if(text MATCHES "\nexpect:")
+    get_filename_component(stem ${world} NAME_WE)
+    add_test(NAME world.${stem} COMMAND formation check ${world})
+  endif()
+endforeach()

@@ -2,6 +2,7 @@
 /// @file run.hpp
 /// Running a world headless: the control loop, the recorders, the output files.
 
+#include <formation/simulation.hpp>
 #include <formation/world.hpp>
 
 #include <cstdint>
@@ -38,7 +39,7 @@ struct Summary {
 
 /// How to run.
 struct RunOptions {
-  /// Folder for summary.json, trajectory.csv and contacts.csv; empty writes nothing.
+  /// Folder for summary.json, world.json, trajectory.csv and contacts.csv; empty writes nothing.
   std::string out_dir;
   /// Overwrite into a non-empty out_dir.
   bool force = false;
@@ -51,17 +52,14 @@ class OutputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The simulation broke down (a non-finite value in the state or a command).
-/// Nothing is written when it is thrown.
-class SimulationError : public std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 /// Runs `world` to its end and returns what it measured. Output files appear only
 /// when the run completes, each whole (written aside, then renamed into place).
 Summary run_world(const World& world, const RunOptions& options = {});
 
 /// summary.json's text for a summary.
 std::string summary_json(const Summary& summary);
+
+/// world.json's text: the compiled world (every generated body, every default filled in).
+std::string world_json(const World& world);
 
 }  // namespace formation

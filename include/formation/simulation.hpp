@@ -10,9 +10,17 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 namespace formation {
+
+/// The simulation broke down: a value that is not finite in single precision reached
+/// the state or a command. Thrown before Box2D sees the value (Debian's Box2D aborts on
+/// invalid input); a run that throws it writes nothing.
+class SimulationError : public std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 /// Kind of contact: between two robots, or a robot and an obstacle.
 enum class ContactKind { RobotRobot, RobotObstacle };
@@ -28,6 +36,8 @@ struct Contact {
 /// Owns the Box2D world built from a World. The World must outlive it.
 class Simulation {
  public:
+  /// Throws SimulationError if a body's position, velocity, radius or mass is not finite
+  /// in single precision.
   explicit Simulation(const World& world);
   ~Simulation();
   Simulation(const Simulation&) = delete;
@@ -38,7 +48,8 @@ class Simulation {
   const State& state() const;
 
   /// Applies the force m_i * u_i (N) to every robot and advances one step of time.dt.
-  /// Contacts touching in the state before the step are detected by it.
+  /// Contacts touching in the state before the step are detected by it. Throws
+  /// SimulationError, before anything moves, if a force is not finite in single precision.
   void step(const std::vector<Vec2>& u);
 
   /// Detects contacts in the current state without advancing time (Box2D step of 0 s).

@@ -1,0 +1,256 @@
+#include <formation/controller.hpp>
+#include <formation/run.hpp>
+#include <formation/simulation.hpp>
+#include <formation/world_loader.hpp>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using formation::Vec2;
+using testing::HasSubstr;
+
+namespace {
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+// Fields of one CSV line, with RFC 4180 quoting.
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += line[++i];
+    else if (c == '"') quoted = !quoted;
+    else if (c == ',' && !quoted) out.emplace_back();
+    else out.back() += c;
+  }
+  return out;
+}
+
+std::uint64_t fnv1a(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+class TempDir {
+ public:
+  TempDir() {
+    std::string t = (fs::temp_directory_path() / "formation_test_XXXXXX").string();
+    path_ = ::mkdtemp(t.data());
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  fs::path operator/(const std::string& s) const { return path_ / s; }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+formation::World shipped(const std::string& name) {
+  return formation::load_world_file(std::string(FORMATION_WORLDS_DIR) + "/" + name + ".yaml");
+}
+
+formation::Summary run_into(const formation::World& w, const fs::path& dir) {
+  formation::RunOptions o;
+  o.out_dir = dir.string();
+  return formation::run_world(w, o);
+}
+
+const char* kSmall =
+    "name: small\ntime: {dt: 0.01, duration: 3}\ngoal: {position: [10, 0], tolerance: 0.5}\n"
+    "controller: {alpha: 0.1, beta: 0.5, rho0: 1.5, damping: 0.5}\n"
+    "robots:\n  - {name: lead, position: [0, 0], leader: true}\n  - {name: 'f,1', position: [0, 2]}\n"
+    "  - {name: f2, position: [-2, 0]}\n"
+    "obstacles:\n  - {name: rock, position: [4, 1], radius: 0.5}\n";
+
+}  // namespace
+
+TEST(Run, WritesAllFilesWithTheDocumentedHeaders) {
+  TempDir tmp;
+  formation::World w = formation::load_world_string(std::string(kSmall) + "record: {every: 7}\n");
+  const formation::Summary s = run_into(w, tmp / "out");
+  for (const char* f : {"summary.json", "world.json", "trajectory.csv", "contacts.csv"})
+    EXPECT_TRUE(fs::exists(tmp / "out" / f)) << f;
+  const auto traj = lines(read(tmp / "out" / "trajectory.csv"));
+  EXPECT_EQ(traj.front(), "step,t,robot,x,y,vx,vy,ux,uy");
+  EXPECT_EQ(lines(read(tmp / "out" / "contacts.csv")).front(), "step,t,a,b,kind");
+  // States 0, 7, ..., 294 and the final 300, three robots each.
+  EXPECT_EQ(traj.size(), 1 + 3 * (43 + 1));
+  EXPECT_THAT(traj[1], testing::StartsWith("0,0,lead,0,0,0,0,"));
+  EXPECT_THAT(traj[2], testing::StartsWith("0,0,\"f,1\",0,2,"));
+  EXPECT_THAT(traj.back(), testing::StartsWith("300,3,f2,"));
+  const std::string json = read(tmp / "out" / "summary.json");
+  for (const char* key : {"\"world\": \"small\"", "\"steps\": 300", "\"sim_time\": 3.0", "\"dt\": 0.01",
+                          "\"reached_goal\"", "\"time_to_goal\"", "\"robot_robot\"", "\"robot_obstacle\"",
+                          "\"min_clearance\"", "\"path_length\"", "\"f,1\"", "\"max_follower_distance\"",
+                          "\"control_effort\"", "\"wall_seconds\"", "\"steps_per_second\"", "\"passed\": true",
+                          "\"failures\": []"})
+    EXPECT_THAT(json, HasSubstr(key));
+  EXPECT_THAT(read(tmp / "out" / "world.json"), HasSubstr("\"rock\""));
+  // No temporary file is left behind.
+  EXPECT_EQ(std::distance(fs::directory_iterator(tmp / "out"), fs::directory_iterator()), 4);
+  EXPECT_EQ(s.steps, 300);
+}
+
+TEST(Run, TrajectoryNumbersRoundTripToTheSimulatedState) {
+  TempDir tmp;
+  const formation::World w = formation::load_world_string(kSmall);
+  run_into(w, tmp.path() / "o");
+  const auto rows = lines(read(tmp / "o" / "trajectory.csv"));
+  formation::Simulation sim(w);
+  formation::Controller controller(w);
+  std::vector<Vec2> u;
+  std::size_t row = 1;
+  for (std::int64_t k = 0; k <= w.time.steps; ++k) {
+    controller.compute(sim.state(), u);
+    for (std::size_t i = 0; i < w.robots.size(); ++i, ++row) {
+      const auto f = split(rows.at(row));
+      ASSERT_EQ(std::stoll(f[0]), k);
+      ASSERT_EQ(std::strtod(f[3].c_str(), nullptr), sim.state().position[i].x());
+      ASSERT_EQ(std::strtod(f[4].c_str(), nullptr), sim.state().position[i].y());
+      ASSERT_EQ(std::strtod(f[5].c_str(), nullptr), sim.state().velocity[i].x());
+      ASSERT_EQ(std::strtod(f[8].c_str(), nullptr), u[i].y());
+    }
+    if (k < w.time.steps) sim.step(u);
+  }
+}
+
+TEST(Run, SummaryAgreesWithTheTrajectory) {
+  TempDir tmp;
+  const formation::World w = formation::load_world_string(kSmall);
+  const formation::Summary s = run_into(w, tmp / "o");
+  const auto rows = lines(read(tmp / "o" / "trajectory.csv"));
+  const std::size_t n = w.robots.size();
+  std::vector<formation::State> states;
+  double effort = 0;
+  for (std::size_t r = 1; r < rows.size(); r += n) {
+    formation::State st;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto f = split(rows[r + i]);
+      EXPECT_EQ(f[2], w.robots[i].name);
+      st.position.emplace_back(std::stod(f[3]), std::stod(f[4]));
+      if (r + n < rows.size()) effort += (std::pow(std::stod(f[7]), 2) + std::pow(std::stod(f[8]), 2)) * w.time.dt;
+    }
+    states.push_back(st);
+  }
+  double min_rr = 1e9, min_ro = 1e9, lead_path = 0;
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    formation::State full = states[k];
+    full.velocity.assign(n, Vec2::Zero());
+    const formation::Clearances c = formation::clearances_naive(w, full);
+    min_rr = std::min(min_rr, c.robot_robot);
+    min_ro = std::min(min_ro, c.robot_obstacle);
+    if (k > 0) lead_path += (states[k].position[0] - states[k - 1].position[0]).norm();
+  }
+  EXPECT_NEAR(*s.min_clearance_robot_robot, min_rr, 1e-12);
+  EXPECT_NEAR(*s.min_clearance_robot_obstacle, min_ro, 1e-12);
+  EXPECT_NEAR(s.path_length[0].second, lead_path, 1e-9);
+  EXPECT_NEAR(s.control_effort, effort, 1e-9 * effort);
+  EXPECT_GT(effort, 0);
+}
+
+TEST(Run, SameWorldTwiceGivesIdenticalBytes) {
+  TempDir tmp;
+  const formation::World w = shipped("obstacle_field");
+  run_into(w, tmp / "a");
+  run_into(formation::load_world_file(std::string(FORMATION_WORLDS_DIR) + "/obstacle_field.yaml"), tmp / "b");
+  for (const char* f : {"trajectory.csv", "contacts.csv", "world.json"})
+    EXPECT_EQ(read(tmp / "a" / f), read(tmp / "b" / f)) << f;
+  // summary.json differs only in its two timing fields.
+  auto untimed = [](std::string j) {
+    std::string out;
+    for (const auto& l : lines(j))
+      if (l.find("wall_seconds") == std::string::npos && l.find("steps_per_second") == std::string::npos) out += l;
+    return out;
+  };
+  EXPECT_EQ(untimed(read(tmp / "a" / "summary.json")), untimed(read(tmp / "b" / "summary.json")));
+}
+
+TEST(Run, PaperWorldMatchesGoldenHash) {
+  // Update only on purpose (a model change), with the value this prints; see README.
+  TempDir tmp;
+  run_into(shipped("paper"), tmp / "o");
+  const std::uint64_t h = fnv1a(read(tmp / "o" / "trajectory.csv"));
+  std::printf("paper trajectory.csv fnv1a: 0x%016llx\n", static_cast<unsigned long long>(h));
+  EXPECT_EQ(h, 0x1530d8b5436d0993ull);
+}
+
+TEST(Run, RefusesNonEmptyOutputFolderAndKeepsIt) {
+  TempDir tmp;
+  fs::create_directories(tmp / "o");
+  std::ofstream(tmp / "o" / "notes.txt") << "mine";
+  formation::RunOptions o;
+  o.out_dir = (tmp / "o").string();
+  EXPECT_THROW(formation::run_world(shipped("open_field"), o), formation::OutputError);
+  EXPECT_EQ(read(tmp / "o" / "notes.txt"), "mine");
+  EXPECT_FALSE(fs::exists(tmp / "o" / "summary.json"));
+  o.force = true;
+  formation::run_world(formation::load_world_string(kSmall), o);
+  EXPECT_TRUE(fs::exists(tmp / "o" / "summary.json"));
+  EXPECT_EQ(read(tmp / "o" / "notes.txt"), "mine");
+}
+
+TEST(Run, NonFiniteStateIsAnErrorAndWritesNothing) {
+  TempDir tmp;
+  formation::World w = formation::load_world_string(kSmall);
+  w.robots[1].velocity = Vec2(1e39, 0);  // beyond single precision: infinite in Box2D
+  formation::RunOptions o;
+  o.out_dir = (tmp / "o").string();
+  try {
+    formation::run_world(w, o);
+    FAIL() << "no error";
+  } catch (const formation::SimulationError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("velocity of robot 'f,1' is not finite in single precision"));
+  }
+  EXPECT_FALSE(fs::exists(tmp / "o"));
+}
+
+TEST(Run, ExpectationsPassAndFail) {
+  const formation::Summary collide = formation::run_world(shipped("collide"));
+  EXPECT_TRUE(collide.expect_passed);
+  EXPECT_GT(collide.contacts_robot_robot + collide.contacts_robot_obstacle, 0);
+  const formation::Summary fail =
+      formation::run_world(formation::load_world_file(std::string(FORMATION_TEST_DATA_DIR) + "/expect_fail.yaml"));
+  EXPECT_FALSE(fail.expect_passed);
+  ASSERT_EQ(fail.expect_failures.size(), 1u);
+  EXPECT_THAT(fail.expect_failures[0], HasSubstr("expected collision_free, but"));
+  const formation::Summary late = formation::run_world(
+      formation::load_world_string(std::string(kSmall) + "expect: {reach_goal_within: 1}\n"));
+  EXPECT_FALSE(late.expect_passed);
+  EXPECT_THAT(late.expect_failures.at(0), HasSubstr("by t=1 s"));
+}
+
+TEST(Run, StopAtGoalEndsAtTheFirstStateWithin) {
+  const formation::World w = formation::load_world_string(
+      "time: {dt: 0.01, duration: 100, stop_at_goal: true}\ngoal: {position: [5, 0], tolerance: 0.5}\n"
+      "controller: {goal_gain: 0.5, damping: 1}\nrobots:\n  - {position: [0, 0], leader: true}\n");
+  const formation::Summary s = formation::run_world(w);
+  ASSERT_TRUE(s.time_to_goal);
+  EXPECT_LT(s.steps, w.time.steps);
+  EXPECT_DOUBLE_EQ(*s.time_to_goal, s.sim_time);
+  EXPECT_LE(s.final_goal_distance, 0.5);
+  EXPECT_GT(s.final_goal_distance, 0.45);
+  EXPECT_FALSE(s.min_clearance_robot_robot.has_value());
+  EXPECT_FALSE(s.max_follower_distance.has_value());
+}

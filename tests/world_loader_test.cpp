@@ -1,0 +1,256 @@
+#include <formation/world_loader.hpp>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+using formation::LoadError;
+using formation::load_world_string;
+using testing::HasSubstr;
+
+namespace {
+
+// A valid minimal world; tests append or replace lines.
+const std::string kMinimal =
+    "goal: {position: [10, 0]}\n"
+    "robots:\n"
+    "  - {name: leader, position: [0, 0], leader: true}\n"
+    "  - {name: f1, position: [0, 3]}\n";
+
+std::string error_of(const std::string& yaml) {
+  try {
+    load_world_string(yaml, "w.yaml");
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+TEST(WorldLoader, MinimalWorldGetsDefaults) {
+  const formation::World w = load_world_string(kMinimal, "dir/minimal.yaml");
+  EXPECT_EQ(w.name, "minimal");
+  EXPECT_EQ(w.robots.size(), 2u);
+  EXPECT_EQ(w.leader, 0u);
+  EXPECT_DOUBLE_EQ(w.time.dt, 0.01);
+  EXPECT_EQ(w.time.steps, 6000);
+  EXPECT_DOUBLE_EQ(w.robots[1].radius, 0.5);
+  EXPECT_DOUBLE_EQ(w.robots[1].mass, 1.0);
+  EXPECT_DOUBLE_EQ(w.goal.tolerance, 0.5);
+  EXPECT_EQ(w.record_every, 1);
+  EXPECT_FALSE(w.expect.collision_free.has_value());
+}
+
+TEST(WorldLoader, SpecificGainsDefaultToBaseGains) {
+  const formation::World w = load_world_string(
+      kMinimal + "controller: {alpha: 0.3, beta: 2, rho0: 4, robot_range: 1.5, goal_gain: 0.7}\n");
+  EXPECT_DOUBLE_EQ(w.controller.goal_gain, 0.7);
+  EXPECT_DOUBLE_EQ(w.controller.robot_attraction, 0.3);
+  EXPECT_DOUBLE_EQ(w.controller.robot_repulsion, 2);
+  EXPECT_DOUBLE_EQ(w.controller.obstacle_repulsion, 2);
+  EXPECT_DOUBLE_EQ(w.controller.robot_range, 1.5);
+  EXPECT_DOUBLE_EQ(w.controller.obstacle_range, 4);
+  EXPECT_EQ(w.controller.obstacle_force, formation::ObstacleForce::Paper);
+}
+
+TEST(WorldLoader, StepsAreRoundedDurationOverDt) {
+  const formation::World w = load_world_string(kMinimal + "time: {dt: 0.03, duration: 1}\n");
+  EXPECT_EQ(w.time.steps, 33);
+}
+
+TEST(WorldLoader, UnknownKeyNamesKeyAndLine) {
+  const std::string e = error_of(kMinimal + "controller:\n  alpha: 1\n  betta: 2\n");
+  EXPECT_THAT(e, HasSubstr("w.yaml:7:3: error:"));
+  EXPECT_THAT(e, HasSubstr("unknown key 'betta' in controller"));
+}
+
+TEST(WorldLoader, UnknownTopLevelKey) {
+  EXPECT_THAT(error_of("colour: red\n" + kMinimal), HasSubstr("w.yaml:1:1: error: unknown key 'colour'"));
+}
+
+TEST(WorldLoader, UnknownRobotKey) {
+  const std::string e = error_of(kMinimal + "  - {name: f2, position: [3, 3], colour: red}\n");
+  EXPECT_THAT(e, HasSubstr("w.yaml:5:34: error: unknown key 'colour' in robots[2]"));
+}
+
+TEST(WorldLoader, WrongType) {
+  const std::string e = error_of(kMinimal + "time: {dt: fast}\n");
+  EXPECT_THAT(e, HasSubstr("w.yaml:5:12: error: time.dt must be a number, got 'fast'"));
+  EXPECT_THAT(error_of(kMinimal + "time: {stop_at_goal: 3}\n"), HasSubstr("time.stop_at_goal must be true or false"));
+  EXPECT_THAT(error_of(kMinimal + "record: {every: 2.5}\n"), HasSubstr("record.every must be a whole number"));
+  EXPECT_THAT(error_of("goal: {position: [1, 2, 3]}\nrobots: []\n"), HasSubstr("goal.position must be a pair [x, y]"));
+}
+
+TEST(WorldLoader, NonFiniteNumbers) {
+  EXPECT_THAT(error_of(kMinimal + "controller: {alpha: .inf}\n"),
+              HasSubstr("w.yaml:5:21: error: controller.alpha must be a finite number, got '.inf'"));
+  EXPECT_THAT(error_of(kMinimal + "controller: {beta: .nan}\n"), HasSubstr("controller.beta must be a finite number"));
+  EXPECT_THAT(error_of(kMinimal + "controller: {beta: 1e999}\n"), HasSubstr("controller.beta must be a finite number"));
+}
+
+TEST(WorldLoader, OutOfRangeNumbers) {
+  EXPECT_THAT(error_of(kMinimal + "time: {dt: 0}\n"), HasSubstr("w.yaml:5:12: error: time.dt must be > 0 s"));
+  EXPECT_THAT(error_of(kMinimal + "time: {dt: -0.1}\n"), HasSubstr("time.dt must be > 0"));
+  EXPECT_THAT(error_of(kMinimal + "  - {name: f2, position: [5, 5], radius: 0}\n"),
+              HasSubstr("w.yaml:5:42: error: robots[2].radius must be > 0 m, got 0"));
+  EXPECT_THAT(error_of(kMinimal + "  - {name: f2, position: [5, 5], radius: -1}\n"),
+              HasSubstr("robots[2].radius must be > 0"));
+  EXPECT_THAT(error_of(kMinimal + "  - {name: f2, position: [5, 5], mass: 0}\n"), HasSubstr("robots[2].mass must be > 0"));
+  EXPECT_THAT(error_of(kMinimal + "controller: {damping: -1}\n"), HasSubstr("controller.damping must be >= 0"));
+  EXPECT_THAT(error_of(kMinimal + "controller: {rho0: 0}\n"), HasSubstr("controller.rho0 must be > 0"));
+  EXPECT_THAT(error_of(kMinimal + "record: {every: 0}\n"), HasSubstr("record.every must be >= 1"));
+  EXPECT_THAT(error_of(kMinimal + "obstacles:\n  - {position: [5, 5], radius: 0}\n"),
+              HasSubstr("obstacles[0].radius must be > 0"));
+}
+
+TEST(WorldLoader, MissingRequiredKeys) {
+  EXPECT_THAT(error_of("robots:\n  - {position: [0, 0], leader: true}\n"),
+              HasSubstr("w.yaml:1:1: error: missing required key 'goal'"));
+  EXPECT_THAT(error_of("goal: {position: [1, 1]}\n"), HasSubstr("missing required key 'robots'"));
+  EXPECT_THAT(error_of("goal: {tolerance: 1}\nrobots: []\n"), HasSubstr("w.yaml:1:7: error: goal needs 'position"));
+  EXPECT_THAT(error_of(kMinimal + "  - {name: f2}\n"), HasSubstr("w.yaml:5:5: error: robots[2] needs 'position"));
+  EXPECT_THAT(error_of(kMinimal + "obstacles:\n  - {position: [5, 5]}\n"), HasSubstr("obstacles[0] needs 'radius'"));
+}
+
+TEST(WorldLoader, LeaderCount) {
+  EXPECT_THAT(error_of("goal: {position: [10, 0]}\nrobots:\n  - {position: [0, 0]}\n"),
+              HasSubstr("w.yaml:3:3: error: no robot is the leader"));
+  const std::string e = error_of(kMinimal + "  - {name: f2, position: [5, 5], leader: true}\n");
+  EXPECT_THAT(e, HasSubstr("w.yaml:5:"));
+  EXPECT_THAT(e, HasSubstr("a second leader 'f2'"));
+  EXPECT_THAT(e, HasSubstr("the first is on line 3"));
+}
+
+TEST(WorldLoader, DuplicateNames) {
+  const std::string e = error_of(kMinimal + "  - {name: f1, position: [5, 5]}\n");
+  EXPECT_THAT(e, HasSubstr("w.yaml:5:12: error: duplicate name 'f1' (first used on line 4)"));
+  EXPECT_THAT(error_of(kMinimal + "obstacles:\n  - {name: f1, position: [5, 5], radius: 1}\n"),
+              HasSubstr("duplicate name 'f1'"));
+}
+
+TEST(WorldLoader, DuplicateKeys) {
+  EXPECT_THAT(error_of(kMinimal + "time: {dt: 0.01, dt: 0.02}\n"), HasSubstr("key 'dt' appears twice in time"));
+}
+
+TEST(WorldLoader, OverlapsAtStart) {
+  const std::string e = error_of(kMinimal + "  - {name: f2, position: [0.5, 0.2]}\n");
+  EXPECT_THAT(e, HasSubstr("w.yaml:5:"));
+  EXPECT_THAT(e, HasSubstr("robot 'f2' at (0.5, 0.2) overlaps robot 'leader'"));
+  const std::string o = error_of(kMinimal + "obstacles:\n  - {name: rock, position: [0, 4], radius: 0.6}\n");
+  EXPECT_THAT(o, HasSubstr("w.yaml:4:"));
+  EXPECT_THAT(o, HasSubstr("robot 'f1' at (0, 3) overlaps obstacle 'rock'"));
+}
+
+TEST(WorldLoader, GoalInsideObstacle) {
+  const std::string e = error_of(kMinimal + "obstacles:\n  - {name: rock, position: [10, 1], radius: 1.2}\n");
+  EXPECT_THAT(e, HasSubstr("w.yaml:1:18: error: goal (10, 0) lies inside obstacle 'rock'"));
+}
+
+TEST(WorldLoader, StepTooLongForContactDetection) {
+  EXPECT_THAT(error_of(kMinimal + "time: {dt: 0.5}\ncontroller: {max_speed: 2}\n"),
+              HasSubstr("time.dt * controller.max_speed = 1 m per step must be below the smallest robot radius"));
+}
+
+TEST(WorldLoader, ArenaChecks) {
+  EXPECT_THAT(error_of(kMinimal + "arena: {min: [0, 0], max: [-1, 5]}\n"),
+              HasSubstr("arena.max (-1, 5) must be above and right of arena.min"));
+  EXPECT_THAT(error_of(kMinimal + "arena: {min: [0, 1], max: [20, 5]}\n"),
+              HasSubstr("w.yaml:3:"));
+}
+
+TEST(WorldLoader, NotYamlEmptyOrWrongShape) {
+  EXPECT_THAT(error_of(""), HasSubstr("w.yaml:1:1: error: the world file is empty"));
+  EXPECT_THAT(error_of("# only a comment\n"), HasSubstr("the world file is empty"));
+  EXPECT_THAT(error_of("goal: {position: [1, 2]\nrobots: [\n"), HasSubstr("w.yaml:"));
+  EXPECT_THAT(error_of("goal: {position: [1, 2]\nrobots: [\n"), HasSubstr("error: not valid YAML"));
+  EXPECT_THAT(error_of("just some text"), HasSubstr("the top level must be a mapping"));
+  EXPECT_THAT(error_of("- a\n- b\n"), HasSubstr("the top level must be a mapping"));
+  EXPECT_THAT(error_of("\x01\x02\xff binary"), HasSubstr("w.yaml:1:"));
+}
+
+TEST(WorldLoader, UnreadableFile) {
+  try {
+    formation::load_world_file("/nonexistent/world.yaml");
+    FAIL();
+  } catch (const LoadError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/nonexistent/world.yaml:1:1: error: cannot read the world file"));
+  }
+  EXPECT_THROW(formation::load_world_file("/tmp"), LoadError);
+}
+
+TEST(WorldLoader, GridGenerator) {
+  const formation::World w = load_world_string(
+      kMinimal + "  - {generate: grid, name: g, origin: [10, 10], rows: 3, cols: 4, spacing: [2, 3]}\n");
+  ASSERT_EQ(w.robots.size(), 14u);
+  EXPECT_EQ(w.robots[2].name, "g0");
+  EXPECT_EQ(w.robots[13].name, "g11");
+  EXPECT_DOUBLE_EQ(w.robots[13].position.x(), 16);
+  EXPECT_DOUBLE_EQ(w.robots[13].position.y(), 16);
+}
+
+TEST(WorldLoader, RingGenerator) {
+  const formation::World w = load_world_string(
+      kMinimal + "obstacles:\n  - {generate: ring, center: [30, 0], ring_radius: 5, count: 6, radius: 1}\n");
+  ASSERT_EQ(w.obstacles.size(), 6u);
+  for (const auto& o : w.obstacles) EXPECT_NEAR((o.position - formation::Vec2(30, 0)).norm(), 5, 1e-12);
+  EXPECT_EQ(w.obstacles[5].name, "obstacle5");
+}
+
+TEST(WorldLoader, RandomGeneratorIsSeededAndSeparated) {
+  const std::string yaml = "seed: 42\n" + kMinimal +
+                           "  - {generate: random, region: {min: [20, 20], max: [40, 40]}, count: 50, "
+                           "min_separation: 0.5}\n"
+                           "obstacles:\n  - {generate: random, name: rock, region: {min: [20, 20], max: [40, 40]},"
+                           " count: 10, radius: 1, min_separation: 0.5}\n";
+  const formation::World a = load_world_string(yaml), b = load_world_string(yaml);
+  ASSERT_EQ(a.robots.size(), 52u);
+  for (std::size_t i = 0; i < a.robots.size(); ++i) EXPECT_EQ(a.robots[i].position, b.robots[i].position);
+  for (std::size_t i = 2; i < a.robots.size(); ++i) {
+    for (std::size_t j = i + 1; j < a.robots.size(); ++j)
+      EXPECT_GE((a.robots[i].position - a.robots[j].position).norm() - 1.0, 0.5);
+    for (const auto& o : a.obstacles) EXPECT_GE((a.robots[i].position - o.position).norm() - 1.5, 0.5);
+    EXPECT_GE(a.robots[i].position.x(), 20.5);
+    EXPECT_LE(a.robots[i].position.y(), 39.5);
+  }
+  const formation::World c = load_world_string("seed: 43\n" + yaml.substr(9));
+  EXPECT_NE(a.robots[2].position, c.robots[2].position);
+}
+
+TEST(WorldLoader, GeneratorThatCannotPlace) {
+  const std::string e = error_of(kMinimal + "  - {generate: random, region: {min: [20, 20], max: [23, 23]}, "
+                                            "count: 40, min_separation: 0.5, max_attempts: 50}\n");
+  EXPECT_THAT(e, HasSubstr("w.yaml:5:5: error: could not place robot"));
+  EXPECT_THAT(e, HasSubstr("of 40 in robots[2].region"));
+}
+
+TEST(WorldLoader, GeneratorErrors) {
+  EXPECT_THAT(error_of(kMinimal + "  - {generate: spiral, count: 3}\n"),
+              HasSubstr("robots[2].generate must be grid, ring or random, got 'spiral'"));
+  EXPECT_THAT(error_of(kMinimal + "  - {generate: grid, origin: [5, 5], rows: 2, spacing: 2}\n"),
+              HasSubstr("robots[2].cols is required"));
+  EXPECT_THAT(error_of(kMinimal + "  - {generate: ring, center: [5, 5], ring_radius: 3, count: 0}\n"),
+              HasSubstr("robots[2].count must be from 1"));
+  // Two grids with the default name prefix collide.
+  EXPECT_THAT(error_of(kMinimal + "  - {generate: grid, origin: [5, 5], rows: 1, cols: 2, spacing: 2}\n"
+                                  "  - {generate: grid, origin: [5, 9], rows: 1, cols: 2, spacing: 2}\n"),
+              HasSubstr("duplicate name 'robot0'"));
+}
+
+TEST(WorldLoader, ShippedWorldsLoad) {
+  for (const char* name : {"paper", "open_field", "obstacle_field", "collide", "crowd"}) {
+    SCOPED_TRACE(name);
+    const formation::World w = formation::load_world_file(std::string(FORMATION_WORLDS_DIR) + "/" + name + ".yaml");
+    EXPECT_FALSE(w.robots.empty());
+  }
+  const formation::World paper = formation::load_world_file(std::string(FORMATION_WORLDS_DIR) + "/paper.yaml");
+  ASSERT_EQ(paper.robots.size(), 4u);
+  EXPECT_EQ(paper.robots[paper.leader].position, formation::Vec2(25, 25));
+  EXPECT_EQ(paper.robots[1].position, formation::Vec2(25, 10));
+  EXPECT_EQ(paper.robots[2].position, formation::Vec2(25, 30));
+  EXPECT_EQ(paper.robots[3].position, formation::Vec2(10, 25));
+  EXPECT_EQ(paper.goal.position, formation::Vec2(70, 25));
+  EXPECT_EQ(paper.expect.collision_free, true);
+}
