@@ -18,6 +18,7 @@ find_package(Eigen3 3.3 CONFIG REQUIRED)
 find_package(yaml-cpp CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 # The core library: world loading, controller, Box2D adapter, recorders.
 add_library(formation_core
@@ -25,6 +26,7 @@ add_library(formation_core
   src/world_compiler.cpp
   src/controller.cpp
   src/simulation.cpp
+  src/box2d_bodies.cpp
   src/metrics.cpp
   src/output.cpp
   src/run.cpp
@@ -36,7 +38,7 @@ target_include_directories(formation_core
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(formation_core
   PUBLIC  Eigen3::Eigen
-  PRIVATE box2d::box2d yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE box2d::box2d yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 target_compile_definitions(formation_core PUBLIC FORMATION_VERSION="${PROJECT_VERSION}"
   PRIVATE FORMATION_BOX2D_VERSION="${box2d_VERSION}" FORMATION_YAML_CPP_VERSION="${yaml-cpp_VERSION}")
 # Same arithmetic in every build type, so golden hashes hold for Debug and Release alike.

@@ -8,6 +8,9 @@
 namespace formation {
 namespace {
 
+// Robot count from which the controller splits its loop over threads (OpenMP).
+constexpr std::int64_t kParallelRobots = 2048;
+
 // Unit vector from q toward p and the centre distance; a fixed direction when they coincide.
 inline double away(const Vec2& p, const Vec2& q, bool tie_positive, Vec2& n) {
   const double dx = p.x() - q.x(), dy = p.y() - q.y();
@@ -127,11 +130,13 @@ inline Vec2 attraction_sum(const ControllerParams& c, const Vec2& sum, std::size
   return c.robot_attraction * (sum - static_cast<double>(n) * p);
 }
 
-inline Vec2 finish(const World& w, const State& s, std::size_t i, Vec2 a) {
+// Steps 1-3 of the discrete step for robot i at p with velocity v, given the sum of its
+// robot and obstacle terms.
+inline Vec2 finish(const World& w, std::size_t i, const Vec2& p, const Vec2& v, Vec2 a) {
   const ControllerParams& c = w.controller;
-  if (i == w.leader) a += apf::goal_attraction(c, s.position[i], w.goal.position);
-  a -= c.damping * s.velocity[i];
-  return apf::limit(c, a, s.velocity[i], w.time.dt);
+  if (i == w.leader) a += apf::goal_attraction(c, p, w.goal.position);
+  a -= c.damping * v;
+  return apf::limit(c, a, v, w.time.dt);
 }
 
 Vec2 position_sum(const State& s) {
@@ -182,7 +187,7 @@ void compute_controls_naive(const World& world, const State& state, std::vector<
       a += apf::robot_repulsion(c, p, r, i, state.position[j], world.robots[j].radius, j);
     }
     for (const Obstacle& o : world.obstacles) a += apf::obstacle_repulsion(c, p, r, o, world.goal.position);
-    u[i] = finish(world, state, i, a);
+    u[i] = finish(world, i, p, state.velocity[i], a);
   }
   if (clearances) *clearances = clearances_naive(world, state);
 }
@@ -215,18 +220,22 @@ void Controller::compute(const State& state, std::vector<Vec2>& u, Clearances* c
   double min_rr = std::numeric_limits<double>::infinity();
   double min_ro = std::numeric_limits<double>::infinity();
 
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2& p = state.position[i];
-    const double r = impl_->radius[i];
+  const detail::PointGrid& grid = impl_->robots;
+  const detail::ObstacleGrid& obstacles = impl_->obstacles;
+  // u for the robot in grid slot `slot`; lowers the two minima to its own gaps.
+  auto control = [&](std::size_t slot, double& min_rr_out, double& min_ro_out) {
+    const std::size_t i = grid.id(slot);
+    const Vec2 p = grid.position(slot);
+    const double r = grid.radius(slot);
     Vec2 a = attraction_sum(c, sum, n, p);
-    impl_->robots.for_each_near(i, [&](std::size_t j, double xj, double yj, double rj) {
+    grid.for_each_near(slot, [&](std::size_t j, double xj, double yj, double rj) {
       const double dx = p.x() - xj, dy = p.y() - yj;
       const double d2 = dx * dx + dy * dy;
       const double lim = c.robot_range + r + rj;
       if (d2 > lim * lim) return;
       const double d = std::sqrt(d2);
       const double s = d - r - rj;
-      min_rr = std::min(min_rr, s);
+      min_rr_out = std::min(min_rr_out, s);
       const double mag = barrier(c.robot_repulsion, s, c.robot_range);
       if (d > 0) {
         a.x() += mag * (dx / d);
@@ -235,15 +244,26 @@ void Controller::compute(const State& state, std::vector<Vec2>& u, Clearances* c
         a.x() += i < j ? mag : -mag;
       }
     });
-    impl_->obstacles.for_each_near(p, [&](std::size_t k) {
+    obstacles.for_each_near(p, [&](std::size_t k) {
       const Obstacle& o = w.obstacles[k];
       Vec2 nrm;
       const double s = away(p, o.position, true, nrm) - r - o.radius;
       if (s > c.obstacle_range) return;
-      min_ro = std::min(min_ro, s);
+      min_ro_out = std::min(min_ro_out, s);
       a += obstacle_term(c, s, nrm, goal - p);
     });
-    u[i] = finish(w, state, i, a);
+    u[i] = finish(w, i, p, state.velocity[i], a);
+  };
+
+  const auto count = static_cast<std::int64_t>(n);
+  if (count >= kParallelRobots) {
+    // Every u_i depends on the snapshot alone and min is exact, so any thread count
+    // gives the same bits.
+#pragma omp parallel for schedule(static) reduction(min : min_rr, min_ro)
+    for (std::int64_t slot = 0; slot < count; ++slot) control(static_cast<std::size_t>(slot), min_rr, min_ro);
+  } else {
+    // Small worlds stay on one thread: starting the team would cost more than it saves.
+    for (std::size_t slot = 0; slot < n; ++slot) control(slot, min_rr, min_ro);
   }
 
   if (clearances) {

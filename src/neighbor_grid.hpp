@@ -42,46 +42,52 @@ class PointGrid {
     ny_ = static_cast<int>(std::floor((hi_y - lo_y) * inv_cell_)) + 1;
 
     start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
-    cell_of_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      cell_of_[i] = cell_index(points[i]);
-      ++start_[cell_of_[i] + 1];
-    }
+    for (std::size_t i = 0; i < n; ++i) ++start_[cell_index(points[i].x(), points[i].y()) + 1];
     for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
-    fill_ = start_;
     id_.resize(n);
     x_.resize(n);
     y_.resize(n);
     r_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t slot = fill_[cell_of_[i]]++;
+      // start_[c] runs ahead as cell c fills, ending where cell c + 1 begins ...
+      const std::uint32_t slot = start_[cell_index(points[i].x(), points[i].y())]++;
       id_[slot] = static_cast<std::uint32_t>(i);
       x_[slot] = points[i].x();
       y_[slot] = points[i].y();
       r_[slot] = radius[i];
     }
+    // ... so shifting it back by one cell restores the starts.
+    for (std::size_t c = start_.size() - 1; c > 0; --c) start_[c] = start_[c - 1];
+    start_[0] = 0;
   }
 
-  // Calls f(j, xj, yj, rj) for every point j != i in i's cell and the eight around it,
-  // in a fixed order.
+  std::size_t size() const { return id_.size(); }
+  // The point stored in slot s; slots run cell by cell, so visiting points in slot
+  // order keeps their neighbours' data in cache.
+  std::size_t id(std::size_t slot) const { return id_[slot]; }
+  Vec2 position(std::size_t slot) const { return Vec2(x_[slot], y_[slot]); }
+  double radius(std::size_t slot) const { return r_[slot]; }
+
+  // Calls f(j, xj, yj, rj) for every point j other than the one in `slot`, in that
+  // point's cell and the eight around it, in a fixed order.
   template <class F>
-  void for_each_near(std::size_t i, F&& f) const {
-    const int c = static_cast<int>(cell_of_[i]);
+  void for_each_near(std::size_t slot, F&& f) const {
+    const int c = static_cast<int>(cell_index(x_[slot], y_[slot]));
     const int cx = c % nx_, cy = c / nx_;
     const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nx_ - 1);
     for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y) {
       const std::uint32_t b = start_[y * nx_ + x0], e = start_[y * nx_ + x1 + 1];
       for (std::uint32_t s = b; s < e; ++s) {
-        if (id_[s] == i) continue;
+        if (s == slot) continue;
         f(static_cast<std::size_t>(id_[s]), x_[s], y_[s], r_[s]);
       }
     }
   }
 
  private:
-  std::uint32_t cell_index(const Vec2& p) const {
-    int cx = static_cast<int>((p.x() - ox_) * inv_cell_);
-    int cy = static_cast<int>((p.y() - oy_) * inv_cell_);
+  std::uint32_t cell_index(double x, double y) const {
+    int cx = static_cast<int>((x - ox_) * inv_cell_);
+    int cy = static_cast<int>((y - oy_) * inv_cell_);
     cx = std::clamp(cx, 0, nx_ - 1);
     cy = std::clamp(cy, 0, ny_ - 1);
     return static_cast<std::uint32_t>(cy * nx_ + cx);
@@ -89,7 +95,7 @@ class PointGrid {
 
   double cell_ = 1, inv_cell_ = 1, ox_ = 0, oy_ = 0;
   int nx_ = 1, ny_ = 1;
-  std::vector<std::uint32_t> start_, fill_, cell_of_, id_;
+  std::vector<std::uint32_t> start_, id_;
   std::vector<double> x_, y_, r_;
 };
 

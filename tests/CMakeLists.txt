@@ -14,7 +14,7 @@ add_executable(formation_tests
   simulation_test.cpp
   run_test.cpp
 )
-target_link_libraries(formation_tests PRIVATE formation_core GTest::gmock GTest::gtest_main)
+target_link_libraries(formation_tests PRIVATE formation_core GTest::gmock GTest::gtest_main OpenMP::OpenMP_CXX)
 target_compile_definitions(formation_tests PRIVATE
   FORMATION_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
   FORMATION_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -2,6 +2,7 @@
 #include <formation/world_loader.hpp>
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <functional>
@@ -154,7 +155,9 @@ TEST(Controller, ContactAndCoincidentCentresStayFinite) {
 
 namespace {
 
+// n robots (plus a leader) and m obstacles at the density of 600 robots in 40 m x 40 m.
 formation::World random_world(int n, int m, std::uint64_t seed) {
+  const std::string side = std::to_string(40.0 * std::sqrt(n / 600.0));
   std::string yaml = "seed: " + std::to_string(seed) +
                      "\ngoal: {position: [60, 30]}\n"
                      "controller: {alpha: 0.001, beta: 0.5, rho0: 1.5, obstacle_range: 2.0, obstacle_force: gradient,"
@@ -162,10 +165,11 @@ formation::World random_world(int n, int m, std::uint64_t seed) {
                      "time: {dt: 0.001}\n"
                      "robot_defaults: {radius: 0.3}\n"
                      "robots:\n  - {name: leader, position: [1, 1], leader: true}\n"
-                     "  - {generate: random, region: {min: [0, 0], max: [40, 40]}, count: " +
+                     "  - {generate: random, region: {min: [0, 0], max: [" + side + ", " + side + "]}, count: " +
                      std::to_string(n) + "}\n";
   if (m > 0)
-    yaml += "obstacles:\n  - {generate: random, region: {min: [0, 0], max: [40, 40]}, radius: 0.8, count: " +
+    yaml += "obstacles:\n  - {generate: random, region: {min: [0, 0], max: [" + side + ", " + side +
+            "]}, radius: 0.8, count: " +
             std::to_string(m) + "}\n";
   return formation::load_world_string(yaml);
 }
@@ -237,4 +241,26 @@ TEST(Controller, PotentialIsConsistentWithTheForce) {
     const Vec2 fd = negative_gradient([&](const Vec2& x) { return formation::potential(w, s, i, x); }, s.position[i]);
     expect_near(u[i], fd, 1e-4);
   }
+}
+
+TEST(Controller, LargeWorldsGiveTheSameBitsOnAnyThreadCount) {
+  // 3000 robots: above the size where the loop is split over threads.
+  const formation::World w = random_world(2999, 100, 21);
+  const formation::State s = random_state(w, 9);
+  std::vector<Vec2> one, two, slow;
+  formation::Clearances c1, c2, cs;
+  formation::Controller controller(w);
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(1);
+  controller.compute(s, one, &c1);
+  omp_set_num_threads(2);
+  controller.compute(s, two, &c2);
+  omp_set_num_threads(before);
+  ASSERT_EQ(one.size(), 3000u);
+  for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "robot " << i;
+  EXPECT_EQ(c1.robot_robot, c2.robot_robot);
+  EXPECT_EQ(c1.robot_obstacle, c2.robot_obstacle);
+  formation::compute_controls_naive(w, s, slow, &cs);
+  for (std::size_t i = 0; i < one.size(); ++i) ASSERT_LT((one[i] - slow[i]).norm(), 1e-10 * (1 + slow[i].norm()));
+  EXPECT_EQ(c1.robot_robot, cs.robot_robot);
 }

@@ -1,0 +1,131 @@
+// Controller and step costs on worlds/crowd.yaml rescaled to N robots at the same
+// density. Build with -DFORMATION_BUILD_BENCHMARKS=ON; see docs/performance.md.
+#include <formation/controller.hpp>
+#include <formation/simulation.hpp>
+#include <formation/world_loader.hpp>
+
+#include "box2d_bodies.hpp"
+
+#include <benchmark/benchmark.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+
+namespace {
+
+// The crowd scene with N robots: the region grows with sqrt(N) so density stays fixed,
+// obstacles scale with N, and the attraction gain with 1/N so each robot's pull is the same.
+formation::World crowd(int n) {
+  YAML::Node w = YAML::LoadFile(std::string(FORMATION_WORLDS_DIR) + "/crowd.yaml");
+  const double scale = std::sqrt(n / 1000.0);
+  auto region = [&](YAML::Node g) {
+    g["region"]["min"] = std::vector<double>{4, 0};
+    g["region"]["max"] = std::vector<double>{4 + 64 * scale, 64 * scale};
+  };
+  w["robots"][1]["count"] = n - 1;
+  region(w["robots"][1]);
+  w["obstacles"][0]["count"] = std::max(1, n / 10);
+  region(w["obstacles"][0]);
+  w["robots"][0]["position"] = std::vector<double>{2, 32 * scale};
+  w["goal"]["position"] = std::vector<double>{8 + 64 * scale, 32 * scale};
+  w["arena"]["max"] = std::vector<double>{10 + 64 * scale, 64 * scale};
+  w["controller"]["robot_attraction"] = 0.01 / n;
+  YAML::Emitter out;
+  out << w;
+  return formation::load_world_string(out.c_str(), "crowd-" + std::to_string(n));
+}
+
+// The scene after 100 steps of the full simulation, so robots are moving and
+// repulsion is active: returned as a world whose initial state is that state.
+const formation::World& scene(int n) {
+  static std::map<int, std::unique_ptr<formation::World>> cache;
+  auto& slot = cache[n];
+  if (!slot) {
+    formation::World w = crowd(n);
+    formation::Simulation sim(w);
+    formation::Controller c(w);
+    std::vector<formation::Vec2> u;
+    for (int k = 0; k < 100; ++k) {
+      c.compute(sim.state(), u);
+      sim.step(u);
+    }
+    for (std::size_t i = 0; i < w.robots.size(); ++i) {
+      w.robots[i].position = sim.state().position[i];
+      w.robots[i].velocity = sim.state().velocity[i];
+    }
+    slot = std::make_unique<formation::World>(w);
+  }
+  return *slot;
+}
+
+void per_robot(benchmark::State& st, int n) {
+  st.counters["robots"] = n;
+  st.counters["ns_per_robot"] =
+      benchmark::Counter(n * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void BM_Controller(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  const formation::World& w = scene(n);
+  const formation::State s = formation::State::initial(w);
+  formation::Controller c(w);
+  std::vector<formation::Vec2> u;
+  formation::Clearances cl;
+  for (auto _ : st) {
+    c.compute(s, u, &cl);
+    benchmark::DoNotOptimize(u.data());
+  }
+  per_robot(st, n);
+}
+
+void BM_ControllerNaive(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  const formation::World& w = scene(n);
+  const formation::State s = formation::State::initial(w);
+  std::vector<formation::Vec2> u;
+  formation::Clearances cl;
+  for (auto _ : st) {
+    formation::compute_controls_naive(w, s, u, &cl);
+    benchmark::DoNotOptimize(u.data());
+  }
+  per_robot(st, n);
+}
+
+// b2World::Step alone on the same bodies, moving at the scene's velocities.
+void BM_BareBox2DStep(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  const formation::World& w = scene(n);
+  b2World b2(b2Vec2(0, 0));
+  formation::detail::configure(b2);
+  formation::detail::add_bodies(b2, w);
+  const auto dt = static_cast<float>(w.time.dt);
+  for (auto _ : st) b2.Step(dt, 8, 3);
+  per_robot(st, n);
+}
+
+// What formation run does each step: controller with clearances, forces, Box2D step,
+// contact recording, state read-back.
+void BM_FullStep(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  const formation::World& w = scene(n);
+  formation::Simulation sim(w);
+  formation::Controller c(w);
+  std::vector<formation::Vec2> u;
+  formation::Clearances cl;
+  for (auto _ : st) {
+    c.compute(sim.state(), u, &cl);
+    sim.step(u);
+  }
+  per_robot(st, n);
+}
+
+}  // namespace
+
+BENCHMARK(BM_BareBox2DStep)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_Controller)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_FullStep)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_ControllerNaive)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+BENCHMARK_MAIN();

@@ -1,0 +1,75 @@
+#include "box2d_bodies.hpp"
+
+#include <formation/simulation.hpp>
+
+#include <cmath>
+
+namespace formation::detail {
+
+float to_float(double v, const std::string& what) {
+  const auto f = static_cast<float>(v);
+  if (!std::isfinite(f)) throw SimulationError(what + " is not finite in single precision");
+  return f;
+}
+
+b2Vec2 to_b2(const Vec2& v, const std::string& what) { return b2Vec2(to_float(v.x(), what), to_float(v.y(), what)); }
+
+void configure(b2World& b2) {
+  b2.SetGravity(b2Vec2(0.0f, 0.0f));
+  b2.SetAllowSleeping(false);
+  // Discrete detection is exact here: the loader keeps every move per step below the
+  // smallest robot radius, so nothing can pass through anything between two steps.
+  b2.SetContinuousPhysics(false);
+}
+
+std::vector<b2Body*> add_bodies(b2World& b2, const World& w) {
+  for (std::size_t k = 0; k < w.obstacles.size(); ++k) {
+    const Obstacle& o = w.obstacles[k];
+    b2BodyDef bd;
+    bd.type = b2_staticBody;
+    bd.position = to_b2(o.position, "position of obstacle '" + o.name + "'");
+    b2Body* body = b2.CreateBody(&bd);
+    b2CircleShape shape;
+    shape.m_radius = to_float(o.radius, "radius of obstacle '" + o.name + "'");
+    b2FixtureDef fd;
+    fd.shape = &shape;
+    fd.friction = 0.0f;
+    fd.restitution = 0.0f;
+    fd.userData.pointer = static_cast<std::uintptr_t>(tag_obstacle(k));
+    body->CreateFixture(&fd);
+  }
+  std::vector<b2Body*> bodies;
+  for (std::size_t i = 0; i < w.robots.size(); ++i) {
+    const Robot& r = w.robots[i];
+    b2BodyDef bd;
+    bd.type = b2_dynamicBody;
+    bd.position = to_b2(r.position, "position of robot '" + r.name + "'");
+    bd.linearVelocity = to_b2(r.velocity, "velocity of robot '" + r.name + "'");
+    bd.fixedRotation = true;
+    bd.allowSleep = false;
+    bd.awake = true;
+    bd.linearDamping = 0.0f;
+    bd.angularDamping = 0.0f;
+    bd.gravityScale = 0.0f;
+    b2Body* body = b2.CreateBody(&bd);
+    b2CircleShape shape;
+    shape.m_radius = to_float(r.radius, "radius of robot '" + r.name + "'");
+    b2FixtureDef fd;
+    fd.shape = &shape;
+    fd.density = 1.0f;
+    fd.friction = 0.0f;
+    fd.restitution = 0.0f;
+    fd.userData.pointer = static_cast<std::uintptr_t>(tag_robot(i));
+    body->CreateFixture(&fd);
+    // The mass is the world's, not density * area.
+    b2MassData md;
+    md.mass = to_float(r.mass, "mass of robot '" + r.name + "'");
+    md.center.SetZero();
+    md.I = 0.0f;
+    body->SetMassData(&md);
+    bodies.push_back(body);
+  }
+  return bodies;
+}
+
+}  // namespace formation::detail

@@ -1,0 +1,30 @@
+#pragma once
+// The Box2D bodies of a world, shared by the Simulation and the bare-Box2D benchmark.
+
+#include <formation/world.hpp>
+
+#include <box2d/box2d.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace formation::detail {
+
+// Fixture user data: robots are 1..N, obstacles are -1..-M.
+inline std::intptr_t tag_robot(std::size_t i) { return static_cast<std::intptr_t>(i) + 1; }
+inline std::intptr_t tag_obstacle(std::size_t k) { return -static_cast<std::intptr_t>(k) - 1; }
+
+// Converts for Box2D; throws SimulationError where the value is not finite in float.
+float to_float(double v, const std::string& what);
+b2Vec2 to_b2(const Vec2& v, const std::string& what);
+
+// Static discs for the obstacles, then dynamic discs for the robots (awake, fixed
+// rotation, no damping, no gravity, frictionless, the world's mass). Returns the
+// robots' bodies in World::robots order.
+std::vector<b2Body*> add_bodies(b2World& b2, const World& w);
+
+// The world settings the model needs: no gravity, no sleeping, discrete contacts.
+void configure(b2World& b2);
+
+}  // namespace formation::detail
