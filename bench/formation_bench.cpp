@@ -105,6 +105,18 @@ void BM_BareBox2DStep(benchmark::State& st) {
   per_robot(st, n);
 }
 
+// The adapter alone: forces m*u (fixed u from the scene's first state), Box2D step,
+// contact recording, state read-back.
+void BM_SimulationStep(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  const formation::World& w = scene(n);
+  formation::Simulation sim(w);
+  std::vector<formation::Vec2> u;
+  formation::Controller(w).compute(sim.state(), u);
+  for (auto _ : st) sim.step(u);
+  per_robot(st, n);
+}
+
 // What formation run does each step: controller with clearances, forces, Box2D step,
 // contact recording, state read-back.
 void BM_FullStep(benchmark::State& st) {
@@ -125,6 +137,7 @@ void BM_FullStep(benchmark::State& st) {
 
 BENCHMARK(BM_BareBox2DStep)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_Controller)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_SimulationStep)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_FullStep)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_ControllerNaive)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 

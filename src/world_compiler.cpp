@@ -197,13 +197,12 @@ class Compiler {
         const BodySpec& b = e.body;
         w.obstacles.push_back(Obstacle{b.name.get_or("obstacle" + std::to_string(w.obstacles.size())),
                                        *b.position, *b.radius});
-        obstacle_at_.push_back(b.position.at);
         name_at_.push_back(b.name.set ? b.name.at : b.at);
       } else {
         Body tmpl{default_radius_, default_mass_};
+        std::size_t k = 0;
         for (const Placed& p : generate(e.gen, where, "obstacle", tmpl)) {
-          w.obstacles.push_back(Obstacle{prefix(e.gen, "obstacle") + std::to_string(gen_index_++), p.position, p.radius});
-          obstacle_at_.push_back(e.gen.at);
+          w.obstacles.push_back(Obstacle{prefix(e.gen, "obstacle") + std::to_string(k++), p.position, p.radius});
           name_at_.push_back(e.gen.at);
         }
       }
@@ -232,8 +231,9 @@ class Compiler {
         const GeneratorSpec& g = e.gen;
         Body tmpl{positive(g.radius, default_radius_, where + ".radius", "m"),
                   positive(g.mass, default_mass_, where + ".mass", "kg")};
+        std::size_t k = 0;
         for (const Placed& p : generate(g, where, "robot", tmpl)) {
-          w.robots.push_back(Robot{prefix(g, "robot") + std::to_string(gen_index_++), p.position,
+          w.robots.push_back(Robot{prefix(g, "robot") + std::to_string(k++), p.position,
                                    g.velocity.get_or(Vec2::Zero()), p.radius, tmpl.mass});
           robot_at_.push_back(g.at);
           name_at_.push_back(g.at);
@@ -268,7 +268,6 @@ class Compiler {
   std::vector<Placed> generate(const GeneratorSpec& g, const std::string& where, const char* kind, const Body& tmpl) {
     const std::string type = *g.kind;
     std::vector<Placed> out;
-    gen_index_ = 0;
     const double r = kind == std::string("obstacle") ? need(g.radius, where + ".radius", g.at) : tmpl.radius;
     if (!(r > 0)) fail(f_, g.radius.at, where + ".radius must be > 0 m, got " + num(r));
     if (type == "grid") {
@@ -294,8 +293,9 @@ class Compiler {
     } else if (type == "random") {
       const Vec2 lo = need(g.region_min, where + ".region", g.at);
       const Vec2 hi = need(g.region_max, where + ".region", g.at);
-      if (!(lo.x() < hi.x() && lo.y() < hi.y()))
-        fail(f_, g.region_max.at, where + ".region.max must be above and right of region.min");
+      if (!(lo.x() + 2 * r < hi.x() && lo.y() + 2 * r < hi.y()))
+        fail(f_, g.region_max.at, where + ".region must be wider and taller than one body (2 x radius " + num(r) +
+                                      " m), with max above and right of min");
       const std::int64_t n = count_of(g.count, where + ".count", g.at);
       const double sep = g.min_separation.get_or(0.0);
       if (sep < 0) fail(f_, g.min_separation.at, where + ".min_separation must be >= 0 m");
@@ -423,8 +423,7 @@ class Compiler {
   double default_radius_ = 0.5, default_mass_ = 1.0;
   std::unique_ptr<Rng> rng_;
   std::vector<Placed> placed_;
-  std::vector<Loc> robot_at_, obstacle_at_, name_at_;
-  std::int64_t gen_index_ = 0;
+  std::vector<Loc> robot_at_, name_at_;
 };
 
 }  // namespace
