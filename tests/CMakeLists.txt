@@ -43,9 +43,10 @@ cli_test(check_bad_world 2 "FAIL .*unknown_key.yaml: bad world file"
          check ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown_key.yaml)
 cli_test(validate 0 "OK .*paper.yaml: 4 robots, 3 obstacles" validate ${PROJECT_SOURCE_DIR}/worlds/paper.yaml)
 
-# Refuses a non-empty --out folder (the test data folder is never empty) and writes nothing.
+# Refuses a non-empty --out folder and writes nothing into it.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/nonempty_out/keep.txt "not the tool's\n")
 cli_test(out_not_empty 2 "not empty; pass --force"
-         run ${PROJECT_SOURCE_DIR}/worlds/open_field.yaml --out ${CMAKE_CURRENT_SOURCE_DIR}/data)
+         run ${PROJECT_SOURCE_DIR}/worlds/open_field.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/nonempty_out)
 
 # Every shipped world with an expect block is a test of itself.
 file(GLOB shipped_worlds ${PROJECT_SOURCE_DIR}/worlds/*.yaml)
