@@ -33,6 +33,7 @@ cli_test(help 0 "Usage:.*run.*check.*Exit codes" --help)
 cli_test(run_help 0 "Usage:.*--out.*trajectory.csv" run --help)
 cli_test(version 0 "formation ${PROJECT_VERSION} \\(Box2D" --version)
 cli_test(no_subcommand 2 "subcommand is required")
+cli_test(unknown_subcommand 2 "unknown command 'frobnicate'" frobnicate)
 cli_test(unknown_option 2 "--bogus" run --bogus ${PROJECT_SOURCE_DIR}/worlds/paper.yaml)
 cli_test(missing_file 2 "no_such_world.yaml:1:1: error: cannot read" run no_such_world.yaml)
 cli_test(bad_world 2 "unknown_key.yaml:7:3: error: unknown key 'alpah' in controller"

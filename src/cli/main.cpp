@@ -201,6 +201,13 @@ int main(int argc, char** argv) {
   setup_run(app, code);
   setup_check(app, code);
   setup_validate(app, code);
+  bool known = argc < 2 || argv[1][0] == '-';
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    known = known || sub->get_name() == argv[1];
+  if (!known) {
+    std::cerr << "formation: error: unknown command '" << argv[1] << "' (known: run, check, validate; see --help)\n";
+    return kBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
