@@ -22,21 +22,30 @@ void configure(b2World& b2) {
   b2.SetContinuousPhysics(false);
 }
 
+namespace {
+
+// A frictionless, inelastic disc on `body`, tagged for the contact listener.
+void add_disc(b2Body* body, float radius, std::intptr_t tag) {
+  b2CircleShape shape;
+  shape.m_radius = radius;
+  b2FixtureDef fd;
+  fd.shape = &shape;
+  fd.density = 1.0f;
+  fd.friction = 0.0f;
+  fd.restitution = 0.0f;
+  fd.userData.pointer = static_cast<std::uintptr_t>(tag);
+  body->CreateFixture(&fd);
+}
+
+}  // namespace
+
 std::vector<b2Body*> add_bodies(b2World& b2, const World& w) {
   for (std::size_t k = 0; k < w.obstacles.size(); ++k) {
     const Obstacle& o = w.obstacles[k];
     b2BodyDef bd;
     bd.type = b2_staticBody;
     bd.position = to_b2(o.position, "position of obstacle '" + o.name + "'");
-    b2Body* body = b2.CreateBody(&bd);
-    b2CircleShape shape;
-    shape.m_radius = to_float(o.radius, "radius of obstacle '" + o.name + "'");
-    b2FixtureDef fd;
-    fd.shape = &shape;
-    fd.friction = 0.0f;
-    fd.restitution = 0.0f;
-    fd.userData.pointer = static_cast<std::uintptr_t>(tag_obstacle(k));
-    body->CreateFixture(&fd);
+    add_disc(b2.CreateBody(&bd), to_float(o.radius, "radius of obstacle '" + o.name + "'"), tag_obstacle(k));
   }
   std::vector<b2Body*> bodies;
   for (std::size_t i = 0; i < w.robots.size(); ++i) {
@@ -52,15 +61,7 @@ std::vector<b2Body*> add_bodies(b2World& b2, const World& w) {
     bd.angularDamping = 0.0f;
     bd.gravityScale = 0.0f;
     b2Body* body = b2.CreateBody(&bd);
-    b2CircleShape shape;
-    shape.m_radius = to_float(r.radius, "radius of robot '" + r.name + "'");
-    b2FixtureDef fd;
-    fd.shape = &shape;
-    fd.density = 1.0f;
-    fd.friction = 0.0f;
-    fd.restitution = 0.0f;
-    fd.userData.pointer = static_cast<std::uintptr_t>(tag_robot(i));
-    body->CreateFixture(&fd);
+    add_disc(body, to_float(r.radius, "radius of robot '" + r.name + "'"), tag_robot(i));
     // The mass is the world's, not density * area.
     b2MassData md;
     md.mass = to_float(r.mass, "mass of robot '" + r.name + "'");
