@@ -63,6 +63,8 @@ Summary run_world(const World& world, const RunOptions& options) {
     sim.step(u);
     check_finite(world, sim.state(), nullptr);
     if (options.progress) options.progress(sim.state().step, planned);
+    if (options.cancelled && options.cancelled())
+      throw RunCancelled("stopped at step " + std::to_string(sim.state().step) + " of " + std::to_string(planned));
   }
   sim.detect_contacts();
 

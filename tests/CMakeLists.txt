@@ -49,9 +49,17 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/nonempty_out/keep.txt "not the tool's\n")
 cli_test(out_not_empty 2 "not empty; pass --force"
          run ${PROJECT_SOURCE_DIR}/worlds/open_field.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/nonempty_out)
 
+# Ctrl-C during a run: exit 130, and the --out folder it created is gone again.
+add_test(NAME cli.interrupted
+         COMMAND ${CMAKE_COMMAND} -DEXPECTED=130 "-DREGEX=interrupted: stopped at step" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
+                 -DABSENT=${CMAKE_CURRENT_BINARY_DIR}/interrupted_out -P ${EXPECT_EXIT}
+                 -- timeout --preserve-status -s INT 1 $<TARGET_FILE:formation> run
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/long.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/interrupted_out)
+
 # Every shipped world with an expect block is a test of itself.
-file(GLOB shipped_worlds ${PROJECT_SOURCE_DIR}/worlds/*.yaml)
+file(GLOB shipped_worlds CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/worlds/*.yaml)
 foreach(world ${shipped_worlds})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${world})
   file(READ ${world} text)
   if(text MATCHES "\nexpect:")
     get_filename_component(stem ${world} NAME_WE)

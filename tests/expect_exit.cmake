@@ -1,5 +1,6 @@
 # Runs the command after "--" and checks its exit code and (stdout+stderr) against a regex.
-# cmake -DEXPECTED=N -DREGEX=... -DWORKDIR=dir -P expect_exit.cmake -- cmd args...
+# cmake -DEXPECTED=N -DREGEX=... -DWORKDIR=dir [-DABSENT=path] -P expect_exit.cmake -- cmd args...
+# With ABSENT, the path must not exist afterwards (it is removed first).
 set(cmd)
 set(seen_dashes FALSE)
 math(EXPR last "${CMAKE_ARGC} - 1")
@@ -10,6 +11,9 @@ foreach(i RANGE 1 ${last})
     set(seen_dashes TRUE)
   endif()
 endforeach()
+if(ABSENT)
+  file(REMOVE_RECURSE ${ABSENT})
+endif()
 execute_process(COMMAND ${cmd} WORKING_DIRECTORY ${WORKDIR} RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
 set(all "${out}${err}")
 if(NOT "${code}" STREQUAL "${EXPECTED}")
@@ -18,4 +22,7 @@ endif()
 string(REGEX REPLACE "\n" " " flat "${all}")
 if(NOT flat MATCHES "${REGEX}")
   message(FATAL_ERROR "output does not match '${REGEX}'\n--- output ---\n${all}")
+endif()
+if(ABSENT AND EXISTS ${ABSENT})
+  message(FATAL_ERROR "${ABSENT} exists after the command")
 endif()

@@ -254,3 +254,15 @@ TEST(Run, StopAtGoalEndsAtTheFirstStateWithin) {
   EXPECT_FALSE(s.min_clearance_robot_robot.has_value());
   EXPECT_FALSE(s.max_follower_distance.has_value());
 }
+
+TEST(Run, CancelledRunWritesNothing) {
+  TempDir tmp;
+  formation::RunOptions o;
+  o.out_dir = (tmp / "o").string();
+  std::int64_t seen = 0;
+  o.progress = [&](std::int64_t done, std::int64_t) { seen = done; };
+  o.cancelled = [&] { return seen >= 50; };
+  EXPECT_THROW(formation::run_world(shipped("paper"), o), formation::RunCancelled);
+  EXPECT_EQ(seen, 50);
+  EXPECT_FALSE(fs::exists(tmp / "o"));
+}

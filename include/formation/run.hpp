@@ -45,6 +45,13 @@ struct RunOptions {
   bool force = false;
   /// Called after every step with (steps done, steps planned).
   std::function<void(std::int64_t, std::int64_t)> progress;
+  /// Checked after every step; once it returns true the run stops with RunCancelled.
+  std::function<bool()> cancelled;
+};
+
+/// The run was stopped through RunOptions::cancelled; nothing is written.
+class RunCancelled : public std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 /// The out folder cannot be used (exists and non-empty without force, not writable...).

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -13,15 +14,19 @@
 
 namespace {
 
-// Documented exit codes.
-enum Exit : int { kOk = 0, kExpectFailed = 1, kBadInput = 2, kInternal = 3 };
+// Documented exit codes (130 as shells report Ctrl-C).
+enum Exit : int { kOk = 0, kExpectFailed = 1, kBadInput = 2, kInternal = 3, kInterrupted = 130 };
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_signal(int) { g_stop = 1; }
 
 const char* kExitCodes =
     "Exit codes:\n"
     "  0  ran, and every expectation in the world's expect block holds (or it has none)\n"
     "  1  an expectation failed\n"
     "  2  bad input or usage: the world file, an option, or the --out folder\n"
-    "  3  internal failure, such as a non-finite value in the state (nothing is written)\n";
+    "  3  internal failure, such as a non-finite value in the state (nothing is written)\n"
+    "  130  interrupted (Ctrl-C or SIGTERM); a run's partial outputs are removed\n";
 
 std::string fmt(double v, int precision = 4) {
   std::ostringstream o;
@@ -117,6 +122,7 @@ void setup_run(CLI::App& app, int& code) {
     opt.out_dir = args->out;
     opt.force = args->force;
     opt.progress = [&progress](std::int64_t d, std::int64_t t) { progress(d, t); };
+    opt.cancelled = [] { return g_stop != 0; };
     const formation::Summary s = formation::run_world(w, opt);
     progress.clear();
     if (!args->quiet) print_summary(w, s, args->out);
@@ -135,7 +141,9 @@ void setup_check(CLI::App& app, int& code) {
     for (const std::string& path : *worlds) {
       try {
         const formation::World w = formation::load_world_file(path);
-        const formation::Summary s = formation::run_world(w);
+        formation::RunOptions opt;
+        opt.cancelled = [] { return g_stop != 0; };
+        const formation::Summary s = formation::run_world(w, opt);
         if (!w.expect.collision_free && !w.expect.reach_goal_within) {
           std::cout << "PASS " << path << " (no expectations; ran " << s.steps << " steps)\n";
         } else if (s.expect_passed) {
@@ -197,6 +205,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("-V,--version", std::string("formation ") + formation::version() + " (" +
                                            formation::dependency_versions() + ")");
   app.require_subcommand(1);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   int code = kOk;
   setup_run(app, code);
   setup_check(app, code);
@@ -228,6 +238,9 @@ int main(int argc, char** argv) {
   } catch (const formation::SimulationError& e) {
     std::cerr << "formation: internal error: " << e.what() << " (no output written)\n";
     return kInternal;
+  } catch (const formation::RunCancelled& e) {
+    std::cerr << "formation: interrupted: " << e.what() << " (no output written)\n";
+    return kInterrupted;
   } catch (const std::exception& e) {
     std::cerr << "formation: internal error: " << e.what() << "\n";
     return kInternal;
