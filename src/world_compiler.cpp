@@ -198,12 +198,14 @@ class Compiler {
         w.obstacles.push_back(Obstacle{b.name.get_or("obstacle" + std::to_string(w.obstacles.size())),
                                        *b.position, *b.radius});
         name_at_.push_back(b.name.set ? b.name.at : b.at);
+        name_generated_.push_back(false);
       } else {
         Body tmpl{default_radius_, default_mass_};
         std::size_t k = 0;
         for (const Placed& p : generate(e.gen, where, "obstacle", tmpl)) {
           w.obstacles.push_back(Obstacle{prefix(e.gen, "obstacle") + std::to_string(k++), p.position, p.radius});
           name_at_.push_back(e.gen.at);
+          name_generated_.push_back(true);
         }
       }
     }
@@ -227,6 +229,7 @@ class Compiler {
         w.robots.push_back(r);
         robot_at_.push_back(b.position.at);
         name_at_.push_back(b.name.set ? b.name.at : b.at);
+        name_generated_.push_back(false);
       } else {
         const GeneratorSpec& g = e.gen;
         Body tmpl{positive(g.radius, default_radius_, where + ".radius", "m"),
@@ -237,6 +240,7 @@ class Compiler {
                                    g.velocity.get_or(Vec2::Zero()), p.radius, tmpl.mass});
           robot_at_.push_back(g.at);
           name_at_.push_back(g.at);
+          name_generated_.push_back(true);
         }
       }
     }
@@ -344,8 +348,10 @@ class Compiler {
       auto [it, fresh] = seen.emplace(*names[k], k);
       if (!fresh)
         fail(f_, name_at_[k], "duplicate name '" + *names[k] + "' (first used on line " +
-                                  std::to_string(name_at_[it->second].line + 1) +
-                                  "); give generators distinct 'name' prefixes");
+                                  std::to_string(name_at_[it->second].line + 1) + ")" +
+                                  (name_generated_[k] || name_generated_[it->second]
+                                       ? "; give generators distinct 'name' prefixes"
+                                       : ""));
     }
   }
 
@@ -424,6 +430,7 @@ class Compiler {
   std::unique_ptr<Rng> rng_;
   std::vector<Placed> placed_;
   std::vector<Loc> robot_at_, name_at_;
+  std::vector<bool> name_generated_;
 };
 
 }  // namespace
