@@ -96,6 +96,22 @@ void TrajectoryWriter::write(const State& s, const std::vector<Vec2>& u) {
   std::fwrite(buf_.data(), 1, buf_.size(), f_);
 }
 
+ClearanceWriter::ClearanceWriter(std::FILE* f, bool robot_pairs, bool obstacles)
+    : f_(f), robot_pairs_(robot_pairs), obstacles_(obstacles) {
+  std::fputs("step,t,robot_robot,robot_obstacle\n", f_);
+}
+
+void ClearanceWriter::write(const State& s, const Clearances& c) {
+  buf_ = std::to_string(s.step) + ",";
+  append_number(buf_, s.time);
+  buf_ += ',';
+  if (robot_pairs_) append_number(buf_, c.robot_robot);
+  buf_ += ',';
+  if (obstacles_) append_number(buf_, c.robot_obstacle);
+  buf_ += '\n';
+  std::fwrite(buf_.data(), 1, buf_.size(), f_);
+}
+
 std::string contacts_csv(const World& w, const std::vector<Contact>& contacts) {
   std::string out = "step,t,a,b,kind\n";
   for (const Contact& c : contacts) {

@@ -2,6 +2,7 @@
 // Output files: each written aside under a temporary name and renamed into place only
 // when the run has completed, so a file is whole or absent.
 
+#include <formation/controller.hpp>
 #include <formation/simulation.hpp>
 #include <formation/state.hpp>
 
@@ -48,6 +49,18 @@ class TrajectoryWriter {
   std::FILE* f_;
   const World& w_;
   std::vector<std::string> names_;
+  std::string buf_;
+};
+
+// Streams clearances.csv rows: the smallest gaps in each recorded state.
+class ClearanceWriter {
+ public:
+  ClearanceWriter(std::FILE* f, bool robot_pairs, bool obstacles);
+  void write(const State& s, const Clearances& c);
+
+ private:
+  std::FILE* f_;
+  bool robot_pairs_, obstacles_;
   std::string buf_;
 };
 

@@ -33,6 +33,7 @@ Summary run_world(const World& world, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   std::unique_ptr<detail::OutputDir> out;
   std::unique_ptr<detail::TrajectoryWriter> trajectory;
+  std::unique_ptr<detail::ClearanceWriter> clearance_rows;
   std::FILE* summary_file = nullptr;
   std::FILE* contacts_file = nullptr;
   if (!options.out_dir.empty()) {
@@ -42,6 +43,8 @@ Summary run_world(const World& world, const RunOptions& options) {
     std::fwrite(compiled.data(), 1, compiled.size(), out->open("world.json"));
     trajectory = std::make_unique<detail::TrajectoryWriter>(out->open("trajectory.csv"), world);
     contacts_file = out->open("contacts.csv");
+    clearance_rows = std::make_unique<detail::ClearanceWriter>(out->open("clearances.csv"), world.robots.size() >= 2,
+                                                               !world.obstacles.empty());
   }
 
   Simulation sim(world);
@@ -57,7 +60,10 @@ Summary run_world(const World& world, const RunOptions& options) {
     check_finite(world, s, &u);
     metrics.observe(s, clearances);
     const bool done = s.step == planned || (world.time.stop_at_goal && metrics.leader_at_goal(s));
-    if (trajectory && (done || s.step % world.record_every == 0)) trajectory->write(s, u);
+    if (trajectory && (done || s.step % world.record_every == 0)) {
+      trajectory->write(s, u);
+      clearance_rows->write(s, clearances);
+    }
     if (done) break;
     metrics.applied(u);
     sim.step(u);

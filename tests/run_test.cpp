@@ -90,8 +90,12 @@ TEST(Run, WritesAllFilesWithTheDocumentedHeaders) {
   TempDir tmp;
   formation::World w = formation::load_world_string(std::string(kSmall) + "record: {every: 7}\n");
   const formation::Summary s = run_into(w, tmp / "out");
-  for (const char* f : {"summary.json", "world.json", "trajectory.csv", "contacts.csv"})
+  for (const char* f : {"summary.json", "world.json", "trajectory.csv", "clearances.csv", "contacts.csv"})
     EXPECT_TRUE(fs::exists(tmp / "out" / f)) << f;
+  const auto gaps = lines(read(tmp / "out" / "clearances.csv"));
+  EXPECT_EQ(gaps.front(), "step,t,robot_robot,robot_obstacle");
+  EXPECT_EQ(gaps.size(), 1 + 43 + 1u);
+  EXPECT_THAT(gaps[1], testing::StartsWith("0,0,1,"));  // f,1 at (0, 2) is 1 m from lead
   const auto traj = lines(read(tmp / "out" / "trajectory.csv"));
   EXPECT_EQ(traj.front(), "step,t,robot,x,y,vx,vy,ux,uy");
   EXPECT_EQ(lines(read(tmp / "out" / "contacts.csv")).front(), "step,t,a,b,kind");
@@ -109,7 +113,7 @@ TEST(Run, WritesAllFilesWithTheDocumentedHeaders) {
     EXPECT_THAT(json, HasSubstr(key));
   EXPECT_THAT(read(tmp / "out" / "world.json"), HasSubstr("\"rock\""));
   // No temporary file is left behind.
-  EXPECT_EQ(std::distance(fs::directory_iterator(tmp / "out"), fs::directory_iterator()), 4);
+  EXPECT_EQ(std::distance(fs::directory_iterator(tmp / "out"), fs::directory_iterator()), 5);
   EXPECT_EQ(s.steps, 300);
 }
 
@@ -163,6 +167,16 @@ TEST(Run, SummaryAgreesWithTheTrajectory) {
     min_ro = std::min(min_ro, c.robot_obstacle);
     if (k > 0) lead_path += (states[k].position[0] - states[k - 1].position[0]).norm();
   }
+  double csv_rr = 1e9, csv_ro = 1e9;
+  const auto gaps = lines(read(tmp / "o" / "clearances.csv"));
+  ASSERT_EQ(gaps.size(), states.size() + 1);
+  for (std::size_t k = 1; k < gaps.size(); ++k) {
+    const auto f = split(gaps[k]);
+    csv_rr = std::min(csv_rr, std::stod(f[2]));
+    csv_ro = std::min(csv_ro, std::stod(f[3]));
+  }
+  EXPECT_EQ(csv_rr, *s.min_clearance_robot_robot);
+  EXPECT_EQ(csv_ro, *s.min_clearance_robot_obstacle);
   EXPECT_NEAR(*s.min_clearance_robot_robot, min_rr, 1e-12);
   EXPECT_NEAR(*s.min_clearance_robot_obstacle, min_ro, 1e-12);
   EXPECT_NEAR(s.path_length[0].second, lead_path, 1e-9);
@@ -175,7 +189,7 @@ TEST(Run, SameWorldTwiceGivesIdenticalBytes) {
   const formation::World w = shipped("obstacle_field");
   run_into(w, tmp / "a");
   run_into(formation::load_world_file(std::string(FORMATION_WORLDS_DIR) + "/obstacle_field.yaml"), tmp / "b");
-  for (const char* f : {"trajectory.csv", "contacts.csv", "world.json"})
+  for (const char* f : {"trajectory.csv", "clearances.csv", "contacts.csv", "world.json"})
     EXPECT_EQ(read(tmp / "a" / f), read(tmp / "b" / f)) << f;
   // summary.json differs only in its two timing fields.
   auto untimed = [](std::string j) {

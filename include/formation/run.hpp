@@ -39,7 +39,8 @@ struct Summary {
 
 /// How to run.
 struct RunOptions {
-  /// Folder for summary.json, world.json, trajectory.csv and contacts.csv; empty writes nothing.
+  /// Folder for summary.json, world.json, trajectory.csv, clearances.csv and contacts.csv;
+  /// empty writes nothing.
   std::string out_dir;
   /// Overwrite into a non-empty out_dir.
   bool force = false;

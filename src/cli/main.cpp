@@ -90,7 +90,7 @@ void print_summary(const formation::World& w, const formation::Summary& s, const
     std::cout << "FAIL\n";
     for (const auto& f : s.expect_failures) std::cout << "              " << f << "\n";
   }
-  if (!out.empty()) std::cout << "  outputs     " << out << "/{summary.json, world.json, trajectory.csv, contacts.csv}\n";
+  if (!out.empty()) std::cout << "  outputs     " << out << "/{summary.json, world.json, trajectory.csv, clearances.csv, contacts.csv}\n";
 }
 
 struct RunArgs {
@@ -108,6 +108,7 @@ void setup_run(CLI::App& app, int& code) {
       "  summary.json    the measurements (goal, contacts, clearances, path lengths, effort, expect)\n"
       "  world.json      the world as compiled: every generated robot and obstacle, every default\n"
       "  trajectory.csv  step,t,robot,x,y,vx,vy,ux,uy every record.every steps and the last state\n"
+      "  clearances.csv  step,t,robot_robot,robot_obstacle: smallest surface gaps, same states\n"
       "  contacts.csv    step,t,a,b,kind for every contact that began\n"
       "Files appear only when the run completes. Example:\n"
       "  formation run worlds/paper.yaml --out out/paper\n");
