@@ -16,15 +16,19 @@ namespace {
 
 bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
 
-void check_finite(const World& w, const State& s, const std::vector<Vec2>* u) {
-  for (std::size_t i = 0; i < w.robots.size(); ++i) {
+// The Simulation refuses a non-finite start, so each state is checked once, after its step.
+void check_state(const World& w, const State& s) {
+  for (std::size_t i = 0; i < w.robots.size(); ++i)
     if (!finite(s.position[i]) || !finite(s.velocity[i]))
       throw SimulationError("non-finite position or velocity of robot '" + w.robots[i].name + "' at step " +
                             std::to_string(s.step));
-    if (u && !finite((*u)[i]))
+}
+
+void check_commands(const World& w, const State& s, const std::vector<Vec2>& u) {
+  for (std::size_t i = 0; i < w.robots.size(); ++i)
+    if (!finite(u[i]))
       throw SimulationError("non-finite command for robot '" + w.robots[i].name + "' at step " +
                             std::to_string(s.step));
-  }
 }
 
 }  // namespace
@@ -57,7 +61,7 @@ Summary run_world(const World& world, const RunOptions& options) {
   for (;;) {
     const State& s = sim.state();
     controller.compute(s, u, &clearances);
-    check_finite(world, s, &u);
+    check_commands(world, s, u);
     metrics.observe(s, clearances);
     const bool done = s.step == planned || (world.time.stop_at_goal && metrics.leader_at_goal(s));
     if (trajectory && (done || s.step % world.record_every == 0)) {
@@ -67,7 +71,7 @@ Summary run_world(const World& world, const RunOptions& options) {
     if (done) break;
     metrics.applied(u);
     sim.step(u);
-    check_finite(world, sim.state(), nullptr);
+    check_state(world, sim.state());
     if (options.progress) options.progress(sim.state().step, planned);
     if (options.cancelled && options.cancelled())
       throw RunCancelled("stopped at step " + std::to_string(sim.state().step) + " of " + std::to_string(planned));

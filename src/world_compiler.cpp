@@ -142,6 +142,7 @@ class Compiler {
   void compile_time(World& w) {
     TimeSpec& t = w.time;
     t.dt = positive(s_.dt, 0.01, "time.dt", "s");
+    if (t.dt < 1e-6) fail(f_, s_.dt.at, "time.dt must be at least 1e-6 s (Box2D steps in single precision), got " + num(t.dt));
     t.duration = positive(s_.duration, 60.0, "time.duration", "s");
     t.stop_at_goal = s_.stop_at_goal.get_or(false);
     const double steps = std::round(t.duration / t.dt);

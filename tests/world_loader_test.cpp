@@ -94,6 +94,7 @@ TEST(WorldLoader, NonFiniteNumbers) {
 TEST(WorldLoader, OutOfRangeNumbers) {
   EXPECT_THAT(error_of(kMinimal + "time: {dt: 0}\n"), HasSubstr("w.yaml:5:12: error: time.dt must be > 0 s"));
   EXPECT_THAT(error_of(kMinimal + "time: {dt: -0.1}\n"), HasSubstr("time.dt must be > 0"));
+  EXPECT_THAT(error_of(kMinimal + "time: {dt: 1e-300, duration: 1e-300}\n"), HasSubstr("time.dt must be at least 1e-6 s"));
   EXPECT_THAT(error_of(kMinimal + "  - {name: f2, position: [5, 5], radius: 0}\n"),
               HasSubstr("w.yaml:5:42: error: robots[2].radius must be > 0 m, got 0"));
   EXPECT_THAT(error_of(kMinimal + "  - {name: f2, position: [5, 5], radius: -1}\n"),
