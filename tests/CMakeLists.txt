@@ -40,6 +40,8 @@ cli_test(bad_world 2 "unknown_key.yaml:7:3: error: unknown key 'alpah' in contro
          run ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown_key.yaml)
 cli_test(check_fails 1 "FAIL .*expect_fail.yaml: expected collision_free"
          check ${CMAKE_CURRENT_SOURCE_DIR}/data/expect_fail.yaml)
+cli_test(quiet_failure 1 "expect_fail.yaml: expectation failed: expected collision_free"
+         run --quiet ${CMAKE_CURRENT_SOURCE_DIR}/data/expect_fail.yaml)
 cli_test(check_bad_world 2 "FAIL .*unknown_key.yaml: bad world file"
          check ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown_key.yaml)
 cli_test(validate 0 "OK .*paper.yaml: 4 robots, 3 obstacles" validate ${PROJECT_SOURCE_DIR}/worlds/paper.yaml)

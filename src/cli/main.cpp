@@ -115,7 +115,7 @@ void setup_run(CLI::App& app, int& code) {
   cmd->add_option("world", args->world, "World file (YAML); see README for its keys")->required();
   cmd->add_option("-o,--out", args->out, "Folder for the output files (created if missing)");
   cmd->add_flag("-f,--force", args->force, "Write into a non-empty --out folder");
-  cmd->add_flag("-q,--quiet", args->quiet, "No summary and no progress bar");
+  cmd->add_flag("-q,--quiet", args->quiet, "No summary and no progress bar (failed expectations still go to stderr)");
   cmd->callback([args, &code] {
     const formation::World w = formation::load_world_file(args->world);
     Progress progress(!args->quiet);
@@ -127,6 +127,8 @@ void setup_run(CLI::App& app, int& code) {
     const formation::Summary s = formation::run_world(w, opt);
     progress.clear();
     if (!args->quiet) print_summary(w, s, args->out);
+    else
+      for (const auto& f : s.expect_failures) std::cerr << args->world << ": expectation failed: " << f << "\n";
     code = s.expect_passed ? kOk : kExpectFailed;
   });
 }
