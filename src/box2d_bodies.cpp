@@ -2,17 +2,10 @@
 
 #include <formation/simulation.hpp>
 
-#include <cmath>
 
 namespace formation::detail {
 
-float to_float(double v, const std::string& what) {
-  const auto f = static_cast<float>(v);
-  if (!std::isfinite(f)) throw SimulationError(what + " is not finite in single precision");
-  return f;
-}
-
-b2Vec2 to_b2(const Vec2& v, const std::string& what) { return b2Vec2(to_float(v.x(), what), to_float(v.y(), what)); }
+void not_finite(const std::string& what) { throw SimulationError(what + " is not finite in single precision"); }
 
 void configure(b2World& b2) {
   b2.SetGravity(b2Vec2(0.0f, 0.0f));
@@ -44,16 +37,17 @@ std::vector<b2Body*> add_bodies(b2World& b2, const World& w) {
     const Obstacle& o = w.obstacles[k];
     b2BodyDef bd;
     bd.type = b2_staticBody;
-    bd.position = to_b2(o.position, "position of obstacle '" + o.name + "'");
-    add_disc(b2.CreateBody(&bd), to_float(o.radius, "radius of obstacle '" + o.name + "'"), tag_obstacle(k));
+    bd.position = to_b2(o.position, [&] { return "position of obstacle '" + o.name + "'"; });
+    add_disc(b2.CreateBody(&bd), to_float(o.radius, [&] { return "radius of obstacle '" + o.name + "'"; }),
+             tag_obstacle(k));
   }
   std::vector<b2Body*> bodies;
   for (std::size_t i = 0; i < w.robots.size(); ++i) {
     const Robot& r = w.robots[i];
     b2BodyDef bd;
     bd.type = b2_dynamicBody;
-    bd.position = to_b2(r.position, "position of robot '" + r.name + "'");
-    bd.linearVelocity = to_b2(r.velocity, "velocity of robot '" + r.name + "'");
+    bd.position = to_b2(r.position, [&] { return "position of robot '" + r.name + "'"; });
+    bd.linearVelocity = to_b2(r.velocity, [&] { return "velocity of robot '" + r.name + "'"; });
     bd.fixedRotation = true;
     bd.allowSleep = false;
     bd.awake = true;
@@ -61,10 +55,10 @@ std::vector<b2Body*> add_bodies(b2World& b2, const World& w) {
     bd.angularDamping = 0.0f;
     bd.gravityScale = 0.0f;
     b2Body* body = b2.CreateBody(&bd);
-    add_disc(body, to_float(r.radius, "radius of robot '" + r.name + "'"), tag_robot(i));
+    add_disc(body, to_float(r.radius, [&] { return "radius of robot '" + r.name + "'"; }), tag_robot(i));
     // The mass is the world's, not density * area.
     b2MassData md;
-    md.mass = to_float(r.mass, "mass of robot '" + r.name + "'");
+    md.mass = to_float(r.mass, [&] { return "mass of robot '" + r.name + "'"; });
     md.center.SetZero();
     md.I = 0.0f;
     body->SetMassData(&md);

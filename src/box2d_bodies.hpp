@@ -5,6 +5,7 @@
 
 #include <box2d/box2d.h>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -15,9 +16,21 @@ namespace formation::detail {
 inline std::intptr_t tag_robot(std::size_t i) { return static_cast<std::intptr_t>(i) + 1; }
 inline std::intptr_t tag_obstacle(std::size_t k) { return -static_cast<std::intptr_t>(k) - 1; }
 
-// Converts for Box2D; throws SimulationError where the value is not finite in float.
-float to_float(double v, const std::string& what);
-b2Vec2 to_b2(const Vec2& v, const std::string& what);
+// Throws SimulationError saying "WHAT is not finite in single precision".
+[[noreturn]] void not_finite(const std::string& what);
+
+// Converts for Box2D; where the value is not finite in float, throws through
+// not_finite(what()). `what` is called only then, so hot paths build no message.
+template <class What>
+float to_float(double v, What&& what) {
+  const auto f = static_cast<float>(v);
+  if (!std::isfinite(f)) not_finite(what());
+  return f;
+}
+template <class What>
+b2Vec2 to_b2(const Vec2& v, What&& what) {
+  return b2Vec2(to_float(v.x(), what), to_float(v.y(), what));
+}
 
 // Static discs for the obstacles, then dynamic discs for the robots (awake, fixed
 // rotation, no damping, no gravity, frictionless, the world's mass). Returns the

@@ -3,6 +3,7 @@
 #include <formation/run.hpp>
 
 #include <charconv>
+#include <cmath>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -96,18 +97,15 @@ void TrajectoryWriter::write(const State& s, const std::vector<Vec2>& u) {
   std::fwrite(buf_.data(), 1, buf_.size(), f_);
 }
 
-ClearanceWriter::ClearanceWriter(std::FILE* f, bool robot_pairs, bool obstacles)
-    : f_(f), robot_pairs_(robot_pairs), obstacles_(obstacles) {
-  std::fputs("step,t,robot_robot,robot_obstacle\n", f_);
-}
+ClearanceWriter::ClearanceWriter(std::FILE* f) : f_(f) { std::fputs("step,t,robot_robot,robot_obstacle\n", f_); }
 
 void ClearanceWriter::write(const State& s, const Clearances& c) {
   buf_ = std::to_string(s.step) + ",";
   append_number(buf_, s.time);
   buf_ += ',';
-  if (robot_pairs_) append_number(buf_, c.robot_robot);
+  if (std::isfinite(c.robot_robot)) append_number(buf_, c.robot_robot);
   buf_ += ',';
-  if (obstacles_) append_number(buf_, c.robot_obstacle);
+  if (std::isfinite(c.robot_obstacle)) append_number(buf_, c.robot_obstacle);
   buf_ += '\n';
   std::fwrite(buf_.data(), 1, buf_.size(), f_);
 }

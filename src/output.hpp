@@ -52,15 +52,15 @@ class TrajectoryWriter {
   std::string buf_;
 };
 
-// Streams clearances.csv rows: the smallest gaps in each recorded state.
+// Streams clearances.csv rows: the smallest gaps in each recorded state, empty where
+// there is no such pair (the gap is then infinite).
 class ClearanceWriter {
  public:
-  ClearanceWriter(std::FILE* f, bool robot_pairs, bool obstacles);
+  explicit ClearanceWriter(std::FILE* f);
   void write(const State& s, const Clearances& c);
 
  private:
   std::FILE* f_;
-  bool robot_pairs_, obstacles_;
   std::string buf_;
 };
 

@@ -47,8 +47,7 @@ Summary run_world(const World& world, const RunOptions& options) {
     std::fwrite(compiled.data(), 1, compiled.size(), out->open("world.json"));
     trajectory = std::make_unique<detail::TrajectoryWriter>(out->open("trajectory.csv"), world);
     contacts_file = out->open("contacts.csv");
-    clearance_rows = std::make_unique<detail::ClearanceWriter>(out->open("clearances.csv"), world.robots.size() >= 2,
-                                                               !world.obstacles.empty());
+    clearance_rows = std::make_unique<detail::ClearanceWriter>(out->open("clearances.csv"));
   }
 
   Simulation sim(world);

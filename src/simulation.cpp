@@ -77,14 +77,10 @@ const std::vector<Contact>& Simulation::contacts() const { return impl_->contact
 void Simulation::step(const std::vector<Vec2>& u) {
   Impl& m = *impl_;
   m.forces.resize(m.bodies.size());
-  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
-    const Vec2 f = m.world.robots[i].mass * u[i];
-    const auto fx = static_cast<float>(f.x()), fy = static_cast<float>(f.y());
-    if (!std::isfinite(fx) || !std::isfinite(fy))
-      throw SimulationError("force on robot '" + m.world.robots[i].name + "' at step " +
-                            std::to_string(m.state.step) + " is not finite in single precision");
-    m.forces[i] = b2Vec2(fx, fy);
-  }
+  for (std::size_t i = 0; i < m.bodies.size(); ++i)
+    m.forces[i] = detail::to_b2(m.world.robots[i].mass * u[i], [&] {
+      return "force on robot '" + m.world.robots[i].name + "' at step " + std::to_string(m.state.step);
+    });
   for (std::size_t i = 0; i < m.bodies.size(); ++i) m.bodies[i]->ApplyForceToCenter(m.forces[i], false);
   // b2World::Step updates contacts on the current positions before it integrates.
   m.listener.step = m.state.step;

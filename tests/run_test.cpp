@@ -280,3 +280,14 @@ TEST(Run, CancelledRunWritesNothing) {
   EXPECT_EQ(seen, 50);
   EXPECT_FALSE(fs::exists(tmp / "o"));
 }
+
+TEST(Run, ClearanceFieldIsEmptyWhereThereIsNoPair) {
+  TempDir tmp;
+  run_into(shipped("open_field"), tmp / "o");  // four robots, no obstacles
+  const auto gaps = lines(read(tmp / "o" / "clearances.csv"));
+  ASSERT_GT(gaps.size(), 2u);
+  for (std::size_t k = 1; k < gaps.size(); ++k) {
+    ASSERT_EQ(gaps[k].back(), ',') << gaps[k];
+    ASSERT_NE(gaps[k][gaps[k].size() - 2], ',') << "robot-robot gap present: " << gaps[k];
+  }
+}
