@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <random>
@@ -57,6 +58,21 @@ class PlacedHash {
         if (it == cells_.end()) continue;
         for (const Item& item : it->second) f(item.id, item.p, item.r);
       }
+  }
+  // The lowest id among bodies that overlap or touch the disc (p, r), with its surface gap;
+  // only bodies within one cell are seen, so the cell must be at least r + the largest radius.
+  struct Overlap {
+    std::size_t id = SIZE_MAX;
+    double gap = 0;
+    explicit operator bool() const { return id != SIZE_MAX; }
+  };
+  Overlap first_overlap(const Vec2& p, double r) const {
+    Overlap o;
+    near(p, [&](std::size_t id, const Vec2& q, double rq) {
+      const double s = (p - q).norm() - r - rq;
+      if (s <= 0 && id < o.id) o = Overlap{id, s};
+    });
+    return o;
   }
 
  private:
@@ -361,18 +377,9 @@ class Compiler {
     PlacedHash robots(2 * rmax);
     for (std::size_t i = 0; i < w.robots.size(); ++i) {
       const Robot& a = w.robots[i];
-      std::size_t hit = SIZE_MAX;
-      double gap = 0;
-      robots.near(a.position, [&](std::size_t j, const Vec2& q, double rq) {
-        const double s = (a.position - q).norm() - a.radius - rq;
-        if (s <= 0 && j < hit) {
-          hit = j;
-          gap = s;
-        }
-      });
-      if (hit != SIZE_MAX)
+      if (const auto hit = robots.first_overlap(a.position, a.radius))
         fail(f_, robot_at_[i], "robot '" + a.name + "' at " + pt(a.position) + " overlaps robot '" +
-                                   w.robots[hit].name + "' at the start (surface gap " + num(gap) + " m)");
+                                   w.robots[hit.id].name + "' at the start (surface gap " + num(hit.gap) + " m)");
       robots.add(i, a.position, a.radius);
     }
     PlacedHash obstacles(rmax + std::max(w.max_obstacle_radius(), 1e-9));
@@ -380,19 +387,9 @@ class Compiler {
       obstacles.add(k, w.obstacles[k].position, w.obstacles[k].radius);
     for (std::size_t i = 0; i < w.robots.size(); ++i) {
       const Robot& a = w.robots[i];
-      // A hash cell is rmax + Rmax wide: bodies further than that cannot touch.
-      std::size_t hit = SIZE_MAX;
-      double gap = 0;
-      obstacles.near(a.position, [&](std::size_t k, const Vec2& q, double rq) {
-        const double s = (a.position - q).norm() - a.radius - rq;
-        if (s <= 0 && k < hit) {
-          hit = k;
-          gap = s;
-        }
-      });
-      if (hit != SIZE_MAX)
+      if (const auto hit = obstacles.first_overlap(a.position, a.radius))
         fail(f_, robot_at_[i], "robot '" + a.name + "' at " + pt(a.position) + " overlaps obstacle '" +
-                                   w.obstacles[hit].name + "' at the start (surface gap " + num(gap) + " m)");
+                                   w.obstacles[hit.id].name + "' at the start (surface gap " + num(hit.gap) + " m)");
     }
     const Robot& leader = w.robots[w.leader];
     for (const Obstacle& o : w.obstacles)
