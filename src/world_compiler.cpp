@@ -59,20 +59,21 @@ class PlacedHash {
         for (const Item& item : it->second) f(item.id, item.p, item.r);
       }
   }
-  // The lowest id among bodies that overlap or touch the disc (p, r), with its surface gap;
-  // only bodies within one cell are seen, so the cell must be at least r + the largest radius.
-  struct Overlap {
+  // The lowest id among bodies that touch the disc (p, r) or come closer to it than
+  // min_gap, with its surface gap. Only bodies within one cell are seen, so the cell
+  // must be at least r + min_gap + the largest radius.
+  struct Hit {
     std::size_t id = SIZE_MAX;
     double gap = 0;
     explicit operator bool() const { return id != SIZE_MAX; }
   };
-  Overlap first_overlap(const Vec2& p, double r) const {
-    Overlap o;
+  Hit first_closer(const Vec2& p, double r, double min_gap = 0) const {
+    Hit h;
     near(p, [&](std::size_t id, const Vec2& q, double rq) {
       const double s = (p - q).norm() - r - rq;
-      if (s <= 0 && id < o.id) o = Overlap{id, s};
+      if ((s <= 0 || s < min_gap) && id < h.id) h = Hit{id, s};
     });
-    return o;
+    return h;
   }
 
  private:
@@ -333,11 +334,7 @@ class Compiler {
           const double x = rng_->uniform(lo.x() + r, hi.x() - r);
           const double y = rng_->uniform(lo.y() + r, hi.y() - r);
           p = Vec2(x, y);
-          ok = true;
-          hash.near(p, [&](std::size_t, const Vec2& q, double rq) {
-            const double gap = (p - q).norm() - r - rq;
-            if (gap <= 0 || gap < sep) ok = false;
-          });
+          ok = !hash.first_closer(p, r, sep);
         }
         if (!ok)
           fail(f_, g.at, "could not place " + std::string(kind) + " " + std::to_string(k + 1) + " of " +
@@ -377,7 +374,7 @@ class Compiler {
     PlacedHash robots(2 * rmax);
     for (std::size_t i = 0; i < w.robots.size(); ++i) {
       const Robot& a = w.robots[i];
-      if (const auto hit = robots.first_overlap(a.position, a.radius))
+      if (const auto hit = robots.first_closer(a.position, a.radius))
         fail(f_, robot_at_[i], "robot '" + a.name + "' at " + pt(a.position) + " overlaps robot '" +
                                    w.robots[hit.id].name + "' at the start (surface gap " + num(hit.gap) + " m)");
       robots.add(i, a.position, a.radius);
@@ -387,7 +384,7 @@ class Compiler {
       obstacles.add(k, w.obstacles[k].position, w.obstacles[k].radius);
     for (std::size_t i = 0; i < w.robots.size(); ++i) {
       const Robot& a = w.robots[i];
-      if (const auto hit = obstacles.first_overlap(a.position, a.radius))
+      if (const auto hit = obstacles.first_closer(a.position, a.radius))
         fail(f_, robot_at_[i], "robot '" + a.name + "' at " + pt(a.position) + " overlaps obstacle '" +
                                    w.obstacles[hit.id].name + "' at the start (surface gap " + num(hit.gap) + " m)");
     }
