@@ -15,6 +15,8 @@ namespace formation::detail {
 // Fixture user data: robots are 1..N, obstacles are -1..-M.
 inline std::intptr_t tag_robot(std::size_t i) { return static_cast<std::intptr_t>(i) + 1; }
 inline std::intptr_t tag_obstacle(std::size_t k) { return -static_cast<std::intptr_t>(k) - 1; }
+inline std::size_t robot_of_tag(std::intptr_t t) { return static_cast<std::size_t>(t - 1); }        // t > 0
+inline std::size_t obstacle_of_tag(std::intptr_t t) { return static_cast<std::size_t>(-t - 1); }   // t < 0
 
 // Throws SimulationError saying "WHAT is not finite in single precision".
 [[noreturn]] void not_finite(const std::string& what);

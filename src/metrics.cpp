@@ -68,9 +68,8 @@ void evaluate_expectations(const World& w, const std::vector<Contact>& contacts,
     const std::int64_t n = s.contacts_robot_robot + s.contacts_robot_obstacle;
     if (*w.expect.collision_free && n > 0) {
       const Contact& c = contacts.front();
-      const std::string other = c.kind == ContactKind::RobotRobot ? w.robots[c.b].name : w.obstacles[c.b].name;
       s.expect_failures.push_back("expected collision_free, but " + std::to_string(n) +
-                                  " contact(s) began; the first: '" + w.robots[c.a].name + "' and '" + other +
+                                  " contact(s) began; the first: '" + w.robots[c.a].name + "' and '" + name_of_b(w, c) +
                                   "' at t=" + fmt(static_cast<double>(c.step) * w.time.dt) + " s");
     } else if (!*w.expect.collision_free && n == 0) {
       s.expect_failures.push_back("expected a collision (collision_free: false), but no contact began");

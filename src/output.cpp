@@ -115,9 +115,8 @@ std::string contacts_csv(const World& w, const std::vector<Contact>& contacts) {
   for (const Contact& c : contacts) {
     out += std::to_string(c.step) + ",";
     append_number(out, static_cast<double>(c.step) * w.time.dt);
-    out += "," + csv_field(w.robots[c.a].name) + ",";
-    if (c.kind == ContactKind::RobotRobot) out += csv_field(w.robots[c.b].name) + ",robot-robot\n";
-    else out += csv_field(w.obstacles[c.b].name) + ",robot-obstacle\n";
+    out += "," + csv_field(w.robots[c.a].name) + "," + csv_field(name_of_b(w, c));
+    out += c.kind == ContactKind::RobotRobot ? ",robot-robot\n" : ",robot-obstacle\n";
   }
   return out;
 }

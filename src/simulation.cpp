@@ -17,6 +17,10 @@ State State::initial(const World& world) {
   return s;
 }
 
+const std::string& name_of_b(const World& world, const Contact& c) {
+  return c.kind == ContactKind::RobotRobot ? world.robots[c.b].name : world.obstacles[c.b].name;
+}
+
 namespace {
 
 class Listener : public b2ContactListener {
@@ -29,12 +33,12 @@ class Listener : public b2ContactListener {
     const auto a = static_cast<std::intptr_t>(c->GetFixtureA()->GetUserData().pointer);
     const auto b = static_cast<std::intptr_t>(c->GetFixtureB()->GetUserData().pointer);
     if (a > 0 && b > 0) {
-      const auto i = static_cast<std::size_t>(a - 1), j = static_cast<std::size_t>(b - 1);
+      const std::size_t i = detail::robot_of_tag(a), j = detail::robot_of_tag(b);
       out->push_back(Contact{step, ContactKind::RobotRobot, std::min(i, j), std::max(i, j)});
     } else if (a > 0 || b > 0) {
       const std::intptr_t robot = a > 0 ? a : b, obstacle = a > 0 ? b : a;
-      out->push_back(Contact{step, ContactKind::RobotObstacle, static_cast<std::size_t>(robot - 1),
-                             static_cast<std::size_t>(-obstacle - 1)});
+      out->push_back(Contact{step, ContactKind::RobotObstacle, detail::robot_of_tag(robot),
+                             detail::obstacle_of_tag(obstacle)});
     }
   }
 };

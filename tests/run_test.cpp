@@ -255,6 +255,25 @@ TEST(Run, ExpectationsPassAndFail) {
   EXPECT_THAT(late.expect_failures.at(0), HasSubstr("by t=1 s"));
 }
 
+TEST(Run, ContactsNameBothBodiesOfEachKind) {
+  // Repulsion off: the leader 'a' runs into 'wall', then 'a' and 'b' are pulled together.
+  const formation::World w = formation::load_world_string(
+      "goal: {position: [20, 0]}\ntime: {dt: 0.01, duration: 20}\n"
+      "controller: {alpha: 0.5, goal_gain: 0.5, beta: 0, damping: 0.5}\n"
+      "robots:\n  - {name: a, position: [0, 0], leader: true}\n  - {name: b, position: [0, 4]}\n"
+      "obstacles:\n  - {name: wall, position: [10, 0.5], radius: 2}\n"
+      "expect: {collision_free: true}\n");
+  TempDir tmp;
+  const formation::Summary s = run_into(w, tmp / "o");
+  EXPECT_GT(s.contacts_robot_robot, 0);
+  EXPECT_GT(s.contacts_robot_obstacle, 0);
+  const std::string csv = read(tmp / "o" / "contacts.csv");
+  EXPECT_THAT(csv, HasSubstr(",a,b,robot-robot\n"));
+  EXPECT_THAT(csv, HasSubstr(",a,wall,robot-obstacle\n"));
+  ASSERT_FALSE(s.expect_passed);
+  EXPECT_THAT(s.expect_failures.at(0), HasSubstr("the first: 'a' and 'wall' at t=4.28 s"));
+}
+
 TEST(Run, StopAtGoalEndsAtTheFirstStateWithin) {
   const formation::World w = formation::load_world_string(
       "time: {dt: 0.01, duration: 100, stop_at_goal: true}\ngoal: {position: [5, 0], tolerance: 0.5}\n"

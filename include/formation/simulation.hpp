@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace formation {
@@ -32,6 +33,9 @@ struct Contact {
   std::size_t a;      ///< robot index (the smaller one for robot-robot)
   std::size_t b;      ///< robot index, or obstacle index for RobotObstacle
 };
+
+/// The name of a contact's second body: robot b's, or obstacle b's for RobotObstacle.
+const std::string& name_of_b(const World& world, const Contact& c);
 
 /// Owns the Box2D world built from a World. The World must outlive it.
 class Simulation {
