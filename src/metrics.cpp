@@ -18,10 +18,9 @@ bool Metrics::leader_at_goal(const State& s) const {
 }
 
 void Metrics::observe(const State& s, const Clearances& c) {
-  if (!first_)
+  if (!previous_.empty())  // the first state has no segment behind it
     for (std::size_t i = 0; i < path_.size(); ++i) path_[i] += (s.position[i] - previous_[i]).norm();
   previous_ = s.position;
-  first_ = false;
   min_rr_ = std::min(min_rr_, c.robot_robot);
   min_ro_ = std::min(min_ro_, c.robot_obstacle);
   if (!time_to_goal_ && leader_at_goal(s)) time_to_goal_ = s.time;

@@ -24,7 +24,6 @@ class Metrics {
   const World& w_;
   std::vector<Vec2> previous_;
   std::vector<double> path_;
-  bool first_ = true;
   double effort_ = 0;
   double min_rr_, min_ro_;
   std::optional<double> time_to_goal_;

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <unistd.h>
@@ -18,6 +19,18 @@ void append_number(std::string& out, double v) {
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   out.append(buf, r.ptr);
 }
+
+namespace {
+
+// The "step,t," that begins every row of the CSV files.
+void append_step_time(std::string& out, std::int64_t step, double t) {
+  out += std::to_string(step);
+  out += ',';
+  append_number(out, t);
+  out += ',';
+}
+
+}  // namespace
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
@@ -75,16 +88,15 @@ void OutputDir::commit() {
   committed_ = true;
 }
 
-TrajectoryWriter::TrajectoryWriter(std::FILE* f, const World& w) : f_(f), w_(w) {
+TrajectoryWriter::TrajectoryWriter(std::FILE* f, const World& w) : f_(f) {
   for (const Robot& r : w.robots) names_.push_back(csv_field(r.name));
   std::fputs("step,t,robot,x,y,vx,vy,ux,uy\n", f_);
 }
 
 void TrajectoryWriter::write(const State& s, const std::vector<Vec2>& u) {
   buf_.clear();
-  std::string prefix = std::to_string(s.step) + ",";
-  append_number(prefix, s.time);
-  prefix += ',';
+  std::string prefix;
+  append_step_time(prefix, s.step, s.time);
   for (std::size_t i = 0; i < names_.size(); ++i) {
     buf_ += prefix;
     buf_ += names_[i];
@@ -100,9 +112,8 @@ void TrajectoryWriter::write(const State& s, const std::vector<Vec2>& u) {
 ClearanceWriter::ClearanceWriter(std::FILE* f) : f_(f) { std::fputs("step,t,robot_robot,robot_obstacle\n", f_); }
 
 void ClearanceWriter::write(const State& s, const Clearances& c) {
-  buf_ = std::to_string(s.step) + ",";
-  append_number(buf_, s.time);
-  buf_ += ',';
+  buf_.clear();
+  append_step_time(buf_, s.step, s.time);
   if (std::isfinite(c.robot_robot)) append_number(buf_, c.robot_robot);
   buf_ += ',';
   if (std::isfinite(c.robot_obstacle)) append_number(buf_, c.robot_obstacle);
@@ -113,9 +124,8 @@ void ClearanceWriter::write(const State& s, const Clearances& c) {
 std::string contacts_csv(const World& w, const std::vector<Contact>& contacts) {
   std::string out = "step,t,a,b,kind\n";
   for (const Contact& c : contacts) {
-    out += std::to_string(c.step) + ",";
-    append_number(out, static_cast<double>(c.step) * w.time.dt);
-    out += "," + csv_field(w.robots[c.a].name) + "," + csv_field(name_of_b(w, c));
+    append_step_time(out, c.step, static_cast<double>(c.step) * w.time.dt);
+    out += csv_field(w.robots[c.a].name) + "," + csv_field(name_of_b(w, c));
     out += c.kind == ContactKind::RobotRobot ? ",robot-robot\n" : ",robot-obstacle\n";
   }
   return out;

@@ -47,7 +47,6 @@ class TrajectoryWriter {
 
  private:
   std::FILE* f_;
-  const World& w_;
   std::vector<std::string> names_;
   std::string buf_;
 };
