@@ -79,6 +79,9 @@ struct Arena {
 struct Expect {
   std::optional<bool> collision_free;       ///< true: no contact may begin; false: one must
   std::optional<double> reach_goal_within;  ///< leader within tolerance by this time, s
+
+  /// Whether the world states any expectation at all.
+  bool any() const { return collision_free.has_value() || reach_goal_within.has_value(); }
 };
 
 /// An immutable world, compiled from a validated world file.

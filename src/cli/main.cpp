@@ -84,7 +84,7 @@ void print_summary(const formation::World& w, const formation::Summary& s, const
   if (s.max_follower_distance)
     std::cout << "  formation   followers within " << fmt(*s.max_follower_distance, 3) << " m of the leader at the end\n";
   std::cout << "  expect      ";
-  if (!w.expect.collision_free && !w.expect.reach_goal_within) std::cout << "none given\n";
+  if (!w.expect.any()) std::cout << "none given\n";
   else if (s.expect_passed) std::cout << "PASS\n";
   else {
     std::cout << "FAIL\n";
@@ -147,7 +147,7 @@ void setup_check(CLI::App& app, int& code) {
         formation::RunOptions opt;
         opt.cancelled = [] { return g_stop != 0; };
         const formation::Summary s = formation::run_world(w, opt);
-        if (!w.expect.collision_free && !w.expect.reach_goal_within) {
+        if (!w.expect.any()) {
           std::cout << "PASS " << path << " (no expectations; ran " << s.steps << " steps)\n";
         } else if (s.expect_passed) {
           std::cout << "PASS " << path << " (" << s.steps << " steps";
