@@ -2,7 +2,6 @@
 
 #include <formation/simulation.hpp>
 
-
 namespace formation::detail {
 
 void not_finite(const std::string& what) { throw SimulationError(what + " is not finite in single precision"); }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace formation {
 namespace {
@@ -144,10 +145,6 @@ Vec2 position_sum(const State& s) {
   for (const Vec2& p : s.position) sum += p;
   return sum;
 }
-
-}  // namespace
-
-namespace {
 
 double min_robot_gap(const World& world, const State& state) {
   double m = std::numeric_limits<double>::infinity();

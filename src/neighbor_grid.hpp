@@ -148,7 +148,7 @@ class ObstacleGrid {
     for (const auto& l : lists) ids_.insert(ids_.end(), l.begin(), l.end());
   }
 
-  // Obstacles whose influence disc may contain p, as [begin, end) into ids().
+  // Calls f(k) for every obstacle whose influence disc may contain p.
   template <class F>
   void for_each_near(const Vec2& p, F&& f) const {
     if (empty_ || p.x() < ox_ || p.y() < oy_ || p.x() > hx_ || p.y() > hy_) return;

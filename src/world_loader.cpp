@@ -33,10 +33,9 @@ void fail(const std::string& file, Loc at, const std::string& message) {
 
 namespace {
 
-Loc loc(const YAML::Node& n) {
-  const YAML::Mark m = n.Mark();
-  return Loc{std::max(m.line, 0), std::max(m.column, 0)};
-}
+// yaml-cpp marks -1 where it knows no position.
+Loc loc(const YAML::Mark& m) { return Loc{std::max(m.line, 0), std::max(m.column, 0)}; }
+Loc loc(const YAML::Node& n) { return loc(n.Mark()); }
 
 std::string kind_of(const YAML::Node& n) {
   switch (n.Type()) {
@@ -325,7 +324,7 @@ WorldSpec parse_world(const std::string& text, const std::string& file) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    fail(file, Loc{std::max(e.mark.line, 0), std::max(e.mark.column, 0)}, "not valid YAML: " + e.msg);
+    fail(file, loc(e.mark), "not valid YAML: " + e.msg);
   }
   if (!root || root.IsNull()) fail(file, Loc{}, "the world file is empty; it needs at least 'goal' and 'robots'");
   if (!root.IsMap())
@@ -334,7 +333,7 @@ WorldSpec parse_world(const std::string& text, const std::string& file) {
   try {
     Parser(file).parse(root, spec);
   } catch (const YAML::Exception& e) {
-    fail(file, Loc{std::max(e.mark.line, 0), std::max(e.mark.column, 0)}, e.msg);
+    fail(file, loc(e.mark), e.msg);
   }
   return spec;
 }

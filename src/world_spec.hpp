@@ -84,7 +84,7 @@ struct WorldSpec {
 // Raises LoadError at `at` in `file`.
 [[noreturn]] void fail(const std::string& file, Loc at, const std::string& message);
 
-// Validation and generation: spec -> World (generators.cpp).
+// Validation and generation: spec -> World (world_compiler.cpp).
 World compile(const WorldSpec& spec);
 
 }  // namespace formation::detail
