@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(FORMATION_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FORMATION_BUILD_RENDERER "Build the OSMesa renderer: frames, figures, videos" ON)
 option(FORMATION_BUILD_BENCHMARKS "Build the Google Benchmark target (run on purpose, never by ctest)" OFF)
 
 # Every dependency is a Debian 12 package found through its CMake config.
@@ -44,9 +45,18 @@ target_compile_definitions(formation_core PUBLIC FORMATION_VERSION="${PROJECT_VE
 # Same arithmetic in every build type, so golden hashes hold for Debug and Release alike.
 target_compile_options(formation_core PRIVATE -Wall -Wextra -ffp-contract=off)
 
+# Separate and optional: reads worlds and states, never steps them.
+if(FORMATION_BUILD_RENDERER)
+  add_subdirectory(render)
+endif()
+
 add_executable(formation src/cli/main.cpp)
 target_link_libraries(formation PRIVATE formation_core CLI11::CLI11)
 target_compile_options(formation PRIVATE -Wall -Wextra)
+if(FORMATION_BUILD_RENDERER)
+  target_link_libraries(formation PRIVATE formation_render)
+  target_compile_definitions(formation PRIVATE FORMATION_HAVE_RENDERER=1)
+endif()
 
 if(FORMATION_BUILD_TESTS)
   enable_testing()

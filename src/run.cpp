@@ -67,6 +67,7 @@ Summary run_world(const World& world, const RunOptions& options) {
       trajectory->write(s, u);
       clearance_rows->write(s, clearances);
     }
+    if (options.observe) options.observe(s, done);
     if (done) break;
     metrics.applied(u);
     sim.step(u);

@@ -3,6 +3,7 @@
 /// Running a world headless: the control loop, the recorders, the output files.
 
 #include <formation/simulation.hpp>
+#include <formation/state.hpp>
 #include <formation/world.hpp>
 
 #include <cstdint>
@@ -48,6 +49,10 @@ struct RunOptions {
   std::function<void(std::int64_t, std::int64_t)> progress;
   /// Checked after every step; once it returns true the run stops with RunCancelled.
   std::function<bool()> cancelled;
+  /// Called with every state of the run in order, from step 0 to the last (`last`
+  /// true), before the next step is taken. For renderers and custom recorders; an
+  /// exception thrown here ends the run, and nothing is written.
+  std::function<void(const State& state, bool last)> observe;
 };
 
 /// The run was stopped through RunOptions::cancelled; nothing is written.

@@ -1,12 +1,18 @@
-// The `formation` command: run, check and validate world files.
+// The `formation` command: run, check, validate and draw world files.
 #include <formation/run.hpp>
 #include <formation/version.hpp>
 #include <formation/world_loader.hpp>
 
 #include <CLI/CLI.hpp>
 
+#ifdef FORMATION_HAVE_RENDERER
+#include <formation/render/frame_sequence.hpp>
+#include <formation/render/record.hpp>
+#endif
+
 #include <chrono>
 #include <csignal>
+#include <fstream>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -15,7 +21,7 @@
 namespace {
 
 // Documented exit codes (130 as shells report Ctrl-C).
-enum Exit : int { kOk = 0, kExpectFailed = 1, kBadInput = 2, kInternal = 3, kInterrupted = 130 };
+enum Exit : int { kOk = 0, kExpectFailed = 1, kBadInput = 2, kInternal = 3, kNoRenderer = 4, kInterrupted = 130 };
 
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int) { g_stop = 1; }
@@ -26,6 +32,8 @@ const char* kExitCodes =
     "  1  an expectation failed\n"
     "  2  bad input or usage: the world file, an option, or the --out folder\n"
     "  3  internal failure, such as a non-finite value in the state (nothing is written)\n"
+    "  4  the renderer cannot work here: no OpenGL context (OSMesa), an unusable GALLIUM_DRIVER,\n"
+    "     no font, or --video without ffmpeg\n"
     "  130  interrupted (Ctrl-C or SIGTERM); a run's partial outputs are removed\n";
 
 std::string fmt(double v, int precision = 4) {
@@ -98,7 +106,66 @@ struct RunArgs {
   std::string out;
   bool force = false;
   bool quiet = false;
+  // Drawing (with the renderer built in).
+  std::string frames, video, heatmap;
+  std::int64_t every = 0;
+  double fps = 30;
+  std::string size = "1280x720";
+  bool names = false, no_trails = false, no_links = false, no_legend = false;
+  bool drawing() const { return !frames.empty() || !video.empty(); }
 };
+
+#ifdef FORMATION_HAVE_RENDERER
+// "WxH" within the renderer's limits.
+struct SizeValidator : CLI::Validator {
+  SizeValidator() : CLI::Validator("WxH") {
+    func_ = [](std::string& text) -> std::string {
+      int w = 0, h = 0;
+      char x = 0, extra = 0;
+      if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x')
+        return "size '" + text + "' is not WIDTHxHEIGHT in pixels, such as 1280x720";
+      if (w < formation::render::kMinSide || h < formation::render::kMinSide || w > formation::render::kMaxSide ||
+          h > formation::render::kMaxSide)
+        return "size " + text + " is out of range: each side must be " + std::to_string(formation::render::kMinSide) +
+               " to " + std::to_string(formation::render::kMaxSide) + " px";
+      return "";
+    };
+  }
+};
+
+void parse_size(const std::string& text, int& w, int& h) {
+  char x = 0;
+  std::sscanf(text.c_str(), "%d%c%d", &w, &x, &h);
+}
+
+// The options that say what a picture shows, shared by run and figure.
+void add_picture_options(CLI::App* cmd, RunArgs& a) {
+  cmd->add_flag("--names", a.names, "Write each robot's name beside it");
+  cmd->add_option("--heatmap", a.heatmap,
+                  "Colour the background with the potential U this robot (by name) would feel at each point, "
+                  "with contour lines");
+  cmd->add_flag("--no-trails", a.no_trails, "Leave out the paths behind the robots");
+  cmd->add_flag("--no-links", a.no_links, "Leave out the leader-follower lines");
+  cmd->add_flag("--no-legend", a.no_legend, "Leave out the legend");
+}
+
+formation::render::RenderOptions picture_options(const formation::World& w, const RunArgs& a) {
+  formation::render::RenderOptions o;
+  parse_size(a.size, o.width, o.height);
+  o.names = a.names;
+  o.trails = !a.no_trails;
+  o.links = !a.no_links;
+  o.legend = !a.no_legend;
+  if (!a.heatmap.empty()) {
+    for (std::size_t i = 0; i < w.robots.size(); ++i)
+      if (w.robots[i].name == a.heatmap) o.heatmap_robot = i;
+    if (!o.heatmap_robot)
+      throw CLI::ValidationError("--heatmap", "no robot named '" + a.heatmap + "' in " + w.source + " (the leader is '" +
+                                                  w.robots[w.leader].name + "')");
+  }
+  return o;
+}
+#endif
 
 void setup_run(CLI::App& app, int& code) {
   auto args = std::make_shared<RunArgs>();
@@ -110,12 +177,30 @@ void setup_run(CLI::App& app, int& code) {
       "  trajectory.csv  step,t,robot,x,y,vx,vy,ux,uy every record.every steps and the last state\n"
       "  clearances.csv  step,t,robot_robot,robot_obstacle: smallest surface gaps, same states\n"
       "  contacts.csv    step,t,a,b,kind for every contact that began\n"
-      "Files appear only when the run completes. Example:\n"
-      "  formation run worlds/paper.yaml --out out/paper\n");
+#ifdef FORMATION_HAVE_RENDERER
+      "With --frames DIR it draws states 0, K, 2K, ... and the last (K = --frame-every) into\n"
+      "DIR/frame_000000.png, frame_000001.png, ...; with --video FILE.mp4 into an H.264 video (ffmpeg).\n"
+#endif
+      "Files appear only when the run completes. Examples:\n"
+      "  formation run worlds/paper.yaml --out out/paper\n"
+#ifdef FORMATION_HAVE_RENDERER
+      "  formation run worlds/paper.yaml --frames out/frames --frame-every 50 --video out/paper.mp4\n"
+      "  formation run worlds/paper.yaml --frames out/heat --frame-every 100 --heatmap leader --size 960x600\n"
+#endif
+  );
   cmd->add_option("world", args->world, "World file (YAML); see README for its keys")->required();
   cmd->add_option("-o,--out", args->out, "Folder for the output files (created if missing)");
-  cmd->add_flag("-f,--force", args->force, "Write into a non-empty --out folder");
+  cmd->add_flag("-f,--force", args->force, "Write into a non-empty --out or --frames folder, replace a --video file");
   cmd->add_flag("-q,--quiet", args->quiet, "No summary and no progress bar (failed expectations still go to stderr)");
+#ifdef FORMATION_HAVE_RENDERER
+  cmd->add_option("--frames", args->frames, "Folder for PNG frames (created if missing)");
+  cmd->add_option("--frame-every", args->every, "Draw every K-th state (default: the world's record.every)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
+  cmd->add_option("--video", args->video, "Also encode the frames as an H.264 video (needs ffmpeg)");
+  cmd->add_option("--fps", args->fps, "Video frame rate, frames/s")->capture_default_str()->check(CLI::Range(0.1, 1000.0));
+  cmd->add_option("--size", args->size, "Frame size in pixels")->capture_default_str()->check(SizeValidator());
+  add_picture_options(cmd, *args);
+#endif
   cmd->callback([args, &code] {
     const formation::World w = formation::load_world_file(args->world);
     Progress progress(!args->quiet);
@@ -124,14 +209,84 @@ void setup_run(CLI::App& app, int& code) {
     opt.force = args->force;
     opt.progress = [&progress](std::int64_t d, std::int64_t t) { progress(d, t); };
     opt.cancelled = [] { return g_stop != 0; };
-    const formation::Summary s = formation::run_world(w, opt);
+    formation::Summary s;
+    std::int64_t frames = -1;
+#ifdef FORMATION_HAVE_RENDERER
+    if (args->drawing()) {
+      formation::render::FrameOutput fo;
+      fo.frames_dir = args->frames;
+      fo.video_path = args->video;
+      fo.every = args->every;
+      fo.fps = args->fps;
+      fo.force = args->force;
+      fo.render = picture_options(w, *args);
+      const formation::render::Recording rec = formation::render::run_recorded(w, opt, fo);
+      s = rec.summary;
+      frames = rec.frames;
+    } else {
+      s = formation::run_world(w, opt);
+    }
+#else
+    s = formation::run_world(w, opt);
+#endif
     progress.clear();
-    if (!args->quiet) print_summary(w, s, args->out);
-    else
+    if (!args->quiet) {
+      print_summary(w, s, args->out);
+      if (frames >= 0 && !args->frames.empty())
+        std::cout << "  frames      " << frames << " in " << args->frames << "/frame_000000.png ...\n";
+      if (frames >= 0 && !args->video.empty()) std::cout << "  video       " << args->video << "\n";
+    } else {
       for (const auto& f : s.expect_failures) std::cerr << args->world << ": expectation failed: " << f << "\n";
+    }
     code = s.expect_passed ? kOk : kExpectFailed;
   });
 }
+
+#ifdef FORMATION_HAVE_RENDERER
+void setup_figure(CLI::App& app, int& code) {
+  auto args = std::make_shared<RunArgs>();
+  auto times = std::make_shared<std::vector<double>>();
+  auto output = std::make_shared<std::string>();
+  auto dpi = std::make_shared<double>(150);
+  args->size = "1280x800";
+  auto* cmd = app.add_subcommand("figure", "Run one world and draw one figure of it, for a paper");
+  cmd->footer(
+      "Draws every robot's trajectory and the formation at the times given by --at, fading from\n"
+      "early (faint) to late (solid), each labelled with its time. Without --at: 0, 1/4, 1/2 and 3/4\n"
+      "of the duration, and the last state. Examples:\n"
+      "  formation figure worlds/paper.yaml -o paper.png\n"
+      "  formation figure worlds/paper.yaml -o paper.png --at 0,40,60,95 --size 1600x1000 --dpi 300\n");
+  cmd->add_option("world", args->world, "World file (YAML)")->required();
+  cmd->add_option("-o,--output", *output, "PNG file to write")->required();
+  cmd->add_option("--at", *times, "Times to draw the formation at, s, comma-separated")->delimiter(',');
+  cmd->add_option("--size", args->size, "Figure size in pixels")->capture_default_str()->check(SizeValidator());
+  cmd->add_option("--dpi", *dpi, "Resolution stored in the PNG, for page layout (0: none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10000.0));
+  cmd->add_flag("-f,--force", args->force, "Replace an existing output file");
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress bar and no message");
+  add_picture_options(cmd, *args);
+  cmd->callback([args, times, output, dpi, &code] {
+    const formation::World w = formation::load_world_file(args->world);
+    if (!args->force && std::ifstream(*output).good())
+      throw formation::OutputError(*output + ": exists; pass --force to replace it");
+    Progress progress(!args->quiet);
+    formation::RunOptions opt;
+    opt.progress = [&progress](std::int64_t d, std::int64_t t) { progress(d, t); };
+    opt.cancelled = [] { return g_stop != 0; };
+    formation::Summary s;
+    const formation::render::Image image =
+        formation::render::run_figure(w, *times, picture_options(w, *args), opt, &s);
+    formation::render::PngOptions png;
+    png.compression = 9;  // a figure is written once; make it small
+    png.dpi = *dpi;
+    formation::render::write_png(*output, image, png);
+    progress.clear();
+    if (!args->quiet) std::cout << "wrote " << *output << " (" << image.width << "x" << image.height << ")\n";
+    code = kOk;
+  });
+}
+#endif
 
 void setup_check(CLI::App& app, int& code) {
   auto worlds = std::make_shared<std::vector<std::string>>();
@@ -199,11 +354,17 @@ void setup_validate(CLI::App& app, int& code) {
 
 int main(int argc, char** argv) {
   CLI::App app{"formation: leader-follower formation control with artificial potential fields, on Box2D.\n"
-               "Runs YAML world files headless, checks them for collisions, and records what happened."};
+               "Runs YAML world files headless, checks them for collisions, records what happened,\n"
+               "and draws it: PNG frames, videos and figures, off-screen."};
   app.footer(std::string("Examples:\n"
                          "  formation run worlds/paper.yaml --out out/paper\n"
                          "  formation check worlds/*.yaml\n"
-                         "  formation validate my_world.yaml\n\n") +
+                         "  formation validate my_world.yaml\n"
+#ifdef FORMATION_HAVE_RENDERER
+                         "  formation run worlds/paper.yaml --frames out/frames --frame-every 50\n"
+                         "  formation figure worlds/paper.yaml -o paper.png --at 0,40,60,95\n"
+#endif
+                         "\n") +
              kExitCodes + "\nErrors in world files are reported as FILE:LINE:COL: error: MESSAGE.");
   app.set_version_flag("-V,--version", std::string("formation ") + formation::version() + " (" +
                                            formation::dependency_versions() + ")");
@@ -214,11 +375,14 @@ int main(int argc, char** argv) {
   setup_run(app, code);
   setup_check(app, code);
   setup_validate(app, code);
+#ifdef FORMATION_HAVE_RENDERER
+  setup_figure(app, code);
+#endif
   bool known = argc < 2 || argv[1][0] == '-';
   for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
     known = known || sub->get_name() == argv[1];
   if (!known) {
-    std::cerr << "formation: error: unknown command '" << argv[1] << "' (known: run, check, validate; see --help)\n";
+    std::cerr << "formation: error: unknown command '" << argv[1] << "' (known: run, check, validate, figure; see --help)\n";
     return kBadInput;
   }
   try {
@@ -238,6 +402,14 @@ int main(int argc, char** argv) {
   } catch (const formation::OutputError& e) {
     std::cerr << "formation: error: " << e.what() << "\n";
     return kBadInput;
+#ifdef FORMATION_HAVE_RENDERER
+  } catch (const formation::render::RenderOptionError& e) {
+    std::cerr << "formation: error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const formation::render::RenderError& e) {
+    std::cerr << "formation: renderer error: " << e.what() << " (no output written)\n";
+    return kNoRenderer;
+#endif
   } catch (const formation::SimulationError& e) {
     std::cerr << "formation: internal error: " << e.what() << " (no output written)\n";
     return kInternal;

@@ -1,0 +1,66 @@
+#pragma once
+/// @file renderer.hpp
+/// Off-screen frames of a world and its states (OSMesa, OpenGL 4.5 core, llvmpipe).
+/// The renderer reads a World and States only; it never steps a simulation.
+#include <formation/render/image.hpp>
+#include <formation/state.hpp>
+#include <formation/world.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace formation::render {
+
+/// Smallest and largest side of a picture, px.
+constexpr int kMinSide = 16;
+constexpr int kMaxSide = 8192;
+
+/// What a picture shows, and its size.
+struct RenderOptions {
+  int width = 1280;   ///< px, 16..8192
+  int height = 720;   ///< px, 16..8192
+  bool names = false;   ///< robot names beside the robots
+  bool trails = true;   ///< each robot's path so far
+  bool links = true;    ///< thin lines from the leader to each follower
+  bool legend = true;   ///< what each mark means, right of the plot (or inside it when narrow)
+  /// Background heat map of the potential U that this robot (an index into
+  /// World::robots) would feel at each point, with contour lines; none if empty.
+  std::optional<std::size_t> heatmap_robot;
+  /// Font file for all text; DejaVu Sans by default.
+  std::string font;
+};
+
+/// Draws frames of one world. Holds an OpenGL context current on the thread that
+/// made it; use a Renderer from that thread only. `world` must outlive it.
+class Renderer {
+ public:
+  /// Throws RenderOptionError (size out of range, a heat-map robot that does not
+  /// exist) or RenderError (unusable GALLIUM_DRIVER, no GL context, no font).
+  Renderer(const World& world, const RenderOptions& options = {});
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Adds a state to the trails; call it with every state, in order, for smooth
+  /// trails (points closer than a pixel to the last one are skipped).
+  void trace(const State& state);
+  /// One frame: the trails traced so far and the formation in `state`, with its time.
+  Image frame(const State& state);
+  /// A figure: the trails traced so far, and the formation in each snapshot, fading
+  /// from the earliest (faint) to the latest (solid), each labelled with its time.
+  /// The heat map, if any, is that of the last snapshot.
+  Image figure(const std::vector<State>& snapshots);
+
+  /// World point (m) to pixel (column from the left, row from the top, px).
+  Vec2 to_pixel(const Vec2& world_point) const;
+  /// Name of the OpenGL renderer (such as "llvmpipe (LLVM 15.0.6, 256 bits)").
+  std::string gl_renderer() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace formation::render

@@ -1,0 +1,258 @@
+#include <formation/render/frame_sequence.hpp>
+
+#include <formation/run.hpp>
+
+#include "work_queue.hpp"
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+
+namespace formation::render {
+namespace {
+
+std::string frame_name(std::int64_t k) {
+  char b[32];
+  std::snprintf(b, sizeof b, "frame_%06lld.png", static_cast<long long>(k));
+  return b;
+}
+
+bool is_frame_name(const std::string& n) {
+  if (n.size() < 16 || n.rfind("frame_", 0) != 0 || n.compare(n.size() - 4, 4, ".png") != 0) return false;
+  for (std::size_t i = 6; i + 4 < n.size(); ++i)
+    if (n[i] < '0' || n[i] > '9') return false;
+  return true;
+}
+
+// The first ancestor of `p` (itself included) that does not exist yet, or "" if it does.
+fs::path first_missing(const fs::path& p) {
+  std::error_code ec;
+  fs::path missing;
+  for (fs::path q = fs::absolute(p, ec); !q.empty() && !fs::exists(q, ec); q = q.parent_path()) {
+    missing = q;
+    if (q == q.parent_path()) break;
+  }
+  return missing;
+}
+
+void write_file(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw OutputError("cannot write " + path + ": " + std::strerror(errno));
+  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  const int err = errno;
+  if (std::fclose(f) != 0 || !written) throw OutputError("cannot write " + path + ": " + std::strerror(err));
+}
+
+}  // namespace
+
+struct FrameSequence::Impl {
+  struct Job {
+    std::int64_t index;
+    Image image;
+  };
+  fs::path dir, staging, created;  // created: the first folder we made, removed again on failure
+  bool force;
+  PngOptions png;
+  std::int64_t pushed = 0;
+  bool committed = false;
+  detail::WorkQueue<Job> queue;
+
+  Impl(const std::string& d, bool f, const PngOptions& p, int threads)
+      : dir(d), force(f), png(p),
+        queue(std::max(1, threads), 2 * static_cast<std::size_t>(std::max(1, threads)),
+              [this](Job& job) { write_file((staging / frame_name(job.index)).string(), encode_png(job.image, png)); }) {
+    std::error_code ec;
+    if (fs::exists(dir, ec)) {
+      if (!fs::is_directory(dir, ec)) throw OutputError("--frames " + d + ": exists and is not a folder");
+      if (!force && !fs::is_empty(dir, ec))
+        throw OutputError("--frames " + d + ": folder exists and is not empty; pass --force to replace its frames");
+    }
+    const fs::path absolute = fs::absolute(dir, ec);
+    staging = absolute.parent_path() /
+              ("." + absolute.filename().string() + ".frames-partial-" + std::to_string(::getpid()));
+  }
+
+  // Made at the first frame, not before, so that an --out folder checked for emptiness
+  // after this sequence was set up does not see it.
+  void ensure_staging() {
+    if (!created.empty() || fs::exists(staging)) return;
+    std::error_code ec;
+    created = first_missing(staging);
+    fs::create_directories(staging, ec);
+    if (ec) throw OutputError("--frames " + dir.string() + ": cannot create " + staging.string() + ": " + ec.message());
+  }
+
+  ~Impl() {
+    queue.close();
+    if (committed) return;
+    std::error_code ec;
+    fs::remove_all(staging, ec);
+    // Folders made for the staging area go too, if nothing else was put in them.
+    for (fs::path p = staging.parent_path(); !created.empty() && p.string().size() >= created.string().size();
+         p = p.parent_path())
+      if (!fs::remove(p, ec)) break;
+  }
+
+  void raise_if_failed() {
+    if (auto e = queue.error()) throw OutputError(*e);
+  }
+
+  void commit() {
+    queue.close();
+    raise_if_failed();
+    std::error_code ec;
+    ensure_staging();
+    fs::create_directories(dir, ec);
+    if (ec) throw OutputError("--frames " + dir.string() + ": cannot create folder: " + ec.message());
+    if (force)
+      for (const fs::directory_entry& e : fs::directory_iterator(dir, ec))
+        if (is_frame_name(e.path().filename().string())) fs::remove(e.path(), ec);
+    for (std::int64_t k = 0; k < pushed; ++k) {
+      fs::rename(staging / frame_name(k), dir / frame_name(k), ec);
+      if (ec) throw OutputError("cannot move " + frame_name(k) + " into " + dir.string() + ": " + ec.message());
+    }
+    fs::remove(staging, ec);
+    committed = true;
+  }
+};
+
+FrameSequence::FrameSequence(const std::string& dir, bool force, const PngOptions& png, int threads)
+    : impl_(std::make_unique<Impl>(dir, force, png, threads)) {}
+FrameSequence::~FrameSequence() = default;
+
+void FrameSequence::push(Image frame) {
+  if (impl_->committed) throw OutputError("frame pushed after commit");
+  impl_->ensure_staging();
+  if (!impl_->queue.push({impl_->pushed, std::move(frame)})) impl_->raise_if_failed();
+  ++impl_->pushed;
+}
+std::int64_t FrameSequence::count() const { return impl_->pushed; }
+void FrameSequence::commit() { impl_->commit(); }
+
+// ---- video ----------------------------------------------------------------------------
+
+std::string find_ffmpeg() {
+  const char* path = std::getenv("PATH");
+  if (!path) return "";
+  std::string all = path;
+  for (std::size_t start = 0; start <= all.size();) {
+    const std::size_t end = std::min(all.find(':', start), all.size());
+    const std::string folder = all.substr(start, end - start);
+    const std::string candidate = (folder.empty() ? std::string(".") : folder) + "/ffmpeg";
+    if (::access(candidate.c_str(), X_OK) == 0 && fs::is_regular_file(candidate)) return candidate;
+    start = end + 1;
+  }
+  return "";
+}
+
+struct VideoWriter::Impl {
+  std::string path, temp;
+  bool committed = false;
+  pid_t pid = -1;
+  int pipe_fd = -1;
+  detail::WorkQueue<Image> queue;
+
+  Impl(const std::string& p, int width, int height, double fps, bool force)
+      : path(p), queue(1, 3, [this](Image& image) { write_all(image); }) {
+    const std::string ffmpeg = find_ffmpeg();
+    if (ffmpeg.empty())
+      throw RenderError("--video needs ffmpeg, which is not on PATH (Debian: apt-get install ffmpeg); "
+                        "--frames works without it");
+    std::error_code ec;
+    if (fs::exists(path, ec) && !force) throw OutputError("--video " + path + ": exists; pass --force to replace it");
+    const fs::path fp(path);
+    temp = (fp.parent_path() / ("." + fp.stem().string() + ".partial-" + std::to_string(::getpid()) +
+                                fp.extension().string())).string();
+    char size[64], rate[32];
+    std::snprintf(size, sizeof size, "%dx%d", width, height);
+    std::snprintf(rate, sizeof rate, "%g", fps);
+    std::vector<std::string> args = {ffmpeg, "-nostdin", "-hide_banner", "-loglevel", "error", "-y",
+                                     "-f", "rawvideo", "-pix_fmt", "rgba", "-s", size, "-framerate", rate,
+                                     "-i", "-", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                     "-c:v", "libx264", "-preset", "veryfast", "-crf", "18", "-pix_fmt", "yuv420p",
+                                     "-fflags", "+bitexact", "-flags:v", "+bitexact", "-map_metadata", "-1",
+                                     "-movflags", "+faststart", temp};
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    int fds[2];
+    if (::pipe(fds) != 0) throw RenderError(std::string("cannot start ffmpeg: ") + std::strerror(errno));
+    ::fcntl(fds[1], F_SETFD, FD_CLOEXEC);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
+    posix_spawn_file_actions_addclose(&actions, fds[0]);
+    const int rc = posix_spawn(&pid, ffmpeg.c_str(), &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    ::close(fds[0]);
+    if (rc != 0) {
+      ::close(fds[1]);
+      pid = -1;
+      throw RenderError("cannot start " + ffmpeg + ": " + std::strerror(rc));
+    }
+    pipe_fd = fds[1];
+    std::signal(SIGPIPE, SIG_IGN);  // a dying ffmpeg makes write() fail instead of killing us
+  }
+
+  void write_all(const Image& image) {
+    const std::uint8_t* p = image.rgba.data();
+    std::size_t left = image.rgba.size();
+    while (left > 0) {
+      const ssize_t n = ::write(pipe_fd, p, left);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) throw RenderError(std::string("ffmpeg stopped taking frames: ") + std::strerror(errno));
+      p += n;
+      left -= static_cast<std::size_t>(n);
+    }
+  }
+
+  // Closes the pipe and waits; true if ffmpeg exited 0.
+  bool finish_ffmpeg() {
+    if (pipe_fd >= 0) ::close(pipe_fd);
+    pipe_fd = -1;
+    if (pid < 0) return false;
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    pid = -1;
+    return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  }
+
+  ~Impl() {
+    if (committed) return;
+    if (pid > 0) ::kill(pid, SIGTERM);
+    queue.close();
+    finish_ffmpeg();
+    std::remove(temp.c_str());
+  }
+
+  void commit() {
+    queue.close();
+    if (auto e = queue.error()) throw RenderError(*e);
+    if (!finish_ffmpeg()) throw RenderError("ffmpeg failed to write " + path + " (its message is above)");
+    if (std::rename(temp.c_str(), path.c_str()) != 0)
+      throw OutputError("cannot move the video to " + path + ": " + std::strerror(errno));
+    committed = true;
+  }
+};
+
+VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps, bool force)
+    : impl_(std::make_unique<Impl>(path, width, height, fps, force)) {}
+VideoWriter::~VideoWriter() = default;
+
+void VideoWriter::push(Image frame) {
+  if (!impl_->queue.push(std::move(frame))) throw RenderError(*impl_->queue.error());
+}
+void VideoWriter::commit() { impl_->commit(); }
+
+}  // namespace formation::render

@@ -1,0 +1,48 @@
+#pragma once
+// Where things go in a picture: the plot rectangle, the world-to-pixel scale (equal
+// on both axes, as in the paper's figures), the ticks. Pure arithmetic, no GL.
+#include <formation/world.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace formation::render::detail {
+
+// Axis-aligned box, world metres or pixels.
+struct Box {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  double w() const { return x1 - x0; }
+  double h() const { return y1 - y0; }
+};
+
+// The part of the plane a picture of `world` shows: the arena (if any), every body,
+// the goal and its tolerance, and each obstacle's influence range, padded by 4%.
+Box world_extent(const World& world);
+
+// Tick positions: multiples of a 1-2-5 step in [lo, hi], about `count` of them.
+std::vector<double> ticks(double lo, double hi, int count, double* step = nullptr);
+// A tick value with as many decimals as the step needs ("-2.5", "10").
+std::string tick_label(double v, double step);
+
+struct Layout {
+  int width = 0, height = 0;  // px
+  int tick_px = 0, title_px = 0, small_px = 0;  // font sizes
+  Box world;          // m, shown
+  Box plot;           // px, GL convention: origin at the bottom left, y up
+  double scale = 0;   // px per m
+  bool legend_outside = true;
+  Box legend;         // px
+  std::vector<double> xticks, yticks;
+  double xstep = 0, ystep = 0;
+
+  double px_x(double x) const { return plot.x0 + (x - world.x0) * scale; }
+  double px_y(double y) const { return plot.y0 + (y - world.y0) * scale; }
+};
+
+// `text_width(text, px)` measures a string; legend_size is the legend's (w, h) at tick_px.
+Layout make_layout(const World& world, int width, int height,
+                   const std::function<double(const std::string&, int)>& text_width,
+                   double legend_w, double legend_h);
+
+}  // namespace formation::render::detail

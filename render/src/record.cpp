@@ -1,0 +1,73 @@
+#include <formation/render/frame_sequence.hpp>
+#include <formation/render/record.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+namespace formation::render {
+
+Recording run_recorded(const World& world, const RunOptions& run, const FrameOutput& out) {
+  const std::int64_t every = out.every > 0 ? out.every : world.record_every;
+  if (out.every < 0) throw RenderOptionError("--frame-every must be at least 1");
+  if (!(out.fps > 0) || !std::isfinite(out.fps)) throw RenderOptionError("--fps must be a positive number");
+  Renderer renderer(world, out.render);
+  std::unique_ptr<FrameSequence> sequence;
+  std::unique_ptr<VideoWriter> video;
+  if (!out.frames_dir.empty())
+    sequence = std::make_unique<FrameSequence>(out.frames_dir, out.force, out.png, out.encoder_threads);
+  if (!out.video_path.empty())
+    video = std::make_unique<VideoWriter>(out.video_path, out.render.width, out.render.height, out.fps, out.force);
+
+  Recording rec;
+  RunOptions options = run;
+  options.observe = [&](const State& s, bool last) {
+    if (run.observe) run.observe(s, last);
+    renderer.trace(s);
+    if (s.step % every != 0 && !last) return;
+    Image frame = renderer.frame(s);
+    ++rec.frames;
+    if (video && sequence) video->push(frame);
+    if (video && !sequence) video->push(std::move(frame));
+    if (sequence) sequence->push(std::move(frame));
+  };
+  rec.summary = run_world(world, options);
+  if (sequence) sequence->commit();
+  if (video) video->commit();
+  return rec;
+}
+
+std::vector<double> default_figure_times(const World& world) {
+  const double T = world.time.steps * world.time.dt;
+  return {0.0, T / 4, T / 2, 3 * T / 4};
+}
+
+Image run_figure(const World& world, const std::vector<double>& times, const RenderOptions& options,
+                 const RunOptions& run, Summary* summary) {
+  std::vector<std::int64_t> steps;
+  for (double t : times.empty() ? default_figure_times(world) : times) {
+    if (!std::isfinite(t) || t < 0 || t > world.time.duration + 0.5 * world.time.dt)
+      throw RenderOptionError("figure time " + std::to_string(t) + " s is outside the run (0 to " +
+                              std::to_string(world.time.duration) + " s)");
+    steps.push_back(std::llround(t / world.time.dt));
+  }
+  std::sort(steps.begin(), steps.end());
+  steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
+
+  Renderer renderer(world, options);
+  std::vector<State> snapshots;
+  RunOptions o = run;
+  o.observe = [&](const State& s, bool last) {
+    if (run.observe) run.observe(s, last);
+    renderer.trace(s);
+    const bool asked = std::binary_search(steps.begin(), steps.end(), s.step);
+    // The last state stands in for times the run did not reach, and ends a default figure.
+    const bool stands_in = last && (times.empty() || steps.back() > s.step);
+    if (asked || (stands_in && (snapshots.empty() || snapshots.back().step != s.step))) snapshots.push_back(s);
+  };
+  const Summary s = run_world(world, o);
+  if (summary) *summary = s;
+  return renderer.figure(snapshots);
+}
+
+}  // namespace formation::render

@@ -1,0 +1,609 @@
+#include <formation/render/renderer.hpp>
+
+#include <formation/controller.hpp>
+
+#include "gl.hpp"
+#include "layout.hpp"
+#include "shaders.hpp"
+#include "text.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace formation::render {
+namespace {
+
+using detail::Box;
+using detail::Layout;
+
+struct Rgba {
+  std::uint8_t r, g, b, a = 255;
+};
+
+constexpr Rgba kBackground{255, 255, 255};
+constexpr Rgba kGrid{236, 236, 236};
+constexpr Rgba kAxis{40, 40, 40};
+constexpr Rgba kText{25, 25, 25};
+constexpr Rgba kObstacleFill{150, 150, 150};
+constexpr Rgba kObstacleStroke{70, 70, 70};
+constexpr Rgba kRangeFill{120, 120, 120, 24};
+constexpr Rgba kRangeStroke{120, 120, 120, 110};
+constexpr Rgba kGoal{44, 160, 44};
+constexpr Rgba kGoalFill{44, 160, 44, 45};
+constexpr Rgba kLeader{214, 39, 40};
+constexpr Rgba kLeaderStroke{110, 15, 15};
+constexpr Rgba kFollower{31, 119, 180};
+constexpr Rgba kFollowerStroke{12, 55, 95};
+constexpr Rgba kLeaderTrail{240, 165, 165};
+constexpr Rgba kFollowerTrail{160, 198, 228};
+constexpr Rgba kLink{90, 90, 90, 140};
+constexpr Rgba kLegendFill{255, 255, 255, 235};
+constexpr Rgba kLegendStroke{190, 190, 190};
+
+Rgba faded(Rgba c, double alpha) {
+  c.a = static_cast<std::uint8_t>(std::lround(c.a * alpha));
+  return c;
+}
+
+// Per-instance records, laid out as the shaders' attributes.
+struct DiscInstance {
+  float x, y, r, stroke_w;
+  Rgba fill, stroke;
+};
+struct SegmentInstance {
+  float x0, y0, x1, y1, half_width;
+  Rgba color;
+};
+struct GlyphInstance {
+  float x0, y0, x1, y1;
+  float u0, v0, u1, v1;
+  Rgba color;
+};
+
+enum class Align { Left, Center, Right };
+
+std::string format_time(double t) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", t);
+  return b;
+}
+
+// One instanced-quad pipeline: program, vertex array, instance buffer.
+struct Pipeline {
+  GLuint program = 0, vao = 0, instances = 0;
+  GLint viewport = -1;
+};
+
+}  // namespace
+
+struct Renderer::Impl {
+  const World& world;
+  RenderOptions opt;
+  detail::GlContext gl;
+  detail::Font font;
+  Layout L;
+  std::vector<std::pair<int, std::string>> legend_rows;  // kind, label
+  double legend_line = 0, legend_pad = 0, legend_symbol = 0;
+
+  GLuint quad = 0, empty_vao = 0;
+  Pipeline disc, segment, glyph;
+  GLuint composite = 0, heat = 0;
+  GLint heat_rect = -1, heat_viewport = -1, heat_levels = -1;
+  // The frame is drawn into out_fbo. Without a heat map, the static layer is opaque and
+  // trails accumulate in it, so a frame starts as a copy of it; with one, the static
+  // layer and the trail layer are transparent and laid over the map.
+  GLuint atlas_tex = 0, static_tex = 0, static_fbo = 0, trail_tex = 0, trail_fbo = 0, heat_tex = 0;
+  GLuint out_tex = 0, out_fbo = 0;
+  std::vector<std::uint8_t> scratch;
+  int heat_w = 0, heat_h = 0;
+  bool heat_scaled = false;
+  double heat_lo = 0, heat_hi = 1;
+  std::vector<float> heat_values;
+
+  std::vector<Vec2> trail_last;  // px, GL convention; NaN until the first trace
+  std::vector<SegmentInstance> trail_pending;
+
+  std::vector<DiscInstance> discs;
+  std::vector<SegmentInstance> segments;
+  std::vector<GlyphInstance> glyphs;
+
+  Impl(const World& w, const RenderOptions& o)
+      : world(w), opt(o), gl(), font(o.font.empty() ? FORMATION_FONT_PATH : o.font) {
+    detail::check_size(opt.width, opt.height);
+    GLint max_size = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+    if (opt.width > max_size || opt.height > max_size)
+      throw RenderOptionError("frame size " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
+                        " exceeds this OpenGL's limit of " + std::to_string(max_size) + " px a side");
+    if (opt.heatmap_robot && *opt.heatmap_robot >= world.robots.size())
+      throw RenderOptionError("heat map robot index " + std::to_string(*opt.heatmap_robot) + " is out of range");
+    build_legend();
+    const double legend_w = opt.legend ? legend_width() : 0;  // sets the legend's metrics
+    const double legend_h = opt.legend ? legend_height() : 0;
+    L = detail::make_layout(
+        world, opt.width, opt.height, [this](const std::string& s, int px) { return font.width(s, px); }, legend_w,
+        legend_h);
+    make_pipelines();
+    trail_last.assign(world.robots.size(), Vec2(NAN, NAN));
+    draw_static_layer();
+    detail::check_gl("setting up the renderer");
+  }
+
+  ~Impl() {
+    const GLuint textures[] = {atlas_tex, static_tex, trail_tex, heat_tex, out_tex};
+    glDeleteTextures(5, textures);
+    const GLuint fbos[] = {static_fbo, trail_fbo, out_fbo};
+    glDeleteFramebuffers(3, fbos);
+    for (Pipeline* p : {&disc, &segment, &glyph}) {
+      glDeleteProgram(p->program);
+      glDeleteVertexArrays(1, &p->vao);
+      glDeleteBuffers(1, &p->instances);
+    }
+    glDeleteProgram(composite);
+    glDeleteProgram(heat);
+    glDeleteBuffers(1, &quad);
+    glDeleteVertexArrays(1, &empty_vao);
+  }
+
+  // ---- setup ---------------------------------------------------------------------------
+
+  void build_legend() {
+    const bool followers = world.robots.size() > 1;
+    legend_rows.push_back({0, "leader"});
+    if (followers) legend_rows.push_back({1, "follower"});
+    if (!world.obstacles.empty()) {
+      legend_rows.push_back({2, "obstacle"});
+      legend_rows.push_back({3, "influence range"});
+    }
+    legend_rows.push_back({4, "goal"});
+    if (opt.trails) legend_rows.push_back({5, "trail"});
+    if (opt.links && followers) legend_rows.push_back({6, "leader link"});
+    if (opt.heatmap_robot) legend_rows.push_back({7, "U of " + world.robots[*opt.heatmap_robot].name});
+  }
+  int legend_px() const {
+    return std::clamp(static_cast<int>(std::lround(std::min(opt.width, opt.height) / 48.0)), 8, 64);
+  }
+  double legend_width() {
+    const int px = legend_px();
+    legend_line = px * 1.6;
+    legend_pad = px * 0.6;
+    legend_symbol = px * 1.8;
+    double w = 0;
+    for (const auto& row : legend_rows) w = std::max(w, static_cast<double>(font.width(row.second, px)));
+    return std::ceil(2 * legend_pad + legend_symbol + w);
+  }
+  double legend_height() const { return std::ceil(2 * legend_pad + legend_line * legend_rows.size()); }
+
+  Pipeline make_pipeline(const char* vs, const char* fs, const char* name) {
+    Pipeline p;
+    p.program = detail::make_program(vs, fs, name);
+    p.viewport = glGetUniformLocation(p.program, "viewport");
+    glGenVertexArrays(1, &p.vao);
+    glBindVertexArray(p.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, quad);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glGenBuffers(1, &p.instances);
+    glBindBuffer(GL_ARRAY_BUFFER, p.instances);
+    return p;
+  }
+  static void instance_attribute(GLuint loc, int n, GLenum type, std::size_t stride, std::size_t offset) {
+    glEnableVertexAttribArray(loc);
+    glVertexAttribPointer(loc, n, type, type == GL_UNSIGNED_BYTE ? GL_TRUE : GL_FALSE, static_cast<GLsizei>(stride),
+                          reinterpret_cast<const void*>(offset));
+    glVertexAttribDivisor(loc, 1);
+  }
+
+  GLuint make_layer(GLuint* fbo, Rgba clear = {0, 0, 0, 0}) {
+    GLuint tex = 0;
+    glGenTextures(1, &tex);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, opt.width, opt.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glGenFramebuffers(1, fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, *fbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex, 0);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw RenderError("OpenGL cannot render into an off-screen layer");
+    glClearColor(clear.r / 255.f, clear.g / 255.f, clear.b / 255.f, clear.a / 255.f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    return tex;
+  }
+
+  void make_pipelines() {
+    const float corners[] = {-1, -1, 1, -1, -1, 1, 1, 1};
+    glGenBuffers(1, &quad);
+    glBindBuffer(GL_ARRAY_BUFFER, quad);
+    glBufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
+
+    namespace sh = detail::shaders;
+    disc = make_pipeline(sh::kDiscVertex, sh::kDiscFragment, "disc");
+    instance_attribute(1, 4, GL_FLOAT, sizeof(DiscInstance), offsetof(DiscInstance, x));
+    instance_attribute(2, 4, GL_UNSIGNED_BYTE, sizeof(DiscInstance), offsetof(DiscInstance, fill));
+    instance_attribute(3, 4, GL_UNSIGNED_BYTE, sizeof(DiscInstance), offsetof(DiscInstance, stroke));
+    segment = make_pipeline(sh::kSegmentVertex, sh::kSegmentFragment, "segment");
+    instance_attribute(1, 4, GL_FLOAT, sizeof(SegmentInstance), offsetof(SegmentInstance, x0));
+    instance_attribute(2, 1, GL_FLOAT, sizeof(SegmentInstance), offsetof(SegmentInstance, half_width));
+    instance_attribute(3, 4, GL_UNSIGNED_BYTE, sizeof(SegmentInstance), offsetof(SegmentInstance, color));
+    glyph = make_pipeline(sh::kGlyphVertex, sh::kGlyphFragment, "glyph");
+    instance_attribute(1, 4, GL_FLOAT, sizeof(GlyphInstance), offsetof(GlyphInstance, x0));
+    instance_attribute(2, 4, GL_FLOAT, sizeof(GlyphInstance), offsetof(GlyphInstance, u0));
+    instance_attribute(3, 4, GL_UNSIGNED_BYTE, sizeof(GlyphInstance), offsetof(GlyphInstance, color));
+    glUseProgram(glyph.program);
+    glUniform1i(glGetUniformLocation(glyph.program, "atlas"), 0);
+
+    composite = detail::make_program(sh::kCompositeVertex, sh::kCompositeFragment, "composite");
+    glUseProgram(composite);
+    glUniform1i(glGetUniformLocation(composite, "layer"), 0);
+    heat = detail::make_program(sh::kHeatVertex, sh::kHeatFragment, "heat map");
+    glUseProgram(heat);
+    glUniform1i(glGetUniformLocation(heat, "field"), 0);
+    heat_rect = glGetUniformLocation(heat, "rect");
+    heat_viewport = glGetUniformLocation(heat, "viewport");
+    heat_levels = glGetUniformLocation(heat, "levels");
+    glGenVertexArrays(1, &empty_vao);
+
+    glGenTextures(1, &atlas_tex);
+    glBindTexture(GL_TEXTURE_2D, atlas_tex);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, detail::Font::kAtlasSize, detail::Font::kAtlasSize, 0, GL_RED,
+                 GL_UNSIGNED_BYTE, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+
+    static_tex = make_layer(&static_fbo, opt.heatmap_robot ? Rgba{0, 0, 0, 0} : kBackground);
+    if (opt.heatmap_robot) trail_tex = make_layer(&trail_fbo);
+    out_tex = make_layer(&out_fbo);
+
+    if (opt.heatmap_robot) {
+      heat_w = std::max(2, static_cast<int>(std::ceil(L.plot.w() / 4)));
+      heat_h = std::max(2, static_cast<int>(std::ceil(L.plot.h() / 4)));
+      glGenTextures(1, &heat_tex);
+      glBindTexture(GL_TEXTURE_2D, heat_tex);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, heat_w, heat_h, 0, GL_RED, GL_FLOAT, nullptr);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    }
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glViewport(0, 0, opt.width, opt.height);
+  }
+
+  // ---- drawing primitives --------------------------------------------------------------
+
+  template <class T>
+  void flush(Pipeline& p, std::vector<T>& items) {
+    if (items.empty()) return;
+    glUseProgram(p.program);
+    glUniform2f(p.viewport, static_cast<float>(opt.width), static_cast<float>(opt.height));
+    glBindVertexArray(p.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, p.instances);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(items.size() * sizeof(T)), items.data(), GL_STREAM_DRAW);
+    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(items.size()));
+    items.clear();
+  }
+  // Discs, then segments, then text, each in one draw call.
+  void flush_all() {
+    flush(disc, discs);
+    flush(segment, segments);
+    if (!glyphs.empty()) {
+      glActiveTexture(GL_TEXTURE0);
+      glBindTexture(GL_TEXTURE_2D, atlas_tex);
+      if (font.take_dirty()) {
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, detail::Font::kAtlasSize, detail::Font::kAtlasSize, GL_RED,
+                        GL_UNSIGNED_BYTE, font.atlas().data());
+      }
+      flush(glyph, glyphs);
+    }
+  }
+
+  void add_disc(double x, double y, double r, Rgba fill, Rgba stroke, double stroke_w) {
+    discs.push_back({static_cast<float>(x), static_cast<float>(y), static_cast<float>(r),
+                     static_cast<float>(stroke_w), fill, stroke});
+  }
+  void add_segment(double x0, double y0, double x1, double y1, double half_width, Rgba c,
+                   std::vector<SegmentInstance>* to = nullptr) {
+    (to ? *to : segments)
+        .push_back({static_cast<float>(x0), static_cast<float>(y0), static_cast<float>(x1), static_cast<float>(y1),
+                    static_cast<float>(half_width), c});
+  }
+  // A filled rectangle, drawn as a glyph of the atlas' one solid texel.
+  void add_rect(const Box& b, Rgba c) {
+    glyphs.push_back({static_cast<float>(b.x0), static_cast<float>(b.y0), static_cast<float>(b.x1),
+                      static_cast<float>(b.y1), 0.5f, 0.5f, 0.5f, 0.5f, c});
+  }
+  // Text with its baseline at y, starting at, centred on or ending at x (px, GL convention).
+  void add_text(const std::string& s, double x, double y, int px, Rgba c, Align align = Align::Left) {
+    if (align != Align::Left) x -= font.width(s, px) * (align == Align::Center ? 0.5 : 1.0);
+    double pen = std::round(x);
+    const double base = std::round(y);
+    for (char32_t ch : detail::decode_utf8(s)) {
+      const detail::Glyph& g = font.glyph(ch, px);
+      if (g.w > 0) {
+        const double x0 = std::round(pen) + g.left, y1 = base + g.top;
+        glyphs.push_back({static_cast<float>(x0), static_cast<float>(y1 - g.h), static_cast<float>(x0 + g.w),
+                          static_cast<float>(y1), static_cast<float>(g.x), static_cast<float>(g.y),
+                          static_cast<float>(g.x + g.w), static_cast<float>(g.y + g.h), c});
+      }
+      pen += g.advance;
+    }
+  }
+
+  void draw_layer(GLuint tex) {
+    glUseProgram(composite);
+    glBindVertexArray(empty_vao);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+
+  // ---- the picture -----------------------------------------------------------------
+
+  double px_x(double x) const { return L.px_x(x); }
+  double px_y(double y) const { return L.px_y(y); }
+  double line_w() const { return std::max(0.5, opt.height / 1440.0); }  // half-width of thin lines, px
+  double robot_px(const Robot& r) const { return std::max(1.5, r.radius * L.scale); }
+
+  void goal_marker(double x, double y, double tolerance_px, double arm) {
+    add_disc(x, y, tolerance_px, kGoalFill, kGoal, std::max(1.0, 2 * line_w()));
+    add_segment(x - arm, y - arm, x + arm, y + arm, 1.4 * line_w(), kGoal);
+    add_segment(x - arm, y + arm, x + arm, y - arm, 1.4 * line_w(), kGoal);
+  }
+
+  // Everything that does not change during a run: grid, obstacles, goal, axes, labels.
+  void draw_static_layer() {
+    glBindFramebuffer(GL_FRAMEBUFFER, static_fbo);
+    const Box& P = L.plot;
+    const double lw = line_w();
+    for (double t : L.xticks) add_segment(px_x(t), P.y0, px_x(t), P.y1, lw, kGrid);
+    for (double t : L.yticks) add_segment(P.x0, px_y(t), P.x1, px_y(t), lw, kGrid);
+    flush_all();
+    for (const Obstacle& o : world.obstacles)
+      add_disc(px_x(o.position.x()), px_y(o.position.y()), (o.radius + world.controller.obstacle_range) * L.scale,
+               kRangeFill, kRangeStroke, std::max(1.0, 2 * lw));
+    flush_all();
+    for (const Obstacle& o : world.obstacles)
+      add_disc(px_x(o.position.x()), px_y(o.position.y()), o.radius * L.scale, kObstacleFill, kObstacleStroke,
+               std::max(1.0, 3 * lw));
+    goal_marker(px_x(world.goal.position.x()), px_y(world.goal.position.y()),
+                std::max(2.0, world.goal.tolerance * L.scale), std::max(3.0, L.tick_px * 0.4));
+    flush_all();
+
+    // The axes box, outward ticks, labels.
+    const double tick_len = std::max(3.0, L.tick_px * 0.35), gap = L.tick_px * 0.6;
+    add_segment(P.x0, P.y0, P.x1, P.y0, lw, kAxis);
+    add_segment(P.x0, P.y1, P.x1, P.y1, lw, kAxis);
+    add_segment(P.x0, P.y0, P.x0, P.y1, lw, kAxis);
+    add_segment(P.x1, P.y0, P.x1, P.y1, lw, kAxis);
+    for (double t : L.xticks) {
+      add_segment(px_x(t), P.y0, px_x(t), P.y0 - tick_len, lw, kAxis);
+      add_text(detail::tick_label(t, L.xstep), px_x(t), P.y0 - tick_len - gap * 0.5 - font.cap_height(L.tick_px),
+               L.tick_px, kText, Align::Center);
+    }
+    for (double t : L.yticks) {
+      add_segment(P.x0, px_y(t), P.x0 - tick_len, px_y(t), lw, kAxis);
+      add_text(detail::tick_label(t, L.ystep), P.x0 - tick_len - gap * 0.5, px_y(t) - font.cap_height(L.tick_px) / 2.0,
+               L.tick_px, kText, Align::Right);
+    }
+    add_text("x (m)", (P.x0 + P.x1) / 2, P.y0 - tick_len - gap - 2.2 * L.tick_px, L.tick_px, kText, Align::Center);
+    add_text("y (m)", P.x0 - tick_len - gap * 0.5, P.y1 + gap * 0.6, L.tick_px, kText, Align::Right);
+    add_text(world.name, P.x0, P.y1 + gap * 0.6, L.title_px, kText);
+    flush_all();
+  }
+
+  void draw_legend() {
+    const int px = legend_px();
+    const Box& B = L.legend;
+    const double lw = line_w();
+    add_rect(B, kLegendFill);
+    flush_all();
+    add_segment(B.x0, B.y0, B.x1, B.y0, lw, kLegendStroke);
+    add_segment(B.x0, B.y1, B.x1, B.y1, lw, kLegendStroke);
+    add_segment(B.x0, B.y0, B.x0, B.y1, lw, kLegendStroke);
+    add_segment(B.x1, B.y0, B.x1, B.y1, lw, kLegendStroke);
+    const double r = px * 0.42;
+    for (std::size_t k = 0; k < legend_rows.size(); ++k) {
+      const double y = B.y1 - legend_pad - legend_line * (k + 0.5);
+      const double sx = B.x0 + legend_pad + legend_symbol / 2;
+      switch (legend_rows[k].first) {
+        case 0: add_disc(sx, y, r, kLeader, kLeaderStroke, std::max(1.0, 2 * lw)); break;
+        case 1: add_disc(sx, y, r, kFollower, kFollowerStroke, std::max(1.0, 2 * lw)); break;
+        case 2: add_disc(sx, y, r, kObstacleFill, kObstacleStroke, std::max(1.0, 3 * lw)); break;
+        case 3: add_disc(sx, y, r, kRangeFill, kRangeStroke, std::max(1.0, 2 * lw)); break;
+        case 4: goal_marker(sx, y, r, r * 0.8); break;
+        case 5:
+          add_segment(sx - legend_symbol * 0.4, y, sx + legend_symbol * 0.4, y, std::max(0.75, opt.height / 720.0),
+                      kFollowerTrail);
+          break;
+        case 6: add_segment(sx - legend_symbol * 0.4, y, sx + legend_symbol * 0.4, y, lw, kLink); break;
+        case 7:
+          for (int i = 0; i < 5; ++i) {  // viridis, low to high
+            static constexpr Rgba kRamp[5] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+            const double x0 = sx - legend_symbol * 0.4 + i * legend_symbol * 0.16;
+            add_rect({x0, y - r, x0 + legend_symbol * 0.16, y + r}, kRamp[i]);
+          }
+          break;
+      }
+      add_text(legend_rows[k].second, B.x0 + legend_pad + legend_symbol, y - font.cap_height(px) / 2.0, px, kText);
+    }
+  }
+
+  void update_heat(const State& s) {
+    const std::size_t i = *opt.heatmap_robot;
+    heat_values.resize(static_cast<std::size_t>(heat_w) * heat_h);
+    for (int row = 0; row < heat_h; ++row)
+      for (int col = 0; col < heat_w; ++col) {
+        const Vec2 at(L.world.x0 + (col + 0.5) / heat_w * L.world.w(), L.world.y0 + (row + 0.5) / heat_h * L.world.h());
+        heat_values[static_cast<std::size_t>(row) * heat_w + col] =
+            static_cast<float>(std::log1p(std::max(0.0, potential(world, s, i, at))));
+      }
+    // Fix the colour scale on the first map (its minimum to its 95th percentile), so
+    // colours mean the same in every frame of a sequence.
+    if (!heat_scaled) {
+      std::vector<float> sorted = heat_values;
+      std::sort(sorted.begin(), sorted.end());
+      heat_lo = sorted.front();
+      heat_hi = sorted[static_cast<std::size_t>(0.95 * (sorted.size() - 1))];
+      if (!(heat_hi > heat_lo)) heat_hi = heat_lo + 1;
+      heat_scaled = true;
+    }
+    for (float& v : heat_values)
+      v = static_cast<float>(std::clamp((v - heat_lo) / (heat_hi - heat_lo), 0.0, 1.0));
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, heat_tex);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, heat_w, heat_h, GL_RED, GL_FLOAT, heat_values.data());
+    glUseProgram(heat);
+    glUniform4f(heat_rect, static_cast<float>(L.plot.x0), static_cast<float>(L.plot.y0), static_cast<float>(L.plot.x1),
+                static_cast<float>(L.plot.y1));
+    glUniform2f(heat_viewport, static_cast<float>(opt.width), static_cast<float>(opt.height));
+    glUniform1f(heat_levels, 12.0f);
+    glBindVertexArray(empty_vao);
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  }
+
+  void trace(const State& s) {
+    if (!opt.trails) return;
+    const double hw = std::max(0.75, opt.height / 720.0);
+    for (std::size_t i = 0; i < world.robots.size(); ++i) {
+      const Vec2 p(px_x(s.position[i].x()), px_y(s.position[i].y()));
+      Vec2& last = trail_last[i];
+      if (std::isnan(last.x())) {
+        last = p;
+      } else if ((p - last).squaredNorm() >= 1.0) {
+        add_segment(last.x(), last.y(), p.x(), p.y(), hw, i == world.leader ? kLeaderTrail : kFollowerTrail,
+                    &trail_pending);
+        last = p;
+      }
+    }
+  }
+
+  // The parts every picture shares: background, heat map, static layer, trails.
+  void begin(const State& heat_state) {
+    glBindFramebuffer(GL_FRAMEBUFFER, opt.heatmap_robot ? trail_fbo : static_fbo);
+    flush(segment, trail_pending);
+    glBindFramebuffer(GL_FRAMEBUFFER, out_fbo);
+    if (!opt.heatmap_robot) {
+      glCopyImageSubData(static_tex, GL_TEXTURE_2D, 0, 0, 0, 0, out_tex, GL_TEXTURE_2D, 0, 0, 0, 0, opt.width,
+                         opt.height, 1);
+      return;
+    }
+    glClearColor(kBackground.r / 255.f, kBackground.g / 255.f, kBackground.b / 255.f, 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+    update_heat(heat_state);
+    draw_layer(static_tex);
+    if (opt.trails) draw_layer(trail_tex);
+  }
+
+  // Links and robots of one state, at an opacity.
+  void formation(const State& s, double alpha) {
+    const double lw = line_w();
+    const std::size_t n = world.robots.size();
+    const double lx = px_x(s.position[world.leader].x()), ly = px_y(s.position[world.leader].y());
+    if (opt.links)
+      for (std::size_t i = 0; i < n; ++i)
+        if (i != world.leader)
+          add_segment(lx, ly, px_x(s.position[i].x()), px_y(s.position[i].y()), lw, faded(kLink, alpha));
+    flush_all();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i == world.leader) continue;
+      add_disc(px_x(s.position[i].x()), px_y(s.position[i].y()), robot_px(world.robots[i]), faded(kFollower, alpha),
+               faded(kFollowerStroke, alpha), std::max(1.0, 2 * lw));
+    }
+    // The leader last, on top.
+    add_disc(lx, ly, robot_px(world.robots[world.leader]), faded(kLeader, alpha), faded(kLeaderStroke, alpha),
+             std::max(1.0, 2 * lw));
+    flush_all();
+    if (opt.names)
+      for (std::size_t i = 0; i < n; ++i) {
+        const double r = robot_px(world.robots[i]);
+        add_text(world.robots[i].name, px_x(s.position[i].x()) + r + 2, px_y(s.position[i].y()) + r * 0.3, L.small_px,
+                 faded(kText, alpha));
+      }
+  }
+
+  void finish(Image& out) {
+    if (opt.legend) draw_legend();
+    flush_all();
+    detail::read_pixels(opt.width, opt.height, scratch, out);
+  }
+
+  Image frame(const State& s) {
+    check_state(s);
+    begin(s);
+    formation(s, 1.0);
+    char stamp[64];
+    std::snprintf(stamp, sizeof stamp, "t = %.2f s", s.time);
+    add_text(stamp, L.plot.x1, L.plot.y1 + L.tick_px * 0.6 * 0.6, L.tick_px, kText, Align::Right);
+    Image out;
+    finish(out);
+    return out;
+  }
+
+  Image figure(const std::vector<State>& snapshots) {
+    if (snapshots.empty()) throw RenderError("a figure needs at least one state");
+    for (const State& s : snapshots) check_state(s);
+    begin(snapshots.back());
+    const std::size_t n = snapshots.size();
+    std::string times;
+    std::vector<Box> placed;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double alpha = n == 1 ? 1.0 : 0.25 + 0.75 * static_cast<double>(k) / static_cast<double>(n - 1);
+      formation(snapshots[k], alpha);
+      times += (k ? ", " : "") + format_time(snapshots[k].time);
+      // Each snapshot's time beside its leader: above, below, right or left, wherever it
+      // does not cover an earlier label; left out where all four would.
+      const std::string label = "t = " + format_time(snapshots[k].time) + " s";
+      const Vec2& p = snapshots[k].position[world.leader];
+      const double x = px_x(p.x()), y = px_y(p.y()), r = robot_px(world.robots[world.leader]) + 3;
+      const double w = font.width(label, L.small_px), h = font.cap_height(L.small_px);
+      const Box tries[] = {{x - w / 2, y + r, x + w / 2, y + r + h},
+                           {x - w / 2, y - r - h, x + w / 2, y - r},
+                           {x + r, y - h / 2, x + r + w, y + h / 2},
+                           {x - r - w, y - h / 2, x - r, y + h / 2}};
+      for (const Box& b : tries) {
+        const bool clear = std::none_of(placed.begin(), placed.end(), [&b](const Box& o) {
+          return b.x0 < o.x1 + 2 && o.x0 < b.x1 + 2 && b.y0 < o.y1 + 2 && o.y0 < b.y1 + 2;
+        });
+        if (!clear) continue;
+        add_text(label, b.x0, b.y0, L.small_px, faded(kText, std::max(alpha, 0.6)));
+        placed.push_back(b);
+        break;
+      }
+    }
+    add_text("formation at t = " + times + " s", L.plot.x1, L.plot.y1 + L.tick_px * 0.6 * 0.6, L.tick_px, kText,
+             Align::Right);
+    Image out;
+    finish(out);
+    return out;
+  }
+
+  void check_state(const State& s) const {
+    if (s.position.size() != world.robots.size())
+      throw RenderError("a state of " + std::to_string(s.position.size()) + " robots for a world of " +
+                        std::to_string(world.robots.size()));
+  }
+};
+
+Renderer::Renderer(const World& world, const RenderOptions& options)
+    : impl_(std::make_unique<Impl>(world, options)) {}
+Renderer::~Renderer() = default;
+
+void Renderer::trace(const State& state) {
+  impl_->check_state(state);
+  impl_->trace(state);
+}
+Image Renderer::frame(const State& state) { return impl_->frame(state); }
+Image Renderer::figure(const std::vector<State>& snapshots) { return impl_->figure(snapshots); }
+
+Vec2 Renderer::to_pixel(const Vec2& p) const {
+  return {impl_->px_x(p.x()), impl_->opt.height - impl_->px_y(p.y())};
+}
+
+std::string Renderer::gl_renderer() const { return impl_->gl.renderer_name(); }
+
+}  // namespace formation::render
