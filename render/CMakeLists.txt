@@ -1,6 +1,6 @@
 # The renderer: OSMesa (no libGL, ever), FreeType with DejaVu Sans, libpng.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)  # Debian: libosmesa6-dev; no CMake config
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET GLOBAL osmesa)  # Debian: libosmesa6-dev; no CMake config
 find_package(Freetype REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)

@@ -68,3 +68,23 @@ foreach(world ${shipped_worlds})
     add_test(NAME world.${stem} COMMAND formation check ${world})
   endif()
 endforeach()
+
+# The renderer's tests, in an executable of their own: the core tests above never need OpenGL.
+if(FORMATION_BUILD_RENDERER)
+  add_executable(formation_render_tests
+    render/gl_context_test.cpp
+    render/layout_test.cpp
+    render/png_test.cpp
+    render/renderer_test.cpp
+    render/frame_sequence_test.cpp
+    render/record_test.cpp
+  )
+  target_link_libraries(formation_render_tests PRIVATE formation_render GTest::gmock GTest::gtest_main)
+  # The internal headers (gl.hpp, layout.hpp) and OSMesa's, for the context tests.
+  target_include_directories(formation_render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
+  target_link_libraries(formation_render_tests PRIVATE PkgConfig::OSMESA)
+  target_compile_definitions(formation_render_tests PRIVATE
+    FORMATION_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/render/golden")
+  target_compile_options(formation_render_tests PRIVATE -Wall -Wextra)
+  gtest_discover_tests(formation_render_tests DISCOVERY_TIMEOUT 60)
+endif()

@@ -60,9 +60,27 @@ std::string tick_label(double v, double step) {
   return b;
 }
 
+namespace {
+
+// Entries flowed into rows no wider than `width`; returns the rows' count.
+int flow_rows(const LegendSize& g, double width, std::vector<Vec2>* at = nullptr, double x0 = 0, double y_top = 0) {
+  int rows = 1;
+  double x = 0;
+  for (double w : g.entry_w) {
+    if (x > 0 && x + w > width) {
+      ++rows;
+      x = 0;
+    }
+    if (at) at->push_back(Vec2(x0 + g.pad + x, y_top - g.pad - g.line * (rows - 0.5)));
+    x += w + g.spacing;
+  }
+  return rows;
+}
+
+}  // namespace
+
 Layout make_layout(const World& world, int width, int height,
-                   const std::function<double(const std::string&, int)>& text_width, double legend_w,
-                   double legend_h) {
+                   const std::function<double(const std::string&, int)>& text_width, const LegendSize& g) {
   Layout L;
   L.width = width;
   L.height = height;
@@ -81,24 +99,73 @@ Layout make_layout(const World& world, int width, int height,
   const double right = gap + L.tick_px * 0.5;
   const double avail_w = std::max(1.0, width - left - right);
   const double avail_h = std::max(1.0, height - top - bottom);
+  auto fit = [&L](double w, double h) { return std::max(1e-9, std::min(w / L.world.w(), h / L.world.h())); };
 
-  const double outside_w = std::max(1.0, avail_w - legend_w - gap);
-  const double s_out = std::min(outside_w / L.world.w(), avail_h / L.world.h());
-  const double s_in = std::min(avail_w / L.world.w(), avail_h / L.world.h());
-  L.legend_outside = legend_w <= 0 || s_out >= 0.9 * s_in;
-  L.scale = L.legend_outside ? s_out : s_in;
+  // Legend sizes in each place.
+  double column_w = 0, column_h = 0, rows_h = 0;
+  if (!g.entry_w.empty()) {
+    column_w = 2 * g.pad + *std::max_element(g.entry_w.begin(), g.entry_w.end());
+    column_h = 2 * g.pad + g.line * g.entry_w.size();
+    rows_h = 2 * g.pad + g.line * flow_rows(g, avail_w - 2 * g.pad);
+  }
+  const double s_inside = fit(avail_w, avail_h);
+  const double s_right = fit(avail_w - column_w - gap, avail_h);
+  const double s_below = fit(avail_w, avail_h - rows_h - gap);
+  double region_w = avail_w, region_h = avail_h, region_y = bottom;
+  if (g.entry_w.empty()) {
+    L.legend_place = LegendPlace::None;
+    L.scale = s_inside;
+  } else if (std::max(s_right, s_below) < 0.7 * s_inside) {
+    L.legend_place = LegendPlace::Inside;
+    L.scale = s_inside;
+  } else if (s_right >= s_below) {
+    L.legend_place = LegendPlace::Right;
+    L.scale = s_right;
+    region_w = avail_w - column_w - gap;
+  } else {
+    L.legend_place = LegendPlace::Below;
+    L.scale = s_below;
+    region_h = avail_h - rows_h - gap;
+    region_y = bottom + rows_h + gap;
+  }
 
   const double pw = L.world.w() * L.scale, ph = L.world.h() * L.scale;
-  const double region_w = L.legend_outside && legend_w > 0 ? avail_w - legend_w - gap : avail_w;
   L.plot.x0 = std::floor(left + (region_w - pw) / 2) + 0.5;
-  L.plot.y0 = std::floor(bottom + (avail_h - ph) / 2) + 0.5;
+  L.plot.y0 = std::floor(region_y + (region_h - ph) / 2) + 0.5;
   L.plot.x1 = L.plot.x0 + pw;
   L.plot.y1 = L.plot.y0 + ph;
-  if (L.legend_outside)
-    L.legend = {L.plot.x1 + gap, L.plot.y1 - legend_h, L.plot.x1 + gap + legend_w, L.plot.y1};
-  else
-    L.legend = {L.plot.x1 - legend_w - gap / 2, L.plot.y1 - legend_h - gap / 2, L.plot.x1 - gap / 2,
-                L.plot.y1 - gap / 2};
+
+  switch (L.legend_place) {
+    case LegendPlace::None: break;
+    case LegendPlace::Right:
+      L.legend = {L.plot.x1 + gap, L.plot.y1 - column_h, L.plot.x1 + gap + column_w, L.plot.y1};
+      break;
+    case LegendPlace::Inside:
+      L.legend = {L.plot.x1 - column_w - gap / 2, L.plot.y1 - column_h - gap / 2, L.plot.x1 - gap / 2,
+                  L.plot.y1 - gap / 2};
+      break;
+    case LegendPlace::Below: {
+      // Under the x axis label, as wide as its rows need, centred on the plot.
+      const double used = std::min(avail_w, [&] {
+        double widest = 0, x = 0;
+        for (double w : g.entry_w) {
+          if (x > 0 && x + w > avail_w - 2 * g.pad) x = 0;
+          x += w + g.spacing;
+          widest = std::max(widest, x - g.spacing);
+        }
+        return widest + 2 * g.pad;
+      }());
+      const double x0 = std::max(left, (L.plot.x0 + L.plot.x1) / 2 - used / 2);
+      const double y1 = L.plot.y0 - (bottom - gap / 2);
+      L.legend = {x0, y1 - rows_h, x0 + used, y1};
+      break;
+    }
+  }
+  if (L.legend_place == LegendPlace::Below)
+    flow_rows(g, L.legend.w() - 2 * g.pad, &L.legend_entry, L.legend.x0, L.legend.y1);
+  else if (L.legend_place != LegendPlace::None)
+    for (std::size_t k = 0; k < g.entry_w.size(); ++k)
+      L.legend_entry.push_back(Vec2(L.legend.x0 + g.pad, L.legend.y1 - g.pad - g.line * (k + 0.5)));
 
   L.xticks = ticks(L.world.x0, L.world.x1, std::max(2, static_cast<int>(pw / (L.tick_px * 6))), &L.xstep);
   L.yticks = ticks(L.world.y0, L.world.y1, std::max(2, static_cast<int>(ph / (L.tick_px * 4))), &L.ystep);

@@ -25,14 +25,24 @@ std::vector<double> ticks(double lo, double hi, int count, double* step = nullpt
 // A tick value with as many decimals as the step needs ("-2.5", "10").
 std::string tick_label(double v, double step);
 
+// The legend's entries as the layout needs them: each entry's width (symbol and text),
+// the height of a line, the padding inside the box.
+struct LegendSize {
+  std::vector<double> entry_w;  // px; empty: no legend
+  double line = 0, pad = 0, spacing = 0;  // px
+};
+
+enum class LegendPlace { None, Right, Below, Inside };
+
 struct Layout {
   int width = 0, height = 0;  // px
   int tick_px = 0, title_px = 0, small_px = 0;  // font sizes
   Box world;          // m, shown
   Box plot;           // px, GL convention: origin at the bottom left, y up
   double scale = 0;   // px per m
-  bool legend_outside = true;
-  Box legend;         // px
+  LegendPlace legend_place = LegendPlace::None;
+  Box legend;                     // px, the legend's box
+  std::vector<Vec2> legend_entry;  // px, left end of each entry's middle line
   std::vector<double> xticks, yticks;
   double xstep = 0, ystep = 0;
 
@@ -40,9 +50,10 @@ struct Layout {
   double px_y(double y) const { return plot.y0 + (y - world.y0) * scale; }
 };
 
-// `text_width(text, px)` measures a string; legend_size is the legend's (w, h) at tick_px.
+// `text_width(text, px)` measures a string. The legend goes right of the plot or in rows
+// below it, whichever leaves the larger plot, and inside the plot's top right corner
+// only when both would shrink the plot below 70% of its size.
 Layout make_layout(const World& world, int width, int height,
-                   const std::function<double(const std::string&, int)>& text_width,
-                   double legend_w, double legend_h);
+                   const std::function<double(const std::string&, int)>& text_width, const LegendSize& legend);
 
 }  // namespace formation::render::detail

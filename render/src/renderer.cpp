@@ -119,11 +119,9 @@ struct Renderer::Impl {
     if (opt.heatmap_robot && *opt.heatmap_robot >= world.robots.size())
       throw RenderOptionError("heat map robot index " + std::to_string(*opt.heatmap_robot) + " is out of range");
     build_legend();
-    const double legend_w = opt.legend ? legend_width() : 0;  // sets the legend's metrics
-    const double legend_h = opt.legend ? legend_height() : 0;
     L = detail::make_layout(
-        world, opt.width, opt.height, [this](const std::string& s, int px) { return font.width(s, px); }, legend_w,
-        legend_h);
+        world, opt.width, opt.height, [this](const std::string& s, int px) { return font.width(s, px); },
+        legend_size());
     make_pipelines();
     trail_last.assign(world.robots.size(), Vec2(NAN, NAN));
     draw_static_layer();
@@ -164,16 +162,19 @@ struct Renderer::Impl {
   int legend_px() const {
     return std::clamp(static_cast<int>(std::lround(std::min(opt.width, opt.height) / 48.0)), 8, 64);
   }
-  double legend_width() {
+  detail::LegendSize legend_size() {
     const int px = legend_px();
     legend_line = px * 1.6;
     legend_pad = px * 0.6;
     legend_symbol = px * 1.8;
-    double w = 0;
-    for (const auto& row : legend_rows) w = std::max(w, static_cast<double>(font.width(row.second, px)));
-    return std::ceil(2 * legend_pad + legend_symbol + w);
+    detail::LegendSize g;
+    g.line = legend_line;
+    g.pad = legend_pad;
+    g.spacing = px * 1.2;
+    if (opt.legend)
+      for (const auto& row : legend_rows) g.entry_w.push_back(std::ceil(legend_symbol + font.width(row.second, px)));
+    return g;
   }
-  double legend_height() const { return std::ceil(2 * legend_pad + legend_line * legend_rows.size()); }
 
   Pipeline make_pipeline(const char* vs, const char* fs, const char* name) {
     Pipeline p;
@@ -407,8 +408,8 @@ struct Renderer::Impl {
     add_segment(B.x1, B.y0, B.x1, B.y1, lw, kLegendStroke);
     const double r = px * 0.42;
     for (std::size_t k = 0; k < legend_rows.size(); ++k) {
-      const double y = B.y1 - legend_pad - legend_line * (k + 0.5);
-      const double sx = B.x0 + legend_pad + legend_symbol / 2;
+      const double y = L.legend_entry[k].y();
+      const double sx = L.legend_entry[k].x() + legend_symbol / 2;
       switch (legend_rows[k].first) {
         case 0: add_disc(sx, y, r, kLeader, kLeaderStroke, std::max(1.0, 2 * lw)); break;
         case 1: add_disc(sx, y, r, kFollower, kFollowerStroke, std::max(1.0, 2 * lw)); break;
@@ -428,7 +429,7 @@ struct Renderer::Impl {
           }
           break;
       }
-      add_text(legend_rows[k].second, B.x0 + legend_pad + legend_symbol, y - font.cap_height(px) / 2.0, px, kText);
+      add_text(legend_rows[k].second, L.legend_entry[k].x() + legend_symbol, y - font.cap_height(px) / 2.0, px, kText);
     }
   }
 
@@ -527,7 +528,7 @@ struct Renderer::Impl {
   }
 
   void finish(Image& out) {
-    if (opt.legend) draw_legend();
+    if (L.legend_place != detail::LegendPlace::None) draw_legend();
     flush_all();
     detail::read_pixels(opt.width, opt.height, scratch, out);
   }

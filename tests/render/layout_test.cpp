@@ -1,0 +1,73 @@
+#include "layout.hpp"
+
+#include "test_worlds.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+using namespace formation::render::detail;
+using testing::ElementsAre;
+
+TEST(Layout, TicksAreMultiplesOfOneTwoFive) {
+  double step = 0;
+  EXPECT_THAT(ticks(0, 80, 8, &step), ElementsAre(0, 10, 20, 30, 40, 50, 60, 70, 80));
+  EXPECT_EQ(step, 10);
+  EXPECT_THAT(ticks(-3.2, 83.2, 5, &step), ElementsAre(0, 20, 40, 60, 80));
+  EXPECT_THAT(ticks(0.1, 1.05, 4, &step), ElementsAre(0.5, 1.0));
+  EXPECT_DOUBLE_EQ(step, 0.5);
+}
+
+TEST(Layout, TickLabelsCarryTheDecimalsTheStepNeeds) {
+  EXPECT_EQ(tick_label(10, 10), "10");
+  EXPECT_EQ(tick_label(2.5, 0.5), "2.5");
+  EXPECT_EQ(tick_label(0.25, 0.05), "0.25");
+  EXPECT_EQ(tick_label(-1e-17, 0.5), "0.0");
+}
+
+TEST(Layout, ExtentHoldsArenaBodiesGoalAndInfluenceRanges) {
+  const formation::World w = formation::render::test::pixel_world();
+  const Box b = world_extent(w);
+  EXPECT_LE(b.x0, 0);
+  EXPECT_GE(b.x1, 20);
+  EXPECT_LE(b.y0, 0);
+  EXPECT_GE(b.y1, 10);
+  EXPECT_LT(b.x0, -0.5) << "a 4% margin";
+}
+
+TEST(Layout, ScaleIsEqualOnBothAxesAndThePlotFits) {
+  const formation::World w = formation::render::test::pixel_world();
+  LegendSize g;
+  g.entry_w = {60, 80, 70};
+  g.line = 14;
+  g.pad = 5;
+  g.spacing = 8;
+  const Layout L = make_layout(w, 800, 400, [](const std::string& s, int px) { return 0.6 * px * s.size(); }, g);
+  EXPECT_NEAR(L.plot.w() / L.world.w(), L.scale, 1e-9);
+  EXPECT_NEAR(L.plot.h() / L.world.h(), L.scale, 1e-9);
+  EXPECT_GE(L.plot.x0, 0);
+  EXPECT_LE(L.plot.x1, 800);
+  EXPECT_GE(L.plot.y0, 0);
+  EXPECT_LE(L.plot.y1, 400);
+  EXPECT_LE(L.legend.x1, 800);
+  ASSERT_EQ(L.legend_entry.size(), 3u);
+}
+
+TEST(Layout, LegendStaysOffThePlotWhenThereIsRoom) {
+  const formation::World w = formation::render::test::pixel_world();  // 20 m x 10 m
+  LegendSize g;
+  g.entry_w = {60, 80, 70, 50};
+  g.line = 14;
+  g.pad = 5;
+  g.spacing = 8;
+  auto measure = [](const std::string& s, int px) { return 0.6 * px * s.size(); };
+  auto overlaps = [](const Box& a, const Box& b) { return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1; };
+  // Tall picture of a wide world: room below. Square-ish: room at the right.
+  for (auto [width, height] : {std::pair{400, 400}, std::pair{320, 200}, std::pair{1280, 400}}) {
+    const Layout L = make_layout(w, width, height, measure, g);
+    EXPECT_NE(L.legend_place, LegendPlace::Inside) << width << "x" << height;
+    EXPECT_FALSE(overlaps(L.legend, L.plot)) << width << "x" << height;
+    EXPECT_GE(L.legend.x0, 0);
+    EXPECT_GE(L.legend.y0, 0);
+    EXPECT_LE(L.legend.x1, width);
+  }
+}

@@ -1,0 +1,205 @@
+#include <formation/render/record.hpp>
+#include <formation/render/renderer.hpp>
+
+#include "test_worlds.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using formation::State;
+using formation::Vec2;
+using formation::World;
+using formation::render::FrameOutput;
+using formation::render::Image;
+using formation::render::Renderer;
+using formation::render::RenderOptions;
+using testing::HasSubstr;
+
+namespace {
+
+fs::path fresh(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("formation_record_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  return d;
+}
+
+std::vector<std::string> entries(const fs::path& d) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(d)) out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// How far two pictures differ: the share of pixels off by more than 32 in a channel,
+// and the mean absolute difference over all channels.
+struct Diff {
+  double share_off = 1, mean = 255;
+};
+Diff compare(const Image& a, const Image& b) {
+  Diff d;
+  if (a.width != b.width || a.height != b.height) return d;
+  std::size_t off = 0;
+  double sum = 0;
+  for (std::size_t p = 0; p < a.rgba.size(); p += 4) {
+    int worst = 0;
+    for (int c = 0; c < 3; ++c) {
+      const int e = std::abs(a.rgba[p + c] - b.rgba[p + c]);
+      worst = std::max(worst, e);
+      sum += e;
+    }
+    off += worst > 32;
+  }
+  d.share_off = static_cast<double>(off) / (a.rgba.size() / 4);
+  d.mean = sum / (a.rgba.size() / 4 * 3);
+  return d;
+}
+bool within_tolerance(const Diff& d) { return d.share_off <= 0.002 && d.mean <= 0.5; }
+
+// Synthetic states, no simulation: the golden images change only when drawing does.
+std::vector<State> path(const World& w, double shift = 0) {
+  std::vector<State> out;
+  for (int k = 0; k <= 40; ++k) {
+    State s = State::initial(w);
+    s.step = k;
+    s.time = k * 0.25;
+    const double t = k / 40.0;
+    s.position[0] = Vec2(4 + 12 * t + shift, 8 - 3 * t * t);
+    s.position[1] = Vec2(4 + 10 * t, 2 + 2.5 * std::sin(3 * t));
+    out.push_back(s);
+  }
+  return out;
+}
+
+RenderOptions golden_options() {
+  RenderOptions o;
+  o.width = 320;
+  o.height = 200;
+  o.names = true;
+  return o;
+}
+
+Image golden_frame(const World& w, double shift = 0) {
+  Renderer r(w, golden_options());
+  const auto states = path(w, shift);
+  for (const State& s : states) r.trace(s);
+  return r.frame(states.back());
+}
+
+Image golden_figure(const World& w) {
+  Renderer r(w, golden_options());
+  const auto states = path(w);
+  for (const State& s : states) r.trace(s);
+  return r.figure({states[0], states[20], states[40]});
+}
+
+// Compares with tests/render/golden/NAME; FORMATION_UPDATE_GOLDEN=1 rewrites it instead.
+void expect_matches_golden(const Image& img, const std::string& name) {
+  const fs::path golden = fs::path(FORMATION_GOLDEN_DIR) / name;
+  if (const char* u = std::getenv("FORMATION_UPDATE_GOLDEN"); u && std::string(u) == "1") {
+    formation::render::PngOptions o;
+    o.compression = 9;
+    formation::render::write_png(golden.string(), img, o);
+    std::printf("rewrote %s\n", golden.c_str());
+    return;
+  }
+  ASSERT_TRUE(fs::exists(golden)) << golden << " is missing; run with FORMATION_UPDATE_GOLDEN=1 to make it";
+  const Diff d = compare(img, formation::render::read_png(golden.string()));
+  EXPECT_TRUE(within_tolerance(d)) << name << ": " << d.share_off * 100 << "% of pixels off, mean difference "
+                                   << d.mean << "; if the change is intended, rerun with FORMATION_UPDATE_GOLDEN=1";
+  if (!within_tolerance(d)) {
+    const fs::path actual = fs::temp_directory_path() / ("actual_" + name);
+    formation::render::write_png(actual.string(), img);
+    std::printf("the picture drawn now is %s\n", actual.c_str());
+  }
+}
+
+}  // namespace
+
+TEST(Golden, FrameMatches) {
+  expect_matches_golden(golden_frame(formation::render::test::pixel_world()), "frame.png");
+}
+
+TEST(Golden, FigureMatches) {
+  expect_matches_golden(golden_figure(formation::render::test::pixel_world()), "figure.png");
+}
+
+TEST(Golden, ToleranceCatchesAHalfMetreShift) {
+  const World w = formation::render::test::pixel_world();
+  const Image a = golden_frame(w), b = golden_frame(w, 0.5);
+  EXPECT_TRUE(within_tolerance(compare(a, a)));
+  EXPECT_FALSE(within_tolerance(compare(a, b))) << "the comparison could never fail";
+}
+
+TEST(RunRecorded, FrameCountIsStepsOverKPlusTheLast) {
+  const World w = formation::render::test::pixel_world();  // 100 steps
+  for (auto [every, expected] : {std::pair{25, 5}, std::pair{30, 5}, std::pair{1, 101}, std::pair{100, 2},
+                                 std::pair{1000, 2}}) {
+    const fs::path d = fresh("count_" + std::to_string(every));
+    FrameOutput out;
+    out.frames_dir = d.string();
+    out.every = every;
+    out.render.width = 64;
+    out.render.height = 48;
+    const auto rec = formation::render::run_recorded(w, {}, out);
+    EXPECT_EQ(rec.frames, expected) << "every " << every;
+    const auto names = entries(d);
+    ASSERT_EQ(static_cast<int>(names.size()), expected) << "every " << every;
+    for (int k = 0; k < expected; ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%06d.png", k);
+      EXPECT_EQ(names[k], name);
+      const Image img = formation::render::read_png((d / name).string());
+      EXPECT_EQ(img.width, 64);
+      EXPECT_EQ(img.height, 48);
+    }
+  }
+}
+
+TEST(RunRecorded, DefaultKIsTheWorldsRecordEvery) {
+  World w = formation::render::test::pixel_world();
+  w.record_every = 50;
+  FrameOutput out;
+  out.frames_dir = fresh("default_k").string();
+  out.render.width = 32;
+  out.render.height = 32;
+  EXPECT_EQ(formation::render::run_recorded(w, {}, out).frames, 3);
+}
+
+TEST(RunRecorded, InterruptedRunLeavesNoFrames) {
+  const World w = formation::render::test::pixel_world();
+  const fs::path root = fresh("interrupted");
+  FrameOutput out;
+  out.frames_dir = (root / "frames").string();
+  out.every = 1;
+  out.render.width = 32;
+  out.render.height = 32;
+  formation::RunOptions run;
+  int steps = 0;
+  run.cancelled = [&steps] { return ++steps == 40; };
+  EXPECT_THROW(formation::render::run_recorded(w, run, out), formation::RunCancelled);
+  EXPECT_FALSE(fs::exists(root));
+}
+
+TEST(RunFigure, DrawsTheRequestedTimesAndRejectsOthers) {
+  const World w = formation::render::test::pixel_world();
+  RenderOptions o;
+  o.width = 200;
+  o.height = 120;
+  formation::Summary s;
+  const Image img = formation::render::run_figure(w, {0, 0.5}, o, {}, &s);
+  EXPECT_EQ(img.width, 200);
+  EXPECT_EQ(s.steps, 100);
+  try {
+    formation::render::run_figure(w, {0, 5}, o);
+    FAIL() << "accepted a time after the end";
+  } catch (const formation::render::RenderOptionError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("outside the run"));
+  }
+  EXPECT_THROW(formation::render::run_figure(w, {-1}, o), formation::render::RenderOptionError);
+}

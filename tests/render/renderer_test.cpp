@@ -1,0 +1,239 @@
+#include <formation/render/renderer.hpp>
+
+#include "test_worlds.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+
+using formation::State;
+using formation::Vec2;
+using formation::World;
+using formation::render::Image;
+using formation::render::RenderError;
+using formation::render::Renderer;
+using formation::render::RenderOptionError;
+using formation::render::RenderOptions;
+using testing::HasSubstr;
+
+namespace {
+
+RenderOptions plain(int w = 400, int h = 240) {
+  RenderOptions o;
+  o.width = w;
+  o.height = h;
+  o.legend = false;
+  o.links = false;
+  o.trails = false;
+  return o;
+}
+
+std::array<std::uint8_t, 4> pixel_at(const Image& img, const Renderer& r, const Vec2& world_point) {
+  const Vec2 p = r.to_pixel(world_point);
+  return img.at(static_cast<int>(std::floor(p.x())), static_cast<int>(std::floor(p.y())));
+}
+
+bool near(const std::array<std::uint8_t, 4>& c, int r, int g, int b, int tol = 12) {
+  return std::abs(c[0] - r) <= tol && std::abs(c[1] - g) <= tol && std::abs(c[2] - b) <= tol;
+}
+
+::testing::AssertionResult has_colour(const std::array<std::uint8_t, 4>& c, int r, int g, int b) {
+  if (near(c, r, g, b)) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "pixel is (" << int(c[0]) << ", " << int(c[1]) << ", " << int(c[2])
+                                       << "), expected about (" << r << ", " << g << ", " << b << ")";
+}
+
+}  // namespace
+
+TEST(Renderer, FrameHasTheRequestedSizeAndIsOpaque) {
+  const World w = formation::render::test::pixel_world();
+  Renderer r(w, plain(333, 211));
+  const Image img = r.frame(State::initial(w));
+  EXPECT_EQ(img.width, 333);
+  EXPECT_EQ(img.height, 211);
+  ASSERT_EQ(img.rgba.size(), 333u * 211u * 4u);
+  for (std::size_t i = 3; i < img.rgba.size(); i += 4) ASSERT_EQ(img.rgba[i], 255) << "pixel " << i / 4;
+}
+
+TEST(Renderer, RobotsAppearAtTheirPixelsInTheirColours) {
+  const World w = formation::render::test::pixel_world();
+  Renderer r(w);  // default options: legend, links and trails on
+  State s = State::initial(w);
+  s.position[1] = Vec2(7, 3);  // drawn where the state has it, not where the world starts it
+  const Image img = r.frame(s);
+  EXPECT_TRUE(has_colour(pixel_at(img, r, {4, 8}), 214, 39, 40)) << "leader";
+  EXPECT_TRUE(has_colour(pixel_at(img, r, {7, 3}), 31, 119, 180)) << "follower";
+  EXPECT_FALSE(has_colour(pixel_at(img, r, {4, 2}), 31, 119, 180)) << "follower's initial position";
+}
+
+TEST(Renderer, YPointsUp) {
+  const World w = formation::render::test::pixel_world();
+  Renderer r(w, plain());
+  // Independently of to_pixel: the red pixels (leader, y = 8 m) lie in the upper half
+  // of the picture and the blue ones (follower, y = 2 m) in the lower half.
+  const Image img = r.frame(State::initial(w));
+  double red_rows = 0, red = 0, blue_rows = 0, blue = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const auto c = img.at(x, y);
+      if (near(c, 214, 39, 40, 8)) red_rows += y, red += 1;
+      if (near(c, 31, 119, 180, 8)) blue_rows += y, blue += 1;
+    }
+  ASSERT_GT(red, 10);
+  ASSERT_GT(blue, 10);
+  EXPECT_LT(red_rows / red, img.height / 2.0);
+  EXPECT_GT(blue_rows / blue, img.height / 2.0);
+  EXPECT_LT(r.to_pixel({4, 8}).y(), r.to_pixel({4, 2}).y());
+}
+
+TEST(Renderer, ObstacleCoversItsDiscAndBackgroundShowsElsewhere) {
+  const World w = formation::render::test::pixel_world();
+  Renderer r(w, plain());
+  const Image img = r.frame(State::initial(w));
+  for (double a = 0; a < 6.28; a += 0.5)
+    for (double f : {0.0, 0.4, 0.8})
+      EXPECT_TRUE(has_colour(pixel_at(img, r, {12 + 1.5 * f * std::cos(a), 5 + 1.5 * f * std::sin(a)}), 150, 150, 150))
+          << "inside the obstacle at angle " << a << ", " << f << " of its radius";
+  // Beyond the obstacle's influence range (1.5 + 2 m), away from robots and grid lines.
+  EXPECT_TRUE(has_colour(pixel_at(img, r, {7.3, 5.3}), 255, 255, 255));
+  EXPECT_TRUE(has_colour(pixel_at(img, r, {16.7, 8.7}), 255, 255, 255));
+  // Inside the influence range but outside the obstacle: faintly grey.
+  const auto faint = pixel_at(img, r, {12 + 2.6, 5.3});
+  EXPECT_LT(faint[0], 250);
+  EXPECT_GT(faint[0], 200);
+}
+
+TEST(Renderer, GoalMarkerIsGreen) {
+  const World w = formation::render::test::pixel_world();
+  Renderer r(w, plain());
+  const Image img = r.frame(State::initial(w));
+  EXPECT_TRUE(has_colour(pixel_at(img, r, {18, 5}), 44, 160, 44));
+}
+
+TEST(Renderer, TrailsFollowTheTracedStates) {
+  const World w = formation::render::test::pixel_world();
+  RenderOptions o = plain();
+  o.trails = true;
+  Renderer r(w, o);
+  State s = State::initial(w);
+  for (int k = 0; k <= 100; ++k) {
+    s.position[1] = Vec2(4 + 0.1 * k, 2);  // the follower moves 10 m to the right
+    r.trace(s);
+  }
+  const Image img = r.frame(s);
+  const auto on_trail = pixel_at(img, r, {9, 2});
+  EXPECT_TRUE(has_colour(on_trail, 160, 198, 228)) << "follower trail";
+  Renderer untraced(w, o);
+  EXPECT_TRUE(has_colour(pixel_at(untraced.frame(s), untraced, {9, 2}), 255, 255, 255)) << "no trail untraced";
+}
+
+TEST(Renderer, SameInputsGiveIdenticalPixels) {
+  const World w = formation::render::test::pixel_world();
+  RenderOptions o;
+  o.width = 320;
+  o.height = 200;
+  o.names = true;
+  const State s = State::initial(w);
+  Renderer a(w, o);
+  Renderer b(w, o);
+  a.trace(s);
+  b.trace(s);
+  EXPECT_EQ(a.frame(s).rgba, b.frame(s).rgba);
+}
+
+TEST(Renderer, HeatMapColoursThePlot) {
+  const World w = formation::render::test::pixel_world();
+  RenderOptions o = plain();
+  o.heatmap_robot = 0;
+  Renderer r(w, o);
+  const Image img = r.frame(State::initial(w));
+  // Where the plain frame is white, the map is coloured: not grey, not white.
+  const auto c = pixel_at(img, r, {7.3, 5.3});
+  EXPECT_FALSE(near(c, 255, 255, 255, 20));
+  EXPECT_GT(std::max({c[0], c[1], c[2]}) - std::min({c[0], c[1], c[2]}), 20);
+  // Obstacles and robots stay on top of it.
+  EXPECT_TRUE(has_colour(pixel_at(img, r, {12, 5}), 150, 150, 150));
+  EXPECT_TRUE(has_colour(pixel_at(img, r, {4, 8}), 214, 39, 40));
+}
+
+TEST(Renderer, FigureFadesEarlySnapshots) {
+  const World w = formation::render::test::pixel_world();
+  Renderer r(w, plain());
+  State early = State::initial(w), late = early;
+  early.position[0] = Vec2(3, 8);
+  late.position[0] = Vec2(9, 8);
+  late.time = 1;
+  const Image img = r.figure({early, late});
+  const auto faint = pixel_at(img, r, {3, 8}), solid = pixel_at(img, r, {9, 8});
+  EXPECT_TRUE(has_colour(solid, 214, 39, 40));
+  EXPECT_GT(faint[1], 120) << "the early leader is drawn faint (blended toward white)";
+  EXPECT_LT(faint[1], 250);
+  EXPECT_GT(faint[0], faint[1]) << "and still reddish";
+}
+
+TEST(Renderer, RejectsAbsurdSizes) {
+  const World w = formation::render::test::pixel_world();
+  for (auto [width, height] : {std::pair{8, 100}, std::pair{100, 0}, std::pair{9000, 100}, std::pair{100, -5}}) {
+    try {
+      Renderer r(w, plain(width, height));
+      ADD_FAILURE() << width << "x" << height << " accepted";
+    } catch (const RenderOptionError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("out of range")) << e.what();
+    }
+  }
+}
+
+TEST(Renderer, RejectsAHeatMapRobotThatDoesNotExist) {
+  const World w = formation::render::test::pixel_world();
+  RenderOptions o = plain();
+  o.heatmap_robot = 2;
+  EXPECT_THROW(Renderer(w, o), RenderOptionError);
+}
+
+TEST(Renderer, MissingFontIsAClearError) {
+  const World w = formation::render::test::pixel_world();
+  RenderOptions o = plain();
+  o.font = "/no/such/font.ttf";
+  try {
+    Renderer r(w, o);
+    FAIL() << "accepted a missing font";
+  } catch (const RenderError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cannot load the font /no/such/font.ttf"));
+  }
+}
+
+TEST(Renderer, StateOfAnotherWorldIsRefused) {
+  const World w = formation::render::test::pixel_world();
+  Renderer r(w, plain());
+  State s = State::initial(w);
+  s.position.pop_back();
+  EXPECT_THROW(r.frame(s), RenderError);
+  EXPECT_THROW(r.trace(s), RenderError);
+}
+
+TEST(Renderer, UnknownGalliumDriverIsRefusedBeforeContextCreation) {
+  const World w = formation::render::test::pixel_world();
+  const char* old = std::getenv("GALLIUM_DRIVER");
+  const std::string saved = old ? old : "";
+  ::setenv("GALLIUM_DRIVER", "no_such_driver", 1);
+  try {
+    Renderer r(w, plain());
+    ADD_FAILURE() << "accepted GALLIUM_DRIVER=no_such_driver";
+  } catch (const RenderError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("GALLIUM_DRIVER='no_such_driver'"));
+  }
+  if (old) ::setenv("GALLIUM_DRIVER", saved.c_str(), 1);
+  else ::unsetenv("GALLIUM_DRIVER");
+  ::setenv("GALLIUM_DRIVER", "llvmpipe", 1);  // a driver OSMesa has is accepted
+  EXPECT_NO_THROW(Renderer(w, plain()));
+  if (old) ::setenv("GALLIUM_DRIVER", saved.c_str(), 1);
+  else ::unsetenv("GALLIUM_DRIVER");
+}
+
+TEST(Renderer, ReportsItsOpenGlRenderer) {
+  const World w = formation::render::test::pixel_world();
+  Renderer r(w, plain());
+  EXPECT_THAT(r.gl_renderer(), HasSubstr("llvmpipe"));
+}
