@@ -58,6 +58,43 @@ add_test(NAME cli.interrupted
                  -- timeout --preserve-status -s INT 1 $<TARGET_FILE:formation> run
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/long.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/interrupted_out)
 
+# Drawing from the command line: options, and the renderer's failures (exit 4) leaving nothing.
+if(FORMATION_BUILD_RENDERER)
+  set(paper ${PROJECT_SOURCE_DIR}/worlds/paper.yaml)
+  # cli_test_path(NAME CODE REGEX ABSENT|PRESENT PATH COMMAND...): PATH must be absent (or present) afterwards.
+  function(cli_test_path name code regex which path)
+    add_test(NAME cli.${name}
+             COMMAND ${CMAKE_COMMAND} -DEXPECTED=${code} "-DREGEX=${regex}" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
+                     -D${which}=${path} -P ${EXPECT_EXIT} -- ${ARGN})
+  endfunction()
+  set(cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+  cli_test(figure_help 0 "Usage:.*--at.*fading" figure --help)
+  cli_test(run_help_drawing 0 "--frames.*--frame-every.*--video.*--size.*--heatmap" run --help)
+  cli_test_path(frames 0 "frames +16 in .*frame_000000.png" PRESENT ${cli_out}/frames
+                  $<TARGET_FILE:formation> run ${paper} --frames ${cli_out}/frames --frame-every 1000 --size 160x100)
+  cli_test_path(bad_size 2 "size 10x10 is out of range: each side must be 16 to 8192 px" ABSENT ${cli_out}/bad_size
+                  $<TARGET_FILE:formation> run ${paper} --frames ${cli_out}/bad_size --size 10x10)
+  cli_test_path(bad_size_text 2 "size 'big' is not WIDTHxHEIGHT" ABSENT ${cli_out}/bad_size_text
+                  $<TARGET_FILE:formation> run ${paper} --frames ${cli_out}/bad_size_text --size big)
+  cli_test_path(heatmap_unknown 2 "no robot named 'nobody'.*the leader is 'leader'" ABSENT ${cli_out}/heatmap_unknown
+                  $<TARGET_FILE:formation> run ${paper} --frames ${cli_out}/heatmap_unknown --heatmap nobody)
+  cli_test_path(gallium_driver 4 "renderer error: GALLIUM_DRIVER='bogus' is not a driver OSMesa can render with" ABSENT ${cli_out}/gallium
+                  ${CMAKE_COMMAND} -E env GALLIUM_DRIVER=bogus
+                  $<TARGET_FILE:formation> run ${paper} --frames ${cli_out}/gallium)
+  cli_test_path(video_without_ffmpeg 4 "--video needs ffmpeg, which is not on PATH" ABSENT ${cli_out}/novideo.mp4
+                  ${CMAKE_COMMAND} -E env PATH=/nonexistent
+                  $<TARGET_FILE:formation> run ${paper} --video ${cli_out}/novideo.mp4)
+  cli_test_path(figure 0 "wrote .*figure.png \\(320x200\\)" PRESENT ${cli_out}/figure.png
+                  $<TARGET_FILE:formation> figure ${paper} -o ${cli_out}/figure.png --size 320x200 --at 0,50)
+  cli_test_path(figure_bad_time 2 "figure time 500.* s is outside the run \\(0 to 150" ABSENT ${cli_out}/late.png
+                  $<TARGET_FILE:formation> figure ${paper} -o ${cli_out}/late.png --at 0,500)
+  cli_test_path(interrupted_frames 130 "interrupted: stopped at step" ABSENT ${cli_out}/interrupted/frames
+                timeout --preserve-status -s INT 1 $<TARGET_FILE:formation> run ${CMAKE_CURRENT_SOURCE_DIR}/data/long.yaml
+                --frames ${cli_out}/interrupted/frames --frame-every 10 --size 64x64)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/existing.png "not a picture of ours\n")
+  cli_test(figure_exists 2 "existing.png: exists; pass --force" figure ${paper} -o ${CMAKE_CURRENT_BINARY_DIR}/existing.png)
+endif()
+
 # Every shipped world with an expect block is a test of itself.
 file(GLOB shipped_worlds CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/worlds/*.yaml)
 foreach(world ${shipped_worlds})

@@ -1,6 +1,6 @@
 # Runs the command after "--" and checks its exit code and (stdout+stderr) against a regex.
-# cmake -DEXPECTED=N -DREGEX=... -DWORKDIR=dir [-DABSENT=path] -P expect_exit.cmake -- cmd args...
-# With ABSENT, the path must not exist afterwards (it is removed first).
+# cmake -DEXPECTED=N -DREGEX=... -DWORKDIR=dir [-DABSENT=path | -DPRESENT=path] -P expect_exit.cmake -- cmd args...
+# With ABSENT, the path must not exist afterwards; with PRESENT, it must (either is removed first).
 set(cmd)
 set(seen_dashes FALSE)
 math(EXPR last "${CMAKE_ARGC} - 1")
@@ -11,9 +11,9 @@ foreach(i RANGE 1 ${last})
     set(seen_dashes TRUE)
   endif()
 endforeach()
-if(ABSENT)
-  file(REMOVE_RECURSE ${ABSENT})
-endif()
+foreach(path ${ABSENT} ${PRESENT})
+  file(REMOVE_RECURSE ${path})
+endforeach()
 execute_process(COMMAND ${cmd} WORKING_DIRECTORY ${WORKDIR} RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
 set(all "${out}${err}")
 if(NOT "${code}" STREQUAL "${EXPECTED}")
@@ -25,4 +25,7 @@ if(NOT flat MATCHES "${REGEX}")
 endif()
 if(ABSENT AND EXISTS ${ABSENT})
   message(FATAL_ERROR "${ABSENT} exists after the command")
+endif()
+if(PRESENT AND NOT EXISTS ${PRESENT})
+  message(FATAL_ERROR "${PRESENT} does not exist after the command")
 endif()
