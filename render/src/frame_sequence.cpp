@@ -157,6 +157,8 @@ std::string find_ffmpeg() {
 
 struct VideoWriter::Impl {
   std::string path, temp;
+  std::vector<std::string> args;
+  fs::path created;  // the first folder made for the video, removed again on failure
   bool committed = false;
   pid_t pid = -1;
   int pipe_fd = -1;
@@ -170,18 +172,29 @@ struct VideoWriter::Impl {
                         "--frames works without it");
     std::error_code ec;
     if (fs::exists(path, ec) && !force) throw OutputError("--video " + path + ": exists; pass --force to replace it");
-    const fs::path fp(path);
+    const fs::path fp = fs::absolute(path, ec);
     temp = (fp.parent_path() / ("." + fp.stem().string() + ".partial-" + std::to_string(::getpid()) +
                                 fp.extension().string())).string();
     char size[64], rate[32];
     std::snprintf(size, sizeof size, "%dx%d", width, height);
     std::snprintf(rate, sizeof rate, "%g", fps);
-    std::vector<std::string> args = {ffmpeg, "-nostdin", "-hide_banner", "-loglevel", "error", "-y",
-                                     "-f", "rawvideo", "-pix_fmt", "rgba", "-s", size, "-framerate", rate,
-                                     "-i", "-", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                                     "-c:v", "libx264", "-preset", "veryfast", "-crf", "18", "-pix_fmt", "yuv420p",
-                                     "-fflags", "+bitexact", "-flags:v", "+bitexact", "-map_metadata", "-1",
-                                     "-movflags", "+faststart", temp};
+    args = {ffmpeg, "-nostdin", "-hide_banner", "-loglevel", "error", "-y",
+            "-f", "rawvideo", "-pix_fmt", "rgba", "-s", size, "-framerate", rate,
+            "-i", "-", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+            "-c:v", "libx264", "-preset", "veryfast", "-crf", "18", "-pix_fmt", "yuv420p",
+            "-fflags", "+bitexact", "-flags:v", "+bitexact", "-map_metadata", "-1",
+            "-movflags", "+faststart", temp};
+  }
+
+  // ffmpeg starts with the first frame, so that an --out folder checked for emptiness
+  // after this writer was set up does not see its file.
+  void start() {
+    if (pid > 0) return;
+    std::error_code ec;
+    const fs::path folder = fs::path(temp).parent_path();
+    created = first_missing(folder);
+    fs::create_directories(folder, ec);
+    if (ec) throw OutputError("--video " + path + ": cannot create " + folder.string() + ": " + ec.message());
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -192,13 +205,13 @@ struct VideoWriter::Impl {
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
     posix_spawn_file_actions_addclose(&actions, fds[0]);
-    const int rc = posix_spawn(&pid, ffmpeg.c_str(), &actions, nullptr, argv.data(), environ);
+    const int rc = posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     ::close(fds[0]);
     if (rc != 0) {
       ::close(fds[1]);
       pid = -1;
-      throw RenderError("cannot start " + ffmpeg + ": " + std::strerror(rc));
+      throw RenderError("cannot start " + args[0] + ": " + std::strerror(rc));
     }
     pipe_fd = fds[1];
     std::signal(SIGPIPE, SIG_IGN);  // a dying ffmpeg makes write() fail instead of killing us
@@ -234,9 +247,14 @@ struct VideoWriter::Impl {
     queue.close();
     finish_ffmpeg();
     std::remove(temp.c_str());
+    std::error_code ec;
+    for (fs::path p = fs::path(temp).parent_path(); !created.empty() && p.string().size() >= created.string().size();
+         p = p.parent_path())
+      if (!fs::remove(p, ec)) break;
   }
 
   void commit() {
+    start();  // a video of no frames still gets its (empty) file
     queue.close();
     if (auto e = queue.error()) throw RenderError(*e);
     if (!finish_ffmpeg()) throw RenderError("ffmpeg failed to write " + path + " (its message is above)");
@@ -251,6 +269,7 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
 VideoWriter::~VideoWriter() = default;
 
 void VideoWriter::push(Image frame) {
+  impl_->start();
   if (!impl_->queue.push(std::move(frame))) throw RenderError(*impl_->queue.error());
 }
 void VideoWriter::commit() { impl_->commit(); }

@@ -2,6 +2,7 @@
 #include <formation/render/record.hpp>
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <memory>
 
@@ -31,9 +32,20 @@ Recording run_recorded(const World& world, const RunOptions& run, const FrameOut
     if (video && !sequence) video->push(std::move(frame));
     if (sequence) sequence->push(std::move(frame));
   };
-  rec.summary = run_world(world, options);
-  if (sequence) sequence->commit();
-  if (video) video->commit();
+  std::error_code ec;
+  const bool out_existed = run.out_dir.empty() || std::filesystem::exists(run.out_dir, ec);
+  try {
+    rec.summary = run_world(world, options);
+    if (sequence) sequence->commit();
+    if (video) video->commit();
+  } catch (...) {
+    // run_world removes the --out folder it made only if it is empty; frames or a video
+    // staged inside it are gone only now.
+    sequence.reset();
+    video.reset();
+    if (!out_existed) std::filesystem::remove(run.out_dir, ec);
+    throw;
+  }
   return rec;
 }
 

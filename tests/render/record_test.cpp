@@ -184,6 +184,14 @@ TEST(RunRecorded, InterruptedRunLeavesNoFrames) {
   run.cancelled = [&steps] { return ++steps == 40; };
   EXPECT_THROW(formation::render::run_recorded(w, run, out), formation::RunCancelled);
   EXPECT_FALSE(fs::exists(root));
+
+  // Frames and a video inside the run's --out folder: all of it goes.
+  run.out_dir = (root / "out").string();
+  out.frames_dir = (root / "out" / "frames").string();
+  if (!formation::render::find_ffmpeg().empty()) out.video_path = (root / "out" / "run.mp4").string();
+  steps = 0;
+  EXPECT_THROW(formation::render::run_recorded(w, run, out), formation::RunCancelled);
+  EXPECT_FALSE(fs::exists(root / "out"));
 }
 
 TEST(RunFigure, DrawsTheRequestedTimesAndRejectsOthers) {
