@@ -1,3 +1,4 @@
+#include <formation/render/frame_sequence.hpp>
 #include <formation/render/record.hpp>
 #include <formation/render/renderer.hpp>
 
