@@ -67,7 +67,7 @@ int flow_rows(const LegendSize& g, double width, std::vector<Vec2>* at = nullptr
   int rows = 1;
   double x = 0;
   for (double w : g.entry_w) {
-    if (x > 0 && x + w > width) {
+    if (x > 0 && x + w > width + 0.5) {  // half a pixel of slack for rounding
       ++rows;
       x = 0;
     }
@@ -149,7 +149,7 @@ Layout make_layout(const World& world, int width, int height,
       const double used = std::min(avail_w, [&] {
         double widest = 0, x = 0;
         for (double w : g.entry_w) {
-          if (x > 0 && x + w > avail_w - 2 * g.pad) x = 0;
+          if (x > 0 && x + w > avail_w - 2 * g.pad + 0.5) x = 0;
           x += w + g.spacing;
           widest = std::max(widest, x - g.spacing);
         }

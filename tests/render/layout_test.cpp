@@ -55,7 +55,7 @@ TEST(Layout, ScaleIsEqualOnBothAxesAndThePlotFits) {
 TEST(Layout, LegendStaysOffThePlotWhenThereIsRoom) {
   const formation::World w = formation::render::test::pixel_world();  // 20 m x 10 m
   LegendSize g;
-  g.entry_w = {60, 80, 70, 50};
+  g.entry_w = {60.3, 80.7, 70.1, 50.9, 33.3, 41.7, 90.1};
   g.line = 14;
   g.pad = 5;
   g.spacing = 8;
@@ -69,5 +69,12 @@ TEST(Layout, LegendStaysOffThePlotWhenThereIsRoom) {
     EXPECT_GE(L.legend.x0, 0);
     EXPECT_GE(L.legend.y0, 0);
     EXPECT_LE(L.legend.x1, width);
+    ASSERT_EQ(L.legend_entry.size(), g.entry_w.size());
+    for (std::size_t k = 0; k < g.entry_w.size(); ++k) {  // every entry inside the box
+      EXPECT_GE(L.legend_entry[k].x(), L.legend.x0);
+      EXPECT_LE(L.legend_entry[k].x() + g.entry_w[k], L.legend.x1 + 0.5);
+      EXPECT_GT(L.legend_entry[k].y(), L.legend.y0);
+      EXPECT_LT(L.legend_entry[k].y(), L.legend.y1);
+    }
   }
 }
