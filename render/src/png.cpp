@@ -1,4 +1,5 @@
 #include <formation/render/image.hpp>
+#include <formation/run.hpp>
 
 #include <png.h>
 
@@ -66,13 +67,13 @@ void write_png(const std::string& path, const Image& image, const PngOptions& op
   const std::vector<std::uint8_t> bytes = encode_png(image, options);
   const std::string temp = path + ".partial-" + std::to_string(::getpid());
   std::FILE* f = std::fopen(temp.c_str(), "wb");
-  if (!f) throw RenderError("cannot write " + path + ": " + std::strerror(errno));
+  if (!f) throw OutputError("cannot write " + path + ": " + std::strerror(errno));
   const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
   const bool closed = std::fclose(f) == 0;
   if (!written || !closed || std::rename(temp.c_str(), path.c_str()) != 0) {
     const int err = errno;
     std::remove(temp.c_str());
-    throw RenderError("cannot write " + path + ": " + std::strerror(err));
+    throw OutputError("cannot write " + path + ": " + std::strerror(err));
   }
 }
 

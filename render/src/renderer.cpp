@@ -129,6 +129,7 @@ struct Renderer::Impl {
   }
 
   ~Impl() {
+    gl.make_current();
     const GLuint textures[] = {atlas_tex, static_tex, trail_tex, heat_tex, out_tex};
     glDeleteTextures(5, textures);
     const GLuint fbos[] = {static_fbo, trail_fbo, out_fbo};
@@ -535,6 +536,7 @@ struct Renderer::Impl {
 
   Image frame(const State& s) {
     check_state(s);
+    gl.make_current();  // another Renderer on this thread may have made its context current
     begin(s);
     formation(s, 1.0);
     char stamp[64];
@@ -547,6 +549,7 @@ struct Renderer::Impl {
 
   Image figure(const std::vector<State>& snapshots) {
     if (snapshots.empty()) throw RenderError("a figure needs at least one state");
+    gl.make_current();
     for (const State& s : snapshots) check_state(s);
     begin(snapshots.back());
     const std::size_t n = snapshots.size();

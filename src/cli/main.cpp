@@ -12,8 +12,9 @@
 
 #include <chrono>
 #include <csignal>
-#include <fstream>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <unistd.h>
@@ -30,7 +31,7 @@ const char* kExitCodes =
     "Exit codes:\n"
     "  0  ran, and every expectation in the world's expect block holds (or it has none)\n"
     "  1  an expectation failed\n"
-    "  2  bad input or usage: the world file, an option, or the --out folder\n"
+    "  2  bad input or usage: the world file, an option, or the --out, --frames or -o path\n"
     "  3  internal failure, such as a non-finite value in the state (nothing is written)\n"
     "  4  the renderer cannot work here: no OpenGL context (OSMesa), an unusable GALLIUM_DRIVER,\n"
     "     no font, or --video without ffmpeg\n"
@@ -201,7 +202,16 @@ void setup_run(CLI::App& app, int& code) {
   cmd->add_option("--size", args->size, "Frame size in pixels")->capture_default_str()->check(SizeValidator());
   add_picture_options(cmd, *args);
 #endif
-  cmd->callback([args, &code] {
+  cmd->callback([args, cmd, &code] {
+#ifdef FORMATION_HAVE_RENDERER
+    if (!args->drawing())
+      for (const char* o : {"--frame-every", "--fps", "--size", "--names", "--heatmap", "--no-trails", "--no-links",
+                            "--no-legend"})
+        if (cmd->count(o) > 0)
+          throw CLI::ValidationError(o, std::string("draws nothing without --frames DIR or --video FILE"));
+#else
+    (void)cmd;
+#endif
     const formation::World w = formation::load_world_file(args->world);
     Progress progress(!args->quiet);
     formation::RunOptions opt;
@@ -280,6 +290,10 @@ void setup_figure(CLI::App& app, int& code) {
     formation::render::PngOptions png;
     png.compression = 9;  // a figure is written once; make it small
     png.dpi = *dpi;
+    const std::filesystem::path parent = std::filesystem::path(*output).parent_path();
+    std::error_code ec;
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+    if (ec) throw formation::OutputError(*output + ": cannot create its folder: " + ec.message());
     formation::render::write_png(*output, image, png);
     progress.clear();
     if (!args->quiet) std::cout << "wrote " << *output << " (" << image.width << "x" << image.height << ")\n";

@@ -1,4 +1,5 @@
 #include <formation/render/image.hpp>
+#include <formation/run.hpp>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -88,7 +89,7 @@ TEST(Png, BadInputIsAClearError) {
   try {
     formation::render::write_png((d / "no_such_dir" / "x.png").string(), gradient(4, 4));
     FAIL() << "wrote into a missing folder";
-  } catch (const RenderError& e) {
+  } catch (const formation::OutputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("cannot write"));
   }
   EXPECT_FALSE(fs::exists(d / "no_such_dir"));

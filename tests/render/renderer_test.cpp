@@ -143,6 +143,19 @@ TEST(Renderer, SameInputsGiveIdenticalPixels) {
   EXPECT_EQ(a.frame(s).rgba, b.frame(s).rgba);
 }
 
+TEST(Renderer, TwoRenderersOnOneThreadKeepTheirOwnPictures) {
+  const World w = formation::render::test::pixel_world();
+  RenderOptions small = plain(200, 120), large = plain(300, 180);
+  large.heatmap_robot = 0;
+  Renderer a(w, small);
+  const Image alone = a.frame(State::initial(w));
+  Renderer b(w, large);  // its context is now the current one
+  const Image after = a.frame(State::initial(w));
+  EXPECT_EQ(after.width, 200);
+  EXPECT_EQ(after.rgba, alone.rgba);
+  EXPECT_EQ(b.frame(State::initial(w)).width, 300);
+}
+
 TEST(Renderer, HeatMapColoursThePlot) {
   const World w = formation::render::test::pixel_world();
   RenderOptions o = plain();

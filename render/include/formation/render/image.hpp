@@ -10,7 +10,7 @@
 namespace formation::render {
 
 /// The renderer cannot work here: no OpenGL context, an unusable GALLIUM_DRIVER, a
-/// missing font, an OpenGL failure, a PNG that cannot be read or written.
+/// missing font, an OpenGL failure, a PNG that cannot be encoded or read.
 class RenderError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
@@ -44,7 +44,8 @@ struct PngOptions {
 
 /// The PNG file's bytes for `image`. Throws RenderError.
 std::vector<std::uint8_t> encode_png(const Image& image, const PngOptions& options = {});
-/// Writes `image` to `path` whole or not at all (written aside, then renamed). Throws RenderError.
+/// Writes `image` to `path` whole or not at all (written aside, then renamed). Throws
+/// formation::OutputError if the file cannot be written.
 void write_png(const std::string& path, const Image& image, const PngOptions& options = {});
 /// Reads any 8-bit PNG into RGBA (for tests and tools). Throws RenderError.
 Image read_png(const std::string& path);
