@@ -45,6 +45,15 @@ fs::path first_missing(const fs::path& p) {
   return missing;
 }
 
+// Removes the empty folders from `inner` up to `created` (the first one a writer made),
+// after a failure; stops at the first that is not empty.
+void remove_made_folders(const fs::path& inner, const fs::path& created) {
+  std::error_code ec;
+  if (created.empty()) return;
+  for (fs::path p = inner; p.string().size() >= created.string().size(); p = p.parent_path())
+    if (!fs::remove(p, ec)) break;
+}
+
 void write_file(const std::string& path, const std::vector<std::uint8_t>& bytes) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) throw OutputError("cannot write " + path + ": " + std::strerror(errno));
@@ -97,10 +106,7 @@ struct FrameSequence::Impl {
     if (committed) return;
     std::error_code ec;
     fs::remove_all(staging, ec);
-    // Folders made for the staging area go too, if nothing else was put in them.
-    for (fs::path p = staging.parent_path(); !created.empty() && p.string().size() >= created.string().size();
-         p = p.parent_path())
-      if (!fs::remove(p, ec)) break;
+    remove_made_folders(staging.parent_path(), created);
   }
 
   void raise_if_failed() {
@@ -247,10 +253,7 @@ struct VideoWriter::Impl {
     queue.close();
     finish_ffmpeg();
     std::remove(temp.c_str());
-    std::error_code ec;
-    for (fs::path p = fs::path(temp).parent_path(); !created.empty() && p.string().size() >= created.string().size();
-         p = p.parent_path())
-      if (!fs::remove(p, ec)) break;
+    remove_made_folders(fs::path(temp).parent_path(), created);
   }
 
   void commit() {

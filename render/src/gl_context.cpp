@@ -72,18 +72,24 @@ void check_gl(const char* what) {
 
 namespace {
 
+// Throws with the driver's log unless `status` of shader or program `id` is set.
+template <class GetIv, class GetLog, class Delete>
+void check_built(GLuint id, GLenum status, GetIv get_iv, GetLog get_log, Delete del, const std::string& what) {
+  GLint ok = 0;
+  get_iv(id, status, &ok);
+  if (ok) return;
+  char log[2048] = {};
+  get_log(id, sizeof log, nullptr, log);
+  del(id);
+  throw RenderError(what + ": " + log);
+}
+
 GLuint compile(GLenum type, const char* source, const char* name) {
   const GLuint s = glCreateShader(type);
   glShaderSource(s, 1, &source, nullptr);
   glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {};
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    glDeleteShader(s);
-    throw RenderError(std::string("shader '") + name + "' does not compile: " + log);
-  }
+  check_built(s, GL_COMPILE_STATUS, glGetShaderiv, glGetShaderInfoLog, glDeleteShader,
+              std::string("shader '") + name + "' does not compile");
   return s;
 }
 
@@ -98,14 +104,8 @@ GLuint make_program(const char* vertex, const char* fragment, const char* name) 
   glLinkProgram(p);
   glDeleteShader(vs);
   glDeleteShader(fs);
-  GLint ok = 0;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {};
-    glGetProgramInfoLog(p, sizeof log, nullptr, log);
-    glDeleteProgram(p);
-    throw RenderError(std::string("shader '") + name + "' does not link: " + log);
-  }
+  check_built(p, GL_LINK_STATUS, glGetProgramiv, glGetProgramInfoLog, glDeleteProgram,
+              std::string("shader '") + name + "' does not link");
   return p;
 }
 

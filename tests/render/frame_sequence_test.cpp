@@ -1,6 +1,8 @@
 #include <formation/render/frame_sequence.hpp>
 #include <formation/run.hpp>
 
+#include "test_worlds.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -15,6 +17,8 @@ using formation::render::FrameSequence;
 using formation::render::Image;
 using formation::render::RenderError;
 using formation::render::VideoWriter;
+using formation::render::test::entries;
+using formation::render::test::fresh;
 using testing::HasSubstr;
 
 namespace {
@@ -25,19 +29,6 @@ Image solid(int w, int h, std::uint8_t v) {
   img.height = h;
   img.rgba.assign(static_cast<std::size_t>(w) * h * 4, v);
   return img;
-}
-
-fs::path fresh(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("formation_seq_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  return d;
-}
-
-std::vector<std::string> entries(const fs::path& d) {
-  std::vector<std::string> out;
-  for (const auto& e : fs::directory_iterator(d)) out.push_back(e.path().filename().string());
-  std::sort(out.begin(), out.end());
-  return out;
 }
 
 }  // namespace

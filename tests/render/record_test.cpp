@@ -20,22 +20,11 @@ using formation::render::FrameOutput;
 using formation::render::Image;
 using formation::render::Renderer;
 using formation::render::RenderOptions;
+using formation::render::test::entries;
+using formation::render::test::fresh;
 using testing::HasSubstr;
 
 namespace {
-
-fs::path fresh(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("formation_record_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  return d;
-}
-
-std::vector<std::string> entries(const fs::path& d) {
-  std::vector<std::string> out;
-  for (const auto& e : fs::directory_iterator(d)) out.push_back(e.path().filename().string());
-  std::sort(out.begin(), out.end());
-  return out;
-}
 
 // How far two pictures differ: the share of pixels off by more than 32 in a channel,
 // and the mean absolute difference over all channels.
