@@ -437,20 +437,35 @@ struct Renderer::Impl {
   void update_heat(const State& s) {
     const std::size_t i = *opt.heatmap_robot;
     heat_values.resize(static_cast<std::size_t>(heat_w) * heat_h);
+    // Cells are independent, so threads give the same values in any order.
+#pragma omp parallel for schedule(static)
     for (int row = 0; row < heat_h; ++row)
       for (int col = 0; col < heat_w; ++col) {
         const Vec2 at(L.world.x0 + (col + 0.5) / heat_w * L.world.w(), L.world.y0 + (row + 0.5) / heat_h * L.world.h());
         heat_values[static_cast<std::size_t>(row) * heat_w + col] =
             static_cast<float>(std::log1p(std::max(0.0, potential(world, s, i, at))));
       }
-    // Fix the colour scale on the first map (its minimum to its 95th percentile), so
-    // colours mean the same in every frame of a sequence.
+    // Fix the colour scale on the first map, so colours mean the same in every frame of a
+    // sequence: from its minimum to its maximum away from every repulsion range (where U
+    // is the smooth bowl of the attractions); the steep repulsion walls saturate.
     if (!heat_scaled) {
-      std::vector<float> sorted = heat_values;
-      std::sort(sorted.begin(), sorted.end());
-      heat_lo = sorted.front();
-      heat_hi = sorted[static_cast<std::size_t>(0.95 * (sorted.size() - 1))];
-      if (!(heat_hi > heat_lo)) heat_hi = heat_lo + 1;
+      const ControllerParams& c = world.controller;
+      const double r_i = world.robots[i].radius;
+      double lo = INFINITY, hi = -INFINITY;
+      for (int row = 0; row < heat_h; ++row)
+        for (int col = 0; col < heat_w; ++col) {
+          const double v = heat_values[static_cast<std::size_t>(row) * heat_w + col];
+          lo = std::min(lo, v);
+          const Vec2 at(L.world.x0 + (col + 0.5) / heat_w * L.world.w(), L.world.y0 + (row + 0.5) / heat_h * L.world.h());
+          bool repelled = false;
+          for (const Obstacle& o : world.obstacles)
+            repelled = repelled || (at - o.position).norm() < o.radius + c.obstacle_range + r_i;
+          for (std::size_t j = 0; j < world.robots.size() && !repelled; ++j)
+            repelled = j != i && (at - s.position[j]).norm() < world.robots[j].radius + c.robot_range + r_i;
+          if (!repelled) hi = std::max(hi, v);
+        }
+      heat_lo = lo;
+      heat_hi = std::isfinite(hi) && hi > lo ? hi : lo + 1;
       heat_scaled = true;
     }
     for (float& v : heat_values)
