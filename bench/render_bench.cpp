@@ -59,6 +59,18 @@ void BM_RenderFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderFrame)->Iterations(kFrames)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The same with the leader's potential as a heat map, recomputed every frame.
+void BM_RenderFrameHeatMap(benchmark::State& state) {
+  states();
+  formation::render::RenderOptions o = options();
+  o.heatmap_robot = world().leader;
+  formation::render::Renderer r(world(), o);
+  std::size_t frame = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(next_frame(r, frame++).rgba.data());
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(frame), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderFrameHeatMap)->Iterations(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // Sustained: the last iteration waits for every frame to be encoded and in place.
 void BM_RenderToDisk(benchmark::State& state) {
   states();
