@@ -91,8 +91,13 @@ if(FORMATION_BUILD_RENDERER)
   cli_test_path(interrupted_frames 130 "interrupted: stopped at step" ABSENT ${cli_out}/interrupted/frames
                 timeout --preserve-status -s INT 1 $<TARGET_FILE:formation> run ${CMAKE_CURRENT_SOURCE_DIR}/data/long.yaml
                 --frames ${cli_out}/interrupted/frames --frame-every 10 --size 64x64)
+  cli_test(figure_not_png 2 "figure writes PNG; name the file [*].png, not 'paper.pdf'" figure ${paper} -o paper.pdf)
   cli_test(picture_option_alone 2 "--heatmap: draws nothing without --frames DIR or --video FILE"
            run ${paper} --heatmap leader)
+  foreach(binary formation formation_render_tests)
+    add_test(NAME render.no_libgl.${binary}
+             COMMAND ${CMAKE_COMMAND} -P ${CMAKE_CURRENT_SOURCE_DIR}/no_libgl.cmake -- $<TARGET_FILE:${binary}>)
+  endforeach()
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/existing.png "not a picture of ours\n")
   cli_test(figure_exists 2 "existing.png: exists; pass --force" figure ${paper} -o ${CMAKE_CURRENT_BINARY_DIR}/existing.png)
 endif()

@@ -10,6 +10,7 @@
 #include <formation/render/record.hpp>
 #endif
 
+#include <cctype>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -277,6 +278,10 @@ void setup_figure(CLI::App& app, int& code) {
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar and no message");
   add_picture_options(cmd, *args);
   cmd->callback([args, times, output, dpi, &code] {
+    std::string ext = std::filesystem::path(*output).extension().string();
+    for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (ext != ".png")
+      throw CLI::ValidationError("--output", "figure writes PNG; name the file *.png, not '" + *output + "'");
     const formation::World w = formation::load_world_file(args->world);
     if (!args->force && std::ifstream(*output).good())
       throw formation::OutputError(*output + ": exists; pass --force to replace it");
