@@ -63,6 +63,9 @@ struct GlyphInstance {
 
 enum class Align { Left, Center, Right };
 
+// What a legend entry shows.
+enum class Mark { Leader, Follower, Obstacle, Range, Goal, Trail, Link, Heat };
+
 std::string format_time(double t) {
   char b[32];
   std::snprintf(b, sizeof b, "%.4g", t);
@@ -83,7 +86,7 @@ struct Renderer::Impl {
   detail::GlContext gl;
   detail::Font font;
   Layout L;
-  std::vector<std::pair<int, std::string>> legend_rows;  // kind, label
+  std::vector<std::pair<Mark, std::string>> legend_rows;
   double legend_line = 0, legend_pad = 0, legend_symbol = 0;
 
   GLuint quad = 0, empty_vao = 0;
@@ -149,16 +152,16 @@ struct Renderer::Impl {
 
   void build_legend() {
     const bool followers = world.robots.size() > 1;
-    legend_rows.push_back({0, "leader"});
-    if (followers) legend_rows.push_back({1, "follower"});
+    legend_rows.push_back({Mark::Leader, "leader"});
+    if (followers) legend_rows.push_back({Mark::Follower, "follower"});
     if (!world.obstacles.empty()) {
-      legend_rows.push_back({2, "obstacle"});
-      legend_rows.push_back({3, "influence range"});
+      legend_rows.push_back({Mark::Obstacle, "obstacle"});
+      legend_rows.push_back({Mark::Range, "influence range"});
     }
-    legend_rows.push_back({4, "goal"});
-    if (opt.trails) legend_rows.push_back({5, "trail"});
-    if (opt.links && followers) legend_rows.push_back({6, "leader link"});
-    if (opt.heatmap_robot) legend_rows.push_back({7, "U of " + world.robots[*opt.heatmap_robot].name});
+    legend_rows.push_back({Mark::Goal, "goal"});
+    if (opt.trails) legend_rows.push_back({Mark::Trail, "trail"});
+    if (opt.links && followers) legend_rows.push_back({Mark::Link, "leader link"});
+    if (opt.heatmap_robot) legend_rows.push_back({Mark::Heat, "U of " + world.robots[*opt.heatmap_robot].name});
   }
   int legend_px() const {
     return std::clamp(static_cast<int>(std::lround(std::min(opt.width, opt.height) / 48.0)), 8, 64);
@@ -412,17 +415,17 @@ struct Renderer::Impl {
       const double y = L.legend_entry[k].y();
       const double sx = L.legend_entry[k].x() + legend_symbol / 2;
       switch (legend_rows[k].first) {
-        case 0: add_disc(sx, y, r, kLeader, kLeaderStroke, std::max(1.0, 2 * lw)); break;
-        case 1: add_disc(sx, y, r, kFollower, kFollowerStroke, std::max(1.0, 2 * lw)); break;
-        case 2: add_disc(sx, y, r, kObstacleFill, kObstacleStroke, std::max(1.0, 3 * lw)); break;
-        case 3: add_disc(sx, y, r, kRangeFill, kRangeStroke, std::max(1.0, 2 * lw)); break;
-        case 4: goal_marker(sx, y, r, r * 0.8); break;
-        case 5:
+        case Mark::Leader: add_disc(sx, y, r, kLeader, kLeaderStroke, std::max(1.0, 2 * lw)); break;
+        case Mark::Follower: add_disc(sx, y, r, kFollower, kFollowerStroke, std::max(1.0, 2 * lw)); break;
+        case Mark::Obstacle: add_disc(sx, y, r, kObstacleFill, kObstacleStroke, std::max(1.0, 3 * lw)); break;
+        case Mark::Range: add_disc(sx, y, r, kRangeFill, kRangeStroke, std::max(1.0, 2 * lw)); break;
+        case Mark::Goal: goal_marker(sx, y, r, r * 0.8); break;
+        case Mark::Trail:
           add_segment(sx - legend_symbol * 0.4, y, sx + legend_symbol * 0.4, y, std::max(0.75, opt.height / 720.0),
                       kFollowerTrail);
           break;
-        case 6: add_segment(sx - legend_symbol * 0.4, y, sx + legend_symbol * 0.4, y, lw, kLink); break;
-        case 7:
+        case Mark::Link: add_segment(sx - legend_symbol * 0.4, y, sx + legend_symbol * 0.4, y, lw, kLink); break;
+        case Mark::Heat:
           for (int i = 0; i < 5; ++i) {  // viridis, low to high
             static constexpr Rgba kRamp[5] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
             const double x0 = sx - legend_symbol * 0.4 + i * legend_symbol * 0.16;
