@@ -105,7 +105,7 @@ struct Renderer::Impl {
   std::vector<float> heat_values;
 
   std::vector<Vec2> trail_last;  // px, GL convention; NaN until the first trace
-  std::vector<SegmentInstance> trail_pending;
+  std::vector<SegmentInstance> trail_pending, leader_trail_pending;  // the leader's drawn last, on top
 
   std::vector<DiscInstance> discs;
   std::vector<SegmentInstance> segments;
@@ -495,8 +495,8 @@ struct Renderer::Impl {
       if (std::isnan(last.x())) {
         last = p;
       } else if ((p - last).squaredNorm() >= 1.0) {
-        add_segment(last.x(), last.y(), p.x(), p.y(), hw, i == world.leader ? kLeaderTrail : kFollowerTrail,
-                    &trail_pending);
+        if (i == world.leader) add_segment(last.x(), last.y(), p.x(), p.y(), hw, kLeaderTrail, &leader_trail_pending);
+        else add_segment(last.x(), last.y(), p.x(), p.y(), hw, kFollowerTrail, &trail_pending);
         last = p;
       }
     }
@@ -506,6 +506,7 @@ struct Renderer::Impl {
   void begin(const State& heat_state) {
     glBindFramebuffer(GL_FRAMEBUFFER, opt.heatmap_robot ? trail_fbo : static_fbo);
     flush(segment, trail_pending);
+    flush(segment, leader_trail_pending);
     glBindFramebuffer(GL_FRAMEBUFFER, out_fbo);
     if (!opt.heatmap_robot) {
       glCopyImageSubData(static_tex, GL_TEXTURE_2D, 0, 0, 0, 0, out_tex, GL_TEXTURE_2D, 0, 0, 0, 0, opt.width,

@@ -129,6 +129,22 @@ TEST(Renderer, TrailsFollowTheTracedStates) {
   EXPECT_TRUE(has_colour(pixel_at(untraced.frame(s), untraced, {9, 2}), 255, 255, 255)) << "no trail untraced";
 }
 
+TEST(Renderer, LeaderTrailLiesOnTopOfFollowerTrails) {
+  const World w = formation::render::test::pixel_world();
+  RenderOptions o = plain();
+  o.trails = true;
+  Renderer r(w, o);
+  State s = State::initial(w);
+  for (int k = 0; k <= 100; ++k) {  // they cross at (6, 5.3)
+    s.position[0] = Vec2(2 + 0.08 * k, 5.3);
+    s.position[1] = Vec2(6, 1.2 + 0.08 * k);
+    r.trace(s);
+  }
+  s.position[0] = Vec2(2, 8);  // robots out of the way
+  s.position[1] = Vec2(2, 2);
+  EXPECT_TRUE(has_colour(pixel_at(r.frame(s), r, {6, 5.3}), 240, 165, 165)) << "leader trail colour";
+}
+
 TEST(Renderer, SameInputsGiveIdenticalPixels) {
   const World w = formation::render::test::pixel_world();
   RenderOptions o;
