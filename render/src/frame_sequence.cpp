@@ -73,6 +73,7 @@ struct FrameSequence::Impl {
   bool force;
   PngOptions png;
   std::int64_t pushed = 0;
+  std::vector<std::pair<std::string, std::string>> extra_files;
   bool committed = false;
   detail::WorkQueue<Job> queue;
 
@@ -127,6 +128,12 @@ struct FrameSequence::Impl {
       fs::rename(staging / frame_name(k), dir / frame_name(k), ec);
       if (ec) throw OutputError("cannot move " + frame_name(k) + " into " + dir.string() + ": " + ec.message());
     }
+    for (const auto& [name, contents] : extra_files) {
+      const fs::path staged = staging / name;
+      write_file(staged.string(), std::vector<std::uint8_t>(contents.begin(), contents.end()));
+      fs::rename(staged, dir / name, ec);
+      if (ec) throw OutputError("cannot move " + name + " into " + dir.string() + ": " + ec.message());
+    }
     fs::remove(staging, ec);
     committed = true;
   }
@@ -143,6 +150,9 @@ void FrameSequence::push(Image frame) {
   ++impl_->pushed;
 }
 std::int64_t FrameSequence::count() const { return impl_->pushed; }
+void FrameSequence::add_file(const std::string& name, const std::string& contents) {
+  impl_->extra_files.emplace_back(name, contents);
+}
 void FrameSequence::commit() { impl_->commit(); }
 
 // ---- video ----------------------------------------------------------------------------

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <cmath>
+#include <charconv>
 #include <memory>
 
 namespace formation::render {
@@ -21,12 +22,17 @@ Recording run_recorded(const World& world, const RunOptions& run, const FrameOut
     video = std::make_unique<VideoWriter>(out.video_path, out.render.width, out.render.height, out.fps, out.force);
 
   Recording rec;
+  std::string index = "frame,step,t\n";  // frames.csv: which state each frame shows
   RunOptions options = run;
   options.observe = [&](const State& s, bool last) {
     if (run.observe) run.observe(s, last);
     renderer.trace(s);
     if (s.step % every != 0 && !last) return;
     Image frame = renderer.frame(s);
+    // t as trajectory.csv prints it: the shortest text that reads back as the same double.
+    char t[64];
+    const auto end = std::to_chars(t, t + sizeof t, s.time).ptr;
+    index += std::to_string(rec.frames) + "," + std::to_string(s.step) + "," + std::string(t, end) + "\n";
     ++rec.frames;
     if (video && sequence) video->push(frame);
     if (video && !sequence) video->push(std::move(frame));
@@ -36,7 +42,10 @@ Recording run_recorded(const World& world, const RunOptions& run, const FrameOut
   const bool out_existed = run.out_dir.empty() || std::filesystem::exists(run.out_dir, ec);
   try {
     rec.summary = run_world(world, options);
-    if (sequence) sequence->commit();
+    if (sequence) {
+      sequence->add_file("frames.csv", index);
+      sequence->commit();
+    }
     if (video) video->commit();
   } catch (...) {
     // run_world removes the --out folder it made only if it is empty; frames or a video

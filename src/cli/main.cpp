@@ -181,7 +181,8 @@ void setup_run(CLI::App& app, int& code) {
       "  contacts.csv    step,t,a,b,kind for every contact that began\n"
 #ifdef FORMATION_HAVE_RENDERER
       "With --frames DIR it draws states 0, K, 2K, ... and the last (K = --frame-every) into\n"
-      "DIR/frame_000000.png, frame_000001.png, ...; with --video FILE.mp4 into an H.264 video (ffmpeg).\n"
+      "DIR/frame_000000.png, frame_000001.png, ... and DIR/frames.csv (frame,step,t); with\n"
+      "--video FILE.mp4 into an H.264 video (ffmpeg).\n"
 #endif
       "Files appear only when the run completes. Examples:\n"
       "  formation run worlds/paper.yaml --out out/paper\n"

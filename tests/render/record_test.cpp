@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -138,7 +140,9 @@ TEST(RunRecorded, FrameCountIsStepsOverKPlusTheLast) {
     out.render.height = 48;
     const auto rec = formation::render::run_recorded(w, {}, out);
     EXPECT_EQ(rec.frames, expected) << "every " << every;
-    const auto names = entries(d);
+    auto names = entries(d);
+    ASSERT_EQ(names.back(), "frames.csv");
+    names.pop_back();
     ASSERT_EQ(static_cast<int>(names.size()), expected) << "every " << every;
     for (int k = 0; k < expected; ++k) {
       char name[32];
@@ -149,6 +153,21 @@ TEST(RunRecorded, FrameCountIsStepsOverKPlusTheLast) {
       EXPECT_EQ(img.height, 48);
     }
   }
+}
+
+TEST(RunRecorded, FramesCsvSaysWhichStateEachFrameShows) {
+  const World w = formation::render::test::pixel_world();  // 100 steps of 0.01 s
+  const fs::path d = fresh("index");
+  FrameOutput out;
+  out.frames_dir = d.string();
+  out.every = 30;
+  out.render.width = 32;
+  out.render.height = 32;
+  formation::render::run_recorded(w, {}, out);
+  std::ifstream in(d / "frames.csv");
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), "frame,step,t\n0,0,0\n1,30,0.3\n2,60,0.6\n3,90,0.9\n4,100,1\n");
 }
 
 TEST(RunRecorded, DefaultKIsTheWorldsRecordEvery) {

@@ -26,6 +26,9 @@ class FrameSequence {
   void push(Image frame);
   /// Frames pushed so far.
   std::int64_t count() const;
+  /// A file to put into DIR beside the frames at commit (such as an index), replacing
+  /// one of that name.
+  void add_file(const std::string& name, const std::string& contents);
   /// Waits for every frame, removes DIR's old frame_*.png (with `force`), and moves the
   /// new ones in. Throws formation::OutputError.
   void commit();
