@@ -24,7 +24,7 @@ struct RenderOptions {
   bool names = false;   ///< robot names beside the robots
   bool trails = true;   ///< each robot's path so far
   bool links = true;    ///< thin lines from the leader to each follower
-  bool legend = true;   ///< what each mark means, right of the plot (or inside it when narrow)
+  bool legend = true;   ///< what each mark means: right of or below the plot, inside it only without room
   /// Background heat map of the potential U that this robot (an index into
   /// World::robots) would feel at each point, with contour lines; none if empty.
   std::optional<std::size_t> heatmap_robot;
@@ -32,8 +32,9 @@ struct RenderOptions {
   std::string font;
 };
 
-/// Draws frames of one world. Holds an OpenGL context current on the thread that
-/// made it; use a Renderer from that thread only. `world` must outlive it.
+/// Draws frames of one world. Holds an OpenGL context of its own (made current again
+/// by each call that draws); use a Renderer from the thread that made it. `world`
+/// must outlive it.
 class Renderer {
  public:
   /// Throws RenderOptionError (size out of range, a heat-map robot that does not
