@@ -16,9 +16,12 @@ void check_size(int width, int height) {
 void check_gallium_driver() {
   const char* driver = std::getenv("GALLIUM_DRIVER");
   if (!driver || !*driver) return;
-  if (std::strcmp(driver, "llvmpipe") == 0 || std::strcmp(driver, "softpipe") == 0) return;
+  if (std::strcmp(driver, "llvmpipe") == 0) return;
+  if (std::strcmp(driver, "softpipe") == 0)
+    throw RenderError("GALLIUM_DRIVER='softpipe' offers no OpenGL 4.5 core context, which the renderer needs; "
+                      "use llvmpipe, or unset it");
   throw RenderError(std::string("GALLIUM_DRIVER='") + driver +
-                    "' is not a driver OSMesa can render with; use llvmpipe or softpipe, or unset it");
+                    "' is not a driver OSMesa can render with; use llvmpipe, or unset it");
 }
 
 GlContext::GlContext(int major, int minor) {

@@ -253,8 +253,13 @@ TEST(Renderer, UnknownGalliumDriverIsRefusedBeforeContextCreation) {
   } catch (const RenderError& e) {
     EXPECT_THAT(e.what(), HasSubstr("GALLIUM_DRIVER='no_such_driver'"));
   }
-  if (old) ::setenv("GALLIUM_DRIVER", saved.c_str(), 1);
-  else ::unsetenv("GALLIUM_DRIVER");
+  ::setenv("GALLIUM_DRIVER", "softpipe", 1);  // OSMesa has it, but without OpenGL 4.5
+  try {
+    Renderer r(w, plain());
+    ADD_FAILURE() << "accepted GALLIUM_DRIVER=softpipe";
+  } catch (const RenderError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("offers no OpenGL 4.5 core context"));
+  }
   ::setenv("GALLIUM_DRIVER", "llvmpipe", 1);  // a driver OSMesa has is accepted
   EXPECT_NO_THROW(Renderer(w, plain()));
   if (old) ::setenv("GALLIUM_DRIVER", saved.c_str(), 1);
