@@ -91,6 +91,8 @@ if(FORMATION_BUILD_RENDERER)
   cli_test_path(interrupted_frames 130 "interrupted: stopped at step" ABSENT ${cli_out}/interrupted/frames
                 timeout --preserve-status -s INT 1 $<TARGET_FILE:formation> run ${CMAKE_CURRENT_SOURCE_DIR}/data/long.yaml
                 --frames ${cli_out}/interrupted/frames --frame-every 10 --size 64x64)
+  cli_test_path(figure_bad_view 2 "view must be x0,y0,x1,y1 in metres with x0 < x1" ABSENT ${cli_out}/view.png
+                $<TARGET_FILE:formation> figure ${paper} -o ${cli_out}/view.png --view 10,0,5,20)
   cli_test(figure_not_png 2 "figure writes PNG; name the file [*].png, not 'paper.pdf'" figure ${paper} -o paper.pdf)
   cli_test(picture_option_alone 2 "--heatmap: draws nothing without --frames DIR or --video FILE"
            run ${paper} --heatmap leader)

@@ -80,7 +80,8 @@ int flow_rows(const LegendSize& g, double width, std::vector<Vec2>* at = nullptr
 }  // namespace
 
 Layout make_layout(const World& world, int width, int height,
-                   const std::function<double(const std::string&, int)>& text_width, const LegendSize& g) {
+                   const std::function<double(const std::string&, int)>& text_width, const LegendSize& g,
+                   const Box* view) {
   Layout L;
   L.width = width;
   L.height = height;
@@ -88,7 +89,7 @@ Layout make_layout(const World& world, int width, int height,
   L.tick_px = std::clamp(static_cast<int>(std::lround(side / 48.0)), 8, 64);
   L.title_px = static_cast<int>(std::lround(L.tick_px * 1.25));
   L.small_px = std::max(7, static_cast<int>(std::lround(L.tick_px * 0.8)));
-  L.world = world_extent(world);
+  L.world = view ? *view : world_extent(world);
 
   const double tick_len = std::max(3.0, L.tick_px * 0.35);
   const double gap = L.tick_px * 0.6;

@@ -50,10 +50,11 @@ struct Layout {
   double px_y(double y) const { return plot.y0 + (y - world.y0) * scale; }
 };
 
-// `text_width(text, px)` measures a string. The legend goes right of the plot or in rows
+// `text_width(text, px)` measures a string; `view` (m) replaces world_extent() when given. The legend goes right of the plot or in rows
 // below it, whichever leaves the larger plot, and inside the plot's top right corner
 // only when both would shrink the plot below 70% of its size.
 Layout make_layout(const World& world, int width, int height,
-                   const std::function<double(const std::string&, int)>& text_width, const LegendSize& legend);
+                   const std::function<double(const std::string&, int)>& text_width, const LegendSize& legend,
+                   const Box* view = nullptr);
 
 }  // namespace formation::render::detail

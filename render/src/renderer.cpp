@@ -121,10 +121,18 @@ struct Renderer::Impl {
                         " exceeds this OpenGL's limit of " + std::to_string(max_size) + " px a side");
     if (opt.heatmap_robot && *opt.heatmap_robot >= world.robots.size())
       throw RenderOptionError("heat map robot index " + std::to_string(*opt.heatmap_robot) + " is out of range");
+    Box view;
+    if (opt.view) {
+      const auto& v = *opt.view;
+      if (!std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x) && std::fabs(x) <= 1e5; }) ||
+          !(v[0] < v[2]) || !(v[1] < v[3]))
+        throw RenderOptionError("view must be x0,y0,x1,y1 in metres with x0 < x1 and y0 < y1, finite and within 1e5 m");
+      view = {v[0], v[1], v[2], v[3]};
+    }
     build_legend();
     L = detail::make_layout(
         world, opt.width, opt.height, [this](const std::string& s, int px) { return font.width(s, px); },
-        legend_size());
+        legend_size(), opt.view ? &view : nullptr);
     make_pipelines();
     trail_last.assign(world.robots.size(), Vec2(NAN, NAN));
     draw_static_layer();
@@ -338,6 +346,17 @@ struct Renderer::Impl {
     }
   }
 
+  // Confines drawing to the plot, so that bodies outside a view stay off the margins.
+  void clip(bool on) {
+    if (!on) {
+      glDisable(GL_SCISSOR_TEST);
+      return;
+    }
+    const int x0 = static_cast<int>(std::floor(L.plot.x0)), y0 = static_cast<int>(std::floor(L.plot.y0));
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(x0, y0, static_cast<int>(std::ceil(L.plot.x1)) - x0 + 1, static_cast<int>(std::ceil(L.plot.y1)) - y0 + 1);
+  }
+
   void draw_layer(GLuint tex) {
     glUseProgram(composite);
     glBindVertexArray(empty_vao);
@@ -364,6 +383,7 @@ struct Renderer::Impl {
     glBindFramebuffer(GL_FRAMEBUFFER, static_fbo);
     const Box& P = L.plot;
     const double lw = line_w();
+    clip(true);
     for (double t : L.xticks) add_segment(px_x(t), P.y0, px_x(t), P.y1, lw, kGrid);
     for (double t : L.yticks) add_segment(P.x0, px_y(t), P.x1, px_y(t), lw, kGrid);
     flush_all();
@@ -377,6 +397,7 @@ struct Renderer::Impl {
     goal_marker(px_x(world.goal.position.x()), px_y(world.goal.position.y()),
                 std::max(2.0, world.goal.tolerance * L.scale), std::max(3.0, L.tick_px * 0.4));
     flush_all();
+    clip(false);
 
     // The axes box, outward ticks, labels.
     const double tick_len = std::max(3.0, L.tick_px * 0.35), gap = L.tick_px * 0.6;
@@ -395,8 +416,10 @@ struct Renderer::Impl {
                L.tick_px, kText, Align::Right);
     }
     add_text("x (m)", (P.x0 + P.x1) / 2, P.y0 - tick_len - gap - 2.2 * L.tick_px, L.tick_px, kText, Align::Center);
-    add_text("y (m)", P.x0 - tick_len - gap * 0.5, P.y1 + gap * 0.6, L.tick_px, kText, Align::Right);
-    add_text(world.name, P.x0, P.y1 + gap * 0.6, L.title_px, kText);
+    // Above the column of y tick labels, clear of one at the very top.
+    add_text("y (m)", P.x0 - tick_len - gap * 0.5, P.y1 + font.cap_height(L.tick_px) / 2.0 + gap * 0.6, L.tick_px,
+             kText, Align::Right);
+    add_text(opt.title.empty() ? world.name : opt.title, P.x0, P.y1 + gap * 0.6, L.title_px, kText);
     flush_all();
   }
 
@@ -505,19 +528,22 @@ struct Renderer::Impl {
   // The parts every picture shares: background, heat map, static layer, trails.
   void begin(const State& heat_state) {
     glBindFramebuffer(GL_FRAMEBUFFER, opt.heatmap_robot ? trail_fbo : static_fbo);
+    clip(true);
     flush(segment, trail_pending);
     flush(segment, leader_trail_pending);
+    clip(false);
     glBindFramebuffer(GL_FRAMEBUFFER, out_fbo);
     if (!opt.heatmap_robot) {
       glCopyImageSubData(static_tex, GL_TEXTURE_2D, 0, 0, 0, 0, out_tex, GL_TEXTURE_2D, 0, 0, 0, 0, opt.width,
                          opt.height, 1);
-      return;
+    } else {
+      glClearColor(kBackground.r / 255.f, kBackground.g / 255.f, kBackground.b / 255.f, 1);
+      glClear(GL_COLOR_BUFFER_BIT);
+      update_heat(heat_state);
+      draw_layer(static_tex);
+      if (opt.trails) draw_layer(trail_tex);
     }
-    glClearColor(kBackground.r / 255.f, kBackground.g / 255.f, kBackground.b / 255.f, 1);
-    glClear(GL_COLOR_BUFFER_BIT);
-    update_heat(heat_state);
-    draw_layer(static_tex);
-    if (opt.trails) draw_layer(trail_tex);
+    clip(true);  // the formation; finish() lifts it for the text around the plot
   }
 
   // Links and robots of one state, at an opacity.
@@ -547,7 +573,12 @@ struct Renderer::Impl {
       }
   }
 
-  void finish(Image& out) {
+  // Draws what is queued for the plot, then the time or title line queued in `caption`,
+  // the legend, and reads the picture back.
+  void finish(const std::string& caption, Image& out) {
+    flush_all();
+    clip(false);
+    add_text(caption, L.plot.x1, L.plot.y1 + L.tick_px * 0.6 * 0.6, L.tick_px, kText, Align::Right);
     if (L.legend_place != detail::LegendPlace::None) draw_legend();
     flush_all();
     detail::read_pixels(opt.width, opt.height, scratch, out);
@@ -560,9 +591,8 @@ struct Renderer::Impl {
     formation(s, 1.0);
     char stamp[64];
     std::snprintf(stamp, sizeof stamp, "t = %.2f s", s.time);
-    add_text(stamp, L.plot.x1, L.plot.y1 + L.tick_px * 0.6 * 0.6, L.tick_px, kText, Align::Right);
     Image out;
-    finish(out);
+    finish(stamp, out);
     return out;
   }
 
@@ -598,10 +628,8 @@ struct Renderer::Impl {
         break;
       }
     }
-    add_text("formation at t = " + times + " s", L.plot.x1, L.plot.y1 + L.tick_px * 0.6 * 0.6, L.tick_px, kText,
-             Align::Right);
     Image out;
-    finish(out);
+    finish("formation at t = " + times + " s", out);
     return out;
   }
 

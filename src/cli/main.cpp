@@ -10,6 +10,7 @@
 #include <formation/render/record.hpp>
 #endif
 
+#include <array>
 #include <cctype>
 #include <chrono>
 #include <csignal>
@@ -109,7 +110,8 @@ struct RunArgs {
   bool force = false;
   bool quiet = false;
   // Drawing (with the renderer built in).
-  std::string frames, video, heatmap;
+  std::string frames, video, heatmap, title;
+  std::vector<double> view;
   std::int64_t every = 0;
   double fps = 30;
   std::string size = "1280x720";
@@ -149,6 +151,10 @@ void add_picture_options(CLI::App* cmd, RunArgs& a) {
   cmd->add_flag("--no-trails", a.no_trails, "Leave out the paths behind the robots");
   cmd->add_flag("--no-links", a.no_links, "Leave out the leader-follower lines");
   cmd->add_flag("--no-legend", a.no_legend, "Leave out the legend");
+  cmd->add_option("--view", a.view, "Part of the plane to show, m: X0,Y0,X1,Y1 (default: arena, bodies, goal)")
+      ->delimiter(',')
+      ->expected(4);
+  cmd->add_option("--title", a.title, "Title above the plot (default: the world's name)");
 }
 
 formation::render::RenderOptions picture_options(const formation::World& w, const RunArgs& a) {
@@ -158,6 +164,8 @@ formation::render::RenderOptions picture_options(const formation::World& w, cons
   o.trails = !a.no_trails;
   o.links = !a.no_links;
   o.legend = !a.no_legend;
+  o.title = a.title;
+  if (!a.view.empty()) o.view = std::array<double, 4>{a.view[0], a.view[1], a.view[2], a.view[3]};
   if (!a.heatmap.empty()) {
     for (std::size_t i = 0; i < w.robots.size(); ++i)
       if (w.robots[i].name == a.heatmap) o.heatmap_robot = i;
@@ -208,7 +216,7 @@ void setup_run(CLI::App& app, int& code) {
 #ifdef FORMATION_HAVE_RENDERER
     if (!args->drawing())
       for (const char* o : {"--frame-every", "--fps", "--size", "--names", "--heatmap", "--no-trails", "--no-links",
-                            "--no-legend"})
+                            "--no-legend", "--view", "--title"})
         if (cmd->count(o) > 0)
           throw CLI::ValidationError(o, std::string("draws nothing without --frames DIR or --video FILE"));
 #else
@@ -267,7 +275,8 @@ void setup_figure(CLI::App& app, int& code) {
       "early (faint) to late (solid), each labelled with its time. Without --at: 0, 1/4, 1/2 and 3/4\n"
       "of the duration, and the last state. Examples:\n"
       "  formation figure worlds/paper.yaml -o paper.png\n"
-      "  formation figure worlds/paper.yaml -o paper.png --at 0,40,60,95 --size 1600x1000 --dpi 300\n");
+      "  formation figure worlds/paper.yaml -o paper.png --at 0,40,60,95 --size 1600x1000 --dpi 300\n"
+      "  formation figure worlds/paper.yaml -o zoom.png --at 0,40,60,95 --view 5,5,75,35 --title \"Fig. 3\"\n");
   cmd->add_option("world", args->world, "World file (YAML)")->required();
   cmd->add_option("-o,--output", *output, "PNG file to write")->required();
   cmd->add_option("--at", *times, "Times to draw the formation at, s, comma-separated")->delimiter(',');

@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 
@@ -200,6 +201,25 @@ TEST(Renderer, FigureFadesEarlySnapshots) {
   EXPECT_GT(faint[1], 120) << "the early leader is drawn faint (blended toward white)";
   EXPECT_LT(faint[1], 250);
   EXPECT_GT(faint[0], faint[1]) << "and still reddish";
+}
+
+TEST(Renderer, ViewShowsItsPartOfThePlaneAndClipsTheRest) {
+  const World w = formation::render::test::pixel_world();
+  RenderOptions o = plain();
+  o.legend = true;
+  o.view = std::array<double, 4>{0, 0, 10, 10};
+  Renderer r(w, o);
+  State s = State::initial(w);
+  s.position[1] = Vec2(10.3, 5);  // just outside the view, its disc reaching into the margin
+  const Image img = r.frame(s);
+  EXPECT_TRUE(has_colour(pixel_at(img, r, {4, 8}), 214, 39, 40)) << "inside the view";
+  EXPECT_FALSE(has_colour(pixel_at(img, r, {10.5, 5}), 31, 119, 180)) << "outside the view, in the margin";
+  EXPECT_TRUE(has_colour(pixel_at(img, r, {9.95, 5}), 31, 119, 180)) << "the part inside the view";
+  // 10 m across the view: the plot is square, at equal scale on both axes.
+  const Vec2 a = r.to_pixel({0, 0}), b = r.to_pixel({10, 10});
+  EXPECT_NEAR(b.x() - a.x(), a.y() - b.y(), 1e-9);
+  o.view = std::array<double, 4>{0, 0, 0, 10};
+  EXPECT_THROW(Renderer(w, o), RenderOptionError);
 }
 
 TEST(Renderer, RejectsAbsurdSizes) {

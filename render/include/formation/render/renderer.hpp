@@ -6,6 +6,7 @@
 #include <formation/state.hpp>
 #include <formation/world.hpp>
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -28,6 +29,11 @@ struct RenderOptions {
   /// Background heat map of the potential U that this robot (an index into
   /// World::robots) would feel at each point, with contour lines; none if empty.
   std::optional<std::size_t> heatmap_robot;
+  /// The part of the plane shown, m: {x0, y0, x1, y1} with x0 < x1, y0 < y1. By
+  /// default the arena, every body, the goal and the obstacles' influence ranges.
+  std::optional<std::array<double, 4>> view;
+  /// Title above the plot; the world's name if empty.
+  std::string title;
   /// Font file for all text; DejaVu Sans by default.
   std::string font;
 };
@@ -38,7 +44,7 @@ struct RenderOptions {
 class Renderer {
  public:
   /// Throws RenderOptionError (size out of range, a heat-map robot that does not
-  /// exist) or RenderError (unusable GALLIUM_DRIVER, no GL context, no font).
+  /// exist, an empty or non-finite view) or RenderError (unusable GALLIUM_DRIVER, no GL context, no font).
   Renderer(const World& world, const RenderOptions& options = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;
