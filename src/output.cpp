@@ -49,9 +49,12 @@ OutputDir::OutputDir(const std::string& dir, bool force) : dir_(dir) {
     if (!force && !fs::is_empty(dir, ec))
       throw OutputError("--out " + dir + ": folder exists and is not empty; pass --force to write into it");
   } else {
+    for (fs::path p = fs::absolute(dir, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+      created_ = p;
+      if (p == p.parent_path()) break;
+    }
     if (!fs::create_directories(dir, ec) || ec)
       throw OutputError("--out " + dir + ": cannot create folder: " + ec.message());
-    created_ = true;
   }
 }
 
@@ -61,8 +64,11 @@ OutputDir::~OutputDir() {
     if (p.file) std::fclose(p.file);
     std::remove(p.temp.c_str());
   }
+  // The folders this made go again, from the inside out, as long as they are empty.
   std::error_code ec;
-  if (created_) fs::remove(dir_, ec);  // only removes it if it is still empty
+  if (created_.empty()) return;
+  for (fs::path p = fs::absolute(dir_, ec); p.string().size() >= created_.string().size(); p = p.parent_path())
+    if (!fs::remove(p, ec)) break;
 }
 
 std::FILE* OutputDir::open(const std::string& name) {

@@ -7,6 +7,7 @@
 #include <formation/state.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -34,7 +35,7 @@ class OutputDir {
     std::FILE* file;
   };
   std::string dir_;
-  bool created_ = false;
+  std::filesystem::path created_;  // the outermost folder this made, if any
   bool committed_ = false;
   std::vector<Pending> files_;
 };

@@ -298,6 +298,13 @@ TEST(Run, CancelledRunWritesNothing) {
   EXPECT_THROW(formation::run_world(shipped("paper"), o), formation::RunCancelled);
   EXPECT_EQ(seen, 50);
   EXPECT_FALSE(fs::exists(tmp / "o"));
+
+  // Every folder it made for a nested --out goes too; one that was there stays.
+  o.out_dir = (tmp / "a" / "b" / "c").string();
+  seen = 0;
+  EXPECT_THROW(formation::run_world(shipped("paper"), o), formation::RunCancelled);
+  EXPECT_FALSE(fs::exists(tmp / "a"));
+  EXPECT_TRUE(fs::exists(tmp.path()));
 }
 
 TEST(Run, ClearanceFieldIsEmptyWhereThereIsNoPair) {

@@ -2,6 +2,7 @@
 
 #include <formation/run.hpp>
 
+#include "folders.hpp"
 #include "work_queue.hpp"
 
 #include <cerrno>
@@ -19,6 +20,10 @@ extern char** environ;
 namespace fs = std::filesystem;
 
 namespace formation::render {
+
+using detail::first_missing;
+using detail::remove_made_folders;
+
 namespace {
 
 std::string frame_name(std::int64_t k) {
@@ -32,26 +37,6 @@ bool is_frame_name(const std::string& n) {
   for (std::size_t i = 6; i + 4 < n.size(); ++i)
     if (n[i] < '0' || n[i] > '9') return false;
   return true;
-}
-
-// The first ancestor of `p` (itself included) that does not exist yet, or "" if it does.
-fs::path first_missing(const fs::path& p) {
-  std::error_code ec;
-  fs::path missing;
-  for (fs::path q = fs::absolute(p, ec); !q.empty() && !fs::exists(q, ec); q = q.parent_path()) {
-    missing = q;
-    if (q == q.parent_path()) break;
-  }
-  return missing;
-}
-
-// Removes the empty folders from `inner` up to `created` (the first one a writer made),
-// after a failure; stops at the first that is not empty.
-void remove_made_folders(const fs::path& inner, const fs::path& created) {
-  std::error_code ec;
-  if (created.empty()) return;
-  for (fs::path p = inner; p.string().size() >= created.string().size(); p = p.parent_path())
-    if (!fs::remove(p, ec)) break;
 }
 
 void write_file(const std::string& path, const std::vector<std::uint8_t>& bytes) {

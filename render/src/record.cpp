@@ -1,6 +1,8 @@
 #include <formation/render/frame_sequence.hpp>
 #include <formation/render/record.hpp>
 
+#include "folders.hpp"
+
 #include <algorithm>
 #include <filesystem>
 #include <cmath>
@@ -38,8 +40,7 @@ Recording run_recorded(const World& world, const RunOptions& run, const FrameOut
     if (video && !sequence) video->push(std::move(frame));
     if (sequence) sequence->push(std::move(frame));
   };
-  std::error_code ec;
-  const bool out_existed = run.out_dir.empty() || std::filesystem::exists(run.out_dir, ec);
+  const std::filesystem::path out_made = run.out_dir.empty() ? std::filesystem::path() : detail::first_missing(run.out_dir);
   try {
     rec.summary = run_world(world, options);
     if (sequence) {
@@ -52,7 +53,7 @@ Recording run_recorded(const World& world, const RunOptions& run, const FrameOut
     // staged inside it are gone only now.
     sequence.reset();
     video.reset();
-    if (!out_existed) std::filesystem::remove(run.out_dir, ec);
+    if (!out_made.empty()) detail::remove_made_folders(std::filesystem::absolute(run.out_dir), out_made);
     throw;
   }
   return rec;
