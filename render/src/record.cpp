@@ -59,15 +59,10 @@ Recording run_recorded(const World& world, const RunOptions& run, const FrameOut
   return rec;
 }
 
-std::vector<double> default_figure_times(const World& world) {
-  const double T = world.time.steps * world.time.dt;
-  return {0.0, T / 4, T / 2, 3 * T / 4};
-}
-
 Image run_figure(const World& world, const std::vector<double>& times, const RenderOptions& options,
-                 const RunOptions& run, Summary* summary) {
+                 const RunOptions& run, Summary* summary, std::vector<double>* drawn) {
   std::vector<std::int64_t> steps;
-  for (double t : times.empty() ? default_figure_times(world) : times) {
+  for (double t : times) {
     if (!std::isfinite(t) || t < 0 || t > world.time.duration + 0.5 * world.time.dt)
       throw RenderOptionError("figure time " + std::to_string(t) + " s is outside the run (0 to " +
                               std::to_string(world.time.duration) + " s)");
@@ -76,19 +71,42 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
   std::sort(steps.begin(), steps.end());
   steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
 
+  // Without times, candidates every `stride` steps (about 200 of them, to bound memory)
+  // are kept, and five are picked once the run has said when the leader arrived.
+  const std::int64_t stride = std::max<std::int64_t>(1, (world.time.steps + 199) / 200);
   Renderer renderer(world, options);
   std::vector<State> snapshots;
   RunOptions o = run;
   o.observe = [&](const State& s, bool last) {
     if (run.observe) run.observe(s, last);
     renderer.trace(s);
+    if (times.empty()) {
+      if (s.step % stride == 0 || last) snapshots.push_back(s);
+      return;
+    }
+    // The last state stands in for times a run that stopped early did not reach.
     const bool asked = std::binary_search(steps.begin(), steps.end(), s.step);
-    // The last state stands in for times the run did not reach, and ends a default figure.
-    const bool stands_in = last && (times.empty() || steps.back() > s.step);
-    if (asked || (stands_in && (snapshots.empty() || snapshots.back().step != s.step))) snapshots.push_back(s);
+    const bool stands_in = last && steps.back() > s.step && (snapshots.empty() || snapshots.back().step != s.step);
+    if (asked || stands_in) snapshots.push_back(s);
   };
   const Summary s = run_world(world, o);
   if (summary) *summary = s;
+  if (times.empty()) {
+    const double end = s.time_to_goal ? *s.time_to_goal : snapshots.back().time;
+    std::vector<State> picked;
+    for (int k = 0; k <= 4; ++k) {
+      const double t = end * k / 4;
+      const auto nearest = std::min_element(snapshots.begin(), snapshots.end(), [t](const State& a, const State& b) {
+        return std::fabs(a.time - t) < std::fabs(b.time - t);
+      });
+      if (picked.empty() || picked.back().step != nearest->step) picked.push_back(*nearest);
+    }
+    snapshots = std::move(picked);
+  }
+  if (drawn) {
+    drawn->clear();
+    for (const State& snap : snapshots) drawn->push_back(snap.time);
+  }
   return renderer.figure(snapshots);
 }
 

@@ -272,8 +272,8 @@ void setup_figure(CLI::App& app, int& code) {
   auto* cmd = app.add_subcommand("figure", "Run one world and draw one figure of it, for a paper");
   cmd->footer(
       "Draws every robot's trajectory and the formation at the times given by --at, fading from\n"
-      "early (faint) to late (solid), each labelled with its time. Without --at: 0, 1/4, 1/2 and 3/4\n"
-      "of the duration, and the last state. Examples:\n"
+      "early (faint) to late (solid), each labelled with its time. Without --at: five times evenly\n"
+      "from 0 to when the leader reached the goal (or the end of the run). Examples:\n"
       "  formation figure worlds/paper.yaml -o paper.png\n"
       "  formation figure worlds/paper.yaml -o paper.png --at 0,40,60,95 --size 1600x1000 --dpi 300\n"
       "  formation figure worlds/paper.yaml -o zoom.png --at 0,40,60,95 --view 5,5,75,35 --title \"Fig. 3\"\n");
@@ -300,8 +300,9 @@ void setup_figure(CLI::App& app, int& code) {
     opt.progress = [&progress](std::int64_t d, std::int64_t t) { progress(d, t); };
     opt.cancelled = [] { return g_stop != 0; };
     formation::Summary s;
+    std::vector<double> drawn;
     const formation::render::Image image =
-        formation::render::run_figure(w, *times, picture_options(w, *args), opt, &s);
+        formation::render::run_figure(w, *times, picture_options(w, *args), opt, &s, &drawn);
     formation::render::PngOptions png;
     png.compression = 9;  // a figure is written once; make it small
     png.dpi = *dpi;
@@ -311,7 +312,11 @@ void setup_figure(CLI::App& app, int& code) {
     if (ec) throw formation::OutputError(*output + ": cannot create its folder: " + ec.message());
     formation::render::write_png(*output, image, png);
     progress.clear();
-    if (!args->quiet) std::cout << "wrote " << *output << " (" << image.width << "x" << image.height << ")\n";
+    if (!args->quiet) {
+      std::cout << "wrote " << *output << " (" << image.width << "x" << image.height << "): the formation at t =";
+      for (std::size_t k = 0; k < drawn.size(); ++k) std::cout << (k ? ", " : " ") << fmt(drawn[k]);
+      std::cout << " s\n";
+    }
     code = kOk;
   });
 }

@@ -220,3 +220,28 @@ TEST(RunFigure, DrawsTheRequestedTimesAndRejectsOthers) {
   }
   EXPECT_THROW(formation::render::run_figure(w, {-1}, o), formation::render::RenderOptionError);
 }
+
+TEST(RunFigure, DefaultTimesSpanTheRunUpToTheGoal) {
+  World w = formation::render::test::pixel_world();
+  w.goal.position = Vec2(6, 8);  // two metres ahead of the leader: reached early
+  w.goal.tolerance = 1.5;
+  w.controller.goal_gain = 2;
+  RenderOptions o;
+  o.width = 200;
+  o.height = 120;
+  o.legend = false;
+  formation::Summary s;
+  std::vector<double> drawn;
+  formation::render::run_figure(w, {}, o, {}, &s, &drawn);
+  ASSERT_TRUE(s.time_to_goal.has_value());
+  EXPECT_LT(*s.time_to_goal, 1.0) << "reached well before the end of the run";
+  // Five states, from the start to the arrival, a quarter of the way apart.
+  ASSERT_EQ(drawn.size(), 5u);
+  for (int k = 0; k <= 4; ++k) EXPECT_NEAR(drawn[k], *s.time_to_goal * k / 4, 0.0051) << k;
+  EXPECT_EQ(drawn.front(), 0);
+  EXPECT_DOUBLE_EQ(drawn.back(), *s.time_to_goal);
+
+  std::vector<double> asked;
+  formation::render::run_figure(w, {0, 0.5}, o, {}, nullptr, &asked);
+  EXPECT_THAT(asked, testing::ElementsAre(0, 0.5));
+}

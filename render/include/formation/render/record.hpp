@@ -35,15 +35,14 @@ struct Recording {
 /// run_world throws, RenderError, RenderOptionError and OutputError.
 Recording run_recorded(const World& world, const RunOptions& run, const FrameOutput& frames);
 
-/// Default figure times: 0, 1/4, 1/2 and 3/4 of the world's duration, s.
-std::vector<double> default_figure_times(const World& world);
-
 /// Runs `world` and draws one figure: every trail, and the formation at each time in
 /// `times` (s, 0..duration; rounded to the nearest step), fading from early to late.
-/// Empty `times` means default_figure_times() and the run's last state. Times after
-/// a run that stopped early (stop_at_goal) show its last state. Throws
-/// RenderOptionError for a time outside 0..duration, and what run_world throws.
+/// Times after a run that stopped early (stop_at_goal) show its last state. Empty
+/// `times`: five times evenly spread from 0 to when the leader reached the goal (to
+/// the end of the run if it never did), each the nearest of about 200 states kept.
+/// Throws RenderOptionError for a time outside 0..duration, and what run_world throws.
+/// `drawn`, if given, receives the times of the states drawn, s.
 Image run_figure(const World& world, const std::vector<double>& times, const RenderOptions& options,
-                 const RunOptions& run = {}, Summary* summary = nullptr);
+                 const RunOptions& run = {}, Summary* summary = nullptr, std::vector<double>* drawn = nullptr);
 
 }  // namespace formation::render
