@@ -60,6 +60,10 @@ std::string tick_label(double v, double step) {
   return b;
 }
 
+int text_px(int width, int height) {
+  return std::clamp(static_cast<int>(std::lround(std::min(width, height) / 48.0)), 8, 64);
+}
+
 namespace {
 
 // Entries flowed into rows no wider than `width`; returns the rows' count.
@@ -85,8 +89,7 @@ Layout make_layout(const World& world, int width, int height,
   Layout L;
   L.width = width;
   L.height = height;
-  const int side = std::min(width, height);
-  L.tick_px = std::clamp(static_cast<int>(std::lround(side / 48.0)), 8, 64);
+  L.tick_px = text_px(width, height);
   L.title_px = static_cast<int>(std::lround(L.tick_px * 1.25));
   L.small_px = std::max(7, static_cast<int>(std::lround(L.tick_px * 0.8)));
   L.world = view ? *view : world_extent(world);

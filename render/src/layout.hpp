@@ -25,6 +25,9 @@ std::vector<double> ticks(double lo, double hi, int count, double* step = nullpt
 // A tick value with as many decimals as the step needs ("-2.5", "10").
 std::string tick_label(double v, double step);
 
+// The size of tick labels and legend text for a picture, px: 1/48 of its shorter side.
+int text_px(int width, int height);
+
 // The legend's entries as the layout needs them: each entry's width (symbol and text),
 // the height of a line, the padding inside the box.
 struct LegendSize {

@@ -171,9 +171,7 @@ struct Renderer::Impl {
     if (opt.links && followers) legend_rows.push_back({Mark::Link, "leader link"});
     if (opt.heatmap_robot) legend_rows.push_back({Mark::Heat, "U of " + world.robots[*opt.heatmap_robot].name});
   }
-  int legend_px() const {
-    return std::clamp(static_cast<int>(std::lround(std::min(opt.width, opt.height) / 48.0)), 8, 64);
-  }
+  int legend_px() const { return detail::text_px(opt.width, opt.height); }
   detail::LegendSize legend_size() {
     const int px = legend_px();
     legend_line = px * 1.6;

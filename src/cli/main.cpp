@@ -120,7 +120,7 @@ struct RunArgs {
 };
 
 #ifdef FORMATION_HAVE_RENDERER
-// "WxH" within the renderer's limits.
+// "WxH"; the renderer checks the range.
 struct SizeValidator : CLI::Validator {
   SizeValidator() : CLI::Validator("WxH") {
     func_ = [](std::string& text) -> std::string {
@@ -128,10 +128,6 @@ struct SizeValidator : CLI::Validator {
       char x = 0, extra = 0;
       if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x')
         return "size '" + text + "' is not WIDTHxHEIGHT in pixels, such as 1280x720";
-      if (w < formation::render::kMinSide || h < formation::render::kMinSide || w > formation::render::kMaxSide ||
-          h > formation::render::kMaxSide)
-        return "size " + text + " is out of range: each side must be " + std::to_string(formation::render::kMinSide) +
-               " to " + std::to_string(formation::render::kMaxSide) + " px";
       return "";
     };
   }
