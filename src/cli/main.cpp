@@ -226,7 +226,7 @@ void setup_run(CLI::App& app, int& code) {
     opt.progress = [&progress](std::int64_t d, std::int64_t t) { progress(d, t); };
     opt.cancelled = [] { return g_stop != 0; };
     formation::Summary s;
-    std::int64_t frames = -1;
+    std::int64_t frames = 0;
 #ifdef FORMATION_HAVE_RENDERER
     if (args->drawing()) {
       formation::render::FrameOutput fo;
@@ -248,9 +248,9 @@ void setup_run(CLI::App& app, int& code) {
     progress.clear();
     if (!args->quiet) {
       print_summary(w, s, args->out);
-      if (frames >= 0 && !args->frames.empty())
+      if (!args->frames.empty())
         std::cout << "  frames      " << frames << " in " << args->frames << "/frame_000000.png ...\n";
-      if (frames >= 0 && !args->video.empty()) std::cout << "  video       " << args->video << "\n";
+      if (!args->video.empty()) std::cout << "  video       " << args->video << "\n";
     } else {
       for (const auto& f : s.expect_failures) std::cerr << args->world << ": expectation failed: " << f << "\n";
     }
@@ -409,10 +409,13 @@ int main(int argc, char** argv) {
   setup_figure(app, code);
 #endif
   bool known = argc < 2 || argv[1][0] == '-';
-  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
     known = known || sub->get_name() == argv[1];
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+  }
   if (!known) {
-    std::cerr << "formation: error: unknown command '" << argv[1] << "' (known: run, check, validate, figure; see --help)\n";
+    std::cerr << "formation: error: unknown command '" << argv[1] << "' (known: " << names << "; see --help)\n";
     return kBadInput;
   }
   try {
