@@ -94,8 +94,9 @@ Layout make_layout(const World& world, int width, int height,
   L.small_px = std::max(7, static_cast<int>(std::lround(L.tick_px * 0.8)));
   L.world = view ? *view : world_extent(world);
 
-  const double tick_len = std::max(3.0, L.tick_px * 0.35);
-  const double gap = L.tick_px * 0.6;
+  L.tick_len = std::max(3.0, L.tick_px * 0.35);
+  L.gap = L.tick_px * 0.6;
+  const double tick_len = L.tick_len, gap = L.gap;
   // Room for "-123.5" on the left, two text lines below, title and "y (m)" above.
   const double left = text_width("-000.0", L.tick_px) + tick_len + 2 * gap;
   const double bottom = 2.4 * L.tick_px + tick_len + 2 * gap;

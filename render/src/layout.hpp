@@ -40,6 +40,8 @@ enum class LegendPlace { None, Right, Below, Inside };
 struct Layout {
   int width = 0, height = 0;  // px
   int tick_px = 0, title_px = 0, small_px = 0;  // font sizes
+  double tick_len = 0;  // px, outward ticks
+  double gap = 0;       // px, between the plot, its labels and the legend
   Box world;          // m, shown
   Box plot;           // px, GL convention: origin at the bottom left, y up
   double scale = 0;   // px per m

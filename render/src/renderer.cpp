@@ -367,11 +367,15 @@ struct Renderer::Impl {
 
   double px_x(double x) const { return L.px_x(x); }
   double px_y(double y) const { return L.px_y(y); }
-  double line_w() const { return std::max(0.5, opt.height / 1440.0); }  // half-width of thin lines, px
+  // Widths, px: half-width of thin lines, of trails, and disc outlines (obstacles bolder).
+  double line_w() const { return std::max(0.5, opt.height / 1440.0); }
+  double trail_w() const { return std::max(0.75, opt.height / 720.0); }
+  double stroke_w() const { return std::max(1.0, 2 * line_w()); }
+  double obstacle_stroke_w() const { return std::max(1.0, 3 * line_w()); }
   double robot_px(const Robot& r) const { return std::max(1.5, r.radius * L.scale); }
 
   void goal_marker(double x, double y, double tolerance_px, double arm) {
-    add_disc(x, y, tolerance_px, kGoalFill, kGoal, std::max(1.0, 2 * line_w()));
+    add_disc(x, y, tolerance_px, kGoalFill, kGoal, stroke_w());
     add_segment(x - arm, y - arm, x + arm, y + arm, 1.4 * line_w(), kGoal);
     add_segment(x - arm, y + arm, x + arm, y - arm, 1.4 * line_w(), kGoal);
   }
@@ -387,18 +391,18 @@ struct Renderer::Impl {
     flush_all();
     for (const Obstacle& o : world.obstacles)
       add_disc(px_x(o.position.x()), px_y(o.position.y()), (o.radius + world.controller.obstacle_range) * L.scale,
-               kRangeFill, kRangeStroke, std::max(1.0, 2 * lw));
+               kRangeFill, kRangeStroke, stroke_w());
     flush_all();
     for (const Obstacle& o : world.obstacles)
       add_disc(px_x(o.position.x()), px_y(o.position.y()), o.radius * L.scale, kObstacleFill, kObstacleStroke,
-               std::max(1.0, 3 * lw));
+               obstacle_stroke_w());
     goal_marker(px_x(world.goal.position.x()), px_y(world.goal.position.y()),
                 std::max(2.0, world.goal.tolerance * L.scale), std::max(3.0, L.tick_px * 0.4));
     flush_all();
     clip(false);
 
     // The axes box, outward ticks, labels.
-    const double tick_len = std::max(3.0, L.tick_px * 0.35), gap = L.tick_px * 0.6;
+    const double tick_len = L.tick_len, gap = L.gap;
     add_segment(P.x0, P.y0, P.x1, P.y0, lw, kAxis);
     add_segment(P.x0, P.y1, P.x1, P.y1, lw, kAxis);
     add_segment(P.x0, P.y0, P.x0, P.y1, lw, kAxis);
@@ -436,14 +440,13 @@ struct Renderer::Impl {
       const double y = L.legend_entry[k].y();
       const double sx = L.legend_entry[k].x() + legend_symbol / 2;
       switch (legend_rows[k].first) {
-        case Mark::Leader: add_disc(sx, y, r, kLeader, kLeaderStroke, std::max(1.0, 2 * lw)); break;
-        case Mark::Follower: add_disc(sx, y, r, kFollower, kFollowerStroke, std::max(1.0, 2 * lw)); break;
-        case Mark::Obstacle: add_disc(sx, y, r, kObstacleFill, kObstacleStroke, std::max(1.0, 3 * lw)); break;
-        case Mark::Range: add_disc(sx, y, r, kRangeFill, kRangeStroke, std::max(1.0, 2 * lw)); break;
+        case Mark::Leader: add_disc(sx, y, r, kLeader, kLeaderStroke, stroke_w()); break;
+        case Mark::Follower: add_disc(sx, y, r, kFollower, kFollowerStroke, stroke_w()); break;
+        case Mark::Obstacle: add_disc(sx, y, r, kObstacleFill, kObstacleStroke, obstacle_stroke_w()); break;
+        case Mark::Range: add_disc(sx, y, r, kRangeFill, kRangeStroke, stroke_w()); break;
         case Mark::Goal: goal_marker(sx, y, r, r * 0.8); break;
         case Mark::Trail:
-          add_segment(sx - legend_symbol * 0.4, y, sx + legend_symbol * 0.4, y, std::max(0.75, opt.height / 720.0),
-                      kFollowerTrail);
+          add_segment(sx - legend_symbol * 0.4, y, sx + legend_symbol * 0.4, y, trail_w(), kFollowerTrail);
           break;
         case Mark::Link: add_segment(sx - legend_symbol * 0.4, y, sx + legend_symbol * 0.4, y, lw, kLink); break;
         case Mark::Heat:
@@ -458,6 +461,11 @@ struct Renderer::Impl {
     }
   }
 
+  // The world point at the centre of heat-map cell (col, row), m.
+  Vec2 heat_cell(int col, int row) const {
+    return {L.world.x0 + (col + 0.5) / heat_w * L.world.w(), L.world.y0 + (row + 0.5) / heat_h * L.world.h()};
+  }
+
   void update_heat(const State& s) {
     const std::size_t i = *opt.heatmap_robot;
     heat_values.resize(static_cast<std::size_t>(heat_w) * heat_h);
@@ -465,7 +473,7 @@ struct Renderer::Impl {
 #pragma omp parallel for schedule(static)
     for (int row = 0; row < heat_h; ++row)
       for (int col = 0; col < heat_w; ++col) {
-        const Vec2 at(L.world.x0 + (col + 0.5) / heat_w * L.world.w(), L.world.y0 + (row + 0.5) / heat_h * L.world.h());
+        const Vec2 at = heat_cell(col, row);
         heat_values[static_cast<std::size_t>(row) * heat_w + col] =
             static_cast<float>(std::log1p(std::max(0.0, potential(world, s, i, at))));
       }
@@ -480,7 +488,7 @@ struct Renderer::Impl {
         for (int col = 0; col < heat_w; ++col) {
           const double v = heat_values[static_cast<std::size_t>(row) * heat_w + col];
           lo = std::min(lo, v);
-          const Vec2 at(L.world.x0 + (col + 0.5) / heat_w * L.world.w(), L.world.y0 + (row + 0.5) / heat_h * L.world.h());
+          const Vec2 at = heat_cell(col, row);
           bool repelled = false;
           for (const Obstacle& o : world.obstacles)
             repelled = repelled || (at - o.position).norm() < o.radius + c.obstacle_range + r_i;
@@ -509,7 +517,7 @@ struct Renderer::Impl {
 
   void trace(const State& s) {
     if (!opt.trails) return;
-    const double hw = std::max(0.75, opt.height / 720.0);
+    const double hw = trail_w();
     for (std::size_t i = 0; i < world.robots.size(); ++i) {
       const Vec2 p(px_x(s.position[i].x()), px_y(s.position[i].y()));
       Vec2& last = trail_last[i];
@@ -557,11 +565,11 @@ struct Renderer::Impl {
     for (std::size_t i = 0; i < n; ++i) {
       if (i == world.leader) continue;
       add_disc(px_x(s.position[i].x()), px_y(s.position[i].y()), robot_px(world.robots[i]), faded(kFollower, alpha),
-               faded(kFollowerStroke, alpha), std::max(1.0, 2 * lw));
+               faded(kFollowerStroke, alpha), stroke_w());
     }
     // The leader last, on top.
     add_disc(lx, ly, robot_px(world.robots[world.leader]), faded(kLeader, alpha), faded(kLeaderStroke, alpha),
-             std::max(1.0, 2 * lw));
+             stroke_w());
     flush_all();
     if (opt.names)
       for (std::size_t i = 0; i < n; ++i) {
@@ -576,7 +584,7 @@ struct Renderer::Impl {
   void finish(const std::string& caption, Image& out) {
     flush_all();
     clip(false);
-    add_text(caption, L.plot.x1, L.plot.y1 + L.tick_px * 0.6 * 0.6, L.tick_px, kText, Align::Right);
+    add_text(caption, L.plot.x1, L.plot.y1 + L.gap * 0.6, L.tick_px, kText, Align::Right);
     if (L.legend_place != detail::LegendPlace::None) draw_legend();
     flush_all();
     detail::read_pixels(opt.width, opt.height, scratch, out);
