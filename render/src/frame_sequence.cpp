@@ -2,7 +2,7 @@
 
 #include <formation/run.hpp>
 
-#include "folders.hpp"
+#include "files.hpp"
 #include "work_queue.hpp"
 
 #include <cerrno>
@@ -39,12 +39,9 @@ bool is_frame_name(const std::string& n) {
   return true;
 }
 
-void write_file(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw OutputError("cannot write " + path + ": " + std::strerror(errno));
-  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  const int err = errno;
-  if (std::fclose(f) != 0 || !written) throw OutputError("cannot write " + path + ": " + std::strerror(err));
+void write_file(const std::string& path, const void* data, std::size_t size) {
+  if (const int err = detail::write_bytes(path, data, size))
+    throw OutputError("cannot write " + path + ": " + std::strerror(err));
 }
 
 }  // namespace
@@ -65,7 +62,10 @@ struct FrameSequence::Impl {
   Impl(const std::string& d, bool f, const PngOptions& p, int threads)
       : dir(d), force(f), png(p),
         queue(std::max(1, threads), 2 * static_cast<std::size_t>(std::max(1, threads)),
-              [this](Job& job) { write_file((staging / frame_name(job.index)).string(), encode_png(job.image, png)); }) {
+              [this](Job& job) {
+                const std::vector<std::uint8_t> bytes = encode_png(job.image, png);
+                write_file((staging / frame_name(job.index)).string(), bytes.data(), bytes.size());
+              }) {
     std::error_code ec;
     if (fs::exists(dir, ec)) {
       if (!fs::is_directory(dir, ec)) throw OutputError("--frames " + d + ": exists and is not a folder");
@@ -115,7 +115,7 @@ struct FrameSequence::Impl {
     }
     for (const auto& [name, contents] : extra_files) {
       const fs::path staged = staging / name;
-      write_file(staged.string(), std::vector<std::uint8_t>(contents.begin(), contents.end()));
+      write_file(staged.string(), contents.data(), contents.size());
       fs::rename(staged, dir / name, ec);
       if (ec) throw OutputError("cannot move " + name + " into " + dir.string() + ": " + ec.message());
     }

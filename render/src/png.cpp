@@ -1,6 +1,8 @@
 #include <formation/render/image.hpp>
 #include <formation/run.hpp>
 
+#include "files.hpp"
+
 #include <png.h>
 
 #include <cerrno>
@@ -66,12 +68,9 @@ std::vector<std::uint8_t> encode_png(const Image& image, const PngOptions& optio
 void write_png(const std::string& path, const Image& image, const PngOptions& options) {
   const std::vector<std::uint8_t> bytes = encode_png(image, options);
   const std::string temp = path + ".partial-" + std::to_string(::getpid());
-  std::FILE* f = std::fopen(temp.c_str(), "wb");
-  if (!f) throw OutputError("cannot write " + path + ": " + std::strerror(errno));
-  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  const bool closed = std::fclose(f) == 0;
-  if (!written || !closed || std::rename(temp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
+  int err = detail::write_bytes(temp, bytes.data(), bytes.size());
+  if (err == 0 && std::rename(temp.c_str(), path.c_str()) != 0) err = errno;
+  if (err != 0) {
     std::remove(temp.c_str());
     throw OutputError("cannot write " + path + ": " + std::strerror(err));
   }

@@ -1,7 +1,7 @@
 #include <formation/render/frame_sequence.hpp>
 #include <formation/render/record.hpp>
 
-#include "folders.hpp"
+#include "files.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -36,8 +36,7 @@ Recording run_recorded(const World& world, const RunOptions& run, const FrameOut
     const auto end = std::to_chars(t, t + sizeof t, s.time).ptr;
     index += std::to_string(rec.frames) + "," + std::to_string(s.step) + "," + std::string(t, end) + "\n";
     ++rec.frames;
-    if (video && sequence) video->push(frame);
-    if (video && !sequence) video->push(std::move(frame));
+    if (video) video->push(sequence ? Image(frame) : std::move(frame));  // a copy only if both want it
     if (sequence) sequence->push(std::move(frame));
   };
   const std::filesystem::path out_made = run.out_dir.empty() ? std::filesystem::path() : detail::first_missing(run.out_dir);
