@@ -25,7 +25,17 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(formation_core
   src/world_loader.cpp
   src/world_compiler.cpp
-  src/controller.cpp
+  src/geometry/clearances.cpp
+  src/geometry/shape.cpp
+  src/control/registry.cpp
+  src/control/apf_terms.cpp
+  src/control/apf.cpp
+  src/control/leader_follower.cpp
+  src/control/virtual_structure.cpp
+  src/control/consensus.cpp
+  src/control/distance.cpp
+  src/control/behavior.cpp
+  src/stall.cpp
   src/simulation.cpp
   src/box2d_bodies.cpp
   src/metrics.cpp
@@ -50,7 +60,18 @@ if(FORMATION_BUILD_RENDERER)
   add_subdirectory(render)
 endif()
 
-add_executable(formation src/cli/main.cpp)
+# The command line sits above the libraries: one file per subcommand.
+add_executable(formation
+  apps/formation/main.cpp
+  apps/formation/common.cpp
+  apps/formation/run.cpp
+  apps/formation/check.cpp
+  apps/formation/validate.cpp
+  apps/formation/compare.cpp
+)
+if(FORMATION_BUILD_RENDERER)
+  target_sources(formation PRIVATE apps/formation/figure.cpp)
+endif()
 target_link_libraries(formation PRIVATE formation_core CLI11::CLI11)
 target_compile_options(formation PRIVATE -Wall -Wextra)
 if(FORMATION_BUILD_RENDERER)

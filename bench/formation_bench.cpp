@@ -17,7 +17,8 @@ namespace {
 
 // The crowd scene with N robots: the region grows with sqrt(N) so density stays fixed,
 // obstacles scale with N, and the attraction gain with 1/N so each robot's pull is the same.
-formation::World crowd(int n) {
+// Another strategy gets a wedge and, for consensus and distance, a 3 m comm_range.
+formation::World crowd(int n, const std::string& type = "apf") {
   YAML::Node w = YAML::LoadFile(std::string(FORMATION_WORLDS_DIR) + "/crowd.yaml");
   const double scale = std::sqrt(n / 1000.0);
   auto region = [&](YAML::Node g) {
@@ -32,23 +33,34 @@ formation::World crowd(int n) {
   w["goal"]["position"] = std::vector<double>{8 + 64 * scale, 32 * scale};
   w["arena"]["max"] = std::vector<double>{10 + 64 * scale, 64 * scale};
   w["controller"]["robot_attraction"] = 0.01 / n;
+  if (type != "apf") {
+    w["controller"].remove("robot_attraction");
+    w["controller"]["type"] = type;
+    w["formation"]["shape"] = "wedge";
+    w["formation"]["spacing"] = 2.0;
+    if (type == "consensus" || type == "distance") w["controller"]["comm_range"] = 3.0;
+    if (type == "behavior")
+      for (const char* k : {"alpha", "beta", "sigma", "damping", "goal_gain", "robot_repulsion", "obstacle_repulsion",
+                            "obstacle_force"})
+        w["controller"].remove(k);
+  }
   YAML::Emitter out;
   out << w;
-  return formation::load_world_string(out.c_str(), "crowd-" + std::to_string(n));
+  return formation::load_world_string(out.c_str(), "crowd-" + type + "-" + std::to_string(n));
 }
 
 // The scene after 100 steps of the full simulation, so robots are moving and
 // repulsion is active: returned as a world whose initial state is that state.
-const formation::World& scene(int n) {
-  static std::map<int, std::unique_ptr<formation::World>> cache;
-  auto& slot = cache[n];
+const formation::World& scene(int n, const std::string& type = "apf") {
+  static std::map<std::pair<int, std::string>, std::unique_ptr<formation::World>> cache;
+  auto& slot = cache[{n, type}];
   if (!slot) {
-    formation::World w = crowd(n);
+    formation::World w = crowd(n, type);
     formation::Simulation sim(w);
-    formation::Controller c(w);
+    const auto c = formation::make_controller(w);
     std::vector<formation::Vec2> u;
     for (int k = 0; k < 100; ++k) {
-      c.compute(sim.state(), u);
+      c->compute(sim.state(), u);
       sim.step(u);
     }
     for (std::size_t i = 0; i < w.robots.size(); ++i) {
@@ -66,17 +78,35 @@ void per_robot(benchmark::State& st, int n) {
       benchmark::Counter(n * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-void BM_Controller(benchmark::State& st) {
+// One strategy's controller on its scene (the apf scene for apf): the commands of one
+// step. Stateful strategies advance their heading or body each iteration, as in a run.
+void controller_cost(benchmark::State& st, const std::string& type) {
+  const int n = static_cast<int>(st.range(0));
+  const formation::World& w = scene(n, type);
+  const formation::State s = formation::State::initial(w);
+  const auto c = formation::make_controller(w);
+  std::vector<formation::Vec2> u;
+  for (auto _ : st) {
+    c->compute(s, u);
+    benchmark::DoNotOptimize(u.data());
+  }
+  per_robot(st, n);
+}
+
+void BM_Controller(benchmark::State& st) { controller_cost(st, "apf"); }
+void BM_LeaderFollower(benchmark::State& st) { controller_cost(st, "leader_follower"); }
+void BM_VirtualStructure(benchmark::State& st) { controller_cost(st, "virtual_structure"); }
+void BM_Consensus(benchmark::State& st) { controller_cost(st, "consensus"); }
+void BM_Distance(benchmark::State& st) { controller_cost(st, "distance"); }
+void BM_Behavior(benchmark::State& st) { controller_cost(st, "behavior"); }
+
+// The exact clearances every run measures each step.
+void BM_Clearances(benchmark::State& st) {
   const int n = static_cast<int>(st.range(0));
   const formation::World& w = scene(n);
   const formation::State s = formation::State::initial(w);
-  formation::Controller c(w);
-  std::vector<formation::Vec2> u;
-  formation::Clearances cl;
-  for (auto _ : st) {
-    c.compute(s, u, &cl);
-    benchmark::DoNotOptimize(u.data());
-  }
+  formation::ClearanceMeter meter(w);
+  for (auto _ : st) benchmark::DoNotOptimize(meter.measure(s));
   per_robot(st, n);
 }
 
@@ -85,9 +115,8 @@ void BM_ControllerNaive(benchmark::State& st) {
   const formation::World& w = scene(n);
   const formation::State s = formation::State::initial(w);
   std::vector<formation::Vec2> u;
-  formation::Clearances cl;
   for (auto _ : st) {
-    formation::compute_controls_naive(w, s, u, &cl);
+    formation::compute_controls_naive(w, s, u);
     benchmark::DoNotOptimize(u.data());
   }
   per_robot(st, n);
@@ -112,22 +141,23 @@ void BM_SimulationStep(benchmark::State& st) {
   const formation::World& w = scene(n);
   formation::Simulation sim(w);
   std::vector<formation::Vec2> u;
-  formation::Controller(w).compute(sim.state(), u);
+  formation::make_controller(w)->compute(sim.state(), u);
   for (auto _ : st) sim.step(u);
   per_robot(st, n);
 }
 
-// What formation run does each step: controller with clearances, forces, Box2D step,
+// What formation run does each step: controller, clearances, forces, Box2D step,
 // contact recording, state read-back.
 void BM_FullStep(benchmark::State& st) {
   const int n = static_cast<int>(st.range(0));
   const formation::World& w = scene(n);
   formation::Simulation sim(w);
-  formation::Controller c(w);
+  const auto c = formation::make_controller(w);
+  formation::ClearanceMeter meter(w);
   std::vector<formation::Vec2> u;
-  formation::Clearances cl;
   for (auto _ : st) {
-    c.compute(sim.state(), u, &cl);
+    c->compute(sim.state(), u);
+    benchmark::DoNotOptimize(meter.measure(sim.state()));
     sim.step(u);
   }
   per_robot(st, n);
@@ -137,6 +167,12 @@ void BM_FullStep(benchmark::State& st) {
 
 BENCHMARK(BM_BareBox2DStep)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_Controller)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_Clearances)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_LeaderFollower)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_VirtualStructure)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_Consensus)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_Distance)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_Behavior)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_SimulationStep)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_FullStep)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_ControllerNaive)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();

@@ -28,7 +28,8 @@ const std::vector<formation::State>& states() {
   static const std::vector<formation::State> all = [] {
     std::vector<formation::State> out;
     formation::RunOptions o;
-    o.observe = [&out](const formation::State& s, bool) { out.push_back(s); };
+    formation::FunctionRecorder keep([&out](const formation::StepView& v) { out.push_back(v.state); });
+    o.recorders.push_back(&keep);
     formation::run_world(world(), o);
     return out;
   }();

@@ -1,9 +1,8 @@
 #pragma once
 // The run's measurements, accumulated state by state.
 
-#include <formation/controller.hpp>
+#include <formation/recorder.hpp>
 #include <formation/run.hpp>
-#include <formation/simulation.hpp>
 
 #include <vector>
 
@@ -12,13 +11,15 @@ namespace formation::detail {
 class Metrics {
  public:
   explicit Metrics(const World& w);
-  // Every state of the run, in order, with the command computed from it.
-  void observe(const State& s, const Clearances& c);
+  // Every state of the run, in order, with what was computed from it.
+  void observe(const StepView& v);
   // The command u is applied for one step (not called for the final state).
   void applied(const std::vector<Vec2>& u);
   bool leader_at_goal(const State& s) const;
-  // Fills everything but the timing fields.
+  // Fills everything but the timing fields and the stall.
   Summary finish(const State& last, const std::vector<Contact>& contacts) const;
+  // The largest shape error among recorded states from forming on (for expect), m.
+  std::optional<double> recorded_max_after_formed() const { return recorded_max_; }
 
  private:
   const World& w_;
@@ -27,9 +28,17 @@ class Metrics {
   double effort_ = 0;
   double min_rr_, min_ro_;
   std::optional<double> time_to_goal_;
+  // formation
+  std::int64_t states_ = 0;
+  double error_sum_ = 0, error_last_ = 0, tracking_last_ = 0;
+  std::optional<double> formed_at_, max_after_, recorded_max_, above_since_;
+  std::vector<std::pair<double, double>> reformed_;
 };
 
+// The tracking error: RMS over all robots of |r_i - p_i|, m.
+double tracking_error(const State& s, const Reference& ref);
+
 // Checks world.expect against a summary; fills expect_passed and expect_failures.
-void evaluate_expectations(const World& w, const std::vector<Contact>& contacts, Summary& s);
+void evaluate_expectations(const World& w, const std::vector<Contact>& contacts, const Metrics& m, Summary& s);
 
 }  // namespace formation::detail

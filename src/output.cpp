@@ -42,73 +42,24 @@ std::string csv_field(const std::string& s) {
   return q + "\"";
 }
 
-OutputDir::OutputDir(const std::string& dir, bool force) : dir_(dir) {
-  std::error_code ec;
-  if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec)) throw OutputError("--out " + dir + ": exists and is not a folder");
-    if (!force && !fs::is_empty(dir, ec))
-      throw OutputError("--out " + dir + ": folder exists and is not empty; pass --force to write into it");
-  } else {
-    for (fs::path p = fs::absolute(dir, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
-      created_ = p;
-      if (p == p.parent_path()) break;
-    }
-    if (!fs::create_directories(dir, ec) || ec)
-      throw OutputError("--out " + dir + ": cannot create folder: " + ec.message());
-  }
-}
-
-OutputDir::~OutputDir() {
-  if (committed_) return;
-  for (Pending& p : files_) {
-    if (p.file) std::fclose(p.file);
-    std::remove(p.temp.c_str());
-  }
-  // The folders this made go again, from the inside out, as long as they are empty.
-  std::error_code ec;
-  if (created_.empty()) return;
-  for (fs::path p = fs::absolute(dir_, ec); p.string().size() >= created_.string().size(); p = p.parent_path())
-    if (!fs::remove(p, ec)) break;
-}
-
-std::FILE* OutputDir::open(const std::string& name) {
-  Pending p;
-  p.final_path = (fs::path(dir_) / name).string();
-  p.temp = (fs::path(dir_) / ("." + name + ".partial-" + std::to_string(::getpid()))).string();
-  p.file = std::fopen(p.temp.c_str(), "wb");
-  if (!p.file) throw OutputError("cannot write " + p.temp + ": " + std::strerror(errno));
-  files_.push_back(p);
-  return p.file;
-}
-
-void OutputDir::commit() {
-  for (Pending& p : files_) {
-    const bool ok = std::fflush(p.file) == 0 && !std::ferror(p.file);
-    const int closed = std::fclose(p.file);
-    p.file = nullptr;
-    if (!ok || closed != 0) throw OutputError("cannot write " + p.final_path + ": " + std::strerror(errno));
-  }
-  for (Pending& p : files_)
-    if (std::rename(p.temp.c_str(), p.final_path.c_str()) != 0)
-      throw OutputError("cannot rename into " + p.final_path + ": " + std::strerror(errno));
-  committed_ = true;
-}
-
 TrajectoryWriter::TrajectoryWriter(std::FILE* f, const World& w) : f_(f) {
   for (const Robot& r : w.robots) names_.push_back(csv_field(r.name));
   std::fputs("step,t,robot,x,y,vx,vy,ux,uy\n", f_);
 }
 
-void TrajectoryWriter::write(const State& s, const std::vector<Vec2>& u) {
+void TrajectoryWriter::step(const StepView& v) {
+  if (!v.recorded) return;
+  const State& s = v.state;
+  const std::vector<Vec2>& u = v.commands;
   buf_.clear();
   std::string prefix;
   append_step_time(prefix, s.step, s.time);
   for (std::size_t i = 0; i < names_.size(); ++i) {
     buf_ += prefix;
     buf_ += names_[i];
-    for (double v : {s.position[i].x(), s.position[i].y(), s.velocity[i].x(), s.velocity[i].y(), u[i].x(), u[i].y()}) {
+    for (double x : {s.position[i].x(), s.position[i].y(), s.velocity[i].x(), s.velocity[i].y(), u[i].x(), u[i].y()}) {
       buf_ += ',';
-      append_number(buf_, v);
+      append_number(buf_, x);
     }
     buf_ += '\n';
   }
@@ -117,12 +68,29 @@ void TrajectoryWriter::write(const State& s, const std::vector<Vec2>& u) {
 
 ClearanceWriter::ClearanceWriter(std::FILE* f) : f_(f) { std::fputs("step,t,robot_robot,robot_obstacle\n", f_); }
 
-void ClearanceWriter::write(const State& s, const Clearances& c) {
+void ClearanceWriter::step(const StepView& v) {
+  if (!v.recorded) return;
+  const Clearances& c = v.clearances;
   buf_.clear();
-  append_step_time(buf_, s.step, s.time);
+  append_step_time(buf_, v.state.step, v.state.time);
   if (std::isfinite(c.robot_robot)) append_number(buf_, c.robot_robot);
   buf_ += ',';
   if (std::isfinite(c.robot_obstacle)) append_number(buf_, c.robot_obstacle);
+  buf_ += '\n';
+  std::fwrite(buf_.data(), 1, buf_.size(), f_);
+}
+
+FormationWriter::FormationWriter(std::FILE* f) : f_(f) { std::fputs("step,t,shape_error,tracking_error,theta\n", f_); }
+
+void FormationWriter::step(const StepView& v) {
+  if (!v.recorded) return;
+  buf_.clear();
+  append_step_time(buf_, v.state.step, v.state.time);
+  append_number(buf_, *v.shape_error);
+  buf_ += ',';
+  append_number(buf_, *v.tracking_error);
+  buf_ += ',';
+  append_number(buf_, v.reference.theta);
   buf_ += '\n';
   std::fwrite(buf_.data(), 1, buf_.size(), f_);
 }
@@ -138,3 +106,74 @@ std::string contacts_csv(const World& w, const std::vector<Contact>& contacts) {
 }
 
 }  // namespace formation::detail
+
+namespace formation {
+
+fs::path first_missing(const fs::path& p) {
+  std::error_code ec;
+  fs::path missing;
+  for (fs::path q = fs::absolute(p, ec); !q.empty() && !fs::exists(q, ec); q = q.parent_path()) {
+    missing = q;
+    if (q == q.parent_path()) break;
+  }
+  return missing;
+}
+
+void remove_made_folders(const fs::path& inner, const fs::path& created) {
+  std::error_code ec;
+  if (created.empty()) return;
+  for (fs::path p = inner; p.string().size() >= created.string().size(); p = p.parent_path())
+    if (!fs::remove(p, ec)) break;
+}
+
+OutputDir::OutputDir(const std::string& dir, bool force, const std::string& option) : dir_(dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) throw OutputError(option + " " + dir + ": exists and is not a folder");
+    if (!force && !fs::is_empty(dir, ec))
+      throw OutputError(option + " " + dir + ": folder exists and is not empty; pass --force to write into it");
+  } else {
+    created_ = first_missing(dir);
+    if (!fs::create_directories(dir, ec) || ec)
+      throw OutputError(option + " " + dir + ": cannot create folder: " + ec.message());
+  }
+}
+
+OutputDir::~OutputDir() {
+  if (committed_) return;
+  for (Pending& p : files_) {
+    if (p.file) std::fclose(p.file);
+    std::remove(p.temp.c_str());
+  }
+  std::error_code ec;
+  remove_made_folders(fs::absolute(dir_, ec), created_);
+}
+
+std::FILE* OutputDir::open(const std::string& name) {
+  Pending p;
+  p.final_path = (fs::path(dir_) / name).string();
+  p.temp = (fs::path(dir_) / ("." + name + ".partial-" + std::to_string(::getpid()))).string();
+  p.file = std::fopen(p.temp.c_str(), "wb");
+  if (!p.file) throw OutputError("cannot write " + p.temp + ": " + std::strerror(errno));
+  files_.push_back(p);
+  return p.file;
+}
+
+void OutputDir::add(const std::string& name, const std::string& bytes) {
+  std::fwrite(bytes.data(), 1, bytes.size(), open(name));
+}
+
+void OutputDir::commit() {
+  for (Pending& p : files_) {
+    const bool ok = std::fflush(p.file) == 0 && !std::ferror(p.file);
+    const int closed = std::fclose(p.file);
+    p.file = nullptr;
+    if (!ok || closed != 0) throw OutputError("cannot write " + p.final_path + ": " + std::strerror(errno));
+  }
+  for (Pending& p : files_)
+    if (std::rename(p.temp.c_str(), p.final_path.c_str()) != 0)
+      throw OutputError("cannot rename into " + p.final_path + ": " + std::strerror(errno));
+  committed_ = true;
+}
+
+}  // namespace formation

@@ -2,7 +2,9 @@
 // Output files: each written aside under a temporary name and renamed into place only
 // when the run has completed, so a file is whole or absent.
 
-#include <formation/controller.hpp>
+#include <formation/geometry.hpp>
+#include <formation/output_dir.hpp>
+#include <formation/recorder.hpp>
 #include <formation/simulation.hpp>
 #include <formation/state.hpp>
 
@@ -16,35 +18,11 @@ namespace formation::detail {
 // Shortest text that reads back as the same double.
 void append_number(std::string& out, double v);
 
-class OutputDir {
- public:
-  // Checks the folder and creates it if missing; throws OutputError.
-  OutputDir(const std::string& dir, bool force);
-  ~OutputDir();  // removes whatever was not committed
-  OutputDir(const OutputDir&) = delete;
-  OutputDir& operator=(const OutputDir&) = delete;
-
-  // Opens DIR/.NAME.partial for writing and remembers to rename it to DIR/NAME.
-  std::FILE* open(const std::string& name);
-  // Flushes, closes and renames every opened file.
-  void commit();
-
- private:
-  struct Pending {
-    std::string temp, final_path;
-    std::FILE* file;
-  };
-  std::string dir_;
-  std::filesystem::path created_;  // the outermost folder this made, if any
-  bool committed_ = false;
-  std::vector<Pending> files_;
-};
-
-// Streams trajectory.csv rows.
-class TrajectoryWriter {
+// trajectory.csv: step,t,robot,x,y,vx,vy,ux,uy on the recorded states.
+class TrajectoryWriter : public Recorder {
  public:
   TrajectoryWriter(std::FILE* f, const World& w);
-  void write(const State& s, const std::vector<Vec2>& u);
+  void step(const StepView& v) override;
 
  private:
   std::FILE* f_;
@@ -52,12 +30,23 @@ class TrajectoryWriter {
   std::string buf_;
 };
 
-// Streams clearances.csv rows: the smallest gaps in each recorded state, empty where
-// there is no such pair (the gap is then infinite).
-class ClearanceWriter {
+// clearances.csv: the smallest gaps in each recorded state, empty where there is no
+// such pair (the gap is then infinite).
+class ClearanceWriter : public Recorder {
  public:
   explicit ClearanceWriter(std::FILE* f);
-  void write(const State& s, const Clearances& c);
+  void step(const StepView& v) override;
+
+ private:
+  std::FILE* f_;
+  std::string buf_;
+};
+
+// formation.csv: step,t,shape_error,tracking_error,theta on the recorded states.
+class FormationWriter : public Recorder {
+ public:
+  explicit FormationWriter(std::FILE* f);
+  void step(const StepView& v) override;
 
  private:
   std::FILE* f_;

@@ -2,8 +2,11 @@
 #include <formation/run.hpp>
 #include <formation/simulation.hpp>
 
+#include <formation/shape.hpp>
+
 #include "metrics.hpp"
 #include "output.hpp"
+#include "stall.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -35,40 +38,50 @@ void check_commands(const World& w, const State& s, const std::vector<Vec2>& u) 
 
 Summary run_world(const World& world, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  std::unique_ptr<detail::OutputDir> out;
-  std::unique_ptr<detail::TrajectoryWriter> trajectory;
-  std::unique_ptr<detail::ClearanceWriter> clearance_rows;
+  std::unique_ptr<OutputDir> out;
+  std::vector<std::unique_ptr<Recorder>> writers;
   std::FILE* summary_file = nullptr;
   std::FILE* contacts_file = nullptr;
   if (!options.out_dir.empty()) {
-    out = std::make_unique<detail::OutputDir>(options.out_dir, options.force);
+    out = std::make_unique<OutputDir>(options.out_dir, options.force);
     summary_file = out->open("summary.json");
     const std::string compiled = world_json(world);
     std::fwrite(compiled.data(), 1, compiled.size(), out->open("world.json"));
-    trajectory = std::make_unique<detail::TrajectoryWriter>(out->open("trajectory.csv"), world);
+    writers.push_back(std::make_unique<detail::TrajectoryWriter>(out->open("trajectory.csv"), world));
     contacts_file = out->open("contacts.csv");
-    clearance_rows = std::make_unique<detail::ClearanceWriter>(out->open("clearances.csv"));
+    writers.push_back(std::make_unique<detail::ClearanceWriter>(out->open("clearances.csv")));
+    if (world.formation) writers.push_back(std::make_unique<detail::FormationWriter>(out->open("formation.csv")));
   }
+  std::vector<Recorder*> recorders;
+  for (const auto& w : writers) recorders.push_back(w.get());
+  recorders.insert(recorders.end(), options.recorders.begin(), options.recorders.end());
 
   Simulation sim(world);
-  Controller controller(world);
+  const std::unique_ptr<Controller> controller = make_controller(world);
+  ClearanceMeter meter(world);
   detail::Metrics metrics(world);
+  detail::StallMonitor stall(world, *controller);
   std::vector<Vec2> u;
-  Clearances clearances;
   const std::int64_t planned = world.time.steps;
 
   for (;;) {
     const State& s = sim.state();
-    controller.compute(s, u, &clearances);
+    controller->compute(s, u);
     check_commands(world, s, u);
-    metrics.observe(s, clearances);
-    const bool done = s.step == planned || (world.time.stop_at_goal && metrics.leader_at_goal(s));
-    if (trajectory && (done || s.step % world.record_every == 0)) {
-      trajectory->write(s, u);
-      clearance_rows->write(s, clearances);
+    const Clearances clearances = meter.measure(s);
+    const Reference& ref = controller->reference();
+    std::optional<double> shape, tracking;
+    if (world.formation) {
+      shape = shape_error(s.position, world.formation->slots);
+      tracking = detail::tracking_error(s, ref);
     }
-    if (options.observe) options.observe(s, done);
+    const bool done = s.step == planned || (world.time.stop_at_goal && metrics.leader_at_goal(s));
+    const StepView view{world,  s,        u,    clearances, ref, controller->virtual_obstacles(), sim.contacts(),
+                        shape, tracking, done || s.step % world.record_every == 0, done};
+    metrics.observe(view);
+    for (Recorder* r : recorders) r->step(view);
     if (done) break;
+    stall.observe(s, ref);
     metrics.applied(u);
     sim.step(u);
     check_state(world, sim.state());
@@ -79,9 +92,11 @@ Summary run_world(const World& world, const RunOptions& options) {
   sim.detect_contacts();
 
   Summary summary = metrics.finish(sim.state(), sim.contacts());
-  detail::evaluate_expectations(world, sim.contacts(), summary);
+  summary.stall = stall.report();
+  detail::evaluate_expectations(world, sim.contacts(), metrics, summary);
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.steps_per_second = summary.wall_seconds > 0 ? static_cast<double>(summary.steps) / summary.wall_seconds : 0;
+  for (Recorder* r : recorders) r->finish(summary);
 
   if (out) {
     const std::string json = summary_json(summary);
@@ -104,7 +119,7 @@ std::string world_json(const World& w) {
   j["time"] = {{"dt", w.time.dt}, {"duration", w.time.duration}, {"steps", w.time.steps},
                {"stop_at_goal", w.time.stop_at_goal}};
   j["arena"] = w.arena ? ordered_json{{"min", vec(w.arena->min)}, {"max", vec(w.arena->max)}} : ordered_json(nullptr);
-  j["controller"] = {{"type", "apf"},
+  j["controller"] = {{"type", controller_type_name(c.type)},
                      {"obstacle_force", c.obstacle_force == ObstacleForce::Paper ? "paper" : "gradient"},
                      {"sigma", c.sigma},
                      {"damping", c.damping},
@@ -116,6 +131,66 @@ std::string world_json(const World& w) {
                      {"robot_range", c.robot_range},
                      {"obstacle_repulsion", c.obstacle_repulsion},
                      {"obstacle_range", c.obstacle_range}};
+  if (c.type != ControllerType::Apf) {
+    const StrategyParams& p = c.strategy;
+    ordered_json& k = j["controller"];
+    k.erase("robot_attraction");
+    if (c.type == ControllerType::Behavior) {
+      for (const char* drop : {"obstacle_force", "sigma", "damping", "goal_gain", "robot_repulsion", "obstacle_repulsion"})
+        k.erase(drop);
+      k["reference"] = p.reference == BehaviorReference::Leader ? "leader" : "unit_center";
+      k["velocity_gain"] = p.velocity_gain;
+      for (const auto& [name, v] : {std::pair<const char*, double>{"goal_weight", p.goal_weight},
+                                    {"formation_weight", p.formation_weight}, {"obstacle_weight", p.obstacle_weight},
+                                    {"robot_weight", p.robot_weight}, {"noise_weight", p.noise_weight},
+                                    {"goal_slow_radius", p.goal_slow_radius}, {"dead_zone", p.dead_zone},
+                                    {"control_zone", p.control_zone}, {"obstacle_sphere", p.obstacle_sphere},
+                                    {"obstacle_margin", p.obstacle_margin}, {"robot_sphere", p.robot_sphere},
+                                    {"robot_margin", p.robot_margin}})
+        k[name] = v;
+      k["noise_every"] = p.noise_every;
+    } else {
+      k["formation_gain"] = p.formation_gain;
+      k["velocity_gain"] = p.velocity_gain;
+      if (c.type == ControllerType::LeaderFollower || c.type == ControllerType::VirtualStructure)
+        k["leader_feedback"] = p.leader_feedback;
+      if (c.type == ControllerType::VirtualStructure) k["structure_speed"] = p.structure_speed;
+      if (c.type == ControllerType::Consensus || c.type == ControllerType::Distance) {
+        k["comm_range"] = std::isfinite(p.comm_range) ? ordered_json(p.comm_range) : ordered_json(nullptr);
+        if (p.edges) {
+          ordered_json edges = ordered_json::array();
+          for (const auto& [a, b] : *p.edges) edges.push_back({w.robots[a].name, w.robots[b].name});
+          k["edges"] = edges;
+        }
+      }
+    }
+  }
+  if (w.formation) {
+    const FormationSpec& f = *w.formation;
+    ordered_json slots = ordered_json::object();
+    for (std::size_t i = 0; i < w.robots.size(); ++i) slots[w.robots[i].name] = vec(f.slots[i]);
+    j["formation"] = {{"shape", f.shape},
+                      {"spacing", f.shape == "offsets" ? ordered_json(nullptr) : ordered_json(f.spacing)},
+                      {"slots", slots},
+                      {"orientation", f.angle ? ordered_json(*f.angle * 180.0 / 3.14159265358979323846) : ordered_json("heading")},
+                      {"heading_filter", f.heading_filter},
+                      {"heading_min_speed", f.heading_min_speed},
+                      {"formed_tolerance", f.formed_tolerance}};
+  }
+  {
+    const StallSpec& st = w.stall;
+    const char* esc = st.escape == Escape::None ? "none" : st.escape == Escape::RandomWalk ? "random_walk" : "virtual_obstacle";
+    j["stall"] = {{"speed", st.speed}, {"time", st.time}, {"escape", esc}};
+    if (st.escape == Escape::RandomWalk) {
+      j["stall"]["walk_distance"] = st.walk_distance;
+      j["stall"]["walk_time"] = st.walk_time;
+    } else if (st.escape == Escape::VirtualObstacle) {
+      j["stall"]["obstacle_radius"] = st.obstacle_radius;
+      j["stall"]["obstacle_range"] = st.obstacle_range;
+      j["stall"]["obstacle_repulsion"] = st.obstacle_repulsion;
+    }
+    if (st.escape != Escape::None) j["stall"]["max_escapes"] = st.max_escapes;
+  }
   j["goal"] = {{"position", vec(w.goal.position)}, {"tolerance", w.goal.tolerance}};
   ordered_json robots = ordered_json::array();
   for (std::size_t i = 0; i < w.robots.size(); ++i) {
@@ -137,6 +212,7 @@ std::string summary_json(const Summary& s) {
   auto opt = [](const std::optional<double>& v) { return v ? ordered_json(*v) : ordered_json(nullptr); };
   ordered_json j;
   j["world"] = s.world;
+  j["controller"] = s.controller;
   j["steps"] = s.steps;
   j["sim_time"] = s.sim_time;
   j["dt"] = s.dt;
@@ -151,7 +227,28 @@ std::string summary_json(const Summary& s) {
   for (const auto& [name, len] : s.path_length) paths[name] = len;
   j["path_length"] = paths;
   j["max_follower_distance"] = opt(s.max_follower_distance);
+  j["path_length_total"] = s.path_length_total;
   j["control_effort"] = s.control_effort;
+  if (s.formation) {
+    const FormationSummary& f = *s.formation;
+    ordered_json reformed = ordered_json::array();
+    for (const auto& [at, duration] : f.reformed) reformed.push_back({{"at", at}, {"duration", duration}});
+    j["formation"] = {{"shape", f.shape},
+                      {"formed_at", opt(f.formed_at)},
+                      {"shape_error",
+                       {{"final", f.shape_error_final},
+                        {"max_after_formed", opt(f.shape_error_max_after_formed)},
+                        {"mean", f.shape_error_mean}}},
+                      {"tracking_error_final", f.tracking_error_final},
+                      {"reformed", reformed}};
+  }
+  if (s.stall)
+    j["stall"] = {{"at", s.stall->at},
+                  {"position", ordered_json::array({s.stall->position.x(), s.stall->position.y()})},
+                  {"stalls", s.stall->stalls},
+                  {"escapes", s.stall->escapes}};
+  else
+    j["stall"] = nullptr;
   j["wall_seconds"] = s.wall_seconds;
   j["steps_per_second"] = s.steps_per_second;
   j["expect"] = {{"passed", s.expect_passed}, {"failures", s.expect_failures}};

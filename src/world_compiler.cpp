@@ -1,6 +1,8 @@
 // Stage two of loading: WorldSpec -> World. Checks every value against its valid
 // range, runs the generators, and checks the initial configuration.
 #include "world_spec.hpp"
+#include "control/registry.hpp"
+#include "random.hpp"
 
 #include <formation/world_loader.hpp>
 
@@ -88,19 +90,6 @@ class PlacedHash {
   std::unordered_map<std::int64_t, std::vector<Item>> cells_;
 };
 
-// A portable uniform stream: mt19937_64 is specified bit-for-bit, std distributions are not.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : engine_(seed) {}
-  double uniform(double lo, double hi) {
-    const double u = static_cast<double>(engine_() >> 11) * 0x1.0p-53;
-    return lo + (hi - lo) * u;
-  }
-
- private:
-  std::mt19937_64 engine_;
-};
-
 struct Placed {
   Vec2 position;
   double radius;
@@ -133,6 +122,9 @@ class Compiler {
     }
     rng_ = std::make_unique<Rng>(w.seed);
     compile_bodies(w);
+    compile_strategy(w);
+    compile_formation(w);
+    compile_stall(w);
     check_start(w);
     check_step_size(w);
     if (s_.record_every.set && *s_.record_every < 1)
@@ -141,6 +133,15 @@ class Compiler {
     if (s_.expect_collision_free.set) w.expect.collision_free = *s_.expect_collision_free;
     if (s_.expect_reach_goal_within.set)
       w.expect.reach_goal_within = positive(s_.expect_reach_goal_within, 0, "expect.reach_goal_within", "s");
+    for (const Field<double>* f : {&s_.expect_formed_within, &s_.expect_shape_error_below})
+      if (f->set && !w.formation)
+        fail(f_, f->at, std::string(f == &s_.expect_formed_within ? "expect.formed_within" : "expect.shape_error_below") +
+                            " needs a 'formation' block: there is no shape to measure against");
+    if (s_.expect_formed_within.set)
+      w.expect.formed_within = non_negative(s_.expect_formed_within, 0, "expect.formed_within");
+    if (s_.expect_shape_error_below.set)
+      w.expect.shape_error_below = positive(s_.expect_shape_error_below, 0, "expect.shape_error_below", "m");
+    if (s_.expect_stalled.set) w.expect.stalled = *s_.expect_stalled;
     return w;
   }
 
@@ -170,8 +171,26 @@ class Compiler {
   }
 
   void compile_controller(ControllerParams& c) {
-    if (s_.controller_type.set && *s_.controller_type != "apf")
-      fail(f_, s_.controller_type.at, "controller.type '" + *s_.controller_type + "' is unknown (known: apf)");
+    if (s_.controller_type.set) {
+      bool known = false;
+      std::string names;
+      for (const Strategy& st : strategies()) {
+        names += std::string(names.empty() ? "" : ", ") + st.name;
+        if (*s_.controller_type == st.name) {
+          c.type = st.type;
+          known = true;
+        }
+      }
+      if (!known) fail(f_, s_.controller_type.at, "controller.type '" + *s_.controller_type + "' is unknown (known: " + names + ")");
+    }
+    const std::vector<std::string> allowed = controller_keys(c.type);
+    for (const auto& [key, at] : s_.controller_keys)
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        std::string list;
+        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(f_, at, "controller." + key + " is not used by controller type '" + controller_type_name(c.type) +
+                         "' (its keys: " + list + ")");
+      }
     if (s_.obstacle_force.set) {
       if (*s_.obstacle_force == "paper") c.obstacle_force = ObstacleForce::Paper;
       else if (*s_.obstacle_force == "gradient") c.obstacle_force = ObstacleForce::Gradient;
@@ -192,6 +211,165 @@ class Compiler {
     c.robot_range = positive(s_.robot_range, c.rho0, "controller.robot_range", "m");
     c.obstacle_repulsion = non_negative(s_.obstacle_repulsion, c.beta, "controller.obstacle_repulsion");
     c.obstacle_range = positive(s_.obstacle_range, c.rho0, "controller.obstacle_range", "m");
+  }
+
+  // The strategies' own gains; edges need the robots' names.
+  void compile_strategy(World& w) {
+    ControllerParams& c = w.controller;
+    StrategyParams& p = c.strategy;
+    const StrategyParams d;
+    p.formation_gain = non_negative(s_.formation_gain, c.type == ControllerType::Distance ? 0.1 : d.formation_gain,
+                                    "controller.formation_gain");
+    p.velocity_gain = non_negative(s_.velocity_gain, d.velocity_gain, "controller.velocity_gain");
+    p.leader_feedback = non_negative(s_.leader_feedback, d.leader_feedback, "controller.leader_feedback");
+    p.structure_speed = positive(s_.structure_speed, c.max_speed / 2, "controller.structure_speed", "m/s");
+    p.comm_range = positive(s_.comm_range, d.comm_range, "controller.comm_range", "m");
+    if (s_.reference.set) {
+      if (*s_.reference == "leader") p.reference = BehaviorReference::Leader;
+      else if (*s_.reference == "unit_center") p.reference = BehaviorReference::UnitCenter;
+      else fail(f_, s_.reference.at, "controller.reference must be 'leader' or 'unit_center', got '" + *s_.reference + "'");
+    }
+    p.goal_weight = non_negative(s_.goal_weight, d.goal_weight, "controller.goal_weight");
+    p.formation_weight = non_negative(s_.formation_weight, d.formation_weight, "controller.formation_weight");
+    p.obstacle_weight = non_negative(s_.obstacle_weight, d.obstacle_weight, "controller.obstacle_weight");
+    p.robot_weight = non_negative(s_.robot_weight, d.robot_weight, "controller.robot_weight");
+    p.noise_weight = non_negative(s_.noise_weight, d.noise_weight, "controller.noise_weight");
+    if (s_.noise_every.set && *s_.noise_every < 1)
+      fail(f_, s_.noise_every.at, "controller.noise_every must be >= 1 step, got " + std::to_string(*s_.noise_every));
+    p.noise_every = s_.noise_every.get_or(d.noise_every);
+    p.goal_slow_radius = positive(s_.goal_slow_radius, d.goal_slow_radius, "controller.goal_slow_radius", "m");
+    p.dead_zone = non_negative(s_.dead_zone, d.dead_zone, "controller.dead_zone");
+    p.control_zone = positive(s_.control_zone, d.control_zone, "controller.control_zone", "m");
+    if (!(p.control_zone > p.dead_zone))
+      fail(f_, s_.control_zone.set ? s_.control_zone.at : s_.dead_zone.at,
+           "controller.control_zone (" + num(p.control_zone) + " m) must be above controller.dead_zone (" +
+               num(p.dead_zone) + " m)");
+    p.obstacle_margin = non_negative(s_.obstacle_margin, d.obstacle_margin, "controller.obstacle_margin");
+    p.obstacle_sphere = positive(s_.obstacle_sphere, c.obstacle_range, "controller.obstacle_sphere", "m");
+    p.robot_margin = non_negative(s_.robot_margin, d.robot_margin, "controller.robot_margin");
+    p.robot_sphere = positive(s_.robot_sphere, c.robot_range, "controller.robot_sphere", "m");
+    if (!(p.obstacle_sphere > p.obstacle_margin))
+      fail(f_, s_.obstacle_sphere.set ? s_.obstacle_sphere.at : s_.obstacle_margin.at,
+           "controller.obstacle_sphere (" + num(p.obstacle_sphere) + " m) must be above controller.obstacle_margin (" +
+               num(p.obstacle_margin) + " m)");
+    if (!(p.robot_sphere > p.robot_margin))
+      fail(f_, s_.robot_sphere.set ? s_.robot_sphere.at : s_.robot_margin.at,
+           "controller.robot_sphere (" + num(p.robot_sphere) + " m) must be above controller.robot_margin (" +
+               num(p.robot_margin) + " m)");
+    if (s_.has_edges) {
+      if (s_.comm_range.set)
+        fail(f_, s_.edges_at, "give controller.edges or controller.comm_range, not both (comm_range is on line " +
+                                  std::to_string(s_.comm_range.at.line + 1) + ")");
+      std::vector<std::pair<std::size_t, std::size_t>> edges;
+      for (const NamePair& e : s_.edges) {
+        const std::size_t a = robot_named(w, e.a, e.at, "controller.edges"), b = robot_named(w, e.b, e.at, "controller.edges");
+        if (a == b) fail(f_, e.at, "controller.edges: '" + e.a + "' is paired with itself");
+        const std::pair<std::size_t, std::size_t> edge(std::min(a, b), std::max(a, b));
+        if (std::find(edges.begin(), edges.end(), edge) != edges.end())
+          fail(f_, e.at, "controller.edges: the pair '" + e.a + "', '" + e.b + "' is listed twice");
+        edges.push_back(edge);
+      }
+      p.edges = edges;
+    }
+  }
+
+  std::size_t robot_named(const World& w, const std::string& name, Loc at, const std::string& where) const {
+    for (std::size_t i = 0; i < w.robots.size(); ++i)
+      if (w.robots[i].name == name) return i;
+    fail(f_, at, where + ": no robot is named '" + name + "'");
+  }
+
+  // The shape's slots d_i (STRATEGIES.md "The shape"), followers in world order.
+  void compile_formation(World& w) {
+    const FormationBlock& b = s_.formation;
+    if (!b.set) {
+      if (w.controller.type != ControllerType::Apf)
+        fail(f_, s_.controller_type.at, std::string("controller type '") + controller_type_name(w.controller.type) +
+                                            "' needs a 'formation' block with the desired shape (formation: {shape: "
+                                            "wedge, spacing: 2.5})");
+      return;
+    }
+    FormationSpec f;
+    if (!b.shape.set) fail(f_, b.at, "formation needs 'shape' (column, line, wedge, circle or offsets)");
+    f.shape = *b.shape;
+    const std::vector<std::string> shapes = {"column", "line", "wedge", "circle", "offsets"};
+    if (std::find(shapes.begin(), shapes.end(), f.shape) == shapes.end())
+      fail(f_, b.shape.at, "formation.shape must be column, line, wedge, circle or offsets, got '" + f.shape + "'");
+    if (f.shape == "offsets") {
+      if (b.spacing.set) fail(f_, b.spacing.at, "formation.spacing is not used by shape 'offsets' (the offsets give every slot)");
+      if (!b.has_offsets) fail(f_, b.at, "formation shape 'offsets' needs 'offsets: {NAME: [x, y], ...}' for every follower");
+    } else {
+      if (b.has_offsets) fail(f_, b.offsets_at, "formation.offsets is only for shape 'offsets', not '" + f.shape + "'");
+      f.spacing = positive(b.spacing, f.spacing, "formation.spacing", "m");
+    }
+    const std::size_t n = w.robots.size();
+    f.slots.assign(n, Vec2::Zero());
+    if (f.shape == "offsets") {
+      std::vector<bool> given(n, false);
+      for (const NamedVec& o : b.offsets) {
+        const std::size_t i = robot_named(w, o.name, o.at, "formation.offsets");
+        if (i == w.leader && !o.value.isZero())
+          fail(f_, o.at, "formation.offsets: the leader '" + o.name + "' is the formation's origin; its offset must be [0, 0] or absent");
+        f.slots[i] = o.value;
+        given[i] = true;
+      }
+      for (std::size_t i = 0; i < n; ++i)
+        if (i != w.leader && !given[i])
+          fail(f_, b.offsets_at, "formation.offsets gives no slot for robot '" + w.robots[i].name + "'");
+    } else {
+      const double sp = f.spacing;
+      std::size_t k = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (i == w.leader) continue;
+        ++k;
+        const double m = static_cast<double>((k + 1) / 2);      // ceil(k/2)
+        const double side = k % 2 == 1 ? 1.0 : -1.0;            // + (left) for odd k
+        if (f.shape == "column") f.slots[i] = Vec2(-static_cast<double>(k) * sp, 0);
+        else if (f.shape == "line") f.slots[i] = Vec2(0, side * m * sp);
+        else if (f.shape == "wedge") f.slots[i] = Vec2(-m * sp, side * m * sp);
+        else {
+          const double R = sp / (2 * std::sin(kPi / static_cast<double>(n)));
+          const double a = 2 * kPi * static_cast<double>(k) / static_cast<double>(n);
+          f.slots[i] = Vec2(-R + R * std::cos(a), R * std::sin(a));
+        }
+      }
+    }
+    if (b.orientation_deg.set) f.angle = *b.orientation_deg * kPi / 180.0;
+    f.heading_filter = positive(b.heading_filter, f.heading_filter, "formation.heading_filter", "s");
+    f.heading_min_speed = non_negative(b.heading_min_speed, f.heading_min_speed, "formation.heading_min_speed");
+    f.formed_tolerance = positive(b.formed_tolerance, f.formed_tolerance, "formation.formed_tolerance", "m");
+    w.formation = f;
+  }
+
+  void compile_stall(World& w) {
+    const StallBlock& b = s_.stall;
+    StallSpec& st = w.stall;
+    const StallSpec d;
+    st.speed = positive(b.speed, d.speed, "stall.speed", "m/s");
+    st.time = positive(b.time, d.time, "stall.time", "s");
+    if (b.escape.set) {
+      if (*b.escape == "none") st.escape = Escape::None;
+      else if (*b.escape == "random_walk") st.escape = Escape::RandomWalk;
+      else if (*b.escape == "virtual_obstacle") st.escape = Escape::VirtualObstacle;
+      else fail(f_, b.escape.at, "stall.escape must be none, random_walk or virtual_obstacle, got '" + *b.escape + "'");
+    }
+    const std::vector<std::string> walk = {"walk_distance", "walk_time"};
+    const std::vector<std::string> obstacle = {"obstacle_radius", "obstacle_range", "obstacle_repulsion"};
+    for (const auto& [key, at] : b.keys) {
+      const bool for_walk = std::find(walk.begin(), walk.end(), key) != walk.end();
+      const bool for_obstacle = std::find(obstacle.begin(), obstacle.end(), key) != obstacle.end();
+      if ((for_walk && st.escape != Escape::RandomWalk) || (for_obstacle && st.escape != Escape::VirtualObstacle) ||
+          (key == "max_escapes" && st.escape == Escape::None))
+        fail(f_, at, "stall." + key + " is not used by escape '" + (b.escape.set ? *b.escape : std::string("none")) + "'");
+    }
+    st.walk_distance = positive(b.walk_distance, d.walk_distance, "stall.walk_distance", "m");
+    st.walk_time = positive(b.walk_time, d.walk_time, "stall.walk_time", "s");
+    st.obstacle_radius = positive(b.obstacle_radius, d.obstacle_radius, "stall.obstacle_radius", "m");
+    st.obstacle_range = positive(b.obstacle_range, d.obstacle_range, "stall.obstacle_range", "m");
+    st.obstacle_repulsion = positive(b.obstacle_repulsion, d.obstacle_repulsion, "stall.obstacle_repulsion", "m^3/s^2");
+    if (b.max_escapes.set && (*b.max_escapes < 1 || *b.max_escapes > 1000000))
+      fail(f_, b.max_escapes.at, "stall.max_escapes must be from 1 to 1000000, got " + std::to_string(*b.max_escapes));
+    st.max_escapes = b.max_escapes.get_or(d.max_escapes);
   }
 
   // ---- bodies ----

@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -147,13 +148,16 @@ class Parser {
   void parse(const YAML::Node& root, WorldSpec& w) const {
     w.root = loc(root);
     for (auto& [key, v] : keys(root, "the world", {"name", "seed", "time", "arena", "controller", "goal",
-                                                   "robot_defaults", "robots", "obstacles", "record", "expect"})) {
+                                                   "robot_defaults", "robots", "obstacles", "record", "expect", "formation",
+                                                   "stall"})) {
       if (key == "name") set(w.name, v, [&](auto& n) { return string(n, "name"); });
       else if (key == "seed") set(w.seed, v, [&](auto& n) { return integer(n, "seed"); });
       else if (key == "time") parse_time(v, w);
       else if (key == "arena") parse_arena(v, w);
       else if (key == "controller") parse_controller(v, w);
       else if (key == "goal") parse_goal(v, w);
+      else if (key == "formation") parse_formation(v, w);
+      else if (key == "stall") parse_stall(v, w);
       else if (key == "robot_defaults") parse_defaults(v, w);
       else if (key == "robots") {
         w.has_robots = true;
@@ -166,9 +170,15 @@ class Parser {
         for (auto& [k, x] : keys(v, "record", {"every"}))
           if (k == "every") set(w.record_every, x, [&](auto& n) { return integer(n, "record.every"); });
       } else if (key == "expect") {
-        for (auto& [k, x] : keys(v, "expect", {"collision_free", "reach_goal_within"})) {
+        for (auto& [k, x] : keys(v, "expect", {"collision_free", "reach_goal_within", "formed_within",
+                                                "shape_error_below", "stalled"})) {
           if (k == "collision_free")
             set(w.expect_collision_free, x, [&](auto& n) { return boolean(n, "expect.collision_free"); });
+          else if (k == "stalled") set(w.expect_stalled, x, [&](auto& n) { return boolean(n, "expect.stalled"); });
+          else if (k == "formed_within")
+            set(w.expect_formed_within, x, [&](auto& n) { return number(n, "expect.formed_within"); });
+          else if (k == "shape_error_below")
+            set(w.expect_shape_error_below, x, [&](auto& n) { return number(n, "expect.shape_error_below"); });
           else set(w.expect_reach_goal_within, x, [&](auto& n) { return number(n, "expect.reach_goal_within"); });
         }
       }
@@ -213,18 +223,117 @@ class Parser {
                         {"robot_repulsion", &w.robot_repulsion},
                         {"robot_range", &w.robot_range},
                         {"obstacle_repulsion", &w.obstacle_repulsion},
-                        {"obstacle_range", &w.obstacle_range}};
+                        {"obstacle_range", &w.obstacle_range},
+                        {"formation_gain", &w.formation_gain},
+                        {"velocity_gain", &w.velocity_gain},
+                        {"leader_feedback", &w.leader_feedback},
+                        {"structure_speed", &w.structure_speed},
+                        {"comm_range", &w.comm_range},
+                        {"goal_weight", &w.goal_weight},
+                        {"formation_weight", &w.formation_weight},
+                        {"obstacle_weight", &w.obstacle_weight},
+                        {"robot_weight", &w.robot_weight},
+                        {"noise_weight", &w.noise_weight},
+                        {"goal_slow_radius", &w.goal_slow_radius},
+                        {"dead_zone", &w.dead_zone},
+                        {"control_zone", &w.control_zone},
+                        {"obstacle_sphere", &w.obstacle_sphere},
+                        {"obstacle_margin", &w.obstacle_margin},
+                        {"robot_sphere", &w.robot_sphere},
+                        {"robot_margin", &w.robot_margin}};
     for (auto& [k, x] : keys(v, "controller",
                              {"type", "alpha", "beta", "rho0", "sigma", "damping", "max_accel", "max_speed",
                               "obstacle_force", "goal_gain", "robot_attraction", "robot_repulsion",
-                              "robot_range", "obstacle_repulsion", "obstacle_range"})) {
+                              "robot_range", "obstacle_repulsion", "obstacle_range", "formation_gain",
+                              "velocity_gain", "leader_feedback", "structure_speed", "comm_range", "edges",
+                              "reference", "goal_weight", "formation_weight", "obstacle_weight", "robot_weight",
+                              "noise_weight", "noise_every", "goal_slow_radius", "dead_zone", "control_zone",
+                              "obstacle_sphere", "obstacle_margin", "robot_sphere", "robot_margin"})) {
+      w.controller_keys.emplace_back(k, loc(x));
       if (k == "type") set(w.controller_type, x, [&](auto& n) { return string(n, "controller.type"); });
       else if (k == "obstacle_force")
         set(w.obstacle_force, x, [&](auto& n) { return string(n, "controller.obstacle_force"); });
+      else if (k == "reference") set(w.reference, x, [&](auto& n) { return string(n, "controller.reference"); });
+      else if (k == "noise_every") set(w.noise_every, x, [&](auto& n) { return integer(n, "controller.noise_every"); });
+      else if (k == "edges") parse_edges(x, w);
       else
         for (const Num& num : nums)
           if (k == num.key) set(*num.field, x, [&](auto& n) { return number(n, "controller." + k); });
     }
+  }
+
+  void parse_edges(const YAML::Node& v, WorldSpec& w) const {
+    w.has_edges = true;
+    w.edges_at = loc(v);
+    if (!v.IsSequence()) error(v, "controller.edges must be a list of name pairs such as [[leader, f1], [f1, f2]], got " + kind_of(v));
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const YAML::Node e = v[i];
+      const std::string key = "controller.edges[" + std::to_string(i) + "]";
+      if (!e.IsSequence() || e.size() != 2) error(e, key + " must be a pair of robot names [a, b], got " + kind_of(e));
+      w.edges.push_back(NamePair{string(e[0], key + "[0]"), string(e[1], key + "[1]"), loc(e)});
+    }
+  }
+
+  void parse_formation(const YAML::Node& v, WorldSpec& w) const {
+    FormationBlock& f = w.formation;
+    f.set = true;
+    f.at = loc(v);
+    for (auto& [k, x] : keys(v, "formation", {"shape", "spacing", "offsets", "orientation", "heading_filter",
+                                             "heading_min_speed", "formed_tolerance"})) {
+      const std::string key = "formation." + k;
+      if (k == "shape") set(f.shape, x, [&](auto& n) { return string(n, key); });
+      else if (k == "spacing") set(f.spacing, x, [&](auto& n) { return number(n, key); });
+      else if (k == "heading_filter") set(f.heading_filter, x, [&](auto& n) { return number(n, key); });
+      else if (k == "heading_min_speed") set(f.heading_min_speed, x, [&](auto& n) { return number(n, key); });
+      else if (k == "formed_tolerance") set(f.formed_tolerance, x, [&](auto& n) { return number(n, key); });
+      else if (k == "orientation") {
+        if (x.IsScalar() && x.Scalar() == "heading") set(f.orientation_text, x, [&](auto& n) { return n.Scalar(); });
+        else if (x.IsScalar() && !x.Scalar().empty() && (std::isdigit(static_cast<unsigned char>(x.Scalar()[0])) ||
+                                                        x.Scalar()[0] == '-' || x.Scalar()[0] == '+' || x.Scalar()[0] == '.'))
+          set(f.orientation_deg, x, [&](auto& n) { return number(n, key); });
+        else error(x, key + " must be 'heading' or a fixed angle in degrees, got " + kind_of(x));
+      } else {
+        f.has_offsets = true;
+        f.offsets_at = loc(x);
+        for (auto& [name, off] : keys_any(x, key)) f.offsets.push_back(NamedVec{name, vec2(off, key + "." + name), loc(off)});
+      }
+    }
+  }
+
+  void parse_stall(const YAML::Node& v, WorldSpec& w) const {
+    StallBlock& st = w.stall;
+    st.at = loc(v);
+    for (auto& [k, x] : keys(v, "stall", {"speed", "time", "escape", "walk_distance", "walk_time", "obstacle_radius",
+                                         "obstacle_range", "obstacle_repulsion", "max_escapes"})) {
+      const std::string key = "stall." + k;
+      st.keys.emplace_back(k, loc(x));
+      if (k == "escape") set(st.escape, x, [&](auto& n) { return string(n, key); });
+      else if (k == "max_escapes") set(st.max_escapes, x, [&](auto& n) { return integer(n, key); });
+      else {
+        Field<double>* f = k == "speed" ? &st.speed
+                           : k == "time" ? &st.time
+                           : k == "walk_distance" ? &st.walk_distance
+                           : k == "walk_time" ? &st.walk_time
+                           : k == "obstacle_radius" ? &st.obstacle_radius
+                           : k == "obstacle_range" ? &st.obstacle_range
+                                                   : &st.obstacle_repulsion;
+        set(*f, x, [&](auto& n) { return number(n, key); });
+      }
+    }
+  }
+
+  // A mapping of free names (such as robot names), each once.
+  std::vector<std::pair<std::string, YAML::Node>> keys_any(const YAML::Node& map, const std::string& where) const {
+    if (!map.IsMap()) error(map, where + " must be a mapping of robot names to [x, y], got " + kind_of(map));
+    std::vector<std::pair<std::string, YAML::Node>> out;
+    std::set<std::string> seen;
+    for (const auto& kv : map) {
+      if (!kv.first.IsScalar()) error(kv.first, "keys in " + where + " must be robot names");
+      const std::string key = kv.first.Scalar();
+      if (!seen.insert(key).second) error(kv.first, "robot '" + key + "' appears twice in " + where);
+      out.emplace_back(key, kv.second);
+    }
+    return out;
   }
 
   void parse_goal(const YAML::Node& v, WorldSpec& w) const {

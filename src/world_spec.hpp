@@ -52,6 +52,38 @@ struct EntrySpec {
   GeneratorSpec gen;
 };
 
+struct NamePair {
+  std::string a, b;
+  Loc at;
+};
+
+struct NamedVec {
+  std::string name;
+  Vec2 value;
+  Loc at;
+};
+
+struct FormationBlock {
+  bool set = false;
+  Loc at;
+  Field<std::string> shape;
+  Field<double> spacing;
+  bool has_offsets = false;
+  Loc offsets_at;
+  std::vector<NamedVec> offsets;
+  Field<std::string> orientation_text;  // "heading"
+  Field<double> orientation_deg;
+  Field<double> heading_filter, heading_min_speed, formed_tolerance;
+};
+
+struct StallBlock {
+  Loc at;
+  Field<double> speed, time, walk_distance, walk_time, obstacle_radius, obstacle_range, obstacle_repulsion;
+  Field<std::int64_t> max_escapes;
+  Field<std::string> escape;
+  std::vector<std::pair<std::string, Loc>> keys;  // every key given, for the per-escape check
+};
+
 struct WorldSpec {
   std::string file;
   Loc root;
@@ -66,6 +98,18 @@ struct WorldSpec {
   Field<std::string> controller_type, obstacle_force;
   Field<double> alpha, beta, rho0, sigma, damping, max_accel, max_speed, goal_gain,
       robot_attraction, robot_repulsion, robot_range, obstacle_repulsion, obstacle_range;
+  // The other strategies' keys (STRATEGIES.md); which are allowed depends on the type.
+  Field<double> formation_gain, velocity_gain, leader_feedback, structure_speed, comm_range, goal_weight,
+      formation_weight, obstacle_weight, robot_weight, noise_weight, goal_slow_radius, dead_zone, control_zone,
+      obstacle_sphere, obstacle_margin, robot_sphere, robot_margin;
+  Field<std::int64_t> noise_every;
+  Field<std::string> reference;
+  bool has_edges = false;
+  Loc edges_at;
+  std::vector<NamePair> edges;
+  std::vector<std::pair<std::string, Loc>> controller_keys;  // every key given, for the per-type check
+  FormationBlock formation;
+  StallBlock stall;
   Loc goal_at;
   bool has_goal = false;
   Field<Vec2> goal_position;
@@ -78,7 +122,8 @@ struct WorldSpec {
   std::vector<EntrySpec> obstacles;
   Field<std::int64_t> record_every;
   Field<bool> expect_collision_free;
-  Field<double> expect_reach_goal_within;
+  Field<double> expect_reach_goal_within, expect_formed_within, expect_shape_error_below;
+  Field<bool> expect_stalled;
 };
 
 // Raises LoadError at `at` in `file`.

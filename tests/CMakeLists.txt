@@ -44,7 +44,7 @@ cli_test(quiet_failure 1 "expect_fail.yaml: expectation failed: expected collisi
          run --quiet ${CMAKE_CURRENT_SOURCE_DIR}/data/expect_fail.yaml)
 cli_test(check_bad_world 2 "FAIL .*unknown_key.yaml: bad world file"
          check ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown_key.yaml)
-cli_test(validate 0 "OK .*paper.yaml: 4 robots, 3 obstacles" validate ${PROJECT_SOURCE_DIR}/worlds/paper.yaml)
+cli_test(validate 0 "OK .*paper.yaml: apf, 4 robots, 3 obstacles" validate ${PROJECT_SOURCE_DIR}/worlds/paper.yaml)
 
 # Refuses a non-empty --out folder and writes nothing into it.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/nonempty_out/keep.txt "not the tool's\n")

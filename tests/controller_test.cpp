@@ -189,9 +189,9 @@ TEST(Controller, GridMatchesNaiveSums) {
     const formation::World w = random_world(600, m, 11);
     const formation::State s = random_state(w, 5);
     std::vector<Vec2> fast, slow;
-    formation::Clearances cf, cs;
-    formation::Controller(w).compute(s, fast, &cf);
-    formation::compute_controls_naive(w, s, slow, &cs);
+    formation::make_controller(w)->compute(s, fast);
+    formation::compute_controls_naive(w, s, slow);
+    const formation::Clearances cf = formation::ClearanceMeter(w).measure(s), cs = formation::clearances_naive(w, s);
     ASSERT_EQ(fast.size(), slow.size());
     double worst = 0;
     for (std::size_t i = 0; i < fast.size(); ++i) worst = std::max(worst, (fast[i] - slow[i]).norm() / (1 + slow[i].norm()));
@@ -203,14 +203,12 @@ TEST(Controller, GridMatchesNaiveSums) {
   }
 }
 
-TEST(Controller, ClearancesExactWhenNothingIsInRange) {
+TEST(Geometry, ClearancesExactWhenNothingIsInRange) {
   // Two robots 30 m apart: no pair within range, so the grid alone cannot know the gap.
   const formation::World w = formation::load_world_string(
       "goal: {position: [50, 0]}\nrobots:\n  - {position: [0, 0], leader: true}\n  - {position: [30, 0]}\n"
       "obstacles:\n  - {position: [0, 20], radius: 2}\n");
-  std::vector<Vec2> u;
-  formation::Clearances c;
-  formation::Controller(w).compute(formation::State::initial(w), u, &c);
+  const formation::Clearances c = formation::ClearanceMeter(w).measure(formation::State::initial(w));
   EXPECT_DOUBLE_EQ(c.robot_robot, 29.0);
   EXPECT_DOUBLE_EQ(c.robot_obstacle, 17.5);
 }
@@ -221,7 +219,7 @@ TEST(Controller, AttractionUsesEveryRobot) {
       "goal: {position: [0, 50]}\ncontroller: {alpha: 0.1, goal_gain: 0, beta: 0, damping: 0, max_accel: 100}\n"
       "robots:\n  - {position: [0, 0], leader: true}\n  - {position: [4, 0]}\n  - {position: [10, 0]}\n");
   std::vector<Vec2> u;
-  formation::Controller(w).compute(formation::State::initial(w), u);
+  formation::make_controller(w)->compute(formation::State::initial(w), u);
   EXPECT_NEAR(u[0].x(), 0.1 * (4 + 10), 1e-12);
   EXPECT_NEAR(u[1].x(), 0.1 * (-4 + 6), 1e-12);
   EXPECT_NEAR(u[2].x(), 0.1 * (-10 - 6), 1e-12);
@@ -236,7 +234,7 @@ TEST(Controller, PotentialIsConsistentWithTheForce) {
   w.controller.obstacle_force = ObstacleForce::Gradient;
   formation::State s = formation::State::initial(w);
   std::vector<Vec2> u;
-  formation::Controller(w).compute(s, u);
+  formation::make_controller(w)->compute(s, u);
   for (std::size_t i : {std::size_t{0}, std::size_t{7}, std::size_t{23}}) {
     const Vec2 fd = negative_gradient([&](const Vec2& x) { return formation::potential(w, s, i, x); }, s.position[i]);
     expect_near(u[i], fd, 1e-4);
@@ -248,19 +246,23 @@ TEST(Controller, LargeWorldsGiveTheSameBitsOnAnyThreadCount) {
   const formation::World w = random_world(2999, 100, 21);
   const formation::State s = random_state(w, 9);
   std::vector<Vec2> one, two, slow;
-  formation::Clearances c1, c2, cs;
-  formation::Controller controller(w);
+  formation::Clearances c1, c2;
+  const auto controller = formation::make_controller(w);
+  formation::ClearanceMeter meter(w);
   const int before = omp_get_max_threads();
   omp_set_num_threads(1);
-  controller.compute(s, one, &c1);
+  controller->compute(s, one);
+  c1 = meter.measure(s);
   omp_set_num_threads(2);
-  controller.compute(s, two, &c2);
+  controller->compute(s, two);
+  c2 = meter.measure(s);
   omp_set_num_threads(before);
   ASSERT_EQ(one.size(), 3000u);
   for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "robot " << i;
   EXPECT_EQ(c1.robot_robot, c2.robot_robot);
   EXPECT_EQ(c1.robot_obstacle, c2.robot_obstacle);
-  formation::compute_controls_naive(w, s, slow, &cs);
+  formation::compute_controls_naive(w, s, slow);
+  const formation::Clearances cs = formation::clearances_naive(w, s);
   for (std::size_t i = 0; i < one.size(); ++i) ASSERT_LT((one[i] - slow[i]).norm(), 1e-10 * (1 + slow[i].norm()));
   EXPECT_EQ(c1.robot_robot, cs.robot_robot);
 }

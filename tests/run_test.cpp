@@ -123,11 +123,11 @@ TEST(Run, TrajectoryNumbersRoundTripToTheSimulatedState) {
   run_into(w, tmp.path() / "o");
   const auto rows = lines(read(tmp / "o" / "trajectory.csv"));
   formation::Simulation sim(w);
-  formation::Controller controller(w);
+  const auto controller = formation::make_controller(w);
   std::vector<Vec2> u;
   std::size_t row = 1;
   for (std::int64_t k = 0; k <= w.time.steps; ++k) {
-    controller.compute(sim.state(), u);
+    controller->compute(sim.state(), u);
     for (std::size_t i = 0; i < w.robots.size(); ++i, ++row) {
       const auto f = split(rows.at(row));
       ASSERT_EQ(std::stoll(f[0]), k);

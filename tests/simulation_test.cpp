@@ -18,11 +18,11 @@ formation::World world(const std::string& yaml) { return formation::load_world_s
 
 // Runs a world for `steps` steps with the real controller; returns every state.
 std::vector<formation::State> run(Simulation& sim, std::int64_t steps) {
-  formation::Controller controller(sim.world());
+  const auto controller = formation::make_controller(sim.world());
   std::vector<formation::State> states{sim.state()};
   std::vector<Vec2> u;
   for (std::int64_t k = 0; k < steps; ++k) {
-    controller.compute(sim.state(), u);
+    controller->compute(sim.state(), u);
     sim.step(u);
     states.push_back(sim.state());
   }
@@ -82,13 +82,13 @@ TEST(Simulation, EveryStepOfThePaperRunIsSemiImplicitEuler) {
   // paper world, which saturates, speed-limits and passes obstacles without contact.
   const formation::World w = formation::load_world_file(std::string(FORMATION_WORLDS_DIR) + "/paper.yaml");
   Simulation sim(w);
-  formation::Controller controller(w);
+  const auto controller = formation::make_controller(w);
   std::vector<Vec2> u;
   const double h = w.time.dt;
   double worst = 0;
   for (std::int64_t k = 0; k < w.time.steps; ++k) {
     const formation::State before = sim.state();
-    controller.compute(before, u);
+    controller->compute(before, u);
     sim.step(u);
     for (std::size_t i = 0; i < w.robots.size(); ++i) {
       const Vec2 v = before.velocity[i] + h * u[i];

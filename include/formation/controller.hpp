@@ -1,8 +1,10 @@
 #pragma once
 /// @file controller.hpp
-/// The APF leader-follower controller of MODEL.md: a pure function of one state
-/// snapshot (no Box2D), evaluated for every robot before any is moved.
+/// The control laws: the controller interface and its factory, and the single terms of
+/// the paper's APF law (MODEL.md), which the other strategies share for avoidance.
+/// No Box2D: a controller sees a state snapshot only.
 
+#include <formation/geometry.hpp>
 #include <formation/state.hpp>
 #include <formation/world.hpp>
 
@@ -12,15 +14,6 @@
 #include <vector>
 
 namespace formation {
-
-/// Clearances at or below this are treated as this (contact or overlap), m.
-inline constexpr double kClearanceEpsilon = 1e-6;
-
-/// Smallest surface gaps in one state, m; +infinity where there is no such pair.
-struct Clearances {
-  double robot_robot = std::numeric_limits<double>::infinity();
-  double robot_obstacle = std::numeric_limits<double>::infinity();
-};
 
 /// Single terms of MODEL.md, per unit mass (accelerations, m/s^2), and their potentials
 /// (m^2/s^2). Exposed so each can be tested against its potential and reused.
@@ -62,31 +55,57 @@ Vec2 limit(const ControllerParams& c, const Vec2& a, const Vec2& v, double h);
 /// `state` has it (attraction, repulsion, obstacles, and the goal for the leader).
 double potential(const World& world, const State& state, std::size_t i, const Vec2& at);
 
-/// Computes u_i for every robot from one snapshot. Repulsion uses a uniform grid
-/// (O(N) for bounded density); attraction uses the O(N) sum identity of MODEL.md.
-/// Holds only scratch memory: compute() depends on the world and state alone.
+/// The formation's reference at one step: where the strategy puts its reference body
+/// and each robot's slot (STRATEGIES.md "Orientation").
+struct Reference {
+  Vec2 position = Vec2::Zero();  ///< p_ref: the leader, the virtual body or the centroid, m
+  Vec2 velocity = Vec2::Zero();  ///< v_ref, m/s
+  double theta = 0;              ///< formation angle, rad (0 without a shape)
+  std::vector<Vec2> slots;       ///< r_i for every robot, m; empty without a shape
+  bool virtual_body = false;     ///< position is a virtual body (virtual_structure), not a robot
+};
+
+/// A control law: commands for every robot from one state snapshot, all computed
+/// before any robot moves. A controller may own per-run state (a heading, a virtual
+/// body), advanced once per compute(), deterministically: call compute() once per step,
+/// in step order, from step 0. One source file per strategy; make_controller() picks one.
 class Controller {
  public:
-  /// `world` must outlive the controller.
-  explicit Controller(const World& world);
-  ~Controller();
+  virtual ~Controller();
   Controller(const Controller&) = delete;
   Controller& operator=(const Controller&) = delete;
 
-  /// Fills u (resized to the robot count) with the commanded accelerations, m/s^2.
-  /// If `clearances` is given, it receives the exact smallest gaps in `state`.
-  void compute(const State& state, std::vector<Vec2>& u, Clearances* clearances = nullptr);
+  /// Fills u (resized to the robot count) with the commanded accelerations, m/s^2, and
+  /// advances the controller's own state by one step.
+  virtual void compute(const State& state, std::vector<Vec2>& u) = 0;
 
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  /// The reference used by the last compute() (before its first: empty slots).
+  const Reference& reference() const { return reference_; }
+  const World& world() const { return world_; }
+
+  /// Escape from a stall: the point the goal term attracts to (the world's goal unless
+  /// an escape moved it), m.
+  void set_goal(const Vec2& goal) { goal_ = goal; }
+  const Vec2& goal() const { return goal_; }
+  /// Escape from a stall: a repulsive disc that only the controller sees (no Box2D body,
+  /// no contact), with the world's `stall.obstacle_range` and `stall.obstacle_repulsion`.
+  void add_virtual_obstacle(const Obstacle& o) { virtual_obstacles_.push_back(o); }
+  const std::vector<Obstacle>& virtual_obstacles() const { return virtual_obstacles_; }
+
+ protected:
+  /// `world` must outlive the controller.
+  explicit Controller(const World& world);
+
+  const World& world_;
+  Reference reference_;
+  Vec2 goal_;
+  std::vector<Obstacle> virtual_obstacles_;
 };
 
-/// The same controller by direct O(N^2 + N*M) sums: the reference and baseline.
-void compute_controls_naive(const World& world, const State& state, std::vector<Vec2>& u,
-                            Clearances* clearances = nullptr);
+/// The controller of `world.controller.type`.
+std::unique_ptr<Controller> make_controller(const World& world);
 
-/// Exact smallest gaps by direct O(N^2 + N*M) search.
-Clearances clearances_naive(const World& world, const State& state);
+/// The `apf` law by direct O(N^2 + N*M) sums: the reference and baseline for its grid.
+void compute_controls_naive(const World& world, const State& state, std::vector<Vec2>& u);
 
 }  // namespace formation

@@ -2,6 +2,7 @@
 /// @file run.hpp
 /// Running a world headless: the control loop, the recorders, the output files.
 
+#include <formation/recorder.hpp>
 #include <formation/simulation.hpp>
 #include <formation/state.hpp>
 #include <formation/world.hpp>
@@ -16,9 +17,31 @@
 
 namespace formation {
 
+/// The formation metrics of a run (STRATEGIES.md "Metrics"), for worlds with a shape.
+struct FormationSummary {
+  std::string shape;                  ///< formation.shape
+  std::optional<double> formed_at;    ///< first time the shape error was within formed_tolerance, s
+  double shape_error_final = 0;       ///< m, last state
+  std::optional<double> shape_error_max_after_formed;  ///< m, over every state from formed_at on
+  double shape_error_mean = 0;        ///< m, over every state
+  double tracking_error_final = 0;    ///< RMS |r_i - p_i| over all robots, last state, m
+  /// Episodes after forming in which the error rose above the tolerance and came back:
+  /// (time it rose, s; how long it stayed above, s).
+  std::vector<std::pair<double, double>> reformed;
+};
+
+/// The first stall of the reference body (STRATEGIES.md "Metrics").
+struct StallReport {
+  double at = 0;                   ///< time it was detected (t_stall after it slowed), s
+  Vec2 position = Vec2::Zero();    ///< where the reference body was then, m
+  std::int64_t stalls = 0;         ///< stalls detected over the run
+  std::int64_t escapes = 0;        ///< escapes started
+};
+
 /// What a run measured; written as summary.json.
 struct Summary {
   std::string world;
+  std::string controller;           ///< controller.type
   std::int64_t steps = 0;           ///< steps taken (fewer than time.steps if it stopped at the goal)
   double sim_time = 0;              ///< s
   double dt = 0;                    ///< s
@@ -32,6 +55,9 @@ struct Summary {
   std::vector<std::pair<std::string, double>> path_length;  ///< per robot, world order, m
   std::optional<double> max_follower_distance;  ///< largest follower-leader centre distance, last state, m
   double control_effort = 0;        ///< sum over robots of the integral of |u|^2 dt, m^2/s^3
+  double path_length_total = 0;     ///< sum of path_length, m
+  std::optional<FormationSummary> formation;  ///< with a formation block only
+  std::optional<StallReport> stall;           ///< none if the reference body never stalled
   double wall_seconds = 0;          ///< not deterministic
   double steps_per_second = 0;      ///< not deterministic
   bool expect_passed = true;
@@ -40,8 +66,8 @@ struct Summary {
 
 /// How to run.
 struct RunOptions {
-  /// Folder for summary.json, world.json, trajectory.csv, clearances.csv and contacts.csv;
-  /// empty writes nothing.
+  /// Folder for summary.json, world.json, trajectory.csv, clearances.csv, contacts.csv
+  /// and, with a formation block, formation.csv; empty writes nothing.
   std::string out_dir;
   /// Overwrite into a non-empty out_dir.
   bool force = false;
@@ -49,10 +75,9 @@ struct RunOptions {
   std::function<void(std::int64_t, std::int64_t)> progress;
   /// Checked after every step; once it returns true the run stops with RunCancelled.
   std::function<bool()> cancelled;
-  /// Called with every state of the run in order, from step 0 to the last (`last`
-  /// true), before the next step is taken. For renderers and custom recorders; an
-  /// exception thrown here ends the run, and nothing is written.
-  std::function<void(const State& state, bool last)> observe;
+  /// Fed every state of the run in order, after the built-in writers; not owned. For
+  /// renderers and recorders of your own.
+  std::vector<Recorder*> recorders;
 };
 
 /// The run was stopped through RunOptions::cancelled; nothing is written.

@@ -6,8 +6,10 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace formation {
@@ -21,8 +23,55 @@ enum class ObstacleForce {
   Gradient  ///< full negative gradient of eq 0.13: eq 0.14 plus a pull toward the goal.
 };
 
-/// APF leader-follower gains and limits (MODEL.md). All values finite.
+/// The control law, `controller.type` (STRATEGIES.md sections 1-6).
+enum class ControllerType {
+  Apf,               ///< the paper's artificial potential fields (MODEL.md)
+  LeaderFollower,    ///< offset keeping behind the leader
+  VirtualStructure,  ///< a rigid virtual body that the robots track
+  Consensus,         ///< displacement-based consensus with a leader
+  Distance,          ///< distance-based gradient control
+  Behavior           ///< motor schemas (Balch and Arkin)
+};
+
+/// The `controller.type` spelling of a type ("apf", "leader_follower", ...).
+const char* controller_type_name(ControllerType type);
+
+/// What `behavior`'s keep-formation schema refers the slots to.
+enum class BehaviorReference {
+  Leader,     ///< r_i = p_L + R(theta) d_i; the leader alone moves to the goal
+  UnitCenter  ///< r_i = p_bar + R(theta)(d_i - d_bar); every robot moves to the goal
+};
+
+/// Gains of the strategies other than `apf` (STRATEGIES.md). Each type reads only its own.
+struct StrategyParams {
+  double formation_gain = 1.0;   ///< k_p: 1/s^2 (1/(m^2 s^2) for `distance`), >= 0
+  double velocity_gain = 2.0;    ///< k_v, 1/s, >= 0
+  double leader_feedback = 0.0;  ///< k_f, 1/m (leader_follower, virtual_structure), >= 0
+  double structure_speed = 1.0;  ///< v_c, the virtual body's speed limit, m/s, > 0 (default max_speed / 2)
+  /// Neighbours within this centre distance, m, > 0 (consensus, distance); infinity: all robots.
+  double comm_range = std::numeric_limits<double>::infinity();
+  /// Fixed undirected neighbour pairs, robot indices, a < b; used instead of comm_range when set.
+  std::optional<std::vector<std::pair<std::size_t, std::size_t>>> edges;
+  // behavior (motor schemas)
+  BehaviorReference reference = BehaviorReference::Leader;
+  double goal_weight = 0.5;       ///< G_goal, >= 0
+  double formation_weight = 1.0;  ///< G_form, >= 0
+  double obstacle_weight = 1.0;   ///< G_obs, >= 0
+  double robot_weight = 1.0;      ///< G_rob, >= 0
+  double noise_weight = 0.0;      ///< G_noise, >= 0
+  std::int64_t noise_every = 10;  ///< steps between fresh noise directions, >= 1
+  double goal_slow_radius = 1.0;  ///< d_slow, m, > 0
+  double dead_zone = 0.05;        ///< z_dead, m, >= 0
+  double control_zone = 1.0;      ///< z_ctrl, m, > dead_zone
+  double obstacle_sphere = 2.0;   ///< S_o, m, > obstacle_margin (default obstacle_range)
+  double obstacle_margin = 0.1;   ///< M_o, m, >= 0
+  double robot_sphere = 2.0;      ///< S_r, m, > robot_margin (default robot_range)
+  double robot_margin = 0.1;      ///< M_r, m, >= 0
+};
+
+/// Gains and limits shared by every strategy (MODEL.md). All values finite.
 struct ControllerParams {
+  ControllerType type = ControllerType::Apf;
   double alpha = 0.05;   ///< base attraction gain, 1/s^2, >= 0 (default of goal_gain, robot_attraction)
   double beta = 1.0;     ///< base repulsion gain, m^3/s^2, >= 0 (default of robot_repulsion, obstacle_repulsion)
   double rho0 = 2.0;     ///< base influence range, m, > 0 (default of robot_range, obstacle_range)
@@ -37,6 +86,39 @@ struct ControllerParams {
   double robot_range = 2.0;          ///< rho0_r, clearance below which robots repel, m, > 0
   double obstacle_repulsion = 1.0;   ///< beta_o, m^(3-sigma)/s^2, >= 0
   double obstacle_range = 2.0;       ///< rho0_o, clearance below which obstacles repel, m, > 0
+  StrategyParams strategy;           ///< the other strategies' gains
+};
+
+/// The desired shape (STRATEGIES.md "The shape"): one slot per robot in the formation
+/// frame (x forward, y left), and how the frame turns.
+struct FormationSpec {
+  std::string shape;          ///< column, line, wedge, circle or offsets
+  double spacing = 2.0;       ///< s, m, > 0
+  std::vector<Vec2> slots;    ///< d_i for every robot (World::robots order), m; the leader's is (0, 0)
+  std::optional<double> angle;    ///< fixed theta, rad; none: follow the heading
+  double heading_filter = 1.0;    ///< tau, s, > 0
+  double heading_min_speed = 0.05;  ///< v_h, m/s, >= 0
+  double formed_tolerance = 0.25;   ///< shape error that counts as formed, m, > 0
+};
+
+/// How a stall (the APF local minimum) is escaped.
+enum class Escape {
+  None,            ///< detect and report only
+  RandomWalk,      ///< a random detour (Barraquand and Latombe's randomized path planner)
+  VirtualObstacle  ///< a repulsive virtual obstacle left where the stall happened
+};
+
+/// Stall detection and escape (top-level `stall:`).
+struct StallSpec {
+  double speed = 0.02;  ///< v_stall: the reference body is slower than this, m/s, > 0
+  double time = 5.0;    ///< t_stall: for this long, s, > 0
+  Escape escape = Escape::None;
+  double walk_distance = 10.0;  ///< random_walk: the detour's target lies this far from the stall, m, > 0
+  double walk_time = 10.0;      ///< random_walk: how long the detour lasts at most, s, > 0
+  double obstacle_radius = 1.0; ///< virtual_obstacle: radius of each virtual disc, m, > 0
+  double obstacle_range = 3.0;  ///< virtual_obstacle: clearance within which it repels, m, > 0
+  double obstacle_repulsion = 5.0;  ///< virtual_obstacle: beta_v, m^3/s^2, > 0
+  std::int64_t max_escapes = 20;    ///< escapes tried at most, >= 1
 };
 
 /// One robot: a dynamic disc. Indices into World::robots identify robots everywhere.
@@ -79,9 +161,15 @@ struct Arena {
 struct Expect {
   std::optional<bool> collision_free;       ///< true: no contact may begin; false: one must
   std::optional<double> reach_goal_within;  ///< leader within tolerance by this time, s
+  std::optional<double> formed_within;      ///< shape error within formed_tolerance by this time, s
+  std::optional<double> shape_error_below;  ///< every recorded shape error after forming below this, m
+  std::optional<bool> stalled;              ///< true: a stall must be detected; false: none may be
 
   /// Whether the world states any expectation at all.
-  bool any() const { return collision_free.has_value() || reach_goal_within.has_value(); }
+  bool any() const {
+    return collision_free.has_value() || reach_goal_within.has_value() || formed_within.has_value() ||
+           shape_error_below.has_value() || stalled.has_value();
+  }
 };
 
 /// An immutable world, compiled from a validated world file.
@@ -96,6 +184,8 @@ struct World {
   std::vector<Robot> robots;
   std::size_t leader = 0;    ///< index into robots of the one leader
   std::vector<Obstacle> obstacles;
+  std::optional<FormationSpec> formation;  ///< the desired shape; required by every type but apf
+  StallSpec stall;
   std::int64_t record_every = 1;  ///< trajectory.csv keeps every k-th state, >= 1
   Expect expect;
 

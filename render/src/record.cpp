@@ -24,13 +24,13 @@ Recording run_recorded(const World& world, const RunOptions& run, const FrameOut
     video = std::make_unique<VideoWriter>(out.video_path, out.render.width, out.render.height, out.fps, out.force);
 
   Recording rec;
+  // Draws states 0, every, 2 every, ... and the last, each with the controller's slots.
   std::string index = "frame,step,t\n";  // frames.csv: which state each frame shows
-  RunOptions options = run;
-  options.observe = [&](const State& s, bool last) {
-    if (run.observe) run.observe(s, last);
+  FunctionRecorder frames([&](const StepView& v) {
+    const State& s = v.state;
     renderer.trace(s);
-    if (s.step % every != 0 && !last) return;
-    Image frame = renderer.frame(s);
+    if (s.step % every != 0 && !v.last) return;
+    Image frame = renderer.frame(s, {&v.reference, &v.virtual_obstacles});
     // t as trajectory.csv prints it: the shortest text that reads back as the same double.
     char t[64];
     const auto end = std::to_chars(t, t + sizeof t, s.time).ptr;
@@ -38,7 +38,9 @@ Recording run_recorded(const World& world, const RunOptions& run, const FrameOut
     ++rec.frames;
     if (video) video->push(sequence ? Image(frame) : std::move(frame));  // a copy only if both want it
     if (sequence) sequence->push(std::move(frame));
-  };
+  });
+  RunOptions options = run;
+  options.recorders.push_back(&frames);
   const std::filesystem::path out_made = run.out_dir.empty() ? std::filesystem::path() : detail::first_missing(run.out_dir);
   try {
     rec.summary = run_world(world, options);
@@ -75,10 +77,16 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
   const std::int64_t stride = std::max<std::int64_t>(1, (world.time.steps + 199) / 200);
   Renderer renderer(world, options);
   std::vector<State> snapshots;
-  RunOptions o = run;
-  o.observe = [&](const State& s, bool last) {
-    if (run.observe) run.observe(s, last);
+  Reference last_reference;
+  std::vector<Obstacle> last_virtual;
+  FunctionRecorder keep([&](const StepView& v) {
+    const State& s = v.state;
+    const bool last = v.last;
     renderer.trace(s);
+    if (last) {
+      last_reference = v.reference;
+      last_virtual = v.virtual_obstacles;
+    }
     if (times.empty()) {
       if (s.step % stride == 0 || last) snapshots.push_back(s);
       return;
@@ -87,7 +95,9 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
     const bool asked = std::binary_search(steps.begin(), steps.end(), s.step);
     const bool stands_in = last && steps.back() > s.step && (snapshots.empty() || snapshots.back().step != s.step);
     if (asked || stands_in) snapshots.push_back(s);
-  };
+  });
+  RunOptions o = run;
+  o.recorders.push_back(&keep);
   const Summary s = run_world(world, o);
   if (summary) *summary = s;
   if (times.empty()) {
@@ -106,7 +116,7 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
     drawn->clear();
     for (const State& snap : snapshots) drawn->push_back(snap.time);
   }
-  return renderer.figure(snapshots);
+  return renderer.figure(snapshots, {&last_reference, &last_virtual});
 }
 
 }  // namespace formation::render

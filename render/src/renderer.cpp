@@ -38,6 +38,10 @@ constexpr Rgba kFollowerStroke{12, 55, 95};
 constexpr Rgba kLeaderTrail{240, 165, 165};
 constexpr Rgba kFollowerTrail{160, 198, 228};
 constexpr Rgba kLink{90, 90, 90, 140};
+constexpr Rgba kSlot{110, 60, 160, 150};
+constexpr Rgba kBody{110, 60, 160};
+constexpr Rgba kVirtualFill{200, 120, 40, 40};
+constexpr Rgba kVirtualStroke{200, 120, 40, 200};
 constexpr Rgba kLegendFill{255, 255, 255, 235};
 constexpr Rgba kLegendStroke{190, 190, 190};
 
@@ -64,7 +68,7 @@ struct GlyphInstance {
 enum class Align { Left, Center, Right };
 
 // What a legend entry shows.
-enum class Mark { Leader, Follower, Obstacle, Range, Goal, Trail, Link, Heat };
+enum class Mark { Controller, Leader, Follower, Obstacle, Range, Goal, Trail, Link, Slot, Body, Virtual, Heat };
 
 std::string format_time(double t) {
   char b[32];
@@ -121,6 +125,10 @@ struct Renderer::Impl {
                         " exceeds this OpenGL's limit of " + std::to_string(max_size) + " px a side");
     if (opt.heatmap_robot && *opt.heatmap_robot >= world.robots.size())
       throw RenderOptionError("heat map robot index " + std::to_string(*opt.heatmap_robot) + " is out of range");
+    if (opt.heatmap_robot && world.controller.type != ControllerType::Apf)
+      throw RenderOptionError(std::string("--heatmap draws the apf potential U (MODEL.md); controller '") +
+                              controller_type_name(world.controller.type) +
+                              "' has no potential to draw, so the heat map is unavailable for it");
     Box view;
     if (opt.view) {
       const auto& v = *opt.view;
@@ -160,6 +168,7 @@ struct Renderer::Impl {
 
   void build_legend() {
     const bool followers = world.robots.size() > 1;
+    legend_rows.push_back({Mark::Controller, std::string("controller: ") + controller_type_name(world.controller.type)});
     legend_rows.push_back({Mark::Leader, "leader"});
     if (followers) legend_rows.push_back({Mark::Follower, "follower"});
     if (!world.obstacles.empty()) {
@@ -169,6 +178,9 @@ struct Renderer::Impl {
     legend_rows.push_back({Mark::Goal, "goal"});
     if (opt.trails) legend_rows.push_back({Mark::Trail, "trail"});
     if (opt.links && followers) legend_rows.push_back({Mark::Link, "leader link"});
+    if (world.formation) legend_rows.push_back({Mark::Slot, "slot (" + world.formation->shape + ")"});
+    if (world.controller.type == ControllerType::VirtualStructure) legend_rows.push_back({Mark::Body, "virtual body"});
+    if (world.stall.escape == Escape::VirtualObstacle) legend_rows.push_back({Mark::Virtual, "virtual obstacle"});
     if (opt.heatmap_robot) legend_rows.push_back({Mark::Heat, "U of " + world.robots[*opt.heatmap_robot].name});
   }
   int legend_px() const { return detail::text_px(opt.width, opt.height); }
@@ -440,6 +452,10 @@ struct Renderer::Impl {
       const double y = L.legend_entry[k].y();
       const double sx = L.legend_entry[k].x() + legend_symbol / 2;
       switch (legend_rows[k].first) {
+        case Mark::Controller: break;
+        case Mark::Slot: add_disc(sx, y, r, {0, 0, 0, 0}, kSlot, stroke_w()); break;
+        case Mark::Body: body_marker(sx, y, r); break;
+        case Mark::Virtual: add_disc(sx, y, r, kVirtualFill, kVirtualStroke, stroke_w()); break;
         case Mark::Leader: add_disc(sx, y, r, kLeader, kLeaderStroke, stroke_w()); break;
         case Mark::Follower: add_disc(sx, y, r, kFollower, kFollowerStroke, stroke_w()); break;
         case Mark::Obstacle: add_disc(sx, y, r, kObstacleFill, kObstacleStroke, obstacle_stroke_w()); break;
@@ -457,7 +473,8 @@ struct Renderer::Impl {
           }
           break;
       }
-      add_text(legend_rows[k].second, L.legend_entry[k].x() + legend_symbol, y - font.cap_height(px) / 2.0, px, kText);
+      const double text_x = L.legend_entry[k].x() + (legend_rows[k].first == Mark::Controller ? 0 : legend_symbol);
+      add_text(legend_rows[k].second, text_x, y - font.cap_height(px) / 2.0, px, kText);
     }
   }
 
@@ -552,6 +569,29 @@ struct Renderer::Impl {
     clip(true);  // the formation; finish() lifts it for the text around the plot
   }
 
+  // The virtual body: a cross of four short arms and a small ring.
+  void body_marker(double x, double y, double r) {
+    add_disc(x, y, r * 0.6, {0, 0, 0, 0}, kBody, stroke_w());
+    add_segment(x - r, y, x + r, y, line_w() * 1.4, kBody);
+    add_segment(x, y - r, x, y + r, line_w() * 1.4, kBody);
+  }
+
+  // The controller's slots r_i, its virtual body and escape discs.
+  void overlay(const Overlay& o) {
+    if (o.virtual_obstacles)
+      for (const Obstacle& v : *o.virtual_obstacles)
+        add_disc(px_x(v.position.x()), px_y(v.position.y()), std::max(1.5, v.radius * L.scale), kVirtualFill,
+                 kVirtualStroke, stroke_w());
+    if (!o.reference) return;
+    const Reference& ref = *o.reference;
+    for (std::size_t i = 0; i < ref.slots.size() && i < world.robots.size(); ++i)
+      add_disc(px_x(ref.slots[i].x()), px_y(ref.slots[i].y()), robot_px(world.robots[i]), {0, 0, 0, 0}, kSlot,
+               stroke_w());
+    if (ref.virtual_body)
+      body_marker(px_x(ref.position.x()), px_y(ref.position.y()), std::max(4.0, robot_px(world.robots[world.leader])));
+    flush_all();
+  }
+
   // Links and robots of one state, at an opacity.
   void formation(const State& s, double alpha) {
     const double lw = line_w();
@@ -590,10 +630,11 @@ struct Renderer::Impl {
     detail::read_pixels(opt.width, opt.height, scratch, out);
   }
 
-  Image frame(const State& s) {
+  Image frame(const State& s, const Overlay& o) {
     check_state(s);
     gl.make_current();  // another Renderer on this thread may have made its context current
     begin(s);
+    overlay(o);
     formation(s, 1.0);
     char stamp[64];
     std::snprintf(stamp, sizeof stamp, "t = %.2f s", s.time);
@@ -602,11 +643,12 @@ struct Renderer::Impl {
     return out;
   }
 
-  Image figure(const std::vector<State>& snapshots) {
+  Image figure(const std::vector<State>& snapshots, const Overlay& o) {
     if (snapshots.empty()) throw RenderError("a figure needs at least one state");
     gl.make_current();
     for (const State& s : snapshots) check_state(s);
     begin(snapshots.back());
+    overlay(o);
     const std::size_t n = snapshots.size();
     std::string times;
     std::vector<Box> placed;
@@ -635,7 +677,7 @@ struct Renderer::Impl {
       }
     }
     Image out;
-    finish("formation at t = " + times + " s", out);
+    finish(std::string(controller_type_name(world.controller.type)) + ": formation at t = " + times + " s", out);
     return out;
   }
 
@@ -654,8 +696,10 @@ void Renderer::trace(const State& state) {
   impl_->check_state(state);
   impl_->trace(state);
 }
-Image Renderer::frame(const State& state) { return impl_->frame(state); }
-Image Renderer::figure(const std::vector<State>& snapshots) { return impl_->figure(snapshots); }
+Image Renderer::frame(const State& state, const Overlay& overlay) { return impl_->frame(state, overlay); }
+Image Renderer::figure(const std::vector<State>& snapshots, const Overlay& overlay) {
+  return impl_->figure(snapshots, overlay);
+}
 
 Vec2 Renderer::to_pixel(const Vec2& p) const {
   return {impl_->px_x(p.x()), impl_->opt.height - impl_->px_y(p.y())};

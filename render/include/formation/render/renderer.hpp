@@ -3,6 +3,7 @@
 /// Off-screen frames of a world and its states (OSMesa, OpenGL 4.5 core, llvmpipe).
 /// The renderer reads a World and States only; it never steps a simulation.
 #include <formation/render/image.hpp>
+#include <formation/controller.hpp>
 #include <formation/state.hpp>
 #include <formation/world.hpp>
 
@@ -38,13 +39,20 @@ struct RenderOptions {
   std::string font;
 };
 
+/// What the controller adds to a picture: each robot's slot r_i (a faint ring), the
+/// virtual body (virtual_structure), and escape discs. Either pointer may be null.
+struct Overlay {
+  const Reference* reference = nullptr;
+  const std::vector<Obstacle>* virtual_obstacles = nullptr;
+};
+
 /// Draws frames of one world. Holds an OpenGL context of its own (made current again
 /// by each call that draws); use a Renderer from the thread that made it. `world`
 /// must outlive it.
 class Renderer {
  public:
   /// Throws RenderOptionError (size out of range, a heat-map robot that does not
-  /// exist, an empty or non-finite view) or RenderError (unusable GALLIUM_DRIVER, no GL context, no font).
+  /// exist, a heat map for a controller other than apf, an empty or non-finite view) or RenderError (unusable GALLIUM_DRIVER, no GL context, no font).
   Renderer(const World& world, const RenderOptions& options = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;
@@ -53,12 +61,14 @@ class Renderer {
   /// Adds a state to the trails; call it with every state, in order, for smooth
   /// trails (points closer than a pixel to the last one are skipped).
   void trace(const State& state);
-  /// One frame: the trails traced so far and the formation in `state`, with its time.
-  Image frame(const State& state);
+  /// One frame: the trails traced so far and the formation in `state`, with its time,
+  /// and the controller's slots and virtual body if `overlay` has them.
+  Image frame(const State& state, const Overlay& overlay = {});
   /// A figure: the trails traced so far, and the formation in each snapshot, fading
   /// from the earliest (faint) to the latest (solid), each labelled with its time.
-  /// The heat map, if any, is that of the last snapshot.
-  Image figure(const std::vector<State>& snapshots);
+  /// The heat map, if any, is that of the last snapshot; `overlay` (the slots) is drawn
+  /// with the last snapshot.
+  Image figure(const std::vector<State>& snapshots, const Overlay& overlay = {});
 
   /// World point (m) to pixel (column from the left, row from the top, px).
   Vec2 to_pixel(const Vec2& world_point) const;

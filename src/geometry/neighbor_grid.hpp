@@ -59,6 +59,8 @@ class PointGrid {
     // ... so shifting it back by one cell restores the starts.
     for (std::size_t c = start_.size() - 1; c > 0; --c) start_[c] = start_[c - 1];
     start_[0] = 0;
+    slot_of_.resize(n);
+    for (std::size_t s = 0; s < n; ++s) slot_of_[id_[s]] = static_cast<std::uint32_t>(s);
   }
 
   std::size_t size() const { return id_.size(); }
@@ -67,6 +69,8 @@ class PointGrid {
   std::size_t id(std::size_t slot) const { return id_[slot]; }
   Vec2 position(std::size_t slot) const { return Vec2(x_[slot], y_[slot]); }
   double radius(std::size_t slot) const { return r_[slot]; }
+  // The slot that holds point i.
+  std::size_t slot_of(std::size_t i) const { return slot_of_[i]; }
 
   // Calls f(j, xj, yj, rj) for every point j other than the one in `slot`, in that
   // point's cell and the eight around it, in a fixed order.
@@ -95,7 +99,7 @@ class PointGrid {
 
   double cell_ = 1, inv_cell_ = 1, ox_ = 0, oy_ = 0;
   int nx_ = 1, ny_ = 1;
-  std::vector<std::uint32_t> start_, id_;
+  std::vector<std::uint32_t> start_, id_, slot_of_;
   std::vector<double> x_, y_, r_;
 };
 

@@ -1,0 +1,185 @@
+#include "common.hpp"
+
+#include <formation/world_loader.hpp>
+
+#ifdef FORMATION_HAVE_RENDERER
+#include <formation/render/image.hpp>
+#endif
+
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <unistd.h>
+
+namespace formation::cli {
+
+volatile std::sig_atomic_t g_stop = 0;
+
+const char* const kExitCodes =
+    "Exit codes:\n"
+    "  0  ran, and every expectation in the world's expect block holds (or it has none)\n"
+    "  1  an expectation failed\n"
+    "  2  bad input or usage: the world file, an option, or the --out, --frames or -o path\n"
+    "  3  internal failure, such as a non-finite value in the state (nothing is written)\n"
+    "  4  the renderer cannot work here: no OpenGL context (OSMesa), an unusable GALLIUM_DRIVER,\n"
+    "     no font, or --video without ffmpeg\n"
+    "  130  interrupted (Ctrl-C or SIGTERM); a run's partial outputs are removed\n";
+
+int exit_code(const std::exception_ptr& error, std::string& message) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const LoadError& e) {
+    message = e.what();
+    return kBadInput;
+  } catch (const OutputError& e) {
+    message = std::string("formation: error: ") + e.what();
+    return kBadInput;
+#ifdef FORMATION_HAVE_RENDERER
+  } catch (const render::RenderOptionError& e) {
+    message = std::string("formation: error: ") + e.what();
+    return kBadInput;
+  } catch (const render::RenderError& e) {
+    message = std::string("formation: renderer error: ") + e.what() + " (no output written)";
+    return kNoRenderer;
+#endif
+  } catch (const SimulationError& e) {
+    message = std::string("formation: internal error: ") + e.what() + " (no output written)";
+    return kInternal;
+  } catch (const RunCancelled& e) {
+    message = std::string("formation: interrupted: ") + e.what() + " (no output written)";
+    return kInterrupted;
+  } catch (const std::exception& e) {
+    message = std::string("formation: internal error: ") + e.what();
+    return kInternal;
+  }
+}
+
+std::string fmt(double v, int precision) {
+  std::ostringstream o;
+  o.precision(precision);
+  o << v;
+  return o.str();
+}
+
+Progress::Progress(bool enabled) : enabled_(enabled && ::isatty(STDERR_FILENO)) {}
+
+void Progress::operator()(std::int64_t done, std::int64_t total) {
+  if (!enabled_) return;
+  const auto now = std::chrono::steady_clock::now();
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  if (elapsed < 0.5 || now - last_ < std::chrono::milliseconds(100)) return;
+  last_ = now;
+  const double f = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
+  const int width = 30, filled = static_cast<int>(f * width);
+  const double eta = f > 0 ? elapsed * (1 - f) / f : 0;
+  std::fprintf(stderr, "\r[%s%s] %3d%%  step %lld/%lld  %.0f steps/s  ETA %.0f s ", std::string(filled, '#').c_str(),
+               std::string(width - filled, '.').c_str(), static_cast<int>(f * 100), static_cast<long long>(done),
+               static_cast<long long>(total), done / elapsed, eta);
+  shown_ = true;
+}
+
+void Progress::clear() {
+  if (shown_) std::fprintf(stderr, "\r%80s\r", "");
+  shown_ = false;
+}
+
+RunOptions cancellable_run() {
+  RunOptions o;
+  o.cancelled = [] { return stop_requested(); };
+  return o;
+}
+
+void print_summary(const World& w, const Summary& s, const std::string& out) {
+  std::cout << w.name << ": " << s.controller << ", " << s.steps << " steps (" << fmt(s.sim_time) << " s simulated) in "
+            << fmt(s.wall_seconds, 3) << " s wall, " << fmt(s.steps_per_second, 3) << " steps/s\n";
+  std::cout << "  goal        ";
+  if (s.time_to_goal) std::cout << "reached at t = " << fmt(*s.time_to_goal) << " s";
+  else std::cout << "not reached";
+  std::cout << "; leader " << fmt(s.final_goal_distance, 3) << " m from it at the end\n";
+  const auto total = s.contacts_robot_robot + s.contacts_robot_obstacle;
+  std::cout << "  contacts    " << (total == 0 ? "none" : std::to_string(total)) << " (robot-robot "
+            << s.contacts_robot_robot << ", robot-obstacle " << s.contacts_robot_obstacle << ")\n";
+  std::cout << "  clearance   robot-robot "
+            << (s.min_clearance_robot_robot ? fmt(*s.min_clearance_robot_robot, 3) + " m" : std::string("n/a"))
+            << ", robot-obstacle "
+            << (s.min_clearance_robot_obstacle ? fmt(*s.min_clearance_robot_obstacle, 3) + " m" : std::string("n/a"))
+            << " (smallest surface gaps)\n";
+  if (s.formation) {
+    const FormationSummary& f = *s.formation;
+    std::cout << "  shape       " << f.shape << ": ";
+    if (f.formed_at)
+      std::cout << "formed at t = " << fmt(*f.formed_at) << " s, error after " << fmt(*f.shape_error_max_after_formed, 3)
+                << " m at most";
+    else
+      std::cout << "never formed (tolerance " << fmt(w.formation->formed_tolerance, 3) << " m)";
+    std::cout << "; " << fmt(f.shape_error_final, 3) << " m at the end";
+    if (!f.reformed.empty()) std::cout << "; re-formed " << f.reformed.size() << " time(s)";
+    std::cout << "\n  tracking    " << fmt(f.tracking_error_final, 3) << " m RMS from the slots at the end\n";
+  } else if (s.max_follower_distance) {
+    std::cout << "  formation   followers within " << fmt(*s.max_follower_distance, 3) << " m of the leader at the end\n";
+  }
+  if (s.stall)
+    std::cout << "  stall       at t = " << fmt(s.stall->at) << " s at (" << fmt(s.stall->position.x()) << ", "
+              << fmt(s.stall->position.y()) << "); " << s.stall->stalls << " stall(s), " << s.stall->escapes
+              << " escape(s)\n";
+  std::cout << "  expect      ";
+  if (!w.expect.any()) std::cout << "none given\n";
+  else if (s.expect_passed) std::cout << "PASS\n";
+  else {
+    std::cout << "FAIL\n";
+    for (const auto& f : s.expect_failures) std::cout << "              " << f << "\n";
+  }
+  if (!out.empty())
+    std::cout << "  outputs     " << out << "/{summary.json, world.json, trajectory.csv, clearances.csv, contacts.csv"
+              << (w.formation ? ", formation.csv" : "") << "}\n";
+}
+
+#ifdef FORMATION_HAVE_RENDERER
+CLI::Validator size_validator() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        int w = 0, h = 0;
+        char x = 0, extra = 0;
+        if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x')
+          return "size '" + text + "' is not WIDTHxHEIGHT in pixels, such as 1280x720";
+        return "";
+      },
+      "WxH");
+}
+
+void add_picture_options(CLI::App* cmd, PictureArgs& a) {
+  cmd->add_flag("--names", a.names, "Write each robot's name beside it");
+  cmd->add_option("--heatmap", a.heatmap,
+                  "Colour the background with the potential U this robot (by name) would feel at each point, "
+                  "with contour lines (apf only)");
+  cmd->add_flag("--no-trails", a.no_trails, "Leave out the paths behind the robots");
+  cmd->add_flag("--no-links", a.no_links, "Leave out the leader-follower lines");
+  cmd->add_flag("--no-legend", a.no_legend, "Leave out the legend");
+  cmd->add_option("--view", a.view, "Part of the plane to show, m: X0,Y0,X1,Y1 (default: arena, bodies, goal)")
+      ->delimiter(',')
+      ->expected(4);
+  cmd->add_option("--title", a.title, "Title above the plot (default: the world's name)");
+}
+
+render::RenderOptions picture_options(const World& w, const PictureArgs& a) {
+  render::RenderOptions o;
+  char x = 0;
+  std::sscanf(a.size.c_str(), "%d%c%d", &o.width, &x, &o.height);
+  o.names = a.names;
+  o.trails = !a.no_trails;
+  o.links = !a.no_links;
+  o.legend = !a.no_legend;
+  o.title = a.title;
+  if (!a.view.empty()) o.view = std::array<double, 4>{a.view[0], a.view[1], a.view[2], a.view[3]};
+  if (!a.heatmap.empty()) {
+    for (std::size_t i = 0; i < w.robots.size(); ++i)
+      if (w.robots[i].name == a.heatmap) o.heatmap_robot = i;
+    if (!o.heatmap_robot)
+      throw CLI::ValidationError("--heatmap", "no robot named '" + a.heatmap + "' in " + w.source +
+                                                  " (the leader is '" + w.robots[w.leader].name + "')");
+  }
+  return o;
+}
+#endif
+
+}  // namespace formation::cli

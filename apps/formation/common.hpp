@@ -1,0 +1,79 @@
+#pragma once
+// What the subcommands share: exit codes, the one mapping from errors to them, the
+// progress bar, the printed summary, and the picture options.
+#include <formation/run.hpp>
+#include <formation/world.hpp>
+
+#include <CLI/CLI.hpp>
+
+#ifdef FORMATION_HAVE_RENDERER
+#include <formation/render/renderer.hpp>
+#endif
+
+#include <chrono>
+#include <csignal>
+#include <cstdint>
+#include <exception>
+#include <string>
+#include <vector>
+
+namespace formation::cli {
+
+// Documented exit codes (130 as shells report Ctrl-C).
+enum Exit : int { kOk = 0, kExpectFailed = 1, kBadInput = 2, kInternal = 3, kNoRenderer = 4, kInterrupted = 130 };
+
+extern const char* const kExitCodes;
+
+// Set by SIGINT and SIGTERM.
+extern volatile std::sig_atomic_t g_stop;
+inline bool stop_requested() { return g_stop != 0; }
+
+// The exit code of an error, and the line to print for it on stderr.
+int exit_code(const std::exception_ptr& error, std::string& message);
+
+std::string fmt(double v, int precision = 4);
+
+// A one-line bar on stderr, only for a terminal and only once a run has taken a moment.
+class Progress {
+ public:
+  explicit Progress(bool enabled);
+  ~Progress() { clear(); }
+  void operator()(std::int64_t done, std::int64_t total);
+  void clear();
+
+ private:
+  bool enabled_;
+  bool shown_ = false;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_ = start_;
+};
+
+void print_summary(const World& w, const Summary& s, const std::string& out);
+
+// The run options every subcommand starts from: cancellable by Ctrl-C.
+RunOptions cancellable_run();
+
+struct PictureArgs {
+  std::string heatmap, title;
+  std::vector<double> view;
+  std::string size = "1280x720";
+  bool names = false, no_trails = false, no_links = false, no_legend = false;
+};
+
+#ifdef FORMATION_HAVE_RENDERER
+// "WxH"; the renderer checks the range.
+CLI::Validator size_validator();
+// The options that say what a picture shows, shared by run, figure and compare.
+void add_picture_options(CLI::App* cmd, PictureArgs& a);
+render::RenderOptions picture_options(const World& w, const PictureArgs& a);
+#endif
+
+// The subcommands, one file each.
+void setup_run(CLI::App& app, int& code);
+void setup_check(CLI::App& app, int& code);
+void setup_validate(CLI::App& app, int& code);
+void setup_compare(CLI::App& app, int& code);
+#ifdef FORMATION_HAVE_RENDERER
+void setup_figure(CLI::App& app, int& code);
+#endif
+
+}  // namespace formation::cli

@@ -1,0 +1,219 @@
+// formation compare: run several worlds (typically one scene under each strategy) and
+// tabulate what each measured; with --out, compare.csv, compare.md and compare.png.
+#include "common.hpp"
+
+#include <formation/output_dir.hpp>
+#include <formation/world_loader.hpp>
+
+#ifdef FORMATION_HAVE_RENDERER
+#include <formation/render/image.hpp>
+#include <formation/render/renderer.hpp>
+#endif
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+namespace formation::cli {
+namespace {
+
+// One column: its name, and its value in a summary (none: empty in CSV, "-" in tables).
+struct Column {
+  const char* name;
+  std::optional<double> (*number)(const Summary&);
+};
+
+std::optional<double> yes_no(bool b) { return b ? 1.0 : 0.0; }
+
+const Column kColumns[] = {
+    {"reached_goal", [](const Summary& s) { return yes_no(s.reached_goal); }},
+    {"time_to_goal", [](const Summary& s) { return s.time_to_goal; }},
+    {"collision_free", [](const Summary& s) { return yes_no(s.contacts_robot_robot + s.contacts_robot_obstacle == 0); }},
+    {"min_clearance_robot_robot", [](const Summary& s) { return s.min_clearance_robot_robot; }},
+    {"min_clearance_robot_obstacle", [](const Summary& s) { return s.min_clearance_robot_obstacle; }},
+    {"formed_at", [](const Summary& s) { return s.formation ? s.formation->formed_at : std::nullopt; }},
+    {"shape_error_final",
+     [](const Summary& s) { return s.formation ? std::optional<double>(s.formation->shape_error_final) : std::nullopt; }},
+    {"shape_error_max_after_formed",
+     [](const Summary& s) { return s.formation ? s.formation->shape_error_max_after_formed : std::nullopt; }},
+    {"path_length_total", [](const Summary& s) { return std::optional<double>(s.path_length_total); }},
+    {"control_effort", [](const Summary& s) { return std::optional<double>(s.control_effort); }},
+    {"stalled", [](const Summary& s) { return yes_no(s.stall.has_value()); }},
+    {"expect_passed", [](const Summary& s) { return yes_no(s.expect_passed); }},
+};
+
+bool is_flag(const char* name) {
+  const std::string n = name;
+  return n == "reached_goal" || n == "collision_free" || n == "stalled" || n == "expect_passed";
+}
+
+std::string shortest(double v) {
+  char b[64];
+  return std::string(b, std::to_chars(b, b + sizeof b, v).ptr);
+}
+
+// A value as the table shows it: true/false, 4 significant digits, or "-".
+std::string shown(const Column& c, const Summary& s) {
+  const auto v = c.number(s);
+  if (!v) return "-";
+  if (is_flag(c.name)) return *v != 0 ? "true" : "false";
+  return fmt(*v, 4);
+}
+
+struct Row {
+  std::string world;
+  Summary summary;
+};
+
+std::string csv(const std::vector<Row>& rows) {
+  std::string out = "world,controller";
+  for (const Column& c : kColumns) out += std::string(",") + c.name;
+  out += "\n";
+  for (const Row& r : rows) {
+    out += r.world + "," + r.summary.controller;
+    for (const Column& c : kColumns) {
+      out += ",";
+      const auto v = c.number(r.summary);
+      if (v) out += is_flag(c.name) ? (*v != 0 ? "true" : "false") : shortest(*v);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+// The same table as Markdown (for a README or a paper's notes), or aligned for a terminal.
+std::string table(const std::vector<Row>& rows, bool markdown) {
+  std::vector<std::vector<std::string>> cells;
+  std::vector<std::string> head = {"world", "controller"};
+  for (const Column& c : kColumns) head.push_back(c.name);
+  cells.push_back(head);
+  for (const Row& r : rows) {
+    std::vector<std::string> line = {r.world, r.summary.controller};
+    for (const Column& c : kColumns) line.push_back(shown(c, r.summary));
+    cells.push_back(line);
+  }
+  std::vector<std::size_t> width(head.size(), 0);
+  for (const auto& line : cells)
+    for (std::size_t k = 0; k < line.size(); ++k) width[k] = std::max(width[k], line[k].size());
+  std::string out;
+  for (std::size_t r = 0; r < cells.size(); ++r) {
+    for (std::size_t k = 0; k < cells[r].size(); ++k) {
+      const std::string pad(width[k] - cells[r][k].size(), ' ');
+      out += markdown ? "| " + cells[r][k] + pad + " " : cells[r][k] + pad + (k + 1 < cells[r].size() ? "  " : "");
+    }
+    out += markdown ? "|\n" : "\n";
+    if (markdown && r == 0) {
+      for (std::size_t k = 0; k < width.size(); ++k) out += "|" + std::string(width[k] + 2, '-');
+      out += "|\n";
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+void setup_compare(CLI::App& app, int& code) {
+  struct Args {
+    std::vector<std::string> worlds;
+    std::string out;
+    bool force = false, quiet = false;
+    std::string size = "640x400";
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("compare", "Run several worlds and compare what each measured, one row per world");
+  cmd->footer(
+      "Prints one table: world, controller, reached_goal, time_to_goal, collision_free, the smallest\n"
+      "clearances, formed_at, the shape errors, path_length_total, control_effort, stalled, expect_passed.\n"
+      "With --out DIR it writes the same as compare.csv and compare.md"
+#ifdef FORMATION_HAVE_RENDERER
+      ", and compare.png: one panel per\nworld with its trajectories and, at the end, the formation and its slots"
+#endif
+      ".\nExit 1 if any world's expectations failed. Example:\n"
+      "  formation compare worlds/compare/*.yaml --out out/compare\n");
+  cmd->add_option("worlds", args->worlds, "World files (YAML)")->required();
+  cmd->add_option("-o,--out", args->out, "Folder for compare.csv, compare.md and compare.png (created if missing)");
+  cmd->add_flag("-f,--force", args->force, "Write into a non-empty --out folder");
+  cmd->add_flag("-q,--quiet", args->quiet, "No table and no progress bar");
+#ifdef FORMATION_HAVE_RENDERER
+  cmd->add_option("--size", args->size, "Size of one panel of compare.png, pixels")->capture_default_str()->check(size_validator());
+#endif
+  cmd->callback([args, &code] {
+    // Every world is loaded first, so a bad file fails before anything runs.
+    std::vector<World> worlds;
+    for (const std::string& path : args->worlds) worlds.push_back(load_world_file(path));
+    std::unique_ptr<OutputDir> out;
+    if (!args->out.empty()) out = std::make_unique<OutputDir>(args->out, args->force);
+    std::vector<Row> rows;
+#ifdef FORMATION_HAVE_RENDERER
+    PictureArgs picture;
+    picture.size = args->size;
+    std::vector<render::Image> panels;
+#endif
+    for (const World& w : worlds) {
+      Progress progress(!args->quiet);
+      RunOptions opt = cancellable_run();
+      opt.progress = [&progress](std::int64_t d, std::int64_t t) { progress(d, t); };
+#ifdef FORMATION_HAVE_RENDERER
+      std::unique_ptr<render::Renderer> renderer;
+      State last;
+      Reference reference;
+      std::vector<Obstacle> virtual_obstacles;
+      FunctionRecorder draw([&](const StepView& v) {
+        renderer->trace(v.state);
+        if (!v.last) return;
+        last = v.state;
+        reference = v.reference;
+        virtual_obstacles = v.virtual_obstacles;
+      });
+      if (out) {
+        renderer = std::make_unique<render::Renderer>(w, picture_options(w, picture));
+        opt.recorders.push_back(&draw);
+      }
+#endif
+      rows.push_back(Row{w.name, run_world(w, opt)});
+      progress.clear();
+#ifdef FORMATION_HAVE_RENDERER
+      if (renderer) panels.push_back(renderer->figure({last}, {&reference, &virtual_obstacles}));
+#endif
+    }
+    if (!args->quiet) std::cout << table(rows, false);
+    if (out) {
+      out->add("compare.csv", csv(rows));
+      out->add("compare.md", table(rows, true));
+#ifdef FORMATION_HAVE_RENDERER
+      // Panels in a grid of up to three columns, left to right, top to bottom.
+      const int pw = panels.front().width, ph = panels.front().height;
+      const int cols = std::min<int>(3, static_cast<int>(panels.size()));
+      const int grid_rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
+      render::Image sheet;
+      sheet.width = cols * pw;
+      sheet.height = grid_rows * ph;
+      sheet.rgba.assign(static_cast<std::size_t>(sheet.width) * sheet.height * 4, 255);
+      for (std::size_t k = 0; k < panels.size(); ++k) {
+        const int x0 = static_cast<int>(k) % cols * pw, y0 = static_cast<int>(k) / cols * ph;
+        for (int y = 0; y < ph; ++y)
+          std::copy_n(&panels[k].rgba[static_cast<std::size_t>(y) * pw * 4], static_cast<std::size_t>(pw) * 4,
+                      &sheet.rgba[(static_cast<std::size_t>(y0 + y) * sheet.width + x0) * 4]);
+      }
+      render::PngOptions png;
+      png.compression = 9;
+      const std::vector<std::uint8_t> bytes = render::encode_png(sheet, png);
+      out->add("compare.png", std::string(bytes.begin(), bytes.end()));
+#endif
+      out->commit();
+      if (!args->quiet)
+        std::cout << "wrote " << args->out << "/{compare.csv, compare.md"
+#ifdef FORMATION_HAVE_RENDERER
+                  << ", compare.png"
+#endif
+                  << "}\n";
+    }
+    code = std::all_of(rows.begin(), rows.end(), [](const Row& r) { return r.summary.expect_passed; }) ? kOk
+                                                                                                         : kExpectFailed;
+  });
+}
+
+}  // namespace formation::cli

@@ -1,0 +1,76 @@
+// formation figure: run one world and draw one figure of it, for a paper.
+#include "common.hpp"
+
+#include <formation/render/record.hpp>
+#include <formation/world_loader.hpp>
+
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+namespace formation::cli {
+
+void setup_figure(CLI::App& app, int& code) {
+  struct Args {
+    std::string world, output;
+    std::vector<double> times;
+    double dpi = 150;
+    bool force = false, quiet = false;
+    PictureArgs picture;
+  };
+  auto args = std::make_shared<Args>();
+  args->picture.size = "1280x800";
+  auto* cmd = app.add_subcommand("figure", "Run one world and draw one figure of it, for a paper");
+  cmd->footer(
+      "Draws every robot's trajectory and the formation at the times given by --at, fading from\n"
+      "early (faint) to late (solid), each labelled with its time, and the slots of the last one.\n"
+      "Without --at: five times evenly from 0 to when the leader reached the goal (or the end of\n"
+      "the run). Examples:\n"
+      "  formation figure worlds/paper.yaml -o paper.png\n"
+      "  formation figure worlds/paper.yaml -o paper.png --at 0,40,60,95 --size 1600x1000 --dpi 300\n"
+      "  formation figure worlds/paper.yaml -o zoom.png --at 0,40,60,95 --view 5,5,75,35 --title \"Fig. 3\"\n");
+  cmd->add_option("world", args->world, "World file (YAML)")->required();
+  cmd->add_option("-o,--output", args->output, "PNG file to write")->required();
+  cmd->add_option("--at", args->times, "Times to draw the formation at, s, comma-separated")->delimiter(',');
+  cmd->add_option("--size", args->picture.size, "Figure size in pixels")->capture_default_str()->check(size_validator());
+  cmd->add_option("--dpi", args->dpi, "Resolution stored in the PNG, for page layout (0: none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10000.0));
+  cmd->add_flag("-f,--force", args->force, "Replace an existing output file");
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress bar and no message");
+  add_picture_options(cmd, args->picture);
+  cmd->callback([args, &code] {
+    std::string ext = std::filesystem::path(args->output).extension().string();
+    for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (ext != ".png")
+      throw CLI::ValidationError("--output", "figure writes PNG; name the file *.png, not '" + args->output + "'");
+    const World w = load_world_file(args->world);
+    if (!args->force && std::ifstream(args->output).good())
+      throw OutputError(args->output + ": exists; pass --force to replace it");
+    Progress progress(!args->quiet);
+    RunOptions opt = cancellable_run();
+    opt.progress = [&progress](std::int64_t d, std::int64_t t) { progress(d, t); };
+    Summary s;
+    std::vector<double> drawn;
+    const render::Image image = render::run_figure(w, args->times, picture_options(w, args->picture), opt, &s, &drawn);
+    render::PngOptions png;
+    png.compression = 9;  // a figure is written once; make it small
+    png.dpi = args->dpi;
+    const std::filesystem::path parent = std::filesystem::path(args->output).parent_path();
+    std::error_code ec;
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+    if (ec) throw OutputError(args->output + ": cannot create its folder: " + ec.message());
+    render::write_png(args->output, image, png);
+    progress.clear();
+    if (!args->quiet) {
+      std::cout << "wrote " << args->output << " (" << image.width << "x" << image.height << "): the formation at t =";
+      for (std::size_t k = 0; k < drawn.size(); ++k) std::cout << (k ? ", " : " ") << fmt(drawn[k]);
+      std::cout << " s\n";
+    }
+    code = kOk;
+  });
+}
+
+}  // namespace formation::cli

@@ -1,0 +1,113 @@
+// formation run: one world, headless, with its outputs, frames and video.
+#include "common.hpp"
+
+#include <formation/world_loader.hpp>
+
+#ifdef FORMATION_HAVE_RENDERER
+#include <formation/render/record.hpp>
+#endif
+
+#include <iostream>
+#include <memory>
+
+namespace formation::cli {
+namespace {
+
+struct RunArgs {
+  std::string world, out, frames, video;
+  bool force = false, quiet = false;
+  std::int64_t every = 0;
+  double fps = 30;
+  PictureArgs picture;
+  bool drawing() const { return !frames.empty() || !video.empty(); }
+};
+
+}  // namespace
+
+void setup_run(CLI::App& app, int& code) {
+  auto args = std::make_shared<RunArgs>();
+  auto* cmd = app.add_subcommand("run", "Run one world headless and report what happened");
+  cmd->footer(
+      "Prints a short summary. With --out DIR it also writes:\n"
+      "  summary.json    the measurements (goal, contacts, clearances, path lengths, effort, formation, stall, expect)\n"
+      "  world.json      the world as compiled: every generated robot and obstacle, every default, every slot\n"
+      "  trajectory.csv  step,t,robot,x,y,vx,vy,ux,uy every record.every steps and the last state\n"
+      "  clearances.csv  step,t,robot_robot,robot_obstacle: smallest surface gaps, same states\n"
+      "  contacts.csv    step,t,a,b,kind for every contact that began\n"
+      "  formation.csv   step,t,shape_error,tracking_error,theta, same states (worlds with a formation block)\n"
+#ifdef FORMATION_HAVE_RENDERER
+      "With --frames DIR it draws states 0, K, 2K, ... and the last (K = --frame-every) into\n"
+      "DIR/frame_000000.png, frame_000001.png, ... and DIR/frames.csv (frame,step,t); with\n"
+      "--video FILE.mp4 into an H.264 video (ffmpeg).\n"
+#endif
+      "Files appear only when the run completes. Examples:\n"
+      "  formation run worlds/paper.yaml --out out/paper\n"
+      "  formation run worlds/strategies/leader_follower.yaml --out out/lf\n"
+#ifdef FORMATION_HAVE_RENDERER
+      "  formation run worlds/paper.yaml --frames out/frames --frame-every 50 --video out/paper.mp4\n"
+      "  formation run worlds/paper.yaml --frames out/heat --frame-every 100 --heatmap leader --size 960x600\n"
+#endif
+  );
+  cmd->add_option("world", args->world, "World file (YAML); see README for its keys")->required();
+  cmd->add_option("-o,--out", args->out, "Folder for the output files (created if missing)");
+  cmd->add_flag("-f,--force", args->force, "Write into a non-empty --out or --frames folder, replace a --video file");
+  cmd->add_flag("-q,--quiet", args->quiet, "No summary and no progress bar (failed expectations still go to stderr)");
+#ifdef FORMATION_HAVE_RENDERER
+  cmd->add_option("--frames", args->frames, "Folder for PNG frames (created if missing)");
+  cmd->add_option("--frame-every", args->every, "Draw every K-th state (default: the world's record.every)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
+  cmd->add_option("--video", args->video, "Also encode the frames as an H.264 video (needs ffmpeg)");
+  cmd->add_option("--fps", args->fps, "Video frame rate, frames/s")->capture_default_str()->check(CLI::Range(0.1, 1000.0));
+  cmd->add_option("--size", args->picture.size, "Frame size in pixels")->capture_default_str()->check(size_validator());
+  add_picture_options(cmd, args->picture);
+#endif
+  cmd->callback([args, cmd, &code] {
+#ifdef FORMATION_HAVE_RENDERER
+    if (!args->drawing())
+      for (const char* o : {"--frame-every", "--fps", "--size", "--names", "--heatmap", "--no-trails", "--no-links",
+                            "--no-legend", "--view", "--title"})
+        if (cmd->count(o) > 0)
+          throw CLI::ValidationError(o, std::string("draws nothing without --frames DIR or --video FILE"));
+#else
+    (void)cmd;
+#endif
+    const World w = load_world_file(args->world);
+    Progress progress(!args->quiet);
+    RunOptions opt = cancellable_run();
+    opt.out_dir = args->out;
+    opt.force = args->force;
+    opt.progress = [&progress](std::int64_t d, std::int64_t t) { progress(d, t); };
+    Summary s;
+    std::int64_t frames = 0;
+#ifdef FORMATION_HAVE_RENDERER
+    if (args->drawing()) {
+      render::FrameOutput fo;
+      fo.frames_dir = args->frames;
+      fo.video_path = args->video;
+      fo.every = args->every;
+      fo.fps = args->fps;
+      fo.force = args->force;
+      fo.render = picture_options(w, args->picture);
+      const render::Recording rec = render::run_recorded(w, opt, fo);
+      s = rec.summary;
+      frames = rec.frames;
+    } else {
+      s = run_world(w, opt);
+    }
+#else
+    s = run_world(w, opt);
+#endif
+    progress.clear();
+    if (!args->quiet) {
+      print_summary(w, s, args->out);
+      if (!args->frames.empty())
+        std::cout << "  frames      " << frames << " in " << args->frames << "/frame_000000.png ...\n";
+      if (!args->video.empty()) std::cout << "  video       " << args->video << "\n";
+    } else {
+      for (const auto& f : s.expect_failures) std::cerr << args->world << ": expectation failed: " << f << "\n";
+    }
+    code = s.expect_passed ? kOk : kExpectFailed;
+  });
+}
+
+}  // namespace formation::cli

@@ -1,0 +1,32 @@
+// formation validate: load worlds without running them.
+#include "common.hpp"
+
+#include <formation/world_loader.hpp>
+
+#include <iostream>
+#include <memory>
+
+namespace formation::cli {
+
+void setup_validate(CLI::App& app, int& code) {
+  auto worlds = std::make_shared<std::vector<std::string>>();
+  auto* cmd = app.add_subcommand("validate", "Check world files without running them");
+  cmd->add_option("worlds", *worlds, "World files (YAML)")->required();
+  cmd->callback([worlds, &code] {
+    int worst = kOk;
+    for (const std::string& path : *worlds) {
+      try {
+        const World w = load_world_file(path);
+        std::cout << "OK " << path << ": " << controller_type_name(w.controller.type) << ", " << w.robots.size()
+                  << " robots, " << w.obstacles.size() << " obstacles, " << w.time.steps << " steps of "
+                  << fmt(w.time.dt) << " s" << (w.formation ? ", shape " + w.formation->shape : std::string()) << "\n";
+      } catch (const LoadError& e) {
+        std::cerr << e.what() << "\n";
+        worst = kBadInput;
+      }
+    }
+    code = worst;
+  });
+}
+
+}  // namespace formation::cli

@@ -1,0 +1,58 @@
+#pragma once
+/// @file recorder.hpp
+/// What a run observes, step by step (ARGoS's loop functions): every output is a
+/// Recorder fed one StepView per state, from step 0 to the last.
+
+#include <formation/controller.hpp>
+#include <formation/geometry.hpp>
+#include <formation/simulation.hpp>
+#include <formation/state.hpp>
+#include <formation/world.hpp>
+
+#include <functional>
+#include <optional>
+#include <utility>
+#include <vector>
+
+namespace formation {
+
+struct Summary;
+
+/// One state of a run and what was computed from it. Valid during Recorder::step only.
+struct StepView {
+  const World& world;
+  const State& state;
+  const std::vector<Vec2>& commands;     ///< u computed from this state, m/s^2 (applied unless `last`)
+  const Clearances& clearances;          ///< exact smallest gaps in this state, m
+  const Reference& reference;            ///< the strategy's reference body and slots r_i at this state
+  const std::vector<Obstacle>& virtual_obstacles;  ///< escape discs placed so far (controller-only)
+  const std::vector<Contact>& contacts;  ///< every contact begun before this state's step
+  std::optional<double> shape_error;     ///< E of this state, m; none without a formation block
+  std::optional<double> tracking_error;  ///< RMS |r_i - p_i| of this state, m; none without a formation block
+  bool recorded;                         ///< one of the states trajectory.csv keeps (every record.every-th, and the last)
+  bool last;                             ///< the run's final state
+};
+
+/// Sees every state of a run in order. An exception thrown from a recorder ends the
+/// run, and nothing is written.
+class Recorder {
+ public:
+  virtual ~Recorder() = default;
+  /// Called with every state, from step 0 to the last, before the next step is taken.
+  virtual void step(const StepView& view) = 0;
+  /// Called once the run has completed, with what it measured, before any output file
+  /// is committed; throw to fail the run.
+  virtual void finish(const Summary& summary) { (void)summary; }
+};
+
+/// A recorder made of one function, for short observers.
+class FunctionRecorder : public Recorder {
+ public:
+  explicit FunctionRecorder(std::function<void(const StepView&)> f) : f_(std::move(f)) {}
+  void step(const StepView& view) override { f_(view); }
+
+ private:
+  std::function<void(const StepView&)> f_;
+};
+
+}  // namespace formation

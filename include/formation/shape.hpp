@@ -1,0 +1,40 @@
+#pragma once
+/// @file shape.hpp
+/// The desired shape's geometry (STRATEGIES.md "The shape" and "Metrics"): rotating
+/// slots into the world, the heading filter, and the shape error.
+
+#include <formation/world.hpp>
+
+#include <vector>
+
+namespace formation {
+
+/// R(theta) d: `d` rotated by `theta` radians (counter-clockwise).
+Vec2 rotate(double theta, const Vec2& d);
+
+/// The shape error E, m: the RMS distance between the points `p` and the slots `d`
+/// placed as well as a rotation and a translation can place them, in closed form
+/// (STRATEGIES.md "Metrics"). `p` and `d` have the same size; 0 for fewer than two points.
+double shape_error(const std::vector<Vec2>& p, const std::vector<Vec2>& d);
+
+/// The formation's unit heading e and angle theta (STRATEGIES.md "Orientation").
+class HeadingFilter {
+ public:
+  /// `spec` must outlive the filter.
+  explicit HeadingFilter(const FormationSpec& spec) : spec_(&spec) {}
+  /// Before step 0: e = unit(goal - p_ref), or (1, 0) for the zero vector.
+  void reset(const Vec2& p_ref, const Vec2& goal);
+  /// One step of length h with the reference body's velocity v_ref: if |v_ref| > v_h,
+  /// e <- unit(e + lambda (v_ref/|v_ref| - e)), lambda = min(1, h/tau); a zero sum keeps e.
+  void update(const Vec2& v_ref, double h);
+  /// theta, rad: the fixed angle if the spec has one, else atan2(e_y, e_x).
+  double theta() const;
+  /// The unit heading e.
+  const Vec2& heading() const { return e_; }
+
+ private:
+  const FormationSpec* spec_;
+  Vec2 e_ = Vec2(1, 0);
+};
+
+}  // namespace formation

@@ -1,0 +1,134 @@
+#pragma once
+// a_avoid (MODEL.md items 2 and 3) through uniform grids, shared by the strategies,
+// and the reference tracking every strategy does the same way.
+
+#include <formation/controller.hpp>
+#include <formation/shape.hpp>
+
+#include "../geometry/neighbor_grid.hpp"
+#include "terms.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace formation::detail {
+
+// Robot count from which a strategy splits its loop over threads (OpenMP).
+constexpr std::int64_t kParallelRobots = 2048;
+
+// Calls f(slot) for slot = 0..n-1, on every thread for large n. Every u_i depends on
+// the snapshot alone, so any thread count gives the same bits.
+template <class F>
+void for_each_slot(std::size_t n, F&& f) {
+  const auto count = static_cast<std::int64_t>(n);
+  if (count >= kParallelRobots) {
+#pragma omp parallel for schedule(static)
+    for (std::int64_t slot = 0; slot < count; ++slot) f(static_cast<std::size_t>(slot));
+  } else {
+    // Small worlds stay on one thread: starting the team would cost more than it saves.
+    for (std::size_t slot = 0; slot < n; ++slot) f(slot);
+  }
+}
+
+class Avoidance {
+ public:
+  explicit Avoidance(const World& w) : w_(w) {
+    for (const Robot& r : w.robots) radius_.push_back(r.radius);
+    obstacles_.build(w.obstacles, w.controller.obstacle_range + w.max_robot_radius());
+  }
+
+  // Buckets the robots of `s`; call once per step before add().
+  void update(const State& s) {
+    // Any pair with clearance <= robot_range is within this centre distance.
+    robots_.build(s.position, radius_, w_.controller.robot_range + 2.0 * w_.max_robot_radius());
+  }
+  const PointGrid& grid() const { return robots_; }
+
+  // Adds robot repulsion, obstacle repulsion, then the virtual obstacles' repulsion for
+  // the robot in grid slot `slot` onto a, term by term in a fixed order.
+  void add(std::size_t slot, Vec2& a, const std::vector<Obstacle>& virtual_obstacles) const {
+    const ControllerParams& c = w_.controller;
+    const std::size_t i = robots_.id(slot);
+    const Vec2 p = robots_.position(slot);
+    const double r = robots_.radius(slot);
+    robots_.for_each_near(slot, [&](std::size_t j, double xj, double yj, double rj) {
+      const double dx = p.x() - xj, dy = p.y() - yj;
+      const double d2 = dx * dx + dy * dy;
+      const double lim = c.robot_range + r + rj;
+      if (d2 > lim * lim) return;
+      const double d = std::sqrt(d2);
+      const double s = d - r - rj;
+      const double mag = barrier(c.robot_repulsion, s, c.robot_range);
+      if (d > 0) {
+        a.x() += mag * (dx / d);
+        a.y() += mag * (dy / d);
+      } else {
+        a.x() += i < j ? mag : -mag;
+      }
+    });
+    const Vec2& goal = w_.goal.position;
+    obstacles_.for_each_near(p, [&](std::size_t k) {
+      const Obstacle& o = w_.obstacles[k];
+      Vec2 nrm;
+      const double s = away(p, o.position, true, nrm) - r - o.radius;
+      if (s > c.obstacle_range) return;
+      a += obstacle_term(c, s, nrm, goal - p);
+    });
+    for (const Obstacle& o : virtual_obstacles) {
+      Vec2 nrm;
+      const double s = away(p, o.position, true, nrm) - r - o.radius;
+      if (s <= w_.stall.obstacle_range) a += barrier(w_.stall.obstacle_repulsion, s, w_.stall.obstacle_range) * nrm;
+    }
+  }
+
+ private:
+  const World& w_;
+  std::vector<double> radius_;
+  PointGrid robots_;
+  ObstacleGrid obstacles_;
+};
+
+// The heading and the slots r_i, as every strategy keeps them (STRATEGIES.md "Orientation").
+class Tracker {
+ public:
+  explicit Tracker(const World& w) : w_(w), heading_(w.formation ? *w.formation : none_) {
+    if (w.formation) {
+      dbar_ = Vec2::Zero();
+      for (const Vec2& d : w.formation->slots) dbar_ += d;
+      dbar_ /= static_cast<double>(w.formation->slots.size());
+    }
+  }
+
+  // At this step: the heading from v_ref (initialised from p_ref before the first step),
+  // then r_i = p_ref + R(theta) d_i, or R(theta)(d_i - d_bar) when `centered`.
+  void track(const Vec2& p_ref, const Vec2& v_ref, Reference& ref, bool centered = false) {
+    ref.position = p_ref;
+    ref.velocity = v_ref;
+    if (!w_.formation) return;
+    if (first_) heading_.reset(p_ref, w_.goal.position);
+    first_ = false;
+    heading_.update(v_ref, w_.time.dt);
+    ref.theta = heading_.theta();
+    const std::vector<Vec2>& d = w_.formation->slots;
+    ref.slots.resize(d.size());
+    offsets_.resize(d.size());
+    const double cs = std::cos(ref.theta), sn = std::sin(ref.theta);
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const Vec2 di = centered ? Vec2(d[i] - dbar_) : d[i];
+      offsets_[i] = Vec2(cs * di.x() - sn * di.y(), sn * di.x() + cs * di.y());
+      ref.slots[i] = p_ref + offsets_[i];
+    }
+  }
+  // R(theta) d_i (or R(theta)(d_i - d_bar)) of the last track().
+  const std::vector<Vec2>& offsets() const { return offsets_; }
+
+ private:
+  const World& w_;
+  static inline const FormationSpec none_{};
+  HeadingFilter heading_;
+  Vec2 dbar_ = Vec2::Zero();
+  std::vector<Vec2> offsets_;
+  bool first_ = true;
+};
+
+}  // namespace formation::detail

@@ -1,0 +1,104 @@
+// 6. behavior: motor schemas (Balch and Arkin 1998; STRATEGIES.md section 6).
+#include "../random.hpp"
+#include "avoidance.hpp"
+#include "registry.hpp"
+
+namespace formation::detail {
+namespace {
+
+// The avoid schema's magnitude for clearance s: 0 beyond the sphere, a ramp down to the
+// margin, and 1000 within it.
+inline double schema(double s, double sphere, double margin) {
+  if (s > sphere) return 0;
+  return s > margin ? (sphere - s) / (sphere - margin) : 1000.0;
+}
+
+class Behavior final : public Controller {
+ public:
+  explicit Behavior(const World& w) : Controller(w), track_(w), noise_rng_(w.seed, Stream::BehaviorNoise) {
+    const StrategyParams& k = w.controller.strategy;
+    for (const Robot& r : w.robots) radius_.push_back(r.radius);
+    obstacles_.build(w.obstacles, k.obstacle_sphere + w.max_robot_radius());
+    noise_.assign(w.robots.size(), Vec2::Zero());
+  }
+
+  void compute(const State& s, std::vector<Vec2>& u) override {
+    const World& w = world_;
+    const ControllerParams& c = w.controller;
+    const StrategyParams& k = c.strategy;
+    const std::size_t n = w.robots.size(), L = w.leader;
+    const bool centered = k.reference == BehaviorReference::UnitCenter;
+    u.resize(n);
+    if (centered) {
+      Vec2 pbar = Vec2::Zero(), vbar = Vec2::Zero();
+      for (std::size_t i = 0; i < n; ++i) {
+        pbar += s.position[i];
+        vbar += s.velocity[i];
+      }
+      track_.track(pbar / static_cast<double>(n), vbar / static_cast<double>(n), reference_, true);
+    } else {
+      track_.track(s.position[L], s.velocity[L], reference_);
+    }
+    const std::vector<Vec2>& r = reference_.slots;
+    // Noise: fresh unit vectors every noise_every steps from step 0, robot by robot in
+    // world order, from the seed's noise stream (never drawn with noise_weight 0).
+    if (k.noise_weight > 0 && s.step % k.noise_every == 0)
+      for (Vec2& e : noise_) {
+        const double a = noise_rng_.angle();
+        e = Vec2(std::cos(a), std::sin(a));
+      }
+    robots_.build(s.position, radius_, k.robot_sphere + 2.0 * w.max_robot_radius());
+    for_each_slot(n, [&](std::size_t slot) {
+      const std::size_t i = robots_.id(slot);
+      const Vec2& p = s.position[i];
+      const Vec2& v = s.velocity[i];
+      const double ri = w.robots[i].radius;
+      Vec2 V = Vec2::Zero();
+      if (centered || i == L) {
+        const Vec2 g = goal_ - p;
+        V += k.goal_weight * g / std::max(g.norm(), k.goal_slow_radius);
+      }
+      if (centered || i != L) {
+        const Vec2 e = r[i] - p;
+        const double ne = e.norm();
+        if (ne > k.dead_zone) {
+          const double m = ne < k.control_zone ? (ne - k.dead_zone) / (k.control_zone - k.dead_zone) : 1.0;
+          V += k.formation_weight * m * (e / ne);
+        }
+      }
+      obstacles_.for_each_near(p, [&](std::size_t o) {
+        const Obstacle& ob = w.obstacles[o];
+        Vec2 nrm;
+        const double gap = away(p, ob.position, true, nrm) - ri - ob.radius;
+        V += k.obstacle_weight * schema(gap, k.obstacle_sphere, k.obstacle_margin) * nrm;
+      });
+      for (const Obstacle& ob : virtual_obstacles_) {
+        Vec2 nrm;
+        const double gap = away(p, ob.position, true, nrm) - ri - ob.radius;
+        V += k.obstacle_weight * schema(gap, w.stall.obstacle_range, 0.0) * nrm;
+      }
+      robots_.for_each_near(slot, [&](std::size_t j, double xj, double yj, double rj) {
+        Vec2 nrm;
+        const double gap = away(p, Vec2(xj, yj), i < j, nrm) - ri - rj;
+        V += k.robot_weight * schema(gap, k.robot_sphere, k.robot_margin) * nrm;
+      });
+      V += k.noise_weight * noise_[i];
+      const Vec2 v_des = c.max_speed * V / std::max(1.0, V.norm());
+      u[i] = apf::limit(c, k.velocity_gain * (v_des - v), v, w.time.dt);
+    });
+  }
+
+ private:
+  Tracker track_;
+  Rng noise_rng_;
+  std::vector<double> radius_;
+  std::vector<Vec2> noise_;
+  PointGrid robots_;
+  ObstacleGrid obstacles_;
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> make_behavior(const World& w) { return std::make_unique<Behavior>(w); }
+
+}  // namespace formation::detail

@@ -1,0 +1,91 @@
+#include <formation/geometry.hpp>
+
+#include "neighbor_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace formation {
+namespace {
+
+double min_robot_gap(const World& world, const State& state) {
+  double m = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < world.robots.size(); ++i)
+    for (std::size_t j = i + 1; j < world.robots.size(); ++j)
+      m = std::min(m, (state.position[i] - state.position[j]).norm() - world.robots[i].radius -
+                          world.robots[j].radius);
+  return m;
+}
+
+double min_obstacle_gap(const World& world, const State& state) {
+  double m = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < world.robots.size(); ++i)
+    for (const Obstacle& o : world.obstacles)
+      m = std::min(m, (state.position[i] - o.position).norm() - world.robots[i].radius - o.radius);
+  return m;
+}
+
+// Robot count from which the search is split over threads (OpenMP).
+constexpr std::int64_t kParallelRobots = 2048;
+
+}  // namespace
+
+Clearances clearances_naive(const World& world, const State& state) {
+  return Clearances{min_robot_gap(world, state), min_obstacle_gap(world, state)};
+}
+
+struct ClearanceMeter::Impl {
+  const World& world;
+  std::vector<double> radius;
+  double reach_rr, reach_ro;
+  detail::PointGrid robots;
+  detail::ObstacleGrid obstacles;
+
+  explicit Impl(const World& w) : world(w) {
+    for (const Robot& r : w.robots) radius.push_back(r.radius);
+    // Gaps up to this are found through the grids; a state with none that close is searched in full.
+    reach_rr = std::max(w.controller.robot_range, 4 * w.max_robot_radius());
+    reach_ro = std::max(w.controller.obstacle_range, 2 * w.max_robot_radius());
+    obstacles.build(w.obstacles, reach_ro + w.max_robot_radius());
+  }
+};
+
+ClearanceMeter::ClearanceMeter(const World& world) : impl_(std::make_unique<Impl>(world)) {}
+ClearanceMeter::~ClearanceMeter() = default;
+
+Clearances ClearanceMeter::measure(const State& state) {
+  Impl& m = *impl_;
+  const World& w = m.world;
+  const std::size_t n = w.robots.size();
+  m.robots.build(state.position, m.radius, m.reach_rr + 2.0 * w.max_robot_radius());
+  double min_rr = std::numeric_limits<double>::infinity();
+  double min_ro = std::numeric_limits<double>::infinity();
+  const detail::PointGrid& grid = m.robots;
+  auto gaps = [&](std::size_t slot, double& rr, double& ro) {
+    const Vec2 p = grid.position(slot);
+    const double r = grid.radius(slot);
+    grid.for_each_near(slot, [&](std::size_t, double xj, double yj, double rj) {
+      const double dx = p.x() - xj, dy = p.y() - yj;
+      rr = std::min(rr, std::sqrt(dx * dx + dy * dy) - r - rj);
+    });
+    m.obstacles.for_each_near(p, [&](std::size_t k) {
+      const Obstacle& o = w.obstacles[k];
+      ro = std::min(ro, (p - o.position).norm() - r - o.radius);
+    });
+  };
+  const auto count = static_cast<std::int64_t>(n);
+  if (count >= kParallelRobots) {
+    // min is exact, so any thread count gives the same bits.
+#pragma omp parallel for schedule(static) reduction(min : min_rr, min_ro)
+    for (std::int64_t slot = 0; slot < count; ++slot) gaps(static_cast<std::size_t>(slot), min_rr, min_ro);
+  } else {
+    for (std::size_t slot = 0; slot < n; ++slot) gaps(slot, min_rr, min_ro);
+  }
+  // The grids see every pair within reach; only when none was that close is a full search needed.
+  Clearances c;
+  c.robot_robot = min_rr <= m.reach_rr ? min_rr : min_robot_gap(w, state);
+  c.robot_obstacle = min_ro <= m.reach_ro ? min_ro : min_obstacle_gap(w, state);
+  return c;
+}
+
+}  // namespace formation
