@@ -188,6 +188,7 @@ std::string world_json(const World& w) {
       j["stall"]["obstacle_radius"] = st.obstacle_radius;
       j["stall"]["obstacle_range"] = st.obstacle_range;
       j["stall"]["obstacle_repulsion"] = st.obstacle_repulsion;
+      j["stall"]["obstacle_angle"] = st.obstacle_angle * 180.0 / 3.14159265358979323846;
     }
     if (st.escape != Escape::None) j["stall"]["max_escapes"] = st.max_escapes;
   }

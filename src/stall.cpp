@@ -1,5 +1,7 @@
 #include "stall.hpp"
 
+#include <formation/shape.hpp>
+
 #include <cmath>
 #include <string>
 
@@ -7,11 +9,15 @@ namespace formation::detail {
 
 void StallMonitor::observe(const State& s, const Reference& ref) {
   const StallSpec& st = w_.stall;
-  if (walk_until_ && (s.time >= *walk_until_ || (ref.position - c_.goal()).norm() <= w_.goal.tolerance)) {
+  const double to_goal = (ref.position - w_.goal.position).norm();
+  // Once the reference body has reached the goal, no escape starts: a slow approach that
+  // settles just outside the tolerance is the end of the task, not a trap.
+  reached_ = reached_ || to_goal <= w_.goal.tolerance;
+  if (walk_until_ && (s.time >= *walk_until_ || reached_ || (ref.position - c_.goal()).norm() <= w_.goal.tolerance)) {
     c_.set_goal(w_.goal.position);  // the detour is over: back to the goal
     walk_until_.reset();
   }
-  const bool slow = ref.velocity.norm() < st.speed && (ref.position - w_.goal.position).norm() > w_.goal.tolerance;
+  const bool slow = ref.velocity.norm() < st.speed && to_goal > w_.goal.tolerance;
   if (!slow) {
     slow_since_.reset();
     return;
@@ -22,7 +28,7 @@ void StallMonitor::observe(const State& s, const Reference& ref) {
   ++stalls_;
   if (!report_) report_ = StallReport{s.time, ref.position, 0, 0};
   slow_since_.reset();  // a further stall needs another t_stall
-  if (st.escape != Escape::None && escapes_ < st.max_escapes) escape(s, ref);
+  if (st.escape != Escape::None && escapes_ < st.max_escapes && !reached_) escape(s, ref);
   report_->stalls = stalls_;
   report_->escapes = escapes_;
 }
@@ -38,12 +44,13 @@ void StallMonitor::escape(const State& s, const Reference& ref) {
     walk_until_ = s.time + st.walk_time;
     return;
   }
-  // A virtual disc where the reference body stalled, just ahead of it toward the goal
-  // (touching the leader-sized disc there), so it pushes the formation back out of the
-  // trap rather than from inside.
+  // A virtual disc where the reference body stalled, touching the leader-sized disc there
+  // on the side obstacle_angle to the right of the goal direction: it fills the trap from
+  // its bottom, and its offset turns the formation always the same way around what the
+  // discs build up (a symmetric trap would otherwise hold it on its axis).
   const Vec2 to_goal = w_.goal.position - ref.position;
   const double n = to_goal.norm();
-  const Vec2 dir = n > 0 ? Vec2(to_goal / n) : Vec2(1, 0);
+  const Vec2 dir = rotate(-st.obstacle_angle, n > 0 ? Vec2(to_goal / n) : Vec2(1, 0));
   const double r_ref = w_.robots[w_.leader].radius;
   c_.add_virtual_obstacle(Obstacle{"virtual" + std::to_string(escapes_ - 1),
                                    ref.position + (st.obstacle_radius + r_ref) * dir, st.obstacle_radius});

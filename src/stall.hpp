@@ -28,6 +28,7 @@ class StallMonitor {
   std::optional<double> slow_since_, walk_until_;
   std::optional<StallReport> report_;
   std::int64_t stalls_ = 0, escapes_ = 0;
+  bool reached_ = false;
 };
 
 }  // namespace formation::detail

@@ -354,7 +354,7 @@ class Compiler {
       else fail(f_, b.escape.at, "stall.escape must be none, random_walk or virtual_obstacle, got '" + *b.escape + "'");
     }
     const std::vector<std::string> walk = {"walk_distance", "walk_time"};
-    const std::vector<std::string> obstacle = {"obstacle_radius", "obstacle_range", "obstacle_repulsion"};
+    const std::vector<std::string> obstacle = {"obstacle_radius", "obstacle_range", "obstacle_repulsion", "obstacle_angle"};
     for (const auto& [key, at] : b.keys) {
       const bool for_walk = std::find(walk.begin(), walk.end(), key) != walk.end();
       const bool for_obstacle = std::find(obstacle.begin(), obstacle.end(), key) != obstacle.end();
@@ -367,6 +367,9 @@ class Compiler {
     st.obstacle_radius = positive(b.obstacle_radius, d.obstacle_radius, "stall.obstacle_radius", "m");
     st.obstacle_range = positive(b.obstacle_range, d.obstacle_range, "stall.obstacle_range", "m");
     st.obstacle_repulsion = positive(b.obstacle_repulsion, d.obstacle_repulsion, "stall.obstacle_repulsion", "m^3/s^2");
+    if (b.obstacle_angle.set && std::abs(*b.obstacle_angle) > 90)
+      fail(f_, b.obstacle_angle.at, "stall.obstacle_angle must be from -90 to 90 degrees, got " + num(*b.obstacle_angle));
+    st.obstacle_angle = b.obstacle_angle.set ? *b.obstacle_angle * kPi / 180.0 : d.obstacle_angle;
     if (b.max_escapes.set && (*b.max_escapes < 1 || *b.max_escapes > 1000000))
       fail(f_, b.max_escapes.at, "stall.max_escapes must be from 1 to 1000000, got " + std::to_string(*b.max_escapes));
     st.max_escapes = b.max_escapes.get_or(d.max_escapes);

@@ -304,7 +304,7 @@ class Parser {
     StallBlock& st = w.stall;
     st.at = loc(v);
     for (auto& [k, x] : keys(v, "stall", {"speed", "time", "escape", "walk_distance", "walk_time", "obstacle_radius",
-                                         "obstacle_range", "obstacle_repulsion", "max_escapes"})) {
+                                         "obstacle_range", "obstacle_repulsion", "obstacle_angle", "max_escapes"})) {
       const std::string key = "stall." + k;
       st.keys.emplace_back(k, loc(x));
       if (k == "escape") set(st.escape, x, [&](auto& n) { return string(n, key); });
@@ -316,6 +316,7 @@ class Parser {
                            : k == "walk_time" ? &st.walk_time
                            : k == "obstacle_radius" ? &st.obstacle_radius
                            : k == "obstacle_range" ? &st.obstacle_range
+                           : k == "obstacle_angle" ? &st.obstacle_angle
                                                    : &st.obstacle_repulsion;
         set(*f, x, [&](auto& n) { return number(n, key); });
       }

@@ -78,7 +78,8 @@ struct FormationBlock {
 
 struct StallBlock {
   Loc at;
-  Field<double> speed, time, walk_distance, walk_time, obstacle_radius, obstacle_range, obstacle_repulsion;
+  Field<double> speed, time, walk_distance, walk_time, obstacle_radius, obstacle_range, obstacle_repulsion,
+      obstacle_angle;
   Field<std::int64_t> max_escapes;
   Field<std::string> escape;
   std::vector<std::pair<std::string, Loc>> keys;  // every key given, for the per-escape check

@@ -115,9 +115,10 @@ struct StallSpec {
   Escape escape = Escape::None;
   double walk_distance = 10.0;  ///< random_walk: the detour's target lies this far from the stall, m, > 0
   double walk_time = 10.0;      ///< random_walk: how long the detour lasts at most, s, > 0
-  double obstacle_radius = 1.0; ///< virtual_obstacle: radius of each virtual disc, m, > 0
+  double obstacle_radius = 2.0; ///< virtual_obstacle: radius of each virtual disc, m, > 0
   double obstacle_range = 3.0;  ///< virtual_obstacle: clearance within which it repels, m, > 0
   double obstacle_repulsion = 5.0;  ///< virtual_obstacle: beta_v, m^3/s^2, > 0
+  double obstacle_angle = 0.7853981633974483;  ///< virtual_obstacle: disc placed this far right of the goal direction, rad, -pi/2..pi/2
   std::int64_t max_escapes = 20;    ///< escapes tried at most, >= 1
 };
 
