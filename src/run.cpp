@@ -80,8 +80,8 @@ Summary run_world(const World& world, const RunOptions& options) {
                         shape, tracking, done || s.step % world.record_every == 0, done};
     metrics.observe(view);
     for (Recorder* r : recorders) r->step(view);
-    if (done) break;
     stall.observe(s, ref);
+    if (done) break;
     metrics.applied(u);
     sim.step(u);
     check_state(world, sim.state());

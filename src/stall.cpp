@@ -27,7 +27,7 @@ void StallMonitor::observe(const State& s, const Reference& ref) {
   if (s.time - *slow_since_ + 0.5 * w_.time.dt < st.time) return;
   ++stalls_;
   if (!report_) report_ = StallReport{s.time, ref.position, 0, 0};
-  slow_since_.reset();  // a further stall needs another t_stall
+  slow_since_ = s.time;  // a further stall needs another t_stall from here
   if (st.escape != Escape::None && escapes_ < st.max_escapes && !reached_) escape(s, ref);
   report_->stalls = stalls_;
   report_->escapes = escapes_;

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -75,6 +76,14 @@ class Parser {
       out.emplace_back(key, kv.second);
     }
     return out;
+  }
+
+  // Where each key of a mapping stands (its name, not its value).
+  static std::map<std::string, Loc> key_places(const YAML::Node& map) {
+    std::map<std::string, Loc> at;
+    for (const auto& kv : map)
+      if (kv.first.IsScalar()) at.emplace(kv.first.Scalar(), loc(kv.first));
+    return at;
   }
 
   template <class T, class F>
@@ -241,6 +250,7 @@ class Parser {
                         {"obstacle_margin", &w.obstacle_margin},
                         {"robot_sphere", &w.robot_sphere},
                         {"robot_margin", &w.robot_margin}};
+    const auto places = key_places(v);
     for (auto& [k, x] : keys(v, "controller",
                              {"type", "alpha", "beta", "rho0", "sigma", "damping", "max_accel", "max_speed",
                               "obstacle_force", "goal_gain", "robot_attraction", "robot_repulsion",
@@ -249,7 +259,7 @@ class Parser {
                               "reference", "goal_weight", "formation_weight", "obstacle_weight", "robot_weight",
                               "noise_weight", "noise_every", "goal_slow_radius", "dead_zone", "control_zone",
                               "obstacle_sphere", "obstacle_margin", "robot_sphere", "robot_margin"})) {
-      w.controller_keys.emplace_back(k, loc(x));
+      w.controller_keys.emplace_back(k, places.at(k));
       if (k == "type") set(w.controller_type, x, [&](auto& n) { return string(n, "controller.type"); });
       else if (k == "obstacle_force")
         set(w.obstacle_force, x, [&](auto& n) { return string(n, "controller.obstacle_force"); });
@@ -303,10 +313,11 @@ class Parser {
   void parse_stall(const YAML::Node& v, WorldSpec& w) const {
     StallBlock& st = w.stall;
     st.at = loc(v);
+    const auto places = key_places(v);
     for (auto& [k, x] : keys(v, "stall", {"speed", "time", "escape", "walk_distance", "walk_time", "obstacle_radius",
                                          "obstacle_range", "obstacle_repulsion", "obstacle_angle", "max_escapes"})) {
       const std::string key = "stall." + k;
-      st.keys.emplace_back(k, loc(x));
+      st.keys.emplace_back(k, places.at(k));
       if (k == "escape") set(st.escape, x, [&](auto& n) { return string(n, key); });
       else if (k == "max_escapes") set(st.max_escapes, x, [&](auto& n) { return integer(n, key); });
       else {

@@ -13,6 +13,9 @@ add_executable(formation_tests
   controller_test.cpp
   simulation_test.cpp
   run_test.cpp
+  strategies_test.cpp
+  shape_test.cpp
+  stall_test.cpp
 )
 target_link_libraries(formation_tests PRIVATE formation_core GTest::gmock GTest::gtest_main OpenMP::OpenMP_CXX)
 target_compile_definitions(formation_tests PRIVATE
@@ -94,6 +97,8 @@ if(FORMATION_BUILD_RENDERER)
   cli_test_path(figure_bad_view 2 "view must be x0,y0,x1,y1 in metres with x0 < x1" ABSENT ${cli_out}/view.png
                 $<TARGET_FILE:formation> figure ${paper} -o ${cli_out}/view.png --view 10,0,5,20)
   cli_test(figure_not_png 2 "figure writes PNG; name the file [*].png, not 'paper.pdf'" figure ${paper} -o paper.pdf)
+  cli_test(heatmap_not_apf 2 "--heatmap draws the apf potential U.*controller 'consensus' has no potential"
+           run ${PROJECT_SOURCE_DIR}/worlds/compare/consensus.yaml --frames ${cli_out}/heat_consensus --heatmap leader)
   cli_test(picture_option_alone 2 "--heatmap: draws nothing without --frames DIR or --video FILE"
            run ${paper} --heatmap leader)
   foreach(binary formation formation_render_tests)
@@ -104,16 +109,40 @@ if(FORMATION_BUILD_RENDERER)
   cli_test(figure_exists 2 "existing.png: exists; pass --force" figure ${paper} -o ${CMAKE_CURRENT_BINARY_DIR}/existing.png)
 endif()
 
-# Every shipped world with an expect block is a test of itself.
-file(GLOB shipped_worlds CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/worlds/*.yaml)
+# Every shipped world with an expect block is a test of itself: world.NAME, or
+# world.FOLDER.NAME for worlds/compare/ and worlds/strategies/.
+file(GLOB shipped_worlds CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/worlds/*.yaml ${PROJECT_SOURCE_DIR}/worlds/*/*.yaml)
 foreach(world ${shipped_worlds})
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${world})
   file(READ ${world} text)
   if(text MATCHES "\nexpect:")
-    get_filename_component(stem ${world} NAME_WE)
-    add_test(NAME world.${stem} COMMAND formation check ${world})
+    file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/worlds ${world})
+    string(REGEX REPLACE "\\.yaml$" "" rel ${rel})
+    string(REPLACE "/" "." rel ${rel})
+    add_test(NAME world.${rel} COMMAND formation check ${world})
   endif()
 endforeach()
+
+# compare: the table, and its files written together.
+set(compare_out ${CMAKE_CURRENT_BINARY_DIR}/compare_out)
+file(REMOVE_RECURSE ${compare_out})
+add_test(NAME cli.compare
+         COMMAND ${CMAKE_COMMAND} -DEXPECTED=0
+                 "-DREGEX=world +controller +reached_goal.*consensus +consensus +true.*wrote .*compare.csv"
+                 -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -DPRESENT=${compare_out}/compare.csv -P ${EXPECT_EXIT}
+                 -- $<TARGET_FILE:formation> compare ${PROJECT_SOURCE_DIR}/worlds/compare/consensus.yaml
+                 ${PROJECT_SOURCE_DIR}/worlds/compare/apf.yaml --out ${compare_out} --force)
+add_test(NAME cli.compare_files
+         COMMAND ${CMAKE_COMMAND} -DOUT=${compare_out} -DRENDERER=${FORMATION_BUILD_RENDERER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_files.cmake)
+set_tests_properties(cli.compare_files PROPERTIES DEPENDS cli.compare)
+cli_test(compare_bad_world 2 "unknown_key.yaml:7:3: error: unknown key 'alpah'"
+         compare ${PROJECT_SOURCE_DIR}/worlds/compare/apf.yaml ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown_key.yaml)
+cli_test(compare_expect_fails 1 "expect_fail +apf .*false *$"
+         compare ${CMAKE_CURRENT_SOURCE_DIR}/data/expect_fail.yaml)
+cli_test(key_for_another_type 2 "wrong_key.yaml:5:3: error: controller.robot_attraction is not used by controller type 'leader_follower'"
+         validate ${CMAKE_CURRENT_SOURCE_DIR}/data/wrong_key.yaml)
+cli_test(help_lists_compare 0 "compare.*Run several worlds" --help)
 
 # The renderer's tests, in an executable of their own: the core tests above never need OpenGL.
 if(FORMATION_BUILD_RENDERER)

@@ -255,3 +255,80 @@ TEST(WorldLoader, ShippedWorldsLoad) {
   EXPECT_EQ(paper.goal.position, formation::Vec2(70, 25));
   EXPECT_EQ(paper.expect.collision_free, true);
 }
+
+// ---- strategies, the shape, the stall (STRATEGIES.md) ----
+
+TEST(WorldLoader, ControllerTypesAndTheirKeys) {
+  EXPECT_THAT(error_of(kMinimal + "controller: {type: pid}\n"),
+              HasSubstr("w.yaml:5:20: error: controller.type 'pid' is unknown (known: apf, leader_follower, "
+                        "virtual_structure, consensus, distance, behavior)"));
+  // A key another type reads, at its own line and column, naming the type.
+  const std::string lf = kMinimal + "formation: {shape: wedge}\ncontroller:\n  type: leader_follower\n";
+  EXPECT_THAT(error_of(lf + "  robot_attraction: 0.1\n"),
+              HasSubstr("w.yaml:8:3: error: controller.robot_attraction is not used by controller type 'leader_follower'"));
+  EXPECT_THAT(error_of(lf + "  comm_range: 3\n"), HasSubstr("controller.comm_range is not used by controller type"));
+  EXPECT_THAT(error_of(kMinimal + "formation: {shape: wedge}\ncontroller: {type: behavior, damping: 1}\n"),
+              HasSubstr("controller.damping is not used by controller type 'behavior'"));
+  EXPECT_THAT(error_of(kMinimal + "controller: {formation_gain: 1}\n"),
+              HasSubstr("controller.formation_gain is not used by controller type 'apf'"));
+  // Every type but apf needs a shape.
+  EXPECT_THAT(error_of(kMinimal + "controller: {type: consensus}\n"),
+              HasSubstr("w.yaml:5:20: error: controller type 'consensus' needs a 'formation' block"));
+  const formation::World w = load_world_string(lf + "  formation_gain: 3\n  leader_feedback: 0.5\n");
+  EXPECT_EQ(w.controller.type, formation::ControllerType::LeaderFollower);
+  EXPECT_EQ(w.controller.strategy.formation_gain, 3);
+  EXPECT_EQ(w.controller.strategy.leader_feedback, 0.5);
+  EXPECT_EQ(w.controller.strategy.structure_speed, w.controller.max_speed / 2);
+}
+
+TEST(WorldLoader, EdgesAndCommRange) {
+  const std::string c = kMinimal + "  - {name: f2, position: [0, -3]}\nformation: {shape: line}\ncontroller:\n  type: consensus\n";
+  const formation::World w = load_world_string(c + "  edges: [[f2, leader], [f1, f2]]\n");
+  ASSERT_TRUE(w.controller.strategy.edges);
+  EXPECT_EQ(*w.controller.strategy.edges, (std::vector<std::pair<std::size_t, std::size_t>>{{0, 2}, {1, 2}}));
+  EXPECT_THAT(error_of(c + "  edges: [[leader, nobody]]\n"), HasSubstr("w.yaml:9:11: error: controller.edges: no robot is named 'nobody'"));
+  EXPECT_THAT(error_of(c + "  edges: [[f1, f1]]\n"), HasSubstr("'f1' is paired with itself"));
+  EXPECT_THAT(error_of(c + "  edges: [[f1, f2], [f2, f1]]\n"), HasSubstr("the pair 'f2', 'f1' is listed twice"));
+  EXPECT_THAT(error_of(c + "  comm_range: 3\n  edges: [[f1, f2]]\n"), HasSubstr("give controller.edges or controller.comm_range, not both"));
+  EXPECT_THAT(error_of(c + "  edges: [f1, f2]\n"), HasSubstr("controller.edges[0] must be a pair of robot names"));
+  EXPECT_THAT(error_of(c + "  comm_range: 0\n"), HasSubstr("controller.comm_range must be > 0 m"));
+}
+
+TEST(WorldLoader, FormationBlock) {
+  EXPECT_THAT(error_of(kMinimal + "formation: {shape: star}\n"),
+              HasSubstr("w.yaml:5:20: error: formation.shape must be column, line, wedge, circle or offsets, got 'star'"));
+  EXPECT_THAT(error_of(kMinimal + "formation: {spacing: 2}\n"), HasSubstr("formation needs 'shape'"));
+  EXPECT_THAT(error_of(kMinimal + "formation: {shape: wedge, spacing: -1}\n"), HasSubstr("formation.spacing must be > 0 m"));
+  EXPECT_THAT(error_of(kMinimal + "formation: {shape: wedge, orientation: north}\n"),
+              HasSubstr("formation.orientation must be 'heading' or a fixed angle in degrees"));
+  EXPECT_THAT(error_of(kMinimal + "formation: {shape: offsets}\n"), HasSubstr("needs 'offsets: {NAME: [x, y], ...}'"));
+  EXPECT_THAT(error_of(kMinimal + "formation: {shape: offsets, offsets: {ghost: [1, 1]}}\n"),
+              HasSubstr("formation.offsets: no robot is named 'ghost'"));
+  EXPECT_THAT(error_of(kMinimal + "formation: {shape: offsets, offsets: {leader: [1, 0], f1: [0, 1]}}\n"),
+              HasSubstr("the leader 'leader' is the formation's origin"));
+  EXPECT_THAT(error_of(kMinimal + "  - {name: f2, position: [0, -3]}\nformation: {shape: offsets, offsets: {f1: [0, 1]}}\n"),
+              HasSubstr("formation.offsets gives no slot for robot 'f2'"));
+  EXPECT_THAT(error_of(kMinimal + "formation: {shape: wedge, offsets: {f1: [0, 1]}}\n"),
+              HasSubstr("formation.offsets is only for shape 'offsets'"));
+  EXPECT_THAT(error_of(kMinimal + "expect: {formed_within: 10}\n"), HasSubstr("expect.formed_within needs a 'formation' block"));
+  const formation::World w =
+      load_world_string(kMinimal + "formation: {shape: offsets, offsets: {f1: [-1, 2]}, orientation: 90}\n");
+  EXPECT_EQ(w.formation->slots[1], formation::Vec2(-1, 2));
+  EXPECT_EQ(w.formation->slots[0], formation::Vec2(0, 0));
+  EXPECT_NEAR(*w.formation->angle, 3.14159265358979323846 / 2, 1e-15);
+}
+
+TEST(WorldLoader, StallBlock) {
+  EXPECT_THAT(error_of(kMinimal + "stall: {escape: teleport}\n"),
+              HasSubstr("stall.escape must be none, random_walk or virtual_obstacle, got 'teleport'"));
+  EXPECT_THAT(error_of(kMinimal + "stall: {escape: random_walk, obstacle_radius: 1}\n"),
+              HasSubstr("w.yaml:5:30: error: stall.obstacle_radius is not used by escape 'random_walk'"));
+  EXPECT_THAT(error_of(kMinimal + "stall: {walk_time: 3}\n"), HasSubstr("stall.walk_time is not used by escape 'none'"));
+  EXPECT_THAT(error_of(kMinimal + "stall: {speed: 0}\n"), HasSubstr("stall.speed must be > 0 m/s"));
+  EXPECT_THAT(error_of(kMinimal + "stall: {escape: virtual_obstacle, obstacle_angle: 120}\n"),
+              HasSubstr("stall.obstacle_angle must be from -90 to 90 degrees"));
+  const formation::World w = load_world_string(kMinimal);
+  EXPECT_EQ(w.stall.escape, formation::Escape::None);  // detection on, escape off by default
+  EXPECT_EQ(w.stall.speed, 0.02);
+  EXPECT_EQ(w.stall.time, 5.0);
+}

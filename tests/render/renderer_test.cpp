@@ -291,3 +291,44 @@ TEST(Renderer, ReportsItsOpenGlRenderer) {
   Renderer r(w, plain());
   EXPECT_THAT(r.gl_renderer(), HasSubstr("llvmpipe"));
 }
+
+TEST(Renderer, SlotsVirtualBodyAndVirtualObstaclesFromTheOverlay) {
+  const World w = formation::render::test::pixel_world();
+  Renderer r(w, plain());
+  const State s = State::initial(w);
+  formation::Reference ref;
+  ref.slots = {Vec2(8, 8), Vec2(8, 2)};  // rings of the robots' radius (0.5 m) there
+  ref.position = Vec2(16, 8);
+  ref.virtual_body = true;
+  const std::vector<formation::Obstacle> virtual_discs = {{"v", Vec2(16, 2), 1.0}};
+  const Image bare = r.frame(s);
+  const Image drawn = r.frame(s, {&ref, &virtual_discs});
+  auto purple = [](const std::array<std::uint8_t, 4>& c) { return c[2] > c[1] + 25 && c[0] > c[1] + 10; };
+  // On the ring of robot 0's slot, not at its centre (a ring, not a disc).
+  EXPECT_TRUE(has_colour(pixel_at(bare, r, {8.45, 8}), 255, 255, 255));
+  // The faint ring's stroke lies just inside the slot's radius.
+  EXPECT_TRUE(purple(pixel_at(drawn, r, {8.45, 8}))) << "slot ring";
+  EXPECT_TRUE(purple(pixel_at(drawn, r, {8, 1.55}))) << "second slot ring";
+  EXPECT_TRUE(has_colour(pixel_at(drawn, r, {8, 8}), 255, 255, 255)) << "inside the ring";
+  // The virtual body's cross, solid.
+  EXPECT_TRUE(has_colour(pixel_at(drawn, r, {16, 8}), 110, 60, 160)) << "virtual body";
+  EXPECT_TRUE(has_colour(pixel_at(bare, r, {16, 8}), 255, 255, 255));
+  // The virtual obstacle: a faint orange disc with an outline.
+  const auto inside = pixel_at(drawn, r, {16, 2});
+  EXPECT_TRUE(inside[0] > inside[2] + 15) << "virtual obstacle fill";
+  EXPECT_TRUE(has_colour(pixel_at(bare, r, {16, 2}), 255, 255, 255));
+}
+
+TEST(Renderer, HeatMapIsForApfOnly) {
+  const World w = formation::load_world_string(
+      "goal: {position: [10, 0]}\nformation: {shape: wedge}\ncontroller: {type: consensus}\n"
+      "robots:\n  - {name: L, position: [0, 0], leader: true}\n  - {name: f, position: [-2, 2]}\n");
+  RenderOptions o = plain();
+  o.heatmap_robot = 0;
+  try {
+    Renderer r(w, o);
+    FAIL() << "no error";
+  } catch (const RenderOptionError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("controller 'consensus' has no potential to draw"));
+  }
+}

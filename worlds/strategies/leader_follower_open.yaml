@@ -2,7 +2,7 @@
 # and keep it while the leader drives to the goal (offset keeping, Desai et al.).
 name: leader_follower_open
 time: {dt: 0.01, duration: 150}
-goal: {position: [60, 10], tolerance: 0.5}
+goal: {position: [60, 10], tolerance: 1.0}
 robots:
   - {name: leader, position: [10, 10], leader: true}
   - {name: f1, position: [2, 16]}
