@@ -17,7 +17,9 @@ namespace {
 
 // The crowd scene with N robots: the region grows with sqrt(N) so density stays fixed,
 // obstacles scale with N, and the attraction gain with 1/N so each robot's pull is the same.
-// Another strategy gets a wedge and, for consensus and distance, a 3 m comm_range.
+// Another strategy keeps the formation the robots start in: each robot's slot is its
+// starting offset from the leader (shape: offsets, orientation 0), and consensus and
+// distance hear neighbours within a 3 m comm_range, so they use the grid.
 formation::World crowd(int n, const std::string& type = "apf") {
   YAML::Node w = YAML::LoadFile(std::string(FORMATION_WORLDS_DIR) + "/crowd.yaml");
   const double scale = std::sqrt(n / 1000.0);
@@ -34,10 +36,19 @@ formation::World crowd(int n, const std::string& type = "apf") {
   w["arena"]["max"] = std::vector<double>{10 + 64 * scale, 64 * scale};
   w["controller"]["robot_attraction"] = 0.01 / n;
   if (type != "apf") {
+    YAML::Emitter plain;
+    plain << w;
+    const formation::World placed = formation::load_world_string(plain.c_str(), "crowd");
     w["controller"].remove("robot_attraction");
     w["controller"]["type"] = type;
-    w["formation"]["shape"] = "wedge";
-    w["formation"]["spacing"] = 2.0;
+    w["formation"]["shape"] = "offsets";
+    w["formation"]["orientation"] = 0;
+    const formation::Vec2 lead = placed.robots[placed.leader].position;
+    for (std::size_t i = 0; i < placed.robots.size(); ++i)
+      if (i != placed.leader) {
+        const formation::Vec2 d = placed.robots[i].position - lead;
+        w["formation"]["offsets"][placed.robots[i].name] = std::vector<double>{d.x(), d.y()};
+      }
     if (type == "consensus" || type == "distance") w["controller"]["comm_range"] = 3.0;
     if (type == "behavior")
       for (const char* k : {"alpha", "beta", "sigma", "damping", "goal_gain", "robot_repulsion", "obstacle_repulsion",

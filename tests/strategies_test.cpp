@@ -534,8 +534,8 @@ TEST(Strategies, GoldenHashes) {
   const std::pair<const char*, std::pair<std::uint64_t, std::uint64_t>> golden[] = {
       {"compare/leader_follower", {0xe47f86bcbf9024bdull, 0x79880495e3677e8full}},
       {"compare/virtual_structure", {0x8bd0b2cb69b0e420ull, 0xe79557ed2a1a111bull}},
-      {"compare/consensus", {0xbe0bb82076fa8b67ull, 0x85a47497f94136abull}},
-      {"compare/distance", {0x124e1ee3953e746bull, 0x297a1a07b2f46195ull}},
+      {"compare/consensus", {0x819a6c4399ed34e9ull, 0x85a47497f94136abull}},
+      {"compare/distance", {0x69461803f509f4b5ull, 0x297a1a07b2f46195ull}},
       {"compare/behavior", {0xb23db0901b4723ebull, 0xf6bca08bae6a174bull}},
       {"strategies/trap_random_walk", {0xf23a523fd44e334dull, 0}},
       {"strategies/trap_virtual_obstacle", {0xdd27a52f881d0cb7ull, 0}}};

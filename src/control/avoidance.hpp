@@ -37,23 +37,38 @@ class Avoidance {
     obstacles_.build(w.obstacles, w.controller.obstacle_range + w.max_robot_radius());
   }
 
-  // Buckets the robots of `s`; call once per step before add().
-  void update(const State& s) {
-    // Any pair with clearance <= robot_range is within this centre distance.
-    robots_.build(s.position, radius_, w_.controller.robot_range + 2.0 * w_.max_robot_radius());
+  // Buckets the robots of `s`; call once per step before add(). Any pair with clearance
+  // <= robot_range is within reach() centre distance; with `also_within`, add() looks as
+  // many rings of cells out as that distance needs, to hand every pair within it to a
+  // strategy's own term too.
+  void update(const State& s, double also_within = 0) {
+    robots_.build(s.position, radius_, reach());
+    rings_ = std::max(1, static_cast<int>(std::ceil(also_within / robots_.cell())));
   }
+  double reach() const { return w_.controller.robot_range + 2.0 * w_.max_robot_radius(); }
   const PointGrid& grid() const { return robots_; }
 
   // Adds robot repulsion, obstacle repulsion, then the virtual obstacles' repulsion for
   // the robot in grid slot `slot` onto a, term by term in a fixed order.
   void add(std::size_t slot, Vec2& a, const std::vector<Obstacle>& virtual_obstacles) const {
+    add(slot, a, virtual_obstacles, -1.0, [](std::size_t, std::size_t) {});
+  }
+  // The same, and near(j, slot_j) for every other robot within centre distance `within`
+  // (m; the grid must have been updated with also_within >= within), in grid order.
+  template <class Near>
+  void add(std::size_t slot, Vec2& a, const std::vector<Obstacle>& virtual_obstacles, double within,
+           Near&& near) const {
     const ControllerParams& c = w_.controller;
     const std::size_t i = robots_.id(slot);
     const Vec2 p = robots_.position(slot);
     const double r = robots_.radius(slot);
-    robots_.for_each_near(slot, [&](std::size_t j, double xj, double yj, double rj) {
+    const double within2 = within * within;
+    robots_.for_each_slot_near(slot, [&](std::size_t k) {
+      const std::size_t j = robots_.id(k);
+      const double xj = robots_.x(k), yj = robots_.y(k), rj = robots_.radius(k);
       const double dx = p.x() - xj, dy = p.y() - yj;
       const double d2 = dx * dx + dy * dy;
+      if (within >= 0 && d2 <= within2) near(j, k);
       const double lim = c.robot_range + r + rj;
       if (d2 > lim * lim) return;
       const double d = std::sqrt(d2);
@@ -65,7 +80,7 @@ class Avoidance {
       } else {
         a.x() += i < j ? mag : -mag;
       }
-    });
+    }, rings_);
     const Vec2& goal = w_.goal.position;
     obstacles_.for_each_near(p, [&](std::size_t k) {
       const Obstacle& o = w_.obstacles[k];
@@ -86,6 +101,7 @@ class Avoidance {
   std::vector<double> radius_;
   PointGrid robots_;
   ObstacleGrid obstacles_;
+  int rings_ = 1;
 };
 
 // The heading and the slots r_i, as every strategy keeps them (STRATEGIES.md "Orientation").

@@ -26,35 +26,45 @@ class Consensus final : public Controller {
         q_sum += q_[i];
         v_sum += s.velocity[i];
       }
-    neighbors_.update(s);
-    avoid_.update(s);
+    const bool ranged = neighbors_.ranged();
+    avoid_.update(s, ranged ? neighbors_.range() : 0.0);
     const PointGrid& grid = avoid_.grid();
+    if (ranged) {
+      in_slot_order(grid, q_, q_near_);
+      in_slot_order(grid, s.velocity, v_near_);
+    }
     for_each_slot(n, [&](std::size_t slot) {
       const std::size_t i = grid.id(slot);
-      const Vec2& p = s.position[i];
       const Vec2& v = s.velocity[i];
-      Vec2 a;
-      if (i == L) {
-        a = c.goal_gain * (goal_ - p) - c.damping * v;
+      std::size_t count = 0;
+      Vec2 dq = Vec2::Zero(), dv = Vec2::Zero();
+      Vec2 rep = Vec2::Zero();
+      if (ranged && i != L) {
+        // Neighbours within comm_range come in the same pass as the repulsion.
+        avoid_.add(slot, rep, virtual_obstacles_, neighbors_.range(), [&](std::size_t, std::size_t kk) {
+          ++count;
+          dq += q_[i] - q_near_[kk];
+          dv += v - v_near_[kk];
+        });
       } else {
-        std::size_t count = 0;
-        Vec2 dq = Vec2::Zero(), dv = Vec2::Zero();
-        if (neighbors_.everyone()) {
+        avoid_.add(slot, rep, virtual_obstacles_);
+        if (i != L && neighbors_.everyone()) {
           // sum_{j != i} (x_i - x_j) = n x_i - sum_j x_j
           count = n - 1;
           dq = static_cast<double>(n) * q_[i] - q_sum;
           dv = static_cast<double>(n) * v - v_sum;
-        } else {
-          neighbors_.for_each(i, s, [&](std::size_t j) {
+        } else if (i != L) {
+          neighbors_.for_each(i, [&](std::size_t j) {
             ++count;
             dq += q_[i] - q_[j];
             dv += v - s.velocity[j];
           });
         }
-        a = count > 0 ? Vec2(-k.formation_gain * dq - k.velocity_gain * dv) : Vec2(-c.damping * v);
       }
-      avoid_.add(slot, a, virtual_obstacles_);
-      u[i] = apf::limit(c, a, v, w.time.dt);
+      Vec2 a;
+      if (i == L) a = c.goal_gain * (goal_ - s.position[i]) - c.damping * v;
+      else a = count > 0 ? Vec2(-k.formation_gain * dq - k.velocity_gain * dv) : Vec2(-c.damping * v);
+      u[i] = apf::limit(c, a + rep, v, w.time.dt);
     });
   }
 
@@ -62,7 +72,7 @@ class Consensus final : public Controller {
   Avoidance avoid_;
   Tracker track_;
   Neighbors neighbors_;
-  std::vector<Vec2> q_;
+  std::vector<Vec2> q_, q_near_, v_near_;
 };
 
 }  // namespace

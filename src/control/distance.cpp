@@ -19,30 +19,38 @@ class Distance final : public Controller {
     const std::size_t n = w.robots.size(), L = w.leader;
     u.resize(n);
     track_.track(s.position[L], s.velocity[L], reference_);
-    neighbors_.update(s);
-    avoid_.update(s);
+    const bool ranged = neighbors_.ranged();
+    avoid_.update(s, ranged ? neighbors_.range() : 0.0);
     const PointGrid& grid = avoid_.grid();
+    if (ranged) {
+      in_slot_order(grid, s.velocity, v_near_);
+      in_slot_order(grid, d, d_near_);
+    }
     for_each_slot(n, [&](std::size_t slot) {
       const std::size_t i = grid.id(slot);
       const Vec2& p = s.position[i];
       const Vec2& v = s.velocity[i];
-      Vec2 a;
-      if (i == L) {
-        a = c.goal_gain * (goal_ - p) - c.damping * v;
+      bool any = false;
+      Vec2 grad = Vec2::Zero(), dv = Vec2::Zero(), rep = Vec2::Zero();
+      // The gradient term of one neighbour, from its position, velocity and slot.
+      auto term = [&](const Vec2& pj, const Vec2& vj, const Vec2& dj) {
+        any = true;
+        const Vec2 pij = p - pj;
+        grad += (pij.squaredNorm() - (d[i] - dj).squaredNorm()) * pij;
+        dv += v - vj;
+      };
+      if (ranged && i != L) {
+        // Neighbours within comm_range come in the same pass as the repulsion.
+        avoid_.add(slot, rep, virtual_obstacles_, neighbors_.range(),
+                   [&](std::size_t, std::size_t kk) { term(grid.position(kk), v_near_[kk], d_near_[kk]); });
       } else {
-        bool any = false;
-        Vec2 grad = Vec2::Zero(), dv = Vec2::Zero();
-        neighbors_.for_each(i, s, [&](std::size_t j) {
-          any = true;
-          const Vec2 pij = p - s.position[j];
-          const double delta2 = (d[i] - d[j]).squaredNorm();
-          grad += (pij.squaredNorm() - delta2) * pij;
-          dv += v - s.velocity[j];
-        });
-        a = any ? Vec2(-k.formation_gain * grad - k.velocity_gain * dv) : Vec2(-c.damping * v);
+        avoid_.add(slot, rep, virtual_obstacles_);
+        if (i != L) neighbors_.for_each(i, [&](std::size_t j) { term(s.position[j], s.velocity[j], d[j]); });
       }
-      avoid_.add(slot, a, virtual_obstacles_);
-      u[i] = apf::limit(c, a, v, w.time.dt);
+      Vec2 a;
+      if (i == L) a = c.goal_gain * (goal_ - p) - c.damping * v;
+      else a = any ? Vec2(-k.formation_gain * grad - k.velocity_gain * dv) : Vec2(-c.damping * v);
+      u[i] = apf::limit(c, a + rep, v, w.time.dt);
     });
   }
 
@@ -50,6 +58,7 @@ class Distance final : public Controller {
   Avoidance avoid_;
   Tracker track_;
   Neighbors neighbors_;
+  std::vector<Vec2> v_near_, d_near_;
 };
 
 }  // namespace

@@ -64,13 +64,32 @@ class PointGrid {
   }
 
   std::size_t size() const { return id_.size(); }
+  // The cell side, m: at least the min_cell given to build().
+  double cell() const { return cell_; }
   // The point stored in slot s; slots run cell by cell, so visiting points in slot
   // order keeps their neighbours' data in cache.
   std::size_t id(std::size_t slot) const { return id_[slot]; }
   Vec2 position(std::size_t slot) const { return Vec2(x_[slot], y_[slot]); }
+  double x(std::size_t slot) const { return x_[slot]; }
+  double y(std::size_t slot) const { return y_[slot]; }
   double radius(std::size_t slot) const { return r_[slot]; }
   // The slot that holds point i.
   std::size_t slot_of(std::size_t i) const { return slot_of_[i]; }
+
+  // Calls f(slot_j) for every point other than the one in `slot`, in that point's cell
+  // and the `rings` rings of cells around it (every point within rings * cell()), in a
+  // fixed order.
+  template <class F>
+  void for_each_slot_near(std::size_t slot, F&& f, int rings = 1) const {
+    const int c = static_cast<int>(cell_index(x_[slot], y_[slot]));
+    const int cx = c % nx_, cy = c / nx_;
+    const int x0 = std::max(cx - rings, 0), x1 = std::min(cx + rings, nx_ - 1);
+    for (int y = std::max(cy - rings, 0); y <= std::min(cy + rings, ny_ - 1); ++y) {
+      const std::uint32_t b = start_[y * nx_ + x0], e = start_[y * nx_ + x1 + 1];
+      for (std::uint32_t s = b; s < e; ++s)
+        if (s != slot) f(static_cast<std::size_t>(s));
+    }
+  }
 
   // Calls f(j, xj, yj, rj) for every point j other than the one in `slot`, in that
   // point's cell and the eight around it, in a fixed order.
