@@ -14,6 +14,9 @@ add_library(formation_render
   src/frame_sequence.cpp
   src/record.cpp
   src/renderer.cpp
+  src/draw.cpp
+  src/scene.cpp
+  src/heatmap.cpp
   src/text.cpp
 )
 add_library(formation::render ALIAS formation_render)

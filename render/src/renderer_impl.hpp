@@ -1,0 +1,182 @@
+#pragma once
+// The renderer's state and its jobs, shared by the files that do them: draw.cpp (the
+// instanced-quad primitives and text), scene.cpp (what a frame and a figure show),
+// heatmap.cpp (the potential under the scene), renderer.cpp (set-up and the public API).
+#include <formation/render/renderer.hpp>
+
+#include <formation/controller.hpp>
+
+#include "gl.hpp"
+#include "layout.hpp"
+#include "style.hpp"
+#include "text.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace formation::render {
+namespace detail {
+
+// Per-instance records, laid out as the shaders' attributes.
+struct DiscInstance {
+  float x, y, r, stroke_w;
+  Rgba fill, stroke;
+};
+struct SegmentInstance {
+  float x0, y0, x1, y1, half_width;
+  Rgba color;
+};
+struct GlyphInstance {
+  float x0, y0, x1, y1;
+  float u0, v0, u1, v1;
+  Rgba color;
+};
+
+enum class Align { Left, Center, Right };
+
+// What a legend entry shows.
+enum class Mark { Controller, Leader, Follower, Obstacle, Range, Goal, Trail, Link, Slot, Body, Virtual, Heat };
+
+inline std::string format_time(double t) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", t);
+  return b;
+}
+
+// One instanced-quad pipeline: program, vertex array, instance buffer.
+struct Pipeline {
+  GLuint program = 0, vao = 0, instances = 0;
+  GLint viewport = -1;
+};
+
+}  // namespace detail
+
+// The renderer's own files use its internal names (style, layout, records) unqualified.
+using namespace detail;
+
+struct Renderer::Impl {
+  const World& world;
+  RenderOptions opt;
+  detail::GlContext gl;
+  detail::Font font;
+  Layout L;
+  std::vector<std::pair<Mark, std::string>> legend_rows;
+  double legend_line = 0, legend_pad = 0, legend_symbol = 0;
+
+  GLuint quad = 0, empty_vao = 0;
+  Pipeline disc, segment, glyph;
+  GLuint composite = 0, heat = 0;
+  GLint heat_rect = -1, heat_viewport = -1, heat_levels = -1;
+  // The frame is drawn into out_fbo. Without a heat map, the static layer is opaque and
+  // trails accumulate in it, so a frame starts as a copy of it; with one, the static
+  // layer and the trail layer are transparent and laid over the map.
+  GLuint atlas_tex = 0, static_tex = 0, static_fbo = 0, trail_tex = 0, trail_fbo = 0, heat_tex = 0;
+  GLuint out_tex = 0, out_fbo = 0;
+  std::vector<std::uint8_t> scratch;
+  int heat_w = 0, heat_h = 0;
+  bool heat_scaled = false;
+  double heat_lo = 0, heat_hi = 1;
+  std::vector<float> heat_values;
+
+  std::vector<Vec2> trail_last;  // px, GL convention; NaN until the first trace
+  std::vector<SegmentInstance> trail_pending, leader_trail_pending;  // the leader's drawn last, on top
+
+  std::vector<DiscInstance> discs;
+  std::vector<SegmentInstance> segments;
+  std::vector<GlyphInstance> glyphs;
+
+  Impl(const World& w, const RenderOptions& o);
+  ~Impl();
+
+  // ---- setup ---------------------------------------------------------------------------
+  void build_legend();
+  int legend_px() const { return detail::text_px(opt.width, opt.height); }
+  detail::LegendSize legend_size();
+
+  Pipeline make_pipeline(const char* vs, const char* fs, const char* name);
+  static void instance_attribute(GLuint loc, int n, GLenum type, std::size_t stride, std::size_t offset);
+
+  GLuint make_layer(GLuint* fbo, Rgba clear = {0, 0, 0, 0});
+
+  void make_pipelines();
+
+  // ---- drawing primitives --------------------------------------------------------------
+  template <class T>
+  void flush(Pipeline& p, std::vector<T>& items) {
+    if (items.empty()) return;
+    glUseProgram(p.program);
+    glUniform2f(p.viewport, static_cast<float>(opt.width), static_cast<float>(opt.height));
+    glBindVertexArray(p.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, p.instances);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(items.size() * sizeof(T)), items.data(), GL_STREAM_DRAW);
+    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(items.size()));
+    items.clear();
+  }
+  // Discs, then segments, then text, each in one draw call.
+  void flush_all();
+
+  void add_disc(double x, double y, double r, Rgba fill, Rgba stroke, double stroke_w);
+  void add_segment(double x0, double y0, double x1, double y1, double half_width, Rgba c,
+                   std::vector<SegmentInstance>* to = nullptr);
+  // A filled rectangle, drawn as a glyph of the atlas' one solid texel.
+  void add_rect(const Box& b, Rgba c);
+  // Text with its baseline at y, starting at, centred on or ending at x (px, GL convention).
+  void add_text(const std::string& s, double x, double y, int px, Rgba c, Align align = Align::Left);
+
+  // Confines drawing to the plot, so that bodies outside a view stay off the margins.
+  void clip(bool on);
+
+  void draw_layer(GLuint tex);
+
+  // ---- the picture -----------------------------------------------------------------
+  double px_x(double x) const { return L.px_x(x); }
+  double px_y(double y) const { return L.px_y(y); }
+  // Widths, px: half-width of thin lines, of trails, and disc outlines (obstacles bolder).
+  double line_w() const { return std::max(0.5, opt.height / 1440.0); }
+  double trail_w() const { return std::max(0.75, opt.height / 720.0); }
+  double stroke_w() const { return std::max(1.0, 2 * line_w()); }
+  double obstacle_stroke_w() const { return std::max(1.0, 3 * line_w()); }
+  double robot_px(const Robot& r) const { return std::max(1.5, r.radius * L.scale); }
+
+  void goal_marker(double x, double y, double tolerance_px, double arm);
+
+  // Everything that does not change during a run: grid, obstacles, goal, axes, labels.
+  void draw_static_layer();
+
+  void draw_legend();
+
+  // The world point at the centre of heat-map cell (col, row), m.
+  Vec2 heat_cell(int col, int row) const;
+
+  void update_heat(const State& s);
+
+  void trace(const State& s);
+
+  // The parts every picture shares: background, heat map, static layer, trails.
+  void begin(const State& heat_state);
+
+  // The virtual body: a cross of four short arms and a small ring.
+  void body_marker(double x, double y, double r);
+
+  // The controller's slots r_i, its virtual body and escape discs.
+  void overlay(const Overlay& o);
+
+  // Links and robots of one state, at an opacity.
+  void formation(const State& s, double alpha);
+
+  // Draws what is queued for the plot, then the time or title line queued in `caption`,
+  // the legend, and reads the picture back.
+  void finish(const std::string& caption, Image& out);
+
+  Image frame(const State& s, const Overlay& o);
+
+  Image figure(const std::vector<State>& snapshots, const Overlay& o);
+
+  void check_state(const State& s) const;
+};
+
+}  // namespace formation::render

@@ -1,0 +1,291 @@
+// What a picture shows: the static layer, the legend, trails, the formation, the
+// controller's slots and body, and the captions of frames and figures.
+#include "renderer_impl.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace formation::render {
+
+// ---- setup ---------------------------------------------------------------------------
+void Renderer::Impl::build_legend() {
+  const bool followers = world.robots.size() > 1;
+  legend_rows.push_back({Mark::Controller, std::string("controller: ") + controller_type_name(world.controller.type)});
+  legend_rows.push_back({Mark::Leader, "leader"});
+  if (followers) legend_rows.push_back({Mark::Follower, "follower"});
+  if (!world.obstacles.empty()) {
+    legend_rows.push_back({Mark::Obstacle, "obstacle"});
+    legend_rows.push_back({Mark::Range, "influence range"});
+  }
+  legend_rows.push_back({Mark::Goal, "goal"});
+  if (opt.trails) legend_rows.push_back({Mark::Trail, "trail"});
+  if (opt.links && followers) legend_rows.push_back({Mark::Link, "leader link"});
+  if (world.formation) legend_rows.push_back({Mark::Slot, "slot (" + world.formation->shape + ")"});
+  if (world.controller.type == ControllerType::VirtualStructure) legend_rows.push_back({Mark::Body, "virtual body"});
+  if (world.stall.escape == Escape::VirtualObstacle) legend_rows.push_back({Mark::Virtual, "virtual obstacle"});
+  if (opt.heatmap_robot) legend_rows.push_back({Mark::Heat, "U of " + world.robots[*opt.heatmap_robot].name});
+}
+
+detail::LegendSize Renderer::Impl::legend_size() {
+  const int px = legend_px();
+  legend_line = px * 1.6;
+  legend_pad = px * 0.6;
+  legend_symbol = px * 1.8;
+  detail::LegendSize g;
+  g.line = legend_line;
+  g.pad = legend_pad;
+  g.spacing = px * 1.2;
+  if (opt.legend)
+    for (const auto& row : legend_rows) g.entry_w.push_back(std::ceil(legend_symbol + font.width(row.second, px)));
+  return g;
+}
+
+void Renderer::Impl::goal_marker(double x, double y, double tolerance_px, double arm) {
+  add_disc(x, y, tolerance_px, kGoalFill, kGoal, stroke_w());
+  add_segment(x - arm, y - arm, x + arm, y + arm, 1.4 * line_w(), kGoal);
+  add_segment(x - arm, y + arm, x + arm, y - arm, 1.4 * line_w(), kGoal);
+}
+
+// Everything that does not change during a run: grid, obstacles, goal, axes, labels.
+void Renderer::Impl::draw_static_layer() {
+  glBindFramebuffer(GL_FRAMEBUFFER, static_fbo);
+  const Box& P = L.plot;
+  const double lw = line_w();
+  clip(true);
+  for (double t : L.xticks) add_segment(px_x(t), P.y0, px_x(t), P.y1, lw, kGrid);
+  for (double t : L.yticks) add_segment(P.x0, px_y(t), P.x1, px_y(t), lw, kGrid);
+  flush_all();
+  for (const Obstacle& o : world.obstacles)
+    add_disc(px_x(o.position.x()), px_y(o.position.y()), (o.radius + world.controller.obstacle_range) * L.scale,
+             kRangeFill, kRangeStroke, stroke_w());
+  flush_all();
+  for (const Obstacle& o : world.obstacles)
+    add_disc(px_x(o.position.x()), px_y(o.position.y()), o.radius * L.scale, kObstacleFill, kObstacleStroke,
+             obstacle_stroke_w());
+  goal_marker(px_x(world.goal.position.x()), px_y(world.goal.position.y()),
+              std::max(2.0, world.goal.tolerance * L.scale), std::max(3.0, L.tick_px * 0.4));
+  flush_all();
+  clip(false);
+
+  // The axes box, outward ticks, labels.
+  const double tick_len = L.tick_len, gap = L.gap;
+  add_segment(P.x0, P.y0, P.x1, P.y0, lw, kAxis);
+  add_segment(P.x0, P.y1, P.x1, P.y1, lw, kAxis);
+  add_segment(P.x0, P.y0, P.x0, P.y1, lw, kAxis);
+  add_segment(P.x1, P.y0, P.x1, P.y1, lw, kAxis);
+  for (double t : L.xticks) {
+    add_segment(px_x(t), P.y0, px_x(t), P.y0 - tick_len, lw, kAxis);
+    add_text(detail::tick_label(t, L.xstep), px_x(t), P.y0 - tick_len - gap * 0.5 - font.cap_height(L.tick_px),
+             L.tick_px, kText, Align::Center);
+  }
+  for (double t : L.yticks) {
+    add_segment(P.x0, px_y(t), P.x0 - tick_len, px_y(t), lw, kAxis);
+    add_text(detail::tick_label(t, L.ystep), P.x0 - tick_len - gap * 0.5, px_y(t) - font.cap_height(L.tick_px) / 2.0,
+             L.tick_px, kText, Align::Right);
+  }
+  add_text("x (m)", (P.x0 + P.x1) / 2, P.y0 - tick_len - gap - 2.2 * L.tick_px, L.tick_px, kText, Align::Center);
+  // Above the column of y tick labels, clear of one at the very top.
+  add_text("y (m)", P.x0 - tick_len - gap * 0.5, P.y1 + font.cap_height(L.tick_px) / 2.0 + gap * 0.6, L.tick_px,
+           kText, Align::Right);
+  add_text(opt.title.empty() ? world.name : opt.title, P.x0, P.y1 + gap * 0.6, L.title_px, kText);
+  flush_all();
+}
+
+void Renderer::Impl::draw_legend() {
+  const int px = legend_px();
+  const Box& B = L.legend;
+  const double lw = line_w();
+  add_rect(B, kLegendFill);
+  flush_all();
+  add_segment(B.x0, B.y0, B.x1, B.y0, lw, kLegendStroke);
+  add_segment(B.x0, B.y1, B.x1, B.y1, lw, kLegendStroke);
+  add_segment(B.x0, B.y0, B.x0, B.y1, lw, kLegendStroke);
+  add_segment(B.x1, B.y0, B.x1, B.y1, lw, kLegendStroke);
+  const double r = px * 0.42;
+  for (std::size_t k = 0; k < legend_rows.size(); ++k) {
+    const double y = L.legend_entry[k].y();
+    const double sx = L.legend_entry[k].x() + legend_symbol / 2;
+    switch (legend_rows[k].first) {
+      case Mark::Controller: break;
+      case Mark::Slot: add_disc(sx, y, r, {0, 0, 0, 0}, kSlot, stroke_w()); break;
+      case Mark::Body: body_marker(sx, y, r); break;
+      case Mark::Virtual: add_disc(sx, y, r, kVirtualFill, kVirtualStroke, stroke_w()); break;
+      case Mark::Leader: add_disc(sx, y, r, kLeader, kLeaderStroke, stroke_w()); break;
+      case Mark::Follower: add_disc(sx, y, r, kFollower, kFollowerStroke, stroke_w()); break;
+      case Mark::Obstacle: add_disc(sx, y, r, kObstacleFill, kObstacleStroke, obstacle_stroke_w()); break;
+      case Mark::Range: add_disc(sx, y, r, kRangeFill, kRangeStroke, stroke_w()); break;
+      case Mark::Goal: goal_marker(sx, y, r, r * 0.8); break;
+      case Mark::Trail:
+        add_segment(sx - legend_symbol * 0.4, y, sx + legend_symbol * 0.4, y, trail_w(), kFollowerTrail);
+        break;
+      case Mark::Link: add_segment(sx - legend_symbol * 0.4, y, sx + legend_symbol * 0.4, y, lw, kLink); break;
+      case Mark::Heat:
+        for (int i = 0; i < 5; ++i) {  // viridis, low to high
+          static constexpr Rgba kRamp[5] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+          const double x0 = sx - legend_symbol * 0.4 + i * legend_symbol * 0.16;
+          add_rect({x0, y - r, x0 + legend_symbol * 0.16, y + r}, kRamp[i]);
+        }
+        break;
+    }
+    const double text_x = L.legend_entry[k].x() + (legend_rows[k].first == Mark::Controller ? 0 : legend_symbol);
+    add_text(legend_rows[k].second, text_x, y - font.cap_height(px) / 2.0, px, kText);
+  }
+}
+
+void Renderer::Impl::trace(const State& s) {
+  if (!opt.trails) return;
+  const double hw = trail_w();
+  for (std::size_t i = 0; i < world.robots.size(); ++i) {
+    const Vec2 p(px_x(s.position[i].x()), px_y(s.position[i].y()));
+    Vec2& last = trail_last[i];
+    if (std::isnan(last.x())) {
+      last = p;
+    } else if ((p - last).squaredNorm() >= 1.0) {
+      if (i == world.leader) add_segment(last.x(), last.y(), p.x(), p.y(), hw, kLeaderTrail, &leader_trail_pending);
+      else add_segment(last.x(), last.y(), p.x(), p.y(), hw, kFollowerTrail, &trail_pending);
+      last = p;
+    }
+  }
+}
+
+// The parts every picture shares: background, heat map, static layer, trails.
+void Renderer::Impl::begin(const State& heat_state) {
+  glBindFramebuffer(GL_FRAMEBUFFER, opt.heatmap_robot ? trail_fbo : static_fbo);
+  clip(true);
+  flush(segment, trail_pending);
+  flush(segment, leader_trail_pending);
+  clip(false);
+  glBindFramebuffer(GL_FRAMEBUFFER, out_fbo);
+  if (!opt.heatmap_robot) {
+    glCopyImageSubData(static_tex, GL_TEXTURE_2D, 0, 0, 0, 0, out_tex, GL_TEXTURE_2D, 0, 0, 0, 0, opt.width,
+                       opt.height, 1);
+  } else {
+    glClearColor(kBackground.r / 255.f, kBackground.g / 255.f, kBackground.b / 255.f, 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+    update_heat(heat_state);
+    draw_layer(static_tex);
+    if (opt.trails) draw_layer(trail_tex);
+  }
+  clip(true);  // the formation; finish() lifts it for the text around the plot
+}
+
+// The virtual body: a cross of four short arms and a small ring.
+void Renderer::Impl::body_marker(double x, double y, double r) {
+  add_disc(x, y, r * 0.6, {0, 0, 0, 0}, kBody, stroke_w());
+  add_segment(x - r, y, x + r, y, line_w() * 1.4, kBody);
+  add_segment(x, y - r, x, y + r, line_w() * 1.4, kBody);
+}
+
+// The controller's slots r_i, its virtual body and escape discs.
+void Renderer::Impl::overlay(const Overlay& o) {
+  if (o.virtual_obstacles)
+    for (const Obstacle& v : *o.virtual_obstacles)
+      add_disc(px_x(v.position.x()), px_y(v.position.y()), std::max(1.5, v.radius * L.scale), kVirtualFill,
+               kVirtualStroke, stroke_w());
+  if (!o.reference) return;
+  const Reference& ref = *o.reference;
+  for (std::size_t i = 0; i < ref.slots.size() && i < world.robots.size(); ++i)
+    add_disc(px_x(ref.slots[i].x()), px_y(ref.slots[i].y()), robot_px(world.robots[i]), {0, 0, 0, 0}, kSlot,
+             stroke_w());
+  if (ref.virtual_body)
+    body_marker(px_x(ref.position.x()), px_y(ref.position.y()), std::max(4.0, robot_px(world.robots[world.leader])));
+  flush_all();
+}
+
+// Links and robots of one state, at an opacity.
+void Renderer::Impl::formation(const State& s, double alpha) {
+  const double lw = line_w();
+  const std::size_t n = world.robots.size();
+  const double lx = px_x(s.position[world.leader].x()), ly = px_y(s.position[world.leader].y());
+  if (opt.links)
+    for (std::size_t i = 0; i < n; ++i)
+      if (i != world.leader)
+        add_segment(lx, ly, px_x(s.position[i].x()), px_y(s.position[i].y()), lw, faded(kLink, alpha));
+  flush_all();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i == world.leader) continue;
+    add_disc(px_x(s.position[i].x()), px_y(s.position[i].y()), robot_px(world.robots[i]), faded(kFollower, alpha),
+             faded(kFollowerStroke, alpha), stroke_w());
+  }
+  // The leader last, on top.
+  add_disc(lx, ly, robot_px(world.robots[world.leader]), faded(kLeader, alpha), faded(kLeaderStroke, alpha),
+           stroke_w());
+  flush_all();
+  if (opt.names)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = robot_px(world.robots[i]);
+      add_text(world.robots[i].name, px_x(s.position[i].x()) + r + 2, px_y(s.position[i].y()) + r * 0.3, L.small_px,
+               faded(kText, alpha));
+    }
+}
+
+// Draws what is queued for the plot, then the time or title line queued in `caption`,
+// the legend, and reads the picture back.
+void Renderer::Impl::finish(const std::string& caption, Image& out) {
+  flush_all();
+  clip(false);
+  add_text(caption, L.plot.x1, L.plot.y1 + L.gap * 0.6, L.tick_px, kText, Align::Right);
+  if (L.legend_place != detail::LegendPlace::None) draw_legend();
+  flush_all();
+  detail::read_pixels(opt.width, opt.height, scratch, out);
+}
+
+Image Renderer::Impl::frame(const State& s, const Overlay& o) {
+  check_state(s);
+  gl.make_current();  // another Renderer on this thread may have made its context current
+  begin(s);
+  overlay(o);
+  formation(s, 1.0);
+  char stamp[64];
+  std::snprintf(stamp, sizeof stamp, "t = %.2f s", s.time);
+  Image out;
+  finish(stamp, out);
+  return out;
+}
+
+Image Renderer::Impl::figure(const std::vector<State>& snapshots, const Overlay& o) {
+  if (snapshots.empty()) throw RenderError("a figure needs at least one state");
+  gl.make_current();
+  for (const State& s : snapshots) check_state(s);
+  begin(snapshots.back());
+  overlay(o);
+  const std::size_t n = snapshots.size();
+  std::string times;
+  std::vector<Box> placed;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double alpha = n == 1 ? 1.0 : 0.25 + 0.75 * static_cast<double>(k) / static_cast<double>(n - 1);
+    formation(snapshots[k], alpha);
+    times += (k ? ", " : "") + format_time(snapshots[k].time);
+    // Each snapshot's time beside its leader: above, below, right or left, wherever it
+    // does not cover an earlier label; left out where all four would.
+    const std::string label = "t = " + format_time(snapshots[k].time) + " s";
+    const Vec2& p = snapshots[k].position[world.leader];
+    const double x = px_x(p.x()), y = px_y(p.y()), r = robot_px(world.robots[world.leader]) + 3;
+    const double w = font.width(label, L.small_px), h = font.cap_height(L.small_px);
+    const Box tries[] = {{x - w / 2, y + r, x + w / 2, y + r + h},
+                         {x - w / 2, y - r - h, x + w / 2, y - r},
+                         {x + r, y - h / 2, x + r + w, y + h / 2},
+                         {x - r - w, y - h / 2, x - r, y + h / 2}};
+    for (const Box& b : tries) {
+      const bool clear = std::none_of(placed.begin(), placed.end(), [&b](const Box& o) {
+        return b.x0 < o.x1 + 2 && o.x0 < b.x1 + 2 && b.y0 < o.y1 + 2 && o.y0 < b.y1 + 2;
+      });
+      if (!clear) continue;
+      add_text(label, b.x0, b.y0, L.small_px, faded(kText, std::max(alpha, 0.6)));
+      placed.push_back(b);
+      break;
+    }
+  }
+  Image out;
+  finish(std::string(controller_type_name(world.controller.type)) + ": formation at t = " + times + " s", out);
+  return out;
+}
+
+void Renderer::Impl::check_state(const State& s) const {
+  if (s.position.size() != world.robots.size())
+    throw RenderError("a state of " + std::to_string(s.position.size()) + " robots for a world of " +
+                      std::to_string(world.robots.size()));
+}
+
+}  // namespace formation::render

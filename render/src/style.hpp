@@ -1,0 +1,41 @@
+#pragma once
+// Colours and their opacity: the renderer's look in one place.
+#include <cmath>
+#include <cstdint>
+
+namespace formation::render::detail {
+
+struct Rgba {
+  std::uint8_t r, g, b, a = 255;
+};
+
+inline constexpr Rgba kBackground{255, 255, 255};
+inline constexpr Rgba kGrid{236, 236, 236};
+inline constexpr Rgba kAxis{40, 40, 40};
+inline constexpr Rgba kText{25, 25, 25};
+inline constexpr Rgba kObstacleFill{150, 150, 150};
+inline constexpr Rgba kObstacleStroke{70, 70, 70};
+inline constexpr Rgba kRangeFill{120, 120, 120, 24};
+inline constexpr Rgba kRangeStroke{120, 120, 120, 110};
+inline constexpr Rgba kGoal{44, 160, 44};
+inline constexpr Rgba kGoalFill{44, 160, 44, 45};
+inline constexpr Rgba kLeader{214, 39, 40};
+inline constexpr Rgba kLeaderStroke{110, 15, 15};
+inline constexpr Rgba kFollower{31, 119, 180};
+inline constexpr Rgba kFollowerStroke{12, 55, 95};
+inline constexpr Rgba kLeaderTrail{240, 165, 165};
+inline constexpr Rgba kFollowerTrail{160, 198, 228};
+inline constexpr Rgba kLink{90, 90, 90, 140};
+inline constexpr Rgba kSlot{110, 60, 160, 150};
+inline constexpr Rgba kBody{110, 60, 160};
+inline constexpr Rgba kVirtualFill{200, 120, 40, 40};
+inline constexpr Rgba kVirtualStroke{200, 120, 40, 200};
+inline constexpr Rgba kLegendFill{255, 255, 255, 235};
+inline constexpr Rgba kLegendStroke{190, 190, 190};
+
+inline Rgba faded(Rgba c, double alpha) {
+  c.a = static_cast<std::uint8_t>(std::lround(c.a * alpha));
+  return c;
+}
+
+}  // namespace formation::render::detail
