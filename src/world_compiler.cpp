@@ -240,22 +240,13 @@ class Compiler {
     p.goal_slow_radius = positive(s_.goal_slow_radius, d.goal_slow_radius, "controller.goal_slow_radius", "m");
     p.dead_zone = non_negative(s_.dead_zone, d.dead_zone, "controller.dead_zone");
     p.control_zone = positive(s_.control_zone, d.control_zone, "controller.control_zone", "m");
-    if (!(p.control_zone > p.dead_zone))
-      fail(f_, s_.control_zone.set ? s_.control_zone.at : s_.dead_zone.at,
-           "controller.control_zone (" + num(p.control_zone) + " m) must be above controller.dead_zone (" +
-               num(p.dead_zone) + " m)");
+    above(p.control_zone, s_.control_zone, "control_zone", p.dead_zone, s_.dead_zone, "dead_zone");
     p.obstacle_margin = non_negative(s_.obstacle_margin, d.obstacle_margin, "controller.obstacle_margin");
     p.obstacle_sphere = positive(s_.obstacle_sphere, c.obstacle_range, "controller.obstacle_sphere", "m");
+    above(p.obstacle_sphere, s_.obstacle_sphere, "obstacle_sphere", p.obstacle_margin, s_.obstacle_margin, "obstacle_margin");
     p.robot_margin = non_negative(s_.robot_margin, d.robot_margin, "controller.robot_margin");
     p.robot_sphere = positive(s_.robot_sphere, c.robot_range, "controller.robot_sphere", "m");
-    if (!(p.obstacle_sphere > p.obstacle_margin))
-      fail(f_, s_.obstacle_sphere.set ? s_.obstacle_sphere.at : s_.obstacle_margin.at,
-           "controller.obstacle_sphere (" + num(p.obstacle_sphere) + " m) must be above controller.obstacle_margin (" +
-               num(p.obstacle_margin) + " m)");
-    if (!(p.robot_sphere > p.robot_margin))
-      fail(f_, s_.robot_sphere.set ? s_.robot_sphere.at : s_.robot_margin.at,
-           "controller.robot_sphere (" + num(p.robot_sphere) + " m) must be above controller.robot_margin (" +
-               num(p.robot_margin) + " m)");
+    above(p.robot_sphere, s_.robot_sphere, "robot_sphere", p.robot_margin, s_.robot_margin, "robot_margin");
     if (s_.has_edges) {
       if (s_.comm_range.set)
         fail(f_, s_.edges_at, "give controller.edges or controller.comm_range, not both (comm_range is on line " +
@@ -271,6 +262,15 @@ class Compiler {
       }
       p.edges = edges;
     }
+  }
+
+  // controller.HI must exceed controller.LO; the error points at HI if it was given.
+  void above(double hi, const Field<double>& hi_f, const char* hi_key, double lo, const Field<double>& lo_f,
+             const char* lo_key) const {
+    if (hi > lo) return;
+    fail(f_, hi_f.set ? hi_f.at : lo_f.at,
+         std::string("controller.") + hi_key + " (" + num(hi) + " m) must be above controller." + lo_key + " (" +
+             num(lo) + " m)");
   }
 
   std::size_t robot_named(const World& w, const std::string& name, Loc at, const std::string& where) const {

@@ -4,8 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
+#include "test_files.hpp"
 
 namespace {
 
@@ -60,13 +59,7 @@ TEST(Stall, EachEscapeLeavesTheTrapForTheGoal) {
 
 TEST(Stall, RandomWalksComeFromTheSeed) {
   // Another seed draws other detours: the same world, seeds 1 and 2, leave the trap at other times.
-  std::string yaml;
-  {
-    std::ifstream in(std::string(FORMATION_WORLDS_DIR) + "/strategies/trap_random_walk.yaml");
-    std::ostringstream s;
-    s << in.rdbuf();
-    yaml = s.str();
-  }
+  std::string yaml = formation::test::read(std::string(FORMATION_WORLDS_DIR) + "/strategies/trap_random_walk.yaml");
   const auto a = formation::run_world(formation::load_world_string(yaml));
   const auto again = formation::run_world(formation::load_world_string(yaml));
   yaml.replace(yaml.find("seed: 1"), 7, "seed: 2");

@@ -9,14 +9,13 @@
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
+
+#include "test_files.hpp"
 #include <omp.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <unistd.h>
 
 using formation::State;
 using formation::Vec2;
@@ -497,23 +496,12 @@ TEST(Behavior, NoiseComesFromTheSeed) {
 
 namespace {
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::uint64_t fnv1a(const std::string& bytes) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
 // fnv1a of trajectory.csv and formation.csv of a shipped world.
 std::pair<std::uint64_t, std::uint64_t> hashes(const std::string& name) {
-  std::string t = (fs::temp_directory_path() / "formation_golden_XXXXXX").string();
-  const fs::path dir = ::mkdtemp(t.data());
+  using formation::test::fnv1a;
+  using formation::test::read;
+  const formation::test::TempDir tmp;
+  const fs::path& dir = tmp.path();
   formation::RunOptions o;
   o.out_dir = (dir / "o").string();
   formation::run_world(formation::load_world_file(std::string(FORMATION_WORLDS_DIR) + "/" + name + ".yaml"), o);
@@ -521,7 +509,6 @@ std::pair<std::uint64_t, std::uint64_t> hashes(const std::string& name) {
   const bool shaped = fs::exists(dir / "o" / "formation.csv");
   const auto h = std::make_pair(fnv1a(read(dir / "o" / "trajectory.csv")),
                                 shaped ? fnv1a(read(dir / "o" / "formation.csv")) : std::uint64_t{0});
-  fs::remove_all(dir);
   std::printf("%s fnv1a: trajectory 0x%016llx, formation 0x%016llx\n", name.c_str(),
               static_cast<unsigned long long>(h.first), static_cast<unsigned long long>(h.second));
   return h;

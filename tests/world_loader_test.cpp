@@ -269,6 +269,8 @@ TEST(WorldLoader, ControllerTypesAndTheirKeys) {
   EXPECT_THAT(error_of(lf + "  comm_range: 3\n"), HasSubstr("controller.comm_range is not used by controller type"));
   EXPECT_THAT(error_of(kMinimal + "formation: {shape: wedge}\ncontroller: {type: behavior, damping: 1}\n"),
               HasSubstr("controller.damping is not used by controller type 'behavior'"));
+  EXPECT_THAT(error_of(kMinimal + "formation: {shape: wedge}\ncontroller: {type: behavior, dead_zone: 2, control_zone: 1}\n"),
+              HasSubstr("w.yaml:6:58: error: controller.control_zone (1 m) must be above controller.dead_zone (2 m)"));
   EXPECT_THAT(error_of(kMinimal + "controller: {formation_gain: 1}\n"),
               HasSubstr("controller.formation_gain is not used by controller type 'apf'"));
   // Every type but apf needs a shape.
