@@ -5,6 +5,7 @@
 /// No Box2D: a controller sees a state snapshot only.
 
 #include <formation/geometry.hpp>
+#include <formation/shape.hpp>
 #include <formation/state.hpp>
 #include <formation/world.hpp>
 
@@ -54,16 +55,6 @@ Vec2 limit(const ControllerParams& c, const Vec2& a, const Vec2& v, double h);
 /// Total potential U that robot `i` would feel at `at`, every other robot where
 /// `state` has it (attraction, repulsion, obstacles, and the goal for the leader).
 double potential(const World& world, const State& state, std::size_t i, const Vec2& at);
-
-/// The formation's reference at one step: where the strategy puts its reference body
-/// and each robot's slot (STRATEGIES.md "Orientation").
-struct Reference {
-  Vec2 position = Vec2::Zero();  ///< p_ref: the leader, the virtual body or the centroid, m
-  Vec2 velocity = Vec2::Zero();  ///< v_ref, m/s
-  double theta = 0;              ///< formation angle, rad (0 without a shape)
-  std::vector<Vec2> slots;       ///< r_i for every robot, m; empty without a shape
-  bool virtual_body = false;     ///< position is a virtual body (virtual_structure), not a robot
-};
 
 /// A control law: commands for every robot from one state snapshot, all computed
 /// before any robot moves. A controller may own per-run state (a heading, a virtual

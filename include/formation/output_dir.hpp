@@ -6,10 +6,17 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace formation {
+
+/// An output cannot be written: a folder that exists and is not empty without force,
+/// one that cannot be made, a file that cannot be written or renamed into place.
+class OutputError : public std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 /// The first ancestor of `p` (itself included) that does not exist yet, or "" if `p` exists.
 std::filesystem::path first_missing(const std::filesystem::path& p);

@@ -3,8 +3,8 @@
 /// What a run observes, step by step (ARGoS's loop functions): every output is a
 /// Recorder fed one StepView per state, from step 0 to the last.
 
-#include <formation/controller.hpp>
 #include <formation/geometry.hpp>
+#include <formation/shape.hpp>
 #include <formation/simulation.hpp>
 #include <formation/state.hpp>
 #include <formation/world.hpp>

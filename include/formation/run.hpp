@@ -2,6 +2,7 @@
 /// @file run.hpp
 /// Running a world headless: the control loop, the recorders, the output files.
 
+#include <formation/output_dir.hpp>
 #include <formation/recorder.hpp>
 #include <formation/simulation.hpp>
 #include <formation/state.hpp>
@@ -82,11 +83,6 @@ struct RunOptions {
 
 /// The run was stopped through RunOptions::cancelled; nothing is written.
 class RunCancelled : public std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-/// The out folder cannot be used (exists and non-empty without force, not writable...).
-class OutputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 

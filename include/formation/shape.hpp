@@ -1,13 +1,24 @@
 #pragma once
 /// @file shape.hpp
-/// The desired shape's geometry (STRATEGIES.md "The shape" and "Metrics"): rotating
-/// slots into the world, the heading filter, and the shape error.
+/// The desired shape's geometry (STRATEGIES.md "The shape" and "Metrics"): a
+/// strategy's reference and slots, rotating slots into the world, the heading filter,
+/// and the shape error.
 
 #include <formation/world.hpp>
 
 #include <vector>
 
 namespace formation {
+
+/// The formation's reference at one step: where the strategy puts its reference body
+/// and each robot's slot (STRATEGIES.md "Orientation").
+struct Reference {
+  Vec2 position = Vec2::Zero();  ///< p_ref: the leader, the virtual body or the centroid, m
+  Vec2 velocity = Vec2::Zero();  ///< v_ref, m/s
+  double theta = 0;              ///< formation angle, rad (0 without a shape)
+  std::vector<Vec2> slots;       ///< r_i for every robot, m; empty without a shape
+  bool virtual_body = false;     ///< position is a virtual body (virtual_structure), not a robot
+};
 
 /// R(theta) d: `d` rotated by `theta` radians (counter-clockwise).
 Vec2 rotate(double theta, const Vec2& d);

@@ -3,7 +3,7 @@
 /// Off-screen frames of a world and its states (OSMesa, OpenGL 4.5 core, llvmpipe).
 /// The renderer reads a World and States only; it never steps a simulation.
 #include <formation/render/image.hpp>
-#include <formation/controller.hpp>
+#include <formation/shape.hpp>
 #include <formation/state.hpp>
 #include <formation/world.hpp>
 
