@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -152,9 +154,20 @@ OutputDir::~OutputDir() {
 std::FILE* OutputDir::open(const std::string& name) {
   Pending p;
   p.final_path = (fs::path(dir_) / name).string();
-  p.temp = (fs::path(dir_) / ("." + name + ".partial-" + std::to_string(::getpid()))).string();
-  p.file = std::fopen(p.temp.c_str(), "wb");
-  if (!p.file) throw OutputError("cannot write " + p.temp + ": " + std::strerror(errno));
+  // A fresh name made by mkstemp (O_CREAT | O_EXCL): never a file, or a planted symlink,
+  // that was there before.
+  std::string temp = (fs::path(dir_) / ("." + name + ".partial-XXXXXX")).string();
+  const int fd = ::mkstemp(temp.data());
+  if (fd < 0) throw OutputError("cannot write into " + dir_ + ": " + std::strerror(errno));
+  p.temp = temp;
+  ::fchmod(fd, 0644);  // mkstemp makes 0600; outputs are for everyone who may read the folder
+  p.file = ::fdopen(fd, "wb");
+  if (!p.file) {
+    const int err = errno;
+    ::close(fd);
+    std::remove(p.temp.c_str());
+    throw OutputError("cannot write " + p.temp + ": " + std::strerror(err));
+  }
   files_.push_back(p);
   return p.file;
 }
@@ -169,6 +182,14 @@ void OutputDir::commit() {
     const int closed = std::fclose(p.file);
     p.file = nullptr;
     if (!ok || closed != 0) throw OutputError("cannot write " + p.final_path + ": " + std::strerror(errno));
+  }
+  // Every place is checked before any file is replaced, so a commit that cannot finish
+  // replaces none (a folder where a file goes would fail its rename half-way).
+  std::error_code ec;
+  for (const Pending& p : files_) {
+    const fs::file_status st = fs::symlink_status(p.final_path, ec);
+    if (fs::exists(st) && !fs::is_regular_file(st) && !fs::is_symlink(st))
+      throw OutputError("cannot write " + p.final_path + ": something other than a file is in its place");
   }
   for (Pending& p : files_)
     if (std::rename(p.temp.c_str(), p.final_path.c_str()) != 0)

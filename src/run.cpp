@@ -19,6 +19,14 @@ namespace {
 
 bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
 
+// Appends a key known to be new (robot names are unique) to an ordered JSON object in
+// O(1): operator[] searches the keys linearly, which made 100,000 robots take seconds.
+void append_unique(nlohmann::ordered_json& object, const std::string& key, nlohmann::ordered_json value) {
+  auto& items = static_cast<std::vector<std::pair<const std::string, nlohmann::ordered_json>>&>(
+      object.get_ref<nlohmann::ordered_json::object_t&>());
+  items.emplace_back(key, std::move(value));
+}
+
 // The Simulation refuses a non-finite start, so each state is checked once, after its step.
 void check_state(const World& w, const State& s) {
   for (std::size_t i = 0; i < w.robots.size(); ++i)
@@ -168,7 +176,7 @@ std::string world_json(const World& w) {
   if (w.formation) {
     const FormationSpec& f = *w.formation;
     ordered_json slots = ordered_json::object();
-    for (std::size_t i = 0; i < w.robots.size(); ++i) slots[w.robots[i].name] = vec(f.slots[i]);
+    for (std::size_t i = 0; i < w.robots.size(); ++i) append_unique(slots, w.robots[i].name, vec(f.slots[i]));
     j["formation"] = {{"shape", f.shape},
                       {"spacing", f.shape == "offsets" ? ordered_json(nullptr) : ordered_json(f.spacing)},
                       {"slots", slots},
@@ -225,7 +233,7 @@ std::string summary_json(const Summary& s) {
   j["min_clearance"] = {{"robot_robot", opt(s.min_clearance_robot_robot)},
                         {"robot_obstacle", opt(s.min_clearance_robot_obstacle)}};
   ordered_json paths = ordered_json::object();
-  for (const auto& [name, len] : s.path_length) paths[name] = len;
+  for (const auto& [name, len] : s.path_length) append_unique(paths, name, len);
   j["path_length"] = paths;
   j["max_follower_distance"] = opt(s.max_follower_distance);
   j["path_length_total"] = s.path_length_total;

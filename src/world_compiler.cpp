@@ -33,6 +33,8 @@ namespace detail {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kMinRadius = 1e-3;  // m: smaller discs are below what single precision can place
+constexpr double kMaxGain = 1e12;
 
 std::string num(double v) {
   std::ostringstream s;
@@ -84,7 +86,11 @@ class PlacedHash {
     Vec2 p;
     double r;
   };
-  std::int64_t cell_of(double v) const { return static_cast<std::int64_t>(std::floor(v / cell_)); }
+  // Clamped, so that no value makes the cast undefined; the loader's bounds keep real
+  // positions far inside (1e5 m over cells of at least 1e-3 m).
+  std::int64_t cell_of(double v) const {
+    return static_cast<std::int64_t>(std::clamp(std::floor(v / cell_), -1e15, 1e15));
+  }
   static std::int64_t key(std::int64_t x, std::int64_t y) { return x * 0x9E3779B1LL + y; }
   double cell_;
   std::unordered_map<std::int64_t, std::vector<Item>> cells_;
@@ -112,8 +118,8 @@ class Compiler {
     if (!s_.goal_position.set) fail(f_, s_.goal_at, "goal needs 'position: [x, y]'");
     w.goal.position = *s_.goal_position;
     w.goal.tolerance = positive(s_.goal_tolerance, 0.5, "goal.tolerance", "m");
-    default_radius_ = positive(s_.default_radius, 0.5, "robot_defaults.radius", "m");
-    default_mass_ = positive(s_.default_mass, 1.0, "robot_defaults.mass", "kg");
+    default_radius_ = radius(s_.default_radius, 0.5, "robot_defaults.radius");
+    default_mass_ = mass(s_.default_mass, 1.0, "robot_defaults.mass");
     if (s_.has_arena) {
       Arena a{*s_.arena_min, *s_.arena_max};
       if (!(a.min.x() < a.max.x() && a.min.y() < a.max.y()))
@@ -155,6 +161,26 @@ class Compiler {
     if (!f.set) return fallback;
     if (*f < 0) fail(f_, f.at, key + " must be >= 0, got " + num(*f));
     return *f;
+  }
+  // A value > 0 within [lo, hi] (in single precision Box2D and the controller stay exact there).
+  double bounded(const Field<double>& f, double fallback, double lo, double hi, const std::string& key,
+                 const std::string& unit) const {
+    const double v = positive(f, fallback, key, unit);
+    if (f.set && (v < lo || v > hi))
+      fail(f_, f.at, key + " must be from " + num(lo) + " to " + num(hi) + " " + unit + ", got " + num(v));
+    return v;
+  }
+  double radius(const Field<double>& f, double fallback, const std::string& key, bool obstacle = false) const {
+    return bounded(f, fallback, kMinRadius, obstacle ? 1e5 : 1e4, key, "m");
+  }
+  double mass(const Field<double>& f, double fallback, const std::string& key) const {
+    return bounded(f, fallback, 1e-6, 1e6, key, "kg");
+  }
+  // A gain: >= 0 and at most 1e12 (beyond, accelerations overflow before the saturation sees them).
+  double gain(const Field<double>& f, double fallback, const std::string& key) const {
+    const double v = non_negative(f, fallback, key);
+    if (f.set && v > kMaxGain) fail(f_, f.at, key + " must be at most " + num(kMaxGain) + ", got " + num(v));
+    return v;
   }
 
   void compile_time(World& w) {
@@ -198,18 +224,19 @@ class Compiler {
                                               *s_.obstacle_force + "'");
     }
     const ControllerParams d;
-    c.alpha = non_negative(s_.alpha, d.alpha, "controller.alpha");
-    c.beta = non_negative(s_.beta, d.beta, "controller.beta");
+    c.alpha = gain(s_.alpha, d.alpha, "controller.alpha");
+    c.beta = gain(s_.beta, d.beta, "controller.beta");
     c.rho0 = positive(s_.rho0, d.rho0, "controller.rho0", "m");
     c.sigma = non_negative(s_.sigma, d.sigma, "controller.sigma");
-    c.damping = non_negative(s_.damping, d.damping, "controller.damping");
+    if (c.sigma > 10) fail(f_, s_.sigma.at, "controller.sigma must be at most 10 (rho_g^sigma overflows beyond), got " + num(c.sigma));
+    c.damping = gain(s_.damping, d.damping, "controller.damping");
     c.max_accel = positive(s_.max_accel, d.max_accel, "controller.max_accel", "m/s^2");
     c.max_speed = positive(s_.max_speed, d.max_speed, "controller.max_speed", "m/s");
-    c.goal_gain = non_negative(s_.goal_gain, c.alpha, "controller.goal_gain");
-    c.robot_attraction = non_negative(s_.robot_attraction, c.alpha, "controller.robot_attraction");
-    c.robot_repulsion = non_negative(s_.robot_repulsion, c.beta, "controller.robot_repulsion");
+    c.goal_gain = gain(s_.goal_gain, c.alpha, "controller.goal_gain");
+    c.robot_attraction = gain(s_.robot_attraction, c.alpha, "controller.robot_attraction");
+    c.robot_repulsion = gain(s_.robot_repulsion, c.beta, "controller.robot_repulsion");
     c.robot_range = positive(s_.robot_range, c.rho0, "controller.robot_range", "m");
-    c.obstacle_repulsion = non_negative(s_.obstacle_repulsion, c.beta, "controller.obstacle_repulsion");
+    c.obstacle_repulsion = gain(s_.obstacle_repulsion, c.beta, "controller.obstacle_repulsion");
     c.obstacle_range = positive(s_.obstacle_range, c.rho0, "controller.obstacle_range", "m");
   }
 
@@ -218,10 +245,10 @@ class Compiler {
     ControllerParams& c = w.controller;
     StrategyParams& p = c.strategy;
     const StrategyParams d;
-    p.formation_gain = non_negative(s_.formation_gain, c.type == ControllerType::Distance ? 0.1 : d.formation_gain,
+    p.formation_gain = gain(s_.formation_gain, c.type == ControllerType::Distance ? 0.1 : d.formation_gain,
                                     "controller.formation_gain");
-    p.velocity_gain = non_negative(s_.velocity_gain, d.velocity_gain, "controller.velocity_gain");
-    p.leader_feedback = non_negative(s_.leader_feedback, d.leader_feedback, "controller.leader_feedback");
+    p.velocity_gain = gain(s_.velocity_gain, d.velocity_gain, "controller.velocity_gain");
+    p.leader_feedback = gain(s_.leader_feedback, d.leader_feedback, "controller.leader_feedback");
     p.structure_speed = positive(s_.structure_speed, c.max_speed / 2, "controller.structure_speed", "m/s");
     p.comm_range = positive(s_.comm_range, d.comm_range, "controller.comm_range", "m");
     if (s_.reference.set) {
@@ -229,11 +256,11 @@ class Compiler {
       else if (*s_.reference == "unit_center") p.reference = BehaviorReference::UnitCenter;
       else fail(f_, s_.reference.at, "controller.reference must be 'leader' or 'unit_center', got '" + *s_.reference + "'");
     }
-    p.goal_weight = non_negative(s_.goal_weight, d.goal_weight, "controller.goal_weight");
-    p.formation_weight = non_negative(s_.formation_weight, d.formation_weight, "controller.formation_weight");
-    p.obstacle_weight = non_negative(s_.obstacle_weight, d.obstacle_weight, "controller.obstacle_weight");
-    p.robot_weight = non_negative(s_.robot_weight, d.robot_weight, "controller.robot_weight");
-    p.noise_weight = non_negative(s_.noise_weight, d.noise_weight, "controller.noise_weight");
+    p.goal_weight = gain(s_.goal_weight, d.goal_weight, "controller.goal_weight");
+    p.formation_weight = gain(s_.formation_weight, d.formation_weight, "controller.formation_weight");
+    p.obstacle_weight = gain(s_.obstacle_weight, d.obstacle_weight, "controller.obstacle_weight");
+    p.robot_weight = gain(s_.robot_weight, d.robot_weight, "controller.robot_weight");
+    p.noise_weight = gain(s_.noise_weight, d.noise_weight, "controller.noise_weight");
     if (s_.noise_every.set && *s_.noise_every < 1)
       fail(f_, s_.noise_every.at, "controller.noise_every must be >= 1 step, got " + std::to_string(*s_.noise_every));
     p.noise_every = s_.noise_every.get_or(d.noise_every);
@@ -273,10 +300,12 @@ class Compiler {
              num(lo) + " m)");
   }
 
-  std::size_t robot_named(const World& w, const std::string& name, Loc at, const std::string& where) const {
-    for (std::size_t i = 0; i < w.robots.size(); ++i)
-      if (w.robots[i].name == name) return i;
-    fail(f_, at, where + ": no robot is named '" + name + "'");
+  std::size_t robot_named(const World& w, const std::string& name, Loc at, const std::string& where) {
+    if (robot_index_.size() != w.robots.size())
+      for (std::size_t i = 0; i < w.robots.size(); ++i) robot_index_.emplace(w.robots[i].name, i);
+    const auto it = robot_index_.find(name);
+    if (it == robot_index_.end()) fail(f_, at, where + ": no robot is named '" + name + "'");
+    return it->second;
   }
 
   // The shape's slots d_i (STRATEGIES.md "The shape"), followers in world order.
@@ -379,15 +408,16 @@ class Compiler {
 
   void compile_bodies(World& w) {
     if (!s_.has_robots) fail(f_, s_.root, "missing required key 'robots' (a list with exactly one leader)");
+    check_work(w);
     // Explicit bodies are known before any generator runs, so random ones avoid them all.
     for (std::size_t k = 0; k < s_.obstacles.size(); ++k)
       if (!s_.obstacles[k].generated)
         placed_.push_back({*s_.obstacles[k].body.position,
-                           positive(s_.obstacles[k].body.radius, 0, "obstacles[" + std::to_string(k) + "].radius", "m")});
+                           radius(s_.obstacles[k].body.radius, 0, "obstacles[" + std::to_string(k) + "].radius", true)});
     for (std::size_t k = 0; k < s_.robots.size(); ++k)
       if (!s_.robots[k].generated)
         placed_.push_back({*s_.robots[k].body.position,
-                           positive(s_.robots[k].body.radius, default_radius_, "robots[" + std::to_string(k) + "].radius", "m")});
+                           radius(s_.robots[k].body.radius, default_radius_, "robots[" + std::to_string(k) + "].radius")});
 
     std::size_t index = 0;
     for (const EntrySpec& e : s_.obstacles) {
@@ -416,8 +446,8 @@ class Compiler {
       if (!e.generated) {
         const BodySpec& b = e.body;
         Robot r{b.name.get_or("robot" + std::to_string(w.robots.size())), *b.position,
-                b.velocity.get_or(Vec2::Zero()), positive(b.radius, default_radius_, where + ".radius", "m"),
-                positive(b.mass, default_mass_, where + ".mass", "kg")};
+                b.velocity.get_or(Vec2::Zero()), radius(b.radius, default_radius_, where + ".radius"),
+                mass(b.mass, default_mass_, where + ".mass")};
         if (b.leader.get_or(false)) {
           if (leaders++ > 0)
             fail(f_, b.leader.at, "a second leader '" + r.name + "': exactly one robot may have leader: true "
@@ -431,8 +461,7 @@ class Compiler {
         name_generated_.push_back(false);
       } else {
         const GeneratorSpec& g = e.gen;
-        Body tmpl{positive(g.radius, default_radius_, where + ".radius", "m"),
-                  positive(g.mass, default_mass_, where + ".mass", "kg")};
+        Body tmpl{radius(g.radius, default_radius_, where + ".radius"), mass(g.mass, default_mass_, where + ".mass")};
         std::size_t k = 0;
         for (const Placed& p : generate(g, where, "robot", tmpl)) {
           w.robots.push_back(Robot{prefix(g, "robot") + std::to_string(k++), p.position,
@@ -454,6 +483,37 @@ class Compiler {
     double mass;
   };
 
+  // How many bodies an entry asks for, as far as its counts say (0 where they are
+  // missing or out of range: generate() reports those at their line).
+  static std::int64_t planned(const EntrySpec& e) {
+    if (!e.generated) return 1;
+    const GeneratorSpec& g = e.gen;
+    auto ok = [](const Field<std::int64_t>& f) { return f.set && *f >= 1 && *f <= 10000000; };
+    if (*g.kind == "grid") return ok(g.rows) && ok(g.cols) ? *g.rows * *g.cols : 0;
+    return ok(g.count) ? *g.count : 0;
+  }
+
+  // The limits on work (README "What is checked"), before any body is generated: a
+  // short file must not ask for hours of generation or simulation.
+  void check_work(const World& w) const {
+    std::int64_t bodies = 0, robots = 0;
+    for (const auto* list : {&s_.obstacles, &s_.robots})
+      for (const EntrySpec& e : *list) {
+        const std::int64_t n = planned(e);
+        bodies += n;
+        if (list == &s_.robots) robots += n;
+        if (bodies > kMaxBodies)
+          fail(f_, e.generated ? e.gen.at : e.body.at,
+               "this entry makes the world " + std::to_string(bodies) + " bodies in all; at most " +
+                   std::to_string(kMaxBodies) + " are allowed");
+      }
+    const double work = static_cast<double>(w.time.steps) * static_cast<double>(robots);
+    if (work > kMaxRobotSteps)
+      fail(f_, s_.duration.set ? s_.duration.at : s_.time_at,
+           "steps x robots = " + num(work) + "; at most " + num(kMaxRobotSteps) +
+               " are allowed (shorten time.duration, raise time.dt, or use fewer robots)");
+  }
+
   static std::string prefix(const GeneratorSpec& g, const char* kind) { return g.name.get_or(kind); }
 
   std::int64_t count_of(const Field<std::int64_t>& f, const std::string& key, Loc at) const {
@@ -471,8 +531,8 @@ class Compiler {
   std::vector<Placed> generate(const GeneratorSpec& g, const std::string& where, const char* kind, const Body& tmpl) {
     const std::string type = *g.kind;
     std::vector<Placed> out;
-    const double r = kind == std::string("obstacle") ? need(g.radius, where + ".radius", g.at) : tmpl.radius;
-    if (!(r > 0)) fail(f_, g.radius.at, where + ".radius must be > 0 m, got " + num(r));
+    if (kind == std::string("obstacle")) need(g.radius, where + ".radius", g.at);
+    const double r = kind == std::string("obstacle") ? radius(g.radius, 0, where + ".radius", true) : tmpl.radius;
     if (type == "grid") {
       const Vec2 origin = need(g.origin, where + ".origin", g.at);
       const std::int64_t rows = count_of(g.rows, where + ".rows", g.at);
@@ -503,7 +563,8 @@ class Compiler {
       const double sep = g.min_separation.get_or(0.0);
       if (sep < 0) fail(f_, g.min_separation.at, where + ".min_separation must be >= 0 m");
       const std::int64_t attempts = g.max_attempts.get_or(1000);
-      if (attempts < 1) fail(f_, g.max_attempts.at, where + ".max_attempts must be >= 1");
+      if (attempts < 1 || attempts > 1000000)
+        fail(f_, g.max_attempts.at, where + ".max_attempts must be from 1 to 1000000, got " + std::to_string(attempts));
       double biggest = r;
       for (const Placed& p : placed_) biggest = std::max(biggest, p.radius);
       PlacedHash hash(r + biggest + sep);
@@ -529,6 +590,10 @@ class Compiler {
     } else {
       fail(f_, g.kind.at, where + ".generate must be grid, ring or random, got '" + type + "'");
     }
+    for (const Placed& p : out)
+      if (!(std::abs(p.position.x()) <= 1e5 && std::abs(p.position.y()) <= 1e5))
+        fail(f_, g.at, where + " places a body at " + pt(p.position) +
+                           ", beyond +-1e5 m (Box2D computes in single precision)");
     if (type != "random")
       for (const Placed& p : out) placed_.push_back(p);
     return out;
@@ -606,6 +671,7 @@ class Compiler {
   std::unique_ptr<Rng> rng_;
   std::vector<Placed> placed_;
   std::vector<Loc> robot_at_, name_at_;
+  std::unordered_map<std::string, std::size_t> robot_index_;  // robot names, once the robots are compiled
   std::vector<bool> name_generated_;
 };
 

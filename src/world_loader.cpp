@@ -19,13 +19,38 @@
 
 namespace formation {
 
+namespace {
+
+// One readable line of bounded length: control characters as \xNN (a newline as \n), and
+// a long text cut in its middle, so that its end (what was expected) stays.
+std::string printable(const std::string& text, std::size_t most) {
+  std::string out;
+  for (unsigned char c : text) {
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c < 0x20 || c == 0x7f) {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  if (out.size() <= most) return out;
+  const std::size_t tail = most / 3;
+  return out.substr(0, most - tail - 3) + "..." + out.substr(out.size() - tail);
+}
+
+}  // namespace
+
 LoadError::LoadError(std::string file, int line, int column, std::string message)
-    : std::runtime_error(file + ":" + std::to_string(line) + ":" + std::to_string(column) +
-                         ": error: " + message),
+    : std::runtime_error(printable(file, 200) + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                         ": error: " + printable(message, 400)),
       file_(std::move(file)),
       line_(line),
       column_(column),
-      message_(std::move(message)) {}
+      message_(printable(message, 400)) {}
 
 namespace detail {
 
@@ -471,10 +496,16 @@ World load_world_file(const std::string& path) {
     throw LoadError(path, 1, 1, "cannot read the world file: it is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw LoadError(path, 1, 1, std::string("cannot read the world file: ") + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
+  // Read at most the limit and one byte more, so that an endless file (/dev/zero) ends.
+  std::string text;
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxWorldFileBytes)
+      throw LoadError(path, 1, 1, "the world file is larger than 64 MiB; generators describe large worlds in a few lines");
+  }
   if (in.bad()) throw LoadError(path, 1, 1, std::string("cannot read the world file: ") + std::strerror(errno));
-  return load_world_string(text.str(), path);
+  return load_world_string(text, path);
 }
 
 }  // namespace formation

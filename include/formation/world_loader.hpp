@@ -4,6 +4,8 @@
 
 #include <formation/world.hpp>
 
+#include <cstddef>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -25,6 +27,13 @@ class LoadError : public std::runtime_error {
   int column_;
   std::string message_;
 };
+
+/// Largest world file read, bytes (64 MiB).
+inline constexpr std::size_t kMaxWorldFileBytes = std::size_t{64} << 20;
+/// Most bodies (robots and obstacles) a world may have.
+inline constexpr std::int64_t kMaxBodies = 1000000;
+/// Most steps x robots a run may ask for.
+inline constexpr double kMaxRobotSteps = 1e11;
 
 /// Reads, validates and compiles a world file. Throws LoadError on any problem,
 /// including a file that cannot be read, is empty, or is not YAML.

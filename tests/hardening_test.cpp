@@ -1,0 +1,166 @@
+// Hostile and absurd inputs (issue 11): each finding a regression test, seen to fail
+// before its fix.
+#include <formation/run.hpp>
+#include <formation/world_loader.hpp>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "test_files.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+using formation::LoadError;
+using formation::load_world_string;
+using testing::HasSubstr;
+using testing::Not;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string error_of(const std::string& yaml) {
+  try {
+    load_world_string(yaml, "w.yaml");
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+const std::string kGoal = "goal: {position: [10, 0]}\n";
+
+}  // namespace
+
+// 1. A tiny radius made the overlap hash's cell index overflow int64 (undefined
+//    behaviour), and two robots at one point passed the start check.
+TEST(Hardening, TinyRadiiAreRefusedNotHashedPastInt64) {
+  const std::string e = error_of(kGoal + "robot_defaults: {radius: 1e-30}\n"
+                                 "robots:\n  - {name: a, position: [3, 3], leader: true}\n  - {name: b, position: [3, 3]}\n");
+  EXPECT_THAT(e, HasSubstr("w.yaml:2:26: error: robot_defaults.radius must be from 0.001 to 10000 m"));
+}
+
+// 2. Generated positions skipped the +-1e5 coordinate limit.
+TEST(Hardening, GeneratedBodiesObeyTheCoordinateLimit) {
+  EXPECT_THAT(error_of(kGoal + "robots:\n  - {name: a, position: [0, 0], leader: true}\n"
+                               "  - {generate: grid, origin: [1, 1], rows: 2, cols: 2, spacing: 1e30}\n"),
+              HasSubstr("w.yaml:4:5: error: robots[1] places a body at (1e+30, 1), beyond +-1e5 m"));
+  EXPECT_THAT(error_of(kGoal + "robots:\n  - {name: a, position: [0, 0], leader: true}\n"
+                               "  - {generate: ring, center: [0, 50], ring_radius: 1e53, count: 3}\n"),
+              HasSubstr("beyond +-1e5 m"));
+}
+
+// 5. Tiny files that ask for unbounded work.
+TEST(Hardening, LimitsOnWorkAreCheckedBeforeTheWork) {
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_THAT(error_of(kGoal + "robots:\n  - {name: a, position: [0, 0], leader: true}\n"
+                               "  - {generate: random, region: {min: [2, 2], max: [4, 4]}, count: 50, max_attempts: 1e15}\n"),
+              HasSubstr("max_attempts must be a whole number"));
+  EXPECT_THAT(error_of(kGoal + "robots:\n  - {name: a, position: [0, 0], leader: true}\n"
+                               "  - {generate: random, region: {min: [2, 2], max: [4, 4]}, count: 50, max_attempts: 100000000}\n"),
+              HasSubstr("max_attempts must be from 1 to 1000000"));
+  // Eight aliases of one large generator: refused at once, before generating anything.
+  std::string aliases = kGoal + "robots:\n  - {name: a, position: [0, 0], leader: true}\n"
+                                "  - &big {generate: grid, name: g, origin: [-900, -900], rows: 1000, cols: 900, spacing: 2}\n";
+  for (int k = 0; k < 7; ++k) aliases += "  - *big\n";
+  EXPECT_THAT(error_of(aliases), HasSubstr("bodies in all; at most 1000000 are allowed"));
+  EXPECT_THAT(error_of("time: {dt: 0.001, duration: 100000}\n" + kGoal +
+                       "robots:\n  - {name: a, position: [0, 0], leader: true}\n"
+                       "  - {generate: grid, origin: [-100, -100], rows: 40, cols: 40, spacing: 2}\n"),
+              HasSubstr("steps x robots = 1.601e+11; at most 1e+11 are allowed"));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+}
+
+TEST(Hardening, AnEndlessFileIsCutOff) {
+  try {
+    formation::load_world_file("/dev/zero");
+    FAIL() << "no error";
+  } catch (const LoadError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/dev/zero:1:1: error: the world file is larger than 64 MiB"));
+  }
+}
+
+// 6. summary.json was quadratic in the robot count.
+TEST(Hardening, ManyRobotsWriteTheirSummaryInLinearTime) {
+  const formation::World w = load_world_string(
+      "time: {dt: 0.01, duration: 0.01}\ngoal: {position: [1000, 0]}\nrobots:\n"
+      "  - {name: a, position: [-10, 0], leader: true}\n"
+      "  - {generate: grid, origin: [0, 0], rows: 300, cols: 300, spacing: 1.5}\n");
+  formation::Summary s = formation::run_world(w);
+  const auto start = std::chrono::steady_clock::now();
+  const std::string json = formation::summary_json(s);
+  const std::string world = formation::world_json(w);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
+  EXPECT_THAT(json, HasSubstr("\"robot89999\": 0.0"));
+}
+
+// 7. Values accepted and then silently wrong.
+TEST(Hardening, HugeGainsAndMassesAreRefusedOrHandled) {
+  const std::string robots = "robots:\n  - {name: a, position: [0, 0], leader: true}\n";
+  // A gain beyond 1e12 is refused (goal_gain 1e160 used to overflow |a| and command 0);
+  // the largest allowed one is handled: the leader moves at max_accel.
+  EXPECT_THAT(error_of("controller: {goal_gain: 1e160}\n" + kGoal + robots),
+              HasSubstr("w.yaml:1:25: error: controller.goal_gain must be at most 1e+12"));
+  const formation::World w = load_world_string("time: {duration: 1}\ncontroller: {goal_gain: 1e12}\n" + kGoal + robots);
+  const formation::Summary s = formation::run_world(w);
+  EXPECT_GT(s.path_length[0].second, 0.5);
+  EXPECT_THAT(error_of(kGoal + "robots:\n  - {name: a, position: [0, 0], leader: true, mass: 1e-300}\n"),
+              HasSubstr("w.yaml:3:53: error: robots[0].mass must be from 1e-06 to 1e+06 kg"));
+  EXPECT_THAT(error_of(kGoal + "robots:\n  - {name: a, position: [0, 0], leader: true, mass: 1e300}\n"),
+              HasSubstr("robots[0].mass must be from 1e-06 to 1e+06 kg"));
+  EXPECT_THAT(error_of(kGoal + "controller: {beta: 1e300}\n" + robots), HasSubstr("controller.beta must be at most 1e+12"));
+}
+
+// 8. Messages echoed raw control characters and unbounded text.
+TEST(Hardening, MessagesAreOneReadableLine) {
+  const std::string e = error_of(kGoal + "robots:\n  - {name: a, position: [0, 0], leader: true}\n"
+                                 "controller: {type: \"\\e]0;owned\\a\"}\n");
+  EXPECT_THAT(e, HasSubstr("'\\x1b]0;owned\\x07' is unknown"));
+  for (char c : e) EXPECT_FALSE(static_cast<unsigned char>(c) < 0x20 || c == 0x7f) << "raw control character in: " << e;
+  const std::string long_name(100000, 'x');
+  const std::string e2 = error_of(kGoal + "robots:\n  - {name: a, position: [0, 0], leader: true}\n"
+                                  "controller: {type: " + long_name + "}\n");
+  EXPECT_LT(e2.size(), 600u);
+  EXPECT_THAT(e2, HasSubstr("xxx..."));
+}
+
+// 10. A symlink planted at the temporary name redirected the write to its target.
+TEST(Hardening, TemporaryFilesNeverFollowAPlantedSymlink) {
+  formation::test::TempDir tmp;
+  fs::create_directories(tmp / "out");
+  const fs::path victim = tmp / "victim.txt";
+  std::ofstream(victim) << "precious";
+  for (const char* name : {"summary.json", "world.json", "trajectory.csv", "contacts.csv", "clearances.csv"})
+    fs::create_symlink(victim, tmp / "out" / ("." + std::string(name) + ".partial-" + std::to_string(::getpid())));
+  formation::RunOptions o;
+  o.out_dir = (tmp / "out").string();
+  o.force = true;
+  formation::run_world(load_world_string("time: {duration: 0.1}\n" + kGoal +
+                                         "robots:\n  - {name: a, position: [0, 0], leader: true}\n"),
+                       o);
+  EXPECT_EQ(formation::test::read(victim), "precious");
+  EXPECT_THAT(formation::test::read(tmp / "out" / "summary.json"), HasSubstr("\"steps\": 10"));
+}
+
+// 3. A failed commit replaced some outputs and not others.
+TEST(Hardening, AFailedCommitReplacesNothing) {
+  formation::test::TempDir tmp;
+  formation::RunOptions o;
+  o.out_dir = (tmp / "out").string();
+  const formation::World w = load_world_string("time: {duration: 0.1}\n" + kGoal +
+                                               "robots:\n  - {name: a, position: [0, 0], leader: true}\n");
+  formation::run_world(w, o);
+  const std::string before = formation::test::read(tmp / "out" / "summary.json");
+  // trajectory.csv's place is taken by a folder: the commit must fail and leave the old files.
+  fs::remove(tmp / "out" / "trajectory.csv");
+  fs::create_directories(tmp / "out" / "trajectory.csv" / "inside");
+  o.force = true;
+  const formation::World w2 = load_world_string("time: {duration: 0.2}\n" + kGoal +
+                                                "robots:\n  - {name: a, position: [0, 0], leader: true}\n");
+  EXPECT_THROW(formation::run_world(w2, o), formation::OutputError);
+  EXPECT_EQ(formation::test::read(tmp / "out" / "summary.json"), before);
+  for (const auto& e : fs::directory_iterator(tmp / "out"))
+    EXPECT_NE(e.path().filename().string()[0], '.') << "left behind: " << e.path();
+}
