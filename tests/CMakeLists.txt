@@ -88,6 +88,14 @@ if(FORMATION_BUILD_RENDERER)
   cli_test_path(video_without_ffmpeg 4 "--video needs ffmpeg, which is not on PATH" ABSENT ${cli_out}/novideo.mp4
                   ${CMAKE_COMMAND} -E env PATH=/nonexistent
                   $<TARGET_FILE:formation> run ${paper} --video ${cli_out}/novideo.mp4)
+  # An ffmpeg that starts, then cannot write (as on a full disk): an output error, exit 2.
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/failing_ffmpeg/ffmpeg
+       "#!/bin/sh\ncat > /dev/null\necho 'av_interleaved_write_frame(): No space left on device' >&2\nexit 1\n")
+  file(CHMOD ${CMAKE_CURRENT_BINARY_DIR}/failing_ffmpeg/ffmpeg PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
+       GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+  cli_test_path(video_disk_full 2 "ffmpeg failed to write .*full.mp4" ABSENT ${cli_out}/full.mp4
+                ${CMAKE_COMMAND} -E env PATH=${CMAKE_CURRENT_BINARY_DIR}/failing_ffmpeg:/usr/bin:/bin
+                $<TARGET_FILE:formation> run ${paper} --video ${cli_out}/full.mp4 --frame-every 1000 --size 64x64)
   cli_test_path(figure 0 "wrote .*figure.png \\(320x200\\)" PRESENT ${cli_out}/figure.png
                   $<TARGET_FILE:formation> figure ${paper} -o ${cli_out}/figure.png --size 320x200 --at 0,50)
   cli_test_path(figure_bad_time 2 "figure time 500.* s is outside the run \\(0 to 150" ABSENT ${cli_out}/late.png

@@ -224,7 +224,9 @@ struct VideoWriter::Impl {
     while (left > 0) {
       const ssize_t n = ::write(pipe_fd, p, left);
       if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) throw RenderError(std::string("ffmpeg stopped taking frames: ") + std::strerror(errno));
+      // ffmpeg started, so this is the video not being written (a full disk, say): an
+      // output error, not a renderer that cannot work here.
+      if (n <= 0) throw OutputError(std::string("ffmpeg stopped taking frames: ") + std::strerror(errno));
       p += n;
       left -= static_cast<std::size_t>(n);
     }
@@ -254,8 +256,8 @@ struct VideoWriter::Impl {
   void commit() {
     start();  // a video of no frames still gets its (empty) file
     queue.close();
-    if (auto e = queue.error()) throw RenderError(*e);
-    if (!finish_ffmpeg()) throw RenderError("ffmpeg failed to write " + path + " (its message is above)");
+    if (auto e = queue.error()) throw OutputError(*e);
+    if (!finish_ffmpeg()) throw OutputError("ffmpeg failed to write " + path + " (its message is above)");
     if (std::rename(temp.c_str(), path.c_str()) != 0)
       throw OutputError("cannot move the video to " + path + ": " + std::strerror(errno));
     committed = true;
@@ -268,7 +270,7 @@ VideoWriter::~VideoWriter() = default;
 
 void VideoWriter::push(Image frame) {
   impl_->start();
-  if (!impl_->queue.push(std::move(frame))) throw RenderError(*impl_->queue.error());
+  if (!impl_->queue.push(std::move(frame))) throw OutputError(*impl_->queue.error());
 }
 void VideoWriter::commit() { impl_->commit(); }
 

@@ -52,9 +52,10 @@ class VideoWriter {
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
 
-  /// Queues the next frame (blocks while a few frames wait).
+  /// Queues the next frame (blocks while a few frames wait). Throws formation::OutputError
+  /// if ffmpeg stopped taking frames.
   void push(Image frame);
-  /// Finishes the file. Throws RenderError if ffmpeg failed.
+  /// Finishes the file. Throws formation::OutputError if ffmpeg failed to write it.
   void commit();
 
  private:
