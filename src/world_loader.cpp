@@ -291,9 +291,11 @@ class Parser {
       else if (k == "reference") set(w.reference, x, [&](auto& n) { return string(n, "controller.reference"); });
       else if (k == "noise_every") set(w.noise_every, x, [&](auto& n) { return integer(n, "controller.noise_every"); });
       else if (k == "edges") parse_edges(x, w);
-      else
+      else {
+        const std::string key = "controller." + k;  // a lambda may not capture a structured binding (C++17)
         for (const Num& num : nums)
-          if (k == num.key) set(*num.field, x, [&](auto& n) { return number(n, "controller." + k); });
+          if (k == num.key) set(*num.field, x, [&](auto& n) { return number(n, key); });
+      }
     }
   }
 
