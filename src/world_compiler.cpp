@@ -103,7 +103,7 @@ struct Placed {
 
 class Compiler {
  public:
-  explicit Compiler(const WorldSpec& s) : s_(s), f_(s.file) {}
+  Compiler(const WorldSpec& s, const CancelCheck& cancelled) : s_(s), f_(s.file), cancelled_(cancelled) {}
 
   World run() {
     World w;
@@ -541,8 +541,10 @@ class Compiler {
       if (!(sp.x() > 0 && sp.y() > 0)) fail(f_, g.spacing.at, where + ".spacing must be > 0 m");
       if (rows * cols > 10000000) fail(f_, g.rows.at, where + " makes more than 10000000 bodies");
       for (std::int64_t i = 0; i < rows; ++i)
-        for (std::int64_t j = 0; j < cols; ++j)
+        for (std::int64_t j = 0; j < cols; ++j) {
+          tick();
           out.push_back({origin + Vec2(static_cast<double>(j) * sp.x(), static_cast<double>(i) * sp.y()), r});
+        }
     } else if (type == "ring") {
       const Vec2 c = need(g.center, where + ".center", g.at);
       const double R = need(g.ring_radius, where + ".ring_radius", g.at);
@@ -550,6 +552,7 @@ class Compiler {
       const std::int64_t n = count_of(g.count, where + ".count", g.at);
       const double a0 = g.start_angle.get_or(0.0) * kPi / 180.0;
       for (std::int64_t k = 0; k < n; ++k) {
+        tick();
         const double a = a0 + 2.0 * kPi * static_cast<double>(k) / static_cast<double>(n);
         out.push_back({c + R * Vec2(std::cos(a), std::sin(a)), r});
       }
@@ -573,6 +576,7 @@ class Compiler {
         bool ok = false;
         Vec2 p;
         for (std::int64_t a = 0; a < attempts && !ok; ++a) {
+          tick();
           const double x = rng_->uniform(lo.x() + r, hi.x() - r);
           const double y = rng_->uniform(lo.y() + r, hi.y() - r);
           p = Vec2(x, y);
@@ -605,6 +609,7 @@ class Compiler {
     for (const Obstacle& o : w.obstacles) names.push_back(&o.name);
     for (const Robot& r : w.robots) names.push_back(&r.name);
     for (std::size_t k = 0; k < names.size(); ++k) {
+      tick();
       auto [it, fresh] = seen.emplace(*names[k], k);
       if (!fresh)
         fail(f_, name_at_[k], "duplicate name '" + *names[k] + "' (first used on line " +
@@ -619,6 +624,7 @@ class Compiler {
     const double rmax = w.max_robot_radius();
     PlacedHash robots(2 * rmax);
     for (std::size_t i = 0; i < w.robots.size(); ++i) {
+      tick();
       const Robot& a = w.robots[i];
       if (const auto hit = robots.first_closer(a.position, a.radius))
         fail(f_, robot_at_[i], "robot '" + a.name + "' at " + pt(a.position) + " overlaps robot '" +
@@ -629,6 +635,7 @@ class Compiler {
     for (std::size_t k = 0; k < w.obstacles.size(); ++k)
       obstacles.add(k, w.obstacles[k].position, w.obstacles[k].radius);
     for (std::size_t i = 0; i < w.robots.size(); ++i) {
+      tick();
       const Robot& a = w.robots[i];
       if (const auto hit = obstacles.first_closer(a.position, a.radius))
         fail(f_, robot_at_[i], "robot '" + a.name + "' at " + pt(a.position) + " overlaps obstacle '" +
@@ -665,8 +672,16 @@ class Compiler {
                        " m) and below 2 m, or contacts could be missed; lower time.dt");
   }
 
+  // Asks the caller's check every 16384 calls: generating and checking a million bodies
+  // takes seconds, and Ctrl-C must end it within 100 ms.
+  void tick() {
+    if ((++ticks_ & 16383) == 0 && cancelled_ && cancelled_()) throw Cancelled("stopped while loading " + f_);
+  }
+
   const WorldSpec& s_;
   const std::string f_;
+  const CancelCheck& cancelled_;
+  std::uint64_t ticks_ = 0;
   double default_radius_ = 0.5, default_mass_ = 1.0;
   std::unique_ptr<Rng> rng_;
   std::vector<Placed> placed_;
@@ -677,7 +692,7 @@ class Compiler {
 
 }  // namespace
 
-World compile(const WorldSpec& spec) { return Compiler(spec).run(); }
+World compile(const WorldSpec& spec, const CancelCheck& cancelled) { return Compiler(spec, cancelled).run(); }
 
 }  // namespace detail
 }  // namespace formation

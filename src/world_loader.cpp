@@ -10,8 +10,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <filesystem>
-#include <fstream>
+#include <unistd.h>
 #include <initializer_list>
 #include <map>
 #include <set>
@@ -488,26 +489,45 @@ WorldSpec parse_world(const std::string& text, const std::string& file) {
 
 }  // namespace detail
 
-World load_world_string(const std::string& yaml, const std::string& source_name) {
-  return detail::compile(detail::parse_world(yaml, source_name));
+World load_world_string(const std::string& yaml, const std::string& source_name, const CancelCheck& cancelled) {
+  return detail::compile(detail::parse_world(yaml, source_name), cancelled);
 }
 
-World load_world_file(const std::string& path) {
+World load_world_file(const std::string& path, const CancelCheck& cancelled) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw LoadError(path, 1, 1, "cannot read the world file: it is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LoadError(path, 1, 1, std::string("cannot read the world file: ") + std::strerror(errno));
+  // POSIX calls, so that a signal interrupts a blocked open() or read() (of a FIFO, say)
+  // and the caller's check can stop it; otherwise an interrupted call is tried again.
+  auto stop_if_asked = [&] {
+    if (cancelled && cancelled()) throw Cancelled("stopped while reading " + path);
+  };
+  int fd;
+  while ((fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC)) < 0) {
+    if (errno != EINTR) throw LoadError(path, 1, 1, std::string("cannot read the world file: ") + std::strerror(errno));
+    stop_if_asked();
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
   // Read at most the limit and one byte more, so that an endless file (/dev/zero) ends.
   std::string text;
   char chunk[1 << 16];
-  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
-    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  for (;;) {
+    const ssize_t n = ::read(fd, chunk, sizeof chunk);
+    if (n < 0) {
+      if (errno != EINTR) throw LoadError(path, 1, 1, std::string("cannot read the world file: ") + std::strerror(errno));
+      stop_if_asked();
+      continue;
+    }
+    if (n == 0) break;
+    text.append(chunk, static_cast<std::size_t>(n));
     if (text.size() > kMaxWorldFileBytes)
       throw LoadError(path, 1, 1, "the world file is larger than 64 MiB; generators describe large worlds in a few lines");
+    stop_if_asked();
   }
-  if (in.bad()) throw LoadError(path, 1, 1, std::string("cannot read the world file: ") + std::strerror(errno));
-  return load_world_string(text, path);
+  return load_world_string(text, path, cancelled);
 }
 
 }  // namespace formation

@@ -2,6 +2,7 @@
 // The editable middle stage of loading: what a world file says, each value with the
 // place in the file it came from, before validation and generation.
 
+#include <formation/cancel.hpp>
 #include <formation/world.hpp>
 
 #include <cstdint>
@@ -130,7 +131,8 @@ struct WorldSpec {
 // Raises LoadError at `at` in `file`.
 [[noreturn]] void fail(const std::string& file, Loc at, const std::string& message);
 
-// Validation and generation: spec -> World (world_compiler.cpp).
-World compile(const WorldSpec& spec);
+// Validation and generation: spec -> World (world_compiler.cpp); `cancelled` is asked
+// every few thousand bodies.
+World compile(const WorldSpec& spec, const CancelCheck& cancelled);
 
 }  // namespace formation::detail

@@ -62,6 +62,18 @@ add_test(NAME cli.interrupted
                  -- timeout --preserve-status -s INT 1 $<TARGET_FILE:formation> run
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/long.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/interrupted_out)
 
+# Ctrl-C while loading: a FIFO nobody writes blocks open(); SIGINT ends it with 130.
+add_test(NAME cli.interrupted_loading
+         COMMAND ${CMAKE_COMMAND} -DEXPECTED=130 "-DREGEX=interrupted" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
+                 -P ${EXPECT_EXIT} -- sh -c "rm -f fifo.yaml && mkfifo fifo.yaml && timeout -k 5 --preserve-status -s INT 1 $<TARGET_FILE:formation> validate fifo.yaml")
+# ... and while generating and checking a million robots (about 2.6 s uninterrupted).
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/slow_generator.yaml
+     "goal: {position: [10, 0]}\nrobots:\n  - {name: a, position: [-50, 0], leader: true}\n"
+     "  - {generate: grid, origin: [0, 0], rows: 999, cols: 1000, spacing: 1.5}\n")
+add_test(NAME cli.interrupted_generating
+         COMMAND ${CMAKE_COMMAND} -DEXPECTED=130 "-DREGEX=interrupted" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
+                 -P ${EXPECT_EXIT} -- timeout -k 5 --preserve-status -s INT 1 $<TARGET_FILE:formation> validate slow_generator.yaml)
+
 # Drawing from the command line: options, and the renderer's failures (exit 4) leaving nothing.
 if(FORMATION_BUILD_RENDERER)
   set(paper ${PROJECT_SOURCE_DIR}/worlds/paper.yaml)

@@ -19,7 +19,7 @@ void setup_check(CLI::App& app, int& code) {
     int worst = kOk;
     for (const std::string& path : *worlds) {
       try {
-        const World w = load_world_file(path);
+        const World w = load_world_file(path, stop_requested);
         const Summary s = run_world(w, cancellable_run());
         if (!w.expect.any()) {
           std::cout << "PASS " << path << " (no expectations; ran " << s.steps << " steps)\n";

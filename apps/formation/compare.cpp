@@ -143,7 +143,7 @@ void setup_compare(CLI::App& app, int& code) {
   cmd->callback([args, &code] {
     // Every world is loaded first, so a bad file fails before anything runs.
     std::vector<World> worlds;
-    for (const std::string& path : args->worlds) worlds.push_back(load_world_file(path));
+    for (const std::string& path : args->worlds) worlds.push_back(load_world_file(path, stop_requested));
     std::unique_ptr<OutputDir> out;
     if (!args->out.empty()) out = std::make_unique<OutputDir>(args->out, args->force);
     std::vector<Row> rows;

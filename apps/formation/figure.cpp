@@ -46,7 +46,7 @@ void setup_figure(CLI::App& app, int& code) {
     for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
     if (ext != ".png")
       throw CLI::ValidationError("--output", "figure writes PNG; name the file *.png, not '" + args->output + "'");
-    const World w = load_world_file(args->world);
+    const World w = load_world_file(args->world, stop_requested);
     if (!args->force && std::ifstream(args->output).good())
       throw OutputError(args->output + ": exists; pass --force to replace it");
     Progress progress(!args->quiet);

@@ -5,6 +5,7 @@
 #include <formation/version.hpp>
 
 #include <csignal>
+#include <signal.h>
 #include <iostream>
 
 namespace {
@@ -31,8 +32,14 @@ int main(int argc, char** argv) {
   app.set_version_flag("-V,--version", std::string("formation ") + formation::version() + " (" +
                                            formation::dependency_versions() + ")");
   app.require_subcommand(1);
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  // Without SA_RESTART, so a signal also ends a blocked open() or read() (a FIFO as the
+  // world file); the work then sees the flag and stops (exit 130).
+  struct sigaction sa = {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;
+  ::sigaction(SIGINT, &sa, nullptr);
+  ::sigaction(SIGTERM, &sa, nullptr);
   int code = kOk;
   setup_run(app, code);
   setup_check(app, code);

@@ -71,7 +71,7 @@ void setup_run(CLI::App& app, int& code) {
 #else
     (void)cmd;
 #endif
-    const World w = load_world_file(args->world);
+    const World w = load_world_file(args->world, stop_requested);
     Progress progress(!args->quiet);
     RunOptions opt = cancellable_run();
     opt.out_dir = args->out;

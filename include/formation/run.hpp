@@ -2,6 +2,7 @@
 /// @file run.hpp
 /// Running a world headless: the control loop, the recorders, the output files.
 
+#include <formation/cancel.hpp>
 #include <formation/output_dir.hpp>
 #include <formation/recorder.hpp>
 #include <formation/simulation.hpp>
@@ -75,16 +76,14 @@ struct RunOptions {
   /// Called after every step with (steps done, steps planned).
   std::function<void(std::int64_t, std::int64_t)> progress;
   /// Checked after every step; once it returns true the run stops with RunCancelled.
-  std::function<bool()> cancelled;
+  CancelCheck cancelled;
   /// Fed every state of the run in order, after the built-in writers; not owned. For
   /// renderers and recorders of your own.
   std::vector<Recorder*> recorders;
 };
 
 /// The run was stopped through RunOptions::cancelled; nothing is written.
-class RunCancelled : public std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using RunCancelled = Cancelled;
 
 /// Runs `world` to its end and returns what it measured. Output files appear only
 /// when the run completes, each whole (written aside, then renamed into place).

@@ -2,6 +2,7 @@
 /// @file world_loader.hpp
 /// Loading world files: YAML -> spec with source positions -> validated World.
 
+#include <formation/cancel.hpp>
 #include <formation/world.hpp>
 
 #include <cstddef>
@@ -36,10 +37,14 @@ inline constexpr std::int64_t kMaxBodies = 1000000;
 inline constexpr double kMaxRobotSteps = 1e11;
 
 /// Reads, validates and compiles a world file. Throws LoadError on any problem,
-/// including a file that cannot be read, is empty, or is not YAML.
-World load_world_file(const std::string& path);
+/// including a file that cannot be read, is empty, or is not YAML. `cancelled` is asked
+/// while the file is read (a FIFO may block) and while bodies are generated and
+/// checked; once it returns true, loading stops with Cancelled. Parsing the YAML itself
+/// (at most 64 MiB) is not interrupted.
+World load_world_file(const std::string& path, const CancelCheck& cancelled = {});
 
 /// Same as load_world_file for YAML text; `source_name` is used in messages.
-World load_world_string(const std::string& yaml, const std::string& source_name = "<string>");
+World load_world_string(const std::string& yaml, const std::string& source_name = "<string>",
+                        const CancelCheck& cancelled = {});
 
 }  // namespace formation
