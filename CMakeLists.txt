@@ -12,6 +12,7 @@ endif()
 option(FORMATION_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FORMATION_BUILD_RENDERER "Build the OSMesa renderer: frames, figures, videos" ON)
 option(FORMATION_BUILD_BENCHMARKS "Build the Google Benchmark target (run on purpose, never by ctest)" OFF)
+option(FORMATION_BUILD_FUZZERS "Build the libFuzzer targets (clang; scripts/fuzz.sh)" OFF)
 
 # Every dependency is a Debian 12 package found through its CMake config.
 find_package(box2d 2.4 CONFIG REQUIRED)
@@ -86,4 +87,8 @@ endif()
 
 if(FORMATION_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(FORMATION_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,6 +1,7 @@
 // Controller and step costs on worlds/crowd.yaml rescaled to N robots at the same
 // density. Build with -DFORMATION_BUILD_BENCHMARKS=ON; see docs/performance.md.
 #include <formation/controller.hpp>
+#include <formation/run.hpp>
 #include <formation/simulation.hpp>
 #include <formation/world_loader.hpp>
 
@@ -174,8 +175,18 @@ void BM_FullStep(benchmark::State& st) {
   per_robot(st, n);
 }
 
+// summary.json for N robots (its path lengths are an object keyed by robot name).
+void BM_SummaryJson(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  formation::Summary s;
+  for (int i = 0; i < n; ++i) s.path_length.emplace_back("robot" + std::to_string(i), i * 0.5);
+  for (auto _ : st) benchmark::DoNotOptimize(formation::summary_json(s));
+  per_robot(st, n);
+}
+
 }  // namespace
 
+BENCHMARK(BM_SummaryJson)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BareBox2DStep)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_Controller)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_Clearances)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();

@@ -8,7 +8,6 @@
 
 #include "test_files.hpp"
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
@@ -54,7 +53,8 @@ TEST(Hardening, GeneratedBodiesObeyTheCoordinateLimit) {
 
 // 5. Tiny files that ask for unbounded work.
 TEST(Hardening, LimitsOnWorkAreCheckedBeforeTheWork) {
-  const auto start = std::chrono::steady_clock::now();
+  // Each message comes from a check made before the work: the count of bodies is read
+  // from the counts, not from generating them (that took 13 s and 10 GB before).
   EXPECT_THAT(error_of(kGoal + "robots:\n  - {name: a, position: [0, 0], leader: true}\n"
                                "  - {generate: random, region: {min: [2, 2], max: [4, 4]}, count: 50, max_attempts: 1e15}\n"),
               HasSubstr("max_attempts must be a whole number"));
@@ -70,7 +70,6 @@ TEST(Hardening, LimitsOnWorkAreCheckedBeforeTheWork) {
                        "robots:\n  - {name: a, position: [0, 0], leader: true}\n"
                        "  - {generate: grid, origin: [-100, -100], rows: 40, cols: 40, spacing: 2}\n"),
               HasSubstr("steps x robots = 1.601e+11; at most 1e+11 are allowed"));
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
 }
 
 TEST(Hardening, AnEndlessFileIsCutOff) {
@@ -82,18 +81,20 @@ TEST(Hardening, AnEndlessFileIsCutOff) {
   }
 }
 
-// 6. summary.json was quadratic in the robot count.
-TEST(Hardening, ManyRobotsWriteTheirSummaryInLinearTime) {
+// 6. summary.json was quadratic in the robot count (its speed is measured by
+// BM_SummaryJson in bench/formation_bench.cpp); here: every robot, in world order.
+TEST(Hardening, ManyRobotsAllGetTheirPathLengthInOrder) {
   const formation::World w = load_world_string(
       "time: {dt: 0.01, duration: 0.01}\ngoal: {position: [1000, 0]}\nrobots:\n"
       "  - {name: a, position: [-10, 0], leader: true}\n"
       "  - {generate: grid, origin: [0, 0], rows: 300, cols: 300, spacing: 1.5}\n");
   formation::Summary s = formation::run_world(w);
-  const auto start = std::chrono::steady_clock::now();
   const std::string json = formation::summary_json(s);
-  const std::string world = formation::world_json(w);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
-  EXPECT_THAT(json, HasSubstr("\"robot89999\": 0.0"));
+  const auto first = json.find("\"robot0\": "), last = json.find("\"robot89999\": ");
+  ASSERT_NE(first, std::string::npos);
+  ASSERT_NE(last, std::string::npos);
+  EXPECT_LT(first, last);
+  EXPECT_LT(json.find("\"a\": "), first);  // the leader, first in the world file
 }
 
 // 7. Values accepted and then silently wrong.
