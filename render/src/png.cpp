@@ -3,6 +3,8 @@
 
 #include "files.hpp"
 
+#include <sys/stat.h>
+
 #include <png.h>
 
 #include <cerrno>
@@ -67,8 +69,12 @@ std::vector<std::uint8_t> encode_png(const Image& image, const PngOptions& optio
 
 void write_png(const std::string& path, const Image& image, const PngOptions& options) {
   const std::vector<std::uint8_t> bytes = encode_png(image, options);
-  const std::string temp = path + ".partial-" + std::to_string(::getpid());
-  int err = detail::write_bytes(temp, bytes.data(), bytes.size());
+  // A fresh temporary name from mkstemp, never one that was there before.
+  std::string temp = path + ".partial-XXXXXX";
+  const int fd = ::mkstemp(temp.data());
+  if (fd < 0) throw OutputError("cannot write " + path + ": " + std::strerror(errno));
+  ::fchmod(fd, 0644);
+  int err = detail::write_and_close(fd, bytes.data(), bytes.size());
   if (err == 0 && std::rename(temp.c_str(), path.c_str()) != 0) err = errno;
   if (err != 0) {
     std::remove(temp.c_str());

@@ -4,8 +4,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_worlds.hpp"
+
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -95,4 +98,22 @@ TEST(Png, BadInputIsAClearError) {
   EXPECT_FALSE(fs::exists(d / "no_such_dir"));
   Image empty;
   EXPECT_THROW(formation::render::encode_png(empty), RenderError);
+}
+
+TEST(Png, WriteNeverFollowsAPlantedSymlink) {
+  // The temporary name the writer used to take, planted as a link to a file of someone else's.
+  const auto dir = formation::render::test::fresh("png_symlink");
+  std::filesystem::create_directories(dir);
+  const auto victim = dir / "victim.txt";
+  std::ofstream(victim) << "precious";
+  const auto out = dir / "figure.png";
+  std::filesystem::create_symlink(victim, out.string() + ".partial-" + std::to_string(::getpid()));
+  Image img;
+  img.width = img.height = 16;
+  img.rgba.assign(16 * 16 * 4, 200);
+  formation::render::write_png(out.string(), img);
+  std::ifstream in(victim);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "precious");
+  EXPECT_EQ(formation::render::read_png(out.string()).width, 16);
 }
