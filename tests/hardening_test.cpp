@@ -14,20 +14,12 @@
 
 using formation::LoadError;
 using formation::load_world_string;
+using formation::test::error_of;
 using testing::HasSubstr;
 using testing::Not;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string error_of(const std::string& yaml) {
-  try {
-    load_world_string(yaml, "w.yaml");
-  } catch (const LoadError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 const std::string kGoal = "goal: {position: [10, 0]}\n";
 

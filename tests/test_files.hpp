@@ -1,5 +1,7 @@
 #pragma once
 // Files for the core tests: reading outputs back, hashing them, scratch folders.
+#include <formation/world_loader.hpp>
+
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -22,6 +24,16 @@ inline std::uint64_t fnv1a(const std::string& bytes) {
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
   return h;
+}
+
+// The message of loading `yaml` as "w.yaml", or "(no error)" if it loads.
+inline std::string error_of(const std::string& yaml) {
+  try {
+    load_world_string(yaml, "w.yaml");
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "(no error)";
 }
 
 // A fresh folder under the temporary directory, removed with everything in it.

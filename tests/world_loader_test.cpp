@@ -3,11 +3,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_files.hpp"
+
 #include <cmath>
 #include <string>
 
 using formation::LoadError;
 using formation::load_world_string;
+using formation::test::error_of;
 using testing::HasSubstr;
 
 namespace {
@@ -18,15 +21,6 @@ const std::string kMinimal =
     "robots:\n"
     "  - {name: leader, position: [0, 0], leader: true}\n"
     "  - {name: f1, position: [0, 3]}\n";
-
-std::string error_of(const std::string& yaml) {
-  try {
-    load_world_string(yaml, "w.yaml");
-  } catch (const LoadError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 }  // namespace
 
