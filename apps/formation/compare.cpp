@@ -20,18 +20,20 @@
 namespace formation::cli {
 namespace {
 
-// One column: its name, and its value in a summary (none: empty in CSV, "-" in tables).
+// One column: its name, and its value in a summary (none: empty in CSV, "-" in tables);
+// a flag's 0 or 1 is shown as false or true.
 struct Column {
   const char* name;
   std::optional<double> (*number)(const Summary&);
+  bool flag = false;
 };
 
 std::optional<double> yes_no(bool b) { return b ? 1.0 : 0.0; }
 
 const Column kColumns[] = {
-    {"reached_goal", [](const Summary& s) { return yes_no(s.reached_goal); }},
+    {"reached_goal", [](const Summary& s) { return yes_no(s.reached_goal); }, true},
     {"time_to_goal", [](const Summary& s) { return s.time_to_goal; }},
-    {"collision_free", [](const Summary& s) { return yes_no(s.contacts_robot_robot + s.contacts_robot_obstacle == 0); }},
+    {"collision_free", [](const Summary& s) { return yes_no(s.contacts_robot_robot + s.contacts_robot_obstacle == 0); }, true},
     {"min_clearance_robot_robot", [](const Summary& s) { return s.min_clearance_robot_robot; }},
     {"min_clearance_robot_obstacle", [](const Summary& s) { return s.min_clearance_robot_obstacle; }},
     {"formed_at", [](const Summary& s) { return s.formation ? s.formation->formed_at : std::nullopt; }},
@@ -41,14 +43,9 @@ const Column kColumns[] = {
      [](const Summary& s) { return s.formation ? s.formation->shape_error_max_after_formed : std::nullopt; }},
     {"path_length_total", [](const Summary& s) { return std::optional<double>(s.path_length_total); }},
     {"control_effort", [](const Summary& s) { return std::optional<double>(s.control_effort); }},
-    {"stalled", [](const Summary& s) { return yes_no(s.stall.has_value()); }},
-    {"expect_passed", [](const Summary& s) { return yes_no(s.expect_passed); }},
+    {"stalled", [](const Summary& s) { return yes_no(s.stall.has_value()); }, true},
+    {"expect_passed", [](const Summary& s) { return yes_no(s.expect_passed); }, true},
 };
-
-bool is_flag(const char* name) {
-  const std::string n = name;
-  return n == "reached_goal" || n == "collision_free" || n == "stalled" || n == "expect_passed";
-}
 
 std::string shortest(double v) {
   char b[64];
@@ -59,7 +56,7 @@ std::string shortest(double v) {
 std::string shown(const Column& c, const Summary& s) {
   const auto v = c.number(s);
   if (!v) return "-";
-  if (is_flag(c.name)) return *v != 0 ? "true" : "false";
+  if (c.flag) return *v != 0 ? "true" : "false";
   return fmt(*v, 4);
 }
 
@@ -77,7 +74,7 @@ std::string csv(const std::vector<Row>& rows) {
     for (const Column& c : kColumns) {
       out += ",";
       const auto v = c.number(r.summary);
-      if (v) out += is_flag(c.name) ? (*v != 0 ? "true" : "false") : shortest(*v);
+      if (v) out += c.flag ? (*v != 0 ? "true" : "false") : shortest(*v);
     }
     out += "\n";
   }

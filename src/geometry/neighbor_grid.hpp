@@ -95,16 +95,7 @@ class PointGrid {
   // point's cell and the eight around it, in a fixed order.
   template <class F>
   void for_each_near(std::size_t slot, F&& f) const {
-    const int c = static_cast<int>(cell_index(x_[slot], y_[slot]));
-    const int cx = c % nx_, cy = c / nx_;
-    const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nx_ - 1);
-    for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y) {
-      const std::uint32_t b = start_[y * nx_ + x0], e = start_[y * nx_ + x1 + 1];
-      for (std::uint32_t s = b; s < e; ++s) {
-        if (s == slot) continue;
-        f(static_cast<std::size_t>(id_[s]), x_[s], y_[s], r_[s]);
-      }
-    }
+    for_each_slot_near(slot, [&](std::size_t s) { f(static_cast<std::size_t>(id_[s]), x_[s], y_[s], r_[s]); });
   }
 
  private:
