@@ -28,6 +28,8 @@ add_library(formation_core
   src/world_compiler.cpp
   src/geometry/clearances.cpp
   src/geometry/shape.cpp
+  src/geometry/assignment.cpp
+  src/control/team.cpp
   src/control/registry.cpp
   src/control/apf_terms.cpp
   src/control/apf.cpp

@@ -1,5 +1,7 @@
 #include "metrics.hpp"
 
+#include <formation/shape.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,8 +11,24 @@ namespace formation::detail {
 
 double tracking_error(const State& s, const Reference& ref) {
   double sum = 0;
-  for (std::size_t i = 0; i < ref.slots.size(); ++i) sum += (ref.slots[i] - s.position[i]).squaredNorm();
-  return std::sqrt(sum / static_cast<double>(std::max<std::size_t>(1, ref.slots.size())));
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < ref.slots.size(); ++i)
+    if (ref.member.empty() || ref.member[i]) {
+      sum += (ref.slots[i] - s.position[i]).squaredNorm();
+      ++count;
+    }
+  return std::sqrt(sum / static_cast<double>(std::max<std::size_t>(1, count)));
+}
+
+double member_shape_error(const State& s, const Team& team) {
+  if (!team.faulted) return shape_error(s.position, team.slots);
+  std::vector<Vec2> p, d;
+  for (std::size_t i = 0; i < team.member.size(); ++i)
+    if (team.member[i]) {
+      p.push_back(s.position[i]);
+      d.push_back(team.slots[i]);
+    }
+  return shape_error(p, d);
 }
 
 Metrics::Metrics(const World& w)
@@ -19,8 +37,28 @@ Metrics::Metrics(const World& w)
       min_rr_(std::numeric_limits<double>::infinity()),
       min_ro_(std::numeric_limits<double>::infinity()) {}
 
-bool Metrics::leader_at_goal(const State& s) const {
-  return (s.position[w_.leader] - w_.goal.position).norm() <= w_.goal.tolerance;
+Vec2 Metrics::leader_position(const State& s, const Team& team) {
+  return team.virtual_leader ? team.virtual_position : s.position[team.leader];
+}
+
+bool Metrics::leader_at_goal(const State& s, const Team& team, const Vec2& goal) const {
+  return (leader_position(s, team) - goal).norm() <= w_.goal.tolerance;
+}
+
+void Metrics::event(const EventRecord& e) {
+  EventSummary x;
+  x.at = e.t;
+  x.event = e.event;
+  x.subject = e.subject;
+  x.detail = e.detail;
+  pending_.push_back(events_.size());
+  events_.push_back(x);
+}
+
+std::vector<std::size_t> Metrics::take_recovered() {
+  std::vector<std::size_t> out;
+  out.swap(recovered_now_);
+  return out;
 }
 
 void Metrics::observe(const StepView& v) {
@@ -30,9 +68,31 @@ void Metrics::observe(const StepView& v) {
   previous_ = s.position;
   min_rr_ = std::min(min_rr_, v.clearances.robot_robot);
   min_ro_ = std::min(min_ro_, v.clearances.robot_obstacle);
-  if (!time_to_goal_ && leader_at_goal(s)) time_to_goal_ = s.time;
-  if (!v.shape_error) return;
+  if (!time_to_goal_ && leader_at_goal(s, v.team, v.goal)) time_to_goal_ = s.time;
+  leader_last_ = leader_position(s, v.team);
+  goal_last_ = v.goal;
+  if (v.last) {
+    followers_last_.clear();
+    for (std::size_t i = 0; i < v.team.member.size(); ++i)
+      if (v.team.member[i] && !v.team.leads(i)) followers_last_.push_back(i);
+  }
+  if (!v.shape_error) {
+    pending_.clear();
+    return;
+  }
   const double e = *v.shape_error, tol = w_.formation->formed_tolerance;
+  std::size_t kept = 0;
+  for (std::size_t k : pending_) {
+    EventSummary& x = events_[k];
+    x.worst_shape_error = std::max(x.worst_shape_error.value_or(0.0), e);
+    if (e <= tol) {
+      x.recovered_at = s.time;
+      recovered_now_.push_back(k);
+    } else {
+      pending_[kept++] = k;
+    }
+  }
+  pending_.resize(kept);
   ++states_;
   error_sum_ += e;
   error_last_ = e;
@@ -63,7 +123,7 @@ Summary Metrics::finish(const State& last, const std::vector<Contact>& contacts)
   s.dt = w_.time.dt;
   s.reached_goal = time_to_goal_.has_value();
   s.time_to_goal = time_to_goal_;
-  s.final_goal_distance = (last.position[w_.leader] - w_.goal.position).norm();
+  s.final_goal_distance = (leader_last_ - goal_last_).norm();
   for (const Contact& c : contacts) (c.kind == ContactKind::RobotRobot ? s.contacts_robot_robot : s.contacts_robot_obstacle)++;
   if (w_.robots.size() >= 2) s.min_clearance_robot_robot = min_rr_;
   if (!w_.obstacles.empty()) s.min_clearance_robot_obstacle = min_ro_;
@@ -73,11 +133,11 @@ Summary Metrics::finish(const State& last, const std::vector<Contact>& contacts)
   }
   if (w_.robots.size() >= 2) {
     double m = 0;
-    for (std::size_t i = 0; i < w_.robots.size(); ++i)
-      if (i != w_.leader) m = std::max(m, (last.position[i] - last.position[w_.leader]).norm());
+    for (std::size_t i : followers_last_) m = std::max(m, (last.position[i] - leader_last_).norm());
     s.max_follower_distance = m;
   }
   s.control_effort = effort_;
+  s.events = events_;
   if (w_.formation) {
     FormationSummary f;
     f.shape = w_.formation->shape;
@@ -141,6 +201,18 @@ void evaluate_expectations(const World& w, const std::vector<Contact>& contacts,
       s.expect_failures.push_back("expected the shape error below " + fmt(*x.shape_error_below) +
                                   " m after forming, but it reached " + fmt(*worst) + " m");
   }
+  if (x.recovered_within)
+    for (const EventSummary& e : s.events) {
+      if (e.event != "fail") continue;
+      if (!e.recovered_at)
+        s.expect_failures.push_back("expected the shape back within " + fmt(w.formation->formed_tolerance) + " m by " +
+                                    fmt(*x.recovered_within) + " s after '" + e.subject + "' failed at t=" + fmt(e.at) +
+                                    " s, but it never recovered (worst error " + fmt(e.worst_shape_error.value_or(0)) + " m)");
+      else if (*e.recovered_at - e.at > *x.recovered_within + 1e-9)
+        s.expect_failures.push_back("expected the shape back within " + fmt(*x.recovered_within) + " s after '" +
+                                    e.subject + "' failed at t=" + fmt(e.at) + " s, but it took " +
+                                    fmt(*e.recovered_at - e.at) + " s");
+    }
   if (x.stalled) {
     if (*x.stalled && !s.stall)
       s.expect_failures.push_back("expected a stall (stalled: true), but the reference body never stalled");

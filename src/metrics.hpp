@@ -15,7 +15,14 @@ class Metrics {
   void observe(const StepView& v);
   // The command u is applied for one step (not called for the final state).
   void applied(const std::vector<Vec2>& u);
-  bool leader_at_goal(const State& s) const;
+  // Where the leader is: the leading robot, or a virtual leader.
+  static Vec2 leader_position(const State& s, const Team& team);
+  bool leader_at_goal(const State& s, const Team& team, const Vec2& goal) const;
+  // A world event was applied before the state observed next.
+  void event(const EventRecord& e);
+  // Events that recovered at the state observed last (for events.csv), then forgotten.
+  std::vector<std::size_t> take_recovered();
+  const std::vector<EventSummary>& events() const { return events_; }
   // Fills everything but the timing fields and the stall.
   Summary finish(const State& last, const std::vector<Contact>& contacts) const;
   // The largest shape error among recorded states from forming on (for expect), m.
@@ -33,10 +40,19 @@ class Metrics {
   double error_sum_ = 0, error_last_ = 0, tracking_last_ = 0;
   std::optional<double> formed_at_, max_after_, recorded_max_, above_since_;
   std::vector<std::pair<double, double>> reformed_;
+  // events
+  std::vector<EventSummary> events_;
+  std::vector<std::size_t> pending_, recovered_now_;
+  // the last state's leader, goal and followers
+  Vec2 leader_last_ = Vec2::Zero(), goal_last_ = Vec2::Zero();
+  std::vector<std::size_t> followers_last_;
 };
 
 // The tracking error: RMS over all robots of |r_i - p_i|, m.
 double tracking_error(const State& s, const Reference& ref);
+
+// The shape error over the team's members and their slots, m.
+double member_shape_error(const State& s, const Team& team);
 
 // Checks world.expect against a summary; fills expect_passed and expect_failures.
 void evaluate_expectations(const World& w, const std::vector<Contact>& contacts, const Metrics& m, Summary& s);

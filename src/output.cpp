@@ -97,6 +97,17 @@ void FormationWriter::step(const StepView& v) {
   std::fwrite(buf_.data(), 1, buf_.size(), f_);
 }
 
+std::string events_csv(const std::vector<EventRecord>& events) {
+  std::string out = "step,t,event,subject,detail\n";
+  for (const EventRecord& e : events) {
+    out += std::to_string(e.step);
+    out += ',';
+    append_number(out, e.t);
+    out += ',' + e.event + ',' + csv_field(e.subject) + ',' + csv_field(e.detail) + '\n';
+  }
+  return out;
+}
+
 std::string contacts_csv(const World& w, const std::vector<Contact>& contacts) {
   std::string out = "step,t,a,b,kind\n";
   for (const Contact& c : contacts) {

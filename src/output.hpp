@@ -53,6 +53,9 @@ class FormationWriter : public Recorder {
   std::string buf_;
 };
 
+// events.csv: step,t,event,subject,detail, one row per record.
+std::string events_csv(const std::vector<EventRecord>& events);
+
 std::string contacts_csv(const World& w, const std::vector<Contact>& contacts);
 
 // A name as one CSV field (quoted where it must be).

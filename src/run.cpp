@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <memory>
 
@@ -42,6 +43,55 @@ void check_commands(const World& w, const State& s, const std::vector<Vec2>& u) 
                             std::to_string(s.step));
 }
 
+// Applies one world event before the step of the state `sim` holds, and records it (and
+// the new leader it makes) for events.csv and the metrics.
+void apply_event(const World& w, const Event& e, Simulation& sim, Controller& controller, detail::StallMonitor& stall,
+                 detail::Metrics& metrics, Vec2& goal, std::vector<EventRecord>& records) {
+  const State& s = sim.state();
+  auto pair = [](const char* key, const Vec2& v) {
+    std::string out = std::string(key) + "_x=";
+    detail::append_number(out, v.x());
+    out += std::string(" ") + key + "_y=";
+    detail::append_number(out, v.y());
+    return out;
+  };
+  EventRecord r{s.step, s.time, "", "", ""};
+  switch (e.kind) {
+    case EventKind::Fail: {
+      static const char* modes[] = {"stop", "drift", "remove"};
+      r.event = "fail";
+      r.subject = w.robots[e.robot].name;
+      r.detail = std::string("mode=") + modes[static_cast<int>(e.mode)];
+      const bool was_virtual = controller.team().virtual_leader;
+      const std::size_t successor = controller.fail(e.robot, e.mode, s);
+      if (e.mode == FailMode::Remove) sim.remove(e.robot);
+      records.push_back(r);
+      metrics.event(r);
+      static const char* rules[] = {"next_in_order", "nearest_to_goal", "virtual"};
+      const std::string rule = std::string("succession=") + rules[static_cast<int>(w.succession)];
+      if (successor != SIZE_MAX) records.push_back(EventRecord{s.step, s.time, "leader", w.robots[successor].name, rule});
+      else if (!was_virtual && controller.team().virtual_leader)
+        records.push_back(EventRecord{s.step, s.time, "leader", "virtual", rule});
+      return;
+    }
+    case EventKind::Goal:
+      r.event = "goal";
+      r.detail = pair("goal", e.value);
+      goal = e.value;
+      controller.set_goal(goal);
+      stall.set_goal(goal);
+      break;
+    case EventKind::Push:
+      r.event = "push";
+      r.subject = w.robots[e.robot].name;
+      r.detail = pair("impulse", e.value);
+      sim.push(e.robot, e.value);
+      break;
+  }
+  records.push_back(r);
+  metrics.event(r);
+}
+
 }  // namespace
 
 Summary run_world(const World& world, const RunOptions& options) {
@@ -50,6 +100,7 @@ Summary run_world(const World& world, const RunOptions& options) {
   std::vector<std::unique_ptr<Recorder>> writers;
   std::FILE* summary_file = nullptr;
   std::FILE* contacts_file = nullptr;
+  std::FILE* events_file = nullptr;
   if (!options.out_dir.empty()) {
     out = std::make_unique<OutputDir>(options.out_dir, options.force);
     summary_file = out->open("summary.json");
@@ -57,6 +108,7 @@ Summary run_world(const World& world, const RunOptions& options) {
     std::fwrite(compiled.data(), 1, compiled.size(), out->open("world.json"));
     writers.push_back(std::make_unique<detail::TrajectoryWriter>(out->open("trajectory.csv"), world));
     contacts_file = out->open("contacts.csv");
+    events_file = out->open("events.csv");
     writers.push_back(std::make_unique<detail::ClearanceWriter>(out->open("clearances.csv")));
     if (world.formation) writers.push_back(std::make_unique<detail::FormationWriter>(out->open("formation.csv")));
   }
@@ -71,22 +123,35 @@ Summary run_world(const World& world, const RunOptions& options) {
   detail::StallMonitor stall(world, *controller);
   std::vector<Vec2> u;
   const std::int64_t planned = world.time.steps;
+  std::vector<EventRecord> records;
+  std::size_t next_event = 0;
+  Vec2 goal = world.goal.position;
 
   for (;;) {
+    for (; next_event < world.events.size() && world.events[next_event].step <= sim.state().step; ++next_event)
+      apply_event(world, world.events[next_event], sim, *controller, stall, metrics, goal, records);
     const State& s = sim.state();
     controller->compute(s, u);
     check_commands(world, s, u);
     const Clearances clearances = meter.measure(s);
     const Reference& ref = controller->reference();
+    const Team& team = controller->team();
     std::optional<double> shape, tracking;
     if (world.formation) {
-      shape = shape_error(s.position, world.formation->slots);
+      shape = detail::member_shape_error(s, team);
       tracking = detail::tracking_error(s, ref);
     }
-    const bool done = s.step == planned || (world.time.stop_at_goal && metrics.leader_at_goal(s));
-    const StepView view{world,  s,        u,    clearances, ref, controller->virtual_obstacles(), sim.contacts(),
-                        shape, tracking, done || s.step % world.record_every == 0, done};
+    const bool done = s.step == planned || (world.time.stop_at_goal && metrics.leader_at_goal(s, team, goal));
+    const StepView view{world,    s,    u,    clearances, ref,      controller->virtual_obstacles(), sim.contacts(),
+                        team,     goal, records, shape,    tracking, done || s.step % world.record_every == 0,
+                        done};
     metrics.observe(view);
+    for (std::size_t k : metrics.take_recovered()) {
+      const EventSummary& e = metrics.events()[k];
+      char after[64];
+      std::snprintf(after, sizeof after, "after=%.6g", s.time - e.at);
+      records.push_back(EventRecord{s.step, s.time, "recovered", e.subject, e.event + " " + after});
+    }
     for (Recorder* r : recorders) r->step(view);
     stall.observe(s, ref);
     if (done) break;
@@ -111,6 +176,8 @@ Summary run_world(const World& world, const RunOptions& options) {
     std::fwrite(json.data(), 1, json.size(), summary_file);
     const std::string contacts = detail::contacts_csv(world, sim.contacts());
     std::fwrite(contacts.data(), 1, contacts.size(), contacts_file);
+    const std::string events = detail::events_csv(records);
+    std::fwrite(events.data(), 1, events.size(), events_file);
     out->commit();
   }
   return summary;
@@ -213,6 +280,24 @@ std::string world_json(const World& w) {
     obstacles.push_back({{"name", o.name}, {"position", vec(o.position)}, {"radius", o.radius}});
   j["obstacles"] = obstacles;
   j["record_every"] = w.record_every;
+  static const char* rules[] = {"next_in_order", "nearest_to_goal", "virtual"};
+  j["leadership"] = {{"succession", rules[static_cast<int>(w.succession)]}};
+  ordered_json events = ordered_json::array();
+  for (const Event& e : w.events) {
+    ordered_json x = {{"at", e.at}, {"step", e.step}};
+    switch (e.kind) {
+      case EventKind::Fail: {
+        static const char* modes[] = {"stop", "drift", "remove"};
+        x["fail"] = w.robots[e.robot].name;
+        x["mode"] = modes[static_cast<int>(e.mode)];
+        break;
+      }
+      case EventKind::Goal: x["goal"] = vec(e.value); break;
+      case EventKind::Push: x["push"] = {{"robot", w.robots[e.robot].name}, {"impulse", vec(e.value)}}; break;
+    }
+    events.push_back(x);
+  }
+  j["events"] = events;
   return j.dump(2) + "\n";
 }
 
@@ -258,6 +343,11 @@ std::string summary_json(const Summary& s) {
                   {"escapes", s.stall->escapes}};
   else
     j["stall"] = nullptr;
+  ordered_json events = ordered_json::array();
+  for (const EventSummary& e : s.events)
+    events.push_back({{"at", e.at}, {"event", e.event}, {"subject", e.subject}, {"detail", e.detail},
+                      {"recovered_at", opt(e.recovered_at)}, {"worst_shape_error", opt(e.worst_shape_error)}});
+  j["events"] = events;
   j["wall_seconds"] = s.wall_seconds;
   j["steps_per_second"] = s.steps_per_second;
   j["expect"] = {{"passed", s.expect_passed}, {"failures", s.expect_failures}};

@@ -63,6 +63,7 @@ struct Simulation::Impl {
 
   void read_back() {
     for (std::size_t i = 0; i < bodies.size(); ++i) {
+      if (!state.is_present(i)) continue;
       const b2Vec2& p = bodies[i]->GetPosition();
       const b2Vec2& v = bodies[i]->GetLinearVelocity();
       state.position[i] = Vec2(p.x, p.y);
@@ -85,13 +86,34 @@ void Simulation::step(const std::vector<Vec2>& u) {
     m.forces[i] = detail::to_b2(m.world.robots[i].mass * u[i], [&] {
       return "force on robot '" + m.world.robots[i].name + "' at step " + std::to_string(m.state.step);
     });
-  for (std::size_t i = 0; i < m.bodies.size(); ++i) m.bodies[i]->ApplyForceToCenter(m.forces[i], false);
+  for (std::size_t i = 0; i < m.bodies.size(); ++i)
+    if (m.state.is_present(i)) m.bodies[i]->ApplyForceToCenter(m.forces[i], false);
   // b2World::Step updates contacts on the current positions before it integrates.
   m.listener.step = m.state.step;
   m.b2.Step(static_cast<float>(m.world.time.dt), 8, 3);
   m.state.step += 1;
   m.state.time = static_cast<double>(m.state.step) * m.world.time.dt;
   m.read_back();
+}
+
+void Simulation::remove(std::size_t i) {
+  Impl& m = *impl_;
+  if (!m.state.is_present(i)) return;
+  if (m.state.present.empty()) m.state.present.assign(m.bodies.size(), 1);
+  m.state.present[i] = 0;
+  m.state.velocity[i] = Vec2::Zero();
+  m.bodies[i]->SetEnabled(false);
+}
+
+void Simulation::push(std::size_t i, const Vec2& impulse) {
+  Impl& m = *impl_;
+  if (!m.state.is_present(i)) return;
+  const b2Vec2 j = detail::to_b2(impulse, [&] {
+    return "impulse on robot '" + m.world.robots[i].name + "' at step " + std::to_string(m.state.step);
+  });
+  m.bodies[i]->ApplyLinearImpulseToCenter(j, true);
+  const b2Vec2& v = m.bodies[i]->GetLinearVelocity();
+  m.state.velocity[i] = Vec2(v.x, v.y);
 }
 
 void Simulation::detect_contacts() {

@@ -9,12 +9,12 @@ namespace formation::detail {
 
 void StallMonitor::observe(const State& s, const Reference& ref) {
   const StallSpec& st = w_.stall;
-  const double to_goal = (ref.position - w_.goal.position).norm();
+  const double to_goal = (ref.position - goal_).norm();
   // Once the reference body has reached the goal, no escape starts: a slow approach that
   // settles just outside the tolerance is the end of the task, not a trap.
   reached_ = reached_ || to_goal <= w_.goal.tolerance;
   if (walk_until_ && (s.time >= *walk_until_ || reached_ || (ref.position - c_.goal()).norm() <= w_.goal.tolerance)) {
-    c_.set_goal(w_.goal.position);  // the detour is over: back to the goal
+    c_.set_goal(goal_);  // the detour is over: back to the goal
     walk_until_.reset();
   }
   const bool slow = ref.velocity.norm() < st.speed && to_goal > w_.goal.tolerance;
@@ -48,7 +48,7 @@ void StallMonitor::escape(const State& s, const Reference& ref) {
   // on the side obstacle_angle to the right of the goal direction: it fills the trap from
   // its bottom, and its offset turns the formation always the same way around what the
   // discs build up (a symmetric trap would otherwise hold it on its axis).
-  const Vec2 to_goal = w_.goal.position - ref.position;
+  const Vec2 to_goal = goal_ - ref.position;
   const double n = to_goal.norm();
   const Vec2 dir = rotate(-st.obstacle_angle, n > 0 ? Vec2(to_goal / n) : Vec2(1, 0));
   const double r_ref = w_.robots[w_.leader].radius;

@@ -12,7 +12,10 @@ namespace formation::detail {
 
 class StallMonitor {
  public:
-  StallMonitor(const World& w, Controller& c) : w_(w), c_(c), rng_(w.seed, Stream::Escape) {}
+  StallMonitor(const World& w, Controller& c) : w_(w), c_(c), rng_(w.seed, Stream::Escape), goal_(w.goal.position) {}
+
+  // The goal moved (an event): escapes end there from now on.
+  void set_goal(const Vec2& g) { goal_ = g; }
 
   // After the controller computed state s: detects a stall of the reference body and,
   // if an escape is set, starts one, which acts from the next step on.
@@ -25,6 +28,7 @@ class StallMonitor {
   const World& w_;
   Controller& c_;
   Rng rng_;
+  Vec2 goal_;
   std::optional<double> slow_since_, walk_until_;
   std::optional<StallReport> report_;
   std::int64_t stalls_ = 0, escapes_ = 0;

@@ -4,6 +4,7 @@
 #include "control/registry.hpp"
 #include "random.hpp"
 
+#include <formation/shape.hpp>
 #include <formation/world_loader.hpp>
 
 #include <algorithm>
@@ -131,6 +132,7 @@ class Compiler {
     compile_strategy(w);
     compile_formation(w);
     compile_stall(w);
+    compile_events(w);
     check_start(w);
     check_step_size(w);
     if (s_.record_every.set && *s_.record_every < 1)
@@ -148,6 +150,11 @@ class Compiler {
     if (s_.expect_shape_error_below.set)
       w.expect.shape_error_below = positive(s_.expect_shape_error_below, 0, "expect.shape_error_below", "m");
     if (s_.expect_stalled.set) w.expect.stalled = *s_.expect_stalled;
+    if (s_.expect_recovered_within.set) {
+      if (!w.formation)
+        fail(f_, s_.expect_recovered_within.at, "expect.recovered_within needs a 'formation' block: there is no shape to recover");
+      w.expect.recovered_within = positive(s_.expect_recovered_within, 0, "expect.recovered_within", "s");
+    }
     return w;
   }
 
@@ -346,28 +353,76 @@ class Compiler {
         if (i != w.leader && !given[i])
           fail(f_, b.offsets_at, "formation.offsets gives no slot for robot '" + w.robots[i].name + "'");
     } else {
-      const double sp = f.spacing;
+      const std::vector<Vec2> d = generated_slots(f.shape, n, f.spacing);
       std::size_t k = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (i == w.leader) continue;
-        ++k;
-        const double m = static_cast<double>((k + 1) / 2);      // ceil(k/2)
-        const double side = k % 2 == 1 ? 1.0 : -1.0;            // + (left) for odd k
-        if (f.shape == "column") f.slots[i] = Vec2(-static_cast<double>(k) * sp, 0);
-        else if (f.shape == "line") f.slots[i] = Vec2(0, side * m * sp);
-        else if (f.shape == "wedge") f.slots[i] = Vec2(-m * sp, side * m * sp);
-        else {
-          const double R = sp / (2 * std::sin(kPi / static_cast<double>(n)));
-          const double a = 2 * kPi * static_cast<double>(k) / static_cast<double>(n);
-          f.slots[i] = Vec2(-R + R * std::cos(a), R * std::sin(a));
-        }
-      }
+      for (std::size_t i = 0; i < n; ++i)
+        if (i != w.leader) f.slots[i] = d[++k];
     }
     if (b.orientation_deg.set) f.angle = *b.orientation_deg * kPi / 180.0;
     f.heading_filter = positive(b.heading_filter, f.heading_filter, "formation.heading_filter", "s");
     f.heading_min_speed = non_negative(b.heading_min_speed, f.heading_min_speed, "formation.heading_min_speed");
     f.formed_tolerance = positive(b.formed_tolerance, f.formed_tolerance, "formation.formed_tolerance", "m");
     w.formation = f;
+  }
+
+  // The events, in the order they apply; a fault on a robot already failed is an error.
+  void compile_events(World& w) {
+    if (s_.succession.set) {
+      const std::string& v = *s_.succession;
+      if (v == "next_in_order") w.succession = Succession::NextInOrder;
+      else if (v == "nearest_to_goal") w.succession = Succession::NearestToGoal;
+      else if (v == "virtual") w.succession = Succession::Virtual;
+      else fail(f_, s_.succession.at, "leadership.succession must be next_in_order, nearest_to_goal or virtual, got '" + v + "'");
+    }
+    std::vector<std::pair<Event, const EventSpec*>> list;
+    for (const EventSpec& e : s_.events) {
+      Event ev;
+      ev.at = *e.time;
+      if (ev.at < 0) fail(f_, e.time.at, "events: 'at' must be >= 0 s, got " + num(ev.at));
+      if (ev.at > w.time.duration)
+        fail(f_, e.time.at, "events: at " + num(ev.at) + " s is after the end of the run (time.duration " +
+                                num(w.time.duration) + " s)");
+      ev.step = static_cast<std::int64_t>(std::ceil(ev.at / w.time.dt - 1e-9));
+      const std::string where = "events: " + e.kind;
+      if (e.kind == "fail") {
+        ev.kind = EventKind::Fail;
+        ev.robot = robot_named(w, *e.robot, e.robot.at, where);
+        const std::string mode = e.mode.get_or("stop");
+        if (mode == "stop") ev.mode = FailMode::Stop;
+        else if (mode == "drift") ev.mode = FailMode::Drift;
+        else if (mode == "remove") ev.mode = FailMode::Remove;
+        else fail(f_, e.mode.at, "events: mode must be stop, drift or remove, got '" + mode + "'");
+      } else if (e.kind == "goal") {
+        ev.kind = EventKind::Goal;
+        ev.value = *e.value;
+        for (const Obstacle& o : w.obstacles)
+          if ((ev.value - o.position).norm() < o.radius)
+            fail(f_, e.value.at, "events: the goal " + pt(ev.value) + " lies inside obstacle '" + o.name + "'");
+      } else {
+        ev.kind = EventKind::Push;
+        ev.robot = robot_named(w, *e.robot, e.robot.at, where);
+        ev.value = *e.value;
+        if (ev.value.norm() > 1e6) fail(f_, e.value.at, "events: push.impulse must be at most 1e6 N s, got " + pt(ev.value));
+      }
+      list.emplace_back(ev, &e);
+    }
+    std::stable_sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.first.step < b.first.step; });
+    std::map<std::size_t, const EventSpec*> failed;
+    for (const auto& [ev, spec] : list) {
+      if (ev.kind == EventKind::Fail || (ev.kind == EventKind::Push && failed.count(ev.robot))) {
+        const auto it = failed.find(ev.robot);
+        if (it != failed.end()) {
+          const bool push = ev.kind == EventKind::Push;
+          const bool removed = it->second->mode.get_or("stop") == "remove";
+          if (!push || removed)
+            fail(f_, spec->robot.at, "events: robot '" + w.robots[ev.robot].name + "' has already failed (at " +
+                                         num(*it->second->time) + " s, line " + std::to_string(it->second->at.line + 1) +
+                                         (push ? ") and left the world" : ")"));
+        }
+        if (ev.kind == EventKind::Fail) failed.emplace(ev.robot, spec);
+      }
+      w.events.push_back(ev);
+    }
   }
 
   void compile_stall(World& w) {

@@ -184,7 +184,7 @@ class Parser {
     w.root = loc(root);
     for (auto& [key, v] : keys(root, "the world", {"name", "seed", "time", "arena", "controller", "goal",
                                                    "robot_defaults", "robots", "obstacles", "record", "expect", "formation",
-                                                   "stall"})) {
+                                                   "stall", "events", "leadership"})) {
       if (key == "name") set(w.name, v, [&](auto& n) { return string(n, "name"); });
       else if (key == "seed") set(w.seed, v, [&](auto& n) { return integer(n, "seed"); });
       else if (key == "time") parse_time(v, w);
@@ -193,6 +193,11 @@ class Parser {
       else if (key == "goal") parse_goal(v, w);
       else if (key == "formation") parse_formation(v, w);
       else if (key == "stall") parse_stall(v, w);
+      else if (key == "events") parse_events(v, w);
+      else if (key == "leadership") {
+        for (auto& [k, x] : keys(v, "leadership", {"succession"}))
+          if (k == "succession") set(w.succession, x, [&](auto& n) { return string(n, "leadership.succession"); });
+      }
       else if (key == "robot_defaults") parse_defaults(v, w);
       else if (key == "robots") {
         w.has_robots = true;
@@ -206,7 +211,7 @@ class Parser {
           if (k == "every") set(w.record_every, x, [&](auto& n) { return integer(n, "record.every"); });
       } else if (key == "expect") {
         for (auto& [k, x] : keys(v, "expect", {"collision_free", "reach_goal_within", "formed_within",
-                                                "shape_error_below", "stalled"})) {
+                                                "shape_error_below", "stalled", "recovered_within"})) {
           if (k == "collision_free")
             set(w.expect_collision_free, x, [&](auto& n) { return boolean(n, "expect.collision_free"); });
           else if (k == "stalled") set(w.expect_stalled, x, [&](auto& n) { return boolean(n, "expect.stalled"); });
@@ -214,6 +219,8 @@ class Parser {
             set(w.expect_formed_within, x, [&](auto& n) { return number(n, "expect.formed_within"); });
           else if (k == "shape_error_below")
             set(w.expect_shape_error_below, x, [&](auto& n) { return number(n, "expect.shape_error_below"); });
+          else if (k == "recovered_within")
+            set(w.expect_recovered_within, x, [&](auto& n) { return number(n, "expect.recovered_within"); });
           else set(w.expect_reach_goal_within, x, [&](auto& n) { return number(n, "expect.reach_goal_within"); });
         }
       }
@@ -359,6 +366,47 @@ class Parser {
                                                    : &st.obstacle_repulsion;
         set(*f, x, [&](auto& n) { return number(n, key); });
       }
+    }
+  }
+
+  // events: [{at: S, fail: NAME, mode: stop}, {at: S, goal: [x, y]}, {at: S, push: {robot: NAME, impulse: [x, y]}}]
+  void parse_events(const YAML::Node& v, WorldSpec& w) const {
+    w.events_at = loc(v);
+    if (v.IsNull()) return;
+    if (!v.IsSequence()) error(v, "events must be a list such as [{at: 20, fail: follower1, mode: stop}], got " + kind_of(v));
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const YAML::Node e = v[i];
+      const std::string where = "events[" + std::to_string(i) + "]";
+      EventSpec ev;
+      ev.at = loc(e);
+      for (auto& [k, x] : keys(e, where, {"at", "fail", "mode", "goal", "push"})) {
+        const std::string key = where + "." + k;
+        if (k == "at") {
+          set(ev.time, x, [&](auto& n) { return number(n, key); });
+          continue;
+        }
+        if (k == "mode") {
+          set(ev.mode, x, [&](auto& n) { return string(n, key); });
+          continue;
+        }
+        if (!ev.kind.empty()) error(x, where + " gives two events ('" + ev.kind + "' and '" + k + "'); make them two entries");
+        ev.kind = k;
+        ev.kind_at = loc(x);
+        if (k == "fail") set(ev.robot, x, [&](auto& n) { return string(n, key); });
+        else if (k == "goal") set(ev.value, x, [&](auto& n) { return vec2(n, key); });
+        else {
+          for (auto& [pk, px] : keys(x, key, {"robot", "impulse"})) {
+            if (pk == "robot") set(ev.robot, px, [&](auto& n) { return string(n, key + ".robot"); });
+            else set(ev.value, px, [&](auto& n) { return vec2(n, key + ".impulse"); });
+          }
+          if (!ev.robot.set) error(x, key + " needs 'robot: NAME'");
+          if (!ev.value.set) error(x, key + " needs 'impulse: [x, y]' (N s)");
+        }
+      }
+      if (!ev.time.set) error(e, where + " needs 'at: SECONDS'");
+      if (ev.kind.empty()) error(e, where + " needs one event: fail, goal or push");
+      if (ev.mode.set && ev.kind != "fail") fail(file_, ev.mode.at, where + ".mode is only for 'fail' events");
+      w.events.push_back(std::move(ev));
     }
   }
 

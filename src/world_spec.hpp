@@ -86,6 +86,17 @@ struct StallBlock {
   std::vector<std::pair<std::string, Loc>> keys;  // every key given, for the per-escape check
 };
 
+// One entry of events: `at` and exactly one kind of event.
+struct EventSpec {
+  Loc at;                       // the entry
+  Field<double> time;           // at:
+  std::string kind;             // fail, goal, push
+  Loc kind_at;
+  Field<std::string> robot;     // fail: NAME, push.robot
+  Field<std::string> mode;      // fail's mode
+  Field<Vec2> value;            // goal: [x, y], push.impulse
+};
+
 struct WorldSpec {
   std::string file;
   Loc root;
@@ -126,6 +137,10 @@ struct WorldSpec {
   Field<bool> expect_collision_free;
   Field<double> expect_reach_goal_within, expect_formed_within, expect_shape_error_below;
   Field<bool> expect_stalled;
+  Field<double> expect_recovered_within;
+  Loc events_at;
+  std::vector<EventSpec> events;
+  Field<std::string> succession;
 };
 
 // Raises LoadError at `at` in `file`.

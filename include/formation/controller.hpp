@@ -67,8 +67,23 @@ class Controller {
   Controller& operator=(const Controller&) = delete;
 
   /// Fills u (resized to the robot count) with the commanded accelerations, m/s^2, and
-  /// advances the controller's own state by one step.
-  virtual void compute(const State& state, std::vector<Vec2>& u) = 0;
+  /// advances the controller's own state by one step. Failed robots get no control: a
+  /// stopped one brakes at max_accel, a drifting or removed one gets 0.
+  void compute(const State& state, std::vector<Vec2>& u);
+
+  /// A fault: robot i leaves the formation in `mode` (run_world also removes a removed
+  /// robot's body). The survivors re-form: the shape is rebuilt for them (a generated
+  /// shape for the new count; `offsets` without the failed robots' slots) and the slots
+  /// re-assigned to minimise the summed squared distance from each robot to its slot
+  /// (exact up to kExactAssignment members). A failed leader is succeeded as
+  /// world.succession says. Returns the new leader's index when the leader changed to a
+  /// robot, or SIZE_MAX otherwise.
+  std::size_t fail(std::size_t i, FailMode mode, const State& state);
+  /// The formation as the faults so far have left it.
+  const Team& team() const { return team_; }
+  /// Members up to which fail() re-assigns slots exactly (Hungarian method, O(n^3));
+  /// above, each member in world order takes the nearest free slot.
+  static constexpr std::size_t kExactAssignment = 400;
 
   /// The reference used by the last compute() (before its first: empty slots).
   const Reference& reference() const { return reference_; }
@@ -87,7 +102,22 @@ class Controller {
   /// `world` must outlive the controller.
   explicit Controller(const World& world);
 
+  /// The strategy's law for the members (the other robots' u is overwritten).
+  virtual void commands(const State& state, std::vector<Vec2>& u) = 0;
+  /// The virtual leader's law before the limits, m/s^2: by default goal_gain (g - p) - damping v.
+  virtual Vec2 virtual_leader_command(const Vec2& p, const Vec2& v) const;
+  /// Where the leader is and how it moves: the robot leader's state, or the virtual leader's.
+  Vec2 leader_position(const State& s) const { return team_.virtual_leader ? team_.virtual_position : s.position[team_.leader]; }
+  Vec2 leader_velocity(const State& s) const { return team_.virtual_leader ? team_.virtual_velocity : s.velocity[team_.leader]; }
+  bool member(std::size_t i) const { return team_.member[i] != 0; }
+
   const World& world_;
+  Team team_;
+
+ private:
+  void reform(const State& s);
+
+ protected:
   Reference reference_;
   Vec2 goal_;
   std::vector<Obstacle> virtual_obstacles_;

@@ -11,12 +11,23 @@
 
 #include <functional>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
 namespace formation {
 
 struct Summary;
+
+/// Something that happened during a run: a world event, or what it caused (a new
+/// leader, a recovery). One row of events.csv.
+struct EventRecord {
+  std::int64_t step = 0;  ///< applied before this step (the state of that step is the first to show it)
+  double t = 0;           ///< step * dt, s
+  std::string event;      ///< fail, goal, push, leader, recovered
+  std::string subject;    ///< the robot it concerns ("virtual" for a virtual leader), or empty
+  std::string detail;     ///< key=value pairs separated by spaces (no commas)
+};
 
 /// One state of a run and what was computed from it. Valid during Recorder::step only.
 struct StepView {
@@ -27,6 +38,9 @@ struct StepView {
   const Reference& reference;            ///< the strategy's reference body and slots r_i at this state
   const std::vector<Obstacle>& virtual_obstacles;  ///< escape discs placed so far (controller-only)
   const std::vector<Contact>& contacts;  ///< every contact begun before this state's step
+  const Team& team;                      ///< the formation as faults have left it at this state
+  const Vec2& goal;                      ///< the goal now (events may move it), m
+  const std::vector<EventRecord>& events;  ///< every event applied up to this state, in order
   std::optional<double> shape_error;     ///< E of this state, m; none without a formation block
   std::optional<double> tracking_error;  ///< RMS |r_i - p_i| of this state, m; none without a formation block
   bool recorded;                         ///< one of the states trajectory.csv keeps (every record.every-th, and the last)

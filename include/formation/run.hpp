@@ -40,6 +40,19 @@ struct StallReport {
   std::int64_t escapes = 0;        ///< escapes started
 };
 
+/// One world event and how the formation came back from it.
+struct EventSummary {
+  double at = 0;                     ///< s
+  std::string event;                 ///< fail, goal or push
+  std::string subject;               ///< the robot, or empty
+  std::string detail;                ///< as in events.csv
+  /// First time from the event on at which the shape error was within formed_tolerance, s;
+  /// none if it never was again (or without a formation block).
+  std::optional<double> recovered_at;
+  /// Largest shape error from the event until it recovered (or the end), m; none without a formation block.
+  std::optional<double> worst_shape_error;
+};
+
 /// What a run measured; written as summary.json.
 struct Summary {
   std::string world;
@@ -60,6 +73,7 @@ struct Summary {
   double path_length_total = 0;     ///< sum of path_length, m
   std::optional<FormationSummary> formation;  ///< with a formation block only
   std::optional<StallReport> stall;           ///< none if the reference body never stalled
+  std::vector<EventSummary> events;           ///< the world's events, in the order they applied
   double wall_seconds = 0;          ///< not deterministic
   double steps_per_second = 0;      ///< not deterministic
   bool expect_passed = true;
@@ -68,8 +82,8 @@ struct Summary {
 
 /// How to run.
 struct RunOptions {
-  /// Folder for summary.json, world.json, trajectory.csv, clearances.csv, contacts.csv
-  /// and, with a formation block, formation.csv; empty writes nothing.
+  /// Folder for summary.json, world.json, trajectory.csv, clearances.csv, contacts.csv,
+  /// events.csv and, with a formation block, formation.csv; empty writes nothing.
   std::string out_dir;
   /// Overwrite into a non-empty out_dir.
   bool force = false;

@@ -6,6 +6,8 @@
 
 #include <formation/world.hpp>
 
+#include <cstddef>
+#include <string>
 #include <vector>
 
 namespace formation {
@@ -17,8 +19,35 @@ struct Reference {
   Vec2 velocity = Vec2::Zero();  ///< v_ref, m/s
   double theta = 0;              ///< formation angle, rad (0 without a shape)
   std::vector<Vec2> slots;       ///< r_i for every robot, m; empty without a shape
-  bool virtual_body = false;     ///< position is a virtual body (virtual_structure), not a robot
+  bool virtual_body = false;     ///< position is a virtual body (virtual_structure, a virtual leader), not a robot
+  /// Per robot, 1 while it is in the formation; empty while every robot is (no fault yet).
+  /// slots[i] of a robot that is not is meaningless.
+  std::vector<char> member;
 };
+
+/// The formation as faults leave it: who is in it, who leads, and each member's slot.
+/// Before any fault: every robot, the world's leader, and the world's slots.
+struct Team {
+  std::vector<char> member;     ///< per robot, 1 while it is in the formation (and controlled)
+  std::vector<FailMode> mode;   ///< per robot, how it failed (meaningful where member is 0)
+  std::size_t count = 0;        ///< members
+  std::size_t leader = 0;       ///< the leading robot's index (unused while virtual_leader)
+  bool virtual_leader = false;  ///< a virtual leader leads (leadership.succession: virtual)
+  Vec2 virtual_position = Vec2::Zero();  ///< the virtual leader's position, m
+  Vec2 virtual_velocity = Vec2::Zero();  ///< and velocity, m/s
+  std::vector<Vec2> slots;      ///< d_i per robot in the formation frame, m (0 for non-members)
+  bool faulted = false;         ///< some robot has failed
+
+  /// Robot i is the formation's (robot) leader.
+  bool leads(std::size_t i) const { return !virtual_leader && member[i] && i == leader; }
+  /// The members' indices, in world order.
+  std::vector<std::size_t> members() const;
+};
+
+/// The slots of a generated shape ("column", "line", "wedge" or "circle") for n robots
+/// with spacing s, m (STRATEGIES.md "The shape"): element 0 is the leader's (0, 0),
+/// element k the k-th follower's.
+std::vector<Vec2> generated_slots(const std::string& shape, std::size_t n, double spacing);
 
 /// R(theta) d: `d` rotated by `theta` radians (counter-clockwise).
 Vec2 rotate(double theta, const Vec2& d);

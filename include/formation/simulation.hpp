@@ -56,6 +56,14 @@ class Simulation {
   /// SimulationError, before anything moves, if a force is not finite in single precision.
   void step(const std::vector<Vec2>& u);
 
+  /// Removes robot i from the world (a fault of mode `remove`): its body no longer moves
+  /// or touches anything; State::present marks it. Removing it twice does nothing.
+  void remove(std::size_t i);
+
+  /// Applies the impulse J (N s) to robot i's centre: its velocity changes by J / m at
+  /// once. Throws SimulationError if J is not finite in single precision.
+  void push(std::size_t i, const Vec2& impulse);
+
   /// Detects contacts in the current state without advancing time (Box2D step of 0 s).
   /// Call it once after the last step so the final state is checked too.
   void detect_contacts();

@@ -15,6 +15,12 @@ struct State {
   double time = 0.0;           ///< step * dt, s
   std::vector<Vec2> position;  ///< disc centres, m
   std::vector<Vec2> velocity;  ///< m/s
+  /// Per robot, 0 once a fault removed it from the world (its position then stays where
+  /// it left, its velocity 0); empty while every robot is present.
+  std::vector<char> present;
+
+  /// Whether robot i is a body in the world.
+  bool is_present(std::size_t i) const { return present.empty() || present[i] != 0; }
 
   /// The initial state a world describes (step 0).
   static State initial(const World& world);

@@ -158,6 +158,38 @@ struct Arena {
   Vec2 max;  ///< upper-right corner, m
 };
 
+/// What a failed robot does (`events[].mode`).
+enum class FailMode {
+  Stop,   ///< brakes at max_accel and stays, a body the others must avoid
+  Drift,  ///< no control: keeps its velocity, a body the others must avoid
+  Remove  ///< leaves the world: no body, no contact
+};
+
+/// What an event does (`events:`).
+enum class EventKind {
+  Fail,      ///< `fail: ROBOT`, `mode`: the robot leaves the formation
+  Goal,      ///< `goal: [x, y]`: the goal moves
+  Push       ///< `push: {robot, impulse: [x, y]}`: an impulse through Box2D, N s
+};
+
+/// One scheduled event, applied before step `step`, the first whose start time
+/// `step * dt` is at or after `at`.
+struct Event {
+  EventKind kind = EventKind::Fail;
+  double at = 0;              ///< s, as written, 0 <= at <= duration
+  std::int64_t step = 0;      ///< ceil(at / dt), to within 1e-9 of a step
+  std::size_t robot = 0;      ///< the robot it concerns (fail, push)
+  FailMode mode = FailMode::Stop;  ///< fail
+  Vec2 value = Vec2::Zero();  ///< goal: the new goal, m; push: the impulse, N s
+};
+
+/// Who leads when the leader fails (`leadership.succession`).
+enum class Succession {
+  NextInOrder,    ///< the first surviving robot after the leader in world order, wrapping
+  NearestToGoal,  ///< the surviving robot nearest the goal (the lower index on a tie)
+  Virtual         ///< a virtual leader continues to the goal from where the leader was
+};
+
 /// What a run must show; checked by `formation run` and `formation check`.
 struct Expect {
   std::optional<bool> collision_free;       ///< true: no contact may begin; false: one must
@@ -165,11 +197,12 @@ struct Expect {
   std::optional<double> formed_within;      ///< shape error within formed_tolerance by this time, s
   std::optional<double> shape_error_below;  ///< every recorded shape error after forming below this, m
   std::optional<bool> stalled;              ///< true: a stall must be detected; false: none may be
+  std::optional<double> recovered_within;   ///< after every fault the shape error is back within formed_tolerance within this many s
 
   /// Whether the world states any expectation at all.
   bool any() const {
     return collision_free.has_value() || reach_goal_within.has_value() || formed_within.has_value() ||
-           shape_error_below.has_value() || stalled.has_value();
+           shape_error_below.has_value() || stalled.has_value() || recovered_within.has_value();
   }
 };
 
@@ -188,6 +221,8 @@ struct World {
   std::optional<FormationSpec> formation;  ///< the desired shape; required by every type but apf
   StallSpec stall;
   std::int64_t record_every = 1;  ///< trajectory.csv keeps every k-th state, >= 1
+  std::vector<Event> events;      ///< in the order they apply (by step, then as written)
+  Succession succession = Succession::NextInOrder;
   Expect expect;
 
   /// Largest robot radius, m (0 with no robots).

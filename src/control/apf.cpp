@@ -10,23 +10,36 @@ class Apf final : public Controller {
  public:
   explicit Apf(const World& w) : Controller(w), avoid_(w), track_(w) {}
 
-  void compute(const State& s, std::vector<Vec2>& u) override {
+  void commands(const State& s, std::vector<Vec2>& u) override {
     const World& w = world_;
     const ControllerParams& c = w.controller;
     const std::size_t n = w.robots.size();
     u.resize(n);
-    track_.track(s.position[w.leader], s.velocity[w.leader], reference_);
+    track_.track(leader_position(s), leader_velocity(s), reference_, team_);
     avoid_.update(s);
-    // a_att of every robot from the sum identity sum_j (p_j - p_i) = S - n p_i.
+    // a_att of every member from the sum identity sum_j (p_j - p_i) = S - n p_i, over the
+    // members (and a virtual leader, which attracts as a robot would).
     Vec2 sum = Vec2::Zero();
-    for (const Vec2& p : s.position) sum += p;
+    double count = static_cast<double>(n);
+    if (!team_.faulted) {
+      for (const Vec2& p : s.position) sum += p;
+    } else {
+      for (std::size_t i = 0; i < n; ++i)
+        if (member(i)) sum += s.position[i];
+      count = static_cast<double>(team_.count);
+      if (team_.virtual_leader) {
+        sum += team_.virtual_position;
+        count += 1;
+      }
+    }
     const PointGrid& grid = avoid_.grid();
-    for_each_slot(n, [&](std::size_t slot) {
+    for_each_slot(grid.size(), [&](std::size_t slot) {
       const std::size_t i = grid.id(slot);
+      if (!member(i)) return;
       const Vec2 p = grid.position(slot);
-      Vec2 a = c.robot_attraction * (sum - static_cast<double>(n) * p);
+      Vec2 a = c.robot_attraction * (sum - count * p);
       avoid_.add(slot, a, virtual_obstacles_);
-      if (i == w.leader) a += apf::goal_attraction(c, p, goal_);
+      if (team_.leads(i)) a += apf::goal_attraction(c, p, goal_);
       a -= c.damping * s.velocity[i];
       u[i] = apf::limit(c, a, s.velocity[i], w.time.dt);
     });

@@ -42,7 +42,7 @@ class Avoidance {
   // many rings of cells out as that distance needs, to hand every pair within it to a
   // strategy's own term too.
   void update(const State& s, double also_within = 0) {
-    robots_.build(s.position, radius_, reach());
+    robots_.build(s.position, radius_, reach(), s.present);
     rings_ = std::max(1, static_cast<int>(std::ceil(also_within / robots_.cell())));
   }
   double reach() const { return w_.controller.robot_range + 2.0 * w_.max_robot_radius(); }
@@ -107,17 +107,12 @@ class Avoidance {
 // The heading and the slots r_i, as every strategy keeps them (STRATEGIES.md "Orientation").
 class Tracker {
  public:
-  explicit Tracker(const World& w) : w_(w), heading_(w.formation ? *w.formation : none_) {
-    if (w.formation) {
-      dbar_ = Vec2::Zero();
-      for (const Vec2& d : w.formation->slots) dbar_ += d;
-      dbar_ /= static_cast<double>(w.formation->slots.size());
-    }
-  }
+  explicit Tracker(const World& w) : w_(w), heading_(w.formation ? *w.formation : none_) {}
 
   // At this step: the heading from v_ref (initialised from p_ref before the first step),
-  // then r_i = p_ref + R(theta) d_i, or R(theta)(d_i - d_bar) when `centered`.
-  void track(const Vec2& p_ref, const Vec2& v_ref, Reference& ref, bool centered = false) {
+  // then r_i = p_ref + R(theta) d_i, or R(theta)(d_i - d_bar) when `centered`, with the
+  // team's slots d_i (d_bar over its members).
+  void track(const Vec2& p_ref, const Vec2& v_ref, Reference& ref, const Team& team, bool centered = false) {
     ref.position = p_ref;
     ref.velocity = v_ref;
     if (!w_.formation) return;
@@ -125,12 +120,19 @@ class Tracker {
     first_ = false;
     heading_.update(v_ref, w_.time.dt);
     ref.theta = heading_.theta();
-    const std::vector<Vec2>& d = w_.formation->slots;
+    const std::vector<Vec2>& d = team.slots;
+    if (team.faulted) ref.member = team.member;
+    Vec2 dbar = Vec2::Zero();
+    if (centered && team.count > 0) {
+      for (std::size_t i = 0; i < d.size(); ++i)
+        if (team.member[i]) dbar += d[i];
+      dbar /= static_cast<double>(team.count);
+    }
     ref.slots.resize(d.size());
     offsets_.resize(d.size());
     const double cs = std::cos(ref.theta), sn = std::sin(ref.theta);
     for (std::size_t i = 0; i < d.size(); ++i) {
-      const Vec2 di = centered ? Vec2(d[i] - dbar_) : d[i];
+      const Vec2 di = centered ? Vec2(d[i] - dbar) : d[i];
       offsets_[i] = Vec2(cs * di.x() - sn * di.y(), sn * di.x() + cs * di.y());
       ref.slots[i] = p_ref + offsets_[i];
     }
@@ -142,7 +144,6 @@ class Tracker {
   const World& w_;
   static inline const FormationSpec none_{};
   HeadingFilter heading_;
-  Vec2 dbar_ = Vec2::Zero();
   std::vector<Vec2> offsets_;
   bool first_ = true;
 };

@@ -22,22 +22,24 @@ class Behavior final : public Controller {
     noise_.assign(w.robots.size(), Vec2::Zero());
   }
 
-  void compute(const State& s, std::vector<Vec2>& u) override {
+  void commands(const State& s, std::vector<Vec2>& u) override {
     const World& w = world_;
     const ControllerParams& c = w.controller;
     const StrategyParams& k = c.strategy;
-    const std::size_t n = w.robots.size(), L = w.leader;
+    const std::size_t n = w.robots.size();
     const bool centered = k.reference == BehaviorReference::UnitCenter;
     u.resize(n);
     if (centered) {
       Vec2 pbar = Vec2::Zero(), vbar = Vec2::Zero();
-      for (std::size_t i = 0; i < n; ++i) {
-        pbar += s.position[i];
-        vbar += s.velocity[i];
-      }
-      track_.track(pbar / static_cast<double>(n), vbar / static_cast<double>(n), reference_, true);
+      for (std::size_t i = 0; i < n; ++i)
+        if (member(i)) {
+          pbar += s.position[i];
+          vbar += s.velocity[i];
+        }
+      const double m = static_cast<double>(std::max<std::size_t>(team_.count, 1));
+      track_.track(pbar / m, vbar / m, reference_, team_, true);
     } else {
-      track_.track(s.position[L], s.velocity[L], reference_);
+      track_.track(leader_position(s), leader_velocity(s), reference_, team_);
     }
     const std::vector<Vec2>& r = reference_.slots;
     // Noise: fresh unit vectors every noise_every steps from step 0, robot by robot in
@@ -47,18 +49,20 @@ class Behavior final : public Controller {
         const double a = noise_rng_.angle();
         e = Vec2(std::cos(a), std::sin(a));
       }
-    robots_.build(s.position, radius_, k.robot_sphere + 2.0 * w.max_robot_radius());
-    for_each_slot(n, [&](std::size_t slot) {
+    robots_.build(s.position, radius_, k.robot_sphere + 2.0 * w.max_robot_radius(), s.present);
+    for_each_slot(robots_.size(), [&](std::size_t slot) {
       const std::size_t i = robots_.id(slot);
+      if (!member(i)) return;
+      const bool leads = team_.leads(i);
       const Vec2& p = s.position[i];
       const Vec2& v = s.velocity[i];
       const double ri = w.robots[i].radius;
       Vec2 V = Vec2::Zero();
-      if (centered || i == L) {
+      if (centered || leads) {
         const Vec2 g = goal_ - p;
         V += k.goal_weight * g / std::max(g.norm(), k.goal_slow_radius);
       }
-      if (centered || i != L) {
+      if (centered || !leads) {
         const Vec2 e = r[i] - p;
         const double ne = e.norm();
         if (ne > k.dead_zone) {
@@ -86,6 +90,14 @@ class Behavior final : public Controller {
       const Vec2 v_des = c.max_speed * V / std::max(1.0, V.norm());
       u[i] = apf::limit(c, k.velocity_gain * (v_des - v), v, w.time.dt);
     });
+  }
+
+  // The move-to-goal schema alone, as the leader would have it with nothing near.
+  Vec2 virtual_leader_command(const Vec2& p, const Vec2& v) const override {
+    const StrategyParams& k = world_.controller.strategy;
+    const Vec2 g = goal_ - p;
+    const Vec2 V = k.goal_weight * g / std::max(g.norm(), k.goal_slow_radius);
+    return k.velocity_gain * (world_.controller.max_speed * V / std::max(1.0, V.norm()) - v);
   }
 
  private:

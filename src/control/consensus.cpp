@@ -10,22 +10,34 @@ class Consensus final : public Controller {
  public:
   explicit Consensus(const World& w) : Controller(w), avoid_(w), track_(w), neighbors_(w) {}
 
-  void compute(const State& s, std::vector<Vec2>& u) override {
+  void commands(const State& s, std::vector<Vec2>& u) override {
     const World& w = world_;
     const ControllerParams& c = w.controller;
     const StrategyParams& k = c.strategy;
-    const std::size_t n = w.robots.size(), L = w.leader;
+    const std::size_t n = w.robots.size();
     u.resize(n);
-    track_.track(s.position[L], s.velocity[L], reference_);
-    // q_i = p_i - R(theta) d_i: where robot i says the formation origin is.
+    track_.track(leader_position(s), leader_velocity(s), reference_, team_);
+    // q_i = p_i - R(theta) d_i: where robot i says the formation origin is. A virtual
+    // leader is every member's neighbour, with q = its position.
+    const bool vl = team_.virtual_leader;
+    const Vec2 q_v = team_.virtual_position, v_v = team_.virtual_velocity;
     q_.resize(n);
     for (std::size_t i = 0; i < n; ++i) q_[i] = s.position[i] - track_.offsets()[i];
     Vec2 q_sum = Vec2::Zero(), v_sum = Vec2::Zero();
-    if (neighbors_.everyone())
-      for (std::size_t i = 0; i < n; ++i) {
-        q_sum += q_[i];
-        v_sum += s.velocity[i];
+    double m = 0;
+    if (neighbors_.everyone()) {
+      for (std::size_t i = 0; i < n; ++i)
+        if (member(i)) {
+          q_sum += q_[i];
+          v_sum += s.velocity[i];
+        }
+      m = static_cast<double>(team_.count);
+      if (vl) {
+        q_sum += q_v;
+        v_sum += v_v;
+        m += 1;
       }
+    }
     const bool ranged = neighbors_.ranged();
     avoid_.update(s, ranged ? neighbors_.range() : 0.0);
     const PointGrid& grid = avoid_.grid();
@@ -33,36 +45,45 @@ class Consensus final : public Controller {
       in_slot_order(grid, q_, q_near_);
       in_slot_order(grid, s.velocity, v_near_);
     }
-    for_each_slot(n, [&](std::size_t slot) {
+    for_each_slot(grid.size(), [&](std::size_t slot) {
       const std::size_t i = grid.id(slot);
+      if (!member(i)) return;
+      const bool leads = team_.leads(i);
       const Vec2& v = s.velocity[i];
       std::size_t count = 0;
       Vec2 dq = Vec2::Zero(), dv = Vec2::Zero();
       Vec2 rep = Vec2::Zero();
-      if (ranged && i != L) {
+      if (ranged && !leads) {
         // Neighbours within comm_range come in the same pass as the repulsion.
-        avoid_.add(slot, rep, virtual_obstacles_, neighbors_.range(), [&](std::size_t, std::size_t kk) {
+        avoid_.add(slot, rep, virtual_obstacles_, neighbors_.range(), [&](std::size_t j, std::size_t kk) {
+          if (!member(j)) return;
           ++count;
           dq += q_[i] - q_near_[kk];
           dv += v - v_near_[kk];
         });
       } else {
         avoid_.add(slot, rep, virtual_obstacles_);
-        if (i != L && neighbors_.everyone()) {
-          // sum_{j != i} (x_i - x_j) = n x_i - sum_j x_j
-          count = n - 1;
-          dq = static_cast<double>(n) * q_[i] - q_sum;
-          dv = static_cast<double>(n) * v - v_sum;
-        } else if (i != L) {
+        if (!leads && neighbors_.everyone()) {
+          // sum_{j != i} (x_i - x_j) = m x_i - sum_j x_j, over the m members
+          count = static_cast<std::size_t>(m) - 1;
+          dq = m * q_[i] - q_sum;
+          dv = m * v - v_sum;
+        } else if (!leads) {
           neighbors_.for_each(i, [&](std::size_t j) {
+            if (!member(j)) return;
             ++count;
             dq += q_[i] - q_[j];
             dv += v - s.velocity[j];
           });
         }
       }
+      if (vl && !neighbors_.everyone()) {
+        ++count;
+        dq += q_[i] - q_v;
+        dv += v - v_v;
+      }
       Vec2 a;
-      if (i == L) a = c.goal_gain * (goal_ - s.position[i]) - c.damping * v;
+      if (leads) a = c.goal_gain * (goal_ - s.position[i]) - c.damping * v;
       else a = count > 0 ? Vec2(-k.formation_gain * dq - k.velocity_gain * dv) : Vec2(-c.damping * v);
       u[i] = apf::limit(c, a + rep, v, w.time.dt);
     });

@@ -11,14 +11,14 @@ class Distance final : public Controller {
  public:
   explicit Distance(const World& w) : Controller(w), avoid_(w), track_(w), neighbors_(w) {}
 
-  void compute(const State& s, std::vector<Vec2>& u) override {
+  void commands(const State& s, std::vector<Vec2>& u) override {
     const World& w = world_;
     const ControllerParams& c = w.controller;
     const StrategyParams& k = c.strategy;
-    const std::vector<Vec2>& d = w.formation->slots;
-    const std::size_t n = w.robots.size(), L = w.leader;
+    const std::vector<Vec2>& d = team_.slots;
+    const std::size_t n = w.robots.size();
     u.resize(n);
-    track_.track(s.position[L], s.velocity[L], reference_);
+    track_.track(leader_position(s), leader_velocity(s), reference_, team_);
     const bool ranged = neighbors_.ranged();
     avoid_.update(s, ranged ? neighbors_.range() : 0.0);
     const PointGrid& grid = avoid_.grid();
@@ -26,8 +26,10 @@ class Distance final : public Controller {
       in_slot_order(grid, s.velocity, v_near_);
       in_slot_order(grid, d, d_near_);
     }
-    for_each_slot(n, [&](std::size_t slot) {
+    for_each_slot(grid.size(), [&](std::size_t slot) {
       const std::size_t i = grid.id(slot);
+      if (!member(i)) return;
+      const bool leads = team_.leads(i);
       const Vec2& p = s.position[i];
       const Vec2& v = s.velocity[i];
       bool any = false;
@@ -39,16 +41,22 @@ class Distance final : public Controller {
         grad += (pij.squaredNorm() - (d[i] - dj).squaredNorm()) * pij;
         dv += v - vj;
       };
-      if (ranged && i != L) {
+      if (ranged && !leads) {
         // Neighbours within comm_range come in the same pass as the repulsion.
-        avoid_.add(slot, rep, virtual_obstacles_, neighbors_.range(),
-                   [&](std::size_t, std::size_t kk) { term(grid.position(kk), v_near_[kk], d_near_[kk]); });
+        avoid_.add(slot, rep, virtual_obstacles_, neighbors_.range(), [&](std::size_t j, std::size_t kk) {
+          if (member(j)) term(grid.position(kk), v_near_[kk], d_near_[kk]);
+        });
       } else {
         avoid_.add(slot, rep, virtual_obstacles_);
-        if (i != L) neighbors_.for_each(i, [&](std::size_t j) { term(s.position[j], s.velocity[j], d[j]); });
+        if (!leads)
+          neighbors_.for_each(i, [&](std::size_t j) {
+            if (member(j)) term(s.position[j], s.velocity[j], d[j]);
+          });
       }
+      // A virtual leader is every member's neighbour, in the leader's slot (0, 0).
+      if (team_.virtual_leader) term(team_.virtual_position, team_.virtual_velocity, Vec2::Zero());
       Vec2 a;
-      if (i == L) a = c.goal_gain * (goal_ - p) - c.damping * v;
+      if (leads) a = c.goal_gain * (goal_ - p) - c.damping * v;
       else a = any ? Vec2(-k.formation_gain * grad - k.velocity_gain * dv) : Vec2(-c.damping * v);
       u[i] = apf::limit(c, a + rep, v, w.time.dt);
     });

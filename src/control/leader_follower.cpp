@@ -9,28 +9,33 @@ class LeaderFollower final : public Controller {
  public:
   explicit LeaderFollower(const World& w) : Controller(w), avoid_(w), track_(w) {}
 
-  void compute(const State& s, std::vector<Vec2>& u) override {
+  void commands(const State& s, std::vector<Vec2>& u) override {
     const World& w = world_;
     const ControllerParams& c = w.controller;
     const StrategyParams& k = c.strategy;
-    const std::size_t n = w.robots.size(), L = w.leader;
+    const std::size_t n = w.robots.size();
     u.resize(n);
-    track_.track(s.position[L], s.velocity[L], reference_);
+    const Vec2 v_L = leader_velocity(s);
+    track_.track(leader_position(s), v_L, reference_, team_);
     const std::vector<Vec2>& r = reference_.slots;
     // The leader-feedback factor s_f = 1 / (1 + k_f e_bar), e_bar over the followers.
     double e_bar = 0;
+    std::size_t followers = 0;
     for (std::size_t i = 0; i < n; ++i)
-      if (i != L) e_bar += (r[i] - s.position[i]).norm();
-    if (n > 1) e_bar /= static_cast<double>(n - 1);
+      if (member(i) && !team_.leads(i)) {
+        e_bar += (r[i] - s.position[i]).norm();
+        ++followers;
+      }
+    if (followers > 0) e_bar /= static_cast<double>(followers);
     const double s_f = 1.0 / (1.0 + k.leader_feedback * e_bar);
     avoid_.update(s);
     const PointGrid& grid = avoid_.grid();
-    const Vec2 v_L = s.velocity[L];
-    for_each_slot(n, [&](std::size_t slot) {
+    for_each_slot(grid.size(), [&](std::size_t slot) {
       const std::size_t i = grid.id(slot);
+      if (!member(i)) return;
       const Vec2& p = s.position[i];
       const Vec2& v = s.velocity[i];
-      Vec2 a = i == L ? Vec2(s_f * c.goal_gain * (goal_ - p) - c.damping * v)
+      Vec2 a = team_.leads(i) ? Vec2(s_f * c.goal_gain * (goal_ - p) - c.damping * v)
                       : Vec2(k.formation_gain * (r[i] - p) + k.velocity_gain * (v_L - v));
       avoid_.add(slot, a, virtual_obstacles_);
       u[i] = apf::limit(c, a, v, w.time.dt);

@@ -2,9 +2,6 @@
 
 namespace formation {
 
-Controller::Controller(const World& world) : world_(world), goal_(world.goal.position) {}
-Controller::~Controller() = default;
-
 std::unique_ptr<Controller> make_controller(const World& world) {
   return detail::strategy(world.controller.type).make(world);
 }

@@ -14,30 +14,32 @@ class VirtualStructure final : public Controller {
     reference_.virtual_body = true;
   }
 
-  void compute(const State& s, std::vector<Vec2>& u) override {
+  void commands(const State& s, std::vector<Vec2>& u) override {
     const World& w = world_;
     const ControllerParams& c = w.controller;
     const StrategyParams& k = c.strategy;
     const std::size_t n = w.robots.size();
     u.resize(n);
     // 1. heading from c_dot, slots on the body.
-    track_.track(c_, c_dot_, reference_);
+    track_.track(c_, c_dot_, reference_, team_);
     const std::vector<Vec2>& r = reference_.slots;
     // 2. every robot tracks its slot.
     avoid_.update(s);
     const PointGrid& grid = avoid_.grid();
-    for_each_slot(n, [&](std::size_t slot) {
+    for_each_slot(grid.size(), [&](std::size_t slot) {
       const std::size_t i = grid.id(slot);
+      if (!member(i)) return;
       const Vec2& p = s.position[i];
       const Vec2& v = s.velocity[i];
       Vec2 a = k.formation_gain * (r[i] - p) + k.velocity_gain * (c_dot_ - v);
       avoid_.add(slot, a, virtual_obstacles_);
       u[i] = apf::limit(c, a, v, w.time.dt);
     });
-    // 3. the mean error over this step's slots.
+    // 3. the mean error over this step's slots (the members').
     double e = 0;
-    for (std::size_t i = 0; i < n; ++i) e += (r[i] - s.position[i]).norm();
-    e /= static_cast<double>(n);
+    for (std::size_t i = 0; i < n; ++i)
+      if (member(i)) e += (r[i] - s.position[i]).norm();
+    if (team_.count > 0) e /= static_cast<double>(team_.count);
     // 4. the body moves.
     Vec2 a_c = c.goal_gain * (goal_ - c_) - c.damping * w_;
     const double na = a_c.norm();

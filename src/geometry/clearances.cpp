@@ -12,7 +12,8 @@ double min_robot_gap(const World& world, const State& state) {
   double m = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < world.robots.size(); ++i)
     for (std::size_t j = i + 1; j < world.robots.size(); ++j)
-      m = std::min(m, (state.position[i] - state.position[j]).norm() - world.robots[i].radius -
+      if (state.is_present(i) && state.is_present(j))
+        m = std::min(m, (state.position[i] - state.position[j]).norm() - world.robots[i].radius -
                           world.robots[j].radius);
   return m;
 }
@@ -21,7 +22,8 @@ double min_obstacle_gap(const World& world, const State& state) {
   double m = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < world.robots.size(); ++i)
     for (const Obstacle& o : world.obstacles)
-      m = std::min(m, (state.position[i] - o.position).norm() - world.robots[i].radius - o.radius);
+      if (state.is_present(i))
+        m = std::min(m, (state.position[i] - o.position).norm() - world.robots[i].radius - o.radius);
   return m;
 }
 
@@ -56,8 +58,8 @@ ClearanceMeter::~ClearanceMeter() = default;
 Clearances ClearanceMeter::measure(const State& state) {
   Impl& m = *impl_;
   const World& w = m.world;
-  const std::size_t n = w.robots.size();
-  m.robots.build(state.position, m.radius, m.reach_rr + 2.0 * w.max_robot_radius());
+  m.robots.build(state.position, m.radius, m.reach_rr + 2.0 * w.max_robot_radius(), state.present);
+  const std::size_t n = m.robots.size();
   double min_rr = std::numeric_limits<double>::infinity();
   double min_ro = std::numeric_limits<double>::infinity();
   const detail::PointGrid& grid = m.robots;

@@ -16,14 +16,21 @@ namespace formation::detail {
 // when the points spread, so the cell count stays O(N).
 class PointGrid {
  public:
-  void build(const std::vector<Vec2>& points, const std::vector<double>& radius, double min_cell) {
-    const std::size_t n = points.size();
+  // Every point, or only those whose `present` entry is non-zero (an empty mask: all).
+  void build(const std::vector<Vec2>& points, const std::vector<double>& radius, double min_cell,
+             const std::vector<char>& present = {}) {
+    const bool all = present.empty();
+    auto in = [&](std::size_t i) { return all || present[i] != 0; };
+    const std::size_t total = points.size();
+    std::size_t n = 0;
     double lo_x = 0, lo_y = 0, hi_x = 0, hi_y = 0;
-    if (n > 0) {
-      lo_x = hi_x = points[0].x();
-      lo_y = hi_y = points[0].y();
-    }
-    for (const Vec2& p : points) {
+    for (std::size_t i = 0; i < total; ++i) {
+      if (!in(i)) continue;
+      const Vec2& p = points[i];
+      if (n++ == 0) {
+        lo_x = hi_x = p.x();
+        lo_y = hi_y = p.y();
+      }
       lo_x = std::min(lo_x, p.x());
       hi_x = std::max(hi_x, p.x());
       lo_y = std::min(lo_y, p.y());
@@ -42,13 +49,15 @@ class PointGrid {
     ny_ = static_cast<int>(std::floor((hi_y - lo_y) * inv_cell_)) + 1;
 
     start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) ++start_[cell_index(points[i].x(), points[i].y()) + 1];
+    for (std::size_t i = 0; i < total; ++i)
+      if (in(i)) ++start_[cell_index(points[i].x(), points[i].y()) + 1];
     for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
     id_.resize(n);
     x_.resize(n);
     y_.resize(n);
     r_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < total; ++i) {
+      if (!in(i)) continue;
       // start_[c] runs ahead as cell c fills, ending where cell c + 1 begins ...
       const std::uint32_t slot = start_[cell_index(points[i].x(), points[i].y())]++;
       id_[slot] = static_cast<std::uint32_t>(i);
@@ -59,7 +68,7 @@ class PointGrid {
     // ... so shifting it back by one cell restores the starts.
     for (std::size_t c = start_.size() - 1; c > 0; --c) start_[c] = start_[c - 1];
     start_[0] = 0;
-    slot_of_.resize(n);
+    slot_of_.assign(total, UINT32_MAX);
     for (std::size_t s = 0; s < n; ++s) slot_of_[id_[s]] = static_cast<std::uint32_t>(s);
   }
 
@@ -73,7 +82,7 @@ class PointGrid {
   double x(std::size_t slot) const { return x_[slot]; }
   double y(std::size_t slot) const { return y_[slot]; }
   double radius(std::size_t slot) const { return r_[slot]; }
-  // The slot that holds point i.
+  // The slot that holds point i (UINT32_MAX for a point left out).
   std::size_t slot_of(std::size_t i) const { return slot_of_[i]; }
 
   // Calls f(slot_j) for every point other than the one in `slot`, in that point's cell

@@ -5,6 +5,24 @@
 
 namespace formation {
 
+std::vector<Vec2> generated_slots(const std::string& shape, std::size_t n, double sp) {
+  constexpr double kPi = 3.14159265358979323846;
+  std::vector<Vec2> d(n, Vec2::Zero());
+  for (std::size_t k = 1; k < n; ++k) {
+    const double m = static_cast<double>((k + 1) / 2);  // ceil(k/2)
+    const double side = k % 2 == 1 ? 1.0 : -1.0;        // + (left) for odd k
+    if (shape == "column") d[k] = Vec2(-static_cast<double>(k) * sp, 0);
+    else if (shape == "line") d[k] = Vec2(0, side * m * sp);
+    else if (shape == "wedge") d[k] = Vec2(-m * sp, side * m * sp);
+    else {
+      const double R = sp / (2 * std::sin(kPi / static_cast<double>(n)));
+      const double a = 2 * kPi * static_cast<double>(k) / static_cast<double>(n);
+      d[k] = Vec2(-R + R * std::cos(a), R * std::sin(a));
+    }
+  }
+  return d;
+}
+
 Vec2 rotate(double theta, const Vec2& d) {
   const double c = std::cos(theta), s = std::sin(theta);
   return Vec2(c * d.x() - s * d.y(), s * d.x() + c * d.y());
