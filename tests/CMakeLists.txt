@@ -17,12 +17,15 @@ add_executable(formation_tests
   shape_test.cpp
   stall_test.cpp
   hardening_test.cpp
+  faults_test.cpp
 )
 target_link_libraries(formation_tests PRIVATE formation_core GTest::gmock GTest::gtest_main OpenMP::OpenMP_CXX)
 target_compile_definitions(formation_tests PRIVATE
   FORMATION_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
   FORMATION_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_compile_options(formation_tests PRIVATE -Wall -Wextra)
+# The tests of internal pieces (assignment, graphs) include their headers from src/.
+target_include_directories(formation_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 gtest_discover_tests(formation_tests DISCOVERY_TIMEOUT 60)
 
 # The command line, through ctest: exit codes and messages.

@@ -119,6 +119,14 @@ void print_summary(const World& w, const Summary& s, const std::string& out) {
   } else if (s.max_follower_distance) {
     std::cout << "  formation   followers within " << fmt(*s.max_follower_distance, 3) << " m of the leader at the end\n";
   }
+  for (const EventSummary& e : s.events) {
+    std::cout << "  event       t = " << fmt(e.at) << " s: " << e.event << (e.subject.empty() ? "" : " " + e.subject);
+    if (e.worst_shape_error)
+      std::cout << (e.recovered_at ? "; shape back at t = " + fmt(*e.recovered_at) + " s"
+                                   : std::string("; shape never back"))
+                << " (worst " << fmt(*e.worst_shape_error, 3) << " m)";
+    std::cout << "\n";
+  }
   if (s.stall)
     std::cout << "  stall       at t = " << fmt(s.stall->at) << " s at (" << fmt(s.stall->position.x()) << ", "
               << fmt(s.stall->position.y()) << "); " << s.stall->stalls << " stall(s), " << s.stall->escapes
@@ -131,7 +139,7 @@ void print_summary(const World& w, const Summary& s, const std::string& out) {
     for (const auto& f : s.expect_failures) std::cout << "              " << f << "\n";
   }
   if (!out.empty())
-    std::cout << "  outputs     " << out << "/{summary.json, world.json, trajectory.csv, clearances.csv, contacts.csv"
+    std::cout << "  outputs     " << out << "/{summary.json, world.json, trajectory.csv, clearances.csv, contacts.csv, events.csv"
               << (w.formation ? ", formation.csv" : "") << "}\n";
 }
 
