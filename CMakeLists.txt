@@ -21,6 +21,7 @@ find_package(yaml-cpp CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(spectra 1.0 CONFIG REQUIRED)
 
 # The core library: world loading, controller, Box2D adapter, recorders.
 add_library(formation_core
@@ -29,6 +30,8 @@ add_library(formation_core
   src/geometry/clearances.cpp
   src/geometry/shape.cpp
   src/geometry/assignment.cpp
+  src/geometry/graph.cpp
+  src/control/network.cpp
   src/control/team.cpp
   src/control/registry.cpp
   src/control/apf_terms.cpp
@@ -52,7 +55,7 @@ target_include_directories(formation_core
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(formation_core
   PUBLIC  Eigen3::Eigen
-  PRIVATE box2d::box2d yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+  PRIVATE box2d::box2d yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX Spectra::Spectra)
 target_compile_definitions(formation_core PUBLIC FORMATION_VERSION="${PROJECT_VERSION}"
   PRIVATE FORMATION_BOX2D_VERSION="${box2d_VERSION}" FORMATION_YAML_CPP_VERSION="${yaml-cpp_VERSION}")
 # Same arithmetic in every build type, so golden hashes hold for Debug and Release alike.

@@ -70,6 +70,21 @@ void Metrics::observe(const StepView& v) {
   min_ro_ = std::min(min_ro_, v.clearances.robot_obstacle);
   if (!time_to_goal_ && leader_at_goal(s, v.team, v.goal)) time_to_goal_ = s.time;
   leader_last_ = leader_position(s, v.team);
+  last_time_ = s.time;
+  if (v.network) {
+    const NetworkStats& n = *v.network;
+    net_.lambda2_min = net_seen_ ? std::min(net_.lambda2_min, n.lambda2) : n.lambda2;
+    net_.components_max = std::max(net_.components_max, n.components);
+    net_seen_ = true;
+    if (n.components > 1 && !apart_since_) {
+      apart_since_ = s.time;
+      if (!net_.first_disconnected_at) net_.first_disconnected_at = s.time;
+    }
+    if (n.components <= 1 && apart_since_) {
+      net_.longest_disconnected = std::max(net_.longest_disconnected, s.time - *apart_since_);
+      apart_since_.reset();
+    }
+  }
   goal_last_ = v.goal;
   if (v.last) {
     followers_last_.clear();
@@ -138,6 +153,8 @@ Summary Metrics::finish(const State& last, const std::vector<Contact>& contacts)
   }
   s.control_effort = effort_;
   s.events = events_;
+  s.network = net_;
+  if (apart_since_) s.network.longest_disconnected = std::max(s.network.longest_disconnected, last_time_ - *apart_since_);
   if (w_.formation) {
     FormationSummary f;
     f.shape = w_.formation->shape;
@@ -213,6 +230,15 @@ void evaluate_expectations(const World& w, const std::vector<Contact>& contacts,
                                     e.subject + "' failed at t=" + fmt(e.at) + " s, but it took " +
                                     fmt(*e.recovered_at - e.at) + " s");
     }
+  if (x.connected) {
+    const NetworkSummary& n = s.network;
+    if (*x.connected && n.first_disconnected_at)
+      s.expect_failures.push_back("expected the communication graph connected, but it split into " +
+                                  std::to_string(n.components_max) + " components at t=" + fmt(*n.first_disconnected_at) +
+                                  " s (for " + fmt(n.longest_disconnected) + " s at the longest)");
+    else if (!*x.connected && !n.first_disconnected_at)
+      s.expect_failures.push_back("expected the communication graph to split (connected: false), but it stayed connected");
+  }
   if (x.stalled) {
     if (*x.stalled && !s.stall)
       s.expect_failures.push_back("expected a stall (stalled: true), but the reference body never stalled");

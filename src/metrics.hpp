@@ -46,6 +46,11 @@ class Metrics {
   // the last state's leader, goal and followers
   Vec2 leader_last_ = Vec2::Zero(), goal_last_ = Vec2::Zero();
   std::vector<std::size_t> followers_last_;
+  // network, on recorded states
+  NetworkSummary net_;
+  bool net_seen_ = false;
+  std::optional<double> apart_since_;
+  double last_time_ = 0;
 };
 
 // The tracking error: RMS over all robots of |r_i - p_i|, m.

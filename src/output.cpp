@@ -97,6 +97,22 @@ void FormationWriter::step(const StepView& v) {
   std::fwrite(buf_.data(), 1, buf_.size(), f_);
 }
 
+NetworkWriter::NetworkWriter(std::FILE* f) : f_(f) { buf_ = "step,t,edges,components,lambda2\n"; }
+
+void NetworkWriter::step(const StepView& v) {
+  if (!v.network) return;
+  buf_ += std::to_string(v.state.step);
+  buf_ += ',';
+  append_number(buf_, v.state.time);
+  buf_ += ',' + std::to_string(v.network->edges) + ',' + std::to_string(v.network->components) + ',';
+  append_number(buf_, v.network->lambda2);
+  buf_ += '\n';
+  if (buf_.size() > (1u << 16) || v.last) {
+    std::fwrite(buf_.data(), 1, buf_.size(), f_);
+    buf_.clear();
+  }
+}
+
 std::string events_csv(const std::vector<EventRecord>& events) {
   std::string out = "step,t,event,subject,detail\n";
   for (const EventRecord& e : events) {

@@ -56,6 +56,17 @@ class FormationWriter : public Recorder {
 // events.csv: step,t,event,subject,detail, one row per record.
 std::string events_csv(const std::vector<EventRecord>& events);
 
+// network.csv: step,t,edges,components,lambda2 on the recorded states.
+class NetworkWriter : public Recorder {
+ public:
+  explicit NetworkWriter(std::FILE* f);
+  void step(const StepView& v) override;
+
+ private:
+  std::FILE* f_;
+  std::string buf_;
+};
+
 std::string contacts_csv(const World& w, const std::vector<Contact>& contacts);
 
 // A name as one CSV field (quoted where it must be).

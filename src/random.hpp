@@ -10,7 +10,29 @@
 namespace formation::detail {
 
 // What each stream is for; its value is mixed into the seed.
-enum class Stream : std::uint64_t { Generators = 0, BehaviorNoise = 1, Escape = 2 };
+enum class Stream : std::uint64_t { Generators = 0, BehaviorNoise = 1, Escape = 2, Communication = 3, Sensing = 4 };
+
+// SplitMix64's finaliser.
+inline std::uint64_t splitmix(std::uint64_t z) {
+  z += 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+// A uniform draw in [0, 1) that is a function of its key alone (a counter-based
+// generator): the same (seed, stream, step, a, b, salt) always gives the same number,
+// whichever thread asks and in whatever order, so per-link and per-pair draws need no
+// shared state.
+inline double keyed_uniform(std::uint64_t seed, Stream stream, std::int64_t step, std::uint64_t a, std::uint64_t b,
+                            std::uint64_t salt = 0) {
+  std::uint64_t z = splitmix(seed ^ (static_cast<std::uint64_t>(stream) << 56));
+  z = splitmix(z ^ static_cast<std::uint64_t>(step));
+  z = splitmix(z ^ a);
+  z = splitmix(z ^ (b * 0x9E3779B97F4A7C15ull));
+  z = splitmix(z ^ salt);
+  return static_cast<double>(z >> 11) * 0x1.0p-53;
+}
 
 // A portable uniform stream: mt19937_64 is specified bit-for-bit, std distributions are not.
 class Rng {

@@ -87,6 +87,15 @@ void apply_event(const World& w, const Event& e, Simulation& sim, Controller& co
       r.detail = pair("impulse", e.value);
       sim.push(e.robot, e.value);
       break;
+    case EventKind::LinkDown:
+    case EventKind::LinkUp: {
+      const bool up = e.kind == EventKind::LinkUp;
+      r.event = up ? "link_up" : "link_down";
+      r.subject = w.robots[e.robot].name;
+      r.detail = "with=" + w.robots[e.other].name;
+      controller.set_link(e.robot, e.other, up);
+      break;
+    }
   }
   records.push_back(r);
   metrics.event(r);
@@ -111,6 +120,7 @@ Summary run_world(const World& world, const RunOptions& options) {
     events_file = out->open("events.csv");
     writers.push_back(std::make_unique<detail::ClearanceWriter>(out->open("clearances.csv")));
     if (world.formation) writers.push_back(std::make_unique<detail::FormationWriter>(out->open("formation.csv")));
+    writers.push_back(std::make_unique<detail::NetworkWriter>(out->open("network.csv")));
   }
   std::vector<Recorder*> recorders;
   for (const auto& w : writers) recorders.push_back(w.get());
@@ -142,9 +152,12 @@ Summary run_world(const World& world, const RunOptions& options) {
       tracking = detail::tracking_error(s, ref);
     }
     const bool done = s.step == planned || (world.time.stop_at_goal && metrics.leader_at_goal(s, team, goal));
-    const StepView view{world,    s,    u,    clearances, ref,      controller->virtual_obstacles(), sim.contacts(),
-                        team,     goal, records, shape,    tracking, done || s.step % world.record_every == 0,
-                        done};
+    const bool recorded = done || s.step % world.record_every == 0;
+    std::optional<NetworkStats> network;
+    if (recorded) network = controller->network_stats(s);
+    const StepView view{world, s,       u,     clearances, ref,     controller->virtual_obstacles(),
+                        sim.contacts(), team,  goal,       records, shape,
+                        tracking,       network, recorded, done};
     metrics.observe(view);
     for (std::size_t k : metrics.take_recovered()) {
       const EventSummary& e = metrics.events()[k];
@@ -280,6 +293,23 @@ std::string world_json(const World& w) {
     obstacles.push_back({{"name", o.name}, {"position", vec(o.position)}, {"radius", o.radius}});
   j["obstacles"] = obstacles;
   j["record_every"] = w.record_every;
+  {
+    const CommunicationSpec& c = w.communication;
+    const StrategyParams& p = w.controller.strategy;
+    ordered_json k;
+    k["modelled"] = c.modelled;
+    k["range"] = std::isfinite(p.comm_range) ? ordered_json(p.comm_range) : ordered_json(nullptr);
+    if (p.edges) {
+      ordered_json edges = ordered_json::array();
+      for (const auto& [a, b] : *p.edges) edges.push_back({w.robots[a].name, w.robots[b].name});
+      k["edges"] = edges;
+    }
+    k["delay"] = c.delay;
+    if (c.loss_model == LossModel::Bernoulli) k["loss"] = c.loss;
+    if (c.loss_model == LossModel::Burst)
+      k["burst"] = {{"p_good_bad", c.p_good_bad}, {"p_bad_good", c.p_bad_good}, {"loss_bad", c.loss_bad}};
+    j["communication"] = k;
+  }
   static const char* rules[] = {"next_in_order", "nearest_to_goal", "virtual"};
   j["leadership"] = {{"succession", rules[static_cast<int>(w.succession)]}};
   ordered_json events = ordered_json::array();
@@ -294,6 +324,8 @@ std::string world_json(const World& w) {
       }
       case EventKind::Goal: x["goal"] = vec(e.value); break;
       case EventKind::Push: x["push"] = {{"robot", w.robots[e.robot].name}, {"impulse", vec(e.value)}}; break;
+      case EventKind::LinkDown: x["link_down"] = {w.robots[e.robot].name, w.robots[e.other].name}; break;
+      case EventKind::LinkUp: x["link_up"] = {w.robots[e.robot].name, w.robots[e.other].name}; break;
     }
     events.push_back(x);
   }
@@ -348,6 +380,10 @@ std::string summary_json(const Summary& s) {
     events.push_back({{"at", e.at}, {"event", e.event}, {"subject", e.subject}, {"detail", e.detail},
                       {"recovered_at", opt(e.recovered_at)}, {"worst_shape_error", opt(e.worst_shape_error)}});
   j["events"] = events;
+  j["network"] = {{"lambda2_min", s.network.lambda2_min},
+                  {"components_max", s.network.components_max},
+                  {"longest_disconnected", s.network.longest_disconnected},
+                  {"first_disconnected_at", opt(s.network.first_disconnected_at)}};
   j["wall_seconds"] = s.wall_seconds;
   j["steps_per_second"] = s.steps_per_second;
   j["expect"] = {{"passed", s.expect_passed}, {"failures", s.expect_failures}};

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <random>
 #include <sstream>
 #include <unordered_map>
@@ -132,6 +133,7 @@ class Compiler {
     compile_strategy(w);
     compile_formation(w);
     compile_stall(w);
+    compile_communication(w);
     compile_events(w);
     check_start(w);
     check_step_size(w);
@@ -150,6 +152,7 @@ class Compiler {
     if (s_.expect_shape_error_below.set)
       w.expect.shape_error_below = positive(s_.expect_shape_error_below, 0, "expect.shape_error_below", "m");
     if (s_.expect_stalled.set) w.expect.stalled = *s_.expect_stalled;
+    if (s_.expect_connected.set) w.expect.connected = *s_.expect_connected;
     if (s_.expect_recovered_within.set) {
       if (!w.formation)
         fail(f_, s_.expect_recovered_within.at, "expect.recovered_within needs a 'formation' block: there is no shape to recover");
@@ -285,16 +288,65 @@ class Compiler {
       if (s_.comm_range.set)
         fail(f_, s_.edges_at, "give controller.edges or controller.comm_range, not both (comm_range is on line " +
                                   std::to_string(s_.comm_range.at.line + 1) + ")");
-      std::vector<std::pair<std::size_t, std::size_t>> edges;
-      for (const NamePair& e : s_.edges) {
-        const std::size_t a = robot_named(w, e.a, e.at, "controller.edges"), b = robot_named(w, e.b, e.at, "controller.edges");
-        if (a == b) fail(f_, e.at, "controller.edges: '" + e.a + "' is paired with itself");
-        const std::pair<std::size_t, std::size_t> edge(std::min(a, b), std::max(a, b));
-        if (std::find(edges.begin(), edges.end(), edge) != edges.end())
-          fail(f_, e.at, "controller.edges: the pair '" + e.a + "', '" + e.b + "' is listed twice");
-        edges.push_back(edge);
-      }
-      p.edges = edges;
+      p.edges = edges_of(w, s_.edges, "controller.edges");
+    }
+  }
+
+  // Undirected pairs of robot indices (a < b), each once.
+  std::vector<std::pair<std::size_t, std::size_t>> edges_of(const World& w, const std::vector<NamePair>& pairs,
+                                                            const std::string& where) {
+    std::vector<std::pair<std::size_t, std::size_t>> edges;
+    for (const NamePair& e : pairs) {
+      const std::size_t a = robot_named(w, e.a, e.at, where), b = robot_named(w, e.b, e.at, where);
+      if (a == b) fail(f_, e.at, where + ": '" + e.a + "' is paired with itself");
+      const std::pair<std::size_t, std::size_t> edge(std::min(a, b), std::max(a, b));
+      if (std::find(edges.begin(), edges.end(), edge) != edges.end())
+        fail(f_, e.at, where + ": the pair '" + e.a + "', '" + e.b + "' is listed twice");
+      edges.push_back(edge);
+    }
+    return edges;
+  }
+
+  double probability(const Field<double>& f, double fallback, const std::string& key) const {
+    if (!f.set) return fallback;
+    if (!(*f >= 0 && *f <= 1)) fail(f_, f.at, key + " must be a probability from 0 to 1, got " + num(*f));
+    return *f;
+  }
+
+  // communication: the graph (into the strategy's comm_range / edges), delay and loss.
+  void compile_communication(World& w) {
+    if (!s_.has_communication) return;
+    CommunicationSpec& c = w.communication;
+    StrategyParams& p = w.controller.strategy;
+    c.modelled = true;
+    const Loc legacy = s_.comm_range.set ? s_.comm_range.at : s_.edges_at;
+    if (s_.comm_range.set || s_.has_edges)
+      fail(f_, legacy, std::string("controller.") + (s_.comm_range.set ? "comm_range" : "edges") +
+                           " and a communication block both give the graph; keep one (communication is on line " +
+                           std::to_string(s_.communication_at.line + 1) + ")");
+    if (s_.comm_block_range.set && s_.has_comm_edges)
+      fail(f_, s_.comm_edges_at, "give communication.range or communication.edges, not both");
+    p.comm_range = positive(s_.comm_block_range, p.comm_range, "communication.range", "m");
+    if (s_.has_comm_edges) p.edges = edges_of(w, s_.comm_edges, "communication.edges");
+    if (s_.comm_delay.set && (*s_.comm_delay < 0 || *s_.comm_delay > 10000))
+      fail(f_, s_.comm_delay.at, "communication.delay must be from 0 to 10000 steps, got " + std::to_string(*s_.comm_delay));
+    c.delay = s_.comm_delay.get_or(0);
+    if (static_cast<double>(c.delay + 1) * static_cast<double>(w.robots.size()) > 1e8)
+      fail(f_, s_.comm_delay.at, "communication.delay of " + std::to_string(c.delay) + " steps over " +
+                                     std::to_string(w.robots.size()) + " robots keeps more than 1e8 past states");
+    if (s_.loss.set && s_.has_burst) fail(f_, s_.burst_at, "give communication.loss or communication.burst, not both");
+    if (s_.loss.set) {
+      c.loss_model = LossModel::Bernoulli;
+      c.loss = probability(s_.loss, 0, "communication.loss");
+    } else if (s_.has_burst) {
+      c.loss_model = LossModel::Burst;
+      c.p_good_bad = probability(s_.p_good_bad, 0, "communication.burst.p_good_bad");
+      c.p_bad_good = probability(s_.p_bad_good, 1, "communication.burst.p_bad_good");
+      c.loss_bad = probability(s_.loss_bad, 1, "communication.burst.loss_bad");
+      if (!s_.p_good_bad.set) fail(f_, s_.burst_at, "communication.burst needs 'p_good_bad'");
+      if (c.p_good_bad + c.p_bad_good <= 0)
+        fail(f_, s_.p_bad_good.set ? s_.p_bad_good.at : s_.burst_at,
+             "communication.burst: p_good_bad + p_bad_good must be > 0");
     }
   }
 
@@ -398,6 +450,14 @@ class Compiler {
         for (const Obstacle& o : w.obstacles)
           if ((ev.value - o.position).norm() < o.radius)
             fail(f_, e.value.at, "events: the goal " + pt(ev.value) + " lies inside obstacle '" + o.name + "'");
+      } else if (e.kind == "link_down" || e.kind == "link_up") {
+        ev.kind = e.kind == "link_down" ? EventKind::LinkDown : EventKind::LinkUp;
+        if (!s_.has_communication)
+          fail(f_, e.kind_at, "events: " + e.kind + " needs a 'communication' block (the graph whose link it changes)");
+        ev.robot = robot_named(w, *e.robot, e.robot.at, where);
+        ev.other = robot_named(w, *e.other, e.other.at, where);
+        if (ev.robot == ev.other) fail(f_, e.other.at, "events: " + e.kind + " pairs '" + *e.robot + "' with itself");
+        if (ev.robot > ev.other) std::swap(ev.robot, ev.other);
       } else {
         ev.kind = EventKind::Push;
         ev.robot = robot_named(w, *e.robot, e.robot.at, where);
@@ -408,7 +468,14 @@ class Compiler {
     }
     std::stable_sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.first.step < b.first.step; });
     std::map<std::size_t, const EventSpec*> failed;
+    std::set<std::pair<std::size_t, std::size_t>> down;
     for (const auto& [ev, spec] : list) {
+      if (ev.kind == EventKind::LinkDown && !down.insert({ev.robot, ev.other}).second)
+        fail(f_, spec->kind_at, "events: the link '" + w.robots[ev.robot].name + "', '" + w.robots[ev.other].name +
+                                    "' is already down");
+      if (ev.kind == EventKind::LinkUp && down.erase({ev.robot, ev.other}) == 0)
+        fail(f_, spec->kind_at, "events: the link '" + w.robots[ev.robot].name + "', '" + w.robots[ev.other].name +
+                                    "' is not down (link_up restores a link that link_down cut)");
       if (ev.kind == EventKind::Fail || (ev.kind == EventKind::Push && failed.count(ev.robot))) {
         const auto it = failed.find(ev.robot);
         if (it != failed.end()) {

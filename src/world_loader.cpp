@@ -184,7 +184,7 @@ class Parser {
     w.root = loc(root);
     for (auto& [key, v] : keys(root, "the world", {"name", "seed", "time", "arena", "controller", "goal",
                                                    "robot_defaults", "robots", "obstacles", "record", "expect", "formation",
-                                                   "stall", "events", "leadership"})) {
+                                                   "stall", "events", "leadership", "communication"})) {
       if (key == "name") set(w.name, v, [&](auto& n) { return string(n, "name"); });
       else if (key == "seed") set(w.seed, v, [&](auto& n) { return integer(n, "seed"); });
       else if (key == "time") parse_time(v, w);
@@ -194,6 +194,7 @@ class Parser {
       else if (key == "formation") parse_formation(v, w);
       else if (key == "stall") parse_stall(v, w);
       else if (key == "events") parse_events(v, w);
+      else if (key == "communication") parse_communication(v, w);
       else if (key == "leadership") {
         for (auto& [k, x] : keys(v, "leadership", {"succession"}))
           if (k == "succession") set(w.succession, x, [&](auto& n) { return string(n, "leadership.succession"); });
@@ -211,10 +212,11 @@ class Parser {
           if (k == "every") set(w.record_every, x, [&](auto& n) { return integer(n, "record.every"); });
       } else if (key == "expect") {
         for (auto& [k, x] : keys(v, "expect", {"collision_free", "reach_goal_within", "formed_within",
-                                                "shape_error_below", "stalled", "recovered_within"})) {
+                                                "shape_error_below", "stalled", "recovered_within", "connected"})) {
           if (k == "collision_free")
             set(w.expect_collision_free, x, [&](auto& n) { return boolean(n, "expect.collision_free"); });
           else if (k == "stalled") set(w.expect_stalled, x, [&](auto& n) { return boolean(n, "expect.stalled"); });
+          else if (k == "connected") set(w.expect_connected, x, [&](auto& n) { return boolean(n, "expect.connected"); });
           else if (k == "formed_within")
             set(w.expect_formed_within, x, [&](auto& n) { return number(n, "expect.formed_within"); });
           else if (k == "shape_error_below")
@@ -298,7 +300,11 @@ class Parser {
         set(w.obstacle_force, x, [&](auto& n) { return string(n, "controller.obstacle_force"); });
       else if (k == "reference") set(w.reference, x, [&](auto& n) { return string(n, "controller.reference"); });
       else if (k == "noise_every") set(w.noise_every, x, [&](auto& n) { return integer(n, "controller.noise_every"); });
-      else if (k == "edges") parse_edges(x, w);
+      else if (k == "edges") {
+        w.has_edges = true;
+        w.edges_at = loc(x);
+        parse_edges(x, "controller.edges", w.edges);
+      }
       else {
         const std::string key = "controller." + k;  // a lambda may not capture a structured binding (C++17)
         for (const Num& num : nums)
@@ -307,15 +313,38 @@ class Parser {
     }
   }
 
-  void parse_edges(const YAML::Node& v, WorldSpec& w) const {
-    w.has_edges = true;
-    w.edges_at = loc(v);
-    if (!v.IsSequence()) error(v, "controller.edges must be a list of name pairs such as [[leader, f1], [f1, f2]], got " + kind_of(v));
+  void parse_edges(const YAML::Node& v, const std::string& where, std::vector<NamePair>& out) const {
+    if (!v.IsSequence()) error(v, where + " must be a list of name pairs such as [[leader, f1], [f1, f2]], got " + kind_of(v));
     for (std::size_t i = 0; i < v.size(); ++i) {
       const YAML::Node e = v[i];
-      const std::string key = "controller.edges[" + std::to_string(i) + "]";
+      const std::string key = where + "[" + std::to_string(i) + "]";
       if (!e.IsSequence() || e.size() != 2) error(e, key + " must be a pair of robot names [a, b], got " + kind_of(e));
-      w.edges.push_back(NamePair{string(e[0], key + "[0]"), string(e[1], key + "[1]"), loc(e)});
+      out.push_back(NamePair{string(e[0], key + "[0]"), string(e[1], key + "[1]"), loc(e)});
+    }
+  }
+
+  void parse_communication(const YAML::Node& v, WorldSpec& w) const {
+    w.has_communication = true;
+    w.communication_at = loc(v);
+    if (v.IsNull()) return;
+    for (auto& [k, x] : keys(v, "communication", {"range", "edges", "delay", "loss", "burst"})) {
+      const std::string key = "communication." + k;
+      if (k == "range") set(w.comm_block_range, x, [&](auto& n) { return number(n, key); });
+      else if (k == "delay") set(w.comm_delay, x, [&](auto& n) { return integer(n, key); });
+      else if (k == "loss") set(w.loss, x, [&](auto& n) { return number(n, key); });
+      else if (k == "edges") {
+        w.has_comm_edges = true;
+        w.comm_edges_at = loc(x);
+        parse_edges(x, key, w.comm_edges);
+      } else {
+        w.has_burst = true;
+        w.burst_at = loc(x);
+        for (auto& [bk, bx] : keys(x, key, {"p_good_bad", "p_bad_good", "loss_bad"})) {
+          const std::string bkey = key + "." + bk;
+          Field<double>& f = bk == "p_good_bad" ? w.p_good_bad : bk == "p_bad_good" ? w.p_bad_good : w.loss_bad;
+          set(f, bx, [&](auto& n) { return number(n, bkey); });
+        }
+      }
     }
   }
 
@@ -379,7 +408,7 @@ class Parser {
       const std::string where = "events[" + std::to_string(i) + "]";
       EventSpec ev;
       ev.at = loc(e);
-      for (auto& [k, x] : keys(e, where, {"at", "fail", "mode", "goal", "push"})) {
+      for (auto& [k, x] : keys(e, where, {"at", "fail", "mode", "goal", "push", "link_down", "link_up"})) {
         const std::string key = where + "." + k;
         if (k == "at") {
           set(ev.time, x, [&](auto& n) { return number(n, key); });
@@ -394,7 +423,11 @@ class Parser {
         ev.kind_at = loc(x);
         if (k == "fail") set(ev.robot, x, [&](auto& n) { return string(n, key); });
         else if (k == "goal") set(ev.value, x, [&](auto& n) { return vec2(n, key); });
-        else {
+        else if (k == "link_down" || k == "link_up") {
+          if (!x.IsSequence() || x.size() != 2) error(x, key + " must be a pair of robot names [a, b], got " + kind_of(x));
+          set(ev.robot, x[0], [&](auto& n) { return string(n, key + "[0]"); });
+          set(ev.other, x[1], [&](auto& n) { return string(n, key + "[1]"); });
+        } else {
           for (auto& [pk, px] : keys(x, key, {"robot", "impulse"})) {
             if (pk == "robot") set(ev.robot, px, [&](auto& n) { return string(n, key + ".robot"); });
             else set(ev.value, px, [&](auto& n) { return vec2(n, key + ".impulse"); });
@@ -404,7 +437,7 @@ class Parser {
         }
       }
       if (!ev.time.set) error(e, where + " needs 'at: SECONDS'");
-      if (ev.kind.empty()) error(e, where + " needs one event: fail, goal or push");
+      if (ev.kind.empty()) error(e, where + " needs one event: fail, goal, push, link_down or link_up");
       if (ev.mode.set && ev.kind != "fail") fail(file_, ev.mode.at, where + ".mode is only for 'fail' events");
       w.events.push_back(std::move(ev));
     }

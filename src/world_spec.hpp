@@ -90,9 +90,10 @@ struct StallBlock {
 struct EventSpec {
   Loc at;                       // the entry
   Field<double> time;           // at:
-  std::string kind;             // fail, goal, push
+  std::string kind;             // fail, goal, push, link_down, link_up
   Loc kind_at;
-  Field<std::string> robot;     // fail: NAME, push.robot
+  Field<std::string> robot;     // fail: NAME, push.robot, a link's first robot
+  Field<std::string> other;     // a link's second robot
   Field<std::string> mode;      // fail's mode
   Field<Vec2> value;            // goal: [x, y], push.impulse
 };
@@ -138,6 +139,17 @@ struct WorldSpec {
   Field<double> expect_reach_goal_within, expect_formed_within, expect_shape_error_below;
   Field<bool> expect_stalled;
   Field<double> expect_recovered_within;
+  Field<bool> expect_connected;
+  // communication:
+  bool has_communication = false;
+  Loc communication_at;
+  Field<double> comm_block_range, loss, p_good_bad, p_bad_good, loss_bad;
+  Field<std::int64_t> comm_delay;
+  bool has_burst = false;
+  Loc burst_at;
+  bool has_comm_edges = false;
+  Loc comm_edges_at;
+  std::vector<NamePair> comm_edges;
   Loc events_at;
   std::vector<EventSpec> events;
   Field<std::string> succession;

@@ -5,6 +5,7 @@
 /// No Box2D: a controller sees a state snapshot only.
 
 #include <formation/geometry.hpp>
+#include <formation/network.hpp>
 #include <formation/shape.hpp>
 #include <formation/state.hpp>
 #include <formation/world.hpp>
@@ -15,6 +16,10 @@
 #include <vector>
 
 namespace formation {
+
+namespace detail {
+class Network;
+}
 
 /// Single terms of MODEL.md, per unit mass (accelerations, m/s^2), and their potentials
 /// (m^2/s^2). Exposed so each can be tested against its potential and reused.
@@ -81,6 +86,12 @@ class Controller {
   std::size_t fail(std::size_t i, FailMode mode, const State& state);
   /// The formation as the faults so far have left it.
   const Team& team() const { return team_; }
+
+  /// Cuts (up = false) or restores the communication link between robots a and b.
+  void set_link(std::size_t a, std::size_t b, bool up);
+  /// The communication graph among the present members in `state`: its edges,
+  /// components and lambda2 (the complete graph without a range or edges).
+  NetworkStats network_stats(const State& state) const;
   /// Members up to which fail() re-assigns slots exactly (Hungarian method, O(n^3));
   /// above, each member in world order takes the nearest free slot.
   static constexpr std::size_t kExactAssignment = 400;
@@ -106,6 +117,13 @@ class Controller {
   virtual void commands(const State& state, std::vector<Vec2>& u) = 0;
   /// The virtual leader's law before the limits, m/s^2: by default goal_gain (g - p) - damping v.
   virtual Vec2 virtual_leader_command(const Vec2& p, const Vec2& v) const;
+  /// What the strategy takes from the communication graph when a `communication` block
+  /// models it: nothing (apf, virtual_structure), its neighbours' states (consensus,
+  /// distance) or the leader's state relayed hop by hop (leader_follower, behavior).
+  enum class Listens { Nothing, Neighbours, Leader };
+  virtual Listens listens() const { return Listens::Nothing; }
+  /// The messages of this step (valid during commands() when a communication block is given).
+  const detail::Network* messages() const { return listening_ ? network_.get() : nullptr; }
   /// Where the leader is and how it moves: the robot leader's state, or the virtual leader's.
   Vec2 leader_position(const State& s) const { return team_.virtual_leader ? team_.virtual_position : s.position[team_.leader]; }
   Vec2 leader_velocity(const State& s) const { return team_.virtual_leader ? team_.virtual_velocity : s.velocity[team_.leader]; }
@@ -116,6 +134,9 @@ class Controller {
 
  private:
   void reform(const State& s);
+  double first_heading(const State& s) const;
+  std::unique_ptr<detail::Network> network_;
+  bool listening_ = false;
 
  protected:
   Reference reference_;

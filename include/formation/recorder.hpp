@@ -4,6 +4,7 @@
 /// Recorder fed one StepView per state, from step 0 to the last.
 
 #include <formation/geometry.hpp>
+#include <formation/network.hpp>
 #include <formation/shape.hpp>
 #include <formation/simulation.hpp>
 #include <formation/state.hpp>
@@ -43,6 +44,7 @@ struct StepView {
   const std::vector<EventRecord>& events;  ///< every event applied up to this state, in order
   std::optional<double> shape_error;     ///< E of this state, m; none without a formation block
   std::optional<double> tracking_error;  ///< RMS |r_i - p_i| of this state, m; none without a formation block
+  std::optional<NetworkStats> network;   ///< the communication graph, on recorded states only
   bool recorded;                         ///< one of the states trajectory.csv keeps (every record.every-th, and the last)
   bool last;                             ///< the run's final state
 };

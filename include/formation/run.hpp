@@ -40,6 +40,16 @@ struct StallReport {
   std::int64_t escapes = 0;        ///< escapes started
 };
 
+/// The communication graph over the recorded states (network.csv).
+struct NetworkSummary {
+  double lambda2_min = 0;           ///< smallest algebraic connectivity
+  std::int64_t components_max = 0;  ///< most connected components
+  /// Longest stretch of recorded states in which the graph was disconnected: from the
+  /// first such state to the next connected one (or the last state), s.
+  double longest_disconnected = 0;
+  std::optional<double> first_disconnected_at;  ///< s; none if always connected
+};
+
 /// One world event and how the formation came back from it.
 struct EventSummary {
   double at = 0;                     ///< s
@@ -74,6 +84,7 @@ struct Summary {
   std::optional<FormationSummary> formation;  ///< with a formation block only
   std::optional<StallReport> stall;           ///< none if the reference body never stalled
   std::vector<EventSummary> events;           ///< the world's events, in the order they applied
+  NetworkSummary network;
   double wall_seconds = 0;          ///< not deterministic
   double steps_per_second = 0;      ///< not deterministic
   bool expect_passed = true;
@@ -83,7 +94,7 @@ struct Summary {
 /// How to run.
 struct RunOptions {
   /// Folder for summary.json, world.json, trajectory.csv, clearances.csv, contacts.csv,
-  /// events.csv and, with a formation block, formation.csv; empty writes nothing.
+  /// events.csv, network.csv and, with a formation block, formation.csv; empty writes nothing.
   std::string out_dir;
   /// Overwrite into a non-empty out_dir.
   bool force = false;

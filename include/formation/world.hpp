@@ -169,7 +169,9 @@ enum class FailMode {
 enum class EventKind {
   Fail,      ///< `fail: ROBOT`, `mode`: the robot leaves the formation
   Goal,      ///< `goal: [x, y]`: the goal moves
-  Push       ///< `push: {robot, impulse: [x, y]}`: an impulse through Box2D, N s
+  Push,      ///< `push: {robot, impulse: [x, y]}`: an impulse through Box2D, N s
+  LinkDown,  ///< `link_down: [A, B]`: the two robots cannot exchange messages
+  LinkUp     ///< `link_up: [A, B]`: they can again
 };
 
 /// One scheduled event, applied before step `step`, the first whose start time
@@ -178,9 +180,31 @@ struct Event {
   EventKind kind = EventKind::Fail;
   double at = 0;              ///< s, as written, 0 <= at <= duration
   std::int64_t step = 0;      ///< ceil(at / dt), to within 1e-9 of a step
-  std::size_t robot = 0;      ///< the robot it concerns (fail, push)
+  std::size_t robot = 0;      ///< the robot it concerns (fail, push; link: the first)
+  std::size_t other = 0;      ///< link: the second robot
   FailMode mode = FailMode::Stop;  ///< fail
   Vec2 value = Vec2::Zero();  ///< goal: the new goal, m; push: the impulse, N s
+};
+
+/// Packet loss on every link (`communication.loss` or `communication.burst`).
+enum class LossModel {
+  None,       ///< every message arrives
+  Bernoulli,  ///< each message is lost with probability `loss`, independently
+  Burst       ///< Gilbert-Elliott: a two-state chain per link, lossy in its bad state
+};
+
+/// How robots exchange states (`communication:`). The graph itself (a range or fixed
+/// edges) is StrategyParams::comm_range / edges, which this block sets.
+struct CommunicationSpec {
+  /// A communication block was given: states travel as messages, with delay and loss,
+  /// along the graph. Without it every robot knows the states it needs at once.
+  bool modelled = false;
+  std::int64_t delay = 0;   ///< steps from sending to receiving, >= 0
+  LossModel loss_model = LossModel::None;
+  double loss = 0;          ///< Bernoulli: probability a message is lost, 0..1
+  double p_good_bad = 0;    ///< Burst: per message, probability the link turns bad, 0..1
+  double p_bad_good = 1;    ///< Burst: per message, probability it turns good again, 0..1
+  double loss_bad = 1;      ///< Burst: loss probability in the bad state, 0..1
 };
 
 /// Who leads when the leader fails (`leadership.succession`).
@@ -198,11 +222,13 @@ struct Expect {
   std::optional<double> shape_error_below;  ///< every recorded shape error after forming below this, m
   std::optional<bool> stalled;              ///< true: a stall must be detected; false: none may be
   std::optional<double> recovered_within;   ///< after every fault the shape error is back within formed_tolerance within this many s
+  std::optional<bool> connected;            ///< true: the communication graph is connected in every recorded state
 
   /// Whether the world states any expectation at all.
   bool any() const {
     return collision_free.has_value() || reach_goal_within.has_value() || formed_within.has_value() ||
-           shape_error_below.has_value() || stalled.has_value() || recovered_within.has_value();
+           shape_error_below.has_value() || stalled.has_value() || recovered_within.has_value() ||
+           connected.has_value();
   }
 };
 
@@ -221,6 +247,7 @@ struct World {
   std::optional<FormationSpec> formation;  ///< the desired shape; required by every type but apf
   StallSpec stall;
   std::int64_t record_every = 1;  ///< trajectory.csv keeps every k-th state, >= 1
+  CommunicationSpec communication;
   std::vector<Event> events;      ///< in the order they apply (by step, then as written)
   Succession succession = Succession::NextInOrder;
   Expect expect;

@@ -1,6 +1,7 @@
 // 6. behavior: motor schemas (Balch and Arkin 1998; STRATEGIES.md section 6).
 #include "../random.hpp"
 #include "avoidance.hpp"
+#include "network.hpp"
 #include "registry.hpp"
 
 namespace formation::detail {
@@ -50,6 +51,8 @@ class Behavior final : public Controller {
         e = Vec2(std::cos(a), std::sin(a));
       }
     robots_.build(s.position, radius_, k.robot_sphere + 2.0 * w.max_robot_radius(), s.present);
+    // With a communication block a follower keeps its slot about the leader state it last heard of.
+    const Network* net = team_.virtual_leader || centered ? nullptr : messages();
     for_each_slot(robots_.size(), [&](std::size_t slot) {
       const std::size_t i = robots_.id(slot);
       if (!member(i)) return;
@@ -63,7 +66,12 @@ class Behavior final : public Controller {
         V += k.goal_weight * g / std::max(g.norm(), k.goal_slow_radius);
       }
       if (centered || !leads) {
-        const Vec2 e = r[i] - p;
+        Vec2 target = r[i];
+        if (net) {
+          const LeaderInfo& L = net->leader_info(i);
+          target = L.p + rotate(L.theta, team_.slots[i]);
+        }
+        const Vec2 e = target - p;
         const double ne = e.norm();
         if (ne > k.dead_zone) {
           const double m = ne < k.control_zone ? (ne - k.dead_zone) / (k.control_zone - k.dead_zone) : 1.0;
@@ -101,6 +109,10 @@ class Behavior final : public Controller {
   }
 
  private:
+  Listens listens() const override {
+    return world_.controller.strategy.reference == BehaviorReference::Leader ? Listens::Leader : Listens::Nothing;
+  }
+
   Tracker track_;
   Rng noise_rng_;
   std::vector<double> radius_;

@@ -1,6 +1,7 @@
 // 4. consensus: displacement-based consensus with a leader (STRATEGIES.md section 4).
 #include "avoidance.hpp"
 #include "neighbors.hpp"
+#include "network.hpp"
 #include "registry.hpp"
 
 namespace formation::detail {
@@ -38,7 +39,9 @@ class Consensus final : public Controller {
         m += 1;
       }
     }
-    const bool ranged = neighbors_.ranged();
+    // With a communication block neighbours are those linked now, each as last heard.
+    const Network* net = messages();
+    const bool ranged = neighbors_.ranged() && !net;
     avoid_.update(s, ranged ? neighbors_.range() : 0.0);
     const PointGrid& grid = avoid_.grid();
     if (ranged) {
@@ -63,7 +66,14 @@ class Consensus final : public Controller {
         });
       } else {
         avoid_.add(slot, rep, virtual_obstacles_);
-        if (!leads && neighbors_.everyone()) {
+        if (!leads && net) {
+          for (const Heard& h : net->heard(i)) {
+            if (h.sent == kNever || !member(h.from)) continue;
+            ++count;
+            dq += q_[i] - (h.p - track_.offsets()[h.from]);
+            dv += v - h.v;
+          }
+        } else if (!leads && neighbors_.everyone()) {
           // sum_{j != i} (x_i - x_j) = m x_i - sum_j x_j, over the m members
           count = static_cast<std::size_t>(m) - 1;
           dq = m * q_[i] - q_sum;
@@ -77,7 +87,7 @@ class Consensus final : public Controller {
           });
         }
       }
-      if (vl && !neighbors_.everyone()) {
+      if (vl && (net || !neighbors_.everyone())) {
         ++count;
         dq += q_[i] - q_v;
         dv += v - v_v;
@@ -90,6 +100,8 @@ class Consensus final : public Controller {
   }
 
  private:
+  Listens listens() const override { return Listens::Neighbours; }
+
   Avoidance avoid_;
   Tracker track_;
   Neighbors neighbors_;

@@ -2,6 +2,7 @@
 // kept up to rotation and reflection, so the heading only serves the metrics.
 #include "avoidance.hpp"
 #include "neighbors.hpp"
+#include "network.hpp"
 #include "registry.hpp"
 
 namespace formation::detail {
@@ -19,7 +20,9 @@ class Distance final : public Controller {
     const std::size_t n = w.robots.size();
     u.resize(n);
     track_.track(leader_position(s), leader_velocity(s), reference_, team_);
-    const bool ranged = neighbors_.ranged();
+    // With a communication block neighbours are those linked now, each as last heard.
+    const Network* net = messages();
+    const bool ranged = neighbors_.ranged() && !net;
     avoid_.update(s, ranged ? neighbors_.range() : 0.0);
     const PointGrid& grid = avoid_.grid();
     if (ranged) {
@@ -48,7 +51,10 @@ class Distance final : public Controller {
         });
       } else {
         avoid_.add(slot, rep, virtual_obstacles_);
-        if (!leads)
+        if (!leads && net) {
+          for (const Heard& h : net->heard(i))
+            if (h.sent != kNever && member(h.from)) term(h.p, h.v, d[h.from]);
+        } else if (!leads)
           neighbors_.for_each(i, [&](std::size_t j) {
             if (member(j)) term(s.position[j], s.velocity[j], d[j]);
           });
@@ -63,6 +69,8 @@ class Distance final : public Controller {
   }
 
  private:
+  Listens listens() const override { return Listens::Neighbours; }
+
   Avoidance avoid_;
   Tracker track_;
   Neighbors neighbors_;

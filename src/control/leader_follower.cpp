@@ -1,5 +1,6 @@
 // 2. leader_follower: offset keeping (STRATEGIES.md section 2).
 #include "avoidance.hpp"
+#include "network.hpp"
 #include "registry.hpp"
 
 namespace formation::detail {
@@ -30,19 +31,30 @@ class LeaderFollower final : public Controller {
     const double s_f = 1.0 / (1.0 + k.leader_feedback * e_bar);
     avoid_.update(s);
     const PointGrid& grid = avoid_.grid();
+    // With a communication block a follower tracks the leader state it last heard of.
+    const Network* net = team_.virtual_leader ? nullptr : messages();
     for_each_slot(grid.size(), [&](std::size_t slot) {
       const std::size_t i = grid.id(slot);
       if (!member(i)) return;
       const Vec2& p = s.position[i];
       const Vec2& v = s.velocity[i];
-      Vec2 a = team_.leads(i) ? Vec2(s_f * c.goal_gain * (goal_ - p) - c.damping * v)
-                      : Vec2(k.formation_gain * (r[i] - p) + k.velocity_gain * (v_L - v));
+      Vec2 a;
+      if (team_.leads(i)) {
+        a = s_f * c.goal_gain * (goal_ - p) - c.damping * v;
+      } else if (net) {
+        const LeaderInfo& L = net->leader_info(i);
+        a = k.formation_gain * (L.p + rotate(L.theta, team_.slots[i]) - p) + k.velocity_gain * (L.v - v);
+      } else {
+        a = k.formation_gain * (r[i] - p) + k.velocity_gain * (v_L - v);
+      }
       avoid_.add(slot, a, virtual_obstacles_);
       u[i] = apf::limit(c, a, v, w.time.dt);
     });
   }
 
  private:
+  Listens listens() const override { return Listens::Leader; }
+
   Avoidance avoid_;
   Tracker track_;
 };

@@ -3,6 +3,7 @@
 #include <formation/controller.hpp>
 
 #include "../geometry/assignment.hpp"
+#include "network.hpp"
 
 #include <cmath>
 #include <limits>
@@ -27,6 +28,16 @@ Controller::Controller(const World& world) : world_(world), goal_(world.goal.pos
 
 Controller::~Controller() = default;
 
+void Controller::set_link(std::size_t a, std::size_t b, bool up) {
+  if (!network_) network_ = std::make_unique<detail::Network>(world_, listens() == Listens::Leader);
+  network_->set_link(a, b, up);
+}
+
+NetworkStats Controller::network_stats(const State& state) const {
+  if (!network_) return detail::Network(world_, false).stats(state, team_);
+  return network_->stats(state, team_);
+}
+
 Vec2 Controller::virtual_leader_command(const Vec2& p, const Vec2& v) const {
   const ControllerParams& c = world_.controller;
   return c.goal_gain * (goal_ - p) - c.damping * v;
@@ -35,6 +46,10 @@ Vec2 Controller::virtual_leader_command(const Vec2& p, const Vec2& v) const {
 void Controller::compute(const State& state, std::vector<Vec2>& u) {
   const ControllerParams& c = world_.controller;
   const double h = world_.time.dt;
+  if (!network_) network_ = std::make_unique<detail::Network>(world_, listens() == Listens::Leader);
+  listening_ = network_->modelled() && listens() != Listens::Nothing;
+  // The leader broadcasts the heading of the last reference (before the first: the goal's direction).
+  if (listening_) network_->exchange(state, team_, reference_.slots.empty() ? first_heading(state) : reference_.theta);
   commands(state, u);
   if (team_.faulted)
     for (std::size_t i = 0; i < u.size(); ++i) {
@@ -49,6 +64,13 @@ void Controller::compute(const State& state, std::vector<Vec2>& u) {
     v += h * apf::limit(c, virtual_leader_command(p, v), v, h);
     p += h * v;
   }
+}
+
+double Controller::first_heading(const State& s) const {
+  if (!world_.formation) return 0;
+  HeadingFilter f(*world_.formation);
+  f.reset(leader_position(s), goal_);
+  return f.theta();
 }
 
 std::size_t Controller::fail(std::size_t i, FailMode mode, const State& s) {

@@ -1,0 +1,187 @@
+#include "network.hpp"
+
+#include "../geometry/neighbor_grid.hpp"
+#include "../random.hpp"
+#include "avoidance.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace formation::detail {
+
+Network::Network(const World& w, bool relay_leader) : w_(w), relay_(relay_leader) {
+  const auto& edges = w.controller.strategy.edges;
+  if (edges) {
+    adjacent_.resize(w.robots.size());
+    for (const auto& [a, b] : *edges) {
+      adjacent_[a].push_back(b);
+      adjacent_[b].push_back(a);
+    }
+    for (auto& list : adjacent_) std::sort(list.begin(), list.end());
+  }
+}
+
+void Network::set_link(std::size_t a, std::size_t b, bool up) {
+  const std::pair<std::size_t, std::size_t> key(std::min(a, b), std::max(a, b));
+  if (up) down_.erase(key);
+  else down_.insert(key);
+}
+
+template <class F>
+void Network::for_each_link(std::size_t i, const std::vector<Vec2>& position, const std::vector<char>& in,
+                            F&& f) const {
+  const double range = w_.controller.strategy.comm_range;
+  if (!adjacent_.empty()) {
+    for (std::size_t j : adjacent_[i])
+      if (in[j] && !down(i, j)) f(j);
+  } else if (std::isfinite(range)) {
+    // Centre distance within range, on a grid of cells no smaller than the range.
+    thread_local std::vector<std::size_t> near;
+    near.clear();
+    const PointGrid& g = grid_;
+    g.for_each_slot_near(g.slot_of(i), [&](std::size_t k) {
+      const std::size_t j = g.id(k);
+      if ((position[j] - position[i]).squaredNorm() <= range * range && !down(i, j)) near.push_back(j);
+    });
+    std::sort(near.begin(), near.end());
+    for (std::size_t j : near) f(j);
+  } else {
+    for (std::size_t j = 0; j < position.size(); ++j)
+      if (j != i && in[j] && !down(i, j)) f(j);
+  }
+}
+
+bool Network::delivered(std::int64_t sent, std::size_t i, std::size_t j, Heard& h) const {
+  const CommunicationSpec& c = w_.communication;
+  switch (c.loss_model) {
+    case LossModel::None: return true;
+    case LossModel::Bernoulli: return keyed_uniform(w_.seed, Stream::Communication, sent, i, j, 0) >= c.loss;
+    case LossModel::Burst: {
+      const double u = keyed_uniform(w_.seed, Stream::Communication, sent, i, j, 1);
+      if (h.bad) h.bad = !(u < c.p_bad_good);
+      else h.bad = u < c.p_good_bad;
+      return !(h.bad && keyed_uniform(w_.seed, Stream::Communication, sent, i, j, 2) < c.loss_bad);
+    }
+  }
+  return true;
+}
+
+void Network::exchange(const State& s, const Team& team, double theta) {
+  const std::size_t n = w_.robots.size();
+  const std::int64_t d = w_.communication.delay, t = s.step, tau = t - d;
+  if (step_ < 0) {
+    past_p_.assign(static_cast<std::size_t>(d + 1), s.position);
+    past_v_.assign(static_cast<std::size_t>(d + 1), s.velocity);
+    past_theta_.assign(static_cast<std::size_t>(d + 1), theta);
+    held_.assign(static_cast<std::size_t>(d + 2), std::vector<LeaderInfo>(n));
+    inbox_.assign(n, {});
+    // The world stood still before step 0: everyone knew where the leader started.
+    const std::size_t L = team.leader;
+    before_start_.assign(n, relay_ ? LeaderInfo{L, s.position[L], s.velocity[L], theta, -1} : LeaderInfo{});
+  }
+  step_ = t;
+  past_p_[slot(t)] = s.position;
+  past_v_[slot(t)] = s.velocity;
+  past_theta_[slot(t)] = theta;
+  const std::vector<Vec2>& P = past_p_[slot(tau)];
+  const std::vector<Vec2>& V = past_v_[slot(tau)];
+  const double theta_then = past_theta_[slot(tau)];
+  // A message sent at tau carries the sender's state then and what it knew of the leader
+  // before that step's messages (one hop per step).
+  const std::vector<LeaderInfo>& known_then = held_at(tau - 1);
+  const std::vector<LeaderInfo>& before = held_at(t - 1);
+  std::vector<LeaderInfo>& now = held_[held_slot(t)];
+  in_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) in_[i] = team.member[i] && s.is_present(i);
+  if (adjacent_.empty() && std::isfinite(w_.controller.strategy.comm_range)) {
+    grid_.build(P, std::vector<double>(n, 0.0), w_.controller.strategy.comm_range, in_);
+  }
+  // Every receiver reads the previous steps only, so any thread count gives the same bits.
+  std::vector<LeaderInfo> next(n);
+  for_each_slot(n, [&](std::size_t i) {
+    LeaderInfo best = before[i];
+    if (!in_[i]) {
+      inbox_[i].clear();
+      next[i] = best;
+      return;
+    }
+    std::vector<Heard> old;
+    old.swap(inbox_[i]);
+    std::vector<Heard>& box = inbox_[i];
+    for_each_link(i, P, in_, [&](std::size_t j) {
+      auto it = std::lower_bound(old.begin(), old.end(), j, [](const Heard& h, std::size_t k) { return h.from < k; });
+      Heard h = it != old.end() && it->from == j ? *it : Heard{static_cast<std::uint32_t>(j)};
+      if (delivered(tau, i, j, h)) {
+        h.sent = tau;
+        h.p = P[j];
+        h.v = V[j];
+        if (relay_) {
+          const LeaderInfo got = team.leads(j) ? LeaderInfo{j, P[j], V[j], theta_then, tau} : known_then[j];
+          if (got.stamp > best.stamp) best = got;
+        }
+      }
+      box.push_back(h);
+    });
+    if (relay_ && team.leads(i)) best = LeaderInfo{i, s.position[i], s.velocity[i], theta, t};
+    next[i] = best;
+  });
+  now.swap(next);
+}
+
+Edges Network::links(const std::vector<Vec2>& position, const State& s, const Team& team) const {
+  const std::size_t n = w_.robots.size();
+  std::vector<char> in(n, 0);
+  for (std::size_t i = 0; i < n; ++i) in[i] = team.member[i] && s.is_present(i);
+  const double range = w_.controller.strategy.comm_range;
+  Edges out;
+  if (adjacent_.empty() && std::isfinite(range)) {
+    PointGrid g;
+    g.build(position, std::vector<double>(n, 0.0), range, in);
+    for (std::size_t k = 0; k < g.size(); ++k) {
+      const std::size_t i = g.id(k);
+      g.for_each_slot_near(k, [&](std::size_t m) {
+        const std::size_t j = g.id(m);
+        if (i < j && (position[j] - position[i]).squaredNorm() <= range * range && !down(i, j)) out.emplace_back(i, j);
+      });
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!in[i]) continue;
+    if (!adjacent_.empty()) {
+      for (std::size_t j : adjacent_[i])
+        if (i < j && in[j] && !down(i, j)) out.emplace_back(i, j);
+    } else {
+      for (std::size_t j = i + 1; j < n; ++j)
+        if (in[j] && !down(i, j)) out.emplace_back(i, j);
+    }
+  }
+  return out;
+}
+
+NetworkStats Network::stats(const State& s, const Team& team) const {
+  const std::size_t n = w_.robots.size();
+  std::vector<std::size_t> index(n, SIZE_MAX);
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (team.member[i] && s.is_present(i)) index[i] = m++;
+  const bool complete = w_.controller.strategy.edges == std::nullopt && !std::isfinite(w_.controller.strategy.comm_range);
+  if (complete && down_.empty()) {
+    // Every pair linked: lambda2 = n in closed form.
+    NetworkStats st;
+    st.nodes = static_cast<std::int64_t>(m);
+    st.edges = static_cast<std::int64_t>(m * (m - (m > 0 ? 1 : 0)) / 2);
+    st.components = m > 0 ? 1 : 0;
+    st.lambda2 = m >= 2 ? static_cast<double>(m) : 0.0;
+    return st;
+  }
+  Edges e = links(s.position, s, team);
+  for (auto& [a, b] : e) {
+    a = index[a];
+    b = index[b];
+  }
+  return network_stats(m, e);
+}
+
+}  // namespace formation::detail

@@ -1,0 +1,96 @@
+#pragma once
+// Communication (issue "sensing, communication, faults"): states travel as messages along
+// the graph (a range, fixed edges, or every pair), `delay` steps late, each lost
+// (Bernoulli or Gilbert-Elliott) by a draw keyed on (seed, step, receiver, sender).
+// Every receiver keeps the last message from each robot it is linked to, and the
+// freshest leader state it has heard of (relayed hop by hop).
+
+#include <formation/network.hpp>
+#include <formation/shape.hpp>
+#include <formation/state.hpp>
+#include <formation/world.hpp>
+
+#include "../geometry/neighbor_grid.hpp"
+
+#include <cstdint>
+#include <limits>
+#include <set>
+#include <vector>
+
+namespace formation::detail {
+
+inline constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::min();
+
+// What a robot knows of the leader: its index, state and heading when it was sent.
+struct LeaderInfo {
+  std::size_t leader = 0;
+  Vec2 p = Vec2::Zero(), v = Vec2::Zero();
+  double theta = 0;
+  std::int64_t stamp = kNever;  // the step it describes; kNever: nothing heard
+  bool known() const { return stamp != kNever; }
+};
+
+// The last message from one linked robot.
+struct Heard {
+  std::uint32_t from = 0;
+  std::int64_t sent = kNever;  // the step whose state it carries; kNever: none arrived yet
+  Vec2 p = Vec2::Zero(), v = Vec2::Zero();
+  bool bad = false;  // Gilbert-Elliott state of the link
+};
+
+class Network {
+ public:
+  // `relay_leader`: keep and pass on leader states (leader_follower, behavior).
+  Network(const World& w, bool relay_leader);
+
+  bool modelled() const { return w_.communication.modelled; }
+  void set_link(std::size_t a, std::size_t b, bool up);
+
+  // Messages of step s.step: sent at s.step - delay (the state then; before step 0 the
+  // initial state), received now. Call once per step, in order. `theta`: the heading
+  // the leader broadcasts.
+  void exchange(const State& s, const Team& team, double theta);
+
+  // The last message from each robot linked to i when its messages now were sent.
+  const std::vector<Heard>& heard(std::size_t i) const { return inbox_[i]; }
+  const LeaderInfo& leader_info(std::size_t i) const { return held_at(step_)[i]; }
+
+  // The graph in state s among the team's present members (network.csv).
+  NetworkStats stats(const State& s, const Team& team) const;
+  // Its edges, (a, b) with a < b.
+  Edges links(const std::vector<Vec2>& position, const State& s, const Team& team) const;
+
+ private:
+  // Ring slots: states for steps t - delay .. t, what robots knew for t - delay - 1 .. t.
+  std::size_t slot(std::int64_t step) const {
+    return static_cast<std::size_t>(std::max<std::int64_t>(step, 0) % (w_.communication.delay + 1));
+  }
+  std::size_t held_slot(std::int64_t step) const {
+    return static_cast<std::size_t>(step % (w_.communication.delay + 2));
+  }
+  const std::vector<LeaderInfo>& held_at(std::int64_t step) const {
+    return step < 0 ? before_start_ : held_[held_slot(step)];
+  }
+  bool down(std::size_t a, std::size_t b) const {
+    return !down_.empty() && down_.count({std::min(a, b), std::max(a, b)}) > 0;
+  }
+  // Calls f(j) for every robot linked to i in the positions given, in increasing j.
+  template <class F>
+  void for_each_link(std::size_t i, const std::vector<Vec2>& position, const std::vector<char>& in, F&& f) const;
+  bool delivered(std::int64_t sent, std::size_t i, std::size_t j, Heard& h) const;
+
+  const World& w_;
+  bool relay_;
+  std::vector<std::vector<std::size_t>> adjacent_;  // fixed edges, both directions
+  std::set<std::pair<std::size_t, std::size_t>> down_;
+  std::vector<std::vector<Vec2>> past_p_, past_v_;   // ring of delay + 1 states
+  std::vector<double> past_theta_;                    // and the leader's heading then
+  std::vector<std::vector<LeaderInfo>> held_;         // ring: what each robot knew at that step
+  std::vector<LeaderInfo> before_start_;              // known before step 0: the initial leader state
+  std::vector<std::vector<Heard>> inbox_;
+  std::vector<char> in_;                              // present members this step
+  PointGrid grid_;                                    // the senders' positions, for a range graph
+  std::int64_t step_ = -1;
+};
+
+}  // namespace formation::detail
