@@ -305,6 +305,7 @@ std::string world_json(const World& w) {
       k["edges"] = edges;
     }
     k["delay"] = c.delay;
+    k["forget"] = c.forget;
     if (c.loss_model == LossModel::Bernoulli) k["loss"] = c.loss;
     if (c.loss_model == LossModel::Burst)
       k["burst"] = {{"p_good_bad", c.p_good_bad}, {"p_bad_good", c.p_bad_good}, {"loss_bad", c.loss_bad}};

@@ -331,6 +331,7 @@ class Compiler {
     if (s_.comm_delay.set && (*s_.comm_delay < 0 || *s_.comm_delay > 10000))
       fail(f_, s_.comm_delay.at, "communication.delay must be from 0 to 10000 steps, got " + std::to_string(*s_.comm_delay));
     c.delay = s_.comm_delay.get_or(0);
+    c.forget = non_negative(s_.forget, c.forget, "communication.forget");
     if (static_cast<double>(c.delay + 1) * static_cast<double>(w.robots.size()) > 1e8)
       fail(f_, s_.comm_delay.at, "communication.delay of " + std::to_string(c.delay) + " steps over " +
                                      std::to_string(w.robots.size()) + " robots keeps more than 1e8 past states");

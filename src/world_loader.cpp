@@ -327,10 +327,11 @@ class Parser {
     w.has_communication = true;
     w.communication_at = loc(v);
     if (v.IsNull()) return;
-    for (auto& [k, x] : keys(v, "communication", {"range", "edges", "delay", "loss", "burst"})) {
+    for (auto& [k, x] : keys(v, "communication", {"range", "edges", "delay", "loss", "burst", "forget"})) {
       const std::string key = "communication." + k;
       if (k == "range") set(w.comm_block_range, x, [&](auto& n) { return number(n, key); });
       else if (k == "delay") set(w.comm_delay, x, [&](auto& n) { return integer(n, key); });
+      else if (k == "forget") set(w.forget, x, [&](auto& n) { return number(n, key); });
       else if (k == "loss") set(w.loss, x, [&](auto& n) { return number(n, key); });
       else if (k == "edges") {
         w.has_comm_edges = true;

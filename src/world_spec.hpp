@@ -143,7 +143,7 @@ struct WorldSpec {
   // communication:
   bool has_communication = false;
   Loc communication_at;
-  Field<double> comm_block_range, loss, p_good_bad, p_bad_good, loss_bad;
+  Field<double> comm_block_range, forget, loss, p_good_bad, p_bad_good, loss_bad;
   Field<std::int64_t> comm_delay;
   bool has_burst = false;
   Loc burst_at;

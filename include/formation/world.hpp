@@ -200,6 +200,7 @@ struct CommunicationSpec {
   /// along the graph. Without it every robot knows the states it needs at once.
   bool modelled = false;
   std::int64_t delay = 0;   ///< steps from sending to receiving, >= 0
+  double forget = 5.0;      ///< a robot's last message is kept this long after its link left the graph, s, >= 0
   LossModel loss_model = LossModel::None;
   double loss = 0;          ///< Bernoulli: probability a message is lost, 0..1
   double p_good_bad = 0;    ///< Burst: per message, probability the link turns bad, 0..1

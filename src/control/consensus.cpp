@@ -70,7 +70,7 @@ class Consensus final : public Controller {
           for (const Heard& h : net->heard(i)) {
             if (h.sent == kNever || !member(h.from)) continue;
             ++count;
-            dq += q_[i] - (h.p - track_.offsets()[h.from]);
+            dq += q_[i] - (net->extrapolated(h) - track_.offsets()[h.from]);
             dv += v - h.v;
           }
         } else if (!leads && neighbors_.everyone()) {

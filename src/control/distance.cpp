@@ -53,7 +53,7 @@ class Distance final : public Controller {
         avoid_.add(slot, rep, virtual_obstacles_);
         if (!leads && net) {
           for (const Heard& h : net->heard(i))
-            if (h.sent != kNever && member(h.from)) term(h.p, h.v, d[h.from]);
+            if (h.sent != kNever && member(h.from)) term(net->extrapolated(h), h.v, d[h.from]);
         } else if (!leads)
           neighbors_.for_each(i, [&](std::size_t j) {
             if (member(j)) term(s.position[j], s.velocity[j], d[j]);

@@ -98,6 +98,7 @@ void Network::exchange(const State& s, const Team& team, double theta) {
   }
   // Every receiver reads the previous steps only, so any thread count gives the same bits.
   std::vector<LeaderInfo> next(n);
+  const double forget = w_.communication.forget;
   for_each_slot(n, [&](std::size_t i) {
     LeaderInfo best = before[i];
     if (!in_[i]) {
@@ -108,9 +109,18 @@ void Network::exchange(const State& s, const Team& team, double theta) {
     std::vector<Heard> old;
     old.swap(inbox_[i]);
     std::vector<Heard>& box = inbox_[i];
+    // Old entries in order of sender, merged with the links of this step; an entry whose
+    // link is gone stays until `forget` has passed since it was last linked.
+    std::size_t k = 0;
+    auto keep_older = [&](std::size_t upto) {
+      for (; k < old.size() && old[k].from < upto; ++k)
+        if (static_cast<double>(tau - old[k].linked) * w_.time.dt <= forget) box.push_back(old[k]);
+    };
     for_each_link(i, P, in_, [&](std::size_t j) {
-      auto it = std::lower_bound(old.begin(), old.end(), j, [](const Heard& h, std::size_t k) { return h.from < k; });
-      Heard h = it != old.end() && it->from == j ? *it : Heard{static_cast<std::uint32_t>(j)};
+      keep_older(j);
+      Heard h{static_cast<std::uint32_t>(j)};
+      if (k < old.size() && old[k].from == j) h = old[k++];
+      h.linked = tau;
       if (delivered(tau, i, j, h)) {
         h.sent = tau;
         h.p = P[j];
@@ -122,6 +132,7 @@ void Network::exchange(const State& s, const Team& team, double theta) {
       }
       box.push_back(h);
     });
+    keep_older(SIZE_MAX);
     if (relay_ && team.leads(i)) best = LeaderInfo{i, s.position[i], s.velocity[i], theta, t};
     next[i] = best;
   });

@@ -35,6 +35,7 @@ struct Heard {
   std::uint32_t from = 0;
   std::int64_t sent = kNever;  // the step whose state it carries; kNever: none arrived yet
   Vec2 p = Vec2::Zero(), v = Vec2::Zero();
+  std::int64_t linked = kNever;  // the last sending step at which the link was in the graph
   bool bad = false;  // Gilbert-Elliott state of the link
 };
 
@@ -51,9 +52,17 @@ class Network {
   // the leader broadcasts.
   void exchange(const State& s, const Team& team, double theta);
 
-  // The last message from each robot linked to i when its messages now were sent.
+  // The last message from each robot linked to i when this step's messages were sent,
+  // and from robots linked within the last `communication.forget` seconds, by sender.
   const std::vector<Heard>& heard(std::size_t i) const { return inbox_[i]; }
   const LeaderInfo& leader_info(std::size_t i) const { return held_at(step_)[i]; }
+  // The step whose states this step's messages carry (step - delay).
+  std::int64_t sent_now() const { return step_ - w_.communication.delay; }
+  // Where the sender of h is now, as a receiver guesses it: moved on at its last velocity
+  // for as many steps as the message is older than the link's delay (lost or cut off).
+  Vec2 extrapolated(const Heard& h) const {
+    return h.p + static_cast<double>(sent_now() - h.sent) * w_.time.dt * h.v;
+  }
 
   // The graph in state s among the team's present members (network.csv).
   NetworkStats stats(const State& s, const Team& team) const;
