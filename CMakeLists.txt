@@ -32,6 +32,7 @@ add_library(formation_core
   src/geometry/assignment.cpp
   src/geometry/graph.cpp
   src/control/network.cpp
+  src/control/sensing.cpp
   src/control/team.cpp
   src/control/registry.cpp
   src/control/apf_terms.cpp

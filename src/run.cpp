@@ -78,7 +78,7 @@ void apply_event(const World& w, const Event& e, Simulation& sim, Controller& co
       r.event = "goal";
       r.detail = pair("goal", e.value);
       goal = e.value;
-      controller.set_goal(goal);
+      controller.move_goal(goal);
       stall.set_goal(goal);
       break;
     case EventKind::Push:
@@ -87,6 +87,20 @@ void apply_event(const World& w, const Event& e, Simulation& sim, Controller& co
       r.detail = pair("impulse", e.value);
       sim.push(e.robot, e.value);
       break;
+    case EventKind::Sensor: {
+      const SensingSpec& sp = e.sensing;
+      r.event = "sensor";
+      r.subject = w.robots[e.robot].name;
+      r.detail = "range=";
+      if (std::isfinite(sp.range)) detail::append_number(r.detail, sp.range);
+      else r.detail += "none";
+      r.detail += " noise_position=";
+      detail::append_number(r.detail, sp.position_noise);
+      r.detail += " noise_velocity=";
+      detail::append_number(r.detail, sp.velocity_noise);
+      controller.set_sensing(e.robot, sp);
+      break;
+    }
     case EventKind::LinkDown:
     case EventKind::LinkUp: {
       const bool up = e.kind == EventKind::LinkUp;
@@ -196,6 +210,14 @@ Summary run_world(const World& world, const RunOptions& options) {
   return summary;
 }
 
+namespace {
+nlohmann::ordered_json sensing_json(const SensingSpec& s) {
+  return {{"range", std::isfinite(s.range) ? nlohmann::ordered_json(s.range) : nlohmann::ordered_json(nullptr)},
+          {"noise", {{"position", s.position_noise}, {"velocity", s.velocity_noise}}},
+          {"delay", s.delay}};
+}
+}  // namespace
+
 std::string world_json(const World& w) {
   using nlohmann::ordered_json;
   auto vec = [](const Vec2& v) { return ordered_json::array({v.x(), v.y()}); };
@@ -286,6 +308,7 @@ std::string world_json(const World& w) {
     const Robot& r = w.robots[i];
     robots.push_back({{"name", r.name}, {"leader", i == w.leader}, {"position", vec(r.position)},
                       {"velocity", vec(r.velocity)}, {"radius", r.radius}, {"mass", r.mass}});
+    if (i < w.sensing.size() && !w.sensing[i].ideal()) robots.back()["sensing"] = sensing_json(w.sensing[i]);
   }
   j["robots"] = robots;
   ordered_json obstacles = ordered_json::array();
@@ -325,6 +348,7 @@ std::string world_json(const World& w) {
       }
       case EventKind::Goal: x["goal"] = vec(e.value); break;
       case EventKind::Push: x["push"] = {{"robot", w.robots[e.robot].name}, {"impulse", vec(e.value)}}; break;
+      case EventKind::Sensor: x["sensor"] = sensing_json(e.sensing); x["sensor"]["robot"] = w.robots[e.robot].name; break;
       case EventKind::LinkDown: x["link_down"] = {w.robots[e.robot].name, w.robots[e.other].name}; break;
       case EventKind::LinkUp: x["link_up"] = {w.robots[e.robot].name, w.robots[e.other].name}; break;
     }

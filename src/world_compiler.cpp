@@ -134,6 +134,7 @@ class Compiler {
     compile_formation(w);
     compile_stall(w);
     compile_communication(w);
+    compile_sensing(w);
     compile_events(w);
     check_start(w);
     check_step_size(w);
@@ -313,6 +314,48 @@ class Compiler {
     return *f;
   }
 
+  // A sensing block over `base`: each key given replaces base's.
+  SensingSpec sensing_of(const SensingBlock& b, SensingSpec base, const std::string& where) const {
+    if (b.range.set) {
+      if (!(*b.range > 0)) fail(f_, b.range.at, where + ".range must be > 0 m, got " + num(*b.range));
+      base.range = *b.range;
+    }
+    const std::pair<const Field<double>*, double*> noises[] = {{&b.position_noise, &base.position_noise},
+                                                               {&b.velocity_noise, &base.velocity_noise}};
+    for (const auto& [f, out] : noises) {
+      if (!f->set) continue;
+      const std::string key = where + ".noise." + (f == &b.position_noise ? "position" : "velocity");
+      if (f->value < 0 || f->value > 1e3) fail(f_, f->at, key + " must be from 0 to 1000, got " + num(f->value));
+      *out = f->value;
+    }
+    if (b.delay.set) {
+      if (*b.delay < 0 || *b.delay > 10000)
+        fail(f_, b.delay.at, where + ".delay must be from 0 to 10000 steps, got " + std::to_string(*b.delay));
+      base.delay = *b.delay;
+    }
+    return base;
+  }
+
+  // Each robot's sensing: the world's block, then its own entry's keys.
+  void compile_sensing(World& w) {
+    const SensingSpec base = sensing_of(s_.sensing, SensingSpec{}, "sensing");
+    w.sensing.assign(w.robots.size(), base);
+    std::map<const SensingBlock*, SensingSpec> compiled;
+    std::int64_t deepest = base.delay;
+    for (std::size_t i = 0; i < w.robots.size(); ++i) {
+      const SensingBlock* b = robot_sensing_[i];
+      if (!b->set) continue;
+      auto it = compiled.find(b);
+      if (it == compiled.end()) it = compiled.emplace(b, sensing_of(*b, base, "robots: '" + w.robots[i].name + "': sensing")).first;
+      w.sensing[i] = it->second;
+      deepest = std::max(deepest, it->second.delay);
+    }
+    if (static_cast<double>(deepest + 1) * static_cast<double>(w.robots.size()) > 1e7)
+      fail(f_, s_.sensing.set ? s_.sensing.at : s_.robots_at,
+           "a sensing delay of " + std::to_string(deepest) + " steps over " + std::to_string(w.robots.size()) +
+               " robots keeps more than 1e7 past states");
+  }
+
   // communication: the graph (into the strategy's comm_range / edges), delay and loss.
   void compile_communication(World& w) {
     if (!s_.has_communication) return;
@@ -451,6 +494,9 @@ class Compiler {
         for (const Obstacle& o : w.obstacles)
           if ((ev.value - o.position).norm() < o.radius)
             fail(f_, e.value.at, "events: the goal " + pt(ev.value) + " lies inside obstacle '" + o.name + "'");
+      } else if (e.kind == "sensor") {
+        ev.kind = EventKind::Sensor;
+        ev.robot = robot_named(w, *e.robot, e.robot.at, where);
       } else if (e.kind == "link_down" || e.kind == "link_up") {
         ev.kind = e.kind == "link_down" ? EventKind::LinkDown : EventKind::LinkUp;
         if (!s_.has_communication)
@@ -470,6 +516,7 @@ class Compiler {
     std::stable_sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.first.step < b.first.step; });
     std::map<std::size_t, const EventSpec*> failed;
     std::set<std::pair<std::size_t, std::size_t>> down;
+    std::map<std::size_t, SensingSpec> sensing_now;
     for (const auto& [ev, spec] : list) {
       if (ev.kind == EventKind::LinkDown && !down.insert({ev.robot, ev.other}).second)
         fail(f_, spec->kind_at, "events: the link '" + w.robots[ev.robot].name + "', '" + w.robots[ev.other].name +
@@ -489,7 +536,13 @@ class Compiler {
         }
         if (ev.kind == EventKind::Fail) failed.emplace(ev.robot, spec);
       }
-      w.events.push_back(ev);
+      Event applied = ev;
+      if (ev.kind == EventKind::Sensor) {
+        auto it = sensing_now.emplace(ev.robot, w.sensing[ev.robot]).first;
+        it->second = sensing_of(spec->sensing, it->second, "events: sensor");
+        applied.sensing = it->second;
+      }
+      w.events.push_back(applied);
     }
   }
 
@@ -580,6 +633,7 @@ class Compiler {
         }
         w.robots.push_back(r);
         robot_at_.push_back(b.position.at);
+        robot_sensing_.push_back(&b.sensing);
         name_at_.push_back(b.name.set ? b.name.at : b.at);
         name_generated_.push_back(false);
       } else {
@@ -590,6 +644,7 @@ class Compiler {
           w.robots.push_back(Robot{prefix(g, "robot") + std::to_string(k++), p.position,
                                    g.velocity.get_or(Vec2::Zero()), p.radius, tmpl.mass});
           robot_at_.push_back(g.at);
+          robot_sensing_.push_back(&g.sensing);
           name_at_.push_back(g.at);
           name_generated_.push_back(true);
         }
@@ -808,6 +863,7 @@ class Compiler {
   double default_radius_ = 0.5, default_mass_ = 1.0;
   std::unique_ptr<Rng> rng_;
   std::vector<Placed> placed_;
+  std::vector<const SensingBlock*> robot_sensing_;
   std::vector<Loc> robot_at_, name_at_;
   std::unordered_map<std::string, std::size_t> robot_index_;  // robot names, once the robots are compiled
   std::vector<bool> name_generated_;

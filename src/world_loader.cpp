@@ -184,7 +184,7 @@ class Parser {
     w.root = loc(root);
     for (auto& [key, v] : keys(root, "the world", {"name", "seed", "time", "arena", "controller", "goal",
                                                    "robot_defaults", "robots", "obstacles", "record", "expect", "formation",
-                                                   "stall", "events", "leadership", "communication"})) {
+                                                   "stall", "events", "leadership", "communication", "sensing"})) {
       if (key == "name") set(w.name, v, [&](auto& n) { return string(n, "name"); });
       else if (key == "seed") set(w.seed, v, [&](auto& n) { return integer(n, "seed"); });
       else if (key == "time") parse_time(v, w);
@@ -195,6 +195,7 @@ class Parser {
       else if (key == "stall") parse_stall(v, w);
       else if (key == "events") parse_events(v, w);
       else if (key == "communication") parse_communication(v, w);
+      else if (key == "sensing") parse_sensing(v, "sensing", w.sensing, true);
       else if (key == "leadership") {
         for (auto& [k, x] : keys(v, "leadership", {"succession"}))
           if (k == "succession") set(w.succession, x, [&](auto& n) { return string(n, "leadership.succession"); });
@@ -323,6 +324,28 @@ class Parser {
     }
   }
 
+  // {range: m, noise: {position: m, velocity: m/s}, delay: steps}; a sensor event has no delay.
+  // A sensor event names its robot in the same mapping (`robot`).
+  void parse_sensing(const YAML::Node& v, const std::string& where, SensingBlock& b, bool with_delay,
+                     Field<std::string>* robot = nullptr) const {
+    b.set = true;
+    b.at = loc(v);
+    if (v.IsNull() && !robot) return;
+    const auto ks = with_delay ? keys(v, where, {"range", "noise", "delay"}) : keys(v, where, {"robot", "range", "noise"});
+    for (auto& [k, x] : ks) {
+      const std::string key = where + "." + k;
+      if (k == "robot") set(*robot, x, [&](auto& n) { return string(n, key); });
+      else if (k == "range") set(b.range, x, [&](auto& n) { return number(n, key); });
+      else if (k == "delay") set(b.delay, x, [&](auto& n) { return integer(n, key); });
+      else {
+        for (auto& [nk, nx] : keys(x, key, {"position", "velocity"})) {
+          const std::string nkey = key + "." + nk;
+          set(nk == "position" ? b.position_noise : b.velocity_noise, nx, [&](auto& n) { return number(n, nkey); });
+        }
+      }
+    }
+  }
+
   void parse_communication(const YAML::Node& v, WorldSpec& w) const {
     w.has_communication = true;
     w.communication_at = loc(v);
@@ -409,7 +432,7 @@ class Parser {
       const std::string where = "events[" + std::to_string(i) + "]";
       EventSpec ev;
       ev.at = loc(e);
-      for (auto& [k, x] : keys(e, where, {"at", "fail", "mode", "goal", "push", "link_down", "link_up"})) {
+      for (auto& [k, x] : keys(e, where, {"at", "fail", "mode", "goal", "push", "link_down", "link_up", "sensor"})) {
         const std::string key = where + "." + k;
         if (k == "at") {
           set(ev.time, x, [&](auto& n) { return number(n, key); });
@@ -428,6 +451,11 @@ class Parser {
           if (!x.IsSequence() || x.size() != 2) error(x, key + " must be a pair of robot names [a, b], got " + kind_of(x));
           set(ev.robot, x[0], [&](auto& n) { return string(n, key + "[0]"); });
           set(ev.other, x[1], [&](auto& n) { return string(n, key + "[1]"); });
+        } else if (k == "sensor") {
+          parse_sensing(x, key, ev.sensing, false, &ev.robot);
+          if (!ev.robot.set) error(x, key + " needs 'robot: NAME'");
+          if (!ev.sensing.range.set && !ev.sensing.position_noise.set && !ev.sensing.velocity_noise.set)
+            error(x, key + " changes nothing: give 'range' or 'noise'");
         } else {
           for (auto& [pk, px] : keys(x, key, {"robot", "impulse"})) {
             if (pk == "robot") set(ev.robot, px, [&](auto& n) { return string(n, key + ".robot"); });
@@ -438,7 +466,7 @@ class Parser {
         }
       }
       if (!ev.time.set) error(e, where + " needs 'at: SECONDS'");
-      if (ev.kind.empty()) error(e, where + " needs one event: fail, goal, push, link_down or link_up");
+      if (ev.kind.empty()) error(e, where + " needs one event: fail, goal, push, link_down, link_up or sensor");
       if (ev.mode.set && ev.kind != "fail") fail(file_, ev.mode.at, where + ".mode is only for 'fail' events");
       w.events.push_back(std::move(ev));
     }
@@ -491,7 +519,7 @@ class Parser {
 
   void parse_body(const YAML::Node& e, const std::string& where, bool robot, BodySpec& b) const {
     b.at = loc(e);
-    const auto ks = robot ? keys(e, where, {"name", "position", "velocity", "radius", "mass", "leader"})
+    const auto ks = robot ? keys(e, where, {"name", "position", "velocity", "radius", "mass", "leader", "sensing"})
                           : keys(e, where, {"name", "position", "radius"});
     for (auto& [k, x] : ks) {
       const std::string key = where + "." + k;
@@ -500,6 +528,7 @@ class Parser {
       else if (k == "velocity") set(b.velocity, x, [&](auto& n) { return vec2(n, key); });
       else if (k == "radius") set(b.radius, x, [&](auto& n) { return number(n, key); });
       else if (k == "mass") set(b.mass, x, [&](auto& n) { return number(n, key); });
+      else if (k == "sensing") parse_sensing(x, key, b.sensing, true);
       else set(b.leader, x, [&](auto& n) { return boolean(n, key); });
     }
     if (!b.position.set) error(e, where + " needs 'position: [x, y]'");
@@ -512,7 +541,7 @@ class Parser {
     if (robot)
       ks = keys(e, where, {"generate", "name", "origin", "rows", "cols", "spacing", "center", "ring_radius",
                            "start_angle", "count", "region", "min_separation", "max_attempts", "radius", "mass",
-                           "velocity"});
+                           "velocity", "sensing"});
     else
       ks = keys(e, where, {"generate", "name", "origin", "rows", "cols", "spacing", "center", "ring_radius",
                            "start_angle", "count", "region", "min_separation", "max_attempts", "radius"});
@@ -533,6 +562,7 @@ class Parser {
       else if (k == "min_separation") set(g.min_separation, x, [&](auto& n) { return number(n, key); });
       else if (k == "radius") set(g.radius, x, [&](auto& n) { return number(n, key); });
       else if (k == "mass") set(g.mass, x, [&](auto& n) { return number(n, key); });
+      else if (k == "sensing") parse_sensing(x, key, g.sensing, true);
       else if (k == "region") {
         for (auto& [rk, rx] : keys(x, key, {"min", "max"})) {
           if (rk == "min") set(g.region_min, rx, [&](auto& n) { return vec2(n, key + ".min"); });

@@ -26,6 +26,14 @@ struct Field {
   T get_or(const T& fallback) const { return set ? value : fallback; }
 };
 
+// A sensing: block (the world's, a robot's, or a sensor event's).
+struct SensingBlock {
+  bool set = false;
+  Loc at;
+  Field<double> range, position_noise, velocity_noise;
+  Field<std::int64_t> delay;
+};
+
 // One entry of robots: or obstacles: an explicit body.
 struct BodySpec {
   Loc at;
@@ -35,6 +43,7 @@ struct BodySpec {
   Field<double> radius;
   Field<double> mass;
   Field<bool> leader;
+  SensingBlock sensing;
 };
 
 // One entry of robots: or obstacles: a generator (`generate: grid|ring|random`).
@@ -45,6 +54,7 @@ struct GeneratorSpec {
   Field<Vec2> origin, center, region_min, region_max, velocity, spacing;
   Field<std::int64_t> rows, cols, count, max_attempts;
   Field<double> ring_radius, start_angle, min_separation, radius, mass;
+  SensingBlock sensing;
 };
 
 struct EntrySpec {
@@ -96,6 +106,7 @@ struct EventSpec {
   Field<std::string> other;     // a link's second robot
   Field<std::string> mode;      // fail's mode
   Field<Vec2> value;            // goal: [x, y], push.impulse
+  SensingBlock sensing;         // sensor: {robot, range, noise}
 };
 
 struct WorldSpec {
@@ -140,6 +151,7 @@ struct WorldSpec {
   Field<bool> expect_stalled;
   Field<double> expect_recovered_within;
   Field<bool> expect_connected;
+  SensingBlock sensing;
   // communication:
   bool has_communication = false;
   Loc communication_at;

@@ -279,7 +279,7 @@ TEST(Faults, LoaderErrorsPointAtTheEvent) {
   EXPECT_THAT(error_of(wedge("events: [{at: 5, fail: a, mode: explode}]\n")), HasSubstr("mode must be stop, drift or remove"));
   EXPECT_THAT(error_of(wedge("events: [{at: 5, goal: [1, 1], mode: stop}]\n")), HasSubstr("mode is only for 'fail' events"));
   EXPECT_THAT(error_of(wedge("events: [{fail: a}]\n")), HasSubstr("needs 'at: SECONDS'"));
-  EXPECT_THAT(error_of(wedge("events: [{at: 1}]\n")), HasSubstr("needs one event: fail, goal, push, link_down or link_up"));
+  EXPECT_THAT(error_of(wedge("events: [{at: 1}]\n")), HasSubstr("needs one event: fail, goal, push, link_down, link_up or sensor"));
   EXPECT_THAT(error_of(wedge("events: [{at: 1, fail: a, goal: [1, 1]}]\n")), HasSubstr("gives two events"));
   EXPECT_THAT(error_of(wedge("leadership: {succession: vote}\n")), HasSubstr("next_in_order, nearest_to_goal or virtual"));
   EXPECT_THAT(error_of(wedge("events: [{at: 1, push: {robot: a}}]\n")), HasSubstr("needs 'impulse: [x, y]'"));

@@ -79,9 +79,12 @@ TEST(Graph, Lambda2OfPathCycleAndCompleteGraphsMatchTheirClosedForms) {
     const double N = static_cast<double>(n);
     const double tol = n > formation::kDenseLambda2 ? 1e-8 : 1e-10;
     EXPECT_NEAR(formation::algebraic_connectivity(n, path(n)), 2 * (1 - std::cos(kPi / N)), tol) << "path " << n;
-    if (n >= 3)
+    if (n >= 3) {
       EXPECT_NEAR(formation::algebraic_connectivity(n, cycle(n)), 2 * (1 - std::cos(2 * kPi / N)), tol) << "cycle " << n;
-    if (n <= 400) EXPECT_NEAR(formation::algebraic_connectivity(n, complete(n)), N, 1e-8 * N) << "complete " << n;
+    }
+    if (n <= 400) {
+      EXPECT_NEAR(formation::algebraic_connectivity(n, complete(n)), N, 1e-8 * N) << "complete " << n;
+    }
   }
 }
 

@@ -19,6 +19,7 @@ namespace formation {
 
 namespace detail {
 class Network;
+class Sensing;
 }
 
 /// Single terms of MODEL.md, per unit mass (accelerations, m/s^2), and their potentials
@@ -87,6 +88,8 @@ class Controller {
   /// The formation as the faults so far have left it.
   const Team& team() const { return team_; }
 
+  /// Robot i senses as `spec` says from now on (a `sensor` event).
+  void set_sensing(std::size_t i, const SensingSpec& spec);
   /// Cuts (up = false) or restores the communication link between robots a and b.
   void set_link(std::size_t a, std::size_t b, bool up);
   /// The communication graph among the present members in `state`: its edges,
@@ -104,6 +107,11 @@ class Controller {
   /// an escape moved it), m.
   void set_goal(const Vec2& goal) { goal_ = goal; }
   const Vec2& goal() const { return goal_; }
+  /// The goal itself moves (a `goal` event): the goal term's point and the obstacle
+  /// term's rho_g (eq 0.13) both refer to it from now on.
+  void move_goal(const Vec2& goal) { goal_ = goal; target_ = goal; }
+  /// The goal as events have moved it (escapes leave it), m.
+  const Vec2& target() const { return target_; }
   /// Escape from a stall: a repulsive disc that only the controller sees (no Box2D body,
   /// no contact), with the world's `stall.obstacle_range` and `stall.obstacle_repulsion`.
   void add_virtual_obstacle(const Obstacle& o) { virtual_obstacles_.push_back(o); }
@@ -124,6 +132,8 @@ class Controller {
   virtual Listens listens() const { return Listens::Nothing; }
   /// The messages of this step (valid during commands() when a communication block is given).
   const detail::Network* messages() const { return listening_ ? network_.get() : nullptr; }
+  /// What each robot senses (updated before every commands()).
+  const detail::Sensing& sensing() const { return *sensing_; }
   /// Where the leader is and how it moves: the robot leader's state, or the virtual leader's.
   Vec2 leader_position(const State& s) const { return team_.virtual_leader ? team_.virtual_position : s.position[team_.leader]; }
   Vec2 leader_velocity(const State& s) const { return team_.virtual_leader ? team_.virtual_velocity : s.velocity[team_.leader]; }
@@ -136,11 +146,13 @@ class Controller {
   void reform(const State& s);
   double first_heading(const State& s) const;
   std::unique_ptr<detail::Network> network_;
+  std::unique_ptr<detail::Sensing> sensing_;
   bool listening_ = false;
 
  protected:
   Reference reference_;
   Vec2 goal_;
+  Vec2 target_;  ///< the goal as events moved it; rho_g is measured to it
   std::vector<Obstacle> virtual_obstacles_;
 };
 

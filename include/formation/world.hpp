@@ -171,7 +171,24 @@ enum class EventKind {
   Goal,      ///< `goal: [x, y]`: the goal moves
   Push,      ///< `push: {robot, impulse: [x, y]}`: an impulse through Box2D, N s
   LinkDown,  ///< `link_down: [A, B]`: the two robots cannot exchange messages
-  LinkUp     ///< `link_up: [A, B]`: they can again
+  LinkUp,    ///< `link_up: [A, B]`: they can again
+  Sensor     ///< `sensor: {robot, range, noise}`: the robot's sensing changes
+};
+
+/// What a robot senses of the other bodies (`sensing:`, per world and per robot). The
+/// defaults sense everything exactly and at once.
+struct SensingSpec {
+  /// Bodies farther than this, surface to surface, are not sensed, m, > 0 (infinity: all).
+  double range = std::numeric_limits<double>::infinity();
+  double position_noise = 0;  ///< sigma of each sensed relative position's Gaussian error, per axis, m, >= 0
+  double velocity_noise = 0;  ///< sigma of each sensed velocity's Gaussian error, per axis, m/s, >= 0
+  std::int64_t delay = 0;     ///< the robot acts on what it sensed this many steps ago, >= 0
+
+  /// Senses everything exactly and at once.
+  bool ideal() const {
+    return range == std::numeric_limits<double>::infinity() && position_noise == 0 && velocity_noise == 0 &&
+           delay == 0;
+  }
 };
 
 /// One scheduled event, applied before step `step`, the first whose start time
@@ -184,6 +201,7 @@ struct Event {
   std::size_t other = 0;      ///< link: the second robot
   FailMode mode = FailMode::Stop;  ///< fail
   Vec2 value = Vec2::Zero();  ///< goal: the new goal, m; push: the impulse, N s
+  SensingSpec sensing;        ///< sensor: the robot's sensing from then on (delay unchanged)
 };
 
 /// Packet loss on every link (`communication.loss` or `communication.burst`).
@@ -249,6 +267,7 @@ struct World {
   StallSpec stall;
   std::int64_t record_every = 1;  ///< trajectory.csv keeps every k-th state, >= 1
   CommunicationSpec communication;
+  std::vector<SensingSpec> sensing;  ///< per robot: the world's `sensing` block with the robot's own overrides
   std::vector<Event> events;      ///< in the order they apply (by step, then as written)
   Succession succession = Succession::NextInOrder;
   Expect expect;

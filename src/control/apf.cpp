@@ -8,7 +8,7 @@ namespace {
 
 class Apf final : public Controller {
  public:
-  explicit Apf(const World& w) : Controller(w), avoid_(w), track_(w) {}
+  explicit Apf(const World& w) : Controller(w), avoid_(w, sensing(), target_), track_(w) {}
 
   void commands(const State& s, std::vector<Vec2>& u) override {
     const World& w = world_;
@@ -37,7 +37,18 @@ class Apf final : public Controller {
       const std::size_t i = grid.id(slot);
       if (!member(i)) return;
       const Vec2 p = grid.position(slot);
-      Vec2 a = c.robot_attraction * (sum - count * p);
+      Vec2 a;
+      if (sensing().active()) {
+        // Attraction to the members it senses, where it senses them (and a virtual leader).
+        auto [seen, k] = sensing().sensed_sum(i, [&](std::size_t j) { return member(j); });
+        if (team_.virtual_leader) {
+          seen += team_.virtual_position;
+          k += 1;
+        }
+        a = c.robot_attraction * (seen - k * p);
+      } else {
+        a = c.robot_attraction * (sum - count * p);
+      }
       avoid_.add(slot, a, virtual_obstacles_);
       if (team_.leads(i)) a += apf::goal_attraction(c, p, goal_);
       a -= c.damping * s.velocity[i];

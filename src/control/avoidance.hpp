@@ -6,6 +6,7 @@
 #include <formation/shape.hpp>
 
 #include "../geometry/neighbor_grid.hpp"
+#include "sensing.hpp"
 #include "terms.hpp"
 
 #include <cstdint>
@@ -32,7 +33,10 @@ void for_each_slot(std::size_t n, F&& f) {
 
 class Avoidance {
  public:
-  explicit Avoidance(const World& w) : w_(w) {
+  // `sensing`: what each robot perceives (owned by the controller); repulsion reads the
+  // sensed bodies when it is active.
+  // `goal`: the goal now (the obstacle term's rho_g), owned by the controller.
+  Avoidance(const World& w, const Sensing& sensing, const Vec2& goal) : w_(w), sensing_(sensing), goal_(goal) {
     for (const Robot& r : w.robots) radius_.push_back(r.radius);
     obstacles_.build(w.obstacles, w.controller.obstacle_range + w.max_robot_radius());
   }
@@ -63,32 +67,36 @@ class Avoidance {
     const Vec2 p = robots_.position(slot);
     const double r = robots_.radius(slot);
     const double within2 = within * within;
-    robots_.for_each_slot_near(slot, [&](std::size_t k) {
-      const std::size_t j = robots_.id(k);
-      const double xj = robots_.x(k), yj = robots_.y(k), rj = robots_.radius(k);
-      const double dx = p.x() - xj, dy = p.y() - yj;
-      const double d2 = dx * dx + dy * dy;
-      if (within >= 0 && d2 <= within2) near(j, k);
-      const double lim = c.robot_range + r + rj;
-      if (d2 > lim * lim) return;
-      const double d = std::sqrt(d2);
-      const double s = d - r - rj;
-      const double mag = barrier(c.robot_repulsion, s, c.robot_range);
-      if (d > 0) {
-        a.x() += mag * (dx / d);
-        a.y() += mag * (dy / d);
-      } else {
-        a.x() += i < j ? mag : -mag;
-      }
-    }, rings_);
-    const Vec2& goal = w_.goal.position;
-    obstacles_.for_each_near(p, [&](std::size_t k) {
-      const Obstacle& o = w_.obstacles[k];
-      Vec2 nrm;
-      const double s = away(p, o.position, true, nrm) - r - o.radius;
-      if (s > c.obstacle_range) return;
-      a += obstacle_term(c, s, nrm, goal - p);
-    });
+    if (sensing_.active()) {
+      add_sensed(slot, a, within, near);
+    } else {
+      robots_.for_each_slot_near(slot, [&](std::size_t k) {
+        const std::size_t j = robots_.id(k);
+        const double xj = robots_.x(k), yj = robots_.y(k), rj = robots_.radius(k);
+        const double dx = p.x() - xj, dy = p.y() - yj;
+        const double d2 = dx * dx + dy * dy;
+        if (within >= 0 && d2 <= within2) near(j, k);
+        const double lim = c.robot_range + r + rj;
+        if (d2 > lim * lim) return;
+        const double d = std::sqrt(d2);
+        const double s = d - r - rj;
+        const double mag = barrier(c.robot_repulsion, s, c.robot_range);
+        if (d > 0) {
+          a.x() += mag * (dx / d);
+          a.y() += mag * (dy / d);
+        } else {
+          a.x() += i < j ? mag : -mag;
+        }
+      }, rings_);
+      const Vec2& goal = goal_;
+      obstacles_.for_each_near(p, [&](std::size_t k) {
+        const Obstacle& o = w_.obstacles[k];
+        Vec2 nrm;
+        const double s = away(p, o.position, true, nrm) - r - o.radius;
+        if (s > c.obstacle_range) return;
+        a += obstacle_term(c, s, nrm, goal - p);
+      });
+    }
     for (const Obstacle& o : virtual_obstacles) {
       Vec2 nrm;
       const double s = away(p, o.position, true, nrm) - r - o.radius;
@@ -97,7 +105,37 @@ class Avoidance {
   }
 
  private:
+  // The same terms from the bodies robot i senses, at their sensed positions; neighbours
+  // within `within` still come from the true state (they are heard, not sensed).
+  template <class Near>
+  void add_sensed(std::size_t slot, Vec2& a, double within, Near&& near) const {
+    const ControllerParams& c = w_.controller;
+    const std::size_t i = robots_.id(slot);
+    const Vec2 p = robots_.position(slot);
+    const double r = robots_.radius(slot);
+    if (within >= 0) {
+      const double within2 = within * within;
+      robots_.for_each_slot_near(slot, [&](std::size_t k) {
+        const double dx = p.x() - robots_.x(k), dy = p.y() - robots_.y(k);
+        if (dx * dx + dy * dy <= within2) near(robots_.id(k), k);
+      }, rings_);
+    }
+    sensing_.for_each_robot(i, c.robot_range, [&](std::size_t j, const Vec2& pj, const Vec2&, double rj) {
+      Vec2 nrm;
+      const double s = away(p, pj, i < j, nrm) - r - rj;
+      if (s <= c.robot_range) a += barrier(c.robot_repulsion, s, c.robot_range) * nrm;
+    });
+    const Vec2& goal = goal_;
+    sensing_.for_each_obstacle(i, p, [&](std::size_t k, const Vec2& po) {
+      Vec2 nrm;
+      const double s = away(p, po, true, nrm) - r - w_.obstacles[k].radius;
+      if (s <= c.obstacle_range) a += obstacle_term(c, s, nrm, goal - p);
+    });
+  }
+
   const World& w_;
+  const Sensing& sensing_;
+  const Vec2& goal_;
   std::vector<double> radius_;
   PointGrid robots_;
   ObstacleGrid obstacles_;

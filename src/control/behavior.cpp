@@ -78,22 +78,32 @@ class Behavior final : public Controller {
           V += k.formation_weight * m * (e / ne);
         }
       }
-      obstacles_.for_each_near(p, [&](std::size_t o) {
-        const Obstacle& ob = w.obstacles[o];
+      auto avoid_obstacle = [&](std::size_t o, const Vec2& at) {
         Vec2 nrm;
-        const double gap = away(p, ob.position, true, nrm) - ri - ob.radius;
+        const double gap = away(p, at, true, nrm) - ri - w.obstacles[o].radius;
         V += k.obstacle_weight * schema(gap, k.obstacle_sphere, k.obstacle_margin) * nrm;
-      });
+      };
+      auto avoid_robot = [&](std::size_t j, const Vec2& at, double rj) {
+        Vec2 nrm;
+        const double gap = away(p, at, i < j, nrm) - ri - rj;
+        V += k.robot_weight * schema(gap, k.robot_sphere, k.robot_margin) * nrm;
+      };
+      if (sensing().active()) {
+        sensing().for_each_obstacle(i, p, avoid_obstacle);
+      } else {
+        obstacles_.for_each_near(p, [&](std::size_t o) { avoid_obstacle(o, w.obstacles[o].position); });
+      }
       for (const Obstacle& ob : virtual_obstacles_) {
         Vec2 nrm;
         const double gap = away(p, ob.position, true, nrm) - ri - ob.radius;
         V += k.obstacle_weight * schema(gap, w.stall.obstacle_range, 0.0) * nrm;
       }
-      robots_.for_each_near(slot, [&](std::size_t j, double xj, double yj, double rj) {
-        Vec2 nrm;
-        const double gap = away(p, Vec2(xj, yj), i < j, nrm) - ri - rj;
-        V += k.robot_weight * schema(gap, k.robot_sphere, k.robot_margin) * nrm;
-      });
+      if (sensing().active()) {
+        sensing().for_each_robot(i, k.robot_sphere,
+                                 [&](std::size_t j, const Vec2& at, const Vec2&, double rj) { avoid_robot(j, at, rj); });
+      } else {
+        robots_.for_each_near(slot, [&](std::size_t j, double xj, double yj, double rj) { avoid_robot(j, Vec2(xj, yj), rj); });
+      }
       V += k.noise_weight * noise_[i];
       const Vec2 v_des = c.max_speed * V / std::max(1.0, V.norm());
       u[i] = apf::limit(c, k.velocity_gain * (v_des - v), v, w.time.dt);

@@ -9,7 +9,7 @@ namespace {
 
 class Consensus final : public Controller {
  public:
-  explicit Consensus(const World& w) : Controller(w), avoid_(w), track_(w), neighbors_(w) {}
+  explicit Consensus(const World& w) : Controller(w), avoid_(w, sensing(), target_), track_(w), neighbors_(w) {}
 
   void commands(const State& s, std::vector<Vec2>& u) override {
     const World& w = world_;

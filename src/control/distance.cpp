@@ -10,7 +10,7 @@ namespace {
 
 class Distance final : public Controller {
  public:
-  explicit Distance(const World& w) : Controller(w), avoid_(w), track_(w), neighbors_(w) {}
+  explicit Distance(const World& w) : Controller(w), avoid_(w, sensing(), target_), track_(w), neighbors_(w) {}
 
   void commands(const State& s, std::vector<Vec2>& u) override {
     const World& w = world_;

@@ -8,7 +8,7 @@ namespace {
 
 class LeaderFollower final : public Controller {
  public:
-  explicit LeaderFollower(const World& w) : Controller(w), avoid_(w), track_(w) {}
+  explicit LeaderFollower(const World& w) : Controller(w), avoid_(w, sensing(), target_), track_(w) {}
 
   void commands(const State& s, std::vector<Vec2>& u) override {
     const World& w = world_;

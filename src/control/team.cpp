@@ -4,6 +4,7 @@
 
 #include "../geometry/assignment.hpp"
 #include "network.hpp"
+#include "sensing.hpp"
 
 #include <cmath>
 #include <limits>
@@ -17,7 +18,9 @@ std::vector<std::size_t> Team::members() const {
   return out;
 }
 
-Controller::Controller(const World& world) : world_(world), goal_(world.goal.position) {
+Controller::Controller(const World& world)
+    : world_(world), sensing_(std::make_unique<detail::Sensing>(world)), goal_(world.goal.position),
+      target_(world.goal.position) {
   const std::size_t n = world.robots.size();
   team_.member.assign(n, 1);
   team_.mode.assign(n, FailMode::Stop);
@@ -27,6 +30,8 @@ Controller::Controller(const World& world) : world_(world), goal_(world.goal.pos
 }
 
 Controller::~Controller() = default;
+
+void Controller::set_sensing(std::size_t i, const SensingSpec& spec) { sensing_->set(i, spec); }
 
 void Controller::set_link(std::size_t a, std::size_t b, bool up) {
   if (!network_) network_ = std::make_unique<detail::Network>(world_, listens() == Listens::Leader);
@@ -50,6 +55,7 @@ void Controller::compute(const State& state, std::vector<Vec2>& u) {
   listening_ = network_->modelled() && listens() != Listens::Nothing;
   // The leader broadcasts the heading of the last reference (before the first: the goal's direction).
   if (listening_) network_->exchange(state, team_, reference_.slots.empty() ? first_heading(state) : reference_.theta);
+  sensing_->update(state);
   commands(state, u);
   if (team_.faulted)
     for (std::size_t i = 0; i < u.size(); ++i) {

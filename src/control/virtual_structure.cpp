@@ -8,7 +8,7 @@ namespace {
 class VirtualStructure final : public Controller {
  public:
   explicit VirtualStructure(const World& w)
-      : Controller(w), avoid_(w), track_(w), c_(w.robots[w.leader].position), w_(Vec2::Zero()), c_dot_(Vec2::Zero()) {
+      : Controller(w), avoid_(w, sensing(), target_), track_(w), c_(w.robots[w.leader].position), w_(Vec2::Zero()), c_dot_(Vec2::Zero()) {
     // The body starts on the leader as Box2D holds it (single precision), as the state does.
     c_ = Vec2(static_cast<float>(c_.x()), static_cast<float>(c_.y()));
     reference_.virtual_body = true;

@@ -1,0 +1,51 @@
+#include "sensing.hpp"
+
+#include <algorithm>
+
+namespace formation::detail {
+
+Sensing::Sensing(const World& w) : w_(w), seed_(w.seed), spec_(w.sensing) {
+  spec_.resize(w.robots.size());
+  for (const Robot& r : w.robots) radius_.push_back(r.radius);
+  r_max_ = w.max_robot_radius();
+  for (const SensingSpec& s : spec_) {
+    active_ = active_ || !s.ideal();
+    deepest_ = std::max(deepest_, s.delay);
+  }
+  for (const Event& e : w.events)
+    if (e.kind == EventKind::Sensor) active_ = true;
+  // Cells as the avoidance grid's, so that one ring covers a repulsion reach.
+  cell_ = std::max(w.controller.robot_range, w.controller.strategy.robot_sphere) + 2 * r_max_;
+  if (active_) build_obstacles();
+}
+
+void Sensing::set(std::size_t i, const SensingSpec& spec) {
+  spec_[i] = spec;
+  active_ = true;
+  build_obstacles();
+}
+
+void Sensing::build_obstacles() {
+  double margin_max = 0;
+  for (const SensingSpec& s : spec_) margin_max = std::max(margin_max, margin(s));
+  const double reach = std::max(w_.controller.obstacle_range, w_.controller.strategy.obstacle_sphere);
+  obstacles_.build(w_.obstacles, reach + r_max_ + margin_max);
+}
+
+void Sensing::update(const State& s) {
+  if (!active_) return;
+  if (step_ < 0) {
+    past_p_.assign(static_cast<std::size_t>(deepest_ + 1), s.position);
+    past_v_.assign(static_cast<std::size_t>(deepest_ + 1), s.velocity);
+  }
+  step_ = s.step;
+  past_p_[ring(step_)] = s.position;
+  past_v_[ring(step_)] = s.velocity;
+  std::vector<std::int64_t> delays;
+  for (const SensingSpec& sp : spec_) delays.push_back(sp.delay);
+  std::sort(delays.begin(), delays.end());
+  delays.erase(std::unique(delays.begin(), delays.end()), delays.end());
+  for (std::int64_t d : delays) grids_[d].points.build(past_p_[ring(step_ - d)], radius_, cell_, s.present);
+}
+
+}  // namespace formation::detail

@@ -1,0 +1,150 @@
+#pragma once
+// Sensing (issue "sensing, communication, faults"): what robot i perceives of the other
+// bodies. A body farther than i's range, surface to surface, is not sensed; a sensed one
+// is seen where it was `delay` steps ago (before step 0: where it started), displaced by
+// a Gaussian error per axis drawn from a key of (seed, step sensed, observer, body), so
+// the same world gives the same errors on any thread count. With every robot's sensing
+// ideal none of this runs and the strategies read the state directly.
+
+#include <formation/state.hpp>
+#include <formation/world.hpp>
+
+#include "../geometry/neighbor_grid.hpp"
+#include "../random.hpp"
+
+#include <cmath>
+#include <map>
+#include <vector>
+
+namespace formation::detail {
+
+// A 2-D standard Gaussian (Box-Muller) from the keyed stream.
+inline Vec2 keyed_gauss(std::uint64_t seed, std::int64_t step, std::uint64_t a, std::uint64_t b, std::uint64_t salt) {
+  const double u1 = keyed_uniform(seed, Stream::Sensing, step, a, b, salt);
+  const double u2 = keyed_uniform(seed, Stream::Sensing, step, a, b, salt + 1);
+  const double r = std::sqrt(-2.0 * std::log(1.0 - u1));
+  const double t = 6.283185307179586 * u2;
+  return Vec2(r * std::cos(t), r * std::sin(t));
+}
+
+class Sensing {
+ public:
+  // Sensed errors beyond this many sigma are not looked for: a body whose true position is
+  // farther than a term's reach by more than this is skipped (probability < 2e-8 a pair).
+  static constexpr double kSigmas = 6.0;
+
+  explicit Sensing(const World& w);
+  // Some robot senses imperfectly (now, or after a sensor event).
+  bool active() const { return active_; }
+  const SensingSpec& spec(std::size_t i) const { return spec_[i]; }
+  void set(std::size_t i, const SensingSpec& spec);
+
+  // Before each step's commands, with the state they are computed from.
+  void update(const State& s);
+
+  // Calls f(j, p, v, r_j) for every robot j != i that robot i senses now, with its sensed
+  // position and velocity, among those whose true position then lies within `reach`
+  // (surface to surface, m) of i plus the margin that delay and error need.
+  template <class F>
+  void for_each_robot(std::size_t i, double reach, F&& f) const {
+    const SensingSpec& sp = spec_[i];
+    const Grid& g = grids_.at(sp.delay);
+    const std::size_t slot = g.points.slot_of(i);
+    if (slot == UINT32_MAX) return;
+    const std::int64_t then = step_ - sp.delay;
+    const std::vector<Vec2>& P = past_p_[ring(then)];
+    const std::vector<Vec2>& V = past_v_[ring(then)];
+    const Vec2 pi = P[i];
+    const double ri = radius_[i];
+    const double gate = std::min(sp.range, reach + margin(sp));
+    const double centre = gate + ri + r_max_;
+    const int rings = std::max(1, static_cast<int>(std::ceil(centre / g.points.cell())));
+    g.points.for_each_slot_near(slot, [&](std::size_t k) {
+      const std::size_t j = g.points.id(k);
+      const double rj = radius_[j];
+      const double d = (P[j] - pi).norm();
+      if (d - ri - rj > gate) return;
+      Vec2 p = P[j], v = V[j];
+      if (sp.position_noise > 0) p += sp.position_noise * keyed_gauss(seed_, then, i, j, 0);
+      if (sp.velocity_noise > 0) v += sp.velocity_noise * keyed_gauss(seed_, then, i, j, 2);
+      f(j, p, v, rj);
+    }, rings);
+  }
+
+  // Calls f(k, p) for every obstacle k that robot i senses now, at its sensed centre,
+  // among those whose influence (reach + radius + margin) may contain i.
+  template <class F>
+  void for_each_obstacle(std::size_t i, const Vec2& p_now, F&& f) const {
+    const SensingSpec& sp = spec_[i];
+    const std::int64_t then = step_ - sp.delay;
+    const Vec2 pi = past_p_[ring(then)][i];
+    const double ri = radius_[i];
+    obstacles_.for_each_near(p_now, [&](std::size_t k) {
+      const Obstacle& o = w_.obstacles[k];
+      if ((o.position - pi).norm() - ri - o.radius > sp.range) return;
+      Vec2 p = o.position;
+      if (sp.position_noise > 0) p += sp.position_noise * keyed_gauss(seed_, then, i, w_.robots.size() + k, 0);
+      f(k, p);
+    });
+  }
+
+  // apf's attraction: the sum of the sensed positions of the robots that `counts` admits
+  // (members), and their count. Without a range the sum comes from the delayed state's
+  // total and its summed error from one Gaussian of sigma sqrt(count) (exact in law).
+  template <class Counts>
+  std::pair<Vec2, double> sensed_sum(std::size_t i, Counts&& counts) const;
+
+  // Where robot i's own delayed view puts body positions (for tests).
+  std::int64_t step() const { return step_; }
+
+ private:
+  struct Grid {
+    PointGrid points;
+  };
+  double margin(const SensingSpec& sp) const {
+    return kSigmas * sp.position_noise + static_cast<double>(sp.delay) * w_.time.dt * 2.0 * w_.controller.max_speed;
+  }
+  std::size_t ring(std::int64_t step) const {
+    return static_cast<std::size_t>(std::max<std::int64_t>(step, 0) % (deepest_ + 1));
+  }
+  void build_obstacles();
+
+  const World& w_;
+  std::uint64_t seed_;
+  std::vector<SensingSpec> spec_;
+  std::vector<double> radius_;
+  double r_max_ = 0;
+  bool active_ = false;
+  std::int64_t deepest_ = 0;
+  std::int64_t step_ = -1;
+  std::vector<std::vector<Vec2>> past_p_, past_v_;
+  std::map<std::int64_t, Grid> grids_;  // one per delay in use
+  ObstacleGrid obstacles_;
+  double cell_ = 1;
+};
+
+template <class Counts>
+std::pair<Vec2, double> Sensing::sensed_sum(std::size_t i, Counts&& counts) const {
+  const SensingSpec& sp = spec_[i];
+  const std::int64_t then = step_ - sp.delay;
+  const std::vector<Vec2>& P = past_p_[ring(then)];
+  Vec2 sum = Vec2::Zero();
+  double n = 0;
+  if (std::isfinite(sp.range)) {
+    for_each_robot(i, sp.range, [&](std::size_t j, const Vec2& p, const Vec2&, double) {
+      if (!counts(j)) return;
+      sum += p;
+      n += 1;
+    });
+    return {sum, n};
+  }
+  for (std::size_t j = 0; j < P.size(); ++j)
+    if (j != i && counts(j)) {
+      sum += P[j];
+      n += 1;
+    }
+  if (sp.position_noise > 0 && n > 0) sum += sp.position_noise * std::sqrt(n) * keyed_gauss(seed_, then, i, i, 4);
+  return {sum, n};
+}
+
+}  // namespace formation::detail
