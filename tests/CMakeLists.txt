@@ -19,6 +19,7 @@ add_executable(formation_tests
   hardening_test.cpp
   faults_test.cpp
   network_test.cpp
+  sensing_test.cpp
 )
 target_link_libraries(formation_tests PRIVATE formation_core GTest::gmock GTest::gtest_main OpenMP::OpenMP_CXX)
 target_compile_definitions(formation_tests PRIVATE

@@ -53,6 +53,9 @@ class Behavior final : public Controller {
     robots_.build(s.position, radius_, k.robot_sphere + 2.0 * w.max_robot_radius(), s.present);
     // With a communication block a follower keeps its slot about the leader state it last heard of.
     const Network* net = team_.virtual_leader || centered ? nullptr : messages();
+    // Without one, a follower senses the leader; out of range, it keeps what it sensed last.
+    const bool sensed = !net && !team_.virtual_leader && !centered && sensing().active();
+    if (sensed && seen_.empty()) seen_.assign(n, {s.position[team_.leader], s.velocity[team_.leader]});
     for_each_slot(robots_.size(), [&](std::size_t slot) {
       const std::size_t i = robots_.id(slot);
       if (!member(i)) return;
@@ -70,6 +73,10 @@ class Behavior final : public Controller {
         if (net) {
           const LeaderInfo& L = net->leader_info(i);
           target = L.p + rotate(L.theta, team_.slots[i]);
+        } else if (sensed) {
+          auto& [pL, vL] = seen_[i];
+          sensing().sense(i, team_.leader, pL, vL);
+          target = pL + rotate(reference_.theta, team_.slots[i]);
         }
         const Vec2 e = target - p;
         const double ne = e.norm();
@@ -129,6 +136,7 @@ class Behavior final : public Controller {
   std::vector<Vec2> noise_;
   PointGrid robots_;
   ObstacleGrid obstacles_;
+  std::vector<std::pair<Vec2, Vec2>> seen_;  // the leader as each follower last sensed it
 };
 
 }  // namespace

@@ -33,6 +33,9 @@ class LeaderFollower final : public Controller {
     const PointGrid& grid = avoid_.grid();
     // With a communication block a follower tracks the leader state it last heard of.
     const Network* net = team_.virtual_leader ? nullptr : messages();
+    // Without one, a follower senses the leader; out of range, it keeps what it sensed last.
+    const bool sensed = !net && !team_.virtual_leader && sensing().active();
+    if (sensed && seen_.empty()) seen_.assign(n, {s.position[team_.leader], s.velocity[team_.leader]});
     for_each_slot(grid.size(), [&](std::size_t slot) {
       const std::size_t i = grid.id(slot);
       if (!member(i)) return;
@@ -44,6 +47,10 @@ class LeaderFollower final : public Controller {
       } else if (net) {
         const LeaderInfo& L = net->leader_info(i);
         a = k.formation_gain * (L.p + rotate(L.theta, team_.slots[i]) - p) + k.velocity_gain * (L.v - v);
+      } else if (sensed) {
+        auto& [pL, vL] = seen_[i];
+        sensing().sense(i, team_.leader, pL, vL);
+        a = k.formation_gain * (pL + rotate(reference_.theta, team_.slots[i]) - p) + k.velocity_gain * (vL - v);
       } else {
         a = k.formation_gain * (r[i] - p) + k.velocity_gain * (v_L - v);
       }
@@ -57,6 +64,7 @@ class LeaderFollower final : public Controller {
 
   Avoidance avoid_;
   Tracker track_;
+  std::vector<std::pair<Vec2, Vec2>> seen_;  // the leader as each follower last sensed it
 };
 
 }  // namespace

@@ -39,6 +39,7 @@ void Sensing::update(const State& s) {
     past_v_.assign(static_cast<std::size_t>(deepest_ + 1), s.velocity);
   }
   step_ = s.step;
+  present_ = s.present;
   past_p_[ring(step_)] = s.position;
   past_v_[ring(step_)] = s.velocity;
   std::vector<std::int64_t> delays;

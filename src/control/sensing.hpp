@@ -88,6 +88,20 @@ class Sensing {
     });
   }
 
+  // What robot i senses of robot j now: false if j is beyond i's range (or gone).
+  bool sense(std::size_t i, std::size_t j, Vec2& p, Vec2& v) const {
+    const SensingSpec& sp = spec_[i];
+    const std::int64_t then = step_ - sp.delay;
+    const std::vector<Vec2>& P = past_p_[ring(then)];
+    if (!present_.empty() && !present_[j]) return false;
+    if ((P[j] - P[i]).norm() - radius_[i] - radius_[j] > sp.range) return false;
+    p = P[j];
+    v = past_v_[ring(then)][j];
+    if (sp.position_noise > 0) p += sp.position_noise * keyed_gauss(seed_, then, i, j, 0);
+    if (sp.velocity_noise > 0) v += sp.velocity_noise * keyed_gauss(seed_, then, i, j, 2);
+    return true;
+  }
+
   // apf's attraction: the sum of the sensed positions of the robots that `counts` admits
   // (members), and their count. Without a range the sum comes from the delayed state's
   // total and its summed error from one Gaussian of sigma sqrt(count) (exact in law).
@@ -118,6 +132,7 @@ class Sensing {
   std::int64_t deepest_ = 0;
   std::int64_t step_ = -1;
   std::vector<std::vector<Vec2>> past_p_, past_v_;
+  std::vector<char> present_;
   std::map<std::int64_t, Grid> grids_;  // one per delay in use
   ObstacleGrid obstacles_;
   double cell_ = 1;
