@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <map>
+#include <tuple>
 #include <memory>
 
 namespace {
@@ -21,7 +22,7 @@ namespace {
 // Another strategy keeps the formation the robots start in: each robot's slot is its
 // starting offset from the leader (shape: offsets, orientation 0), and consensus and
 // distance hear neighbours within a 3 m comm_range, so they use the grid.
-formation::World crowd(int n, const std::string& type = "apf") {
+formation::World crowd(int n, const std::string& type = "apf", const std::string& extra = "") {
   YAML::Node w = YAML::LoadFile(std::string(FORMATION_WORLDS_DIR) + "/crowd.yaml");
   const double scale = std::sqrt(n / 1000.0);
   auto region = [&](YAML::Node g) {
@@ -58,16 +59,27 @@ formation::World crowd(int n, const std::string& type = "apf") {
   }
   YAML::Emitter out;
   out << w;
-  return formation::load_world_string(out.c_str(), "crowd-" + type + "-" + std::to_string(n));
+  if (!extra.empty() && w["controller"]["comm_range"]) {
+    w["controller"].remove("comm_range");  // the communication block gives the graph instead
+    YAML::Emitter again;
+    again << w;
+    return formation::load_world_string(std::string(again.c_str()) + "\n" + extra, "crowd-" + type + "-" + std::to_string(n));
+  }
+  return formation::load_world_string(std::string(out.c_str()) + "\n" + extra, "crowd-" + type + "-" + std::to_string(n));
 }
+
+// Imperfect sensing and communication (issue 8's benchmark): a 3 m sensing range with
+// errors of 5 cm and 5 cm/s, and messages over a 3 m range with 30 % Bernoulli loss.
+const char* kImperfect =
+    "sensing: {range: 3, noise: {position: 0.05, velocity: 0.05}}\ncommunication: {range: 3, loss: 0.3}\n";
 
 // The scene after 100 steps of the full simulation, so robots are moving and
 // repulsion is active: returned as a world whose initial state is that state.
-const formation::World& scene(int n, const std::string& type = "apf") {
-  static std::map<std::pair<int, std::string>, std::unique_ptr<formation::World>> cache;
-  auto& slot = cache[{n, type}];
+const formation::World& scene(int n, const std::string& type = "apf", const std::string& extra = "") {
+  static std::map<std::tuple<int, std::string, std::string>, std::unique_ptr<formation::World>> cache;
+  auto& slot = cache[{n, type, extra}];
   if (!slot) {
-    formation::World w = crowd(n, type);
+    formation::World w = crowd(n, type, extra);
     formation::Simulation sim(w);
     const auto c = formation::make_controller(w);
     std::vector<formation::Vec2> u;
@@ -92,16 +104,37 @@ void per_robot(benchmark::State& st, int n) {
 
 // One strategy's controller on its scene (the apf scene for apf): the commands of one
 // step. Stateful strategies advance their heading or body each iteration, as in a run.
-void controller_cost(benchmark::State& st, const std::string& type) {
+void controller_cost(benchmark::State& st, const std::string& type, const std::string& extra = "") {
   const int n = static_cast<int>(st.range(0));
-  const formation::World& w = scene(n, type);
-  const formation::State s = formation::State::initial(w);
+  const formation::World& w = scene(n, type, extra);
+  formation::State s = formation::State::initial(w);
   const auto c = formation::make_controller(w);
   std::vector<formation::Vec2> u;
   for (auto _ : st) {
     c->compute(s, u);
+    s.step += 1;  // messages and sensing keep a history keyed by step
     benchmark::DoNotOptimize(u.data());
   }
+  per_robot(st, n);
+}
+
+const char* kSensedOnly = "sensing: {range: 3, noise: {position: 0.05, velocity: 0.05}}\n";
+const char* kLossyOnly = "communication: {range: 3, loss: 0.3}\n";
+
+// The same controllers with imperfect sensing and communication on.
+void BM_ConsensusSensed(benchmark::State& st) { controller_cost(st, "consensus", kSensedOnly); }
+void BM_ConsensusLossy(benchmark::State& st) { controller_cost(st, "consensus", kLossyOnly); }
+void BM_ApfSensed(benchmark::State& st) { controller_cost(st, "apf", kImperfect); }
+void BM_ConsensusSensedLossy(benchmark::State& st) { controller_cost(st, "consensus", kImperfect); }
+void BM_LeaderFollowerSensedLossy(benchmark::State& st) { controller_cost(st, "leader_follower", kImperfect); }
+
+// lambda2 and the components of the 3 m communication graph, as on a recorded step.
+void BM_NetworkStats(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  const formation::World& w = scene(n, "consensus", kImperfect);
+  const formation::State s = formation::State::initial(w);
+  const auto c = formation::make_controller(w);
+  for (auto _ : st) benchmark::DoNotOptimize(c->network_stats(s));
   per_robot(st, n);
 }
 
@@ -160,9 +193,7 @@ void BM_SimulationStep(benchmark::State& st) {
 
 // What formation run does each step: controller, clearances, forces, Box2D step,
 // contact recording, state read-back.
-void BM_FullStep(benchmark::State& st) {
-  const int n = static_cast<int>(st.range(0));
-  const formation::World& w = scene(n);
+void full_step(benchmark::State& st, const formation::World& w, int n) {
   formation::Simulation sim(w);
   const auto c = formation::make_controller(w);
   formation::ClearanceMeter meter(w);
@@ -173,6 +204,18 @@ void BM_FullStep(benchmark::State& st) {
     sim.step(u);
   }
   per_robot(st, n);
+}
+
+void BM_FullStep(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  full_step(st, scene(n), n);
+}
+
+// consensus over a 3 m graph with 30 % loss, sensing within 3 m with errors: the
+// whole step, as BM_FullStep (its target: 0.6x BM_BareBox2DStep at N = 10,000).
+void BM_FullStepSensedLossy(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  full_step(st, scene(n, "consensus", kImperfect), n);
 }
 
 // summary.json for N robots (its path lengths are an object keyed by robot name).
@@ -197,6 +240,13 @@ BENCHMARK(BM_Distance)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicros
 BENCHMARK(BM_Behavior)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_SimulationStep)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_FullStep)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_ApfSensed)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_ConsensusSensed)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_ConsensusLossy)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_ConsensusSensedLossy)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_LeaderFollowerSensedLossy)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_NetworkStats)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_FullStepSensedLossy)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_ControllerNaive)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -9,7 +9,8 @@
 
 namespace formation::detail {
 
-Network::Network(const World& w, bool relay_leader) : w_(w), relay_(relay_leader) {
+Network::Network(const World& w, bool relay_leader)
+    : w_(w), relay_(relay_leader), stream_key_(splitmix(w.seed ^ (static_cast<std::uint64_t>(Stream::Communication) << 56))) {
   const auto& edges = w.controller.strategy.edges;
   if (edges) {
     adjacent_.resize(w.robots.size());
@@ -39,10 +40,12 @@ void Network::for_each_link(std::size_t i, const std::vector<Vec2>& position, co
     thread_local std::vector<std::size_t> near;
     near.clear();
     const PointGrid& g = grid_;
+    const double xi = position[i].x(), yi = position[i].y(), r2 = range * range;
+    const int rings = static_cast<int>(std::ceil(range / g.cell()));
     g.for_each_slot_near(g.slot_of(i), [&](std::size_t k) {
-      const std::size_t j = g.id(k);
-      if ((position[j] - position[i]).squaredNorm() <= range * range && !down(i, j)) near.push_back(j);
-    });
+      const double dx = g.x(k) - xi, dy = g.y(k) - yi;
+      if (dx * dx + dy * dy <= r2 && !down(i, g.id(k))) near.push_back(g.id(k));
+    }, rings);
     std::sort(near.begin(), near.end());
     for (std::size_t j : near) f(j);
   } else {
@@ -51,17 +54,18 @@ void Network::for_each_link(std::size_t i, const std::vector<Vec2>& position, co
   }
 }
 
-bool Network::delivered(std::int64_t sent, std::size_t i, std::size_t j, Heard& h) const {
+bool Network::delivered(std::uint64_t key, std::size_t j, Heard& h) const {
   const CommunicationSpec& c = w_.communication;
+  // Two 32-bit uniforms from one mix of the receiver's key and the sender.
+  const std::uint64_t z = splitmix(key ^ (static_cast<std::uint64_t>(j) * 0x9E3779B97F4A7C15ull));
+  const double u1 = static_cast<double>(z >> 32) * 0x1.0p-32, u2 = static_cast<double>(z & 0xFFFFFFFFull) * 0x1.0p-32;
   switch (c.loss_model) {
     case LossModel::None: return true;
-    case LossModel::Bernoulli: return keyed_uniform(w_.seed, Stream::Communication, sent, i, j, 0) >= c.loss;
-    case LossModel::Burst: {
-      const double u = keyed_uniform(w_.seed, Stream::Communication, sent, i, j, 1);
-      if (h.bad) h.bad = !(u < c.p_bad_good);
-      else h.bad = u < c.p_good_bad;
-      return !(h.bad && keyed_uniform(w_.seed, Stream::Communication, sent, i, j, 2) < c.loss_bad);
-    }
+    case LossModel::Bernoulli: return u1 >= c.loss;
+    case LossModel::Burst:
+      if (h.bad) h.bad = !(u1 < c.p_bad_good);
+      else h.bad = u1 < c.p_good_bad;
+      return !(h.bad && u2 < c.loss_bad);
   }
   return true;
 }
@@ -75,6 +79,7 @@ void Network::exchange(const State& s, const Team& team, double theta) {
     past_theta_.assign(static_cast<std::size_t>(d + 1), theta);
     held_.assign(static_cast<std::size_t>(d + 2), std::vector<LeaderInfo>(n));
     inbox_.assign(n, {});
+    spare_.assign(n, {});
     // The world stood still before step 0: everyone knew where the leader started.
     const std::size_t L = team.leader;
     before_start_.assign(n, relay_ ? LeaderInfo{L, s.position[L], s.velocity[L], theta, -1} : LeaderInfo{});
@@ -94,21 +99,24 @@ void Network::exchange(const State& s, const Team& team, double theta) {
   in_.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) in_[i] = team.member[i] && s.is_present(i);
   if (adjacent_.empty() && std::isfinite(w_.controller.strategy.comm_range)) {
-    grid_.build(P, std::vector<double>(n, 0.0), w_.controller.strategy.comm_range, in_);
+    // Cells of half the range, looked at two rings out: less area searched than one ring of full cells.
+    grid_.build(P, std::vector<double>(n, 0.0), 0.5 * w_.controller.strategy.comm_range, in_);
   }
   // Every receiver reads the previous steps only, so any thread count gives the same bits.
-  std::vector<LeaderInfo> next(n);
+  next_.resize(n);
   const double forget = w_.communication.forget;
   for_each_slot(n, [&](std::size_t i) {
     LeaderInfo best = before[i];
     if (!in_[i]) {
       inbox_[i].clear();
-      next[i] = best;
+      next_[i] = best;
       return;
     }
-    std::vector<Heard> old;
+    // Last step's entries move to the spare buffer, which keeps its capacity.
+    std::vector<Heard>& old = spare_[i];
     old.swap(inbox_[i]);
     std::vector<Heard>& box = inbox_[i];
+    box.clear();
     // Old entries in order of sender, merged with the links of this step; an entry whose
     // link is gone stays until `forget` has passed since it was last linked.
     std::size_t k = 0;
@@ -116,12 +124,14 @@ void Network::exchange(const State& s, const Team& team, double theta) {
       for (; k < old.size() && old[k].from < upto; ++k)
         if (static_cast<double>(tau - old[k].linked) * w_.time.dt <= forget) box.push_back(old[k]);
     };
+    // The key of (seed, sending step, receiver): each link's draw is one mix of it and the sender.
+    const std::uint64_t key = splitmix(splitmix(stream_key_ ^ static_cast<std::uint64_t>(tau)) ^ i);
     for_each_link(i, P, in_, [&](std::size_t j) {
       keep_older(j);
       Heard h{static_cast<std::uint32_t>(j)};
       if (k < old.size() && old[k].from == j) h = old[k++];
       h.linked = tau;
-      if (delivered(tau, i, j, h)) {
+      if (delivered(key, j, h)) {
         h.sent = tau;
         h.p = P[j];
         h.v = V[j];
@@ -134,9 +144,9 @@ void Network::exchange(const State& s, const Team& team, double theta) {
     });
     keep_older(SIZE_MAX);
     if (relay_ && team.leads(i)) best = LeaderInfo{i, s.position[i], s.velocity[i], theta, t};
-    next[i] = best;
+    next_[i] = best;
   });
-  now.swap(next);
+  now.swap(next_);
 }
 
 Edges Network::links(const std::vector<Vec2>& position, const State& s, const Team& team) const {

@@ -86,17 +86,19 @@ class Network {
   // Calls f(j) for every robot linked to i in the positions given, in increasing j.
   template <class F>
   void for_each_link(std::size_t i, const std::vector<Vec2>& position, const std::vector<char>& in, F&& f) const;
-  bool delivered(std::int64_t sent, std::size_t i, std::size_t j, Heard& h) const;
+  bool delivered(std::uint64_t key, std::size_t j, Heard& h) const;
 
   const World& w_;
   bool relay_;
+  std::uint64_t stream_key_;
   std::vector<std::vector<std::size_t>> adjacent_;  // fixed edges, both directions
   std::set<std::pair<std::size_t, std::size_t>> down_;
   std::vector<std::vector<Vec2>> past_p_, past_v_;   // ring of delay + 1 states
   std::vector<double> past_theta_;                    // and the leader's heading then
   std::vector<std::vector<LeaderInfo>> held_;         // ring: what each robot knew at that step
   std::vector<LeaderInfo> before_start_;              // known before step 0: the initial leader state
-  std::vector<std::vector<Heard>> inbox_;
+  std::vector<std::vector<Heard>> inbox_, spare_;
+  std::vector<LeaderInfo> next_;
   std::vector<char> in_;                              // present members this step
   PointGrid grid_;                                    // the senders' positions, for a range graph
   std::int64_t step_ = -1;

@@ -14,8 +14,10 @@ Sensing::Sensing(const World& w) : w_(w), seed_(w.seed), spec_(w.sensing) {
   }
   for (const Event& e : w.events)
     if (e.kind == EventKind::Sensor) active_ = true;
-  // Cells as the avoidance grid's, so that one ring covers a repulsion reach.
-  cell_ = std::max(w.controller.robot_range, w.controller.strategy.robot_sphere) + 2 * r_max_;
+  // Cells that one ring of which covers a repulsion reach with its margin.
+  double margin_max = 0;
+  for (const SensingSpec& s : spec_) margin_max = std::max(margin_max, margin(s));
+  cell_ = std::max(w.controller.robot_range, w.controller.strategy.robot_sphere) + margin_max + 2 * r_max_;
   if (active_) build_obstacles();
 }
 

@@ -18,14 +18,28 @@
 
 namespace formation::detail {
 
-// A 2-D standard Gaussian (Box-Muller) from the keyed stream.
-inline Vec2 keyed_gauss(std::uint64_t seed, std::int64_t step, std::uint64_t a, std::uint64_t b, std::uint64_t salt) {
-  const double u1 = keyed_uniform(seed, Stream::Sensing, step, a, b, salt);
-  const double u2 = keyed_uniform(seed, Stream::Sensing, step, a, b, salt + 1);
-  const double r = std::sqrt(-2.0 * std::log(1.0 - u1));
-  const double t = 6.283185307179586 * u2;
-  return Vec2(r * std::cos(t), r * std::sin(t));
-}
+// Draws for one observer at one sensing step: the key (seed, step, observer) is mixed
+// once, and each body's pair of uniforms comes from one further mix of it, so a draw is a
+// function of (seed, step, observer, body, salt) alone, whichever thread asks and when.
+class KeyedGauss {
+ public:
+  KeyedGauss(std::uint64_t seed, std::int64_t step, std::uint64_t observer)
+      : base_(splitmix(splitmix(splitmix(seed ^ (static_cast<std::uint64_t>(Stream::Sensing) << 56)) ^
+                                static_cast<std::uint64_t>(step)) ^
+                       observer)) {}
+  // A 2-D standard Gaussian (Box-Muller on two 32-bit uniforms, the first kept off 0).
+  Vec2 operator()(std::uint64_t body, std::uint64_t salt) const {
+    const std::uint64_t z = splitmix(base_ ^ (body * 0x9E3779B97F4A7C15ull) ^ (salt << 58));
+    const double u1 = (static_cast<double>(z >> 32) + 0.5) * 0x1.0p-32;
+    const double u2 = static_cast<double>(z & 0xFFFFFFFFull) * 0x1.0p-32;
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    const double t = 6.283185307179586 * u2;
+    return Vec2(r * std::cos(t), r * std::sin(t));
+  }
+
+ private:
+  std::uint64_t base_;
+};
 
 class Sensing {
  public:
@@ -45,28 +59,32 @@ class Sensing {
   // Calls f(j, p, v, r_j) for every robot j != i that robot i senses now, with its sensed
   // position and velocity, among those whose true position then lies within `reach`
   // (surface to surface, m) of i plus the margin that delay and error need.
+  // Velocity errors are drawn only `with_velocity` (repulsion reads none).
   template <class F>
-  void for_each_robot(std::size_t i, double reach, F&& f) const {
+  void for_each_robot(std::size_t i, double reach, F&& f, bool with_velocity = false) const {
     const SensingSpec& sp = spec_[i];
     const Grid& g = grids_.at(sp.delay);
     const std::size_t slot = g.points.slot_of(i);
     if (slot == UINT32_MAX) return;
     const std::int64_t then = step_ - sp.delay;
-    const std::vector<Vec2>& P = past_p_[ring(then)];
     const std::vector<Vec2>& V = past_v_[ring(then)];
-    const Vec2 pi = P[i];
+    const Vec2 pi = past_p_[ring(then)][i];
     const double ri = radius_[i];
     const double gate = std::min(sp.range, reach + margin(sp));
     const double centre = gate + ri + r_max_;
     const int rings = std::max(1, static_cast<int>(std::ceil(centre / g.points.cell())));
+    const KeyedGauss gauss(seed_, then, i);
+    const bool vel = with_velocity && sp.velocity_noise > 0;
     g.points.for_each_slot_near(slot, [&](std::size_t k) {
       const std::size_t j = g.points.id(k);
       const double rj = radius_[j];
-      const double d = (P[j] - pi).norm();
-      if (d - ri - rj > gate) return;
-      Vec2 p = P[j], v = V[j];
-      if (sp.position_noise > 0) p += sp.position_noise * keyed_gauss(seed_, then, i, j, 0);
-      if (sp.velocity_noise > 0) v += sp.velocity_noise * keyed_gauss(seed_, then, i, j, 2);
+      const double dx = g.points.x(k) - pi.x(), dy = g.points.y(k) - pi.y();
+      const double lim = gate + ri + rj;
+      if (dx * dx + dy * dy > lim * lim) return;
+      Vec2 p(g.points.x(k), g.points.y(k));
+      Vec2 v = V[j];
+      if (sp.position_noise > 0) p += sp.position_noise * gauss(j, 0);
+      if (vel) v += sp.velocity_noise * gauss(j, 1);
       f(j, p, v, rj);
     }, rings);
   }
@@ -83,7 +101,7 @@ class Sensing {
       const Obstacle& o = w_.obstacles[k];
       if ((o.position - pi).norm() - ri - o.radius > sp.range) return;
       Vec2 p = o.position;
-      if (sp.position_noise > 0) p += sp.position_noise * keyed_gauss(seed_, then, i, w_.robots.size() + k, 0);
+      if (sp.position_noise > 0) p += sp.position_noise * KeyedGauss(seed_, then, i)(w_.robots.size() + k, 0);
       f(k, p);
     });
   }
@@ -97,8 +115,9 @@ class Sensing {
     if ((P[j] - P[i]).norm() - radius_[i] - radius_[j] > sp.range) return false;
     p = P[j];
     v = past_v_[ring(then)][j];
-    if (sp.position_noise > 0) p += sp.position_noise * keyed_gauss(seed_, then, i, j, 0);
-    if (sp.velocity_noise > 0) v += sp.velocity_noise * keyed_gauss(seed_, then, i, j, 2);
+    const KeyedGauss gauss(seed_, then, i);
+    if (sp.position_noise > 0) p += sp.position_noise * gauss(j, 0);
+    if (sp.velocity_noise > 0) v += sp.velocity_noise * gauss(j, 1);
     return true;
   }
 
@@ -158,7 +177,7 @@ std::pair<Vec2, double> Sensing::sensed_sum(std::size_t i, Counts&& counts) cons
       sum += P[j];
       n += 1;
     }
-  if (sp.position_noise > 0 && n > 0) sum += sp.position_noise * std::sqrt(n) * keyed_gauss(seed_, then, i, i, 4);
+  if (sp.position_noise > 0 && n > 0) sum += sp.position_noise * std::sqrt(n) * KeyedGauss(seed_, then, i)(i, 2);
   return {sum, n};
 }
 

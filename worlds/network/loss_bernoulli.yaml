@@ -32,4 +32,4 @@ controller:
   max_speed: 2.0
   formation_gain: 1.0
   velocity_gain: 2.0
-expect: {collision_free: true, reach_goal_within: 60, formed_within: 40}
+expect: {collision_free: true, reach_goal_within: 60, formed_within: 40, shape_error_below: 0.3}

@@ -1,8 +1,10 @@
 # Communication: as worlds/network/loss_bernoulli.yaml, the same mean loss (0.3 =
 # p_good_bad / (p_good_bad + p_bad_good) with loss_bad 1), but in Gilbert-Elliott bursts
 # of 5 s on average (1 / p_bad_good steps). Robots that hear nothing for seconds
-# dead-reckon stale states: follower1 and follower2 touch at t = 15.3 s, and the wedge
-# forms only at t = 116 s. Same mean loss, other outcome: a reason to model bursts.
+# dead-reckon stale states: follower1 and follower2 touch at t = 15.2 s, follower2 then
+# grazes the lower disc, and after forming the wedge is torn apart again (shape error up
+# to 4.9 m, against 0.25 m with independent loss; mean 2.13 m against 0.92 m).
+# Same mean loss, other outcome: a reason to model bursts.
 name: loss_burst
 seed: 1
 time: {dt: 0.01, duration: 150}
@@ -32,4 +34,4 @@ controller:
   max_speed: 2.0
   formation_gain: 1.0
   velocity_gain: 2.0
-expect: {collision_free: false, reach_goal_within: 60, formed_within: 120}
+expect: {collision_free: false, reach_goal_within: 60, formed_within: 60}
