@@ -29,12 +29,13 @@ void setup_run(CLI::App& app, int& code) {
   auto* cmd = app.add_subcommand("run", "Run one world headless and report what happened");
   cmd->footer(
       "Prints a short summary. With --out DIR it also writes:\n"
-      "  summary.json    the measurements (goal, contacts, clearances, path lengths, effort, formation, stall, events, expect)\n"
+      "  summary.json    the measurements (goal, contacts, clearances, path lengths, effort, formation, stall, events, network, expect)\n"
       "  world.json      the world as compiled: every generated robot and obstacle, every default, every slot\n"
       "  trajectory.csv  step,t,robot,x,y,vx,vy,ux,uy every record.every steps and the last state\n"
       "  clearances.csv  step,t,robot_robot,robot_obstacle: smallest surface gaps, same states\n"
       "  contacts.csv    step,t,a,b,kind for every contact that began\n"
       "  events.csv      step,t,event,subject,detail: the world's events and what they caused (new leader, recovery)\n"
+      "  network.csv     step,t,edges,components,lambda2: the communication graph, same states as trajectory.csv\n"
       "  formation.csv   step,t,shape_error,tracking_error,theta, same states (worlds with a formation block)\n"
 #ifdef FORMATION_HAVE_RENDERER
       "With --frames DIR it draws states 0, K, 2K, ... and the last (K = --frame-every) into\n"
