@@ -6,6 +6,7 @@
 #include <formation/render/image.hpp>
 #endif
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -168,6 +169,8 @@ void add_picture_options(CLI::App* cmd, PictureArgs& a) {
       ->delimiter(',')
       ->expected(4);
   cmd->add_option("--title", a.title, "Title above the plot (default: the world's name)");
+  cmd->add_option("--sensing-ring", a.sensing_ring,
+                  "Draw this robot's (by name) sensing range as a ring around it (worlds with a sensing range)");
 }
 
 render::RenderOptions picture_options(const World& w, const PictureArgs& a) {
@@ -186,6 +189,15 @@ render::RenderOptions picture_options(const World& w, const PictureArgs& a) {
     if (!o.heatmap_robot)
       throw CLI::ValidationError("--heatmap", "no robot named '" + a.heatmap + "' in " + w.source +
                                                   " (the leader is '" + w.robots[w.leader].name + "')");
+  }
+  if (!a.sensing_ring.empty()) {
+    for (std::size_t i = 0; i < w.robots.size(); ++i)
+      if (w.robots[i].name == a.sensing_ring) o.sensing_ring = i;
+    if (!o.sensing_ring)
+      throw CLI::ValidationError("--sensing-ring", "no robot named '" + a.sensing_ring + "' in " + w.source);
+    if (!std::isfinite(w.sensing[*o.sensing_ring].range))
+      throw CLI::ValidationError("--sensing-ring", "robot '" + a.sensing_ring + "' senses without a range in " +
+                                                        w.source + " (give it sensing: {range: M})");
   }
   return o;
 }

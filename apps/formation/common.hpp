@@ -53,7 +53,7 @@ void print_summary(const World& w, const Summary& s, const std::string& out);
 RunOptions cancellable_run();
 
 struct PictureArgs {
-  std::string heatmap, title;
+  std::string heatmap, title, sensing_ring;
   std::vector<double> view;
   std::string size = "1280x720";
   bool names = false, no_trails = false, no_links = false, no_legend = false;

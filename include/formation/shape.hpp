@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace formation {
@@ -37,6 +38,8 @@ struct Team {
   Vec2 virtual_velocity = Vec2::Zero();  ///< and velocity, m/s
   std::vector<Vec2> slots;      ///< d_i per robot in the formation frame, m (0 for non-members)
   bool faulted = false;         ///< some robot has failed
+  /// Communication links cut by `link_down` events and not restored, (a, b) with a < b.
+  std::vector<std::pair<std::size_t, std::size_t>> cut_links;
 
   /// Robot i is the formation's (robot) leader.
   bool leads(std::size_t i) const { return !virtual_leader && member[i] && i == leader; }

@@ -30,7 +30,7 @@ Recording run_recorded(const World& world, const RunOptions& run, const FrameOut
     const State& s = v.state;
     renderer.trace(s);
     if (s.step % every != 0 && !v.last) return;
-    Image frame = renderer.frame(s, {&v.reference, &v.virtual_obstacles});
+    Image frame = renderer.frame(s, {&v.reference, &v.virtual_obstacles, &v.team, nullptr, &v.events, &v.goal});
     // t as trajectory.csv prints it: the shortest text that reads back as the same double.
     char t[64];
     const auto end = std::to_chars(t, t + sizeof t, s.time).ptr;
@@ -77,8 +77,12 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
   const std::int64_t stride = std::max<std::int64_t>(1, (world.time.steps + 199) / 200);
   Renderer renderer(world, options);
   std::vector<State> snapshots;
+  std::vector<Team> teams;  // each snapshot's
   Reference last_reference;
   std::vector<Obstacle> last_virtual;
+  Team last_team;
+  std::vector<EventRecord> events;
+  Vec2 last_goal = world.goal.position;
   FunctionRecorder keep([&](const StepView& v) {
     const State& s = v.state;
     const bool last = v.last;
@@ -86,15 +90,24 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
     if (last) {
       last_reference = v.reference;
       last_virtual = v.virtual_obstacles;
+      last_team = v.team;
+      events = v.events;
+      last_goal = v.goal;
     }
     if (times.empty()) {
-      if (s.step % stride == 0 || last) snapshots.push_back(s);
+      if (s.step % stride == 0 || last) {
+        snapshots.push_back(s);
+        teams.push_back(v.team);
+      }
       return;
     }
     // The last state stands in for times a run that stopped early did not reach.
     const bool asked = std::binary_search(steps.begin(), steps.end(), s.step);
     const bool stands_in = last && steps.back() > s.step && (snapshots.empty() || snapshots.back().step != s.step);
-    if (asked || stands_in) snapshots.push_back(s);
+    if (asked || stands_in) {
+      snapshots.push_back(s);
+      teams.push_back(v.team);
+    }
   });
   RunOptions o = run;
   o.recorders.push_back(&keep);
@@ -103,20 +116,25 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
   if (times.empty()) {
     const double end = s.time_to_goal ? *s.time_to_goal : snapshots.back().time;
     std::vector<State> picked;
+    std::vector<Team> picked_teams;
     for (int k = 0; k <= 4; ++k) {
       const double t = end * k / 4;
       const auto nearest = std::min_element(snapshots.begin(), snapshots.end(), [t](const State& a, const State& b) {
         return std::fabs(a.time - t) < std::fabs(b.time - t);
       });
-      if (picked.empty() || picked.back().step != nearest->step) picked.push_back(*nearest);
+      if (picked.empty() || picked.back().step != nearest->step) {
+        picked.push_back(*nearest);
+        picked_teams.push_back(teams[static_cast<std::size_t>(nearest - snapshots.begin())]);
+      }
     }
     snapshots = std::move(picked);
+    teams = std::move(picked_teams);
   }
   if (drawn) {
     drawn->clear();
     for (const State& snap : snapshots) drawn->push_back(snap.time);
   }
-  return renderer.figure(snapshots, {&last_reference, &last_virtual});
+  return renderer.figure(snapshots, {&last_reference, &last_virtual, &last_team, &teams, &events, &last_goal});
 }
 
 }  // namespace formation::render

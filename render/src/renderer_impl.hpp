@@ -39,7 +39,7 @@ struct GlyphInstance {
 enum class Align { Left, Center, Right };
 
 // What a legend entry shows.
-enum class Mark { Controller, Leader, Follower, Obstacle, Range, Goal, Trail, Link, Slot, Body, Virtual, Heat };
+enum class Mark { Controller, Leader, Follower, Obstacle, Range, Goal, Trail, Link, Slot, Body, Virtual, Heat, Failed, Cut, Sensing };
 
 inline std::string format_time(double t) {
   char b[32];
@@ -165,8 +165,17 @@ struct Renderer::Impl {
   // The controller's slots r_i, its virtual body and escape discs.
   void overlay(const Overlay& o);
 
-  // Links and robots of one state, at an opacity.
-  void formation(const State& s, double alpha);
+  // Links and robots of one state, at an opacity; failed robots crossed out (with a team).
+  void formation(const State& s, double alpha, const Team* team = nullptr);
+
+  // A cross over a failed robot.
+  void failed_marker(double x, double y, double r, Rgba c);
+  // A dashed segment.
+  void dashed(double x0, double y0, double x1, double y1, double w, Rgba c);
+  // Cut links, the sensing ring and a moved goal, over state s.
+  void faults(const State& s, const Overlay& o);
+  // Event labels in the plot's top-left corner.
+  void event_labels(const std::vector<EventRecord>& events, double up_to, std::size_t most);
 
   // Draws what is queued for the plot, then the time or title line queued in `caption`,
   // the legend, and reads the picture back.

@@ -25,6 +25,16 @@ void Renderer::Impl::build_legend() {
   if (world.controller.type == ControllerType::VirtualStructure) legend_rows.push_back({Mark::Body, "virtual body"});
   if (world.stall.escape == Escape::VirtualObstacle) legend_rows.push_back({Mark::Virtual, "virtual obstacle"});
   if (opt.heatmap_robot) legend_rows.push_back({Mark::Heat, "U of " + world.robots[*opt.heatmap_robot].name});
+  bool fails = false, cuts = false;
+  for (const Event& e : world.events) {
+    fails = fails || e.kind == EventKind::Fail;
+    cuts = cuts || e.kind == EventKind::LinkDown;
+  }
+  if (fails) legend_rows.push_back({Mark::Failed, "failed robot"});
+  if (fails && world.succession == Succession::Virtual && world.controller.type != ControllerType::VirtualStructure)
+    legend_rows.push_back({Mark::Body, "virtual leader"});
+  if (cuts) legend_rows.push_back({Mark::Cut, "cut link"});
+  if (opt.sensing_ring) legend_rows.push_back({Mark::Sensing, "sensing range of " + world.robots[*opt.sensing_ring].name});
 }
 
 detail::LegendSize Renderer::Impl::legend_size() {
@@ -120,6 +130,12 @@ void Renderer::Impl::draw_legend() {
         add_segment(sx - legend_symbol * 0.4, y, sx + legend_symbol * 0.4, y, trail_w(), kFollowerTrail);
         break;
       case Mark::Link: add_segment(sx - legend_symbol * 0.4, y, sx + legend_symbol * 0.4, y, lw, kLink); break;
+      case Mark::Failed:
+        add_disc(sx, y, r, kFollower, kFollowerStroke, stroke_w());
+        failed_marker(sx, y, r, kFailed);
+        break;
+      case Mark::Cut: dashed(sx - legend_symbol * 0.4, y, sx + legend_symbol * 0.4, y, lw * 1.5, kCut); break;
+      case Mark::Sensing: add_disc(sx, y, r, {0, 0, 0, 0}, kSensing, stroke_w()); break;
       case Mark::Heat:
         for (int i = 0; i < 5; ++i) {  // viridis, low to high
           static constexpr Rgba kRamp[5] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
@@ -194,30 +210,89 @@ void Renderer::Impl::overlay(const Overlay& o) {
 }
 
 // Links and robots of one state, at an opacity.
-void Renderer::Impl::formation(const State& s, double alpha) {
+void Renderer::Impl::formation(const State& s, double alpha, const Team* team) {
   const double lw = line_w();
   const std::size_t n = world.robots.size();
-  const double lx = px_x(s.position[world.leader].x()), ly = px_y(s.position[world.leader].y());
+  // The robot that leads now (none while a virtual leader does), and who is in the formation.
+  const bool virtual_lead = team && team->virtual_leader;
+  const std::size_t leader = team ? team->leader : world.leader;
+  auto member = [&](std::size_t i) { return !team || team->member[i]; };
+  auto shown = [&](std::size_t i) { return s.is_present(i); };
+  const Vec2 lp = virtual_lead ? team->virtual_position : s.position[leader];
+  const double lx = px_x(lp.x()), ly = px_y(lp.y());
   if (opt.links)
     for (std::size_t i = 0; i < n; ++i)
-      if (i != world.leader)
+      if ((virtual_lead || i != leader) && member(i) && shown(i))
         add_segment(lx, ly, px_x(s.position[i].x()), px_y(s.position[i].y()), lw, faded(kLink, alpha));
   flush_all();
   for (std::size_t i = 0; i < n; ++i) {
-    if (i == world.leader) continue;
-    add_disc(px_x(s.position[i].x()), px_y(s.position[i].y()), robot_px(world.robots[i]), faded(kFollower, alpha),
-             faded(kFollowerStroke, alpha), stroke_w());
+    if ((!virtual_lead && i == leader && member(i)) || !shown(i)) continue;
+    const double x = px_x(s.position[i].x()), y = px_y(s.position[i].y()), r = robot_px(world.robots[i]);
+    add_disc(x, y, r, faded(kFollower, alpha), faded(kFollowerStroke, alpha), stroke_w());
+    if (!member(i)) failed_marker(x, y, r, faded(kFailed, alpha));
   }
   // The leader last, on top.
-  add_disc(lx, ly, robot_px(world.robots[world.leader]), faded(kLeader, alpha), faded(kLeaderStroke, alpha),
-           stroke_w());
+  if (!virtual_lead && member(leader) && shown(leader))
+    add_disc(lx, ly, robot_px(world.robots[leader]), faded(kLeader, alpha), faded(kLeaderStroke, alpha), stroke_w());
   flush_all();
   if (opt.names)
     for (std::size_t i = 0; i < n; ++i) {
+      if (!shown(i)) continue;
       const double r = robot_px(world.robots[i]);
       add_text(world.robots[i].name, px_x(s.position[i].x()) + r + 2, px_y(s.position[i].y()) + r * 0.3, L.small_px,
                faded(kText, alpha));
     }
+}
+
+void Renderer::Impl::failed_marker(double x, double y, double r, Rgba c) {
+  const double a = r * 0.75, w = std::max(1.5, line_w() * 1.6);
+  add_segment(x - a, y - a, x + a, y + a, w, c);
+  add_segment(x - a, y + a, x + a, y - a, w, c);
+}
+
+void Renderer::Impl::dashed(double x0, double y0, double x1, double y1, double w, Rgba c) {
+  const double len = std::hypot(x1 - x0, y1 - y0), dash = std::max(3.0, w * 3.0);
+  const int pieces = std::max(1, static_cast<int>(len / (2 * dash)));
+  for (int k = 0; k < pieces; ++k) {
+    const double a = (2.0 * k) * dash / len, b = std::min(1.0, (2.0 * k + 1) * dash / len);
+    add_segment(x0 + a * (x1 - x0), y0 + a * (y1 - y0), x0 + b * (x1 - x0), y0 + b * (y1 - y0), w, c);
+  }
+}
+
+void Renderer::Impl::faults(const State& s, const Overlay& o) {
+  if (o.team)
+    for (const auto& [a, b] : o.team->cut_links)
+      if (s.is_present(a) && s.is_present(b))
+        dashed(px_x(s.position[a].x()), px_y(s.position[a].y()), px_x(s.position[b].x()), px_y(s.position[b].y()),
+               line_w() * 1.5, kCut);
+  if (opt.sensing_ring && *opt.sensing_ring < world.sensing.size()) {
+    const std::size_t i = *opt.sensing_ring;
+    const double range = world.sensing[i].range;
+    if (std::isfinite(range) && s.is_present(i))
+      add_disc(px_x(s.position[i].x()), px_y(s.position[i].y()), (range + world.robots[i].radius) * L.scale,
+               {0, 0, 0, 0}, kSensing, stroke_w());
+  }
+  if (o.goal && *o.goal != world.goal.position)
+    goal_marker(px_x(o.goal->x()), px_y(o.goal->y()), std::max(2.0, world.goal.tolerance * L.scale),
+                std::max(4.0, world.goal.tolerance * L.scale * 0.8));
+  flush_all();
+}
+
+void Renderer::Impl::event_labels(const std::vector<EventRecord>& events, double up_to, std::size_t most) {
+  std::vector<const EventRecord*> shown;
+  for (const EventRecord& e : events)
+    if (e.t <= up_to + 1e-9 && e.event != "recovered") shown.push_back(&e);
+  if (shown.size() > most) shown.erase(shown.begin(), shown.end() - static_cast<std::ptrdiff_t>(most));
+  const double h = font.cap_height(L.small_px) * 1.7;
+  double y = L.plot.y1 - h;
+  for (const EventRecord* e : shown) {
+    char when[32];
+    std::snprintf(when, sizeof when, "%.2f s", e->t);
+    std::string text = std::string(when) + "  " + e->event + (e->subject.empty() ? "" : " " + e->subject);
+    if (e->event == "fail" || e->event == "leader") text += " (" + e->detail + ")";
+    add_text(text, L.plot.x0 + L.gap * 0.5, y, L.small_px, kText);
+    y -= h;
+  }
 }
 
 // Draws what is queued for the plot, then the time or title line queued in `caption`,
@@ -236,7 +311,9 @@ Image Renderer::Impl::frame(const State& s, const Overlay& o) {
   gl.make_current();  // another Renderer on this thread may have made its context current
   begin(s);
   overlay(o);
-  formation(s, 1.0);
+  faults(s, o);
+  formation(s, 1.0, o.team);
+  if (o.events) event_labels(*o.events, s.time, 4);
   char stamp[64];
   std::snprintf(stamp, sizeof stamp, "t = %.2f s", s.time);
   Image out;
@@ -250,17 +327,21 @@ Image Renderer::Impl::figure(const std::vector<State>& snapshots, const Overlay&
   for (const State& s : snapshots) check_state(s);
   begin(snapshots.back());
   overlay(o);
+  faults(snapshots.back(), o);
+  if (o.events) event_labels(*o.events, snapshots.back().time, 8);
   const std::size_t n = snapshots.size();
   std::string times;
   std::vector<Box> placed;
   for (std::size_t k = 0; k < n; ++k) {
     const double alpha = n == 1 ? 1.0 : 0.25 + 0.75 * static_cast<double>(k) / static_cast<double>(n - 1);
-    formation(snapshots[k], alpha);
+    const Team* team = o.snapshot_teams && o.snapshot_teams->size() == n ? &(*o.snapshot_teams)[k] : o.team;
+    formation(snapshots[k], alpha, team);
     times += (k ? ", " : "") + format_time(snapshots[k].time);
     // Each snapshot's time beside its leader: above, below, right or left, wherever it
     // does not cover an earlier label; left out where all four would.
     const std::string label = "t = " + format_time(snapshots[k].time) + " s";
-    const Vec2& p = snapshots[k].position[world.leader];
+    const Vec2 p = !team ? snapshots[k].position[world.leader]
+                         : team->virtual_leader ? team->virtual_position : snapshots[k].position[team->leader];
     const double x = px_x(p.x()), y = px_y(p.y()), r = robot_px(world.robots[world.leader]) + 3;
     const double w = font.width(label, L.small_px), h = font.cap_height(L.small_px);
     const Box tries[] = {{x - w / 2, y + r, x + w / 2, y + r + h},

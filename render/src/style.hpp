@@ -30,6 +30,9 @@ inline constexpr Rgba kSlot{110, 60, 160, 150};
 inline constexpr Rgba kBody{110, 60, 160};
 inline constexpr Rgba kVirtualFill{200, 120, 40, 40};
 inline constexpr Rgba kVirtualStroke{200, 120, 40, 200};
+inline constexpr Rgba kFailed{60, 60, 60};
+inline constexpr Rgba kCut{200, 40, 40, 200};
+inline constexpr Rgba kSensing{40, 130, 90, 150};
 inline constexpr Rgba kLegendFill{255, 255, 255, 235};
 inline constexpr Rgba kLegendStroke{190, 190, 190};
 

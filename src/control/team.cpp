@@ -6,6 +6,7 @@
 #include "network.hpp"
 #include "sensing.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -36,6 +37,11 @@ void Controller::set_sensing(std::size_t i, const SensingSpec& spec) { sensing_-
 void Controller::set_link(std::size_t a, std::size_t b, bool up) {
   if (!network_) network_ = std::make_unique<detail::Network>(world_, listens() == Listens::Leader);
   network_->set_link(a, b, up);
+  const std::pair<std::size_t, std::size_t> key(std::min(a, b), std::max(a, b));
+  auto& cut = team_.cut_links;
+  const auto it = std::lower_bound(cut.begin(), cut.end(), key);
+  if (up && it != cut.end() && *it == key) cut.erase(it);
+  if (!up && (it == cut.end() || *it != key)) cut.insert(it, key);
 }
 
 NetworkStats Controller::network_stats(const State& state) const {

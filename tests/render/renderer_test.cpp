@@ -332,3 +332,57 @@ TEST(Renderer, HeatMapIsForApfOnly) {
     EXPECT_THAT(e.what(), HasSubstr("controller 'consensus' has no potential to draw"));
   }
 }
+
+TEST(Renderer, FaultsShowAsCrossesDashesRingsAndLabels) {
+  const World w = formation::render::test::pixel_world();
+  const State s = State::initial(w);
+  formation::Team team;
+  team.member = {1, 1};
+  team.count = 2;
+  team.leader = 0;
+  team.slots.assign(2, Vec2::Zero());
+  RenderOptions o = plain(800, 480);
+  Renderer r(w, o);
+  // The negative control first: with the follower in the formation its centre is blue.
+  const Image healthy = r.frame(s, {nullptr, nullptr, &team});
+  EXPECT_TRUE(has_colour(pixel_at(healthy, r, {4, 2}), 31, 119, 180));
+  // Failed, it is crossed out: the cross's dark grey runs through its centre.
+  team.member[1] = 0;
+  team.count = 1;
+  team.faulted = true;
+  const Image failed = r.frame(s, {nullptr, nullptr, &team});
+  EXPECT_TRUE(has_colour(pixel_at(failed, r, {4, 2}), 60, 60, 60));
+  // A cut link is dashed red between the two robots (at a dash, a quarter of the way).
+  team.cut_links = {{0, 1}};
+  const Image cut = r.frame(s, {nullptr, nullptr, &team});
+  auto reddish = [&](const Image& img) {
+    int count = 0;
+    for (double y = 2.6; y < 7.4; y += 0.02) {
+      const auto c = pixel_at(img, r, {4, y});
+      count += c[0] > 150 && c[1] < 130 && c[2] < 130;
+    }
+    return count;
+  };
+  EXPECT_GT(reddish(cut), 20);
+  EXPECT_EQ(reddish(failed), 0);
+  // An event label writes text in the plot's top-left corner, which is blank without it.
+  const std::vector<formation::EventRecord> events = {{0, 0.0, "fail", "F", "mode=stop"}};
+  const Image labelled = r.frame(s, {nullptr, nullptr, &team, nullptr, &events});
+  EXPECT_NE(labelled.rgba, cut.rgba);
+}
+
+TEST(Renderer, SensingRingIsDrawnAtTheRange) {
+  World w = formation::render::test::pixel_world();
+  w.sensing.assign(2, formation::SensingSpec{});
+  w.sensing[0].range = 2.0;  // leader radius 0.5: the ring at 2.5 m from its centre
+  RenderOptions o = plain(800, 480);
+  const Image without = Renderer(w, o).frame(State::initial(w));
+  o.sensing_ring = 0;
+  Renderer r(w, o);
+  const Image with = r.frame(State::initial(w));
+  // On the ring, 45 degrees below the leader's right; the negative control has no ring there.
+  const Vec2 on(4 + 2.5 * std::cos(0.7853981633974483), 8 - 2.5 * std::sin(0.7853981633974483));
+  const auto a = pixel_at(without, r, on), b = pixel_at(with, r, on);
+  EXPECT_TRUE(has_colour(a, 255, 255, 255));
+  EXPECT_GT(std::abs(int(a[0]) - int(b[0])) + std::abs(int(a[1]) - int(b[1])), 30);
+}

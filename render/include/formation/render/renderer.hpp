@@ -2,6 +2,7 @@
 /// @file renderer.hpp
 /// Off-screen frames of a world and its states (OSMesa, OpenGL 4.5 core, llvmpipe).
 /// The renderer reads a World and States only; it never steps a simulation.
+#include <formation/recorder.hpp>
 #include <formation/render/image.hpp>
 #include <formation/shape.hpp>
 #include <formation/state.hpp>
@@ -33,6 +34,9 @@ struct RenderOptions {
   /// The part of the plane shown, m: {x0, y0, x1, y1} with x0 < x1, y0 < y1. By
   /// default the arena, every body, the goal and the obstacles' influence ranges.
   std::optional<std::array<double, 4>> view;
+  /// A ring at this robot's sensing range (surface to surface, its `sensing.range` at
+  /// the start) around it; none if empty or the range is unlimited.
+  std::optional<std::size_t> sensing_ring;
   /// Title above the plot; the world's name if empty.
   std::string title;
   /// Font file for all text; DejaVu Sans by default.
@@ -44,6 +48,15 @@ struct RenderOptions {
 struct Overlay {
   const Reference* reference = nullptr;
   const std::vector<Obstacle>* virtual_obstacles = nullptr;
+  /// Who is in the formation (a frame's state; a figure's last): failed robots get a
+  /// cross, the links go from the current leader, cut communication links are dashed.
+  const Team* team = nullptr;
+  /// A figure's snapshots' teams, one per snapshot, in order (else `team` for all).
+  const std::vector<Team>* snapshot_teams = nullptr;
+  /// Events to label in the plot's corner: a frame shows those up to its time (the last four), a figure all (up to eight).
+  const std::vector<EventRecord>* events = nullptr;
+  /// The goal now, when an event has moved it from the world's.
+  const Vec2* goal = nullptr;
 };
 
 /// Draws frames of one world. Holds an OpenGL context of its own (made current again
