@@ -31,14 +31,19 @@ void add_disc(b2Body* body, float radius, std::intptr_t tag) {
 
 }  // namespace
 
-std::vector<b2Body*> add_bodies(b2World& b2, const World& w) {
+std::vector<b2Body*> add_bodies(b2World& b2, const World& w, std::vector<b2Body*>* obstacle_bodies) {
   for (std::size_t k = 0; k < w.obstacles.size(); ++k) {
     const Obstacle& o = w.obstacles[k];
     b2BodyDef bd;
-    bd.type = b2_staticBody;
+    const bool moves = o.velocity != Vec2::Zero();
+    bd.type = moves ? b2_kinematicBody : b2_staticBody;
     bd.position = to_b2(o.position, [&] { return "position of obstacle '" + o.name + "'"; });
-    add_disc(b2.CreateBody(&bd), to_float(o.radius, [&] { return "radius of obstacle '" + o.name + "'"; }),
-             tag_obstacle(k));
+    if (moves) bd.linearVelocity = to_b2(o.velocity, [&] { return "velocity of obstacle '" + o.name + "'"; });
+    if (moves) bd.allowSleep = false;
+    bd.enabled = o.present_at_start;
+    b2Body* body = b2.CreateBody(&bd);
+    add_disc(body, to_float(o.radius, [&] { return "radius of obstacle '" + o.name + "'"; }), tag_obstacle(k));
+    if (obstacle_bodies) obstacle_bodies->push_back(body);
   }
   std::vector<b2Body*> bodies;
   for (std::size_t i = 0; i < w.robots.size(); ++i) {

@@ -37,7 +37,9 @@ b2Vec2 to_b2(const Vec2& v, What&& what) {
 // Static discs for the obstacles, then dynamic discs for the robots (awake, fixed
 // rotation, no damping, no gravity, frictionless, the world's mass). Returns the
 // robots' bodies in World::robots order.
-std::vector<b2Body*> add_bodies(b2World& b2, const World& w);
+// Moving obstacles are kinematic bodies at their velocity; those an event adds start
+// disabled. `obstacle_bodies`, if given, receives the obstacles' bodies in order.
+std::vector<b2Body*> add_bodies(b2World& b2, const World& w, std::vector<b2Body*>* obstacle_bodies = nullptr);
 
 // The world settings the model needs: no gravity, no sleeping, discrete contacts.
 void configure(b2World& b2);

@@ -97,6 +97,30 @@ void FormationWriter::step(const StepView& v) {
   std::fwrite(buf_.data(), 1, buf_.size(), f_);
 }
 
+ObstacleWriter::ObstacleWriter(std::FILE* f, const World& w) : f_(f) {
+  for (const Obstacle& o : w.obstacles) names_.push_back(csv_field(o.name));
+  buf_ = "step,t,obstacle,x,y,present\n";
+}
+
+void ObstacleWriter::step(const StepView& v) {
+  if (!v.recorded) return;
+  const State& s = v.state;
+  for (std::size_t k : v.world.dynamic_obstacles) {
+    buf_ += std::to_string(s.step);
+    buf_ += ',';
+    append_number(buf_, s.time);
+    buf_ += ',' + names_[k] + ',';
+    append_number(buf_, s.obstacle_position[k].x());
+    buf_ += ',';
+    append_number(buf_, s.obstacle_position[k].y());
+    buf_ += s.has_obstacle(k) ? ",1\n" : ",0\n";
+  }
+  if (buf_.size() > (1u << 16) || v.last) {
+    std::fwrite(buf_.data(), 1, buf_.size(), f_);
+    buf_.clear();
+  }
+}
+
 NetworkWriter::NetworkWriter(std::FILE* f) : f_(f) { buf_ = "step,t,edges,components,lambda2\n"; }
 
 void NetworkWriter::step(const StepView& v) {

@@ -67,6 +67,19 @@ class NetworkWriter : public Recorder {
   std::string buf_;
 };
 
+// obstacles.csv: step,t,obstacle,x,y,present for every dynamic obstacle (moving, added
+// or removed) on the recorded states; the header alone when there is none.
+class ObstacleWriter : public Recorder {
+ public:
+  ObstacleWriter(std::FILE* f, const World& w);
+  void step(const StepView& v) override;
+
+ private:
+  std::FILE* f_;
+  std::vector<std::string> names_;
+  std::string buf_;
+};
+
 std::string contacts_csv(const World& w, const std::vector<Contact>& contacts);
 
 // A name as one CSV field (quoted where it must be).

@@ -101,6 +101,19 @@ void apply_event(const World& w, const Event& e, Simulation& sim, Controller& co
       controller.set_sensing(e.robot, sp);
       break;
     }
+    case EventKind::AddObstacle:
+    case EventKind::RemoveObstacle: {
+      const bool add = e.kind == EventKind::AddObstacle;
+      r.event = add ? "add_obstacle" : "remove_obstacle";
+      r.subject = w.obstacles[e.obstacle].name;
+      if (add) {
+        r.detail = pair("position", w.obstacles[e.obstacle].position);
+        r.detail += " radius=";
+        detail::append_number(r.detail, w.obstacles[e.obstacle].radius);
+      }
+      sim.set_obstacle(e.obstacle, add);
+      break;
+    }
     case EventKind::LinkDown:
     case EventKind::LinkUp: {
       const bool up = e.kind == EventKind::LinkUp;
@@ -135,6 +148,7 @@ Summary run_world(const World& world, const RunOptions& options) {
     writers.push_back(std::make_unique<detail::ClearanceWriter>(out->open("clearances.csv")));
     if (world.formation) writers.push_back(std::make_unique<detail::FormationWriter>(out->open("formation.csv")));
     writers.push_back(std::make_unique<detail::NetworkWriter>(out->open("network.csv")));
+    writers.push_back(std::make_unique<detail::ObstacleWriter>(out->open("obstacles.csv"), world));
   }
   std::vector<Recorder*> recorders;
   for (const auto& w : writers) recorders.push_back(w.get());
@@ -312,8 +326,13 @@ std::string world_json(const World& w) {
   }
   j["robots"] = robots;
   ordered_json obstacles = ordered_json::array();
-  for (const Obstacle& o : w.obstacles)
+  for (const Obstacle& o : w.obstacles) {
     obstacles.push_back({{"name", o.name}, {"position", vec(o.position)}, {"radius", o.radius}});
+    if (o.dynamic) {
+      obstacles.back()["velocity"] = vec(o.velocity);
+      obstacles.back()["present_at_start"] = o.present_at_start;
+    }
+  }
   j["obstacles"] = obstacles;
   j["record_every"] = w.record_every;
   {
@@ -349,6 +368,8 @@ std::string world_json(const World& w) {
       case EventKind::Goal: x["goal"] = vec(e.value); break;
       case EventKind::Push: x["push"] = {{"robot", w.robots[e.robot].name}, {"impulse", vec(e.value)}}; break;
       case EventKind::Sensor: x["sensor"] = sensing_json(e.sensing); x["sensor"]["robot"] = w.robots[e.robot].name; break;
+      case EventKind::AddObstacle: x["add_obstacle"] = w.obstacles[e.obstacle].name; break;
+      case EventKind::RemoveObstacle: x["remove_obstacle"] = w.obstacles[e.obstacle].name; break;
       case EventKind::LinkDown: x["link_down"] = {w.robots[e.robot].name, w.robots[e.other].name}; break;
       case EventKind::LinkUp: x["link_up"] = {w.robots[e.robot].name, w.robots[e.other].name}; break;
     }

@@ -14,6 +14,12 @@ State State::initial(const World& world) {
     s.position.emplace_back(static_cast<float>(r.position.x()), static_cast<float>(r.position.y()));
     s.velocity.emplace_back(static_cast<float>(r.velocity.x()), static_cast<float>(r.velocity.y()));
   }
+  if (!world.dynamic_obstacles.empty()) {
+    for (const Obstacle& o : world.obstacles) {
+      s.obstacle_position.emplace_back(static_cast<float>(o.position.x()), static_cast<float>(o.position.y()));
+      s.obstacle_present.push_back(o.present_at_start ? 1 : 0);
+    }
+  }
   return s;
 }
 
@@ -49,6 +55,7 @@ struct Simulation::Impl {
   const World& world;
   b2World b2{b2Vec2(0.0f, 0.0f)};
   std::vector<b2Body*> bodies;
+  std::vector<b2Body*> obstacle_bodies;
   std::vector<b2Vec2> forces;
   State state;
   std::vector<Contact> contacts;
@@ -58,7 +65,7 @@ struct Simulation::Impl {
     detail::configure(b2);
     b2.SetContactListener(&listener);
     listener.out = &contacts;
-    bodies = detail::add_bodies(b2, w);
+    bodies = detail::add_bodies(b2, w, &obstacle_bodies);
   }
 
   void read_back() {
@@ -68,6 +75,10 @@ struct Simulation::Impl {
       const b2Vec2& v = bodies[i]->GetLinearVelocity();
       state.position[i] = Vec2(p.x, p.y);
       state.velocity[i] = Vec2(v.x, v.y);
+    }
+    for (std::size_t k : world.dynamic_obstacles) {
+      const b2Vec2& p = obstacle_bodies[k]->GetPosition();
+      state.obstacle_position[k] = Vec2(p.x, p.y);
     }
   }
 };
@@ -103,6 +114,13 @@ void Simulation::remove(std::size_t i) {
   m.state.present[i] = 0;
   m.state.velocity[i] = Vec2::Zero();
   m.bodies[i]->SetEnabled(false);
+}
+
+void Simulation::set_obstacle(std::size_t k, bool present) {
+  Impl& m = *impl_;
+  if (m.state.obstacle_present.empty() || k >= m.state.obstacle_present.size()) return;
+  m.state.obstacle_present[k] = present ? 1 : 0;
+  m.obstacle_bodies[k]->SetEnabled(present);
 }
 
 void Simulation::push(std::size_t i, const Vec2& impulse) {

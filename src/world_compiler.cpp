@@ -136,6 +136,7 @@ class Compiler {
     compile_communication(w);
     compile_sensing(w);
     compile_events(w);
+    mark_dynamic(w);
     check_start(w);
     check_step_size(w);
     if (s_.record_every.set && *s_.record_every < 1)
@@ -494,6 +495,25 @@ class Compiler {
         for (const Obstacle& o : w.obstacles)
           if ((ev.value - o.position).norm() < o.radius)
             fail(f_, e.value.at, "events: the goal " + pt(ev.value) + " lies inside obstacle '" + o.name + "'");
+      } else if (e.kind == "add_obstacle") {
+        ev.kind = EventKind::AddObstacle;
+        const BodySpec& b = e.obstacle;
+        for (const Robot& r : w.robots)
+          if (r.name == *b.name) fail(f_, b.name.at, "events: add_obstacle: the name '" + *b.name + "' is a robot's");
+        for (const Obstacle& o : w.obstacles)
+          if (o.name == *b.name) fail(f_, b.name.at, "events: add_obstacle: an obstacle is already named '" + *b.name + "'");
+        Obstacle o{*b.name, *b.position, radius(b.radius, 0, "events: add_obstacle.radius", true)};
+        if (!b.radius.set) fail(f_, b.at, "events: add_obstacle needs 'radius'");
+        o.velocity = b.velocity.get_or(Vec2::Zero());
+        o.present_at_start = false;
+        ev.obstacle = w.obstacles.size();
+        w.obstacles.push_back(o);
+      } else if (e.kind == "remove_obstacle") {
+        ev.kind = EventKind::RemoveObstacle;
+        ev.obstacle = SIZE_MAX;
+        for (std::size_t k = 0; k < w.obstacles.size(); ++k)
+          if (w.obstacles[k].name == *e.robot) ev.obstacle = k;
+        if (ev.obstacle == SIZE_MAX) fail(f_, e.robot.at, "events: remove_obstacle: no obstacle is named '" + *e.robot + "'");
       } else if (e.kind == "sensor") {
         ev.kind = EventKind::Sensor;
         ev.robot = robot_named(w, *e.robot, e.robot.at, where);
@@ -517,6 +537,8 @@ class Compiler {
     std::map<std::size_t, const EventSpec*> failed;
     std::set<std::pair<std::size_t, std::size_t>> down;
     std::map<std::size_t, SensingSpec> sensing_now;
+    std::vector<char> there(w.obstacles.size(), 0);
+    for (std::size_t k = 0; k < w.obstacles.size(); ++k) there[k] = w.obstacles[k].present_at_start;
     for (const auto& [ev, spec] : list) {
       if (ev.kind == EventKind::LinkDown && !down.insert({ev.robot, ev.other}).second)
         fail(f_, spec->kind_at, "events: the link '" + w.robots[ev.robot].name + "', '" + w.robots[ev.other].name +
@@ -536,6 +558,14 @@ class Compiler {
         }
         if (ev.kind == EventKind::Fail) failed.emplace(ev.robot, spec);
       }
+      if (ev.kind == EventKind::AddObstacle) there[ev.obstacle] = 1;
+      if (ev.kind == EventKind::RemoveObstacle) {
+        if (!there[ev.obstacle])
+          fail(f_, spec->robot.at, "events: remove_obstacle: '" + w.obstacles[ev.obstacle].name +
+                                       "' is not in the world then (added later, or removed already)");
+        there[ev.obstacle] = 0;
+        w.obstacles[ev.obstacle].dynamic = true;
+      }
       Event applied = ev;
       if (ev.kind == EventKind::Sensor) {
         auto it = sensing_now.emplace(ev.robot, w.sensing[ev.robot]).first;
@@ -543,6 +573,25 @@ class Compiler {
         applied.sensing = it->second;
       }
       w.events.push_back(applied);
+    }
+  }
+
+  // Which obstacles move or come and go; their speed must keep contacts detectable.
+  void mark_dynamic(World& w) {
+    const double rmin = [&] {
+      double m = 1e300;
+      for (const Robot& r : w.robots) m = std::min(m, r.radius);
+      return m;
+    }();
+    for (std::size_t k = 0; k < w.obstacles.size(); ++k) {
+      Obstacle& o = w.obstacles[k];
+      if (o.velocity != Vec2::Zero() || !o.present_at_start) o.dynamic = true;
+      if (o.dynamic) w.dynamic_obstacles.push_back(k);
+      const double move = o.velocity.norm() * w.time.dt;
+      if (move >= rmin || move > 2.0)
+        fail(f_, s_.dt.set ? s_.dt.at : s_.root,
+             "obstacle '" + o.name + "' moves " + num(move) + " m per step (time.dt * |velocity|): it must be below the "
+             "smallest robot radius (" + num(rmin) + " m) and 2 m, or contacts could be missed");
     }
   }
 
@@ -602,6 +651,7 @@ class Compiler {
         const BodySpec& b = e.body;
         w.obstacles.push_back(Obstacle{b.name.get_or("obstacle" + std::to_string(w.obstacles.size())),
                                        *b.position, *b.radius});
+        w.obstacles.back().velocity = b.velocity.get_or(Vec2::Zero());
         name_at_.push_back(b.name.set ? b.name.at : b.at);
         name_generated_.push_back(false);
       } else {
@@ -609,6 +659,7 @@ class Compiler {
         std::size_t k = 0;
         for (const Placed& p : generate(e.gen, where, "obstacle", tmpl)) {
           w.obstacles.push_back(Obstacle{prefix(e.gen, "obstacle") + std::to_string(k++), p.position, p.radius});
+          w.obstacles.back().velocity = e.gen.velocity.get_or(Vec2::Zero());
           name_at_.push_back(e.gen.at);
           name_generated_.push_back(true);
         }
@@ -811,7 +862,7 @@ class Compiler {
     }
     PlacedHash obstacles(rmax + std::max(w.max_obstacle_radius(), 1e-9));
     for (std::size_t k = 0; k < w.obstacles.size(); ++k)
-      obstacles.add(k, w.obstacles[k].position, w.obstacles[k].radius);
+      if (w.obstacles[k].present_at_start) obstacles.add(k, w.obstacles[k].position, w.obstacles[k].radius);
     for (std::size_t i = 0; i < w.robots.size(); ++i) {
       tick();
       const Robot& a = w.robots[i];
@@ -821,7 +872,7 @@ class Compiler {
     }
     const Robot& leader = w.robots[w.leader];
     for (const Obstacle& o : w.obstacles)
-      if ((w.goal.position - o.position).norm() < o.radius + leader.radius)
+      if (!o.dynamic && (w.goal.position - o.position).norm() < o.radius + leader.radius)
         fail(f_, s_.goal_position.at, "goal " + pt(w.goal.position) + " lies inside obstacle '" + o.name +
                                           "' (the leader's centre cannot get there)");
     if (w.arena) {

@@ -432,7 +432,8 @@ class Parser {
       const std::string where = "events[" + std::to_string(i) + "]";
       EventSpec ev;
       ev.at = loc(e);
-      for (auto& [k, x] : keys(e, where, {"at", "fail", "mode", "goal", "push", "link_down", "link_up", "sensor"})) {
+      for (auto& [k, x] : keys(e, where, {"at", "fail", "mode", "goal", "push", "link_down", "link_up", "sensor",
+                                                 "add_obstacle", "remove_obstacle"})) {
         const std::string key = where + "." + k;
         if (k == "at") {
           set(ev.time, x, [&](auto& n) { return number(n, key); });
@@ -445,7 +446,12 @@ class Parser {
         if (!ev.kind.empty()) error(x, where + " gives two events ('" + ev.kind + "' and '" + k + "'); make them two entries");
         ev.kind = k;
         ev.kind_at = loc(x);
-        if (k == "fail") set(ev.robot, x, [&](auto& n) { return string(n, key); });
+        if (k == "fail" || k == "remove_obstacle") set(ev.robot, x, [&](auto& n) { return string(n, key); });
+        else if (k == "add_obstacle") {
+          if (!x.IsMap()) error(x, key + " must be a mapping such as {name: box, position: [x, y], radius: 1}, got " + kind_of(x));
+          parse_body(x, key, false, ev.obstacle);
+          if (!ev.obstacle.name.set) error(x, key + " needs 'name' (remove_obstacle refers to it)");
+        }
         else if (k == "goal") set(ev.value, x, [&](auto& n) { return vec2(n, key); });
         else if (k == "link_down" || k == "link_up") {
           if (!x.IsSequence() || x.size() != 2) error(x, key + " must be a pair of robot names [a, b], got " + kind_of(x));
@@ -466,7 +472,7 @@ class Parser {
         }
       }
       if (!ev.time.set) error(e, where + " needs 'at: SECONDS'");
-      if (ev.kind.empty()) error(e, where + " needs one event: fail, goal, push, link_down, link_up or sensor");
+      if (ev.kind.empty()) error(e, where + " needs one event: fail, goal, push, link_down, link_up, sensor, add_obstacle or remove_obstacle");
       if (ev.mode.set && ev.kind != "fail") fail(file_, ev.mode.at, where + ".mode is only for 'fail' events");
       w.events.push_back(std::move(ev));
     }
@@ -520,7 +526,7 @@ class Parser {
   void parse_body(const YAML::Node& e, const std::string& where, bool robot, BodySpec& b) const {
     b.at = loc(e);
     const auto ks = robot ? keys(e, where, {"name", "position", "velocity", "radius", "mass", "leader", "sensing"})
-                          : keys(e, where, {"name", "position", "radius"});
+                          : keys(e, where, {"name", "position", "radius", "velocity"});
     for (auto& [k, x] : ks) {
       const std::string key = where + "." + k;
       if (k == "name") set(b.name, x, [&](auto& n) { return string(n, key); });
@@ -544,7 +550,7 @@ class Parser {
                            "velocity", "sensing"});
     else
       ks = keys(e, where, {"generate", "name", "origin", "rows", "cols", "spacing", "center", "ring_radius",
-                           "start_angle", "count", "region", "min_separation", "max_attempts", "radius"});
+                           "start_angle", "count", "region", "min_separation", "max_attempts", "radius", "velocity"});
     for (auto& [k, x] : ks) {
       const std::string key = where + "." + k;
       if (k == "generate") set(g.kind, x, [&](auto& n) { return string(n, key); });

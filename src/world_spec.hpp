@@ -107,6 +107,7 @@ struct EventSpec {
   Field<std::string> mode;      // fail's mode
   Field<Vec2> value;            // goal: [x, y], push.impulse
   SensingBlock sensing;         // sensor: {robot, range, noise}
+  BodySpec obstacle;            // add_obstacle: {name, position, radius, velocity}
 };
 
 struct WorldSpec {

@@ -279,8 +279,55 @@ TEST(Faults, LoaderErrorsPointAtTheEvent) {
   EXPECT_THAT(error_of(wedge("events: [{at: 5, fail: a, mode: explode}]\n")), HasSubstr("mode must be stop, drift or remove"));
   EXPECT_THAT(error_of(wedge("events: [{at: 5, goal: [1, 1], mode: stop}]\n")), HasSubstr("mode is only for 'fail' events"));
   EXPECT_THAT(error_of(wedge("events: [{fail: a}]\n")), HasSubstr("needs 'at: SECONDS'"));
-  EXPECT_THAT(error_of(wedge("events: [{at: 1}]\n")), HasSubstr("needs one event: fail, goal, push, link_down, link_up or sensor"));
+  EXPECT_THAT(error_of(wedge("events: [{at: 1}]\n")), HasSubstr("needs one event: fail, goal, push, link_down, link_up, sensor, add_obstacle or remove_obstacle"));
   EXPECT_THAT(error_of(wedge("events: [{at: 1, fail: a, goal: [1, 1]}]\n")), HasSubstr("gives two events"));
   EXPECT_THAT(error_of(wedge("leadership: {succession: vote}\n")), HasSubstr("next_in_order, nearest_to_goal or virtual"));
   EXPECT_THAT(error_of(wedge("events: [{at: 1, push: {robot: a}}]\n")), HasSubstr("needs 'impulse: [x, y]'"));
+}
+
+TEST(Obstacles, AMovingObstacleIsAvoidedAndWithoutRepulsionHit) {
+  const World w = formation::load_world_file(std::string(FORMATION_WORLDS_DIR) + "/faults/moving_obstacle.yaml");
+  ASSERT_EQ(w.dynamic_obstacles.size(), 1u);
+  const Trace t = trace(w);
+  EXPECT_EQ(t.summary.contacts_robot_obstacle, 0);
+  // It moved at its velocity, 0.8 m/s north, whatever it met.
+  EXPECT_NEAR(t.states[1000].obstacle_position[0].y(), -8 + 0.8 * 10, 1e-3);
+  World blind = w;
+  blind.controller.obstacle_repulsion = 0;
+  const formation::Summary s = formation::run_world(blind);
+  EXPECT_GT(s.contacts_robot_obstacle, 0);  // the negative control: a moving body does collide
+}
+
+TEST(Obstacles, AddedAndRemovedObstaclesComeAndGo) {
+  // A rock appears on the leader's way at 1 s and is removed at 3 s: it repels only between.
+  const std::string base =
+      "time: {dt: 0.01, duration: 5}\ncontroller: {type: apf, goal_gain: 0.5}\ngoal: {position: [30, 0]}\n"
+      "robots:\n  - {name: L, position: [0, 0], leader: true}\n";
+  const Trace none = trace(world(base));
+  const Trace come = trace(world(base + "events:\n  - {at: 1, add_obstacle: {name: box, position: [6, 0.2], radius: 1}}\n"
+                                        "  - {at: 3, remove_obstacle: box}\n"));
+  EXPECT_EQ(come.states[99].position[0], none.states[99].position[0]);  // before it appears: the same
+  EXPECT_NE(come.states[250].position[0], none.states[250].position[0]);
+  EXPECT_EQ(come.states[100].obstacle_present[0], 1);
+  EXPECT_EQ(come.states[300].obstacle_present[0], 0);
+  EXPECT_EQ(come.states[50].obstacle_present[0], 0);
+  ASSERT_EQ(come.summary.events.size(), 2u);
+  EXPECT_EQ(come.summary.events[0].event, "add_obstacle");
+}
+
+TEST(Obstacles, LoaderChecksObstacleEvents) {
+  const std::string base = "goal: {position: [10, 0]}\nrobots:\n  - {name: L, position: [0, 0], leader: true}\n"
+                           "obstacles:\n  - {name: rock, position: [5, 5], radius: 1}\n";
+  EXPECT_THAT(error_of(base + "events: [{at: 1, remove_obstacle: stone}]\n"), HasSubstr("no obstacle is named 'stone'"));
+  EXPECT_THAT(error_of(base + "events: [{at: 1, remove_obstacle: rock}, {at: 2, remove_obstacle: rock}]\n"),
+              HasSubstr("'rock' is not in the world then"));
+  EXPECT_THAT(error_of(base + "events: [{at: 1, add_obstacle: {name: rock, position: [1, 1], radius: 1}}]\n"),
+              HasSubstr("an obstacle is already named 'rock'"));
+  EXPECT_THAT(error_of(base + "events: [{at: 1, add_obstacle: {name: L, position: [1, 1], radius: 1}}]\n"),
+              HasSubstr("the name 'L' is a robot's"));
+  EXPECT_THAT(error_of(base + "events: [{at: 1, add_obstacle: {position: [1, 1], radius: 1}}]\n"), HasSubstr("needs 'name'"));
+  EXPECT_THAT(error_of(base + "events: [{at: 1, add_obstacle: {name: b, position: [1, 1]}}]\n"), HasSubstr("needs 'radius'"));
+  std::string fast = base;
+  fast.replace(fast.find("radius: 1}"), 10, "radius: 1, velocity: [100, 0]}");
+  EXPECT_THAT(error_of(fast), HasSubstr("obstacle 'rock' moves 1 m per step"));
 }

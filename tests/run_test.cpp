@@ -68,12 +68,13 @@ TEST(Run, WritesAllFilesWithTheDocumentedHeaders) {
   TempDir tmp;
   formation::World w = formation::load_world_string(std::string(kSmall) + "record: {every: 7}\n");
   const formation::Summary s = run_into(w, tmp / "out");
-  for (const char* f : {"summary.json", "world.json", "trajectory.csv", "clearances.csv", "contacts.csv", "events.csv", "network.csv"})
+  for (const char* f : {"summary.json", "world.json", "trajectory.csv", "clearances.csv", "contacts.csv", "events.csv", "network.csv", "obstacles.csv"})
     EXPECT_TRUE(fs::exists(tmp / "out" / f)) << f;
   EXPECT_EQ(read(tmp / "out" / "events.csv"), "step,t,event,subject,detail\n");
   // Three robots, every pair linked (no communication block): lambda2 = n = 3.
   EXPECT_EQ(lines(read(tmp / "out" / "network.csv")).front(), "step,t,edges,components,lambda2");
   EXPECT_EQ(lines(read(tmp / "out" / "network.csv"))[1], "0,0,3,1,3");
+  EXPECT_EQ(read(tmp / "out" / "obstacles.csv"), "step,t,obstacle,x,y,present\n");  // no obstacle moves
   const auto gaps = lines(read(tmp / "out" / "clearances.csv"));
   EXPECT_EQ(gaps.front(), "step,t,robot_robot,robot_obstacle");
   EXPECT_EQ(gaps.size(), 1 + 43 + 1u);
@@ -95,7 +96,7 @@ TEST(Run, WritesAllFilesWithTheDocumentedHeaders) {
     EXPECT_THAT(json, HasSubstr(key));
   EXPECT_THAT(read(tmp / "out" / "world.json"), HasSubstr("\"rock\""));
   // No temporary file is left behind.
-  EXPECT_EQ(std::distance(fs::directory_iterator(tmp / "out"), fs::directory_iterator()), 7);
+  EXPECT_EQ(std::distance(fs::directory_iterator(tmp / "out"), fs::directory_iterator()), 8);
   EXPECT_EQ(s.steps, 300);
 }
 

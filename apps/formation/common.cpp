@@ -140,7 +140,7 @@ void print_summary(const World& w, const Summary& s, const std::string& out) {
     for (const auto& f : s.expect_failures) std::cout << "              " << f << "\n";
   }
   if (!out.empty())
-    std::cout << "  outputs     " << out << "/{summary.json, world.json, trajectory.csv, clearances.csv, contacts.csv, events.csv, network.csv"
+    std::cout << "  outputs     " << out << "/{summary.json, world.json, trajectory.csv, clearances.csv, contacts.csv, events.csv, network.csv, obstacles.csv"
               << (w.formation ? ", formation.csv" : "") << "}\n";
 }
 

@@ -36,6 +36,7 @@ void setup_run(CLI::App& app, int& code) {
       "  contacts.csv    step,t,a,b,kind for every contact that began\n"
       "  events.csv      step,t,event,subject,detail: the world's events and what they caused (new leader, recovery)\n"
       "  network.csv     step,t,edges,components,lambda2: the communication graph, same states as trajectory.csv\n"
+      "  obstacles.csv   step,t,obstacle,x,y,present: moving, added or removed obstacles, same states\n"
       "  formation.csv   step,t,shape_error,tracking_error,theta, same states (worlds with a formation block)\n"
 #ifdef FORMATION_HAVE_RENDERER
       "With --frames DIR it draws states 0, K, 2K, ... and the last (K = --frame-every) into\n"

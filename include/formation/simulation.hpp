@@ -60,6 +60,10 @@ class Simulation {
   /// or touches anything; State::present marks it. Removing it twice does nothing.
   void remove(std::size_t i);
 
+  /// Brings obstacle k into the world or takes it out (add_obstacle / remove_obstacle
+  /// events; k must be one of World::dynamic_obstacles).
+  void set_obstacle(std::size_t k, bool present);
+
   /// Applies the impulse J (N s) to robot i's centre: its velocity changes by J / m at
   /// once. Throws SimulationError if J is not finite in single precision.
   void push(std::size_t i, const Vec2& impulse);

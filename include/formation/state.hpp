@@ -19,8 +19,18 @@ struct State {
   /// it left, its velocity 0); empty while every robot is present.
   std::vector<char> present;
 
+  /// Per obstacle, its centre (m) and whether it is in the world, when the world has
+  /// dynamic obstacles (moving, added or removed); both empty otherwise.
+  std::vector<Vec2> obstacle_position;
+  std::vector<char> obstacle_present;
+
   /// Whether robot i is a body in the world.
   bool is_present(std::size_t i) const { return present.empty() || present[i] != 0; }
+  /// Where obstacle k of `world` is now, and whether it is there.
+  Vec2 obstacle_at(const World& world, std::size_t k) const {
+    return obstacle_position.empty() ? world.obstacles[k].position : obstacle_position[k];
+  }
+  bool has_obstacle(std::size_t k) const { return obstacle_present.empty() || obstacle_present[k] != 0; }
 
   /// The initial state a world describes (step 0).
   static State initial(const World& world);

@@ -131,11 +131,15 @@ struct Robot {
   double mass;        ///< kg, > 0
 };
 
-/// One circular static obstacle.
+/// One circular obstacle: static, or moving at a constant velocity (a kinematic body).
 struct Obstacle {
   std::string name;   ///< unique among robots and obstacles
-  Vec2 position;      ///< centre, m
+  Vec2 position;      ///< centre, m (at the start, or when an event adds it)
   double radius;      ///< m, > 0
+  Vec2 velocity = Vec2::Zero();  ///< m/s; non-zero: it moves, whatever it meets
+  bool present_at_start = true;  ///< false for an obstacle an `add_obstacle` event brings
+  /// It moves, or an event adds or removes it: its place is in State, not here.
+  bool dynamic = false;
 };
 
 /// The goal the leader is attracted to.
@@ -172,7 +176,9 @@ enum class EventKind {
   Push,      ///< `push: {robot, impulse: [x, y]}`: an impulse through Box2D, N s
   LinkDown,  ///< `link_down: [A, B]`: the two robots cannot exchange messages
   LinkUp,    ///< `link_up: [A, B]`: they can again
-  Sensor     ///< `sensor: {robot, range, noise}`: the robot's sensing changes
+  Sensor,    ///< `sensor: {robot, range, noise}`: the robot's sensing changes
+  AddObstacle,    ///< `add_obstacle: {name, position, radius, velocity}`: an obstacle appears
+  RemoveObstacle  ///< `remove_obstacle: NAME`: it is gone
 };
 
 /// What a robot senses of the other bodies (`sensing:`, per world and per robot). The
@@ -199,6 +205,7 @@ struct Event {
   std::int64_t step = 0;      ///< ceil(at / dt), to within 1e-9 of a step
   std::size_t robot = 0;      ///< the robot it concerns (fail, push; link: the first)
   std::size_t other = 0;      ///< link: the second robot
+  std::size_t obstacle = 0;   ///< add_obstacle, remove_obstacle: an index into World::obstacles
   FailMode mode = FailMode::Stop;  ///< fail
   Vec2 value = Vec2::Zero();  ///< goal: the new goal, m; push: the impulse, N s
   SensingSpec sensing;        ///< sensor: the robot's sensing from then on (delay unchanged)
@@ -262,7 +269,8 @@ struct World {
   Goal goal;
   std::vector<Robot> robots;
   std::size_t leader = 0;    ///< index into robots of the one leader
-  std::vector<Obstacle> obstacles;
+  std::vector<Obstacle> obstacles;  ///< every obstacle of the run, those events add at the end
+  std::vector<std::size_t> dynamic_obstacles;  ///< indices of the dynamic ones, in order
   std::optional<FormationSpec> formation;  ///< the desired shape; required by every type but apf
   StallSpec stall;
   std::int64_t record_every = 1;  ///< trajectory.csv keeps every k-th state, >= 1

@@ -35,8 +35,9 @@ void Renderer::Impl::update_heat(const State& s) {
         lo = std::min(lo, v);
         const Vec2 at = heat_cell(col, row);
         bool repelled = false;
-        for (const Obstacle& o : world.obstacles)
-          repelled = repelled || (at - o.position).norm() < o.radius + c.obstacle_range + r_i;
+        for (std::size_t k = 0; k < world.obstacles.size() && !repelled; ++k)
+          repelled = s.has_obstacle(k) &&
+                     (at - s.obstacle_at(world, k)).norm() < world.obstacles[k].radius + c.obstacle_range + r_i;
         for (std::size_t j = 0; j < world.robots.size() && !repelled; ++j)
           repelled = j != i && (at - s.position[j]).norm() < world.robots[j].radius + c.robot_range + r_i;
         if (!repelled) hi = std::max(hi, v);

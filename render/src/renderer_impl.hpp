@@ -168,6 +168,8 @@ struct Renderer::Impl {
   // Links and robots of one state, at an opacity; failed robots crossed out (with a team).
   void formation(const State& s, double alpha, const Team* team = nullptr);
 
+  // Moving, added or removed obstacles where state s has them.
+  void dynamic_obstacles(const State& s, double alpha);
   // A cross over a failed robot.
   void failed_marker(double x, double y, double r, Rgba c);
   // A dashed segment.

@@ -66,13 +66,16 @@ void Renderer::Impl::draw_static_layer() {
   for (double t : L.xticks) add_segment(px_x(t), P.y0, px_x(t), P.y1, lw, kGrid);
   for (double t : L.yticks) add_segment(P.x0, px_y(t), P.x1, px_y(t), lw, kGrid);
   flush_all();
+  // Moving obstacles and those events add or remove are drawn with each state instead.
   for (const Obstacle& o : world.obstacles)
-    add_disc(px_x(o.position.x()), px_y(o.position.y()), (o.radius + world.controller.obstacle_range) * L.scale,
-             kRangeFill, kRangeStroke, stroke_w());
+    if (!o.dynamic)
+      add_disc(px_x(o.position.x()), px_y(o.position.y()), (o.radius + world.controller.obstacle_range) * L.scale,
+               kRangeFill, kRangeStroke, stroke_w());
   flush_all();
   for (const Obstacle& o : world.obstacles)
-    add_disc(px_x(o.position.x()), px_y(o.position.y()), o.radius * L.scale, kObstacleFill, kObstacleStroke,
-             obstacle_stroke_w());
+    if (!o.dynamic)
+      add_disc(px_x(o.position.x()), px_y(o.position.y()), o.radius * L.scale, kObstacleFill, kObstacleStroke,
+               obstacle_stroke_w());
   goal_marker(px_x(world.goal.position.x()), px_y(world.goal.position.y()),
               std::max(2.0, world.goal.tolerance * L.scale), std::max(3.0, L.tick_px * 0.4));
   flush_all();
@@ -220,6 +223,7 @@ void Renderer::Impl::formation(const State& s, double alpha, const Team* team) {
   auto shown = [&](std::size_t i) { return s.is_present(i); };
   const Vec2 lp = virtual_lead ? team->virtual_position : s.position[leader];
   const double lx = px_x(lp.x()), ly = px_y(lp.y());
+  dynamic_obstacles(s, alpha);
   if (opt.links)
     for (std::size_t i = 0; i < n; ++i)
       if ((virtual_lead || i != leader) && member(i) && shown(i))
@@ -242,6 +246,21 @@ void Renderer::Impl::formation(const State& s, double alpha, const Team* team) {
       add_text(world.robots[i].name, px_x(s.position[i].x()) + r + 2, px_y(s.position[i].y()) + r * 0.3, L.small_px,
                faded(kText, alpha));
     }
+}
+
+void Renderer::Impl::dynamic_obstacles(const State& s, double alpha) {
+  if (s.obstacle_position.empty()) return;
+  for (std::size_t k : world.dynamic_obstacles)
+    if (s.has_obstacle(k))
+      add_disc(px_x(s.obstacle_position[k].x()), px_y(s.obstacle_position[k].y()),
+               (world.obstacles[k].radius + world.controller.obstacle_range) * L.scale, faded(kRangeFill, alpha),
+               faded(kRangeStroke, alpha), stroke_w());
+  flush_all();
+  for (std::size_t k : world.dynamic_obstacles)
+    if (s.has_obstacle(k))
+      add_disc(px_x(s.obstacle_position[k].x()), px_y(s.obstacle_position[k].y()), world.obstacles[k].radius * L.scale,
+               faded(kObstacleFill, alpha), faded(kObstacleStroke, alpha), obstacle_stroke_w());
+  flush_all();
 }
 
 void Renderer::Impl::failed_marker(double x, double y, double r, Rgba c) {

@@ -80,7 +80,15 @@ double potential(const World& world, const State& state, std::size_t i, const Ve
     u += apf::robot_attraction_potential(c, at, state.position[j]);
     u += apf::robot_repulsion_potential(c, at, r_i, state.position[j], world.robots[j].radius);
   }
-  for (const Obstacle& o : world.obstacles) u += apf::obstacle_potential(c, at, r_i, o, world.goal.position);
+  for (std::size_t k = 0; k < world.obstacles.size(); ++k) {
+    if (!world.obstacles[k].dynamic) {
+      u += apf::obstacle_potential(c, at, r_i, world.obstacles[k], world.goal.position);
+    } else if (state.has_obstacle(k)) {
+      Obstacle o = world.obstacles[k];
+      o.position = state.obstacle_at(world, k);
+      u += apf::obstacle_potential(c, at, r_i, o, world.goal.position);
+    }
+  }
   if (i == world.leader) u += apf::goal_potential(c, at, world.goal.position);
   return u;
 }
@@ -98,7 +106,15 @@ void compute_controls_naive(const World& world, const State& state, std::vector<
       a += apf::robot_attraction(c, p, state.position[j]);
       a += apf::robot_repulsion(c, p, r, i, state.position[j], world.robots[j].radius, j);
     }
-    for (const Obstacle& o : world.obstacles) a += apf::obstacle_repulsion(c, p, r, o, world.goal.position);
+    for (std::size_t k = 0; k < world.obstacles.size(); ++k) {
+      if (!world.obstacles[k].dynamic) {
+        a += apf::obstacle_repulsion(c, p, r, world.obstacles[k], world.goal.position);
+      } else if (state.has_obstacle(k)) {
+        Obstacle o = world.obstacles[k];
+        o.position = state.obstacle_at(world, k);
+        a += apf::obstacle_repulsion(c, p, r, o, world.goal.position);
+      }
+    }
     if (i == world.leader) a += apf::goal_attraction(c, p, world.goal.position);
     a -= c.damping * state.velocity[i];
     u[i] = apf::limit(c, a, state.velocity[i], world.time.dt);

@@ -46,6 +46,7 @@ class Avoidance {
   // many rings of cells out as that distance needs, to hand every pair within it to a
   // strategy's own term too.
   void update(const State& s, double also_within = 0) {
+    state_ = &s;
     robots_.build(s.position, radius_, reach(), s.present);
     rings_ = std::max(1, static_cast<int>(std::ceil(also_within / robots_.cell())));
   }
@@ -96,6 +97,12 @@ class Avoidance {
         if (s > c.obstacle_range) return;
         a += obstacle_term(c, s, nrm, goal - p);
       });
+      for (std::size_t k : w_.dynamic_obstacles) {
+        if (!state_->has_obstacle(k)) continue;
+        Vec2 nrm;
+        const double s = away(p, state_->obstacle_position[k], true, nrm) - r - w_.obstacles[k].radius;
+        if (s <= c.obstacle_range) a += obstacle_term(c, s, nrm, goal - p);
+      }
     }
     for (const Obstacle& o : virtual_obstacles) {
       Vec2 nrm;
@@ -136,6 +143,7 @@ class Avoidance {
   const World& w_;
   const Sensing& sensing_;
   const Vec2& goal_;
+  const State* state_ = nullptr;  // of the last update(): where the dynamic obstacles are
   std::vector<double> radius_;
   PointGrid robots_;
   ObstacleGrid obstacles_;

@@ -99,6 +99,8 @@ class Behavior final : public Controller {
         sensing().for_each_obstacle(i, p, avoid_obstacle);
       } else {
         obstacles_.for_each_near(p, [&](std::size_t o) { avoid_obstacle(o, w.obstacles[o].position); });
+        for (std::size_t o : w.dynamic_obstacles)
+          if (s.has_obstacle(o)) avoid_obstacle(o, s.obstacle_position[o]);
       }
       for (const Obstacle& ob : virtual_obstacles_) {
         Vec2 nrm;

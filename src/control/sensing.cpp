@@ -39,11 +39,17 @@ void Sensing::update(const State& s) {
   if (step_ < 0) {
     past_p_.assign(static_cast<std::size_t>(deepest_ + 1), s.position);
     past_v_.assign(static_cast<std::size_t>(deepest_ + 1), s.velocity);
+    past_o_.assign(static_cast<std::size_t>(deepest_ + 1), s.obstacle_position);
+    past_in_.assign(static_cast<std::size_t>(deepest_ + 1), s.obstacle_present);
   }
   step_ = s.step;
   present_ = s.present;
   past_p_[ring(step_)] = s.position;
   past_v_[ring(step_)] = s.velocity;
+  if (!w_.dynamic_obstacles.empty()) {
+    past_o_[ring(step_)] = s.obstacle_position;
+    past_in_[ring(step_)] = s.obstacle_present;
+  }
   std::vector<std::int64_t> delays;
   for (const SensingSpec& sp : spec_) delays.push_back(sp.delay);
   std::sort(delays.begin(), delays.end());

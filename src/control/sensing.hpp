@@ -97,13 +97,20 @@ class Sensing {
     const std::int64_t then = step_ - sp.delay;
     const Vec2 pi = past_p_[ring(then)][i];
     const double ri = radius_[i];
-    obstacles_.for_each_near(p_now, [&](std::size_t k) {
-      const Obstacle& o = w_.obstacles[k];
-      if ((o.position - pi).norm() - ri - o.radius > sp.range) return;
-      Vec2 p = o.position;
-      if (sp.position_noise > 0) p += sp.position_noise * KeyedGauss(seed_, then, i)(w_.robots.size() + k, 0);
+    const KeyedGauss gauss(seed_, then, i);
+    auto seen = [&](std::size_t k, const Vec2& at) {
+      if ((at - pi).norm() - ri - w_.obstacles[k].radius > sp.range) return;
+      Vec2 p = at;
+      if (sp.position_noise > 0) p += sp.position_noise * gauss(w_.robots.size() + k, 0);
       f(k, p);
-    });
+    };
+    obstacles_.for_each_near(p_now, [&](std::size_t k) { seen(k, w_.obstacles[k].position); });
+    if (!w_.dynamic_obstacles.empty()) {
+      const std::vector<Vec2>& O = past_o_[ring(then)];
+      const std::vector<char>& in = past_in_[ring(then)];
+      for (std::size_t k : w_.dynamic_obstacles)
+        if (in[k]) seen(k, O[k]);
+    }
   }
 
   // What robot i senses of robot j now: false if j is beyond i's range (or gone).
@@ -152,6 +159,8 @@ class Sensing {
   std::int64_t step_ = -1;
   std::vector<std::vector<Vec2>> past_p_, past_v_;
   std::vector<char> present_;
+  std::vector<std::vector<Vec2>> past_o_;   // dynamic obstacles' positions, same ring
+  std::vector<std::vector<char>> past_in_;  // and whether they were there
   std::map<std::int64_t, Grid> grids_;  // one per delay in use
   ObstacleGrid obstacles_;
   double cell_ = 1;

@@ -21,9 +21,10 @@ double min_robot_gap(const World& world, const State& state) {
 double min_obstacle_gap(const World& world, const State& state) {
   double m = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < world.robots.size(); ++i)
-    for (const Obstacle& o : world.obstacles)
-      if (state.is_present(i))
-        m = std::min(m, (state.position[i] - o.position).norm() - world.robots[i].radius - o.radius);
+    for (std::size_t k = 0; k < world.obstacles.size(); ++k)
+      if (state.is_present(i) && state.has_obstacle(k))
+        m = std::min(m, (state.position[i] - state.obstacle_at(world, k)).norm() - world.robots[i].radius -
+                            world.obstacles[k].radius);
   return m;
 }
 
@@ -74,6 +75,8 @@ Clearances ClearanceMeter::measure(const State& state) {
       const Obstacle& o = w.obstacles[k];
       ro = std::min(ro, (p - o.position).norm() - r - o.radius);
     });
+    for (std::size_t k : w.dynamic_obstacles)
+      if (state.has_obstacle(k)) ro = std::min(ro, (p - state.obstacle_position[k]).norm() - r - w.obstacles[k].radius);
   };
   const auto count = static_cast<std::int64_t>(n);
   if (count >= kParallelRobots) {

@@ -123,14 +123,16 @@ class PointGrid {
 };
 
 // Static obstacles, each listed in every cell its influence disc (radius R_o + reach)
-// touches, so a robot needs to look in its own cell only.
+// touches, so a robot needs to look in its own cell only. Dynamic obstacles (moving,
+// or coming and going) are left out: their users scan World::dynamic_obstacles.
 class ObstacleGrid {
  public:
   void build(const std::vector<Obstacle>& obstacles, double reach) {
-    empty_ = obstacles.empty();
+    empty_ = std::all_of(obstacles.begin(), obstacles.end(), [](const Obstacle& o) { return o.dynamic; });
     if (empty_) return;
     double lo_x = 1e300, lo_y = 1e300, hi_x = -1e300, hi_y = -1e300, biggest = 0;
     for (const Obstacle& o : obstacles) {
+      if (o.dynamic) continue;
       const double r = o.radius + reach;
       biggest = std::max(biggest, r);
       lo_x = std::min(lo_x, o.position.x() - r);
@@ -151,6 +153,7 @@ class ObstacleGrid {
     std::vector<std::vector<std::uint32_t>> lists(static_cast<std::size_t>(nx_) * ny_);
     for (std::size_t k = 0; k < obstacles.size(); ++k) {
       const Obstacle& o = obstacles[k];
+      if (o.dynamic) continue;
       const double r = o.radius + reach;
       const int x0 = clampx(std::floor((o.position.x() - r - ox_) / cell_));
       const int x1 = clampx(std::floor((o.position.x() + r - ox_) / cell_));
