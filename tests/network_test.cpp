@@ -13,6 +13,7 @@
 #include "test_files.hpp"
 
 #include <cmath>
+#include <omp.h>
 
 using formation::Edges;
 using formation::State;
@@ -262,4 +263,30 @@ TEST(Network, LoaderRefusesContradictionsAndBadProbabilities) {
               HasSubstr("is already down"));
   EXPECT_THAT(error_of(with("{range: 3}\nevents: [{at: 1, link_down: [f, f]}]")), HasSubstr("with itself"));
   (void)base;
+}
+
+TEST(Network, LossAndRelayGiveTheSameBitsOnAnyThreadCount) {
+  // 2,101 robots: the exchange runs on every thread (from 2,048 receivers).
+  for (const char* type : {"consensus", "leader_follower"}) {
+    auto last = [&](int threads) {
+      const int before = omp_get_max_threads();
+      omp_set_num_threads(threads);
+      std::vector<State> states;
+      formation::FunctionRecorder rec([&](const formation::StepView& v) {
+        if (v.last) states.push_back(v.state);
+      });
+      formation::RunOptions o;
+      o.recorders = {&rec};
+      formation::run_world(
+          world(std::string("time: {dt: 0.01, duration: 0.2}\ncontroller: {type: ") + type +
+                "}\nformation: {shape: wedge, spacing: 1.5}\ngoal: {position: [200, 0]}\nrobots:\n"
+                "  - {name: L, position: [0, 0], leader: true}\n"
+                "  - {generate: grid, origin: [-80, -40], rows: 50, cols: 42, spacing: 1.3}\n"
+                "communication: {range: 3, delay: 2, burst: {p_good_bad: 0.2, p_bad_good: 0.3, loss_bad: 0.9}}\n"),
+          o);
+      omp_set_num_threads(before);
+      return states.back().position;
+    };
+    EXPECT_EQ(last(1), last(2)) << type;
+  }
 }
