@@ -133,7 +133,7 @@ class Avoidance {
       if (s <= c.robot_range) a += barrier(c.robot_repulsion, s, c.robot_range) * nrm;
     });
     const Vec2& goal = goal_;
-    sensing_.for_each_obstacle(i, p, [&](std::size_t k, const Vec2& po) {
+    sensing_.for_each_obstacle(i, p, c.obstacle_range, [&](std::size_t k, const Vec2& po) {
       Vec2 nrm;
       const double s = away(p, po, true, nrm) - r - w_.obstacles[k].radius;
       if (s <= c.obstacle_range) a += obstacle_term(c, s, nrm, goal - p);

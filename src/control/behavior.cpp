@@ -96,7 +96,7 @@ class Behavior final : public Controller {
         V += k.robot_weight * schema(gap, k.robot_sphere, k.robot_margin) * nrm;
       };
       if (sensing().active()) {
-        sensing().for_each_obstacle(i, p, avoid_obstacle);
+        sensing().for_each_obstacle(i, p, k.obstacle_sphere, avoid_obstacle);
       } else {
         obstacles_.for_each_near(p, [&](std::size_t o) { avoid_obstacle(o, w.obstacles[o].position); });
         for (std::size_t o : w.dynamic_obstacles)

@@ -90,16 +90,18 @@ class Sensing {
   }
 
   // Calls f(k, p) for every obstacle k that robot i senses now, at its sensed centre,
-  // among those whose influence (reach + radius + margin) may contain i.
+  // among those within `reach` (surface to surface, m) of i plus the margin.
   template <class F>
-  void for_each_obstacle(std::size_t i, const Vec2& p_now, F&& f) const {
+  void for_each_obstacle(std::size_t i, const Vec2& p_now, double reach, F&& f) const {
     const SensingSpec& sp = spec_[i];
     const std::int64_t then = step_ - sp.delay;
     const Vec2 pi = past_p_[ring(then)][i];
     const double ri = radius_[i];
+    const double gate = std::min(sp.range, reach + margin(sp));
     const KeyedGauss gauss(seed_, then, i);
     auto seen = [&](std::size_t k, const Vec2& at) {
-      if ((at - pi).norm() - ri - w_.obstacles[k].radius > sp.range) return;
+      const double lim = gate + ri + w_.obstacles[k].radius;
+      if ((at - pi).squaredNorm() > lim * lim) return;
       Vec2 p = at;
       if (sp.position_noise > 0) p += sp.position_noise * gauss(w_.robots.size() + k, 0);
       f(k, p);
@@ -129,8 +131,9 @@ class Sensing {
   }
 
   // apf's attraction: the sum of the sensed positions of the robots that `counts` admits
-  // (members), and their count. Without a range the sum comes from the delayed state's
-  // total and its summed error from one Gaussian of sigma sqrt(count) (exact in law).
+  // (members) within range, and their count. The summed error is one Gaussian of sigma
+  // sqrt(count): exactly the law of the sum of their errors, drawn once rather than per
+  // pair (so it is independent of the errors the repulsion sees).
   template <class Counts>
   std::pair<Vec2, double> sensed_sum(std::size_t i, Counts&& counts) const;
 
@@ -174,18 +177,30 @@ std::pair<Vec2, double> Sensing::sensed_sum(std::size_t i, Counts&& counts) cons
   Vec2 sum = Vec2::Zero();
   double n = 0;
   if (std::isfinite(sp.range)) {
-    for_each_robot(i, sp.range, [&](std::size_t j, const Vec2& p, const Vec2&, double) {
-      if (!counts(j)) return;
-      sum += p;
-      n += 1;
-    });
-    return {sum, n};
-  }
-  for (std::size_t j = 0; j < P.size(); ++j)
-    if (j != i && counts(j)) {
-      sum += P[j];
-      n += 1;
+    // The true positions of the robots within range (no error drawn per pair here) ...
+    const Grid& g = grids_.at(sp.delay);
+    const std::size_t slot = g.points.slot_of(i);
+    if (slot != UINT32_MAX) {
+      const Vec2 pi = P[i];
+      const double ri = radius_[i];
+      const int rings = std::max(1, static_cast<int>(std::ceil((sp.range + ri + r_max_) / g.points.cell())));
+      g.points.for_each_slot_near(slot, [&](std::size_t k) {
+        const std::size_t j = g.points.id(k);
+        const double dx = g.points.x(k) - pi.x(), dy = g.points.y(k) - pi.y();
+        const double lim = sp.range + ri + radius_[j];
+        if (dx * dx + dy * dy > lim * lim || !counts(j)) return;
+        sum += Vec2(g.points.x(k), g.points.y(k));
+        n += 1;
+      }, rings);
     }
+  } else {
+    for (std::size_t j = 0; j < P.size(); ++j)
+      if (j != i && counts(j)) {
+        sum += P[j];
+        n += 1;
+      }
+  }
+  // ... and their summed error as one Gaussian of sigma sqrt(n): the sum's law exactly.
   if (sp.position_noise > 0 && n > 0) sum += sp.position_noise * std::sqrt(n) * KeyedGauss(seed_, then, i)(i, 2);
   return {sum, n};
 }
