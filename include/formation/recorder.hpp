@@ -25,7 +25,7 @@ struct Summary;
 struct EventRecord {
   std::int64_t step = 0;  ///< applied before this step (the state of that step is the first to show it)
   double t = 0;           ///< step * dt, s
-  std::string event;      ///< fail, goal, push, leader, recovered
+  std::string event;      ///< a world event (fail, goal, push, link_down, link_up, sensor, add_obstacle, remove_obstacle), or leader, recovered
   std::string subject;    ///< the robot it concerns ("virtual" for a virtual leader), or empty
   std::string detail;     ///< key=value pairs separated by spaces (no commas)
 };

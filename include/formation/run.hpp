@@ -53,7 +53,7 @@ struct NetworkSummary {
 /// One world event and how the formation came back from it.
 struct EventSummary {
   double at = 0;                     ///< s
-  std::string event;                 ///< fail, goal or push
+  std::string event;                 ///< the event's kind, as in events.csv
   std::string subject;               ///< the robot, or empty
   std::string detail;                ///< as in events.csv
   /// First time from the event on at which the shape error was within formed_tolerance, s;
@@ -94,7 +94,8 @@ struct Summary {
 /// How to run.
 struct RunOptions {
   /// Folder for summary.json, world.json, trajectory.csv, clearances.csv, contacts.csv,
-  /// events.csv, network.csv and, with a formation block, formation.csv; empty writes nothing.
+  /// events.csv, network.csv, obstacles.csv and, with a formation block, formation.csv;
+  /// empty writes nothing.
   std::string out_dir;
   /// Overwrite into a non-empty out_dir.
   bool force = false;
