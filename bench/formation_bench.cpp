@@ -6,6 +6,7 @@
 #include <formation/world_loader.hpp>
 
 #include "box2d_bodies.hpp"
+#include "control/network.hpp"
 
 #include <benchmark/benchmark.h>
 #include <yaml-cpp/yaml.h>
@@ -128,6 +129,23 @@ void BM_ApfSensed(benchmark::State& st) { controller_cost(st, "apf", kImperfect)
 void BM_ConsensusSensedLossy(benchmark::State& st) { controller_cost(st, "consensus", kImperfect); }
 void BM_LeaderFollowerSensedLossy(benchmark::State& st) { controller_cost(st, "leader_follower", kImperfect); }
 
+// The message exchange alone (3 m range, 30 % loss): who hears whom, the draws, the inboxes.
+void BM_Exchange(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  const formation::World& w = scene(n, "consensus", kLossyOnly);
+  formation::detail::Network net(w, false);
+  formation::Team team;
+  team.member.assign(w.robots.size(), 1);
+  team.count = w.robots.size();
+  team.leader = w.leader;
+  formation::State s = formation::State::initial(w);
+  for (auto _ : st) {
+    net.exchange(s, team, 0.0);
+    s.step += 1;
+  }
+  per_robot(st, n);
+}
+
 // lambda2 and the components of the 3 m communication graph, as on a recorded step.
 void BM_NetworkStats(benchmark::State& st) {
   const int n = static_cast<int>(st.range(0));
@@ -245,6 +263,7 @@ BENCHMARK(BM_ConsensusSensed)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicroseco
 BENCHMARK(BM_ConsensusLossy)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_ConsensusSensedLossy)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_LeaderFollowerSensedLossy)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_Exchange)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_NetworkStats)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_FullStepSensedLossy)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_ControllerNaive)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
