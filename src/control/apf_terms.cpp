@@ -71,6 +71,25 @@ Vec2 limit(const ControllerParams& c, const Vec2& a_in, const Vec2& v, double h)
 
 }  // namespace apf
 
+namespace {
+
+// Calls f(o) for every obstacle in the world in `state`, where it is then (a static one
+// as the world has it; a dynamic one, if present, at its place in the state).
+template <class F>
+void for_each_obstacle_now(const World& world, const State& state, F&& f) {
+  for (std::size_t k = 0; k < world.obstacles.size(); ++k) {
+    if (!world.obstacles[k].dynamic) {
+      f(world.obstacles[k]);
+    } else if (state.has_obstacle(k)) {
+      Obstacle o = world.obstacles[k];
+      o.position = state.obstacle_at(world, k);
+      f(o);
+    }
+  }
+}
+
+}  // namespace
+
 double potential(const World& world, const State& state, std::size_t i, const Vec2& at) {
   const ControllerParams& c = world.controller;
   const double r_i = world.robots[i].radius;
@@ -80,15 +99,7 @@ double potential(const World& world, const State& state, std::size_t i, const Ve
     u += apf::robot_attraction_potential(c, at, state.position[j]);
     u += apf::robot_repulsion_potential(c, at, r_i, state.position[j], world.robots[j].radius);
   }
-  for (std::size_t k = 0; k < world.obstacles.size(); ++k) {
-    if (!world.obstacles[k].dynamic) {
-      u += apf::obstacle_potential(c, at, r_i, world.obstacles[k], world.goal.position);
-    } else if (state.has_obstacle(k)) {
-      Obstacle o = world.obstacles[k];
-      o.position = state.obstacle_at(world, k);
-      u += apf::obstacle_potential(c, at, r_i, o, world.goal.position);
-    }
-  }
+  for_each_obstacle_now(world, state, [&](const Obstacle& o) { u += apf::obstacle_potential(c, at, r_i, o, world.goal.position); });
   if (i == world.leader) u += apf::goal_potential(c, at, world.goal.position);
   return u;
 }
@@ -106,15 +117,7 @@ void compute_controls_naive(const World& world, const State& state, std::vector<
       a += apf::robot_attraction(c, p, state.position[j]);
       a += apf::robot_repulsion(c, p, r, i, state.position[j], world.robots[j].radius, j);
     }
-    for (std::size_t k = 0; k < world.obstacles.size(); ++k) {
-      if (!world.obstacles[k].dynamic) {
-        a += apf::obstacle_repulsion(c, p, r, world.obstacles[k], world.goal.position);
-      } else if (state.has_obstacle(k)) {
-        Obstacle o = world.obstacles[k];
-        o.position = state.obstacle_at(world, k);
-        a += apf::obstacle_repulsion(c, p, r, o, world.goal.position);
-      }
-    }
+    for_each_obstacle_now(world, state, [&](const Obstacle& o) { a += apf::obstacle_repulsion(c, p, r, o, world.goal.position); });
     if (i == world.leader) a += apf::goal_attraction(c, p, world.goal.position);
     a -= c.damping * state.velocity[i];
     u[i] = apf::limit(c, a, state.velocity[i], world.time.dt);
