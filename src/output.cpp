@@ -65,7 +65,14 @@ void TrajectoryWriter::step(const StepView& v) {
     }
     buf_ += '\n';
   }
-  std::fwrite(buf_.data(), 1, buf_.size(), f_);
+  write_checked(f_, buf_);
+}
+
+void write_checked(std::FILE* f, const std::string& bytes) {
+  if (bytes.empty()) return;
+  if (std::fwrite(bytes.data(), 1, bytes.size(), f) != bytes.size() || std::ferror(f))
+    throw OutputError(std::string("cannot write an output file: ") + std::strerror(errno) +
+                      " (stopped at once; nothing is kept)");
 }
 
 ClearanceWriter::ClearanceWriter(std::FILE* f) : f_(f) { std::fputs("step,t,robot_robot,robot_obstacle\n", f_); }
@@ -79,7 +86,7 @@ void ClearanceWriter::step(const StepView& v) {
   buf_ += ',';
   if (std::isfinite(c.robot_obstacle)) append_number(buf_, c.robot_obstacle);
   buf_ += '\n';
-  std::fwrite(buf_.data(), 1, buf_.size(), f_);
+  write_checked(f_, buf_);
 }
 
 FormationWriter::FormationWriter(std::FILE* f) : f_(f) { std::fputs("step,t,shape_error,tracking_error,theta\n", f_); }
@@ -94,7 +101,7 @@ void FormationWriter::step(const StepView& v) {
   buf_ += ',';
   append_number(buf_, v.reference.theta);
   buf_ += '\n';
-  std::fwrite(buf_.data(), 1, buf_.size(), f_);
+  write_checked(f_, buf_);
 }
 
 ObstacleWriter::ObstacleWriter(std::FILE* f, const World& w) : f_(f) {
@@ -116,7 +123,7 @@ void ObstacleWriter::step(const StepView& v) {
     buf_ += s.has_obstacle(k) ? ",1\n" : ",0\n";
   }
   if (buf_.size() > (1u << 16) || v.last) {
-    std::fwrite(buf_.data(), 1, buf_.size(), f_);
+    write_checked(f_, buf_);
     buf_.clear();
   }
 }
@@ -132,7 +139,7 @@ void NetworkWriter::step(const StepView& v) {
   append_number(buf_, v.network->lambda2);
   buf_ += '\n';
   if (buf_.size() > (1u << 16) || v.last) {
-    std::fwrite(buf_.data(), 1, buf_.size(), f_);
+    write_checked(f_, buf_);
     buf_.clear();
   }
 }

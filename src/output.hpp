@@ -15,6 +15,10 @@
 
 namespace formation::detail {
 
+// Writes all of `bytes` to f, or throws OutputError with the system's reason (a full
+// disk, a file-size limit) the moment a write fails.
+void write_checked(std::FILE* f, const std::string& bytes);
+
 // Shortest text that reads back as the same double.
 void append_number(std::string& out, double v);
 

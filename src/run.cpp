@@ -12,6 +12,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <sys/statvfs.h>
 #include <cmath>
 #include <memory>
 
@@ -128,6 +130,32 @@ void apply_event(const World& w, const Event& e, Simulation& sim, Controller& co
   metrics.event(r);
 }
 
+// Refuses a run whose outputs cannot fit: at least ~60 bytes a trajectory row (the
+// shortest a row of nine numbers and a name gets), against the space free where out goes.
+void check_space(const World& w, const std::string& out_dir) {
+  const double states = std::floor(static_cast<double>(w.time.steps) / static_cast<double>(w.record_every)) + 2;
+  const double rows = states * static_cast<double>(w.robots.size());
+  const double least = rows * 60.0 + states * 120.0;
+  std::filesystem::path at = std::filesystem::absolute(out_dir);
+  std::error_code ec;
+  while (!at.empty() && !std::filesystem::exists(at, ec) && at != at.parent_path()) at = at.parent_path();
+  struct statvfs fs {};
+  if (::statvfs(at.c_str(), &fs) != 0) return;  // unknown: the writes will say
+  const double free = static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize);
+  if (least <= free) return;
+  auto size = [](double b) {
+    char t[32];
+    if (b >= 1e12) std::snprintf(t, sizeof t, "%.1f TB", b / 1e12);
+    else if (b >= 1e9) std::snprintf(t, sizeof t, "%.1f GB", b / 1e9);
+    else std::snprintf(t, sizeof t, "%.1f MB", b / 1e6);
+    return std::string(t);
+  };
+  throw OutputError("--out " + out_dir + ": the run writes at least " + size(least) + " (trajectory.csv: " +
+                    std::to_string(w.robots.size()) + " robots x " + std::to_string(static_cast<long long>(states)) +
+                    " recorded states) but only " + size(free) + " are free there; record fewer states "
+                    "(record.every) or pass --no-space-check");
+}
+
 }  // namespace
 
 Summary run_world(const World& world, const RunOptions& options) {
@@ -138,10 +166,11 @@ Summary run_world(const World& world, const RunOptions& options) {
   std::FILE* contacts_file = nullptr;
   std::FILE* events_file = nullptr;
   if (!options.out_dir.empty()) {
+    if (options.space_check) check_space(world, options.out_dir);
     out = std::make_unique<OutputDir>(options.out_dir, options.force);
     summary_file = out->open("summary.json");
     const std::string compiled = world_json(world);
-    std::fwrite(compiled.data(), 1, compiled.size(), out->open("world.json"));
+    detail::write_checked(out->open("world.json"), compiled);
     writers.push_back(std::make_unique<detail::TrajectoryWriter>(out->open("trajectory.csv"), world));
     contacts_file = out->open("contacts.csv");
     events_file = out->open("events.csv");
@@ -214,11 +243,11 @@ Summary run_world(const World& world, const RunOptions& options) {
 
   if (out) {
     const std::string json = summary_json(summary);
-    std::fwrite(json.data(), 1, json.size(), summary_file);
+    detail::write_checked(summary_file, json);
     const std::string contacts = detail::contacts_csv(world, sim.contacts());
-    std::fwrite(contacts.data(), 1, contacts.size(), contacts_file);
+    detail::write_checked(contacts_file, contacts);
     const std::string events = detail::events_csv(records);
-    std::fwrite(events.data(), 1, events.size(), events_file);
+    detail::write_checked(events_file, events);
     out->commit();
   }
   return summary;

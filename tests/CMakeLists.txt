@@ -38,6 +38,13 @@ function(cli_test name code regex)
                    -P ${EXPECT_EXIT} -- $<TARGET_FILE:formation> ${ARGN})
 endfunction()
 
+# The same, and a path that must be ABSENT or PRESENT afterwards.
+function(cli_test_path name code regex which path)
+  add_test(NAME cli.${name}
+           COMMAND ${CMAKE_COMMAND} -DEXPECTED=${code} "-DREGEX=${regex}" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
+                   -D${which}=${path} -P ${EXPECT_EXIT} -- ${ARGN})
+endfunction()
+
 cli_test(help 0 "Usage:.*run.*check.*Exit codes" --help)
 cli_test(run_help 0 "Usage:.*--out.*trajectory.csv" run --help)
 cli_test(version 0 "formation ${PROJECT_VERSION} \\(Box2D" --version)
@@ -54,6 +61,19 @@ cli_test(quiet_failure 1 "expect_fail.yaml: expectation failed: expected collisi
 cli_test(check_bad_world 2 "FAIL .*unknown_key.yaml: bad world file"
          check ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown_key.yaml)
 cli_test(validate 0 "OK .*paper.yaml: apf, 4 robots, 3 obstacles" validate ${PROJECT_SOURCE_DIR}/worlds/paper.yaml)
+
+# Outputs that cannot fit are refused before the run (at least 2.4 TB of trajectory here), and
+# a write that fails during it (a file-size limit standing in for a full disk) stops the
+# run at once with an output error; neither leaves the folder.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/huge_output.yaml
+     "time: {dt: 0.01, duration: 20000}\ngoal: {position: [500, 0]}\nrobots:\n  - {name: L, position: [200, 0], leader: true}\n"
+     "  - {generate: grid, origin: [-100, -100], rows: 100, cols: 200, spacing: 1.2}\n")
+cli_test_path(out_cannot_fit 2 "the run writes at least 2.4 TB .*20001 robots x 2000002 recorded states.* are free there.*--no-space-check"
+              ABSENT ${CMAKE_CURRENT_BINARY_DIR}/cli_out/huge
+              $<TARGET_FILE:formation> run ${CMAKE_CURRENT_BINARY_DIR}/huge_output.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_out/huge)
+cli_test_path(out_write_fails 2 "cannot write an output file: File too large"
+              ABSENT ${CMAKE_CURRENT_BINARY_DIR}/cli_out/limited
+              sh -c "ulimit -f 200 && exec $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/crowd.yaml --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/cli_out/limited")
 
 # Refuses a non-empty --out folder and writes nothing into it.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/nonempty_out/keep.txt "not the tool's\n")
@@ -83,11 +103,6 @@ add_test(NAME cli.interrupted_generating
 if(FORMATION_BUILD_RENDERER)
   set(paper ${PROJECT_SOURCE_DIR}/worlds/paper.yaml)
   # cli_test_path(NAME CODE REGEX ABSENT|PRESENT PATH COMMAND...): PATH must be absent (or present) afterwards.
-  function(cli_test_path name code regex which path)
-    add_test(NAME cli.${name}
-             COMMAND ${CMAKE_COMMAND} -DEXPECTED=${code} "-DREGEX=${regex}" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
-                     -D${which}=${path} -P ${EXPECT_EXIT} -- ${ARGN})
-  endfunction()
   set(cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
   cli_test(figure_help 0 "Usage:.*--at.*fading" figure --help)
   cli_test(run_help_drawing 0 "--frames.*--frame-every.*--video.*--size.*--heatmap" run --help)

@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
   sa.sa_flags = 0;
   ::sigaction(SIGINT, &sa, nullptr);
   ::sigaction(SIGTERM, &sa, nullptr);
+  // A file-size limit (ulimit -f) then fails the write with EFBIG, reported as an output
+  // error, instead of killing the process.
+  ::signal(SIGXFSZ, SIG_IGN);
   int code = kOk;
   setup_run(app, code);
   setup_check(app, code);

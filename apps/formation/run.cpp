@@ -15,7 +15,7 @@ namespace {
 
 struct RunArgs {
   std::string world, out, frames, video;
-  bool force = false, quiet = false;
+  bool force = false, quiet = false, no_space_check = false;
   std::int64_t every = 0;
   double fps = 30;
   PictureArgs picture;
@@ -54,6 +54,8 @@ void setup_run(CLI::App& app, int& code) {
   cmd->add_option("world", args->world, "World file (YAML); see README for its keys")->required();
   cmd->add_option("-o,--out", args->out, "Folder for the output files (created if missing)");
   cmd->add_flag("-f,--force", args->force, "Write into a non-empty --out or --frames folder, replace a --video file");
+  cmd->add_flag("--no-space-check", args->no_space_check,
+                "Run even when the free space where --out goes looks too small for the outputs");
   cmd->add_flag("-q,--quiet", args->quiet, "No summary and no progress bar (failed expectations still go to stderr)");
 #ifdef FORMATION_HAVE_RENDERER
   cmd->add_option("--frames", args->frames, "Folder for PNG frames (created if missing)");
@@ -79,6 +81,7 @@ void setup_run(CLI::App& app, int& code) {
     RunOptions opt = cancellable_run();
     opt.out_dir = args->out;
     opt.force = args->force;
+    opt.space_check = !args->no_space_check;
     opt.progress = [&progress](std::int64_t d, std::int64_t t) { progress(d, t); };
     Summary s;
     std::int64_t frames = 0;

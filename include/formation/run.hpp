@@ -99,6 +99,9 @@ struct RunOptions {
   std::string out_dir;
   /// Overwrite into a non-empty out_dir.
   bool force = false;
+  /// Before the run, refuse (OutputError) when the outputs' least size exceeds the free
+  /// space where out_dir goes. A write that fails during the run throws OutputError at once.
+  bool space_check = true;
   /// Called after every step with (steps done, steps planned).
   std::function<void(std::int64_t, std::int64_t)> progress;
   /// Checked after every step; once it returns true the run stops with RunCancelled.
