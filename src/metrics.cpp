@@ -9,11 +9,11 @@
 
 namespace formation::detail {
 
-double tracking_error(const State& s, const Reference& ref) {
+double tracking_error(const State& s, const Reference& ref, const Team& team) {
   double sum = 0;
   std::size_t count = 0;
   for (std::size_t i = 0; i < ref.slots.size(); ++i)
-    if (ref.member.empty() || ref.member[i]) {
+    if (team.member[i]) {
       sum += (ref.slots[i] - s.position[i]).squaredNorm();
       ++count;
     }

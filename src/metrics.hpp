@@ -53,8 +53,8 @@ class Metrics {
   double last_time_ = 0;
 };
 
-// The tracking error: RMS over all robots of |r_i - p_i|, m.
-double tracking_error(const State& s, const Reference& ref);
+// The tracking error: RMS over the team's members of |r_i - p_i|, m.
+double tracking_error(const State& s, const Reference& ref, const Team& team);
 
 // The shape error over the team's members and their slots, m.
 double member_shape_error(const State& s, const Team& team);

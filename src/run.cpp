@@ -206,7 +206,7 @@ Summary run_world(const World& world, const RunOptions& options) {
     std::optional<double> shape, tracking;
     if (world.formation) {
       shape = detail::member_shape_error(s, team);
-      tracking = detail::tracking_error(s, ref);
+      tracking = detail::tracking_error(s, ref, team);
     }
     const bool done = s.step == planned || (world.time.stop_at_goal && metrics.leader_at_goal(s, team, goal));
     const bool recorded = done || s.step % world.record_every == 0;

@@ -21,9 +21,6 @@ struct Reference {
   double theta = 0;              ///< formation angle, rad (0 without a shape)
   std::vector<Vec2> slots;       ///< r_i for every robot, m; empty without a shape
   bool virtual_body = false;     ///< position is a virtual body (virtual_structure, a virtual leader), not a robot
-  /// Per robot, 1 while it is in the formation; empty while every robot is (no fault yet).
-  /// slots[i] of a robot that is not is meaningless.
-  std::vector<char> member;
 };
 
 /// The formation as faults leave it: who is in it, who leads, and each member's slot.

@@ -205,8 +205,9 @@ void Renderer::Impl::overlay(const Overlay& o) {
   if (!o.reference) return;
   const Reference& ref = *o.reference;
   for (std::size_t i = 0; i < ref.slots.size() && i < world.robots.size(); ++i)
-    add_disc(px_x(ref.slots[i].x()), px_y(ref.slots[i].y()), robot_px(world.robots[i]), {0, 0, 0, 0}, kSlot,
-             stroke_w());
+    if (!o.team || o.team->member[i])
+      add_disc(px_x(ref.slots[i].x()), px_y(ref.slots[i].y()), robot_px(world.robots[i]), {0, 0, 0, 0}, kSlot,
+               stroke_w());
   if (ref.virtual_body)
     body_marker(px_x(ref.position.x()), px_y(ref.position.y()), std::max(4.0, robot_px(world.robots[world.leader])));
   flush_all();

@@ -167,7 +167,6 @@ class Tracker {
     heading_.update(v_ref, w_.time.dt);
     ref.theta = heading_.theta();
     const std::vector<Vec2>& d = team.slots;
-    if (team.faulted) ref.member = team.member;
     Vec2 dbar = Vec2::Zero();
     if (centered && team.count > 0) {
       for (std::size_t i = 0; i < d.size(); ++i)
