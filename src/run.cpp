@@ -45,6 +45,16 @@ void check_commands(const World& w, const State& s, const std::vector<Vec2>& u) 
                             std::to_string(s.step));
 }
 
+// The world-file spellings of a fail mode and a succession rule.
+const char* mode_name(FailMode m) {
+  static const char* names[] = {"stop", "drift", "remove"};
+  return names[static_cast<int>(m)];
+}
+const char* succession_name(Succession s) {
+  static const char* names[] = {"next_in_order", "nearest_to_goal", "virtual"};
+  return names[static_cast<int>(s)];
+}
+
 // Applies one world event before the step of the state `sim` holds, and records it (and
 // the new leader it makes) for events.csv and the metrics.
 void apply_event(const World& w, const Event& e, Simulation& sim, Controller& controller, detail::StallMonitor& stall,
@@ -60,17 +70,15 @@ void apply_event(const World& w, const Event& e, Simulation& sim, Controller& co
   EventRecord r{s.step, s.time, "", "", ""};
   switch (e.kind) {
     case EventKind::Fail: {
-      static const char* modes[] = {"stop", "drift", "remove"};
       r.event = "fail";
       r.subject = w.robots[e.robot].name;
-      r.detail = std::string("mode=") + modes[static_cast<int>(e.mode)];
+      r.detail = std::string("mode=") + mode_name(e.mode);
       const bool was_virtual = controller.team().virtual_leader;
       const std::size_t successor = controller.fail(e.robot, e.mode, s);
       if (e.mode == FailMode::Remove) sim.remove(e.robot);
       records.push_back(r);
       metrics.event(r);
-      static const char* rules[] = {"next_in_order", "nearest_to_goal", "virtual"};
-      const std::string rule = std::string("succession=") + rules[static_cast<int>(w.succession)];
+      const std::string rule = std::string("succession=") + succession_name(w.succession);
       if (successor != SIZE_MAX) records.push_back(EventRecord{s.step, s.time, "leader", w.robots[successor].name, rule});
       else if (!was_virtual && controller.team().virtual_leader)
         records.push_back(EventRecord{s.step, s.time, "leader", "virtual", rule});
@@ -382,18 +390,15 @@ std::string world_json(const World& w) {
       k["burst"] = {{"p_good_bad", c.p_good_bad}, {"p_bad_good", c.p_bad_good}, {"loss_bad", c.loss_bad}};
     j["communication"] = k;
   }
-  static const char* rules[] = {"next_in_order", "nearest_to_goal", "virtual"};
-  j["leadership"] = {{"succession", rules[static_cast<int>(w.succession)]}};
+  j["leadership"] = {{"succession", succession_name(w.succession)}};
   ordered_json events = ordered_json::array();
   for (const Event& e : w.events) {
     ordered_json x = {{"at", e.at}, {"step", e.step}};
     switch (e.kind) {
-      case EventKind::Fail: {
-        static const char* modes[] = {"stop", "drift", "remove"};
+      case EventKind::Fail:
         x["fail"] = w.robots[e.robot].name;
-        x["mode"] = modes[static_cast<int>(e.mode)];
+        x["mode"] = mode_name(e.mode);
         break;
-      }
       case EventKind::Goal: x["goal"] = vec(e.value); break;
       case EventKind::Push: x["push"] = {{"robot", w.robots[e.robot].name}, {"impulse", vec(e.value)}}; break;
       case EventKind::Sensor: x["sensor"] = sensing_json(e.sensing); x["sensor"]["robot"] = w.robots[e.robot].name; break;

@@ -19,12 +19,21 @@ Sensing::Sensing(const World& w) : w_(w), seed_(w.seed), spec_(w.sensing) {
   for (const SensingSpec& s : spec_) margin_max = std::max(margin_max, margin(s));
   cell_ = std::max(w.controller.robot_range, w.controller.strategy.robot_sphere) + margin_max + 2 * r_max_;
   if (active_) build_obstacles();
+  find_delays();
+}
+
+void Sensing::find_delays() {
+  delays_.clear();
+  for (const SensingSpec& sp : spec_) delays_.push_back(sp.delay);
+  std::sort(delays_.begin(), delays_.end());
+  delays_.erase(std::unique(delays_.begin(), delays_.end()), delays_.end());
 }
 
 void Sensing::set(std::size_t i, const SensingSpec& spec) {
   spec_[i] = spec;
   active_ = true;
   build_obstacles();
+  find_delays();
 }
 
 void Sensing::build_obstacles() {
@@ -50,11 +59,7 @@ void Sensing::update(const State& s) {
     past_o_[ring(step_)] = s.obstacle_position;
     past_in_[ring(step_)] = s.obstacle_present;
   }
-  std::vector<std::int64_t> delays;
-  for (const SensingSpec& sp : spec_) delays.push_back(sp.delay);
-  std::sort(delays.begin(), delays.end());
-  delays.erase(std::unique(delays.begin(), delays.end()), delays.end());
-  for (std::int64_t d : delays) grids_[d].points.build(past_p_[ring(step_ - d)], radius_, cell_, s.present);
+  for (std::int64_t d : delays_) grids_[d].points.build(past_p_[ring(step_ - d)], radius_, cell_, s.present);
 }
 
 }  // namespace formation::detail

@@ -59,9 +59,10 @@ class Sensing {
   // Calls f(j, p, v, r_j) for every robot j != i that robot i senses now, with its sensed
   // position and velocity, among those whose true position then lies within `reach`
   // (surface to surface, m) of i plus the margin that delay and error need.
-  // Velocity errors are drawn only `with_velocity` (repulsion reads none).
+  // Velocity errors are drawn only `with_velocity` (repulsion reads none), position
+  // errors only `with_position` (apf's attraction draws its summed error once).
   template <class F>
-  void for_each_robot(std::size_t i, double reach, F&& f, bool with_velocity = false) const {
+  void for_each_robot(std::size_t i, double reach, F&& f, bool with_velocity = false, bool with_position = true) const {
     const SensingSpec& sp = spec_[i];
     const Grid& g = grids_.at(sp.delay);
     const std::size_t slot = g.points.slot_of(i);
@@ -83,7 +84,7 @@ class Sensing {
       if (dx * dx + dy * dy > lim * lim) return;
       Vec2 p(g.points.x(k), g.points.y(k));
       Vec2 v = V[j];
-      if (sp.position_noise > 0) p += sp.position_noise * gauss(j, 0);
+      if (with_position && sp.position_noise > 0) p += sp.position_noise * gauss(j, 0);
       if (vel) v += sp.velocity_noise * gauss(j, 1);
       f(j, p, v, rj);
     }, rings);
@@ -151,6 +152,7 @@ class Sensing {
     return static_cast<std::size_t>(std::max<std::int64_t>(step, 0) % (deepest_ + 1));
   }
   void build_obstacles();
+  void find_delays();
 
   const World& w_;
   std::uint64_t seed_;
@@ -165,6 +167,7 @@ class Sensing {
   std::vector<std::vector<Vec2>> past_o_;   // dynamic obstacles' positions, same ring
   std::vector<std::vector<char>> past_in_;  // and whether they were there
   std::map<std::int64_t, Grid> grids_;  // one per delay in use
+  std::vector<std::int64_t> delays_;    // the delays in use, each once
   ObstacleGrid obstacles_;
   double cell_ = 1;
 };
@@ -178,21 +181,11 @@ std::pair<Vec2, double> Sensing::sensed_sum(std::size_t i, Counts&& counts) cons
   double n = 0;
   if (std::isfinite(sp.range)) {
     // The true positions of the robots within range (no error drawn per pair here) ...
-    const Grid& g = grids_.at(sp.delay);
-    const std::size_t slot = g.points.slot_of(i);
-    if (slot != UINT32_MAX) {
-      const Vec2 pi = P[i];
-      const double ri = radius_[i];
-      const int rings = std::max(1, static_cast<int>(std::ceil((sp.range + ri + r_max_) / g.points.cell())));
-      g.points.for_each_slot_near(slot, [&](std::size_t k) {
-        const std::size_t j = g.points.id(k);
-        const double dx = g.points.x(k) - pi.x(), dy = g.points.y(k) - pi.y();
-        const double lim = sp.range + ri + radius_[j];
-        if (dx * dx + dy * dy > lim * lim || !counts(j)) return;
-        sum += Vec2(g.points.x(k), g.points.y(k));
-        n += 1;
-      }, rings);
-    }
+    for_each_robot(i, sp.range, [&](std::size_t j, const Vec2& p, const Vec2&, double) {
+      if (!counts(j)) return;
+      sum += p;
+      n += 1;
+    }, false, false);
   } else {
     for (std::size_t j = 0; j < P.size(); ++j)
       if (j != i && counts(j)) {
