@@ -290,3 +290,40 @@ TEST(Network, LossAndRelayGiveTheSameBitsOnAnyThreadCount) {
     EXPECT_EQ(last(1), last(2)) << type;
   }
 }
+
+TEST(Network, RangeLinksAreExactlyThePairsWithinRangeAsRobotsMove) {
+  // 400 robots whose positions are moved by hand, 4 cm a step in directions of their own,
+  // so they cross the candidate lists' skin (a quarter of the range) many times over: at
+  // every step the entries linked now must be exactly the brute-force pairs within range.
+  const World w = world(
+      "time: {dt: 0.01, duration: 10}\ncontroller: {type: consensus}\nformation: {shape: wedge, spacing: 1}\n"
+      "goal: {position: [100, 0]}\nrobots:\n  - {name: L, position: [-1, -1], leader: true}\n"
+      "  - {generate: grid, origin: [0, 0], rows: 20, cols: 20, spacing: 1.1}\n"
+      "communication: {range: 2}\n");
+  formation::detail::Network net(w, false);
+  formation::Team team;
+  const std::size_t n = w.robots.size();
+  team.member.assign(n, 1);
+  team.count = n;
+  team.leader = w.leader;
+  State s = State::initial(w);
+  std::size_t links = 0;
+  for (std::int64_t t = 0; t < 300; ++t) {
+    s.step = t;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double a = 2.399963 * static_cast<double>(i) + 0.002 * static_cast<double>(t * (i % 7));
+      s.position[i] += 0.04 * Vec2(std::cos(a), std::sin(a));
+    }
+    net.exchange(s, team, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::vector<std::size_t> got, want;
+      for (const auto& h : net.heard(i))
+        if (h.linked == t) got.push_back(h.from);
+      for (std::size_t j = 0; j < n; ++j)
+        if (j != i && (s.position[j] - s.position[i]).squaredNorm() <= 4.0) want.push_back(j);
+      ASSERT_EQ(got, want) << "robot " << i << " at step " << t;
+      links += got.size();
+    }
+  }
+  EXPECT_GT(links, 100000u);  // the graph is not trivially empty
+}

@@ -23,7 +23,7 @@ template <class F>
 void for_each_slot(std::size_t n, F&& f) {
   const auto count = static_cast<std::int64_t>(n);
   if (count >= kParallelRobots) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
     for (std::int64_t slot = 0; slot < count; ++slot) f(static_cast<std::size_t>(slot));
   } else {
     // Small worlds stay on one thread: starting the team would cost more than it saves.

@@ -28,30 +28,72 @@ void Network::set_link(std::size_t a, std::size_t b, bool up) {
   else down_.insert(key);
 }
 
-template <class F>
-void Network::for_each_link(std::size_t i, const std::vector<Vec2>& position, const std::vector<char>& in,
-                            F&& f) const {
+void Network::build_candidates(const std::vector<Vec2>& P) {
+  const std::size_t n = w_.robots.size();
   const double range = w_.controller.strategy.comm_range;
-  if (!adjacent_.empty()) {
-    for (std::size_t j : adjacent_[i])
-      if (in[j] && !down(i, j)) f(j);
-  } else if (std::isfinite(range)) {
-    // Centre distance within range, on a grid of cells no smaller than the range.
-    thread_local std::vector<std::size_t> near;
-    near.clear();
-    const PointGrid& g = grid_;
-    const double xi = position[i].x(), yi = position[i].y(), r2 = range * range;
-    const int rings = static_cast<int>(std::ceil(range / g.cell()));
-    g.for_each_slot_near(g.slot_of(i), [&](std::size_t k) {
-      const double dx = g.x(k) - xi, dy = g.y(k) - yi;
-      if (dx * dx + dy * dy <= r2 && !down(i, g.id(k))) near.push_back(g.id(k));
-    }, rings);
-    std::sort(near.begin(), near.end());
-    for (std::size_t j : near) f(j);
-  } else {
-    for (std::size_t j = 0; j < position.size(); ++j)
-      if (j != i && in[j] && !down(i, j)) f(j);
+  const bool ranged = adjacent_.empty() && std::isfinite(range);
+  const double reach = range + skin();
+  if (ranged) {
+    grid_.build(P, std::vector<double>(n, 0.0), 0.5 * reach);
+    built_at_ = P;
   }
+  fresh_.resize(n);
+  for_each_slot(n, [&](std::size_t i) {
+    // This receiver's possible senders in increasing j ...
+    thread_local std::vector<std::uint32_t> near;
+    near.clear();
+    if (!adjacent_.empty()) {
+      for (std::size_t j : adjacent_[i]) near.push_back(static_cast<std::uint32_t>(j));
+    } else if (ranged) {
+      const PointGrid& g = grid_;
+      const std::size_t si = g.slot_of(i);
+      const double xi = g.x(si), yi = g.y(si), r2 = reach * reach;
+      g.for_each_slot_near(si, [&](std::size_t k) {
+        const double dx = g.x(k) - xi, dy = g.y(k) - yi;
+        if (dx * dx + dy * dy <= r2) near.push_back(static_cast<std::uint32_t>(g.id(k)));
+      }, static_cast<int>(std::ceil(reach / g.cell())));
+      std::sort(near.begin(), near.end());
+    } else {
+      for (std::size_t j = 0; j < n; ++j)
+        if (j != i) near.push_back(static_cast<std::uint32_t>(j));
+    }
+    // ... merged with what it still remembers of senders no longer among them.
+    std::vector<Heard>& list = fresh_[i];
+    list.clear();
+    const Heard* old = entry_.data() + (start_.empty() ? 0 : start_[i]);
+    const std::size_t olds = start_.empty() ? 0 : count_[i];
+    std::size_t k = 0;
+    for (std::uint32_t j : near) {
+      for (; k < olds && old[k].from < j; ++k)
+        if (old[k].linked != kNever) list.push_back(old[k]);
+      if (k < olds && old[k].from == j) list.push_back(old[k++]);
+      else list.push_back(Heard{j});
+    }
+    for (; k < olds; ++k)
+      if (old[k].linked != kNever) list.push_back(old[k]);
+  });
+  // Receivers laid out in grid order (a range graph), so neighbours' entries lie near in
+  // memory for this exchange and for the strategies' passes in their own grid order.
+  order_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) order_[k] = static_cast<std::uint32_t>(ranged ? grid_.id(k) : k);
+  start_.assign(n, 0);
+  count_.assign(n, 0);
+  std::size_t total = 0;
+  for (std::uint32_t i : order_) {
+    start_[i] = static_cast<std::uint32_t>(total);
+    count_[i] = static_cast<std::uint32_t>(fresh_[i].size());
+    total += fresh_[i].size();
+  }
+  entry_.resize(total);
+  for_each_slot(n, [&](std::size_t i) { std::copy(fresh_[i].begin(), fresh_[i].end(), entry_.begin() + start_[i]); });
+}
+
+bool Network::moved_too_far(const std::vector<Vec2>& P) const {
+  if (!adjacent_.empty() || !std::isfinite(w_.controller.strategy.comm_range)) return false;
+  const double half = 0.5 * skin(), lim = half * half;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if ((P[i] - built_at_[i]).squaredNorm() > lim) return true;
+  return false;
 }
 
 bool Network::delivered(std::uint64_t key, std::size_t j, Heard& h) const {
@@ -77,12 +119,10 @@ void Network::exchange(const State& s, const Team& team, double theta) {
     past_p_.assign(static_cast<std::size_t>(d + 1), s.position);
     past_v_.assign(static_cast<std::size_t>(d + 1), s.velocity);
     past_theta_.assign(static_cast<std::size_t>(d + 1), theta);
-    held_.assign(static_cast<std::size_t>(d + 2), std::vector<LeaderInfo>(n));
-    inbox_.assign(n, {});
-    spare_.assign(n, {});
+    held_.assign(static_cast<std::size_t>(d + 2), std::vector<LeaderInfo>(relay_ ? n : 0));
     // The world stood still before step 0: everyone knew where the leader started.
     const std::size_t L = team.leader;
-    before_start_.assign(n, relay_ ? LeaderInfo{L, s.position[L], s.velocity[L], theta, -1} : LeaderInfo{});
+    before_start_.assign(relay_ ? n : 0, LeaderInfo{L, s.position[L], s.velocity[L], theta, -1});
   }
   step_ = t;
   past_p_[slot(t)] = s.position;
@@ -91,45 +131,43 @@ void Network::exchange(const State& s, const Team& team, double theta) {
   const std::vector<Vec2>& P = past_p_[slot(tau)];
   const std::vector<Vec2>& V = past_v_[slot(tau)];
   const double theta_then = past_theta_[slot(tau)];
+  if (start_.empty() || moved_too_far(P)) build_candidates(P);
   // A message sent at tau carries the sender's state then and what it knew of the leader
   // before that step's messages (one hop per step).
   const std::vector<LeaderInfo>& known_then = held_at(tau - 1);
   const std::vector<LeaderInfo>& before = held_at(t - 1);
-  std::vector<LeaderInfo>& now = held_[held_slot(t)];
   in_.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) in_[i] = team.member[i] && s.is_present(i);
-  if (adjacent_.empty() && std::isfinite(w_.controller.strategy.comm_range)) {
-    // Cells of half the range, looked at two rings out: less area searched than one ring of full cells.
-    grid_.build(P, std::vector<double>(n, 0.0), 0.5 * w_.controller.strategy.comm_range, in_);
-  }
-  // Every receiver reads the previous steps only, so any thread count gives the same bits.
-  next_.resize(n);
+  const double range = w_.controller.strategy.comm_range;
+  const bool ranged = adjacent_.empty() && std::isfinite(range);
+  const double r2 = range * range;
   const double forget = w_.communication.forget;
-  for_each_slot(n, [&](std::size_t i) {
-    LeaderInfo best = before[i];
+  if (relay_) next_.resize(n);
+  // Every receiver reads the previous steps only and writes its own entries, so any
+  // thread count gives the same bits.
+  for_each_slot(n, [&](std::size_t slot) {
+    const std::size_t i = order_[slot];
+    Heard* box = entry_.data() + start_[i];
+    const std::size_t count = count_[i];
+    LeaderInfo best = relay_ ? before[i] : LeaderInfo{};
     if (!in_[i]) {
-      inbox_[i].clear();
-      next_[i] = best;
+      // A receiver that is gone keeps nothing.
+      for (std::size_t k = 0; k < count; ++k) box[k] = Heard{box[k].from};
+      if (relay_) next_[i] = best;
       return;
     }
-    // Last step's entries move to the spare buffer, which keeps its capacity.
-    std::vector<Heard>& old = spare_[i];
-    old.swap(inbox_[i]);
-    std::vector<Heard>& box = inbox_[i];
-    box.clear();
-    // Old entries in order of sender, merged with the links of this step; an entry whose
-    // link is gone stays until `forget` has passed since it was last linked.
-    std::size_t k = 0;
-    auto keep_older = [&](std::size_t upto) {
-      for (; k < old.size() && old[k].from < upto; ++k)
-        if (static_cast<double>(tau - old[k].linked) * w_.time.dt <= forget) box.push_back(old[k]);
-    };
     // The key of (seed, sending step, receiver): each link's draw is one mix of it and the sender.
     const std::uint64_t key = splitmix(splitmix(stream_key_ ^ static_cast<std::uint64_t>(tau)) ^ i);
-    for_each_link(i, P, in_, [&](std::size_t j) {
-      keep_older(j);
-      Heard h{static_cast<std::uint32_t>(j)};
-      if (k < old.size() && old[k].from == j) h = old[k++];
+    const Vec2 pi = P[i];
+    for (std::size_t k = 0; k < count; ++k) {
+      Heard& h = box[k];
+      const std::size_t j = h.from;
+      const bool linked = in_[j] && (!ranged || (P[j] - pi).squaredNorm() <= r2) && !down(i, j);
+      if (!linked) {
+        // An entry whose link is gone stays until `forget` has passed since it was last linked.
+        if (h.linked != kNever && static_cast<double>(tau - h.linked) * w_.time.dt > forget) h = Heard{h.from};
+        continue;
+      }
       h.linked = tau;
       if (delivered(key, j, h)) {
         h.sent = tau;
@@ -140,13 +178,13 @@ void Network::exchange(const State& s, const Team& team, double theta) {
           if (got.stamp > best.stamp) best = got;
         }
       }
-      box.push_back(h);
-    });
-    keep_older(SIZE_MAX);
-    if (relay_ && team.leads(i)) best = LeaderInfo{i, s.position[i], s.velocity[i], theta, t};
-    next_[i] = best;
+    }
+    if (relay_) {
+      if (team.leads(i)) best = LeaderInfo{i, s.position[i], s.velocity[i], theta, t};
+      next_[i] = best;
+    }
   });
-  now.swap(next_);
+  if (relay_) held_[held_slot(t)].swap(next_);
 }
 
 Edges Network::links(const std::vector<Vec2>& position, const State& s, const Team& team) const {

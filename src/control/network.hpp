@@ -39,6 +39,21 @@ struct Heard {
   bool bad = false;  // Gilbert-Elliott state of the link
 };
 
+// A receiver's inbox: a range of one buffer.
+class HeardList {
+ public:
+  HeardList(const Heard* b, std::size_t n) : b_(b), n_(n) {}
+  const Heard* begin() const { return b_; }
+  const Heard* end() const { return b_ + n_; }
+  std::size_t size() const { return n_; }
+  bool empty() const { return n_ == 0; }
+  const Heard& operator[](std::size_t k) const { return b_[k]; }
+
+ private:
+  const Heard* b_;
+  std::size_t n_;
+};
+
 class Network {
  public:
   // `relay_leader`: keep and pass on leader states (leader_follower, behavior).
@@ -52,9 +67,10 @@ class Network {
   // the leader broadcasts.
   void exchange(const State& s, const Team& team, double theta);
 
-  // The last message from each robot linked to i when this step's messages were sent,
-  // and from robots linked within the last `communication.forget` seconds, by sender.
-  const std::vector<Heard>& heard(std::size_t i) const { return inbox_[i]; }
+  // An entry for each robot that may be linked to i, by sender: the last message from it
+  // if it was linked when this step's messages were sent, or within the last
+  // `communication.forget` seconds; otherwise `sent` is kNever (nothing to use).
+  HeardList heard(std::size_t i) const { return {entry_.data() + start_[i], count_[i]}; }
   const LeaderInfo& leader_info(std::size_t i) const { return held_at(step_)[i]; }
   // The step whose states this step's messages carry (step - delay).
   std::int64_t sent_now() const { return step_ - w_.communication.delay; }
@@ -83,9 +99,13 @@ class Network {
   bool down(std::size_t a, std::size_t b) const {
     return !down_.empty() && down_.count({std::min(a, b), std::max(a, b)}) > 0;
   }
-  // Calls f(j) for every robot linked to i in the positions given, in increasing j.
-  template <class F>
-  void for_each_link(std::size_t i, const std::vector<Vec2>& position, const std::vector<char>& in, F&& f) const;
+  // Who may be linked to whom: fixed edges, every pair, or for a range graph every pair
+  // within range + skin() at the positions P (a Verlet list). Entries still remembered
+  // carry over; the rest start empty. A range graph's lists are rebuilt once some robot
+  // has moved skin()/2 since, so every pair within range is always among them.
+  void build_candidates(const std::vector<Vec2>& P);
+  bool moved_too_far(const std::vector<Vec2>& P) const;
+  double skin() const { return 0.25 * w_.controller.strategy.comm_range; }
   bool delivered(std::uint64_t key, std::size_t j, Heard& h) const;
 
   const World& w_;
@@ -97,10 +117,14 @@ class Network {
   std::vector<double> past_theta_;                    // and the leader's heading then
   std::vector<std::vector<LeaderInfo>> held_;         // ring: what each robot knew at that step
   std::vector<LeaderInfo> before_start_;              // known before step 0: the initial leader state
-  std::vector<std::vector<Heard>> inbox_, spare_;
-  std::vector<LeaderInfo> next_;
+  std::vector<std::uint32_t> start_, count_;          // receiver i's entries: count_[i] from start_[i]
+  std::vector<std::uint32_t> order_;                  // receivers in the order their entries lie
+  std::vector<Heard> entry_;
+  std::vector<std::vector<Heard>> fresh_;             // scratch for build_candidates
+  std::vector<Vec2> built_at_;                        // positions the range lists were built on
+  std::vector<LeaderInfo> next_;                      // what each knows after this step (relay only)
   std::vector<char> in_;                              // present members this step
-  PointGrid grid_;                                    // the senders' positions, for a range graph
+  PointGrid grid_;                                    // for building range lists
   std::int64_t step_ = -1;
 };
 

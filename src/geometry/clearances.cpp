@@ -81,7 +81,7 @@ Clearances ClearanceMeter::measure(const State& state) {
   const auto count = static_cast<std::int64_t>(n);
   if (count >= kParallelRobots) {
     // min is exact, so any thread count gives the same bits.
-#pragma omp parallel for schedule(static) reduction(min : min_rr, min_ro)
+#pragma omp parallel for schedule(dynamic, 256) reduction(min : min_rr, min_ro)
     for (std::int64_t slot = 0; slot < count; ++slot) gaps(static_cast<std::size_t>(slot), min_rr, min_ro);
   } else {
     for (std::size_t slot = 0; slot < n; ++slot) gaps(slot, min_rr, min_ro);
