@@ -276,6 +276,7 @@ std::string world_json(const World& w) {
   ordered_json j;
   j["name"] = w.name;
   j["source"] = w.source;
+  if (!w.overrides.empty()) j["overrides"] = w.overrides;
   j["seed"] = w.seed;
   j["time"] = {{"dt", w.time.dt}, {"duration", w.time.duration}, {"steps", w.time.steps},
                {"stop_at_goal", w.time.stop_at_goal}};

@@ -110,6 +110,8 @@ class Compiler {
   World run() {
     World w;
     w.source = f_;
+    if (s_.origins)
+      for (const Origin& o : *s_.origins) w.overrides.push_back(o.argument);
     w.name = s_.name.set ? *s_.name : std::filesystem::path(f_).stem().string();
     if (w.name.empty()) w.name = "world";
     if (s_.seed.set && *s_.seed < 0) fail(f_, s_.seed.at, "seed must be >= 0, got " + std::to_string(*s_.seed));

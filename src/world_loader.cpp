@@ -56,6 +56,7 @@ LoadError::LoadError(std::string file, int line, int column, std::string message
 namespace detail {
 
 void fail(const std::string& file, Loc at, const std::string& message) {
+  if (at.origin) throw LoadError("--set " + at.origin->argument, at.line + 1, at.col + 1, message);
   throw LoadError(file, at.line + 1, at.col + 1, message);
 }
 
@@ -75,9 +76,19 @@ std::string kind_of(const YAML::Node& n) {
   }
 }
 
+// Nodes that came from --set arguments, and where in them each stands.
+using Marks = std::vector<std::pair<YAML::Node, Loc>>;
+
 class Parser {
  public:
-  explicit Parser(std::string file) : file_(std::move(file)) {}
+  explicit Parser(std::string file, const Marks& marks = {}) : file_(std::move(file)), marks_(marks) {}
+
+  // Where n stands: in the file, or in the --set argument it came from.
+  Loc loc(const YAML::Node& n) const {
+    for (const auto& [node, at] : marks_)
+      if (n.is(node)) return at;
+    return formation::detail::loc(n);
+  }
 
   [[noreturn]] void error(const YAML::Node& n, const std::string& msg) const { fail(file_, loc(n), msg); }
 
@@ -105,7 +116,7 @@ class Parser {
   }
 
   // Where each key of a mapping stands (its name, not its value).
-  static std::map<std::string, Loc> key_places(const YAML::Node& map) {
+  std::map<std::string, Loc> key_places(const YAML::Node& map) const {
     std::map<std::string, Loc> at;
     for (const auto& kv : map)
       if (kv.first.IsScalar()) at.emplace(kv.first.Scalar(), loc(kv.first));
@@ -580,11 +591,107 @@ class Parser {
   }
 
   std::string file_;
+  const Marks& marks_;
 };
+
+// Every node of a value from a --set argument, with its place in the argument.
+void mark_tree(const YAML::Node& n, const Origin& o, Marks& marks) {
+  const YAML::Mark m = n.Mark();
+  const int line = std::max(m.line, 0), col = std::max(m.column, 0);
+  marks.emplace_back(n, Loc{line, (line == 0 ? o.offset : 0) + col, &o});
+  if (n.IsMap()) {
+    for (const auto& kv : n) {
+      mark_tree(kv.first, o, marks);
+      mark_tree(kv.second, o, marks);
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& e : n) mark_tree(e, o, marks);
+  }
+}
+
+// Puts the value of one --set argument at its dotted path: a mapping's key, a list's
+// entry by index or by its `name` (robots.follower2.mass). Missing mappings on the way
+// are made; what it adds is marked as coming from the argument, so that the checks that
+// follow point there.
+void apply_override(YAML::Node root, const Override& ov, const Origin& o, Marks& marks) {
+  auto bad = [&](int col, const std::string& msg) { throw LoadError("--set " + o.argument, 1, col + 1, msg); };
+  YAML::Node value;
+  try {
+    value = YAML::Load(ov.value);
+  } catch (const YAML::Exception& e) {
+    bad(o.offset + std::max(e.mark.column, 0), "the value is not valid YAML: " + e.msg);
+  }
+  // The path's names, each with its column in the argument.
+  std::vector<std::pair<std::string, int>> names;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t dot = ov.key.find('.', start);
+    const std::string name = ov.key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (name.empty()) bad(static_cast<int>(start), "an empty name in the key '" + ov.key + "'");
+    names.emplace_back(name, static_cast<int>(start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  YAML::Node node = root;
+  std::string path;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const auto& [name, col] = names[k];
+    const bool last = k + 1 == names.size();
+    YAML::Node next;
+    if (node.IsSequence()) {
+      std::size_t index = node.size();
+      const bool numeric = name.find_first_not_of("0123456789") == std::string::npos;
+      if (numeric) {
+        index = std::strtoull(name.c_str(), nullptr, 10);
+        if (index >= node.size())
+          bad(col, "'" + path + "' has " + std::to_string(node.size()) + " entries; there is no entry " + name);
+      } else {
+        for (std::size_t e = 0; e < node.size(); ++e)
+          if (node[e].IsMap() && node[e]["name"] && node[e]["name"].IsScalar() && node[e]["name"].Scalar() == name) {
+            index = e;
+            break;
+          }
+        if (index == node.size()) bad(col, "no entry named '" + name + "' in '" + path + "'");
+      }
+      if (last && value.IsNull()) bad(col, "null removes a key; a list entry cannot be removed this way");
+      // Node's operator= writes through to the node referred to; reset() re-points a handle.
+      if (last) node[index] = value;
+      next.reset(last ? value : node[index]);
+    } else {
+      if (node.IsScalar() || (node.IsDefined() && !node.IsMap() && !node.IsNull()))
+        bad(col, "'" + path + "' is a value, not a mapping: it has no '" + name + "'");
+      if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
+      const YAML::Node child = node[name];
+      if (last && value.IsNull()) {
+        // KEY=null (or ~) removes the key, as in a JSON merge patch: back to its default.
+        if (child) node.remove(name);
+        return;
+      }
+      if (last) {
+        // A fresh entry, so that a value the key shared through a YAML alias stays as it was.
+        if (child) node.remove(name);
+        node[name] = value;
+        next.reset(value);
+      } else if (!child || child.IsNull()) {
+        next.reset(YAML::Node(YAML::NodeType::Map));
+        node[name] = next;
+      } else {
+        next.reset(child);
+      }
+      // The key, as placed in the mapping: a new one points at its name in the argument.
+      for (const auto& kv : node)
+        if (kv.second.is(next) && kv.first.Mark().line < 0) marks.emplace_back(kv.first, Loc{0, col, &o});
+      if (!last && next.Mark().line < 0) marks.emplace_back(next, Loc{0, col, &o});
+    }
+    path += (path.empty() ? "" : ".") + name;
+    node.reset(next);
+  }
+  mark_tree(value, o, marks);
+}
 
 }  // namespace
 
-WorldSpec parse_world(const std::string& text, const std::string& file) {
+WorldSpec parse_world(const std::string& text, const std::string& file, const std::vector<Override>& overrides) {
   WorldSpec spec;
   spec.file = file;
   YAML::Node root;
@@ -597,8 +704,15 @@ WorldSpec parse_world(const std::string& text, const std::string& file) {
   if (!root.IsMap())
     fail(file, loc(root), "the top level must be a mapping with keys such as name, time, goal, robots; got " +
                               kind_of(root));
+  auto origins = std::make_shared<std::vector<Origin>>();
+  origins->reserve(overrides.size());
+  for (const Override& ov : overrides)
+    origins->push_back(Origin{ov.key + "=" + ov.value, static_cast<int>(ov.key.size()) + 1});
+  spec.origins = origins;
+  Marks marks;
+  for (std::size_t k = 0; k < overrides.size(); ++k) apply_override(root, overrides[k], (*origins)[k], marks);
   try {
-    Parser(file).parse(root, spec);
+    Parser(file, marks).parse(root, spec);
   } catch (const YAML::Exception& e) {
     fail(file, loc(e.mark), e.msg);
   }
@@ -607,11 +721,19 @@ WorldSpec parse_world(const std::string& text, const std::string& file) {
 
 }  // namespace detail
 
-World load_world_string(const std::string& yaml, const std::string& source_name, const CancelCheck& cancelled) {
-  return detail::compile(detail::parse_world(yaml, source_name), cancelled);
+Override parse_override(const std::string& argument) {
+  const std::size_t eq = argument.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw LoadError("--set " + argument, 1, 1, "expected KEY=VALUE, such as controller.beta=2 or goal.position=[60,25]");
+  return Override{argument.substr(0, eq), argument.substr(eq + 1)};
 }
 
-World load_world_file(const std::string& path, const CancelCheck& cancelled) {
+World load_world_string(const std::string& yaml, const std::string& source_name, const CancelCheck& cancelled,
+                        const std::vector<Override>& overrides) {
+  return detail::compile(detail::parse_world(yaml, source_name, overrides), cancelled);
+}
+
+World load_world_file(const std::string& path, const CancelCheck& cancelled, const std::vector<Override>& overrides) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw LoadError(path, 1, 1, "cannot read the world file: it is a directory");
@@ -645,7 +767,7 @@ World load_world_file(const std::string& path, const CancelCheck& cancelled) {
       throw LoadError(path, 1, 1, "the world file is larger than 64 MiB; generators describe large worlds in a few lines");
     stop_if_asked();
   }
-  return load_world_string(text, path, cancelled);
+  return load_world_string(text, path, cancelled, overrides);
 }
 
 }  // namespace formation

@@ -6,15 +6,24 @@
 #include <formation/world.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace formation::detail {
 
-// 0-based, as yaml-cpp's Mark.
+// Where a value given on the command line came from: one `--set KEY=VALUE`.
+struct Origin {
+  std::string argument;  // KEY=VALUE
+  int offset = 0;        // where VALUE starts in it, 0-based
+};
+
+// 0-based, as yaml-cpp's Mark; `origin`: set for a value from a --set argument, whose
+// column `col` then counts in the argument.
 struct Loc {
   int line = 0;
   int col = 0;
+  const Origin* origin = nullptr;
 };
 
 template <class T>
@@ -112,6 +121,7 @@ struct EventSpec {
 
 struct WorldSpec {
   std::string file;
+  std::shared_ptr<const std::vector<Origin>> origins;  // what Loc::origin points into
   Loc root;
   Field<std::string> name;
   Field<std::int64_t> seed;
@@ -168,7 +178,7 @@ struct WorldSpec {
   Field<std::string> succession;
 };
 
-// Raises LoadError at `at` in `file`.
+// Raises LoadError at `at` in `file` (or in the --set argument it came from).
 [[noreturn]] void fail(const std::string& file, Loc at, const std::string& message);
 
 // Validation and generation: spec -> World (world_compiler.cpp); `cancelled` is asked

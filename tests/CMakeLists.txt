@@ -61,6 +61,16 @@ cli_test(quiet_failure 1 "expect_fail.yaml: expectation failed: expected collisi
 cli_test(check_bad_world 2 "FAIL .*unknown_key.yaml: bad world file"
          check ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown_key.yaml)
 cli_test(validate 0 "OK .*paper.yaml: apf, 4 robots, 3 obstacles" validate ${PROJECT_SOURCE_DIR}/worlds/paper.yaml)
+# --set changes the world as if written in it (before or after the file), and its errors name it.
+cli_test(set_changes_world 0 "OK .*paper.yaml: leader_follower, 4 robots, 3 obstacles, 500 steps of 0.01 s, shape wedge"
+         validate --set time.duration=5 ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --set controller.type=leader_follower
+         --set "formation={shape: wedge, spacing: 2.5}")
+cli_test(set_bad_value 2 "--set controller.beta=abc:1:17: error: controller.beta must be a number"
+         run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --set controller.beta=abc)
+cli_test(set_no_equals 2 "--set beta:1:1: error: expected KEY=VALUE"
+         figure ${PROJECT_SOURCE_DIR}/worlds/paper.yaml -o x.png --set beta)
+cli_test(set_unknown_robot 2 "--set robots.follower9.mass=3:1:8: error: no entry named 'follower9' in 'robots'"
+         check ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --set robots.follower9.mass=3)
 
 # Outputs that cannot fit are refused before the run (at least 2.4 TB of trajectory here), and
 # a write that fails during it (a file-size limit standing in for a full disk) stops the

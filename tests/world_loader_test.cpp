@@ -328,3 +328,77 @@ TEST(WorldLoader, StallBlock) {
   EXPECT_EQ(w.stall.speed, 0.02);
   EXPECT_EQ(w.stall.time, 5.0);
 }
+
+namespace {
+
+formation::World with(const std::vector<std::string>& sets, const std::string& yaml = kMinimal) {
+  std::vector<formation::Override> o;
+  for (const std::string& s : sets) o.push_back(formation::parse_override(s));
+  return load_world_string(yaml, "w.yaml", {}, o);
+}
+
+std::string override_error(const std::vector<std::string>& sets, const std::string& yaml = kMinimal) {
+  try {
+    with(sets, yaml);
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST(Overrides, SetValuesAsIfWrittenInTheFile) {
+  const formation::World w = with({"controller.beta=2", "goal.position=[60, 25]", "robots.f1.mass=3", "seed=7",
+                                   "robots.0.radius=0.25", "stall.escape=random_walk"});
+  EXPECT_DOUBLE_EQ(w.controller.beta, 2.0);
+  EXPECT_EQ(w.goal.position, formation::Vec2(60, 25));
+  EXPECT_DOUBLE_EQ(w.robots[1].mass, 3.0);
+  EXPECT_DOUBLE_EQ(w.robots[1].radius, 0.5);
+  EXPECT_DOUBLE_EQ(w.robots[0].radius, 0.25);
+  EXPECT_EQ(w.seed, 7u);
+  // Later ones win, as in the order given.
+  EXPECT_DOUBLE_EQ(with({"controller.beta=2", "controller.beta=5"}).controller.beta, 5.0);
+  // The same world as the file with the value written in it.
+  const formation::World written = load_world_string(kMinimal + "controller: {beta: 2}\n", "w.yaml");
+  EXPECT_DOUBLE_EQ(with({"controller.beta=2"}).controller.beta, written.controller.beta);
+}
+
+TEST(Overrides, ErrorsNameTheArgumentAndTheColumnInIt) {
+  EXPECT_EQ(override_error({"controller.beta=abc"}),
+            "--set controller.beta=abc:1:17: error: controller.beta must be a number, got 'abc'");
+  EXPECT_THAT(override_error({"controller.betta=2"}),
+              HasSubstr("--set controller.betta=2:1:12: error: unknown key 'betta' in controller"));
+  EXPECT_THAT(override_error({"robots.f1.mass=-3"}), HasSubstr("--set robots.f1.mass=-3:1:16: error: robots[1].mass must be > 0"));
+  EXPECT_THAT(override_error({"robots.f9.mass=3"}), HasSubstr("--set robots.f9.mass=3:1:8: error: no entry named 'f9' in 'robots'"));
+  EXPECT_THAT(override_error({"robots.5.mass=3"}), HasSubstr(":1:8: error: 'robots' has 2 entries; there is no entry 5"));
+  EXPECT_THAT(override_error({"goal.position.x=3"}), HasSubstr(":1:15: error: no entry named 'x' in 'goal.position'"));
+  EXPECT_THAT(override_error({"goal.position=[60, 25"}), HasSubstr("--set goal.position=[60, 25:1:"));
+  EXPECT_THAT(override_error({"goal.position=[60, 25"}), HasSubstr("error: the value is not valid YAML"));
+  EXPECT_THAT(override_error({"controller..beta=2"}), HasSubstr(":1:12: error: an empty name in the key"));
+  EXPECT_THAT(override_error({"seed=1", "beta"}), HasSubstr("--set beta:1:1: error: expected KEY=VALUE"));
+  EXPECT_THAT(override_error({"=2"}), HasSubstr("--set =2:1:1: error: expected KEY=VALUE"));
+  EXPECT_THAT(override_error({"seed=1", "seed.x=2"}), HasSubstr("--set seed.x=2:1:6: error: 'seed' is a value, not a mapping"));
+  EXPECT_THAT(override_error({"seed.x=2"}), HasSubstr("--set seed.x=2:1:1: error: seed must be a whole number, got a mapping"));
+  // An error the second stage finds (bounds) still points at the argument.
+  EXPECT_THAT(override_error({"goal.position=[1e9, 0]"}),
+              HasSubstr("--set goal.position=[1e9, 0]:1:15: error: goal.position must lie within"));
+  // An error in the file itself still points at the file.
+  EXPECT_THAT(override_error({"seed=1"}, kMinimal + "controller: {alpah: 1}\n"), HasSubstr("w.yaml:5:14: error: unknown key 'alpah'"));
+}
+
+TEST(Overrides, AValueSharedThroughAnAliasChangesOnlyWhereSet) {
+  const std::string yaml = kMinimal + "controller: {alpha: &g 3, beta: *g}\n";
+  const formation::World w = with({"controller.alpha=7"}, yaml);
+  EXPECT_DOUBLE_EQ(w.controller.alpha, 7.0);
+  EXPECT_DOUBLE_EQ(w.controller.beta, 3.0);
+}
+
+TEST(Overrides, NullRemovesAKeySoItTakesItsDefault) {
+  const std::string yaml = kMinimal + "controller: {beta: 4}\n";
+  EXPECT_DOUBLE_EQ(with({}, yaml).controller.beta, 4.0);
+  EXPECT_DOUBLE_EQ(with({"controller.beta=null"}, yaml).controller.beta, load_world_string(kMinimal).controller.beta);
+  EXPECT_DOUBLE_EQ(with({"controller.beta=~"}, yaml).controller.beta, load_world_string(kMinimal).controller.beta);
+  EXPECT_NO_THROW(with({"controller.gamma=~"}, yaml));  // removing what is not there changes nothing
+  EXPECT_THAT(override_error({"robots.1=~"}), HasSubstr("a list entry cannot be removed"));
+}

@@ -15,11 +15,14 @@ void setup_check(CLI::App& app, int& code) {
   cmd->footer("Exits 0 when every world passes, 1 when any expectation failed, 2 when a world file is bad.\n"
               "Example, as a CI step:\n  formation check worlds/*.yaml\n");
   cmd->add_option("worlds", *worlds, "World files (YAML)")->required();
-  cmd->callback([worlds, &code] {
+  auto sets = std::make_shared<std::vector<std::string>>();
+  add_set_option(cmd, *sets);
+  cmd->callback([worlds, sets, &code] {
+    const std::vector<Override> changes = overrides(*sets);
     int worst = kOk;
     for (const std::string& path : *worlds) {
       try {
-        const World w = load_world_file(path, stop_requested);
+        const World w = load_world_file(path, stop_requested, changes);
         const Summary s = run_world(w, cancellable_run());
         if (!w.expect.any()) {
           std::cout << "PASS " << path << " (no expectations; ran " << s.steps << " steps)\n";

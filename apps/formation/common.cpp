@@ -85,6 +85,20 @@ void Progress::clear() {
   shown_ = false;
 }
 
+void add_set_option(CLI::App* cmd, std::vector<std::string>& sets) {
+  cmd->add_option("--set", sets,
+                  "Change the world before it is checked: KEY=VALUE, a dotted path and a YAML value, e.g.\n"
+                  "controller.beta=2, goal.position=[60,25], robots.follower2.mass=3 (robots by name);\n"
+                  "repeatable, applied in order")
+      ->allow_extra_args(false);
+}
+
+std::vector<Override> overrides(const std::vector<std::string>& sets) {
+  std::vector<Override> out;
+  for (const std::string& s : sets) out.push_back(parse_override(s));
+  return out;
+}
+
 RunOptions cancellable_run() {
   RunOptions o;
   o.cancelled = [] { return stop_requested(); };

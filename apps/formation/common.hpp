@@ -3,6 +3,7 @@
 // progress bar, the printed summary, and the picture options.
 #include <formation/run.hpp>
 #include <formation/world.hpp>
+#include <formation/world_loader.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -48,6 +49,11 @@ class Progress {
 };
 
 void print_summary(const World& w, const Summary& s, const std::string& out);
+
+// --set KEY=VALUE, repeatable: changes to every world the subcommand loads.
+void add_set_option(CLI::App* cmd, std::vector<std::string>& sets);
+// The --set arguments as overrides (a LoadError naming one without '=').
+std::vector<Override> overrides(const std::vector<std::string>& sets);
 
 // The run options every subcommand starts from: cancellable by Ctrl-C.
 RunOptions cancellable_run();

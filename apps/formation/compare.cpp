@@ -114,7 +114,7 @@ std::string table(const std::vector<Row>& rows, bool markdown) {
 
 void setup_compare(CLI::App& app, int& code) {
   struct Args {
-    std::vector<std::string> worlds;
+    std::vector<std::string> worlds, sets;
     std::string out;
     bool force = false, quiet = false;
     std::string size = "640x400";
@@ -131,6 +131,7 @@ void setup_compare(CLI::App& app, int& code) {
       ".\nExit 1 if any world's expectations failed. Example:\n"
       "  formation compare worlds/compare/*.yaml --out out/compare\n");
   cmd->add_option("worlds", args->worlds, "World files (YAML)")->required();
+  add_set_option(cmd, args->sets);
   cmd->add_option("-o,--out", args->out, "Folder for compare.csv, compare.md and compare.png (created if missing)");
   cmd->add_flag("-f,--force", args->force, "Write into a non-empty --out folder");
   cmd->add_flag("-q,--quiet", args->quiet, "No table and no progress bar");
@@ -140,7 +141,7 @@ void setup_compare(CLI::App& app, int& code) {
   cmd->callback([args, &code] {
     // Every world is loaded first, so a bad file fails before anything runs.
     std::vector<World> worlds;
-    for (const std::string& path : args->worlds) worlds.push_back(load_world_file(path, stop_requested));
+    for (const std::string& path : args->worlds) worlds.push_back(load_world_file(path, stop_requested, overrides(args->sets)));
     std::unique_ptr<OutputDir> out;
     if (!args->out.empty()) out = std::make_unique<OutputDir>(args->out, args->force);
     std::vector<Row> rows;

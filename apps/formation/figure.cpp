@@ -15,6 +15,7 @@ namespace formation::cli {
 void setup_figure(CLI::App& app, int& code) {
   struct Args {
     std::string world, output;
+    std::vector<std::string> sets;
     std::vector<double> times;
     double dpi = 150;
     bool force = false, quiet = false;
@@ -32,6 +33,7 @@ void setup_figure(CLI::App& app, int& code) {
       "  formation figure worlds/paper.yaml -o paper.png --at 0,40,60,95 --size 1600x1000 --dpi 300\n"
       "  formation figure worlds/paper.yaml -o zoom.png --at 0,40,60,95 --view 5,5,75,35 --title \"Fig. 3\"\n");
   cmd->add_option("world", args->world, "World file (YAML)")->required();
+  add_set_option(cmd, args->sets);
   cmd->add_option("-o,--output", args->output, "PNG file to write")->required();
   cmd->add_option("--at", args->times, "Times to draw the formation at, s, comma-separated")->delimiter(',');
   cmd->add_option("--size", args->picture.size, "Figure size in pixels")->capture_default_str()->check(size_validator());
@@ -46,7 +48,7 @@ void setup_figure(CLI::App& app, int& code) {
     for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
     if (ext != ".png")
       throw CLI::ValidationError("--output", "figure writes PNG; name the file *.png, not '" + args->output + "'");
-    const World w = load_world_file(args->world, stop_requested);
+    const World w = load_world_file(args->world, stop_requested, overrides(args->sets));
     if (!args->force && std::ifstream(args->output).good())
       throw OutputError(args->output + ": exists; pass --force to replace it");
     Progress progress(!args->quiet);

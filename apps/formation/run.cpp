@@ -15,6 +15,7 @@ namespace {
 
 struct RunArgs {
   std::string world, out, frames, video;
+  std::vector<std::string> sets;
   bool force = false, quiet = false, no_space_check = false;
   std::int64_t every = 0;
   double fps = 30;
@@ -52,6 +53,7 @@ void setup_run(CLI::App& app, int& code) {
 #endif
   );
   cmd->add_option("world", args->world, "World file (YAML); see README for its keys")->required();
+  add_set_option(cmd, args->sets);
   cmd->add_option("-o,--out", args->out, "Folder for the output files (created if missing)");
   cmd->add_flag("-f,--force", args->force, "Write into a non-empty --out or --frames folder, replace a --video file");
   cmd->add_flag("--no-space-check", args->no_space_check,
@@ -76,7 +78,7 @@ void setup_run(CLI::App& app, int& code) {
 #else
     (void)cmd;
 #endif
-    const World w = load_world_file(args->world, stop_requested);
+    const World w = load_world_file(args->world, stop_requested, overrides(args->sets));
     Progress progress(!args->quiet);
     RunOptions opt = cancellable_run();
     opt.out_dir = args->out;

@@ -262,6 +262,7 @@ struct Expect {
 struct World {
   std::string name;
   std::string source;        ///< file it was loaded from ("<string>" for inline text)
+  std::vector<std::string> overrides;  ///< the --set KEY=VALUE changes applied to it, in order
   std::uint64_t seed = 0;    ///< seeds the generators
   TimeSpec time;
   std::optional<Arena> arena;
