@@ -48,6 +48,7 @@ add_library(formation_core
   src/metrics.cpp
   src/output.cpp
   src/run.cpp
+  src/sweep.cpp
   src/version.cpp
 )
 add_library(formation::core ALIAS formation_core)
@@ -72,6 +73,7 @@ add_executable(formation
   apps/formation/main.cpp
   apps/formation/common.cpp
   apps/formation/run.cpp
+  apps/formation/sweep.cpp
   apps/formation/check.cpp
   apps/formation/validate.cpp
   apps/formation/compare.cpp

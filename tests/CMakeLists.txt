@@ -19,6 +19,7 @@ add_executable(formation_tests
   hardening_test.cpp
   faults_test.cpp
   network_test.cpp
+  sweep_test.cpp
   sensing_test.cpp
 )
 target_link_libraries(formation_tests PRIVATE formation_core GTest::gmock GTest::gtest_main OpenMP::OpenMP_CXX)
@@ -69,6 +70,20 @@ cli_test(set_bad_value 2 "--set controller.beta=abc:1:17: error: controller.beta
          run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --set controller.beta=abc)
 cli_test(set_no_equals 2 "--set beta:1:1: error: expected KEY=VALUE"
          figure ${PROJECT_SOURCE_DIR}/worlds/paper.yaml -o x.png --set beta)
+# formation sweep: the shipped sweep runs (3 points of it), its errors point at the sweep file.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sweep_small.yaml
+     "base: ${PROJECT_SOURCE_DIR}/worlds/sweeps/random_field.yaml\nvary:\n  controller.beta: [0.5, 2]\ntrials: 2\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad.yaml
+     "base: ${PROJECT_SOURCE_DIR}/worlds/sweeps/random_field.yaml\nvary:\n  controller.beta: [1, -2]\n")
+cli_test(sweep_runs 0 "2 points x 2 trials = 4 runs; ran 4.*of 4 met their expect block; wrote"
+         sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep_small.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_out --force -j 2)
+cli_test(sweep_shipped 0 "5 points x 20 trials = 100 runs; ran 100 .*wrote .*runs.csv and stats.csv"
+         sweep ${PROJECT_SOURCE_DIR}/worlds/sweeps/paper_beta.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_shipped --force)
+cli_test(sweep_bad_value 2 "sweep_bad.yaml:3:24: error: controller.beta must be .* \\(vary.controller.beta\\)"
+         sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad_out)
+cli_test(sweep_bad_shard 2 "--shard: expected I/K with 0 <= I < K"
+         sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep_small.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_shard_out --shard 8/8)
+cli_test(sweep_merge_missing 2 "no sweep.json; not a sweep folder" sweep --merge ${CMAKE_CURRENT_BINARY_DIR})
 cli_test(set_unknown_robot 2 "--set robots.follower9.mass=3:1:8: error: no entry named 'follower9' in 'robots'"
          check ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --set robots.follower9.mass=3)
 

@@ -63,7 +63,8 @@ std::string fmt(double v, int precision) {
   return o.str();
 }
 
-Progress::Progress(bool enabled) : enabled_(enabled && ::isatty(STDERR_FILENO)) {}
+Progress::Progress(bool enabled, std::string unit)
+    : enabled_(enabled && ::isatty(STDERR_FILENO)), unit_(std::move(unit)) {}
 
 void Progress::operator()(std::int64_t done, std::int64_t total) {
   if (!enabled_) return;
@@ -74,9 +75,10 @@ void Progress::operator()(std::int64_t done, std::int64_t total) {
   const double f = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
   const int width = 30, filled = static_cast<int>(f * width);
   const double eta = f > 0 ? elapsed * (1 - f) / f : 0;
-  std::fprintf(stderr, "\r[%s%s] %3d%%  step %lld/%lld  %.0f steps/s  ETA %.0f s ", std::string(filled, '#').c_str(),
-               std::string(width - filled, '.').c_str(), static_cast<int>(f * 100), static_cast<long long>(done),
-               static_cast<long long>(total), done / elapsed, eta);
+  std::fprintf(stderr, "\r[%s%s] %3d%%  %s %lld/%lld  %.*f %ss/s  ETA %.0f s ", std::string(filled, '#').c_str(),
+               std::string(width - filled, '.').c_str(), static_cast<int>(f * 100), unit_.c_str(),
+               static_cast<long long>(done), static_cast<long long>(total), unit_ == "step" ? 0 : 1, done / elapsed,
+               unit_.c_str(), eta);
   shown_ = true;
 }
 

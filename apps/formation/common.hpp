@@ -37,13 +37,15 @@ std::string fmt(double v, int precision = 4);
 // A one-line bar on stderr, only for a terminal and only once a run has taken a moment.
 class Progress {
  public:
-  explicit Progress(bool enabled);
+  // `unit`: what is counted ("step", "run").
+  explicit Progress(bool enabled, std::string unit = "step");
   ~Progress() { clear(); }
   void operator()(std::int64_t done, std::int64_t total);
   void clear();
 
  private:
   bool enabled_;
+  std::string unit_;
   bool shown_ = false;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_ = start_;
 };
@@ -78,6 +80,7 @@ void setup_run(CLI::App& app, int& code);
 void setup_check(CLI::App& app, int& code);
 void setup_validate(CLI::App& app, int& code);
 void setup_compare(CLI::App& app, int& code);
+void setup_sweep(CLI::App& app, int& code);
 #ifdef FORMATION_HAVE_RENDERER
 void setup_figure(CLI::App& app, int& code);
 #endif

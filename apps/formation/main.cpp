@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   setup_check(app, code);
   setup_validate(app, code);
   setup_compare(app, code);
+  setup_sweep(app, code);
 #ifdef FORMATION_HAVE_RENDERER
   setup_figure(app, code);
 #endif

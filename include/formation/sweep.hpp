@@ -1,0 +1,90 @@
+#pragma once
+/// @file sweep.hpp
+/// Parameter sweeps and Monte Carlo trials: a sweep file names a base world and what
+/// varies; every run is the base world with `--set` overrides, run in-process on a pool
+/// of threads, each finished run recorded atomically so an interrupted sweep resumes.
+#include <formation/cancel.hpp>
+#include <formation/world_loader.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace formation {
+
+/// A sweep file, read and checked.
+struct Sweep {
+  std::string file;  ///< the sweep file, as given
+  std::string base;  ///< the base world, resolved against the sweep file's folder
+  /// The varied keys in file order, each with its values as YAML text (`2`, `[60, 25]`).
+  /// The points are their Cartesian product, the first key varying slowest.
+  std::vector<std::pair<std::string, std::vector<std::string>>> vary;
+  /// Trials per point. With `trials:` given, trial t runs with seed t; without, one trial
+  /// with the base world's own seed.
+  std::int64_t trials = 1;
+  bool seeded = false;
+  bool keep_trajectory = false;  ///< keep: [summary, trajectory]: each run's outputs in runs/ID/
+  std::string sweep_hash;        ///< FNV-1a 64 of the sweep file's bytes, hex
+  std::string base_hash;         ///< FNV-1a 64 of the base world's bytes, hex
+
+  std::int64_t points() const;
+  std::int64_t runs() const { return points() * trials; }
+  /// The overrides of run `id` (0 .. runs()-1): point id / trials, trial id % trials.
+  std::vector<Override> overrides(std::int64_t id) const;
+  /// Its varied values in `vary` order, as YAML text.
+  std::vector<std::string> values(std::int64_t id) const;
+};
+
+/// Reads a sweep file and loads the world of every run it makes, so that a bad value
+/// fails before anything runs. Errors are LoadError at the sweep file's line (with the
+/// base world's place, where the value led to an error there). `cancelled` is asked
+/// between worlds.
+Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled = {});
+
+/// The metrics of runs.csv, in column order (after run, point, trial, the varied keys and
+/// seed, and before status and reason).
+const std::vector<std::string>& sweep_metrics();
+
+/// How to run a sweep.
+struct SweepOptions {
+  std::string out_dir;   ///< required
+  int jobs = 0;          ///< worker threads; 0: every core
+  bool resume = false;   ///< keep the runs already recorded in out_dir and do the rest
+  bool force = false;    ///< start over in an out_dir made by another sweep (its records are removed)
+  /// Run only the runs i with i % shards == shard (0-based), for a cluster's job array.
+  std::int64_t shard = 0, shards = 1;
+  /// Called after each finished run with (runs done, runs to do in this call).
+  std::function<void(std::int64_t, std::int64_t)> progress;
+  CancelCheck cancelled;  ///< checked between steps; the runs under way stop unrecorded
+};
+
+/// What a call to run_sweep did.
+struct SweepResult {
+  std::int64_t ran = 0;      ///< runs done in this call
+  std::int64_t skipped = 0;  ///< runs found recorded already (--resume)
+  std::int64_t failed = 0;   ///< runs of this call that failed (recorded with their reason)
+  std::int64_t succeeded = 0;  ///< runs over the whole sweep whose expect held
+  std::int64_t total = 0;    ///< runs of the sweep
+  double wall_seconds = 0;
+  bool complete = false;     ///< every run is recorded, so runs.csv and stats.csv were written
+};
+
+/// Runs what is missing of a sweep into options.out_dir:
+/// - `sweep.json`: the sweep, its hashes, the version, timing;
+/// - `runs/ID.json`: one record per finished run, written aside and renamed in;
+/// - once every run is recorded, `runs.csv` (a row per run) and `stats.csv` (a row per
+///   point), byte-identical for the same sweep at any number of jobs or shards.
+/// Throws OutputError for an out_dir that cannot be used, Cancelled when stopped.
+SweepResult run_sweep(const Sweep& sweep, const SweepOptions& options);
+
+/// Writes runs.csv and stats.csv of out_dir from its records (after the shards of a
+/// cluster run have all finished). Throws OutputError naming the missing runs.
+SweepResult merge_sweep(const std::string& out_dir);
+
+/// A 95 % Wilson score interval for k successes in n trials: (low, high); (0, 1) for n = 0.
+std::pair<double, double> wilson_interval(std::int64_t k, std::int64_t n);
+
+}  // namespace formation

@@ -1,0 +1,594 @@
+// Sweeps: the sweep file, its runs as overrides of one base world, the pool that runs
+// them, the per-run records, and runs.csv / stats.csv made from the records alone.
+#include <formation/output_dir.hpp>
+#include <formation/run.hpp>
+#include <formation/sweep.hpp>
+#include <formation/version.hpp>
+
+#include "output.hpp"
+
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+#include <unistd.h>
+
+namespace formation {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+std::string read_all(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw LoadError(path, 1, 1, "cannot read the " + what + ": " + std::strerror(errno));
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string fnv1a_hex(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// A YAML value as one line of flow text: `2`, `[60, 25]`, `{shape: wedge}`.
+std::string flow(const YAML::Node& n) {
+  YAML::Emitter e;
+  e.SetMapFormat(YAML::Flow);
+  e.SetSeqFormat(YAML::Flow);
+  e << n;
+  return e.c_str();
+}
+
+[[noreturn]] void fail_at(const std::string& file, const YAML::Node& n, const std::string& msg) {
+  const YAML::Mark m = n.Mark();
+  throw LoadError(file, std::max(m.line, 0) + 1, std::max(m.column, 0) + 1, msg);
+}
+
+// Where in the sweep file each run's values stand, to point errors there.
+struct SweepMarks {
+  std::vector<std::vector<YAML::Mark>> values;  // per key, per value
+  YAML::Mark trials, base;
+};
+
+std::string number_text(double v) {
+  std::string s;
+  detail::append_number(s, v);
+  return s;
+}
+
+// A CSV field, quoted when it holds a comma, a quote or a line break.
+std::string csv(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// Writes DIR/NAME whole or not at all: into a new temporary file beside it (O_EXCL, so
+// never through a name already there), then renamed over it.
+void write_atomically(const fs::path& path, const std::string& bytes) {
+  std::string tmpl = (path.parent_path() / ("." + path.filename().string() + ".XXXXXX")).string();
+  const int fd = ::mkstemp(tmpl.data());
+  if (fd < 0) throw OutputError(path.string() + ": cannot write: " + std::strerror(errno));
+  std::FILE* f = ::fdopen(fd, "wb");
+  if (!f) {
+    ::close(fd);
+    ::unlink(tmpl.c_str());
+    throw OutputError(path.string() + ": cannot write: " + std::strerror(errno));
+  }
+  try {
+    detail::write_checked(f, bytes);
+  } catch (...) {
+    std::fclose(f);
+    ::unlink(tmpl.c_str());
+    throw;
+  }
+  if (std::fclose(f) != 0 || std::rename(tmpl.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    ::unlink(tmpl.c_str());
+    throw OutputError(path.string() + ": cannot write: " + why);
+  }
+}
+
+// The metrics of one run, in sweep_metrics() order (null where there is none).
+std::vector<std::optional<double>> metrics_of(const Summary& s) {
+  auto b = [](bool v) { return std::optional<double>(v ? 1.0 : 0.0); };
+  auto i = [](std::int64_t v) { return std::optional<double>(static_cast<double>(v)); };
+  const std::optional<FormationSummary>& f = s.formation;
+  return {b(s.expect_passed),
+          b(s.reached_goal),
+          s.time_to_goal,
+          s.final_goal_distance,
+          b(s.contacts_robot_robot + s.contacts_robot_obstacle == 0),
+          i(s.contacts_robot_robot),
+          i(s.contacts_robot_obstacle),
+          s.min_clearance_robot_robot,
+          s.min_clearance_robot_obstacle,
+          s.path_length_total,
+          s.control_effort,
+          f ? f->formed_at : std::nullopt,
+          f ? std::optional<double>(f->shape_error_final) : std::nullopt,
+          f ? std::optional<double>(f->shape_error_mean) : std::nullopt,
+          f ? std::optional<double>(f->tracking_error_final) : std::nullopt,
+          b(s.stall.has_value()),
+          s.network.lambda2_min,
+          i(s.steps)};
+}
+
+// The metrics stats.csv summarises per point.
+const std::vector<std::string> kStatMetrics = {"time_to_goal", "min_clearance_robot_robot",
+                                               "min_clearance_robot_obstacle", "shape_error_final",
+                                               "path_length_total"};
+
+// Linear interpolation between order statistics (numpy's default, R's type 7).
+double quantile(const std::vector<double>& sorted, double q) {
+  const double h = q * static_cast<double>(sorted.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
+  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+struct Layout {
+  std::vector<std::string> keys;
+  std::int64_t runs = 0, trials = 1;
+};
+
+Layout layout_of(const json& meta) {
+  Layout l;
+  for (const auto& kv : meta.at("vary")) l.keys.push_back(kv.at("key").get<std::string>());
+  l.runs = meta.at("runs").get<std::int64_t>();
+  l.trials = meta.at("trials").get<std::int64_t>();
+  return l;
+}
+
+fs::path record_path(const fs::path& dir, std::int64_t id) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%08lld.json", static_cast<long long>(id));
+  return dir / "runs" / name;
+}
+
+// Reads every record of out_dir (the run ids it holds, in order).
+std::map<std::int64_t, json> read_records(const fs::path& dir) {
+  std::map<std::int64_t, json> out;
+  std::error_code ec;
+  if (!fs::is_directory(dir / "runs", ec)) return out;
+  for (const auto& e : fs::directory_iterator(dir / "runs")) {
+    const std::string name = e.path().filename().string();
+    if (name.size() != 13 || name.substr(8) != ".json") continue;  // temporaries start with '.'
+    std::ifstream in(e.path());
+    try {
+      json r = json::parse(in);
+      const auto id = r.at("run").get<std::int64_t>();
+      out.emplace(id, std::move(r));
+    } catch (const std::exception&) {
+      // A record that does not parse was not written by a finished run: it is redone.
+    }
+  }
+  return out;
+}
+
+// runs.csv and stats.csv from the records: only they count, so a resumed or merged sweep
+// writes the same bytes as one that ran at once.
+void write_tables(const fs::path& dir, const Layout& l, const std::map<std::int64_t, json>& records) {
+  const std::vector<std::string>& metrics = sweep_metrics();
+  std::string runs = "run,point,trial";
+  for (const std::string& k : l.keys) runs += "," + csv(k);
+  runs += ",seed,status";
+  for (const std::string& m : metrics) runs += "," + m;
+  runs += ",reason\n";
+  auto cell = [](const json& v) { return v.is_null() ? std::string() : number_text(v.get<double>()); };
+  for (const auto& [id, r] : records) {
+    runs += std::to_string(id) + "," + std::to_string(r.at("point").get<std::int64_t>()) + "," +
+            std::to_string(r.at("trial").get<std::int64_t>());
+    for (const auto& v : r.at("values")) runs += "," + csv(v.get<std::string>());
+    runs += "," + std::to_string(r.at("seed").get<std::int64_t>()) + "," + r.at("status").get<std::string>();
+    const json& m = r.at("metrics");
+    for (const std::string& name : metrics) runs += "," + (m.contains(name) ? cell(m.at(name)) : std::string());
+    runs += "," + csv(r.at("reason").get<std::string>()) + "\n";
+  }
+
+  std::string stats = "point";
+  for (const std::string& k : l.keys) stats += "," + csv(k);
+  stats += ",runs,failed,successes,success_rate,success_low,success_high";
+  for (const std::string& m : kStatMetrics)
+    for (const char* part : {"_n", "_mean", "_median", "_low", "_high"}) stats += "," + m + part;
+  stats += "\n";
+  const std::int64_t points = l.trials > 0 ? l.runs / l.trials : 0;
+  for (std::int64_t p = 0; p < points; ++p) {
+    std::int64_t n = 0, failed = 0, ok = 0;
+    std::map<std::string, std::vector<double>> values;
+    std::vector<std::string> varied;
+    for (std::int64_t t = 0; t < l.trials; ++t) {
+      const auto it = records.find(p * l.trials + t);
+      if (it == records.end()) continue;
+      const json& r = it->second;
+      if (varied.empty())
+        for (const auto& v : r.at("values")) varied.push_back(v.get<std::string>());
+      ++n;
+      if (r.at("status") != "ok") {
+        ++failed;
+        continue;
+      }
+      const json& m = r.at("metrics");
+      if (m.at("expect_passed").get<double>() != 0) ++ok;
+      for (const std::string& name : kStatMetrics)
+        if (!m.at(name).is_null()) values[name].push_back(m.at(name).get<double>());
+    }
+    stats += std::to_string(p);
+    for (const std::string& v : varied) stats += "," + csv(v);
+    const auto [lo, hi] = wilson_interval(ok, n);
+    stats += "," + std::to_string(n) + "," + std::to_string(failed) + "," + std::to_string(ok) + "," +
+             (n > 0 ? number_text(static_cast<double>(ok) / static_cast<double>(n)) : std::string()) + "," +
+             number_text(lo) + "," + number_text(hi);
+    for (const std::string& name : kStatMetrics) {
+      std::vector<double>& v = values[name];
+      std::sort(v.begin(), v.end());
+      stats += "," + std::to_string(v.size());
+      if (v.empty()) {
+        stats += ",,,,";
+        continue;
+      }
+      double sum = 0;
+      for (double x : v) sum += x;
+      stats += "," + number_text(sum / static_cast<double>(v.size())) + "," + number_text(quantile(v, 0.5)) + "," +
+               number_text(quantile(v, 0.025)) + "," + number_text(quantile(v, 0.975));
+    }
+    stats += "\n";
+  }
+  write_atomically(dir / "runs.csv", runs);
+  write_atomically(dir / "stats.csv", stats);
+}
+
+ordered_json sweep_meta(const Sweep& s) {
+  ordered_json j;
+  j["version"] = version();
+  j["sweep_file"] = s.file;
+  j["sweep_hash"] = s.sweep_hash;
+  j["base"] = s.base;
+  j["base_hash"] = s.base_hash;
+  ordered_json vary = ordered_json::array();
+  for (const auto& [k, vs] : s.vary) vary.push_back({{"key", k}, {"values", vs}});
+  j["vary"] = vary;
+  j["trials"] = s.trials;
+  j["seeded"] = s.seeded;
+  j["points"] = s.points();
+  j["runs"] = s.runs();
+  return j;
+}
+
+}  // namespace
+
+std::int64_t Sweep::points() const {
+  std::int64_t p = 1;
+  for (const auto& kv : vary) p *= static_cast<std::int64_t>(kv.second.size());
+  return p;
+}
+
+std::vector<std::string> Sweep::values(std::int64_t id) const {
+  std::int64_t point = id / trials;
+  std::vector<std::string> out(vary.size());
+  for (std::size_t k = vary.size(); k-- > 0;) {
+    const auto n = static_cast<std::int64_t>(vary[k].second.size());
+    out[k] = vary[k].second[static_cast<std::size_t>(point % n)];
+    point /= n;
+  }
+  return out;
+}
+
+std::vector<Override> Sweep::overrides(std::int64_t id) const {
+  std::vector<Override> out;
+  const std::vector<std::string> v = values(id);
+  for (std::size_t k = 0; k < vary.size(); ++k) out.push_back(Override{vary[k].first, v[k]});
+  if (seeded) out.push_back(Override{"seed", std::to_string(id % trials)});
+  return out;
+}
+
+const std::vector<std::string>& sweep_metrics() {
+  static const std::vector<std::string> m = {
+      "expect_passed",     "reached_goal",     "time_to_goal",  "final_goal_distance",
+      "collision_free",    "contacts_robot_robot", "contacts_robot_obstacle", "min_clearance_robot_robot",
+      "min_clearance_robot_obstacle", "path_length_total", "control_effort", "formed_at",
+      "shape_error_final", "shape_error_mean", "tracking_error_final", "stalled",
+      "lambda2_min",       "steps"};
+  return m;
+}
+
+std::pair<double, double> wilson_interval(std::int64_t k, std::int64_t n) {
+  if (n <= 0) return {0.0, 1.0};
+  const double z = 1.959963984540054, nn = static_cast<double>(n), p = static_cast<double>(k) / nn;
+  const double d = 1 + z * z / nn;
+  const double centre = (p + z * z / (2 * nn)) / d;
+  const double half = z * std::sqrt(p * (1 - p) / nn + z * z / (4 * nn * nn)) / d;
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled) {
+  const std::string text = read_all(path, "sweep file");
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw LoadError(path, std::max(e.mark.line, 0) + 1, std::max(e.mark.column, 0) + 1, "not valid YAML: " + e.msg);
+  }
+  if (!root.IsMap()) throw LoadError(path, 1, 1, "a sweep file is a mapping with 'base' and 'vary' (and 'trials', 'keep')");
+  Sweep s;
+  s.file = path;
+  s.sweep_hash = fnv1a_hex(text);
+  SweepMarks marks;
+  bool has_base = false;
+  std::set<std::string> seen;
+  for (const auto& kv : root) {
+    const std::string key = kv.first.Scalar();
+    if (!seen.insert(key).second) fail_at(path, kv.first, "key '" + key + "' appears twice in the sweep");
+    const YAML::Node& v = kv.second;
+    if (key == "base") {
+      if (!v.IsScalar() || v.Scalar().empty()) fail_at(path, v, "base must name a world file");
+      const fs::path p(v.Scalar());
+      s.base = (p.is_absolute() ? p : fs::path(path).parent_path() / p).lexically_normal().string();
+      marks.base = v.Mark();
+      has_base = true;
+    } else if (key == "vary") {
+      if (!v.IsMap()) fail_at(path, v, "vary must map each dotted key to a list of values (controller.beta: [0.5, 1, 2])");
+      for (const auto& e : v) {
+        const std::string k = e.first.Scalar();
+        if (!e.second.IsSequence() || e.second.size() == 0)
+          fail_at(path, e.second, "vary." + k + " must be a non-empty list of values");
+        std::vector<std::string> values;
+        std::vector<YAML::Mark> at;
+        for (const auto& x : e.second) {
+          values.push_back(flow(x));
+          at.push_back(x.Mark());
+        }
+        s.vary.emplace_back(k, values);
+        marks.values.push_back(at);
+      }
+    } else if (key == "trials") {
+      long long t = 0;
+      try {
+        t = v.as<long long>();
+      } catch (const YAML::Exception&) {
+        fail_at(path, v, "trials must be a whole number, got '" + flow(v) + "'");
+      }
+      if (t < 1 || t > 1000000) fail_at(path, v, "trials must be from 1 to 1000000, got " + std::to_string(t));
+      s.trials = t;
+      s.seeded = true;
+      marks.trials = v.Mark();
+    } else if (key == "keep") {
+      if (!v.IsSequence()) fail_at(path, v, "keep must be a list: [summary] or [summary, trajectory]");
+      for (const auto& x : v) {
+        const std::string k = x.IsScalar() ? x.Scalar() : flow(x);
+        if (k == "trajectory") s.keep_trajectory = true;
+        else if (k != "summary") fail_at(path, x, "keep takes summary and trajectory, not '" + k + "'");
+      }
+    } else {
+      fail_at(path, kv.first, "unknown key '" + key + "' in the sweep (allowed: base, vary, trials, keep)");
+    }
+  }
+  if (!has_base) throw LoadError(path, 1, 1, "the sweep needs 'base: WORLD.yaml', the world it varies");
+  const double runs = static_cast<double>(s.points()) * static_cast<double>(s.trials);
+  if (runs > 1e7) throw LoadError(path, 1, 1, "the sweep makes " + number_text(runs) + " runs; at most 10,000,000");
+  try {
+    s.base_hash = fnv1a_hex(read_all(s.base, "base world"));
+  } catch (const LoadError& e) {
+    throw LoadError(path, marks.base.line + 1, marks.base.column + 1, e.message() + " (" + s.base + ")");
+  }
+  // Every run's world, loaded as it will be run: the first bad one is reported, once.
+  for (std::int64_t id = 0; id < s.runs(); ++id) {
+    if (cancelled && cancelled()) throw Cancelled("stopped while checking the sweep's worlds");
+    const std::vector<Override> o = s.overrides(id);
+    try {
+      load_world_file(s.base, cancelled, o);
+    } catch (const LoadError& e) {
+      std::string made;
+      for (const Override& x : o) made += (made.empty() ? "" : ", ") + x.key + "=" + x.value;
+      const std::string& f = e.file();
+      if (f.rfind("--set ", 0) == 0) {
+        // The value came from the sweep file: point at it there.
+        const std::string arg = f.substr(6);
+        const std::vector<std::string> v = s.values(id);
+        for (std::size_t k = 0; k < s.vary.size(); ++k)
+          if (arg == s.vary[k].first + "=" + v[k]) {
+            const auto& vs = s.vary[k].second;
+            const std::size_t at = static_cast<std::size_t>(std::find(vs.begin(), vs.end(), v[k]) - vs.begin());
+            const YAML::Mark m = marks.values[k][at];
+            throw LoadError(path, m.line + 1, m.column + 1, e.message() + " (vary." + s.vary[k].first + ")");
+          }
+        throw LoadError(path, marks.trials.line + 1, marks.trials.column + 1, e.message() + " (with " + made + ")");
+      }
+      throw LoadError(path, 1, 1, "the world made with " + made + " is bad: " + e.what());
+    }
+  }
+  return s;
+}
+
+SweepResult run_sweep(const Sweep& s, const SweepOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  if (o.out_dir.empty()) throw OutputError("a sweep needs --out DIR");
+  if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards)
+    throw OutputError("--shard I/K needs 0 <= I < K, got " + std::to_string(o.shard) + "/" + std::to_string(o.shards));
+  const fs::path dir(o.out_dir);
+  std::error_code ec;
+  const ordered_json meta = sweep_meta(s);
+  if (fs::exists(dir / "sweep.json", ec)) {
+    json old;
+    try {
+      std::ifstream in(dir / "sweep.json");
+      old = json::parse(in);
+    } catch (const std::exception&) {
+      old = json::object();
+    }
+    const bool same = old.value("sweep_hash", "") == s.sweep_hash && old.value("base_hash", "") == s.base_hash;
+    if (!same && !o.force)
+      throw OutputError(o.out_dir + ": holds a sweep of another sweep file or base world; pass --force to start over");
+    if (same && !o.resume && !o.force && o.shards == 1)
+      throw OutputError(o.out_dir + ": holds this sweep already; pass --resume to finish it or --force to start over");
+    if (o.force && !(same && o.resume)) {
+      fs::remove_all(dir / "runs", ec);
+      fs::remove(dir / "runs.csv", ec);
+      fs::remove(dir / "stats.csv", ec);
+    }
+  } else if (fs::exists(dir, ec) && !fs::is_empty(dir, ec) && !o.force) {
+    throw OutputError(o.out_dir + ": not empty and not a sweep folder; pass --force to use it");
+  }
+  fs::create_directories(dir / "runs", ec);
+  if (ec) throw OutputError(o.out_dir + ": cannot create: " + ec.message());
+  write_atomically(dir / "sweep.json", meta.dump(2) + "\n");
+
+  // The base world as it was checked: read once, and refused if it changed since.
+  const std::string base_text = read_all(s.base, "base world");
+  if (fnv1a_hex(base_text) != s.base_hash) throw OutputError(s.base + ": changed since the sweep was checked");
+  const std::map<std::int64_t, json> before = read_records(dir);
+  std::vector<std::int64_t> todo;
+  SweepResult result;
+  result.total = s.runs();
+  for (std::int64_t id = o.shard; id < s.runs(); id += o.shards) {
+    if (before.count(id)) ++result.skipped;
+    else todo.push_back(id);
+  }
+  const int jobs = std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::int64_t> done{0}, failed{0};
+  std::atomic<bool> stop{false};
+  std::mutex mu;
+  std::exception_ptr error;
+  auto cancelled = [&] { return stop.load() || (o.cancelled && o.cancelled()); };
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t k = next.fetch_add(1);
+      if (k >= todo.size() || cancelled()) return;
+      const std::int64_t id = todo[k];
+      ordered_json r;
+      r["run"] = id;
+      r["point"] = id / s.trials;
+      r["trial"] = id % s.trials;
+      r["values"] = s.values(id);
+      try {
+        const World w = load_world_string(base_text, s.base, cancelled, s.overrides(id));
+        r["seed"] = w.seed;
+        RunOptions ro;
+        ro.cancelled = cancelled;
+        if (s.keep_trajectory) {
+          char name[32];
+          std::snprintf(name, sizeof name, "%08lld", static_cast<long long>(id));
+          ro.out_dir = (dir / "runs" / name).string();
+          ro.force = true;
+        }
+        const Summary sum = run_world(w, ro);
+        const std::vector<std::optional<double>> m = metrics_of(sum);
+        ordered_json mj;
+        for (std::size_t i = 0; i < m.size(); ++i)
+          mj[sweep_metrics()[i]] = m[i] ? ordered_json(*m[i]) : ordered_json(nullptr);
+        r["status"] = "ok";
+        r["reason"] = "";
+        r["metrics"] = mj;
+      } catch (const Cancelled&) {
+        stop = true;
+        return;
+      } catch (const OutputError& e) {
+        // A folder or disk that cannot take the outputs stops the sweep: every run would fail.
+        std::lock_guard<std::mutex> lock(mu);
+        if (!error) error = std::current_exception();
+        stop = true;
+        return;
+      } catch (const std::exception& e) {
+        if (!r.contains("seed")) r["seed"] = s.seeded ? id % s.trials : 0;
+        r["status"] = "failed";
+        r["reason"] = e.what();
+        r["metrics"] = ordered_json::object();
+        ++failed;
+      }
+      try {
+        write_atomically(record_path(dir, id), r.dump() + "\n");
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!error) error = std::current_exception();
+        stop = true;
+        return;
+      }
+      const std::int64_t d = ++done;
+      if (o.progress) {
+        std::lock_guard<std::mutex> lock(mu);
+        o.progress(d, static_cast<std::int64_t>(todo.size()));
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min<int>(jobs, static_cast<int>(todo.size())); ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  if (cancelled()) throw Cancelled("sweep stopped; " + std::to_string(done.load()) + " runs recorded, --resume finishes it");
+  result.ran = done;
+  result.failed = failed;
+  const std::map<std::int64_t, json> records = read_records(dir);
+  result.complete = static_cast<std::int64_t>(records.size()) == s.runs();
+  for (const auto& [id, r] : records)
+    if (r.at("status") == "ok" && r.at("metrics").at("expect_passed").get<double>() != 0) ++result.succeeded;
+  if (result.complete) write_tables(dir, layout_of(json::parse(meta.dump())), records);
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ordered_json timed = meta;
+  timed["timing"] = {{"wall_seconds", result.wall_seconds},
+                     {"runs_this_call", result.ran},
+                     {"jobs", jobs},
+                     {"runs_per_second", result.wall_seconds > 0 ? result.ran / result.wall_seconds : 0.0}};
+  write_atomically(dir / "sweep.json", timed.dump(2) + "\n");
+  return result;
+}
+
+SweepResult merge_sweep(const std::string& out_dir) {
+  const fs::path dir(out_dir);
+  json meta;
+  try {
+    std::ifstream in(dir / "sweep.json");
+    meta = json::parse(in);
+  } catch (const std::exception&) {
+    throw OutputError(out_dir + ": no sweep.json; not a sweep folder");
+  }
+  const Layout l = layout_of(meta);
+  const std::map<std::int64_t, json> records = read_records(dir);
+  SweepResult result;
+  result.total = l.runs;
+  std::vector<std::int64_t> missing;
+  for (std::int64_t id = 0; id < l.runs; ++id)
+    if (!records.count(id)) missing.push_back(id);
+  if (!missing.empty()) {
+    std::string list;
+    for (std::size_t k = 0; k < std::min<std::size_t>(missing.size(), 10); ++k)
+      list += (list.empty() ? "" : ", ") + std::to_string(missing[k]);
+    throw OutputError(out_dir + ": " + std::to_string(missing.size()) + " of " + std::to_string(l.runs) +
+                      " runs are not recorded yet (" + list + (missing.size() > 10 ? ", ..." : "") + ")");
+  }
+  for (const auto& [id, r] : records)
+    if (r.at("status") == "ok" && r.at("metrics").at("expect_passed").get<double>() != 0) ++result.succeeded;
+  write_tables(dir, l, records);
+  result.complete = true;
+  return result;
+}
+
+}  // namespace formation

@@ -1,0 +1,191 @@
+// Sweeps (src/sweep.cpp): the runs a sweep file makes, its errors at the sweep file's
+// line, byte-identical tables at any job count, shard split or resume, and the Wilson
+// interval against known values.
+#include <formation/output_dir.hpp>
+#include <formation/sweep.hpp>
+#include <formation/world_loader.hpp>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "test_files.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+using formation::LoadError;
+using formation::Sweep;
+using formation::SweepOptions;
+using formation::test::read;
+using formation::test::TempDir;
+using testing::HasSubstr;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A 3-second world whose obstacles come from the seed, so trials differ.
+const char* kBase =
+    "time: {dt: 0.01, duration: 3}\ncontroller: {type: apf}\ngoal: {position: [20, 0], tolerance: 1}\n"
+    "robots:\n  - {name: L, position: [0, 0], leader: true}\n  - {name: f, position: [-2, 0]}\n"
+    "obstacles:\n  - {generate: random, name: o, count: 3, radius: 0.5, region: {min: [5, -4], max: [15, 4]}}\n"
+    "expect: {collision_free: true}\n";
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+struct Files {
+  TempDir tmp;
+  fs::path sweep;
+  explicit Files(const std::string& sweep_text, const std::string& base = kBase) {
+    write(tmp.path() / "base.yaml", base);
+    sweep = tmp.path() / "s.yaml";
+    write(sweep, sweep_text);
+  }
+  fs::path out(const std::string& name) const { return tmp.path() / name; }
+};
+
+const char* kSweep = "base: base.yaml\nvary:\n  controller.beta: [0.5, 2]\n  goal.position: [[20, 0], [20, 3]]\ntrials: 3\n";
+
+std::string tables(const fs::path& dir) { return read(dir / "runs.csv") + "\n--\n" + read(dir / "stats.csv"); }
+
+formation::SweepResult run(const Sweep& s, const fs::path& dir, int jobs, bool resume = false, std::int64_t shard = 0,
+                           std::int64_t shards = 1) {
+  SweepOptions o;
+  o.out_dir = dir.string();
+  o.jobs = jobs;
+  o.resume = resume;
+  o.shard = shard;
+  o.shards = shards;
+  return formation::run_sweep(s, o);
+}
+
+std::string sweep_error(const std::string& sweep_text, const std::string& base = kBase) {
+  Files f(sweep_text, base);
+  try {
+    formation::load_sweep_file(f.sweep.string());
+  } catch (const LoadError& e) {
+    // The temporary folder's name varies; keep what follows it.
+    const std::string w = e.what();
+    return w.substr(w.find("s.yaml"));
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST(Sweep, RunsAreTheCartesianProductTimesTrialsWithTheirOverrides) {
+  Files f(kSweep);
+  const Sweep s = formation::load_sweep_file(f.sweep.string());
+  EXPECT_EQ(s.points(), 4);
+  EXPECT_EQ(s.runs(), 12);
+  // The first key varies slowest; trial t runs with seed t.
+  const auto o = s.overrides(3 * 3 + 2);
+  ASSERT_EQ(o.size(), 3u);
+  EXPECT_EQ(o[0].key, "controller.beta");
+  EXPECT_EQ(o[0].value, "2");
+  EXPECT_EQ(o[1].key, "goal.position");
+  EXPECT_EQ(o[1].value, "[20, 3]");
+  EXPECT_EQ(o[2].key, "seed");
+  EXPECT_EQ(o[2].value, "2");
+}
+
+TEST(Sweep, SameTablesAtAnyJobCountAndAfterResumingOrMergingShards) {
+  Files f(kSweep);
+  const Sweep s = formation::load_sweep_file(f.sweep.string());
+  const auto one = run(s, f.out("j1"), 1);
+  EXPECT_TRUE(one.complete);
+  EXPECT_EQ(one.ran, 12);
+  run(s, f.out("j2"), 2);
+  const std::string expected = tables(f.out("j1"));
+  EXPECT_EQ(tables(f.out("j2")), expected);
+  // Trials differ (other obstacle fields), so the check above compares real numbers.
+  const std::string runs = read(f.out("j1") / "runs.csv");
+  EXPECT_THAT(runs, HasSubstr("\n0,0,0,0.5,\"[20, 0]\",0,ok,"));
+  EXPECT_THAT(runs, HasSubstr("\"[20, 3]\""));
+
+  // An interrupted sweep: some records gone; --resume redoes exactly those.
+  fs::copy(f.out("j1"), f.out("resumed"), fs::copy_options::recursive);
+  fs::remove(f.out("resumed") / "runs.csv");
+  fs::remove(f.out("resumed") / "runs" / "00000004.json");
+  fs::remove(f.out("resumed") / "runs" / "00000011.json");
+  const auto again = run(s, f.out("resumed"), 2, true);
+  EXPECT_EQ(again.ran, 2);
+  EXPECT_EQ(again.skipped, 10);
+  EXPECT_EQ(tables(f.out("resumed")), expected);
+
+  // Three shards, then a merge.
+  for (int i = 0; i < 3; ++i) {
+    const auto r = run(s, f.out("sharded"), 1, false, i, 3);
+    EXPECT_EQ(r.ran, 4);
+    EXPECT_EQ(r.complete, i == 2);
+  }
+  fs::remove(f.out("sharded") / "runs.csv");
+  fs::remove(f.out("sharded") / "stats.csv");
+  EXPECT_TRUE(formation::merge_sweep(f.out("sharded").string()).complete);
+  EXPECT_EQ(tables(f.out("sharded")), expected);
+}
+
+TEST(Sweep, MergeNamesTheRunsStillMissing) {
+  Files f(kSweep);
+  const Sweep s = formation::load_sweep_file(f.sweep.string());
+  run(s, f.out("part"), 1, false, 1, 4);
+  try {
+    formation::merge_sweep(f.out("part").string());
+    FAIL() << "merged an unfinished sweep";
+  } catch (const formation::OutputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("9 of 12 runs are not recorded yet (0, 2, 3, 4, 6, 7, 8, 10, 11)"));
+  }
+}
+
+TEST(Sweep, AFolderOfAnotherSweepOrOfThisOneIsRefusedWithoutForceOrResume) {
+  Files f(kSweep);
+  const Sweep s = formation::load_sweep_file(f.sweep.string());
+  run(s, f.out("d"), 1);
+  EXPECT_THROW(run(s, f.out("d"), 1), formation::OutputError);  // this sweep: needs --resume or --force
+  EXPECT_EQ(run(s, f.out("d"), 1, true).ran, 0);
+  write(f.sweep, std::string(kSweep) + "# another sweep file\n");
+  const Sweep other = formation::load_sweep_file(f.sweep.string());
+  try {
+    run(other, f.out("d"), 1, true);
+    FAIL() << "resumed another sweep's folder";
+  } catch (const formation::OutputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("another sweep file or base world; pass --force"));
+  }
+  SweepOptions o;
+  o.out_dir = f.out("d").string();
+  o.force = true;
+  EXPECT_EQ(formation::run_sweep(other, o).ran, 12);
+  fs::create_directories(f.out("plain"));
+  write(f.out("plain") / "notes.txt", "mine");
+  EXPECT_THROW(run(s, f.out("plain"), 1), formation::OutputError);
+  EXPECT_EQ(read(f.out("plain") / "notes.txt"), "mine");
+}
+
+TEST(Sweep, ErrorsPointAtTheSweepFile) {
+  EXPECT_EQ(sweep_error("base: base.yaml\nvary:\n  controller.beta: [1, abc]\n"),
+            "s.yaml:3:24: error: controller.beta must be a number, got 'abc' (vary.controller.beta)");
+  EXPECT_THAT(sweep_error("base: base.yaml\nvary:\n  controller.betta: [1]\n"),
+              HasSubstr("s.yaml:3:22: error: unknown key 'betta' in controller"));
+  EXPECT_THAT(sweep_error("base: base.yaml\nvary:\n  robots.f.radius: [0.5, 3]\n"),
+              HasSubstr("s.yaml:1:1: error: the world made with robots.f.radius=3 is bad: "));
+  EXPECT_THAT(sweep_error("base: nowhere.yaml\nvary: {controller.beta: [1]}\n"),
+              HasSubstr("s.yaml:1:7: error: cannot read the base world"));
+  EXPECT_THAT(sweep_error("base: base.yaml\nvary: {controller.beta: []}\n"), HasSubstr("s.yaml:2:25: error: vary.controller.beta must be a non-empty list"));
+  EXPECT_THAT(sweep_error("base: base.yaml\ntrials: 0\n"), HasSubstr("s.yaml:2:9: error: trials must be from 1"));
+  EXPECT_THAT(sweep_error("base: base.yaml\nkeep: [frames]\n"), HasSubstr("s.yaml:2:8: error: keep takes summary and trajectory"));
+  EXPECT_THAT(sweep_error("base: base.yaml\nvarry: {}\n"), HasSubstr("s.yaml:2:1: error: unknown key 'varry' in the sweep"));
+  EXPECT_THAT(sweep_error("vary: {controller.beta: [1]}\n"), HasSubstr("s.yaml:1:1: error: the sweep needs 'base:"));
+}
+
+TEST(Sweep, WilsonIntervalMatchesKnownValues) {
+  // Known values (z = 1.96): 0 of 10 -> [0, 0.2775]; 5 of 10 -> [0.2366, 0.7634]; 10 of 10 -> [0.7225, 1].
+  auto [a, b] = formation::wilson_interval(0, 10);
+  EXPECT_NEAR(a, 0.0, 1e-12);
+  EXPECT_NEAR(b, 0.27754, 1e-4);
+  std::tie(a, b) = formation::wilson_interval(5, 10);
+  EXPECT_NEAR(a, 0.23659, 1e-4);
+  EXPECT_NEAR(b, 0.76341, 1e-4);
+  std::tie(a, b) = formation::wilson_interval(10, 10);
+  EXPECT_NEAR(a, 0.72246, 1e-4);
+  EXPECT_NEAR(b, 1.0, 1e-12);
+}
