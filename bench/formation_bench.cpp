@@ -3,6 +3,7 @@
 #include <formation/controller.hpp>
 #include <formation/run.hpp>
 #include <formation/simulation.hpp>
+#include <formation/sweep.hpp>
 #include <formation/world_loader.hpp>
 
 #include "box2d_bodies.hpp"
@@ -12,6 +13,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <tuple>
 #include <memory>
@@ -245,8 +250,58 @@ void BM_SummaryJson(benchmark::State& st) {
   per_robot(st, n);
 }
 
+// Sweeps (issue 9): 40 runs of worlds/sweeps/random_field.yaml cut to 10 s (1,000 steps
+// of the paper's 4 robots among 12 obstacles), 4 beta values x 10 trials, into a fresh
+// folder each iteration, on -j 1 or 2 threads. Against BM_SweepRunAlone (one such run,
+// loaded from the same text and run), it gives the per-run overhead of the sweep.
+std::string sweep_dir() {
+  static const std::string dir = [] {
+    std::string t = (std::filesystem::temp_directory_path() / "formation_sweep_bench_XXXXXX").string();
+    return std::string(::mkdtemp(t.data()));
+  }();
+  return dir;
+}
+
+const formation::Sweep& bench_sweep() {
+  static const formation::Sweep s = [] {
+    const std::string path = sweep_dir() + "/bench_sweep.yaml";
+    std::ofstream(path) << "base: " << FORMATION_WORLDS_DIR << "/sweeps/random_field.yaml\nvary:\n"
+                        << "  controller.beta: [0.5, 1, 2, 4]\n  time.duration: [10]\n  time.stop_at_goal: [false]\n"
+                        << "trials: 10\n";
+    return formation::load_sweep_file(path);
+  }();
+  return s;
+}
+
+void BM_Sweep(benchmark::State& st) {
+  const formation::Sweep& s = bench_sweep();
+  formation::SweepOptions o;
+  o.out_dir = sweep_dir() + "/out";
+  o.jobs = static_cast<int>(st.range(0));
+  o.force = true;
+  for (auto _ : st) benchmark::DoNotOptimize(formation::run_sweep(s, o));
+  st.counters["runs_per_second"] = benchmark::Counter(static_cast<double>(s.runs()), benchmark::Counter::kIsIterationInvariantRate);
+  st.counters["s_per_run"] = benchmark::Counter(static_cast<double>(s.runs()),
+                                                benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void BM_SweepRunAlone(benchmark::State& st) {
+  const formation::Sweep& s = bench_sweep();
+  std::ifstream in(s.base);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::int64_t id = 0;
+  for (auto _ : st) {
+    const formation::World w = formation::load_world_string(text, s.base, {}, s.overrides(id));
+    benchmark::DoNotOptimize(formation::run_world(w));
+    id = (id + 1) % s.runs();
+  }
+  st.counters["s_per_run"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 }  // namespace
 
+BENCHMARK(BM_Sweep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SweepRunAlone)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SummaryJson)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BareBox2DStep)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_Controller)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
