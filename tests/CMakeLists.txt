@@ -79,6 +79,11 @@ cli_test(sweep_runs 0 "2 points x 2 trials = 4 runs; ran 4.*of 4 met their expec
          sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep_small.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_out --force -j 2)
 cli_test(sweep_shipped 0 "5 points x 20 trials = 100 runs; ran 100 .*wrote .*runs.csv and stats.csv"
          sweep ${PROJECT_SOURCE_DIR}/worlds/sweeps/paper_beta.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_shipped --force)
+add_test(NAME cli.sweep_interrupted
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sweep_interrupted.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/worlds
+                 ${CMAKE_CURRENT_BINARY_DIR}/sweep_interrupted)
+set_tests_properties(cli.sweep_interrupted PROPERTIES PASS_REGULAR_EXPRESSION "PASS: interrupted after"
+                     FAIL_REGULAR_EXPRESSION "FAIL:")
 cli_test(sweep_bad_value 2 "sweep_bad.yaml:3:24: error: controller.beta must be .* \\(vary.controller.beta\\)"
          sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad_out)
 cli_test(sweep_bad_shard 2 "--shard: expected I/K with 0 <= I < K"
