@@ -427,8 +427,7 @@ Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled) {
   return s;
 }
 
-SweepResult run_sweep(const Sweep& s, const SweepOptions& o) {
-  const auto start = std::chrono::steady_clock::now();
+void prepare_sweep(const Sweep& s, const SweepOptions& o) {
   if (o.out_dir.empty()) throw OutputError("a sweep needs --out DIR");
   if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards)
     throw OutputError("--shard I/K needs 0 <= I < K, got " + std::to_string(o.shard) + "/" + std::to_string(o.shards));
@@ -459,6 +458,13 @@ SweepResult run_sweep(const Sweep& s, const SweepOptions& o) {
   fs::create_directories(dir / "runs", ec);
   if (ec) throw OutputError(o.out_dir + ": cannot create: " + ec.message());
   write_atomically(dir / "sweep.json", meta.dump(2) + "\n");
+}
+
+SweepResult run_sweep(const Sweep& s, const SweepOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  prepare_sweep(s, o);
+  const fs::path dir(o.out_dir);
+  const ordered_json meta = sweep_meta(s);
 
   // The base world as it was checked: read once, and refused if it changed since.
   const std::string base_text = read_all(s.base, "base world");

@@ -84,6 +84,12 @@ add_test(NAME cli.sweep_interrupted
                  ${CMAKE_CURRENT_BINARY_DIR}/sweep_interrupted)
 set_tests_properties(cli.sweep_interrupted PROPERTIES PASS_REGULAR_EXPRESSION "PASS: interrupted after"
                      FAIL_REGULAR_EXPRESSION "FAIL:")
+# A real Slurm cluster (scripts/with-local-slurm.sh brings one up): skipped without one.
+add_test(NAME slurm.sweep_array
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/worlds
+                 ${CMAKE_CURRENT_BINARY_DIR}/slurm_sweep)
+set_tests_properties(slurm.sweep_array PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 300
+                     FAIL_REGULAR_EXPRESSION "FAIL:")
 cli_test(sweep_bad_value 2 "sweep_bad.yaml:3:24: error: controller.beta must be .* \\(vary.controller.beta\\)"
          sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad_out)
 cli_test(sweep_bad_shard 2 "--shard: expected I/K with 0 <= I < K"

@@ -5,6 +5,8 @@
 #include <formation/sweep.hpp>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <thread>
@@ -16,7 +18,80 @@ struct SweepArgs {
   std::string sweep, out, shard, merge;
   int jobs = 0;
   bool resume = false, force = false, quiet = false;
+  // Slurm
+  bool slurm = false, submit = false;
+  std::int64_t array_size = 0;
+  int cpus = 1;
+  std::string partition, time;
 };
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string absolute(const std::string& p) { return std::filesystem::absolute(p).lexically_normal().string(); }
+
+// Runs `command`, returning its standard output; throws OutputError when it fails.
+std::string capture(const std::string& command) {
+  std::FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  if (!p) throw OutputError("cannot start: " + command);
+  std::string out;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int status = ::pclose(p);
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  if (status != 0) throw OutputError(command + " failed: " + (out.empty() ? "exit status " + std::to_string(status) : out));
+  return out;
+}
+
+// DIR/sweep.sbatch (a job array, task I running --shard I/K) and DIR/merge.sbatch (the
+// merge, to run after every task), and with --submit both through sbatch.
+void write_slurm(const Sweep& s, const SweepArgs& a, int& code) {
+  const std::int64_t k = a.array_size > 0 ? std::min<std::int64_t>(a.array_size, s.runs())
+                                          : std::min<std::int64_t>(s.runs(), 100);
+  SweepOptions o;
+  o.out_dir = a.out;
+  o.resume = a.resume;
+  o.force = a.force;
+  o.shards = k;  // the folder is for shards: each task adds its own runs
+  prepare_sweep(s, o);
+  const std::string exe = std::filesystem::read_symlink("/proc/self/exe").string();
+  const std::string dir = absolute(a.out), sweep = absolute(a.sweep);
+  std::string head = "#!/bin/sh\n";
+  if (!a.partition.empty()) head += "#SBATCH --partition=" + a.partition + "\n";
+  if (!a.time.empty()) head += "#SBATCH --time=" + a.time + "\n";
+  std::string array = head + "#SBATCH --job-name=formation-sweep\n#SBATCH --array=0-" + std::to_string(k - 1) +
+                      "\n#SBATCH --cpus-per-task=" + std::to_string(a.cpus) + "\n#SBATCH --output=" + dir +
+                      "/slurm-%A_%a.out\n"
+                      "# Task I runs the runs whose id % " + std::to_string(k) + " == I into the shared folder.\n"
+                      "exec " + shell_quote(exe) + " sweep " + shell_quote(sweep) + " --out " + shell_quote(dir) +
+                      " --shard \"$SLURM_ARRAY_TASK_ID/" + std::to_string(k) + "\" -j " + std::to_string(a.cpus) +
+                      " --resume -q\n";
+  std::string merge = head + "#SBATCH --job-name=formation-merge\n#SBATCH --output=" + dir +
+                      "/slurm-merge-%j.out\n"
+                      "exec " + shell_quote(exe) + " sweep --merge " + shell_quote(dir) + "\n";
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"sweep.sbatch", array}, {"merge.sbatch", merge}}) {
+    std::ofstream f(dir + "/" + name);
+    f << text;
+    if (!f) throw OutputError(dir + "/" + name + ": cannot write");
+  }
+  if (!a.quiet)
+    std::cout << "wrote " << dir << "/sweep.sbatch (" << k << " tasks for " << s.runs() << " runs) and merge.sbatch\n";
+  if (a.submit) {
+    const std::string id = capture("sbatch --parsable " + shell_quote(dir + "/sweep.sbatch"));
+    const std::string job = id.substr(0, id.find(';'));
+    const std::string mid =
+        capture("sbatch --parsable --dependency=afterok:" + job + " " + shell_quote(dir + "/merge.sbatch"));
+    std::cout << "submitted job array " << job << " and merge job " << mid.substr(0, mid.find(';')) << "\n";
+  } else if (!a.quiet) {
+    std::cout << "submit with: jid=$(sbatch --parsable " << dir << "/sweep.sbatch) && sbatch --dependency=afterok:${jid%%;*} "
+              << dir << "/merge.sbatch\n";
+  }
+  code = kOk;
+}
 
 // "I/K" -> (I, K).
 std::pair<std::int64_t, std::int64_t> parse_shard(const std::string& text) {
@@ -52,7 +127,8 @@ void setup_sweep(CLI::App& app, int& code) {
       "  formation sweep worlds/sweeps/paper_beta.yaml --out out/beta -j 2\n"
       "  formation sweep worlds/sweeps/paper_beta.yaml --out out/beta --resume\n"
       "  formation sweep worlds/sweeps/paper_beta.yaml --out out/beta --shard 3/8\n"
-      "  formation sweep --merge out/beta\n");
+      "  formation sweep --merge out/beta\n"
+      "  formation sweep worlds/sweeps/paper_beta.yaml --out /shared/beta --slurm --array-size 8 --submit\n");
   cmd->add_option("sweep", args->sweep, "Sweep file (YAML)");
   cmd->add_option("-o,--out", args->out, "Folder for sweep.json, runs/, runs.csv and stats.csv");
   cmd->add_option("-j,--jobs", args->jobs, "Runs at a time, each on its own thread (default: every core)")
@@ -62,6 +138,13 @@ void setup_sweep(CLI::App& app, int& code) {
   cmd->add_option("--shard", args->shard, "Run only shard I of K (runs whose id % K == I), e.g. 3/8");
   cmd->add_option("--merge", args->merge, "Write runs.csv and stats.csv of a sweep folder whose shards all finished");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary line");
+  cmd->add_flag("--slurm", args->slurm, "Write DIR/sweep.sbatch (a Slurm job array of --shard tasks) and DIR/merge.sbatch");
+  cmd->add_option("--array-size", args->array_size, "Tasks in the job array (default: runs, at most 100)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000}));
+  cmd->add_option("--partition", args->partition, "Slurm partition for both jobs");
+  cmd->add_option("--time", args->time, "Slurm time limit of each task, e.g. 00:30:00");
+  cmd->add_option("--cpus-per-task", args->cpus, "CPUs each task asks for, and its -j")->check(CLI::Range(1, 1024));
+  cmd->add_flag("--submit", args->submit, "With --slurm: submit both with sbatch, the merge after the whole array");
   cmd->callback([args, &code] {
     if (!args->merge.empty()) {
       if (!args->sweep.empty() || !args->out.empty())
@@ -76,6 +159,12 @@ void setup_sweep(CLI::App& app, int& code) {
     if (args->sweep.empty()) throw CLI::ValidationError("sweep", "name a sweep file (or --merge DIR)");
     if (args->out.empty()) throw CLI::ValidationError("--out", "a sweep needs --out DIR for its records and tables");
     const Sweep s = load_sweep_file(args->sweep, stop_requested);
+    if (args->submit && !args->slurm) throw CLI::ValidationError("--submit", "goes with --slurm");
+    if (args->slurm) {
+      if (!args->shard.empty()) throw CLI::ValidationError("--slurm", "writes the shards itself; drop --shard");
+      write_slurm(s, *args, code);
+      return;
+    }
     SweepOptions o;
     o.out_dir = args->out;
     o.jobs = args->jobs;

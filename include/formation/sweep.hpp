@@ -72,6 +72,11 @@ struct SweepResult {
   bool complete = false;     ///< every run is recorded, so runs.csv and stats.csv were written
 };
 
+/// Checks options.out_dir as run_sweep does (refusing another sweep's folder unless
+/// `force`, and this sweep's unless `resume`, `force` or a shard), creates it and writes
+/// sweep.json: what a cluster's job array needs before its tasks start.
+void prepare_sweep(const Sweep& sweep, const SweepOptions& options);
+
 /// Runs what is missing of a sweep into options.out_dir:
 /// - `sweep.json`: the sweep, its hashes, the version, timing;
 /// - `runs/ID.json`: one record per finished run, written aside and renamed in;
