@@ -6,6 +6,7 @@
 #include <formation/version.hpp>
 
 #include "output.hpp"
+#include "random.hpp"
 
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
@@ -53,6 +54,12 @@ std::string fnv1a_hex(const std::string& bytes) {
   return buf;
 }
 
+std::string number_text(double v) {
+  std::string s;
+  detail::append_number(s, v);
+  return s;
+}
+
 // A YAML value as one line of flow text: `2`, `[60, 25]`, `{shape: wedge}`.
 std::string flow(const YAML::Node& n) {
   YAML::Emitter e;
@@ -70,13 +77,85 @@ std::string flow(const YAML::Node& n) {
 // Where in the sweep file each run's values stand, to point errors there.
 struct SweepMarks {
   std::vector<std::vector<YAML::Mark>> values;  // per key, per value
+  std::vector<YAML::Mark> samples;  // per sampled key, its range
   YAML::Mark trials, base;
 };
 
-std::string number_text(double v) {
-  std::string s;
-  detail::append_number(s, v);
-  return s;
+// sample: {method: latin_hypercube | uniform, n: N, ranges: {KEY: [LO, HI], ...}, seed: S}.
+// Latin hypercube: each key's range cut into N equal strata, one value drawn in each,
+// the strata of each key shuffled (Fisher-Yates); uniform: N independent draws. Every
+// draw is keyed on (seed, key index, sample, salt), so the rows are a function of the
+// sweep file alone.
+void parse_sample(const std::string& path, const YAML::Node& v, Sweep& s, SweepMarks& marks) {
+  if (!v.IsMap()) fail_at(path, v, "sample must be a mapping: {method: latin_hypercube, n: 100, ranges: {KEY: [LO, HI]}}");
+  std::string method = "latin_hypercube";
+  long long n = 0, seed = 0;
+  YAML::Node ranges;
+  for (const auto& kv : v) {
+    const std::string k = kv.first.Scalar();
+    const YAML::Node& x = kv.second;
+    auto whole = [&](const char* what) {
+      try {
+        return x.as<long long>();
+      } catch (const YAML::Exception&) {
+        fail_at(path, x, std::string("sample.") + what + " must be a whole number, got '" + flow(x) + "'");
+      }
+    };
+    if (k == "method") {
+      method = x.IsScalar() ? x.Scalar() : flow(x);
+      if (method != "latin_hypercube" && method != "uniform")
+        fail_at(path, x, "sample.method is latin_hypercube or uniform, not '" + method + "'");
+    } else if (k == "n") {
+      n = whole("n");
+      if (n < 1 || n > 1000000) fail_at(path, x, "sample.n must be from 1 to 1000000, got " + std::to_string(n));
+    } else if (k == "seed") {
+      seed = whole("seed");
+      if (seed < 0) fail_at(path, x, "sample.seed must be >= 0, got " + std::to_string(seed));
+    } else if (k == "ranges") {
+      if (!x.IsMap() || x.size() == 0) fail_at(path, x, "sample.ranges must map each dotted key to [LO, HI]");
+      ranges = x;
+    } else {
+      fail_at(path, kv.first, "unknown key '" + k + "' in sample (allowed: method, n, ranges, seed)");
+    }
+  }
+  if (n == 0) fail_at(path, v, "sample needs 'n', the number of samples");
+  if (!ranges) fail_at(path, v, "sample needs 'ranges: {KEY: [LO, HI]}'");
+  std::vector<std::pair<double, double>> lims;
+  for (const auto& kv : ranges) {
+    const YAML::Node& r = kv.second;
+    double lo = 0, hi = 0;
+    bool ok = r.IsSequence() && r.size() == 2;
+    if (ok) {
+      try {
+        lo = r[0].as<double>();
+        hi = r[1].as<double>();
+      } catch (const YAML::Exception&) {
+        ok = false;
+      }
+    }
+    if (!ok || !std::isfinite(lo) || !std::isfinite(hi) || !(lo <= hi))
+      fail_at(path, r, "sample.ranges." + kv.first.Scalar() + " must be [LO, HI] with LO <= HI, got " + flow(r));
+    s.sample_keys.push_back(kv.first.Scalar());
+    marks.samples.push_back(r.Mark());
+    lims.emplace_back(lo, hi);
+  }
+  const auto N = static_cast<std::size_t>(n);
+  s.samples.assign(N, std::vector<std::string>(lims.size()));
+  for (std::size_t d = 0; d < lims.size(); ++d) {
+    auto u = [&](std::uint64_t i, std::uint64_t salt) {
+      return detail::keyed_uniform(static_cast<std::uint64_t>(seed), detail::Stream::Generators, 0, d, i, salt + 1);
+    };
+    std::vector<std::size_t> stratum(N);
+    for (std::size_t i = 0; i < N; ++i) stratum[i] = i;
+    if (method == "latin_hypercube")
+      for (std::size_t i = N; i-- > 1;) std::swap(stratum[i], stratum[static_cast<std::size_t>(u(i, 1) * (i + 1))]);
+    const auto [lo, hi] = lims[d];
+    for (std::size_t i = 0; i < N; ++i) {
+      const double f = method == "latin_hypercube" ? (static_cast<double>(stratum[i]) + u(i, 2)) / static_cast<double>(N)
+                                                   : u(i, 2);
+      s.samples[i][d] = number_text(lo + (hi - lo) * f);
+    }
+  }
 }
 
 // A CSV field, quoted when it holds a comma, a quote or a line break.
@@ -161,7 +240,7 @@ struct Layout {
 
 Layout layout_of(const json& meta) {
   Layout l;
-  for (const auto& kv : meta.at("vary")) l.keys.push_back(kv.at("key").get<std::string>());
+  for (const auto& k : meta.at("columns")) l.keys.push_back(k.get<std::string>());
   l.runs = meta.at("runs").get<std::int64_t>();
   l.trials = meta.at("trials").get<std::int64_t>();
   return l;
@@ -275,6 +354,8 @@ ordered_json sweep_meta(const Sweep& s) {
   ordered_json vary = ordered_json::array();
   for (const auto& [k, vs] : s.vary) vary.push_back({{"key", k}, {"values", vs}});
   j["vary"] = vary;
+  if (!s.sample_keys.empty()) j["sample"] = {{"keys", s.sample_keys}, {"rows", s.samples}};
+  j["columns"] = s.columns();
   j["trials"] = s.trials;
   j["seeded"] = s.seeded;
   j["points"] = s.points();
@@ -285,26 +366,40 @@ ordered_json sweep_meta(const Sweep& s) {
 }  // namespace
 
 std::int64_t Sweep::points() const {
-  std::int64_t p = 1;
+  std::int64_t p = samples.empty() ? 1 : static_cast<std::int64_t>(samples.size());
   for (const auto& kv : vary) p *= static_cast<std::int64_t>(kv.second.size());
   return p;
+}
+
+std::vector<std::string> Sweep::columns() const {
+  std::vector<std::string> out;
+  for (const auto& kv : vary) out.push_back(kv.first);
+  out.insert(out.end(), sample_keys.begin(), sample_keys.end());
+  return out;
 }
 
 std::vector<std::string> Sweep::values(std::int64_t id) const {
   std::int64_t point = id / trials;
   std::vector<std::string> out(vary.size());
+  std::int64_t row = 0;
+  if (!samples.empty()) {
+    row = point % static_cast<std::int64_t>(samples.size());
+    point /= static_cast<std::int64_t>(samples.size());
+  }
   for (std::size_t k = vary.size(); k-- > 0;) {
     const auto n = static_cast<std::int64_t>(vary[k].second.size());
     out[k] = vary[k].second[static_cast<std::size_t>(point % n)];
     point /= n;
   }
+  if (!samples.empty()) out.insert(out.end(), samples[row].begin(), samples[row].end());
   return out;
 }
 
 std::vector<Override> Sweep::overrides(std::int64_t id) const {
   std::vector<Override> out;
   const std::vector<std::string> v = values(id);
-  for (std::size_t k = 0; k < vary.size(); ++k) out.push_back(Override{vary[k].first, v[k]});
+  const std::vector<std::string> keys = columns();
+  for (std::size_t k = 0; k < keys.size(); ++k) out.push_back(Override{keys[k], v[k]});
   if (seeded) out.push_back(Override{"seed", std::to_string(id % trials)});
   return out;
 }
@@ -368,6 +463,8 @@ Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled) {
         s.vary.emplace_back(k, values);
         marks.values.push_back(at);
       }
+    } else if (key == "sample") {
+      parse_sample(path, v, s, marks);
     } else if (key == "trials") {
       long long t = 0;
       try {
@@ -387,7 +484,7 @@ Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled) {
         else if (k != "summary") fail_at(path, x, "keep takes summary and trajectory, not '" + k + "'");
       }
     } else {
-      fail_at(path, kv.first, "unknown key '" + key + "' in the sweep (allowed: base, vary, trials, keep)");
+      fail_at(path, kv.first, "unknown key '" + key + "' in the sweep (allowed: base, vary, sample, trials, keep)");
     }
   }
   if (!has_base) throw LoadError(path, 1, 1, "the sweep needs 'base: WORLD.yaml', the world it varies");
@@ -418,6 +515,11 @@ Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled) {
             const std::size_t at = static_cast<std::size_t>(std::find(vs.begin(), vs.end(), v[k]) - vs.begin());
             const YAML::Mark m = marks.values[k][at];
             throw LoadError(path, m.line + 1, m.column + 1, e.message() + " (vary." + s.vary[k].first + ")");
+          }
+        for (std::size_t k = 0; k < s.sample_keys.size(); ++k)
+          if (arg.rfind(s.sample_keys[k] + "=", 0) == 0) {
+            const YAML::Mark m = marks.samples[k];
+            throw LoadError(path, m.line + 1, m.column + 1, e.message() + " (sample." + s.sample_keys[k] + ")");
           }
         throw LoadError(path, marks.trials.line + 1, marks.trials.column + 1, e.message() + " (with " + made + ")");
       }

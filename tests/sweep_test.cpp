@@ -11,6 +11,7 @@
 #include "test_files.hpp"
 
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
 
 using formation::LoadError;
@@ -188,4 +189,44 @@ TEST(Sweep, WilsonIntervalMatchesKnownValues) {
   std::tie(a, b) = formation::wilson_interval(10, 10);
   EXPECT_NEAR(a, 0.72246, 1e-4);
   EXPECT_NEAR(b, 1.0, 1e-12);
+}
+
+TEST(Sweep, LatinHypercubePutsOneSampleInEveryStratumOfEveryKey) {
+  Files f("base: base.yaml\nvary: {controller.beta: [1, 2]}\n"
+          "sample: {method: latin_hypercube, n: 50, seed: 3, ranges: {controller.rho0: [1, 4], controller.alpha: [0.01, 0.05]}}\n");
+  const Sweep s = formation::load_sweep_file(f.sweep.string());
+  EXPECT_EQ(s.points(), 100);  // 2 values of beta x 50 samples
+  EXPECT_EQ(s.columns(), (std::vector<std::string>{"controller.beta", "controller.rho0", "controller.alpha"}));
+  const double lo[] = {1, 0.01}, hi[] = {4, 0.05};
+  for (int d = 0; d < 2; ++d) {
+    std::vector<int> hits(50, 0);
+    for (std::int64_t p = 0; p < 50; ++p) {
+      const double v = std::stod(s.values(p)[1 + d]);
+      ASSERT_GE(v, lo[d]);
+      ASSERT_LT(v, hi[d]);
+      ++hits[static_cast<std::size_t>((v - lo[d]) / (hi[d] - lo[d]) * 50)];
+    }
+    EXPECT_EQ(hits, std::vector<int>(50, 1)) << "key " << d;
+  }
+  // The second value of beta reuses the same rows; another seed draws other ones.
+  EXPECT_EQ(s.values(7)[1], s.values(57)[1]);
+  write(f.sweep, "base: base.yaml\nsample: {n: 50, seed: 4, ranges: {controller.rho0: [1, 4]}}\n");
+  EXPECT_NE(formation::load_sweep_file(f.sweep.string()).values(7)[0], s.values(7)[1]);
+  // Independent uniform draws do not stratify: some stratum of 50 is hit twice.
+  write(f.sweep, "base: base.yaml\nsample: {method: uniform, n: 50, ranges: {controller.rho0: [1, 4]}}\n");
+  const Sweep u = formation::load_sweep_file(f.sweep.string());
+  std::vector<int> hits(50, 0);
+  for (std::int64_t p = 0; p < 50; ++p) ++hits[static_cast<std::size_t>((std::stod(u.values(p)[0]) - 1) / 3 * 50)];
+  EXPECT_GT(*std::max_element(hits.begin(), hits.end()), 1);
+}
+
+TEST(Sweep, SampleErrorsPointAtTheSweepFile) {
+  EXPECT_THAT(sweep_error("base: base.yaml\nsample: {n: 4, ranges: {controller.rho0: [3, 1]}}\n"),
+              HasSubstr("s.yaml:2:42: error: sample.ranges.controller.rho0 must be [LO, HI] with LO <= HI"));
+  EXPECT_THAT(sweep_error("base: base.yaml\nsample: {method: sobol, n: 4, ranges: {controller.rho0: [1, 3]}}\n"),
+              HasSubstr("s.yaml:2:18: error: sample.method is latin_hypercube or uniform, not 'sobol'"));
+  EXPECT_THAT(sweep_error("base: base.yaml\nsample: {ranges: {controller.rho0: [1, 3]}}\n"), HasSubstr("sample needs 'n'"));
+  // A sampled value the world refuses is reported at its range.
+  EXPECT_THAT(sweep_error("base: base.yaml\nsample: {n: 4, ranges: {controller.rho0: [-3, -1]}}\n"),
+              HasSubstr("s.yaml:2:42: error: controller.rho0 must be > 0"));
 }

@@ -22,6 +22,10 @@ struct Sweep {
   /// The varied keys in file order, each with its values as YAML text (`2`, `[60, 25]`).
   /// The points are their Cartesian product, the first key varying slowest.
   std::vector<std::pair<std::string, std::vector<std::string>>> vary;
+  /// `sample:`: keys drawn together, one row of values per sample, every row combined
+  /// with every point of `vary` (the sample varying fastest). Empty without `sample:`.
+  std::vector<std::string> sample_keys;
+  std::vector<std::vector<std::string>> samples;
   /// Trials per point. With `trials:` given, trial t runs with seed t; without, one trial
   /// with the base world's own seed.
   std::int64_t trials = 1;
@@ -34,8 +38,10 @@ struct Sweep {
   std::int64_t runs() const { return points() * trials; }
   /// The overrides of run `id` (0 .. runs()-1): point id / trials, trial id % trials.
   std::vector<Override> overrides(std::int64_t id) const;
-  /// Its varied values in `vary` order, as YAML text.
+  /// Its varied values in columns() order, as YAML text.
   std::vector<std::string> values(std::int64_t id) const;
+  /// The varied keys: those of `vary`, then those of `sample`.
+  std::vector<std::string> columns() const;
 };
 
 /// Reads a sweep file and loads the world of every run it makes, so that a bad value
