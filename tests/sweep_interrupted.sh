@@ -11,7 +11,17 @@ vary:
   controller.beta: [0.5, 1, 2, 4]
 trials: 50
 EOT
-timeout -k 5 --preserve-status -s INT 1.5 "$formation" sweep "$work/s.yaml" --out "$work/a" -j 1 -q
+# Interrupted once some runs are recorded (however slow this build is), long before all are.
+"$formation" sweep "$work/s.yaml" --out "$work/a" -j 1 -q &
+pid=$!
+i=0
+until [ "$(ls "$work/a/runs" 2>/dev/null | grep -c '^[0-9]*\.json$')" -ge 3 ]; do
+  i=$((i + 1))
+  [ $i -lt 1200 ] || { kill -9 $pid; echo "FAIL: no run recorded after 120 s"; exit 1; }
+  sleep 0.1
+done
+kill -INT $pid
+wait $pid
 code=$?
 [ "$code" = 130 ] || { echo "FAIL: interrupted sweep exited $code, not 130"; exit 1; }
 kept=$(ls "$work/a/runs" | grep -c '^[0-9]*\.json$')
