@@ -646,11 +646,14 @@ void apply_override(YAML::Node root, const Override& ov, const Origin& o, Marks&
         if (index >= node.size())
           bad(col, "'" + path + "' has " + std::to_string(node.size()) + " entries; there is no entry " + name);
       } else {
-        for (std::size_t e = 0; e < node.size(); ++e)
-          if (node[e].IsMap() && node[e]["name"] && node[e]["name"].IsScalar() && node[e]["name"].Scalar() == name) {
+        const YAML::Node& list = node;  // const lookups add no keys
+        for (std::size_t e = 0; e < list.size(); ++e) {
+          const YAML::Node entry = list[e];
+          if (entry.IsMap() && entry["name"] && entry["name"].IsScalar() && entry["name"].Scalar() == name) {
             index = e;
             break;
           }
+        }
         if (index == node.size()) bad(col, "no entry named '" + name + "' in '" + path + "'");
       }
       if (last && value.IsNull()) bad(col, "null removes a key; a list entry cannot be removed this way");
@@ -661,7 +664,8 @@ void apply_override(YAML::Node root, const Override& ov, const Origin& o, Marks&
       if (node.IsScalar() || (node.IsDefined() && !node.IsMap() && !node.IsNull()))
         bad(col, "'" + path + "' is a value, not a mapping: it has no '" + name + "'");
       if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
-      const YAML::Node child = node[name];
+      const YAML::Node& map = node;  // a const lookup adds no key
+      const YAML::Node child = map[name];
       if (last && value.IsNull()) {
         // KEY=null (or ~) removes the key, as in a JSON merge patch: back to its default.
         if (child) node.remove(name);

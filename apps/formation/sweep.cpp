@@ -52,6 +52,8 @@ std::string capture(const std::string& command) {
 void write_slurm(const Sweep& s, const SweepArgs& a, int& code) {
   const std::int64_t k = a.array_size > 0 ? std::min<std::int64_t>(a.array_size, s.runs())
                                           : std::min<std::int64_t>(s.runs(), 100);
+  for (const auto& [opt, v] : {std::pair<const char*, const std::string*>{"--partition", &a.partition}, {"--time", &a.time}})
+    if (v->find_first_of("\n\r") != std::string::npos) throw CLI::ValidationError(opt, "must be one line");
   SweepOptions o;
   o.out_dir = a.out;
   o.resume = a.resume;

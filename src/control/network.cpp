@@ -80,7 +80,7 @@ void Network::build_candidates(const std::vector<Vec2>& P) {
   count_.assign(n, 0);
   std::size_t total = 0;
   for (std::uint32_t i : order_) {
-    start_[i] = static_cast<std::uint32_t>(total);
+    start_[i] = total;
     count_[i] = static_cast<std::uint32_t>(fresh_[i].size());
     total += fresh_[i].size();
   }

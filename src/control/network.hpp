@@ -117,7 +117,8 @@ class Network {
   std::vector<double> past_theta_;                    // and the leader's heading then
   std::vector<std::vector<LeaderInfo>> held_;         // ring: what each robot knew at that step
   std::vector<LeaderInfo> before_start_;              // known before step 0: the initial leader state
-  std::vector<std::uint32_t> start_, count_;          // receiver i's entries: count_[i] from start_[i]
+  std::vector<std::size_t> start_;                    // receiver i's entries: count_[i] from start_[i]
+  std::vector<std::uint32_t> count_;
   std::vector<std::uint32_t> order_;                  // receivers in the order their entries lie
   std::vector<Heard> entry_;
   std::vector<std::vector<Heard>> fresh_;             // scratch for build_candidates
