@@ -79,7 +79,7 @@ add_executable(formation
   apps/formation/compare.cpp
 )
 if(FORMATION_BUILD_RENDERER)
-  target_sources(formation PRIVATE apps/formation/figure.cpp)
+  target_sources(formation PRIVATE apps/formation/figure.cpp apps/formation/sweep_figure.cpp)
 endif()
 target_link_libraries(formation PRIVATE formation_core CLI11::CLI11)
 target_compile_options(formation PRIVATE -Wall -Wextra)

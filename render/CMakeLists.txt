@@ -18,6 +18,7 @@ add_library(formation_render
   src/scene.cpp
   src/heatmap.cpp
   src/text.cpp
+  src/chart.cpp
 )
 add_library(formation::render ALIAS formation_render)
 target_include_directories(formation_render

@@ -90,6 +90,16 @@ add_test(NAME slurm.sweep_array
                  ${CMAKE_CURRENT_BINARY_DIR}/slurm_sweep)
 set_tests_properties(slurm.sweep_array PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 300
                      FAIL_REGULAR_EXPRESSION "FAIL:")
+if(FORMATION_BUILD_RENDERER)
+  set_tests_properties(cli.sweep_runs PROPERTIES FIXTURES_SETUP sweep_out)
+  cli_test_path(sweep_figure 0 "wrote .*sweep_figure.png \\(1 line\\)" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/sweep_figure.png
+                $<TARGET_FILE:formation> sweep --figure ${CMAKE_CURRENT_BINARY_DIR}/sweep_out/runs.csv --x controller.beta
+                -o ${CMAKE_CURRENT_BINARY_DIR}/sweep_figure.png --force --size 320x200)
+  cli_test_path(sweep_figure_bad_column 2 "--y: runs.csv has no column 'succes'" ABSENT ${CMAKE_CURRENT_BINARY_DIR}/sweep_nofig.png
+                $<TARGET_FILE:formation> sweep --figure ${CMAKE_CURRENT_BINARY_DIR}/sweep_out/runs.csv --x controller.beta
+                --y succes -o ${CMAKE_CURRENT_BINARY_DIR}/sweep_nofig.png)
+  set_tests_properties(cli.sweep_figure cli.sweep_figure_bad_column PROPERTIES FIXTURES_REQUIRED sweep_out)
+endif()
 cli_test(sweep_bad_value 2 "sweep_bad.yaml:3:24: error: controller.beta must be .* \\(vary.controller.beta\\)"
          sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad_out)
 cli_test(sweep_bad_shard 2 "--shard: expected I/K with 0 <= I < K"
@@ -230,6 +240,7 @@ if(FORMATION_BUILD_RENDERER)
     render/renderer_test.cpp
     render/frame_sequence_test.cpp
     render/record_test.cpp
+    render/chart_test.cpp
   )
   target_link_libraries(formation_render_tests PRIVATE formation_render GTest::gmock GTest::gtest_main)
   # The internal headers (gl.hpp, layout.hpp) and OSMesa's, for the context tests.

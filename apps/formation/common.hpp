@@ -81,6 +81,16 @@ void setup_check(CLI::App& app, int& code);
 void setup_validate(CLI::App& app, int& code);
 void setup_compare(CLI::App& app, int& code);
 void setup_sweep(CLI::App& app, int& code);
+
+// formation sweep --figure (sweep_figure.cpp, with the renderer).
+struct SweepFigureArgs {
+  std::string runs, x, y = "success", by, output, title, size = "1280x800";
+  double dpi = 150;
+  bool force = false, quiet = false;
+};
+#ifdef FORMATION_HAVE_RENDERER
+void sweep_figure(const SweepFigureArgs& args);
+#endif
 #ifdef FORMATION_HAVE_RENDERER
 void setup_figure(CLI::App& app, int& code);
 #endif

@@ -23,6 +23,7 @@ struct SweepArgs {
   std::int64_t array_size = 0;
   int cpus = 1;
   std::string partition, time;
+  SweepFigureArgs figure;
 };
 
 std::string shell_quote(const std::string& s) {
@@ -130,6 +131,7 @@ void setup_sweep(CLI::App& app, int& code) {
       "  formation sweep worlds/sweeps/paper_beta.yaml --out out/beta --resume\n"
       "  formation sweep worlds/sweeps/paper_beta.yaml --out out/beta --shard 3/8\n"
       "  formation sweep --merge out/beta\n"
+      "  formation sweep --figure out/beta/runs.csv --x controller.beta --y success -o beta.png\n"
       "  formation sweep worlds/sweeps/paper_beta.yaml --out /shared/beta --slurm --array-size 8 --submit\n");
   cmd->add_option("sweep", args->sweep, "Sweep file (YAML)");
   cmd->add_option("-o,--out", args->out, "Folder for sweep.json, runs/, runs.csv and stats.csv");
@@ -147,7 +149,32 @@ void setup_sweep(CLI::App& app, int& code) {
   cmd->add_option("--time", args->time, "Slurm time limit of each task, e.g. 00:30:00");
   cmd->add_option("--cpus-per-task", args->cpus, "CPUs each task asks for, and its -j")->check(CLI::Range(1, 1024));
   cmd->add_flag("--submit", args->submit, "With --slurm: submit both with sbatch, the merge after the whole array");
+#ifdef FORMATION_HAVE_RENDERER
+  cmd->add_option("--figure", args->figure.runs, "Draw a runs.csv: --y against --x, a line per value of --by, into -o FILE.png");
+  cmd->add_option("--x", args->figure.x, "With --figure: the varied key on the x axis (numbers)");
+  cmd->add_option("--y", args->figure.y, "With --figure: 'success' (expect held; Wilson interval) or a metric column (mean, 95% CI)")
+      ->capture_default_str();
+  cmd->add_option("--by", args->figure.by, "With --figure: one line per value of this column");
+  cmd->add_option("--output", args->figure.output, "With --figure: the PNG to write (also -o with --figure)");
+  cmd->add_option("--title", args->figure.title, "With --figure: a title above the chart");
+  cmd->add_option("--size", args->figure.size, "With --figure: picture size")->capture_default_str()->check(size_validator());
+  cmd->add_option("--dpi", args->figure.dpi, "With --figure: resolution stored in the PNG")->capture_default_str()
+      ->check(CLI::Range(0.0, 10000.0));
+#endif
   cmd->callback([args, &code] {
+#ifdef FORMATION_HAVE_RENDERER
+    if (!args->figure.runs.empty()) {
+      SweepFigureArgs f = args->figure;
+      if (f.output.empty()) f.output = args->out;  // -o names the picture with --figure
+      if (f.output.empty()) throw CLI::ValidationError("--figure", "name the picture: -o FILE.png");
+      if (f.x.empty()) throw CLI::ValidationError("--figure", "name the x axis: --x KEY (a varied key of the sweep)");
+      f.force = args->force;
+      f.quiet = args->quiet;
+      sweep_figure(f);
+      code = kOk;
+      return;
+    }
+#endif
     if (!args->merge.empty()) {
       if (!args->sweep.empty() || !args->out.empty())
         throw CLI::ValidationError("--merge", "takes the sweep folder alone: formation sweep --merge DIR");

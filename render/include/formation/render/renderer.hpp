@@ -91,6 +91,8 @@ class Renderer {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  // Charts (chart.hpp) draw with the same canvas.
+  friend Image draw_chart(const std::vector<struct ChartSeries>&, const struct ChartOptions&);
 };
 
 }  // namespace formation::render

@@ -1,0 +1,29 @@
+#pragma once
+/// @file chart.hpp
+/// Line charts with interval bars, drawn by the renderer (its axes, text and legend), for
+/// sweep results in papers.
+#include <formation/render/image.hpp>
+
+#include <string>
+#include <vector>
+
+namespace formation::render {
+
+/// One line of a chart: points (x[k], y[k]) joined in order of x, each with an interval
+/// bar from low[k] to high[k] (low and high empty: no bars). Non-finite points are left out.
+struct ChartSeries {
+  std::string label;  ///< legend text; empty: no legend entry
+  std::vector<double> x, y, low, high;
+};
+
+struct ChartOptions {
+  int width = 1280, height = 800;  ///< px, 16..16384 a side
+  std::string title, x_label, y_label;
+  std::string font;  ///< TrueType file; empty: DejaVu Sans
+};
+
+/// Draws the chart. Throws RenderOptionError for a size out of range or a chart with no
+/// finite point, RenderError when OpenGL (OSMesa) cannot work here.
+Image draw_chart(const std::vector<ChartSeries>& series, const ChartOptions& options = {});
+
+}  // namespace formation::render
