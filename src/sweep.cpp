@@ -26,6 +26,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace formation {
@@ -175,6 +176,13 @@ void write_atomically(const fs::path& path, const std::string& bytes) {
   std::string tmpl = (path.parent_path() / ("." + path.filename().string() + ".XXXXXX")).string();
   const int fd = ::mkstemp(tmpl.data());
   if (fd < 0) throw OutputError(path.string() + ": cannot write: " + std::strerror(errno));
+  // mkstemp makes 0600; the file gets what a new file would (others on a cluster read it).
+  static const mode_t mask = [] {
+    const mode_t m = ::umask(0);
+    ::umask(m);
+    return m;
+  }();
+  ::fchmod(fd, 0666 & ~mask);
   std::FILE* f = ::fdopen(fd, "wb");
   if (!f) {
     ::close(fd);
