@@ -115,6 +115,7 @@ void setup_sweep(CLI::App& app, int& code) {
       "  base: ../worlds/paper.yaml      # relative to the sweep file\n"
       "  vary:                           # Cartesian product, first key slowest\n"
       "    controller.beta: [0.5, 1, 2, 4]\n"
+      "  sample: {method: latin_hypercube, n: 50, ranges: {controller.rho0: [1, 4]}}   # optional\n"
       "  trials: 20                      # seeds 0..19 per point (without it: one run, the world's seed)\n"
       "  keep: [summary]                 # or [summary, trajectory]: each run's outputs in DIR/runs/ID/\n"
       "Every run is the base world with --set KEY=VALUE for its values (and seed=TRIAL); all of\n"
