@@ -104,6 +104,8 @@ cli_test(sweep_bad_value 2 "sweep_bad.yaml:3:24: error: controller.beta must be 
          sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad_out)
 cli_test(sweep_bad_shard 2 "--shard: expected I/K with 0 <= I < K"
          sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep_small.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_shard_out --shard 8/8)
+cli_test(sweep_shards 0 "prepared .*sweep_shards_out for 3 shards of 4 runs.*--shard 2/3 --resume.*--merge"
+         sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep_small.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_shards_out --shards 3 --force)
 cli_test(sweep_merge_missing 2 "no sweep.json; not a sweep folder" sweep --merge ${CMAKE_CURRENT_BINARY_DIR})
 cli_test(set_unknown_robot 2 "--set robots.follower9.mass=3:1:8: error: no entry named 'follower9' in 'robots'"
          check ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --set robots.follower9.mass=3)

@@ -20,7 +20,7 @@ struct SweepArgs {
   bool resume = false, force = false, quiet = false;
   // Slurm
   bool slurm = false, submit = false;
-  std::int64_t array_size = 0;
+  std::int64_t array_size = 0, shards = 0;
   int cpus = 1;
   std::string partition, time;
   SweepFigureArgs figure;
@@ -141,6 +141,8 @@ void setup_sweep(CLI::App& app, int& code) {
   cmd->add_flag("--resume", args->resume, "Keep the runs recorded in --out and do only the missing ones");
   cmd->add_flag("-f,--force", args->force, "Start over in a --out folder made by another sweep (its records go)");
   cmd->add_option("--shard", args->shard, "Run only shard I of K (runs whose id % K == I), e.g. 3/8");
+  cmd->add_option("--shards", args->shards, "Prepare --out for K shards and print the K commands that run them")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000}));
   cmd->add_option("--merge", args->merge, "Write runs.csv and stats.csv of a sweep folder whose shards all finished");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary line");
   cmd->add_flag("--slurm", args->slurm, "Write DIR/sweep.sbatch (a Slurm job array of --shard tasks) and DIR/merge.sbatch");
@@ -190,6 +192,23 @@ void setup_sweep(CLI::App& app, int& code) {
     if (args->out.empty()) throw CLI::ValidationError("--out", "a sweep needs --out DIR for its records and tables");
     const Sweep s = load_sweep_file(args->sweep, stop_requested);
     if (args->submit && !args->slurm) throw CLI::ValidationError("--submit", "goes with --slurm");
+    if (args->shards > 0 && args->shard.empty() && !args->slurm) {
+      // The split is fixed (run id % K), so preparing the folder is all there is to do.
+      SweepOptions o;
+      o.out_dir = args->out;
+      o.resume = args->resume;
+      o.force = args->force;
+      o.shards = args->shards;
+      prepare_sweep(s, o);
+      std::cout << "prepared " << args->out << " for " << args->shards << " shards of " << s.runs()
+                << " runs; run each, on any machine that sees the folder, then merge:\n";
+      for (std::int64_t i = 0; i < args->shards; ++i)
+        std::cout << "  formation sweep " << args->sweep << " --out " << args->out << " --shard " << i << "/" << args->shards
+                  << " --resume\n";
+      std::cout << "  formation sweep --merge " << args->out << "\n";
+      code = kOk;
+      return;
+    }
     if (args->slurm) {
       if (!args->shard.empty()) throw CLI::ValidationError("--slurm", "writes the shards itself; drop --shard");
       write_slurm(s, *args, code);
