@@ -209,23 +209,50 @@ OutputDir::~OutputDir() {
   remove_made_folders(fs::absolute(dir_, ec), created_);
 }
 
+namespace {
+
+// A new temporary file for `final_path`, in its folder: a fresh name made by mkstemp
+// (O_CREAT | O_EXCL), never a file or a planted symlink that was there before. Its name
+// goes into `temp`.
+std::FILE* open_temp_beside(const fs::path& final_path, std::string& temp) {
+  temp = (final_path.parent_path() / ("." + final_path.filename().string() + ".partial-XXXXXX")).string();
+  const int fd = ::mkstemp(temp.data());
+  if (fd < 0) throw OutputError("cannot write into " + final_path.parent_path().string() + ": " + std::strerror(errno));
+  ::fchmod(fd, 0644);  // mkstemp makes 0600; outputs are for everyone who may read the folder
+  std::FILE* f = ::fdopen(fd, "wb");
+  if (!f) {
+    const int err = errno;
+    ::close(fd);
+    std::remove(temp.c_str());
+    throw OutputError("cannot write " + temp + ": " + std::strerror(err));
+  }
+  return f;
+}
+
+}  // namespace
+
+void write_file_atomically(const fs::path& path, const std::string& bytes) {
+  std::string temp;
+  std::FILE* f = open_temp_beside(path, temp);
+  try {
+    detail::write_checked(f, bytes);
+  } catch (...) {
+    std::fclose(f);
+    std::remove(temp.c_str());
+    throw;
+  }
+  const bool closed = std::fclose(f) == 0;
+  if (!closed || std::rename(temp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(temp.c_str());
+    throw OutputError("cannot write " + path.string() + ": " + why);
+  }
+}
+
 std::FILE* OutputDir::open(const std::string& name) {
   Pending p;
   p.final_path = (fs::path(dir_) / name).string();
-  // A fresh name made by mkstemp (O_CREAT | O_EXCL): never a file, or a planted symlink,
-  // that was there before.
-  std::string temp = (fs::path(dir_) / ("." + name + ".partial-XXXXXX")).string();
-  const int fd = ::mkstemp(temp.data());
-  if (fd < 0) throw OutputError("cannot write into " + dir_ + ": " + std::strerror(errno));
-  p.temp = temp;
-  ::fchmod(fd, 0644);  // mkstemp makes 0600; outputs are for everyone who may read the folder
-  p.file = ::fdopen(fd, "wb");
-  if (!p.file) {
-    const int err = errno;
-    ::close(fd);
-    std::remove(p.temp.c_str());
-    throw OutputError("cannot write " + p.temp + ": " + std::strerror(err));
-  }
+  p.file = open_temp_beside(p.final_path, p.temp);
   files_.push_back(p);
   return p.file;
 }

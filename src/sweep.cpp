@@ -26,8 +26,6 @@
 #include <set>
 #include <sstream>
 #include <thread>
-#include <sys/stat.h>
-#include <unistd.h>
 
 namespace formation {
 namespace {
@@ -159,50 +157,6 @@ void parse_sample(const std::string& path, const YAML::Node& v, Sweep& s, SweepM
   }
 }
 
-// A CSV field, quoted when it holds a comma, a quote or a line break.
-std::string csv(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
-// Writes DIR/NAME whole or not at all: into a new temporary file beside it (O_EXCL, so
-// never through a name already there), then renamed over it.
-void write_atomically(const fs::path& path, const std::string& bytes) {
-  std::string tmpl = (path.parent_path() / ("." + path.filename().string() + ".XXXXXX")).string();
-  const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw OutputError(path.string() + ": cannot write: " + std::strerror(errno));
-  // mkstemp makes 0600; the file gets what a new file would (others on a cluster read it).
-  static const mode_t mask = [] {
-    const mode_t m = ::umask(0);
-    ::umask(m);
-    return m;
-  }();
-  ::fchmod(fd, 0666 & ~mask);
-  std::FILE* f = ::fdopen(fd, "wb");
-  if (!f) {
-    ::close(fd);
-    ::unlink(tmpl.c_str());
-    throw OutputError(path.string() + ": cannot write: " + std::strerror(errno));
-  }
-  try {
-    detail::write_checked(f, bytes);
-  } catch (...) {
-    std::fclose(f);
-    ::unlink(tmpl.c_str());
-    throw;
-  }
-  if (std::fclose(f) != 0 || std::rename(tmpl.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    ::unlink(tmpl.c_str());
-    throw OutputError(path.string() + ": cannot write: " + why);
-  }
-}
-
 // The metrics of one run, in sweep_metrics() order (null where there is none).
 std::vector<std::optional<double>> metrics_of(const Summary& s) {
   auto b = [](bool v) { return std::optional<double>(v ? 1.0 : 0.0); };
@@ -285,7 +239,7 @@ std::map<std::int64_t, json> read_records(const fs::path& dir) {
 void write_tables(const fs::path& dir, const Layout& l, const std::map<std::int64_t, json>& records) {
   const std::vector<std::string>& metrics = sweep_metrics();
   std::string runs = "run,point,trial";
-  for (const std::string& k : l.keys) runs += "," + csv(k);
+  for (const std::string& k : l.keys) runs += "," + detail::csv_field(k);
   runs += ",seed,status";
   for (const std::string& m : metrics) runs += "," + m;
   runs += ",reason\n";
@@ -293,15 +247,15 @@ void write_tables(const fs::path& dir, const Layout& l, const std::map<std::int6
   for (const auto& [id, r] : records) {
     runs += std::to_string(id) + "," + std::to_string(r.at("point").get<std::int64_t>()) + "," +
             std::to_string(r.at("trial").get<std::int64_t>());
-    for (const auto& v : r.at("values")) runs += "," + csv(v.get<std::string>());
+    for (const auto& v : r.at("values")) runs += "," + detail::csv_field(v.get<std::string>());
     runs += "," + std::to_string(r.at("seed").get<std::int64_t>()) + "," + r.at("status").get<std::string>();
     const json& m = r.at("metrics");
     for (const std::string& name : metrics) runs += "," + (m.contains(name) ? cell(m.at(name)) : std::string());
-    runs += "," + csv(r.at("reason").get<std::string>()) + "\n";
+    runs += "," + detail::csv_field(r.at("reason").get<std::string>()) + "\n";
   }
 
   std::string stats = "point";
-  for (const std::string& k : l.keys) stats += "," + csv(k);
+  for (const std::string& k : l.keys) stats += "," + detail::csv_field(k);
   stats += ",runs,failed,successes,success_rate,success_low,success_high";
   for (const std::string& m : kStatMetrics)
     for (const char* part : {"_n", "_mean", "_median", "_low", "_high"}) stats += "," + m + part;
@@ -328,7 +282,7 @@ void write_tables(const fs::path& dir, const Layout& l, const std::map<std::int6
         if (!m.at(name).is_null()) values[name].push_back(m.at(name).get<double>());
     }
     stats += std::to_string(p);
-    for (const std::string& v : varied) stats += "," + csv(v);
+    for (const std::string& v : varied) stats += "," + detail::csv_field(v);
     const auto [lo, hi] = wilson_interval(ok, n);
     stats += "," + std::to_string(n) + "," + std::to_string(failed) + "," + std::to_string(ok) + "," +
              (n > 0 ? number_text(static_cast<double>(ok) / static_cast<double>(n)) : std::string()) + "," +
@@ -348,8 +302,8 @@ void write_tables(const fs::path& dir, const Layout& l, const std::map<std::int6
     }
     stats += "\n";
   }
-  write_atomically(dir / "runs.csv", runs);
-  write_atomically(dir / "stats.csv", stats);
+  write_file_atomically(dir / "runs.csv", runs);
+  write_file_atomically(dir / "stats.csv", stats);
 }
 
 ordered_json sweep_meta(const Sweep& s) {
@@ -567,7 +521,7 @@ void prepare_sweep(const Sweep& s, const SweepOptions& o) {
   }
   fs::create_directories(dir / "runs", ec);
   if (ec) throw OutputError(o.out_dir + ": cannot create: " + ec.message());
-  write_atomically(dir / "sweep.json", meta.dump(2) + "\n");
+  write_file_atomically(dir / "sweep.json", meta.dump(2) + "\n");
 }
 
 SweepResult run_sweep(const Sweep& s, const SweepOptions& o) {
@@ -640,7 +594,7 @@ SweepResult run_sweep(const Sweep& s, const SweepOptions& o) {
         ++failed;
       }
       try {
-        write_atomically(record_path(dir, id), r.dump() + "\n");
+        write_file_atomically(record_path(dir, id), r.dump() + "\n");
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
         if (!error) error = std::current_exception();
@@ -666,14 +620,14 @@ SweepResult run_sweep(const Sweep& s, const SweepOptions& o) {
   result.complete = static_cast<std::int64_t>(records.size()) == s.runs();
   for (const auto& [id, r] : records)
     if (r.at("status") == "ok" && r.at("metrics").at("expect_passed").get<double>() != 0) ++result.succeeded;
-  if (result.complete) write_tables(dir, layout_of(json::parse(meta.dump())), records);
+  if (result.complete) write_tables(dir, Layout{s.columns(), s.runs(), s.trials}, records);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ordered_json timed = meta;
   timed["timing"] = {{"wall_seconds", result.wall_seconds},
                      {"runs_this_call", result.ran},
                      {"jobs", jobs},
                      {"runs_per_second", result.wall_seconds > 0 ? result.ran / result.wall_seconds : 0.0}};
-  write_atomically(dir / "sweep.json", timed.dump(2) + "\n");
+  write_file_atomically(dir / "sweep.json", timed.dump(2) + "\n");
   return result;
 }
 

@@ -2,15 +2,11 @@
 // value of another, with 95 % interval bars, drawn by the renderer.
 #include "common.hpp"
 
+#include <formation/output_dir.hpp>
 #include <formation/render/chart.hpp>
 #include <formation/sweep.hpp>
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
-#include <sys/stat.h>
-#include <unistd.h>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -124,32 +120,11 @@ void sweep_figure(const SweepFigureArgs& a) {
   o.y_label = success ? "success rate (expect held), 95 % Wilson interval" : a.y + ", mean and 95 % interval of the mean";
   const render::Image img = render::draw_chart(series, o);
   if (!a.force && std::ifstream(a.output).good()) throw OutputError(a.output + ": exists; pass --force to replace it");
-  // Written into a new temporary file beside it (never through a name already there) and
-  // renamed, so a failed write leaves no half a file.
   render::PngOptions png;
   png.compression = 9;
   png.dpi = a.dpi;
   const std::vector<std::uint8_t> bytes = render::encode_png(img, png);
-  const std::filesystem::path out(a.output);
-  std::string temp = (out.parent_path() / ("." + out.filename().string() + ".XXXXXX")).string();
-  const int fd = ::mkstemp(temp.data());
-  if (fd < 0) throw OutputError(a.output + ": cannot write: " + std::strerror(errno));
-  const mode_t mask = ::umask(0);  // mkstemp makes 0600; the picture gets what a new file would
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
-  std::size_t put = 0;
-  while (put < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + put, bytes.size() - put);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    put += static_cast<std::size_t>(n);
-  }
-  const bool ok = put == bytes.size() && ::close(fd) == 0 && std::rename(temp.c_str(), a.output.c_str()) == 0;
-  if (!ok) {
-    const std::string why = std::strerror(errno);
-    ::unlink(temp.c_str());
-    throw OutputError(a.output + ": cannot write: " + why);
-  }
+  write_file_atomically(a.output, std::string(bytes.begin(), bytes.end()));
   if (!a.quiet) std::cout << "wrote " << a.output << " (" << series.size() << " line" << (series.size() == 1 ? "" : "s") << ")\n";
 }
 

@@ -25,6 +25,11 @@ std::filesystem::path first_missing(const std::filesystem::path& p);
 /// one a writer made, as first_missing() gave it); stops at the first that is not empty.
 void remove_made_folders(const std::filesystem::path& inner, const std::filesystem::path& created);
 
+/// Writes one file whole or not at all: into a new temporary file beside it, made with
+/// mkstemp (so never through a name, or a planted symlink, already there), then renamed
+/// over `path`. Mode 0644, as every output. Throws OutputError with the system's reason.
+void write_file_atomically(const std::filesystem::path& path, const std::string& bytes);
+
 /// An output folder whose files appear together on commit().
 class OutputDir {
  public:
@@ -36,7 +41,7 @@ class OutputDir {
   OutputDir(const OutputDir&) = delete;
   OutputDir& operator=(const OutputDir&) = delete;
 
-  /// Opens DIR/.NAME.partial-PID for writing and remembers to rename it to DIR/NAME.
+  /// Opens a new DIR/.NAME.partial-XXXXXX (mkstemp) for writing and remembers to rename it to DIR/NAME.
   std::FILE* open(const std::string& name);
   /// Writes `bytes` as DIR/NAME on commit.
   void add(const std::string& name, const std::string& bytes);

@@ -30,9 +30,8 @@ void Network::set_link(std::size_t a, std::size_t b, bool up) {
 
 void Network::build_candidates(const std::vector<Vec2>& P) {
   const std::size_t n = w_.robots.size();
-  const double range = w_.controller.strategy.comm_range;
-  const bool ranged = adjacent_.empty() && std::isfinite(range);
-  const double reach = range + skin();
+  const bool ranged = this->ranged();
+  const double reach = w_.controller.strategy.comm_range + skin();
   if (ranged) {
     grid_.build(P, std::vector<double>(n, 0.0), 0.5 * reach);
     built_at_ = P;
@@ -89,7 +88,7 @@ void Network::build_candidates(const std::vector<Vec2>& P) {
 }
 
 bool Network::moved_too_far(const std::vector<Vec2>& P) const {
-  if (!adjacent_.empty() || !std::isfinite(w_.controller.strategy.comm_range)) return false;
+  if (!ranged()) return false;
   const double half = 0.5 * skin(), lim = half * half;
   for (std::size_t i = 0; i < P.size(); ++i)
     if ((P[i] - built_at_[i]).squaredNorm() > lim) return true;
@@ -138,9 +137,8 @@ void Network::exchange(const State& s, const Team& team, double theta) {
   const std::vector<LeaderInfo>& before = held_at(t - 1);
   in_.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) in_[i] = team.member[i] && s.is_present(i);
-  const double range = w_.controller.strategy.comm_range;
-  const bool ranged = adjacent_.empty() && std::isfinite(range);
-  const double r2 = range * range;
+  const bool ranged = this->ranged();
+  const double range = w_.controller.strategy.comm_range, r2 = range * range;
   const double forget = w_.communication.forget;
   if (relay_) next_.resize(n);
   // Every receiver reads the previous steps only and writes its own entries, so any
@@ -193,7 +191,7 @@ Edges Network::links(const std::vector<Vec2>& position, const State& s, const Te
   for (std::size_t i = 0; i < n; ++i) in[i] = team.member[i] && s.is_present(i);
   const double range = w_.controller.strategy.comm_range;
   Edges out;
-  if (adjacent_.empty() && std::isfinite(range)) {
+  if (ranged()) {
     PointGrid g;
     g.build(position, std::vector<double>(n, 0.0), range, in);
     for (std::size_t k = 0; k < g.size(); ++k) {

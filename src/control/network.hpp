@@ -106,6 +106,8 @@ class Network {
   void build_candidates(const std::vector<Vec2>& P);
   bool moved_too_far(const std::vector<Vec2>& P) const;
   double skin() const { return 0.25 * w_.controller.strategy.comm_range; }
+  // Links by centre distance (comm_range), rather than fixed edges or every pair.
+  bool ranged() const { return adjacent_.empty() && std::isfinite(w_.controller.strategy.comm_range); }
   bool delivered(std::uint64_t key, std::size_t j, Heard& h) const;
 
   const World& w_;
