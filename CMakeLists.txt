@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(formation VERSION 0.1.0 LANGUAGES CXX
+project(formation VERSION 0.2.0 LANGUAGES CXX
         DESCRIPTION "Leader-follower APF formation control on Box2D")
 
 set(CMAKE_CXX_STANDARD 17)
@@ -14,6 +14,14 @@ option(FORMATION_BUILD_RENDERER "Build the OSMesa renderer: frames, figures, vid
 option(FORMATION_BUILD_BENCHMARKS "Build the Google Benchmark target (run on purpose, never by ctest)" OFF)
 option(FORMATION_BUILD_FUZZERS "Build the libFuzzer targets (clang; scripts/fuzz.sh)" OFF)
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+# Shared libraries: a plug-in loaded by `formation --plugin` and the program that loads it
+# must share one controller registry (plugin.hpp).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+file(RELATIVE_PATH _formation_rpath "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}")
+set(CMAKE_INSTALL_RPATH "$ORIGIN/${_formation_rpath}")
+
 # Every dependency is a Debian 12 package found through its CMake config.
 find_package(box2d 2.4 CONFIG REQUIRED)
 find_package(Eigen3 3.3 CONFIG REQUIRED)
@@ -24,7 +32,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(spectra 1.0 CONFIG REQUIRED)
 
 # The core library: world loading, controller, Box2D adapter, recorders.
-add_library(formation_core
+add_library(formation_core SHARED
   src/world_loader.cpp
   src/world_compiler.cpp
   src/geometry/clearances.cpp
@@ -42,6 +50,7 @@ add_library(formation_core
   src/control/consensus.cpp
   src/control/distance.cpp
   src/control/behavior.cpp
+  src/control/plugin.cpp
   src/stall.cpp
   src/simulation.cpp
   src/box2d_bodies.cpp
@@ -52,16 +61,22 @@ add_library(formation_core
   src/version.cpp
 )
 add_library(formation::core ALIAS formation_core)
+set_target_properties(formation_core PROPERTIES OUTPUT_NAME formation VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR} EXPORT_NAME core)
 target_include_directories(formation_core
-  PUBLIC  ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(formation_core
   PUBLIC  Eigen3::Eigen
-  PRIVATE box2d::box2d yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX Spectra::Spectra)
-target_compile_definitions(formation_core PUBLIC FORMATION_VERSION="${PROJECT_VERSION}"
-  PRIVATE FORMATION_BOX2D_VERSION="${box2d_VERSION}" FORMATION_YAML_CPP_VERSION="${yaml-cpp_VERSION}")
+  PRIVATE box2d::box2d yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX Spectra::Spectra ${CMAKE_DL_LIBS})
+target_compile_definitions(formation_core PRIVATE FORMATION_VERSION="${PROJECT_VERSION}"
+  FORMATION_BOX2D_VERSION="${box2d_VERSION}" FORMATION_YAML_CPP_VERSION="${yaml-cpp_VERSION}")
 # Same arithmetic in every build type, so golden hashes hold for Debug and Release alike.
 target_compile_options(formation_core PRIVATE -Wall -Wextra -ffp-contract=off)
+# Calls inside the library stay direct (and inlinable), as in a static one.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(formation_core PRIVATE -fno-semantic-interposition)
+endif()
 
 # Separate and optional: reads worlds and states, never steps them.
 if(FORMATION_BUILD_RENDERER)
@@ -87,6 +102,21 @@ if(FORMATION_BUILD_RENDERER)
   target_link_libraries(formation PRIVATE formation_render)
   target_compile_definitions(formation PRIVATE FORMATION_HAVE_RENDERER=1)
 endif()
+
+# `cmake --install build --prefix P`: headers, libraries, the command, and a CMake package
+# (find_package(formation 0.2 [COMPONENTS render])).
+install(TARGETS formation_core EXPORT formation-targets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/formation DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS formation RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(FORMATION_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/formation)
+install(EXPORT formation-targets NAMESPACE formation:: DESTINATION ${FORMATION_CMAKE_DIR})
+configure_package_config_file(cmake/formationConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/formationConfig.cmake
+                              INSTALL_DESTINATION ${FORMATION_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/formationConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/formationConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/formationConfigVersion.cmake
+        DESTINATION ${FORMATION_CMAKE_DIR})
 
 if(FORMATION_BUILD_TESTS)
   enable_testing()

@@ -7,7 +7,7 @@ find_package(Threads REQUIRED)
 find_file(FORMATION_FONT DejaVuSans.ttf PATHS /usr/share/fonts/truetype/dejavu
           DOC "Font for all text in frames (Debian: fonts-dejavu-core)" REQUIRED)
 
-add_library(formation_render
+add_library(formation_render SHARED
   src/gl_context.cpp
   src/layout.cpp
   src/png.cpp
@@ -21,11 +21,18 @@ add_library(formation_render
   src/chart.cpp
 )
 add_library(formation::render ALIAS formation_render)
+set_target_properties(formation_render PROPERTIES OUTPUT_NAME formation_render VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR} EXPORT_NAME render)
 target_include_directories(formation_render
-  PUBLIC  ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(formation_render
   PUBLIC  formation_core
   PRIVATE PkgConfig::OSMESA Freetype::Freetype PNG::PNG Threads::Threads OpenMP::OpenMP_CXX)
 target_compile_definitions(formation_render PRIVATE FORMATION_FONT_PATH="${FORMATION_FONT}")
 target_compile_options(formation_render PRIVATE -Wall -Wextra)
+
+install(TARGETS formation_render EXPORT formation-render-targets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/formation/render DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/formation)
+install(EXPORT formation-render-targets NAMESPACE formation:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/formation)

@@ -132,7 +132,7 @@ void Metrics::applied(const std::vector<Vec2>& u) {
 Summary Metrics::finish(const State& last, const std::vector<Contact>& contacts) const {
   Summary s;
   s.world = w_.name;
-  s.controller = controller_type_name(w_.controller.type);
+  s.controller = controller_name(w_.controller);
   s.steps = last.step;
   s.sim_time = last.time;
   s.dt = w_.time.dt;

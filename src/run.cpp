@@ -16,6 +16,7 @@
 #include <sys/statvfs.h>
 #include <cmath>
 #include <memory>
+#include <variant>
 
 namespace formation {
 namespace {
@@ -281,7 +282,7 @@ std::string world_json(const World& w) {
   j["time"] = {{"dt", w.time.dt}, {"duration", w.time.duration}, {"steps", w.time.steps},
                {"stop_at_goal", w.time.stop_at_goal}};
   j["arena"] = w.arena ? ordered_json{{"min", vec(w.arena->min)}, {"max", vec(w.arena->max)}} : ordered_json(nullptr);
-  j["controller"] = {{"type", controller_type_name(c.type)},
+  j["controller"] = {{"type", controller_name(c)},
                      {"obstacle_force", c.obstacle_force == ObstacleForce::Paper ? "paper" : "gradient"},
                      {"sigma", c.sigma},
                      {"damping", c.damping},
@@ -293,7 +294,11 @@ std::string world_json(const World& w) {
                      {"robot_range", c.robot_range},
                      {"obstacle_repulsion", c.obstacle_repulsion},
                      {"obstacle_range", c.obstacle_range}};
-  if (c.type != ControllerType::Apf) {
+  if (c.type == ControllerType::Plugin) {
+    ordered_json& k = j["controller"];
+    k.erase("robot_attraction");
+    for (const auto& kv : c.params.values()) std::visit([&](const auto& x) { k[kv.first] = x; }, kv.second);
+  } else if (c.type != ControllerType::Apf) {
     const StrategyParams& p = c.strategy;
     ordered_json& k = j["controller"];
     k.erase("robot_attraction");

@@ -4,6 +4,7 @@
 #include "control/registry.hpp"
 #include "random.hpp"
 
+#include <formation/plugin.hpp>
 #include <formation/shape.hpp>
 #include <formation/world_loader.hpp>
 
@@ -211,26 +212,44 @@ class Compiler {
   }
 
   void compile_controller(ControllerParams& c) {
+    const ControllerPlugin* plugin = nullptr;
     if (s_.controller_type.set) {
       bool known = false;
-      std::string names;
-      for (const Strategy& st : strategies()) {
-        names += std::string(names.empty() ? "" : ", ") + st.name;
+      for (const Strategy& st : strategies())
         if (*s_.controller_type == st.name) {
           c.type = st.type;
           known = true;
         }
+      if (!known && (plugin = find_controller_plugin(*s_.controller_type))) {
+        c.type = ControllerType::Plugin;
+        c.plugin = plugin->name;
+        known = true;
       }
-      if (!known) fail(f_, s_.controller_type.at, "controller.type '" + *s_.controller_type + "' is unknown (known: " + names + ")");
+      if (!known) {
+        std::string names;
+        for (const std::string& n : controller_types()) names += (names.empty() ? "" : ", ") + n;
+        fail(f_, s_.controller_type.at, "controller.type '" + *s_.controller_type + "' is unknown (known: " + names +
+                                            "; a plug-in's type needs --plugin LIB.so)");
+      }
     }
-    const std::vector<std::string> allowed = controller_keys(c.type);
+    std::vector<std::string> allowed = {"type"};
+    if (plugin) {
+      if (plugin->shared_keys) {
+        allowed = controller_keys(ControllerType::Apf);
+        allowed.erase(std::find(allowed.begin(), allowed.end(), "robot_attraction"));
+      }
+      for (const ParamSpec& p : plugin->params) allowed.push_back(p.name);
+    } else {
+      allowed = controller_keys(c.type);
+    }
     for (const auto& [key, at] : s_.controller_keys)
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         std::string list;
         for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(f_, at, "controller." + key + " is not used by controller type '" + controller_type_name(c.type) +
+        fail(f_, at, "controller." + key + " is not used by controller type '" + controller_name(c) +
                          "' (its keys: " + list + ")");
       }
+    if (plugin) compile_plugin_params(*plugin, c.params);
     if (s_.obstacle_force.set) {
       if (*s_.obstacle_force == "paper") c.obstacle_force = ObstacleForce::Paper;
       else if (*s_.obstacle_force == "gradient") c.obstacle_force = ObstacleForce::Gradient;
@@ -252,6 +271,33 @@ class Compiler {
     c.robot_range = positive(s_.robot_range, c.rho0, "controller.robot_range", "m");
     c.obstacle_repulsion = gain(s_.obstacle_repulsion, c.beta, "controller.obstacle_repulsion");
     c.obstacle_range = positive(s_.obstacle_range, c.rho0, "controller.obstacle_range", "m");
+  }
+
+  // A plug-in's own keys against its schema; every key it declares gets a value.
+  void compile_plugin_params(const ControllerPlugin& plugin, PluginParams& out) const {
+    for (const ParamSpec& p : plugin.params) out.set(p.name, p.fallback);
+    for (const PluginValueSpec& v : s_.plugin_values) {
+      const ParamSpec& p = *std::find_if(plugin.params.begin(), plugin.params.end(),
+                                         [&](const ParamSpec& q) { return q.name == v.key; });
+      const std::string key = "controller." + v.key;
+      const std::string unit = p.unit.empty() ? "" : " " + p.unit;
+      if (p.kind == ParamSpec::Kind::Number || p.kind == ParamSpec::Kind::Integer) {
+        const double x = p.kind == ParamSpec::Kind::Number ? std::get<double>(v.value)
+                                                           : static_cast<double>(std::get<std::int64_t>(v.value));
+        if (p.above_min && x <= p.min) fail(f_, v.at, key + " must be > " + num(p.min) + unit + ", got " + num(x));
+        if (x < p.min) fail(f_, v.at, key + " must be >= " + num(p.min) + unit + ", got " + num(x));
+        if (x > p.max) fail(f_, v.at, key + " must be <= " + num(p.max) + unit + ", got " + num(x));
+      }
+      if (p.kind == ParamSpec::Kind::Text && !p.choices.empty()) {
+        const std::string& t = std::get<std::string>(v.value);
+        if (std::find(p.choices.begin(), p.choices.end(), t) == p.choices.end()) {
+          std::string list;
+          for (const std::string& ch : p.choices) list += (list.empty() ? "'" : ", '") + ch + "'";
+          fail(f_, v.at, key + " must be one of " + list + ", got '" + t + "'");
+        }
+      }
+      out.set(v.key, v.value);
+    }
   }
 
   // The strategies' own gains; edges need the robots' names.
@@ -418,8 +464,10 @@ class Compiler {
   void compile_formation(World& w) {
     const FormationBlock& b = s_.formation;
     if (!b.set) {
-      if (w.controller.type != ControllerType::Apf)
-        fail(f_, s_.controller_type.at, std::string("controller type '") + controller_type_name(w.controller.type) +
+      const ControllerPlugin* plugin = w.controller.type == ControllerType::Plugin
+                                           ? find_controller_plugin(w.controller.plugin) : nullptr;
+      if (plugin ? plugin->needs_formation : w.controller.type != ControllerType::Apf)
+        fail(f_, s_.controller_type.at, std::string("controller type '") + controller_name(w.controller) +
                                             "' needs a 'formation' block with the desired shape (formation: {shape: "
                                             "wedge, spacing: 2.5})");
       return;

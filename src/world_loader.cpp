@@ -3,6 +3,8 @@
 
 #include "world_spec.hpp"
 
+#include <formation/plugin.hpp>
+
 #include <yaml-cpp/yaml.h>
 
 #include <cctype>
@@ -95,6 +97,10 @@ class Parser {
   // The keys of a mapping, each checked against `allowed`; unknown and repeated keys are errors.
   std::vector<std::pair<std::string, YAML::Node>> keys(const YAML::Node& map, const std::string& where,
                                                        std::initializer_list<const char*> allowed) const {
+    return keys(map, where, std::vector<const char*>(allowed));
+  }
+  std::vector<std::pair<std::string, YAML::Node>> keys(const YAML::Node& map, const std::string& where,
+                                                       const std::vector<const char*>& allowed) const {
     if (!map.IsMap()) error(map, where + " must be a mapping of keys, got " + kind_of(map));
     std::vector<std::pair<std::string, YAML::Node>> out;
     std::set<std::string> seen;
@@ -298,16 +304,37 @@ class Parser {
                         {"robot_sphere", &w.robot_sphere},
                         {"robot_margin", &w.robot_margin}};
     const auto places = key_places(v);
-    for (auto& [k, x] : keys(v, "controller",
-                             {"type", "alpha", "beta", "rho0", "sigma", "damping", "max_accel", "max_speed",
-                              "obstacle_force", "goal_gain", "robot_attraction", "robot_repulsion",
-                              "robot_range", "obstacle_repulsion", "obstacle_range", "formation_gain",
-                              "velocity_gain", "leader_feedback", "structure_speed", "comm_range", "edges",
-                              "reference", "goal_weight", "formation_weight", "obstacle_weight", "robot_weight",
-                              "noise_weight", "noise_every", "goal_slow_radius", "dead_zone", "control_zone",
-                              "obstacle_sphere", "obstacle_margin", "robot_sphere", "robot_margin"})) {
+    std::vector<const char*> allowed = {
+        "type", "alpha", "beta", "rho0", "sigma", "damping", "max_accel", "max_speed",
+        "obstacle_force", "goal_gain", "robot_attraction", "robot_repulsion",
+        "robot_range", "obstacle_repulsion", "obstacle_range", "formation_gain",
+        "velocity_gain", "leader_feedback", "structure_speed", "comm_range", "edges",
+        "reference", "goal_weight", "formation_weight", "obstacle_weight", "robot_weight",
+        "noise_weight", "noise_every", "goal_slow_radius", "dead_zone", "control_zone",
+        "obstacle_sphere", "obstacle_margin", "robot_sphere", "robot_margin"};
+    // A plug-in's type brings its own keys, parsed by the kind its schema gives them.
+    const ControllerPlugin* plugin = nullptr;
+    if (v.IsMap() && v["type"] && v["type"].IsScalar()) plugin = find_controller_plugin(v["type"].Scalar());
+    if (plugin)
+      for (const ParamSpec& p : plugin->params) allowed.push_back(p.name.c_str());
+    for (auto& [k, x] : keys(v, "controller", allowed)) {
       w.controller_keys.emplace_back(k, places.at(k));
-      if (k == "type") set(w.controller_type, x, [&](auto& n) { return string(n, "controller.type"); });
+      const ParamSpec* own = nullptr;
+      if (plugin)
+        for (const ParamSpec& p : plugin->params)
+          if (p.name == k) own = &p;
+      if (own) {
+        const std::string key = "controller." + k;
+        PluginValueSpec pv{k, {}, loc(x)};
+        switch (own->kind) {
+          case ParamSpec::Kind::Number: pv.value = number(x, key); break;
+          case ParamSpec::Kind::Integer: pv.value = integer(x, key); break;
+          case ParamSpec::Kind::Flag: pv.value = boolean(x, key); break;
+          case ParamSpec::Kind::Text: pv.value = string(x, key); break;
+        }
+        w.plugin_values.push_back(std::move(pv));
+      }
+      else if (k == "type") set(w.controller_type, x, [&](auto& n) { return string(n, "controller.type"); });
       else if (k == "obstacle_force")
         set(w.obstacle_force, x, [&](auto& n) { return string(n, "controller.obstacle_force"); });
       else if (k == "reference") set(w.reference, x, [&](auto& n) { return string(n, "controller.reference"); });

@@ -119,6 +119,13 @@ struct EventSpec {
   BodySpec obstacle;            // add_obstacle: {name, position, radius, velocity}
 };
 
+// A plug-in controller's key, parsed by the kind its schema declares (range checked later).
+struct PluginValueSpec {
+  std::string key;
+  ParamValue value;
+  Loc at;
+};
+
 struct WorldSpec {
   std::string file;
   std::shared_ptr<const std::vector<Origin>> origins;  // what Loc::origin points into
@@ -144,6 +151,7 @@ struct WorldSpec {
   Loc edges_at;
   std::vector<NamePair> edges;
   std::vector<std::pair<std::string, Loc>> controller_keys;  // every key given, for the per-type check
+  std::vector<PluginValueSpec> plugin_values;  // a plug-in type's own keys, as given
   FormationBlock formation;
   StallBlock stall;
   Loc goal_at;

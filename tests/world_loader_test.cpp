@@ -255,7 +255,7 @@ TEST(WorldLoader, ShippedWorldsLoad) {
 TEST(WorldLoader, ControllerTypesAndTheirKeys) {
   EXPECT_THAT(error_of(kMinimal + "controller: {type: pid}\n"),
               HasSubstr("w.yaml:5:20: error: controller.type 'pid' is unknown (known: apf, leader_follower, "
-                        "virtual_structure, consensus, distance, behavior)"));
+                        "virtual_structure, consensus, distance, behavior; a plug-in's type needs --plugin LIB.so)"));
   // A key another type reads, at its own line and column, naming the type.
   const std::string lf = kMinimal + "formation: {shape: wedge}\ncontroller:\n  type: leader_follower\n";
   EXPECT_THAT(error_of(lf + "  robot_attraction: 0.1\n"),

@@ -19,7 +19,7 @@ void setup_validate(CLI::App& app, int& code) {
     for (const std::string& path : *worlds) {
       try {
         const World w = load_world_file(path, stop_requested, overrides(*sets));
-        std::cout << "OK " << path << ": " << controller_type_name(w.controller.type) << ", " << w.robots.size()
+        std::cout << "OK " << path << ": " << controller_name(w.controller) << ", " << w.robots.size()
                   << " robots, " << w.obstacles.size() << " obstacles, " << w.time.steps << " steps of "
                   << fmt(w.time.dt) << " s" << (w.formation ? ", shape " + w.formation->shape : std::string()) << "\n";
       } catch (const LoadError& e) {

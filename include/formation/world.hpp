@@ -7,9 +7,11 @@
 
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
+#include <variant>
 #include <vector>
 
 namespace formation {
@@ -30,11 +32,33 @@ enum class ControllerType {
   VirtualStructure,  ///< a rigid virtual body that the robots track
   Consensus,         ///< displacement-based consensus with a leader
   Distance,          ///< distance-based gradient control
-  Behavior           ///< motor schemas (Balch and Arkin)
+  Behavior,          ///< motor schemas (Balch and Arkin)
+  Plugin             ///< a controller registered at run time (plugin.hpp); ControllerParams::plugin names it
 };
 
-/// The `controller.type` spelling of a type ("apf", "leader_follower", ...).
+/// The `controller.type` spelling of a built-in type ("apf", "leader_follower", ...;
+/// "plugin" for Plugin: ask controller_name() for the plug-in's own name).
 const char* controller_type_name(ControllerType type);
+
+/// A plug-in controller's parameter value: a number, a whole number, a flag or a text.
+using ParamValue = std::variant<double, std::int64_t, bool, std::string>;
+
+/// A plug-in controller's parameters (`controller.KEY`), every one its schema declares:
+/// the world's value, or the schema's default. Each getter throws std::out_of_range,
+/// naming the key, for a key the schema does not declare with that kind.
+class PluginParams {
+ public:
+  double number(const std::string& key) const;
+  std::int64_t integer(const std::string& key) const;
+  bool flag(const std::string& key) const;
+  const std::string& text(const std::string& key) const;
+  /// Every parameter, by name.
+  const std::map<std::string, ParamValue>& values() const { return values_; }
+  void set(const std::string& key, ParamValue value) { values_[key] = std::move(value); }
+
+ private:
+  std::map<std::string, ParamValue> values_;
+};
 
 /// What `behavior`'s keep-formation schema refers the slots to.
 enum class BehaviorReference {
@@ -87,7 +111,12 @@ struct ControllerParams {
   double obstacle_repulsion = 1.0;   ///< beta_o, m^(3-sigma)/s^2, >= 0
   double obstacle_range = 2.0;       ///< rho0_o, clearance below which obstacles repel, m, > 0
   StrategyParams strategy;           ///< the other strategies' gains
+  std::string plugin;                ///< type Plugin: the plug-in's `controller.type`
+  PluginParams params;               ///< type Plugin: its parameters
 };
+
+/// The `controller.type` a world gives: the built-in's name, or the plug-in's.
+std::string controller_name(const ControllerParams& c);
 
 /// The desired shape (STRATEGIES.md "The shape"): one slot per robot in the formation
 /// frame (x forward, y left), and how the frame turns.

@@ -11,7 +11,7 @@ namespace formation::render {
 // ---- setup ---------------------------------------------------------------------------
 void Renderer::Impl::build_legend() {
   const bool followers = world.robots.size() > 1;
-  legend_rows.push_back({Mark::Controller, std::string("controller: ") + controller_type_name(world.controller.type)});
+  legend_rows.push_back({Mark::Controller, std::string("controller: ") + controller_name(world.controller)});
   legend_rows.push_back({Mark::Leader, "leader"});
   if (followers) legend_rows.push_back({Mark::Follower, "follower"});
   if (!world.obstacles.empty()) {
@@ -379,7 +379,7 @@ Image Renderer::Impl::figure(const std::vector<State>& snapshots, const Overlay&
     }
   }
   Image out;
-  finish(std::string(controller_type_name(world.controller.type)) + ": formation at t = " + times + " s", out);
+  finish(controller_name(world.controller) + ": formation at t = " + times + " s", out);
   return out;
 }
 

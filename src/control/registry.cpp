@@ -3,10 +3,13 @@
 namespace formation {
 
 std::unique_ptr<Controller> make_controller(const World& world) {
+  if (world.controller.type == ControllerType::Plugin) return detail::make_plugin(world);
   return detail::strategy(world.controller.type).make(world);
 }
 
-const char* controller_type_name(ControllerType type) { return detail::strategy(type).name; }
+const char* controller_type_name(ControllerType type) {
+  return type == ControllerType::Plugin ? "plugin" : detail::strategy(type).name;
+}
 
 namespace detail {
 

@@ -32,5 +32,7 @@ std::unique_ptr<Controller> make_virtual_structure(const World& w);
 std::unique_ptr<Controller> make_consensus(const World& w);
 std::unique_ptr<Controller> make_distance(const World& w);
 std::unique_ptr<Controller> make_behavior(const World& w);
+// A registered plug-in (plugin.cpp), named by world.controller.plugin.
+std::unique_ptr<Controller> make_plugin(const World& w);
 
 }  // namespace formation::detail
