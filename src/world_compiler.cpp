@@ -225,12 +225,7 @@ class Compiler {
         c.plugin = plugin->name;
         known = true;
       }
-      if (!known) {
-        std::string names;
-        for (const std::string& n : controller_types()) names += (names.empty() ? "" : ", ") + n;
-        fail(f_, s_.controller_type.at, "controller.type '" + *s_.controller_type + "' is unknown (known: " + names +
-                                            "; a plug-in's type needs --plugin LIB.so)");
-      }
+      if (!known) fail(f_, s_.controller_type.at, unknown_controller_type(*s_.controller_type));
     }
     std::vector<std::string> allowed = {"type"};
     if (plugin) {
@@ -971,6 +966,12 @@ class Compiler {
 };
 
 }  // namespace
+
+std::string unknown_controller_type(const std::string& name) {
+  std::string names;
+  for (const std::string& n : controller_types()) names += (names.empty() ? "" : ", ") + n;
+  return "controller.type '" + name + "' is unknown (known: " + names + "; a plug-in's type needs --plugin LIB.so)";
+}
 
 World compile(const WorldSpec& spec, const CancelCheck& cancelled) { return Compiler(spec, cancelled).run(); }
 

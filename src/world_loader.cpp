@@ -7,6 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -314,7 +315,14 @@ class Parser {
         "obstacle_sphere", "obstacle_margin", "robot_sphere", "robot_margin"};
     // A plug-in's type brings its own keys, parsed by the kind its schema gives them.
     const ControllerPlugin* plugin = nullptr;
-    if (v.IsMap() && v["type"] && v["type"].IsScalar()) plugin = find_controller_plugin(v["type"].Scalar());
+    if (v.IsMap() && v["type"] && v["type"].IsScalar()) {
+      const YAML::Node type = v["type"];
+      plugin = find_controller_plugin(type.Scalar());
+      // An unknown type first: its keys would otherwise be reported as unknown instead.
+      const std::vector<std::string> types = controller_types();
+      if (std::find(types.begin(), types.end(), type.Scalar()) == types.end())
+        error(type, unknown_controller_type(type.Scalar()));
+    }
     if (plugin)
       for (const ParamSpec& p : plugin->params) allowed.push_back(p.name.c_str());
     for (auto& [k, x] : keys(v, "controller", allowed)) {

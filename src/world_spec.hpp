@@ -189,6 +189,9 @@ struct WorldSpec {
 // Raises LoadError at `at` in `file` (or in the --set argument it came from).
 [[noreturn]] void fail(const std::string& file, Loc at, const std::string& message);
 
+// The message for a controller.type that is neither built in nor a registered plug-in.
+std::string unknown_controller_type(const std::string& name);
+
 // Validation and generation: spec -> World (world_compiler.cpp); `cancelled` is asked
 // every few thousand bodies.
 World compile(const WorldSpec& spec, const CancelCheck& cancelled);

@@ -21,6 +21,7 @@ add_executable(formation_tests
   network_test.cpp
   sweep_test.cpp
   sensing_test.cpp
+  plugin_test.cpp
 )
 target_link_libraries(formation_tests PRIVATE formation_core GTest::gmock GTest::gtest_main OpenMP::OpenMP_CXX)
 target_compile_definitions(formation_tests PRIVATE
@@ -84,6 +85,13 @@ add_test(NAME cli.sweep_interrupted
                  ${CMAKE_CURRENT_BINARY_DIR}/sweep_interrupted)
 set_tests_properties(cli.sweep_interrupted PROPERTIES PASS_REGULAR_EXPRESSION "PASS: interrupted after"
                      FAIL_REGULAR_EXPRESSION "FAIL:")
+# The installed package, used by an out-of-tree project (examples/custom_controller).
+add_test(NAME package.custom_controller
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/package_test ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_FLAGS}"
+                 "${CMAKE_EXE_LINKER_FLAGS}")
+set_tests_properties(package.custom_controller PROPERTIES PASS_REGULAR_EXPRESSION "PASS: installed"
+                     FAIL_REGULAR_EXPRESSION "FAIL:" TIMEOUT 300)
 # A real Slurm cluster (scripts/with-local-slurm.sh brings one up): skipped without one.
 add_test(NAME slurm.sweep_array
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/worlds

@@ -27,9 +27,9 @@ inline std::uint64_t fnv1a(const std::string& bytes) {
 }
 
 // The message of loading `yaml` as "w.yaml", or "(no error)" if it loads.
-inline std::string error_of(const std::string& yaml) {
+inline std::string error_of(const std::string& yaml, const std::vector<Override>& overrides = {}) {
   try {
-    load_world_string(yaml, "w.yaml");
+    load_world_string(yaml, "w.yaml", {}, overrides);
   } catch (const LoadError& e) {
     return e.what();
   }

@@ -1,5 +1,6 @@
 #include "common.hpp"
 
+#include <formation/plugin.hpp>
 #include <formation/world_loader.hpp>
 
 #ifdef FORMATION_HAVE_RENDERER
@@ -21,7 +22,8 @@ const char* const kExitCodes =
     "  0  ran, and every expectation in the world's expect block holds (or it has none)\n"
     "  1  an expectation failed\n"
     "  2  bad input or usage: the world file, an option, or the --out, --frames or -o path;\n"
-    "     an output that cannot be written (such as a video ffmpeg could not finish)\n"
+    "     an output that cannot be written (such as a video ffmpeg could not finish);\n"
+    "     a --plugin that cannot be loaded, or whose controller fails or commands NaN\n"
     "  3  internal failure, such as a non-finite value in the state (nothing is written)\n"
     "  4  the renderer cannot work here: no OpenGL context (OSMesa), an unusable GALLIUM_DRIVER,\n"
     "     no font, or --video without ffmpeg\n"
@@ -44,6 +46,9 @@ int exit_code(const std::exception_ptr& error, std::string& message) {
     message = std::string("formation: renderer error: ") + e.what() + " (no output written)";
     return kNoRenderer;
 #endif
+  } catch (const PluginError& e) {
+    message = std::string("formation: error: ") + e.what() + " (no output written)";
+    return kBadInput;
   } catch (const SimulationError& e) {
     message = std::string("formation: internal error: ") + e.what() + " (no output written)";
     return kInternal;
@@ -93,6 +98,14 @@ void add_set_option(CLI::App* cmd, std::vector<std::string>& sets) {
                   "controller.beta=2, goal.position=[60,25], robots.follower2.mass=3 (robots by name);\n"
                   "repeatable, applied in order")
       ->allow_extra_args(false);
+}
+
+void add_plugin_option(CLI::App* cmd) {
+  cmd->add_option("--plugin", "Load a controller plug-in (a shared library defining FORMATION_PLUGIN) before\n"
+                              "reading worlds, so their controller.type may name its controllers; repeatable")
+      ->type_name("LIB.so")
+      ->allow_extra_args(false)
+      ->each([](const std::string& path) { load_plugin(path); });
 }
 
 std::vector<Override> overrides(const std::vector<std::string>& sets) {

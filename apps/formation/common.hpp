@@ -54,6 +54,8 @@ void print_summary(const World& w, const Summary& s, const std::string& out);
 
 // --set KEY=VALUE, repeatable: changes to every world the subcommand loads.
 void add_set_option(CLI::App* cmd, std::vector<std::string>& sets);
+// --plugin LIB.so, repeatable: loaded as it is parsed, before any world is read.
+void add_plugin_option(CLI::App* cmd);
 // The --set arguments as overrides (a LoadError naming one without '=').
 std::vector<Override> overrides(const std::vector<std::string>& sets);
 

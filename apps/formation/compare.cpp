@@ -132,6 +132,7 @@ void setup_compare(CLI::App& app, int& code) {
       "  formation compare worlds/compare/*.yaml --out out/compare\n");
   cmd->add_option("worlds", args->worlds, "World files (YAML)")->required();
   add_set_option(cmd, args->sets);
+  add_plugin_option(cmd);
   cmd->add_option("-o,--out", args->out, "Folder for compare.csv, compare.md and compare.png (created if missing)");
   cmd->add_flag("-f,--force", args->force, "Write into a non-empty --out folder");
   cmd->add_flag("-q,--quiet", args->quiet, "No table and no progress bar");

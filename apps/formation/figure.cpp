@@ -34,6 +34,7 @@ void setup_figure(CLI::App& app, int& code) {
       "  formation figure worlds/paper.yaml -o zoom.png --at 0,40,60,95 --view 5,5,75,35 --title \"Fig. 3\"\n");
   cmd->add_option("world", args->world, "World file (YAML)")->required();
   add_set_option(cmd, args->sets);
+  add_plugin_option(cmd);
   cmd->add_option("-o,--output", args->output, "PNG file to write")->required();
   cmd->add_option("--at", args->times, "Times to draw the formation at, s, comma-separated")->delimiter(',');
   cmd->add_option("--size", args->picture.size, "Figure size in pixels")->capture_default_str()->check(size_validator());

@@ -54,6 +54,7 @@ void setup_run(CLI::App& app, int& code) {
   );
   cmd->add_option("world", args->world, "World file (YAML); see README for its keys")->required();
   add_set_option(cmd, args->sets);
+  add_plugin_option(cmd);
   cmd->add_option("-o,--out", args->out, "Folder for the output files (created if missing)");
   cmd->add_flag("-f,--force", args->force, "Write into a non-empty --out or --frames folder, replace a --video file");
   cmd->add_flag("--no-space-check", args->no_space_check,

@@ -2,6 +2,8 @@
 // on a pool of threads, resumable, and split into shards for a cluster.
 #include "common.hpp"
 
+#include <formation/plugin.hpp>
+
 #include <formation/sweep.hpp>
 
 #include <cstdio>
@@ -30,6 +32,13 @@ std::string shell_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
+}
+
+// The --plugin arguments that load, in a shard's command, the plug-ins this one loaded.
+std::string plugin_arguments() {
+  std::string out;
+  for (const std::string& p : loaded_plugins()) out += " --plugin " + shell_quote(p);
+  return out;
 }
 
 std::string absolute(const std::string& p) { return std::filesystem::absolute(p).lexically_normal().string(); }
@@ -70,12 +79,12 @@ void write_slurm(const Sweep& s, const SweepArgs& a, int& code) {
                       "\n#SBATCH --cpus-per-task=" + std::to_string(a.cpus) + "\n#SBATCH --output=" + dir +
                       "/slurm-%A_%a.out\n"
                       "# Task I runs the runs whose id % " + std::to_string(k) + " == I into the shared folder.\n"
-                      "exec " + shell_quote(exe) + " sweep " + shell_quote(sweep) + " --out " + shell_quote(dir) +
+                      "exec " + shell_quote(exe) + " sweep" + plugin_arguments() + " " + shell_quote(sweep) + " --out " + shell_quote(dir) +
                       " --shard \"$SLURM_ARRAY_TASK_ID/" + std::to_string(k) + "\" -j " + std::to_string(a.cpus) +
                       " --resume -q\n";
   std::string merge = head + "#SBATCH --job-name=formation-merge\n#SBATCH --output=" + dir +
                       "/slurm-merge-%j.out\n"
-                      "exec " + shell_quote(exe) + " sweep --merge " + shell_quote(dir) + "\n";
+                      "exec " + shell_quote(exe) + " sweep" + plugin_arguments() + " --merge " + shell_quote(dir) + "\n";
   for (const auto& [name, text] : {std::pair<std::string, std::string>{"sweep.sbatch", array}, {"merge.sbatch", merge}}) {
     std::ofstream f(dir + "/" + name);
     f << text;
@@ -135,6 +144,7 @@ void setup_sweep(CLI::App& app, int& code) {
       "  formation sweep --figure out/beta/runs.csv --x controller.beta --y success -o beta.png\n"
       "  formation sweep worlds/sweeps/paper_beta.yaml --out /shared/beta --slurm --array-size 8 --submit\n");
   cmd->add_option("sweep", args->sweep, "Sweep file (YAML)");
+  add_plugin_option(cmd);
   cmd->add_option("-o,--out", args->out, "Folder for sweep.json, runs/, runs.csv and stats.csv");
   cmd->add_option("-j,--jobs", args->jobs, "Runs at a time, each on its own thread (default: every core)")
       ->check(CLI::Range(1, 1024));
@@ -203,7 +213,7 @@ void setup_sweep(CLI::App& app, int& code) {
       std::cout << "prepared " << args->out << " for " << args->shards << " shards of " << s.runs()
                 << " runs; run each, on any machine that sees the folder, then merge:\n";
       for (std::int64_t i = 0; i < args->shards; ++i)
-        std::cout << "  formation sweep " << args->sweep << " --out " << args->out << " --shard " << i << "/" << args->shards
+        std::cout << "  formation sweep" << plugin_arguments() << " " << args->sweep << " --out " << args->out << " --shard " << i << "/" << args->shards
                   << " --resume\n";
       std::cout << "  formation sweep --merge " << args->out << "\n";
       code = kOk;

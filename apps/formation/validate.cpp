@@ -14,6 +14,7 @@ void setup_validate(CLI::App& app, int& code) {
   cmd->add_option("worlds", *worlds, "World files (YAML)")->required();
   auto sets = std::make_shared<std::vector<std::string>>();
   add_set_option(cmd, *sets);
+  add_plugin_option(cmd);
   cmd->callback([worlds, sets, &code] {
     int worst = kOk;
     for (const std::string& path : *worlds) {

@@ -54,9 +54,9 @@ struct ParamSpec {
 
 /// What a plug-in controller sees at one step: the snapshot all commands come from, the
 /// formation, and the queries the built-in strategies use. Valid during compute() only.
-class StepView {
+class ControlView {
  public:
-  virtual ~StepView();
+  virtual ~ControlView();
   virtual const World& world() const = 0;
   /// The snapshot: positions, velocities, step and time.
   virtual const State& state() const = 0;
@@ -94,7 +94,7 @@ class CustomController {
   /// member's command is then saturated to max_accel and limited so |v + dt u| <=
   /// max_speed (MODEL.md steps 2-3); failed robots get what Controller::compute says.
   /// A non-finite command, or an exception, ends the run with an error and no outputs.
-  virtual void compute(const StepView& view, std::vector<Vec2>& u) = 0;
+  virtual void compute(const ControlView& view, std::vector<Vec2>& u) = 0;
 };
 
 /// A controller type added at run time.

@@ -86,7 +86,7 @@ std::string controller_name(const ControllerParams& c) {
   return c.type == ControllerType::Plugin ? c.plugin : std::string(controller_type_name(c.type));
 }
 
-StepView::~StepView() = default;
+ControlView::~ControlView() = default;
 CustomController::~CustomController() = default;
 
 // ---- the registry -----------------------------------------------------------
@@ -243,7 +243,7 @@ std::vector<std::string> loaded_plugins() {
 namespace detail {
 namespace {
 
-class PluginController final : public Controller, private StepView {
+class PluginController final : public Controller, private ControlView {
  public:
   PluginController(const World& w, const ControllerPlugin& p)
       : Controller(w), plugin_(p), avoid_(w, sensing(), target_), track_(w), impl_(p.make(w)) {
@@ -261,7 +261,13 @@ class PluginController final : public Controller, private StepView {
     slot_of_.assign(n, SIZE_MAX);
     for (std::size_t slot = 0; slot < grid.size(); ++slot) slot_of_[grid.id(slot)] = slot;
     u.assign(n, Vec2::Zero());
-    impl_->compute(*this, u);
+    try {
+      impl_->compute(*this, u);
+    } catch (const PluginError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw PluginError("controller '" + plugin_.name + "' failed at step " + std::to_string(s.step) + ": " + e.what());
+    }
     if (u.size() != n)
       throw PluginError("controller '" + plugin_.name + "' resized its commands to " + std::to_string(u.size()) +
                         " (the world has " + std::to_string(n) + " robots)");
@@ -278,7 +284,7 @@ class PluginController final : public Controller, private StepView {
     state_ = nullptr;
   }
 
-  // StepView
+  // ControlView
   const World& world() const override { return world_; }
   const State& state() const override { return *state_; }
   const Team& team() const override { return team_; }
