@@ -193,7 +193,8 @@ Summary run_world(const World& world, const RunOptions& options) {
   recorders.insert(recorders.end(), options.recorders.begin(), options.recorders.end());
 
   Simulation sim(world);
-  const std::unique_ptr<Controller> controller = make_controller(world);
+  const std::unique_ptr<Controller> controller = options.controller ? options.controller(world) : make_controller(world);
+  if (!controller) throw std::invalid_argument("RunOptions::controller made no controller");
   ClearanceMeter meter(world);
   detail::Metrics metrics(world);
   detail::StallMonitor stall(world, *controller);
@@ -244,6 +245,7 @@ Summary run_world(const World& world, const RunOptions& options) {
   sim.detect_contacts();
 
   Summary summary = metrics.finish(sim.state(), sim.contacts());
+  summary.controller = controller->name();
   summary.stall = stall.report();
   detail::evaluate_expectations(world, sim.contacts(), metrics, summary);
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace formation {
@@ -102,6 +103,8 @@ class Controller {
   /// The reference used by the last compute() (before its first: empty slots).
   const Reference& reference() const { return reference_; }
   const World& world() const { return world_; }
+  /// What summary.json calls it: controller.type, or a custom law's own name.
+  const std::string& name() const { return name_; }
 
   /// Escape from a stall: the point the goal term attracts to (the world's goal unless
   /// an escape moved it), m.
@@ -141,6 +144,7 @@ class Controller {
 
   const World& world_;
   Team team_;
+  std::string name_;
 
  private:
   void reform(const State& s);

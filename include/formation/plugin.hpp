@@ -122,6 +122,12 @@ class PluginError : public std::runtime_error {
 /// key, a default outside its own range, or no factory. Thread-safe.
 void register_controller(ControllerPlugin plugin);
 
+/// A Controller that runs `law` on `world` as a plug-in's controller runs (the same view,
+/// limits and checks), whatever world.controller.type says: for RunOptions::controller
+/// and for bindings to other languages. `world` must outlive it; `name` appears in errors.
+std::unique_ptr<Controller> make_custom_controller(const World& world, std::unique_ptr<CustomController> law,
+                                                   const std::string& name = "custom");
+
 /// Every `controller.type` known now: the built-ins, then the plug-ins in registration order.
 std::vector<std::string> controller_types();
 

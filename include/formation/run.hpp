@@ -3,6 +3,7 @@
 /// Running a world headless: the control loop, the recorders, the output files.
 
 #include <formation/cancel.hpp>
+#include <formation/controller.hpp>
 #include <formation/output_dir.hpp>
 #include <formation/recorder.hpp>
 #include <formation/simulation.hpp>
@@ -11,6 +12,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -109,6 +111,9 @@ struct RunOptions {
   /// Fed every state of the run in order, after the built-in writers; not owned. For
   /// renderers and recorders of your own.
   std::vector<Recorder*> recorders;
+  /// Makes the run's controller instead of world.controller.type (for a law written in
+  /// a host language, see make_custom_controller); empty: make_controller(world).
+  std::function<std::unique_ptr<Controller>(const World&)> controller;
 };
 
 /// The run was stopped through RunOptions::cancelled; nothing is written.

@@ -245,9 +245,10 @@ namespace {
 
 class PluginController final : public Controller, private ControlView {
  public:
-  PluginController(const World& w, const ControllerPlugin& p)
-      : Controller(w), plugin_(p), avoid_(w, sensing(), target_), track_(w), impl_(p.make(w)) {
-    if (!impl_) throw PluginError("controller plug-in '" + p.name + "' made no controller");
+  PluginController(const World& w, std::unique_ptr<CustomController> law, std::string name)
+      : Controller(w), avoid_(w, sensing(), target_), track_(w), impl_(std::move(law)) {
+    name_ = std::move(name);
+    if (!impl_) throw PluginError("controller '" + name_ + "' made no controller");
   }
 
  private:
@@ -266,16 +267,16 @@ class PluginController final : public Controller, private ControlView {
     } catch (const PluginError&) {
       throw;
     } catch (const std::exception& e) {
-      throw PluginError("controller '" + plugin_.name + "' failed at step " + std::to_string(s.step) + ": " + e.what());
+      throw PluginError("controller '" + name_ + "' failed at step " + std::to_string(s.step) + ": " + e.what());
     }
     if (u.size() != n)
-      throw PluginError("controller '" + plugin_.name + "' resized its commands to " + std::to_string(u.size()) +
+      throw PluginError("controller '" + name_ + "' resized its commands to " + std::to_string(u.size()) +
                         " (the world has " + std::to_string(n) + " robots)");
     for (std::size_t i = 0; i < n; ++i) {
       if (!member(i)) continue;
       if (!std::isfinite(u[i].x()) || !std::isfinite(u[i].y())) {
         std::ostringstream m;
-        m << "controller '" << plugin_.name << "' commanded a non-finite acceleration (" << u[i].x() << ", "
+        m << "controller '" << name_ << "' commanded a non-finite acceleration (" << u[i].x() << ", "
           << u[i].y() << ") for robot '" << w.robots[i].name << "' at step " << s.step;
         throw PluginError(m.str());
       }
@@ -320,7 +321,6 @@ class PluginController final : public Controller, private ControlView {
     std::sort(out.begin(), out.end());
   }
 
-  const ControllerPlugin& plugin_;
   Avoidance avoid_;
   Tracker track_;
   std::unique_ptr<CustomController> impl_;
@@ -333,8 +333,13 @@ class PluginController final : public Controller, private ControlView {
 std::unique_ptr<Controller> make_plugin(const World& w) {
   const ControllerPlugin* p = find_controller_plugin(w.controller.plugin);
   if (!p) throw PluginError("controller type '" + w.controller.plugin + "' is not registered (load its plug-in first)");
-  return std::make_unique<PluginController>(w, *p);
+  return std::make_unique<PluginController>(w, p->make(w), p->name);
 }
 
 }  // namespace detail
+
+std::unique_ptr<Controller> make_custom_controller(const World& world, std::unique_ptr<CustomController> law,
+                                                   const std::string& name) {
+  return std::make_unique<detail::PluginController>(world, std::move(law), name);
+}
 }  // namespace formation

@@ -20,7 +20,7 @@ std::vector<std::size_t> Team::members() const {
 }
 
 Controller::Controller(const World& world)
-    : world_(world), sensing_(std::make_unique<detail::Sensing>(world)), goal_(world.goal.position),
+    : world_(world), name_(controller_name(world.controller)), sensing_(std::make_unique<detail::Sensing>(world)), goal_(world.goal.position),
       target_(world.goal.position) {
   const std::size_t n = world.robots.size();
   team_.member.assign(n, 1);
