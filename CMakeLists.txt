@@ -12,6 +12,7 @@ endif()
 option(FORMATION_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FORMATION_BUILD_RENDERER "Build the OSMesa renderer: frames, figures, videos" ON)
 option(FORMATION_BUILD_BENCHMARKS "Build the Google Benchmark target (run on purpose, never by ctest)" OFF)
+option(FORMATION_BUILD_PYTHON "Build the Python module (pybind11, NumPy)" ON)
 option(FORMATION_BUILD_FUZZERS "Build the libFuzzer targets (clang; scripts/fuzz.sh)" OFF)
 
 include(GNUInstallDirs)
@@ -101,6 +102,15 @@ target_compile_options(formation PRIVATE -Wall -Wextra)
 if(FORMATION_BUILD_RENDERER)
   target_link_libraries(formation PRIVATE formation_render)
   target_compile_definitions(formation PRIVATE FORMATION_HAVE_RENDERER=1)
+endif()
+
+if(FORMATION_BUILD_PYTHON)
+  # Debian's python3 (with python3-numpy and python3-pytest), not one earlier on PATH.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  add_subdirectory(python)
 endif()
 
 # `cmake --install build --prefix P`: headers, libraries, the command, and a CMake package

@@ -92,6 +92,23 @@ add_test(NAME package.custom_controller
                  "${CMAKE_EXE_LINKER_FLAGS}")
 set_tests_properties(package.custom_controller PROPERTIES PASS_REGULAR_EXPRESSION "PASS: installed"
                      FAIL_REGULAR_EXPRESSION "FAIL:" TIMEOUT 300)
+# The Python module (tests/python, pytest): one ctest per file. A sanitized module cannot
+# load into Debian's (unsanitized) python3, so those builds report them skipped.
+if(FORMATION_BUILD_PYTHON)
+  file(GLOB _python_tests RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/python ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(file ${_python_tests})
+    string(REGEX REPLACE "^test_(.*)\\.py$" "\\1" name ${file})
+    if(CMAKE_CXX_FLAGS MATCHES "sanitize")
+      add_test(NAME python.${name} COMMAND sh -c "echo 'SKIP: the module is built with sanitizers'; exit 77")
+    else()
+      add_test(NAME python.${name}
+               COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/${file})
+      set_tests_properties(python.${name} PROPERTIES ENVIRONMENT
+        "PYTHONPATH=${PROJECT_BINARY_DIR}/python;FORMATION_WORLDS=${PROJECT_SOURCE_DIR}/worlds;PYTHONDONTWRITEBYTECODE=1")
+    endif()
+    set_tests_properties(python.${name} PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endforeach()
+endif()
 # A real Slurm cluster (scripts/with-local-slurm.sh brings one up): skipped without one.
 add_test(NAME slurm.sweep_array
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/worlds

@@ -30,6 +30,22 @@ grep -q '"controller": "pursuit"' "$work/out/summary.json" || fail "summary.json
 grep -q '"pursuit_gain": 0.8' "$work/out/world.json" || fail "world.json lacks the plug-in's parameters"
 "$work/example/run_pursuit" "$world" "$work/pursuit.png" || fail "run_pursuit: exit $?"
 
+# The installed Python module, with the same plug-in (not with sanitizers: Debian's
+# python3 cannot load a sanitized module).
+case "$cxxflags" in
+  *sanitize*) echo "(the installed Python module is not tried in a sanitized build)" ;;
+  *)
+    if [ -d "$prefix/lib/python3/dist-packages/formation" ]; then
+      PYTHONPATH="$prefix/lib/python3/dist-packages" /usr/bin/python3 -c "
+import formation, sys
+formation.load_plugin(sys.argv[1])
+r = formation.run(sys.argv[2])
+assert r.summary['controller'] == 'pursuit' and r.expect_passed, r.summary
+print('python: the installed module ran the plug-in:', r)" "$work/example/libpursuit.so" "$world" ||
+        fail "the installed Python module"
+    fi ;;
+esac
+
 # Negative controls: the same world grazes a disc with less obstacle repulsion (exit 1),
 # and without the plug-in its type is unknown, at its line (exit 2).
 "$prefix/bin/formation" run --plugin "$work/example/libpursuit.so" "$world" --set controller.obstacle_repulsion=0.6 \

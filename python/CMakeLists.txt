@@ -1,0 +1,22 @@
+# The Python module: `import formation` from build/python, or from where
+# `cmake --install` puts it (FORMATION_PYTHON_DIR under the prefix).
+find_package(pybind11 2.6 CONFIG REQUIRED)  # Debian: pybind11-dev
+
+set(FORMATION_PYTHON_DIR "lib/python3/dist-packages" CACHE STRING
+    "Where under the install prefix the formation package goes (Debian's python3 reads lib/python3/dist-packages of /usr)")
+
+pybind11_add_module(formation_python MODULE core.cpp)
+set_target_properties(formation_python PROPERTIES OUTPUT_NAME _core
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/formation)
+target_link_libraries(formation_python PRIVATE formation_core)
+target_compile_options(formation_python PRIVATE -Wall -Wextra)
+if(FORMATION_BUILD_RENDERER)
+  target_link_libraries(formation_python PRIVATE formation_render)
+  target_compile_definitions(formation_python PRIVATE FORMATION_HAVE_RENDERER=1)
+endif()
+configure_file(formation/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/formation/__init__.py COPYONLY)
+
+file(RELATIVE_PATH _py_rpath "${CMAKE_INSTALL_PREFIX}/${FORMATION_PYTHON_DIR}/formation" "${CMAKE_INSTALL_FULL_LIBDIR}")
+set_target_properties(formation_python PROPERTIES INSTALL_RPATH "$ORIGIN/${_py_rpath}")
+install(TARGETS formation_python LIBRARY DESTINATION ${FORMATION_PYTHON_DIR}/formation)
+install(FILES formation/__init__.py DESTINATION ${FORMATION_PYTHON_DIR}/formation)

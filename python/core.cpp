@@ -1,0 +1,460 @@
+// formation._core: the C++ library seen from Python (pybind11, NumPy). The Python API
+// proper is formation/__init__.py; this file only moves data across and releases the GIL
+// while C++ works.
+#include <formation/geometry.hpp>
+#include <formation/plugin.hpp>
+#include <formation/run.hpp>
+#include <formation/simulation.hpp>
+#include <formation/sweep.hpp>
+#include <formation/version.hpp>
+#include <formation/world_loader.hpp>
+#ifdef FORMATION_HAVE_RENDERER
+#include <formation/render/image.hpp>
+#include <formation/render/record.hpp>
+#include <formation/render/renderer.hpp>
+#endif
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace py = pybind11;
+using namespace formation;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// An (n, 2) float64 array holding a copy of `v`.
+py::array_t<double> vec2s(const std::vector<Vec2>& v) {
+  py::array_t<double> a({static_cast<py::ssize_t>(v.size()), py::ssize_t{2}});
+  double* d = a.mutable_data();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    d[2 * i] = v[i].x();
+    d[2 * i + 1] = v[i].y();
+  }
+  return a;
+}
+
+// A 1-D array that owns `v` (no copy): NumPy frees it with the array.
+template <class T>
+py::array_t<T> owned(std::vector<T>&& v) {
+  auto* heap = new std::vector<T>(std::move(v));
+  py::capsule free(heap, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+  return py::array_t<T>({static_cast<py::ssize_t>(heap->size())}, {sizeof(T)}, heap->data(), free);
+}
+
+// u from an (n, 2) array-like, checked.
+std::vector<Vec2> commands_of(const py::handle& obj, std::size_t n, const char* what) {
+  const Array a = Array::ensure(obj);
+  if (!a || a.ndim() != 2 || a.shape(0) != static_cast<py::ssize_t>(n) || a.shape(1) != 2)
+    throw py::value_error(std::string(what) + " must be an (N, 2) array of accelerations with N = " + std::to_string(n) +
+                          " robots, got shape " + std::string(py::str(py::array::ensure(obj).attr("shape"))));
+  std::vector<Vec2> u(n);
+  const double* d = a.data();
+  for (std::size_t i = 0; i < n; ++i) u[i] = Vec2(d[2 * i], d[2 * i + 1]);
+  return u;
+}
+
+std::vector<Override> overrides_of(const std::vector<std::pair<std::string, std::string>>& sets) {
+  std::vector<Override> out;
+  for (const auto& [k, v] : sets) out.push_back({k, v});
+  return out;
+}
+
+py::dict contacts_dict(const World& w, const std::vector<Contact>& contacts) {
+  std::vector<std::int64_t> step, a, b, kind;
+  std::vector<double> t;
+  for (const Contact& c : contacts) {
+    step.push_back(c.step);
+    t.push_back(static_cast<double>(c.step) * w.time.dt);
+    a.push_back(static_cast<std::int64_t>(c.a));
+    b.push_back(static_cast<std::int64_t>(c.b));
+    kind.push_back(c.kind == ContactKind::RobotRobot ? 0 : 1);
+  }
+  py::dict d;
+  d["step"] = owned(std::move(step));
+  d["t"] = owned(std::move(t));
+  d["a"] = owned(std::move(a));
+  d["b"] = owned(std::move(b));
+  d["kind"] = owned(std::move(kind));  // 0 robot-robot, 1 robot-obstacle (b an obstacle index)
+  return d;
+}
+
+// What a run's recorded states were, as contacts.csv, trajectory.csv, clearances.csv and
+// formation.csv have them, in columns.
+class ArrayRecorder final : public Recorder {
+ public:
+  void step(const StepView& v) override {
+    if (!v.recorded) return;
+    const std::size_t n = v.state.position.size();
+    step_.push_back(v.state.step);
+    t_.push_back(v.state.time);
+    for (std::size_t i = 0; i < n; ++i)
+      for (double x : {v.state.position[i].x(), v.state.position[i].y(), v.state.velocity[i].x(),
+                       v.state.velocity[i].y(), v.commands[i].x(), v.commands[i].y()})
+        rows_.push_back(x);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    rr_.push_back(std::isfinite(v.clearances.robot_robot) ? v.clearances.robot_robot : nan);
+    ro_.push_back(std::isfinite(v.clearances.robot_obstacle) ? v.clearances.robot_obstacle : nan);
+    if (v.shape_error) {
+      shape_.push_back(*v.shape_error);
+      tracking_.push_back(*v.tracking_error);
+      theta_.push_back(v.reference.theta);
+    }
+    if (v.last) contacts_ = v.contacts;
+  }
+
+  py::dict take(const World& w) {
+    const auto states = static_cast<py::ssize_t>(step_.size());
+    const auto n = static_cast<py::ssize_t>(w.robots.size());
+    py::dict out;
+    // trajectory: (states, robots, 6) = x, y, vx, vy, ux, uy, owned by NumPy, no copy.
+    auto* heap = new std::vector<double>(std::move(rows_));
+    py::capsule free(heap, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+    out["trajectory"] = py::array_t<double>({states, n, py::ssize_t{6}}, heap->data(), free);
+    out["step"] = owned(std::move(step_));
+    out["t"] = owned(std::move(t_));
+    out["robot_robot"] = owned(std::move(rr_));
+    out["robot_obstacle"] = owned(std::move(ro_));
+    if (w.formation) {
+      out["shape_error"] = owned(std::move(shape_));
+      out["tracking_error"] = owned(std::move(tracking_));
+      out["theta"] = owned(std::move(theta_));
+    }
+    out["contacts"] = contacts_dict(w, contacts_);
+    return out;
+  }
+
+ private:
+  std::vector<std::int64_t> step_;
+  std::vector<double> t_, rows_, rr_, ro_, shape_, tracking_, theta_;
+  std::vector<Contact> contacts_;
+};
+
+// What a Python controller sees at one step (valid during its call only).
+struct PyView {
+  const ControlView* view = nullptr;
+  const ControlView& v() const {
+    if (!view) throw py::value_error("this view belongs to a step that is over; use it inside compute() only");
+    return *view;
+  }
+};
+
+// A control law written in Python: `compute(view) -> (N, 2)`. Its errors are kept, with
+// their traceback, to be raised again once the run has unwound.
+class PyController final : public CustomController {
+ public:
+  PyController(py::object compute, std::shared_ptr<std::optional<py::error_already_set>> error)
+      : compute_(std::move(compute)), error_(std::move(error)) {}
+  ~PyController() override {
+    py::gil_scoped_acquire gil;
+    compute_ = py::object();
+  }
+
+  void compute(const ControlView& view, std::vector<Vec2>& u) override {
+    py::gil_scoped_acquire gil;
+    try {
+      py::object pv = py::cast(PyView{&view});
+      struct Expire {  // a view kept past its step refuses to be read
+        py::object& pv;
+        ~Expire() { pv.cast<PyView&>().view = nullptr; }
+      } expire{pv};
+      py::object r = compute_(pv);
+      const std::vector<Vec2> c = commands_of(r, u.size(), "a controller's result");
+      for (std::size_t i = 0; i < u.size(); ++i)
+        if (view.member(i)) u[i] = c[i];
+    } catch (py::error_already_set& e) {
+      error_->emplace(std::move(e));
+      throw PluginError("the Python controller raised an exception");
+    }
+  }
+
+ private:
+  py::object compute_;
+  std::shared_ptr<std::optional<py::error_already_set>> error_;
+};
+
+// Runs with the GIL released; a Python controller's own exception comes back as itself.
+py::dict run(std::shared_ptr<World> world, const std::string& out, bool force, py::object controller,
+             const std::string& name) {
+  auto error = std::make_shared<std::optional<py::error_already_set>>();
+  RunOptions o;
+  o.out_dir = out;
+  o.force = force;
+  // Ctrl-C reaches Python's main thread only: there, ask for it every 50 ms (taking the
+  // GIL each step would stall the run behind any other Python thread).
+  const py::module_ threading = py::module_::import("threading");
+  const bool main_thread =
+      threading.attr("main_thread")().attr("ident").cast<long long>() == threading.attr("get_ident")().cast<long long>();
+  if (main_thread)
+    o.cancelled = [next = std::chrono::steady_clock::now()]() mutable {
+      const auto now = std::chrono::steady_clock::now();
+      if (now < next) return false;
+      next = now + std::chrono::milliseconds(50);
+      py::gil_scoped_acquire gil;
+      return PyErr_CheckSignals() != 0;
+    };
+  if (!controller.is_none())
+    o.controller = [controller, error, name](const World& w) {
+      py::gil_scoped_acquire gil;
+      return make_custom_controller(w, std::make_unique<PyController>(controller, error), name);
+    };
+  ArrayRecorder arrays;
+  o.recorders = {&arrays};
+  Summary s;
+  try {
+    py::gil_scoped_release release;
+    s = run_world(*world, o);
+  } catch (const Cancelled&) {
+    throw py::error_already_set();  // the KeyboardInterrupt PyErr_CheckSignals raised
+  } catch (const PluginError&) {
+    if (error->has_value()) {
+      (*error)->restore();
+      throw py::error_already_set();
+    }
+    throw;
+  }
+  py::dict d = arrays.take(*world);
+  d["summary"] = summary_json(s);
+  return d;
+}
+
+class PySimulation {
+ public:
+  explicit PySimulation(std::shared_ptr<World> w) : world_(std::move(w)), sim_(*world_), meter_(*world_) {}
+  const State& state() const { return sim_.state(); }
+  void step(py::object u) {
+    std::vector<Vec2> c = u.is_none() ? compute_now() : commands_of(u, world_->robots.size(), "u");
+    py::gil_scoped_release release;
+    sim_.step(c);
+  }
+  py::array_t<double> compute() { return vec2s(compute_now()); }
+  py::dict contacts() const { return contacts_dict(*world_, sim_.contacts()); }
+  py::dict clearances() {
+    const Clearances c = meter_.measure(sim_.state());
+    py::dict d;
+    d["robot_robot"] = std::isfinite(c.robot_robot) ? py::cast(c.robot_robot) : py::none();
+    d["robot_obstacle"] = std::isfinite(c.robot_obstacle) ? py::cast(c.robot_obstacle) : py::none();
+    return d;
+  }
+  std::shared_ptr<World> world() const { return world_; }
+
+ private:
+  std::vector<Vec2> compute_now() {
+    if (!controller_) controller_ = make_controller(*world_);
+    std::vector<Vec2> u;
+    py::gil_scoped_release release;
+    controller_->compute(sim_.state(), u);
+    return u;
+  }
+  std::shared_ptr<World> world_;
+  Simulation sim_;
+  ClearanceMeter meter_;
+  std::unique_ptr<Controller> controller_;
+};
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "formation's C++ core (use the formation package, not this module)";
+  m.attr("__version__") = version();
+
+  static py::exception<LoadError> load_error(m, "LoadError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const LoadError& e) {
+      py::object err = py::reinterpret_borrow<py::object>(load_error.ptr())(e.what());
+      err.attr("file") = e.file();
+      err.attr("line") = e.line();
+      err.attr("column") = e.column();
+      err.attr("message") = e.message();
+      PyErr_SetObject(load_error.ptr(), err.ptr());
+    }
+  });
+  py::register_exception<PluginError>(m, "ControllerError", PyExc_RuntimeError);
+  py::register_exception<OutputError>(m, "OutputError", PyExc_OSError);
+  py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
+
+  py::class_<World, std::shared_ptr<World>>(m, "World")
+      .def_property_readonly("name", [](const World& w) { return w.name; })
+      .def_property_readonly("source", [](const World& w) { return w.source; })
+      .def_property_readonly("seed", [](const World& w) { return w.seed; })
+      .def_property_readonly("dt", [](const World& w) { return w.time.dt; })
+      .def_property_readonly("steps", [](const World& w) { return w.time.steps; })
+      .def_property_readonly("duration", [](const World& w) { return w.time.duration; })
+      .def_property_readonly("controller", [](const World& w) { return controller_name(w.controller); })
+      .def_property_readonly("robots", [](const World& w) {
+        std::vector<std::string> names;
+        for (const Robot& r : w.robots) names.push_back(r.name);
+        return names;
+      })
+      .def_property_readonly("leader", [](const World& w) { return w.leader; })
+      .def_property_readonly("radii", [](const World& w) {
+        std::vector<double> r;
+        for (const Robot& b : w.robots) r.push_back(b.radius);
+        return owned(std::move(r));
+      })
+      .def_property_readonly("goal", [](const World& w) { return vec2s({w.goal.position}).attr("reshape")(2); })
+      .def_property_readonly("obstacles", [](const World& w) {
+        py::array_t<double> a({static_cast<py::ssize_t>(w.obstacles.size()), py::ssize_t{3}});
+        for (std::size_t k = 0; k < w.obstacles.size(); ++k) {
+          a.mutable_at(k, 0) = w.obstacles[k].position.x();
+          a.mutable_at(k, 1) = w.obstacles[k].position.y();
+          a.mutable_at(k, 2) = w.obstacles[k].radius;
+        }
+        return a;
+      })
+      .def("json", [](const World& w) { return world_json(w); })
+      .def("__len__", [](const World& w) { return w.robots.size(); })
+      .def("__repr__", [](const World& w) {
+        return "<formation.World '" + w.name + "': " + controller_name(w.controller) + ", " +
+               std::to_string(w.robots.size()) + " robots, " + std::to_string(w.obstacles.size()) + " obstacles>";
+      });
+
+  py::class_<State>(m, "State")
+      .def_property_readonly("positions", [](const State& s) { return vec2s(s.position); })
+      .def_property_readonly("velocities", [](const State& s) { return vec2s(s.velocity); })
+      .def_readonly("step", &State::step)
+      .def_readonly("time", &State::time)
+      .def("__repr__", [](const State& s) { return "<formation.State step " + std::to_string(s.step) + ">"; });
+
+  py::class_<PyView>(m, "View", "What a Python controller sees at one step")
+      .def_property_readonly("positions", [](const PyView& p) { return vec2s(p.v().state().position); })
+      .def_property_readonly("velocities", [](const PyView& p) { return vec2s(p.v().state().velocity); })
+      .def_property_readonly("step", [](const PyView& p) { return p.v().state().step; })
+      .def_property_readonly("time", [](const PyView& p) { return p.v().state().time; })
+      .def_property_readonly("dt", [](const PyView& p) { return p.v().world().time.dt; })
+      .def_property_readonly("goal", [](const PyView& p) { return vec2s({p.v().goal()}).attr("reshape")(2); })
+      .def_property_readonly("leader", [](const PyView& p) -> py::object {
+        const Team& t = p.v().team();
+        return t.virtual_leader ? py::none() : py::cast(t.leader);
+      })
+      .def_property_readonly("leader_position", [](const PyView& p) { return vec2s({p.v().leader_position()}).attr("reshape")(2); })
+      .def_property_readonly("leader_velocity", [](const PyView& p) { return vec2s({p.v().leader_velocity()}).attr("reshape")(2); })
+      .def_property_readonly("members", [](const PyView& p) {
+        const Team& t = p.v().team();
+        py::array_t<bool> a(static_cast<py::ssize_t>(t.member.size()));
+        for (std::size_t i = 0; i < t.member.size(); ++i) a.mutable_at(i) = t.member[i] != 0;
+        return a;
+      })
+      .def_property_readonly("slots", [](const PyView& p) -> py::object {
+        const Reference& r = p.v().reference();
+        if (r.slots.empty()) return py::none();
+        return vec2s(r.slots);
+      })
+      .def("avoidance", [](const PyView& p) {
+        const ControlView& v = p.v();
+        std::vector<Vec2> a(v.world().robots.size(), Vec2::Zero());
+        for (std::size_t i = 0; i < a.size(); ++i)
+          if (v.member(i)) a[i] = v.avoidance(i);
+        return vec2s(a);
+      }, "The built-in avoidance (robot and obstacle repulsion, MODEL.md items 2-3) of every member, (N, 2)")
+      .def("neighbours", [](const PyView& p, std::size_t i, double within) {
+        std::vector<std::size_t> out;
+        p.v().neighbours(i, within, out);
+        return out;
+      }, py::arg("i"), py::arg("within"));
+
+  m.def("load_file", [](const std::string& path, const std::vector<std::pair<std::string, std::string>>& sets) {
+    const std::vector<Override> o = overrides_of(sets);
+    py::gil_scoped_release release;
+    return std::make_shared<World>(load_world_file(path, {}, o));
+  });
+  m.def("load_string", [](const std::string& text, const std::string& name,
+                          const std::vector<std::pair<std::string, std::string>>& sets) {
+    const std::vector<Override> o = overrides_of(sets);
+    py::gil_scoped_release release;
+    return std::make_shared<World>(load_world_string(text, name, {}, o));
+  });
+  m.def("run", &run, py::arg("world"), py::arg("out"), py::arg("force"), py::arg("controller"), py::arg("name"));
+  m.def("load_plugin", [](const std::string& path) { load_plugin(path); });
+  m.def("controller_types", &controller_types);
+
+  py::class_<PySimulation>(m, "Simulation")
+      .def(py::init<std::shared_ptr<World>>())
+      .def_property_readonly("state", &PySimulation::state, py::return_value_policy::copy)
+      .def_property_readonly("world", &PySimulation::world)
+      .def("step", &PySimulation::step, py::arg("u") = py::none())
+      .def("compute", &PySimulation::compute)
+      .def_property_readonly("contacts", &PySimulation::contacts)
+      .def_property_readonly("clearances", &PySimulation::clearances);
+
+  m.def("sweep", [](const std::string& path, const std::string& out, int jobs, bool resume, bool force) {
+    py::gil_scoped_release release;
+    const Sweep s = load_sweep_file(path);
+    SweepOptions o;
+    o.out_dir = out;
+    o.jobs = jobs;
+    o.resume = resume;
+    o.force = force;
+    const SweepResult r = run_sweep(s, o);
+    return std::make_pair(r.ran, r.complete);
+  });
+
+#ifdef FORMATION_HAVE_RENDERER
+  m.attr("has_renderer") = true;
+  auto image_array = [](const render::Image& img) {
+    py::array_t<std::uint8_t> a({img.height, img.width, 3});
+    std::uint8_t* d = a.mutable_data();
+    for (std::size_t p = 0; p < static_cast<std::size_t>(img.width) * img.height; ++p)
+      std::memcpy(d + 3 * p, &img.rgba[4 * p], 3);
+    return a;
+  };
+  auto options = [](const World& w, int width, int height, const std::string& title) {
+    render::RenderOptions o;
+    o.width = width;
+    o.height = height;
+    o.title = title;
+    (void)w;
+    return o;
+  };
+  m.def("render", [=](std::shared_ptr<World> w, const State& s, int width, int height, const std::string& title) {
+    render::Image img;
+    {
+      py::gil_scoped_release release;
+      render::Renderer r(*w, options(*w, width, height, title));
+      img = r.frame(s);
+    }
+    return image_array(img);
+  });
+  m.def("figure", [=](std::shared_ptr<World> w, const std::vector<double>& at, const std::string& out, int width,
+                      int height, const std::string& title, double dpi) {
+    render::Image img;
+    {
+      py::gil_scoped_release release;
+      img = render::run_figure(*w, at, options(*w, width, height, title));
+      if (!out.empty()) {
+        render::PngOptions png;
+        png.compression = 9;
+        png.dpi = dpi;
+        render::write_png(out, img, png);
+      }
+    }
+    return image_array(img);
+  });
+  m.def("frames", [=](std::shared_ptr<World> w, const std::string& frames_dir, const std::string& video, std::int64_t every,
+                      bool force, int width, int height) {
+    render::FrameOutput f;
+    f.frames_dir = frames_dir;
+    f.video_path = video;
+    f.every = every;
+    f.force = force;
+    f.render = options(*w, width, height, "");
+    py::gil_scoped_release release;
+    return render::run_recorded(*w, {}, f).frames;
+  });
+  py::register_exception<render::RenderError>(m, "RenderError", PyExc_RuntimeError);
+  py::register_exception<render::RenderOptionError>(m, "RenderOptionError", PyExc_ValueError);
+#else
+  m.attr("has_renderer") = false;
+#endif
+}

@@ -1,0 +1,242 @@
+"""formation: multi-robot formation control on Box2D, from Python.
+
+The same worlds, physics, contact checks, metrics and figures as the ``formation``
+command, with NumPy arrays in and out::
+
+    import formation
+    world = formation.load("worlds/paper.yaml", set={"controller.beta": 2})
+    result = formation.run(world)
+    result.summary["reached_goal"], result.positions.shape   # (states, robots, 2)
+
+    # a control law of your own: (N, 2) accelerations from what the robots see
+    def pursue(view):
+        u = 0.8 * (view.slots - view.positions) - 1.5 * view.velocities
+        return u + view.avoidance()
+    formation.run(formation.load("worlds/compare/leader_follower.yaml"), controller=pursue)
+
+Errors in a world raise ``formation.LoadError`` (a ValueError) with ``file``, ``line``,
+``column`` and ``message``. C++ work runs with the GIL released.
+"""
+
+import csv
+import json
+import os
+import tempfile
+
+import numpy as np
+
+from . import _core
+from ._core import (  # noqa: F401  (part of the API)
+    ControllerError,
+    LoadError,
+    OutputError,
+    SimulationError,
+    State,
+    View,
+    World,
+)
+
+__version__ = _core.__version__
+__all__ = [
+    "load", "run", "Result", "Simulation", "render", "figure", "frames", "sweep", "load_plugin",
+    "controller_types", "World", "State", "View", "LoadError", "ControllerError", "OutputError",
+    "SimulationError",
+]
+
+has_renderer = _core.has_renderer
+
+
+def _sets(set):
+    if set is None:
+        return []
+    items = set.items() if isinstance(set, dict) else set
+    out = []
+    for key, value in items:
+        if not isinstance(value, str):
+            value = json.dumps(value)  # JSON is YAML: 2 -> "2", [60, 25] -> "[60, 25]", None -> "null"
+        out.append((str(key), value))
+    return out
+
+
+def load(world, set=None, name=None):
+    """A World from a file path, YAML text or a dict (as the file's mapping).
+
+    ``set``: ``{"controller.beta": 2, ...}`` or pairs, applied like ``--set KEY=VALUE``
+    (values may be Python numbers, lists or None, or YAML text). ``name`` is the source
+    named in messages for text and dicts. Raises LoadError with file, line and column."""
+    if isinstance(world, World):
+        if set:
+            raise ValueError("set= applies while loading; load the world again from its file")
+        return world
+    if isinstance(world, dict):
+        return _core.load_string(json.dumps(world, indent=1), name or "<dict>", _sets(set))
+    if isinstance(world, os.PathLike):
+        return _core.load_file(os.fspath(world), _sets(set))
+    if not isinstance(world, str):
+        raise TypeError("load() takes a path, YAML text or a dict, not %s" % type(world).__name__)
+    if "\n" not in world and not world.lstrip().startswith("{"):
+        return _core.load_file(world, _sets(set))
+    return _core.load_string(world, name or "<string>", _sets(set))
+
+
+class Result:
+    """What a run measured and recorded (the states trajectory.csv keeps).
+
+    - ``summary``: summary.json as a dict;
+    - ``step``, ``t``: (states,) step index and time of each recorded state;
+    - ``positions``, ``velocities``, ``commands``: (states, robots, 2) arrays;
+    - ``trajectory``: trajectory.csv's columns (step, t, robot, x, y, vx, vy, ux, uy),
+      one entry per robot per state, robot as its index into ``robots``;
+    - ``clearances``: step, t, robot_robot, robot_obstacle (NaN: no such pair);
+    - ``formation``: step, t, shape_error, tracking_error, theta (None without a shape);
+    - ``contacts``: step, t, a, b, kind (0 robot-robot, 1 robot-obstacle: b an obstacle).
+    """
+
+    def __init__(self, world, raw):
+        self.world = world
+        self.robots = world.robots
+        self.summary = json.loads(raw["summary"])
+        self.step = raw["step"]
+        self.t = raw["t"]
+        data = raw["trajectory"]  # (states, robots, 6), owned by NumPy, no copy
+        self._data = data
+        self.positions = data[:, :, 0:2]
+        self.velocities = data[:, :, 2:4]
+        self.commands = data[:, :, 4:6]
+        self.clearances = {"step": self.step, "t": self.t, "robot_robot": raw["robot_robot"],
+                           "robot_obstacle": raw["robot_obstacle"]}
+        self.formation = None
+        if "shape_error" in raw:
+            self.formation = {"step": self.step, "t": self.t, "shape_error": raw["shape_error"],
+                              "tracking_error": raw["tracking_error"], "theta": raw["theta"]}
+        self.contacts = raw["contacts"]
+
+    @property
+    def trajectory(self):
+        states, n, _ = self._data.shape
+        flat = self._data.reshape(states * n, 6)
+        return {"step": np.repeat(self.step, n), "t": np.repeat(self.t, n),
+                "robot": np.tile(np.arange(n), states), "x": flat[:, 0], "y": flat[:, 1],
+                "vx": flat[:, 2], "vy": flat[:, 3], "ux": flat[:, 4], "uy": flat[:, 5]}
+
+    @property
+    def expect_passed(self):
+        return self.summary["expect"]["passed"] if "expect" in self.summary else True
+
+    def __repr__(self):
+        return "<formation.Result %s: %d states, reached goal: %s>" % (
+            self.summary.get("world"), len(self.step), self.summary.get("reached_goal"))
+
+
+def _controller(controller, world):
+    if controller is None:
+        return None, ""
+    if hasattr(controller, "compute"):
+        if hasattr(controller, "reset"):
+            controller.reset(world)
+        return controller.compute, type(controller).__name__
+    if callable(controller):
+        return controller, getattr(controller, "__name__", "python")
+    raise TypeError("controller must be a function view -> (N, 2) array, or an object with compute(view)")
+
+
+def run(world, out=None, force=False, controller=None, set=None):
+    """Runs a world (a World, or anything load() takes) to its end; returns a Result.
+
+    ``out``: a folder for the same files ``formation run --out`` writes (none by default).
+    ``controller``: a function ``f(view) -> (N, 2)`` accelerations, m/s^2, or an object with
+    ``compute(view)`` (and optionally ``reset(world)``, called first), instead of the
+    world's controller.type. ``view`` has positions, velocities, step, time, dt, goal,
+    leader, leader_position, leader_velocity, members, slots (None without a shape),
+    avoidance() and neighbours(i, within). The commands are then limited to max_accel
+    and max_speed; an exception in the controller ends the run with it, writing nothing."""
+    w = load(world, set=set)
+    fn, name = _controller(controller, w)
+    raw = _core.run(w, os.fspath(out) if out else "", bool(force), fn, name or "python")
+    return Result(w, raw)
+
+
+class Simulation(_core.Simulation):
+    """One world stepped by hand: ``state`` (positions, velocities as (N, 2) arrays),
+    ``step(u)`` with u an (N, 2) array of accelerations (m/s^2; the force m u is applied)
+    or ``step()`` with the world's controller, ``compute()`` the world's controller's u
+    at the current state (call it once per step: it advances the controller's own
+    state), ``contacts`` (every contact begun) and ``clearances`` (of the current state)."""
+
+    def __init__(self, world, set=None):
+        super().__init__(load(world, set=set))
+
+
+def load_plugin(path):
+    """Loads a C++ controller plug-in (a shared library defining FORMATION_PLUGIN)."""
+    _core.load_plugin(os.fspath(path))
+
+
+def controller_types():
+    """Every controller.type known now: the built-ins, then registered plug-ins."""
+    return _core.controller_types()
+
+
+def _need_renderer():
+    if not has_renderer:
+        raise RuntimeError("this formation was built without its renderer (FORMATION_BUILD_RENDERER=OFF)")
+
+
+def render(world, state=None, size=(1280, 720), title=""):
+    """The picture of ``state`` (the initial state by default) as an (H, W, 3) uint8 array."""
+    _need_renderer()
+    w = load(world)
+    if state is None:
+        state = Simulation(w).state
+    return _core.render(w, state, int(size[0]), int(size[1]), title)
+
+
+def figure(world, out=None, at=(), size=(1280, 720), title="", dpi=0):
+    """Runs the world and draws its trails and the formation at the times ``at`` (s; empty:
+    five times up to the goal), as ``formation figure`` does; writes ``out`` (PNG) if given
+    and returns the (H, W, 3) uint8 array."""
+    _need_renderer()
+    w = load(world)
+    return _core.figure(w, [float(x) for x in at], os.fspath(out) if out else "", int(size[0]), int(size[1]),
+                        title, float(dpi))
+
+
+def frames(world, frames_dir=None, video=None, every=0, force=False, size=(1280, 720)):
+    """Runs the world, drawing every ``every``-th state into PNG frames and/or a video, as
+    ``formation run --frames DIR --video FILE`` does; returns the number of frames."""
+    _need_renderer()
+    if not frames_dir and not video:
+        raise ValueError("frames() needs frames_dir or video")
+    return _core.frames(load(world), os.fspath(frames_dir) if frames_dir else "", os.fspath(video) if video else "",
+                        int(every), bool(force), int(size[0]), int(size[1]))
+
+
+def _columns(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    out = {}
+    for k, name in enumerate(header):
+        values = [r[k] for r in body]
+        try:
+            out[name] = np.array([float(v) if v != "" else np.nan for v in values])
+        except ValueError:
+            out[name] = np.array(values, dtype=object)
+    return out
+
+
+def sweep(path, out=None, jobs=0, resume=False, force=False):
+    """Runs a sweep file as ``formation sweep`` does (into ``out``, or a temporary folder)
+    and returns runs.csv as a dict of columns (numbers as float arrays, texts as object
+    arrays); ``stats`` of the result's ``"stats"`` key holds stats.csv the same way."""
+    def go(folder):
+        ran, complete = _core.sweep(os.fspath(path), folder, int(jobs), bool(resume), bool(force))
+        if not complete:
+            raise RuntimeError("the sweep did not complete; resume it with resume=True")
+        runs = _columns(os.path.join(folder, "runs.csv"))
+        runs["stats"] = _columns(os.path.join(folder, "stats.csv"))
+        return runs
+    if out:
+        return go(os.fspath(out))
+    with tempfile.TemporaryDirectory(prefix="formation-sweep-") as tmp:
+        return go(os.path.join(tmp, "sweep"))

@@ -1,0 +1,67 @@
+import formation
+import numpy as np
+import pytest
+
+
+def test_a_python_controller_runs_on_the_same_physics(worlds):
+    def pursue(view):
+        return 0.8 * (view.slots - view.positions) - 1.5 * view.velocities + view.avoidance()
+
+    class Pursuit:
+        def reset(self, world):
+            self.leader = world.leader
+
+        def compute(self, view):
+            u = 0.8 * (view.slots - view.positions) + 1.5 * (view.leader_velocity - view.velocities)
+            u[self.leader] = 0.05 * (view.goal - view.positions[self.leader]) - 0.5 * view.velocities[self.leader]
+            return u + view.avoidance()
+
+    world = worlds / "compare" / "leader_follower.yaml"
+    # At the world's obstacle_repulsion of 0.6 a follower grazes a disc (as
+    # examples/custom_controller finds for the same law in C++).
+    r = formation.run(world, controller=Pursuit(), set={"controller.obstacle_repulsion": 1.0})
+    assert r.summary["controller"] == "Pursuit"
+    assert r.summary["reached_goal"]
+    assert r.summary["contacts"] == {"robot_robot": 0, "robot_obstacle": 0}
+    assert formation.run(world, controller=pursue, set={"time.duration": 5}).summary["controller"] == "pursue"
+
+
+def test_a_controller_that_drives_robots_together_is_caught(worlds):
+    text = ("time: {dt: 0.01, duration: 5}\ngoal: {position: [10, 10]}\nrobots:\n"
+            "  - {name: a, position: [5, 10], leader: true}\n  - {name: b, position: [15, 10]}\n"
+            "expect: {collision_free: true}\n")
+    into = formation.run(text, controller=lambda v: np.array([10.0, 10.0]) - v.positions)
+    assert into.summary["contacts"]["robot_robot"] > 0
+    assert not into.expect_passed
+    assert len(into.contacts["step"]) > 0 and into.contacts["kind"][0] == 0
+    # The negative control: the same pull with the built-in avoidance keeps them apart.
+    apart = formation.run(text, controller=lambda v: 0.05 * (np.array([10.0, 10.0]) - v.positions) + v.avoidance())
+    assert apart.summary["contacts"]["robot_robot"] == 0 and apart.expect_passed
+
+
+def test_an_exception_in_the_controller_stops_the_run_with_its_traceback(worlds, tmp_path):
+    def broken(view):
+        if view.step == 7:
+            raise KeyError("no such gain")
+        return np.zeros((len(view.positions), 2))
+
+    out = tmp_path / "never"
+    with pytest.raises(KeyError, match="no such gain") as e:
+        formation.run(worlds / "paper.yaml", out=out, controller=broken)
+    assert e.traceback[-1].name == "broken"
+    assert not out.exists()
+
+
+def test_a_bad_result_is_a_controller_error(worlds):
+    with pytest.raises(formation.ControllerError, match=r"\(N, 2\) array"):
+        formation.run(worlds / "paper.yaml", controller=lambda v: np.zeros(3))
+    with pytest.raises(formation.ControllerError, match="non-finite"):
+        formation.run(worlds / "paper.yaml", controller=lambda v: np.full((4, 2), np.nan))
+
+
+def test_a_view_kept_past_its_step_refuses_to_be_read(worlds):
+    kept = []
+    formation.run(worlds / "paper.yaml", set={"time.duration": 0.05},
+                  controller=lambda v: (kept.append(v), np.zeros((4, 2)))[1])
+    with pytest.raises(ValueError, match="step that is over"):
+        kept[0].positions

@@ -1,0 +1,45 @@
+import formation
+import pytest
+
+
+def test_a_path_text_and_dict_give_the_same_world(worlds):
+    path = worlds / "paper.yaml"
+    from_path = formation.load(path)
+    from_str_path = formation.load(str(path))
+    from_text = formation.load(path.read_text(), name="paper.yaml")
+    assert from_path.json() == from_str_path.json()
+    assert from_text.robots == from_path.robots == ["leader", "follower1", "follower2", "follower3"]
+    w = formation.load({"goal": {"position": [10, 0]},
+                        "robots": [{"name": "a", "position": [0, 0], "leader": True}, {"name": "b", "position": [0, 3]}]})
+    assert len(w) == 2 and w.controller == "apf" and w.dt == 0.01
+    assert list(w.goal) == [10.0, 0.0]
+
+
+def test_set_takes_python_values_as_yaml(worlds):
+    w = formation.load(worlds / "paper.yaml", set={"controller.beta": 2, "goal.position": [60, 25], "time.duration": 10})
+    assert w.steps == 1000
+    assert list(w.goal) == [60.0, 25.0]
+    assert '"robot_repulsion": 2' in w.json()
+
+
+def test_errors_carry_file_line_and_column():
+    text = "goal: {position: [10, 0]}\nrobots:\n  - {name: a, position: [0, 0], leader: true, radius: -1}\n"
+    with pytest.raises(formation.LoadError) as e:
+        formation.load(text, name="w.yaml")
+    err = e.value
+    assert (err.file, err.line, err.column) == ("w.yaml", 3, 55)
+    assert "radius" in err.message
+    assert str(err).startswith("w.yaml:3:55: error: ")
+    assert isinstance(err, ValueError)
+
+
+def test_set_errors_name_the_argument(worlds):
+    with pytest.raises(formation.LoadError) as e:
+        formation.load(worlds / "paper.yaml", set={"controller.beta": -1})
+    assert e.value.file == "--set controller.beta=-1"
+    assert e.value.column == 17
+
+
+def test_a_missing_file_is_a_load_error():
+    with pytest.raises(formation.LoadError):
+        formation.load("/nonexistent/world.yaml")

@@ -1,0 +1,86 @@
+import json
+import threading
+import time
+
+import formation
+import numpy as np
+import pytest
+
+
+def csv_columns(path):
+    data = np.genfromtxt(path, delimiter=",", names=True, dtype=None, encoding="utf-8")
+    return data
+
+
+def test_arrays_equal_the_csv_outputs(worlds, tmp_path):
+    out = tmp_path / "paper"
+    r = formation.run(worlds / "paper.yaml", out=out)
+    traj = csv_columns(out / "trajectory.csv")
+    t = r.trajectory
+    names = np.array(r.robots)
+    assert np.array_equal(traj["step"], t["step"])
+    assert np.array_equal(traj["robot"], names[t["robot"]])
+    for col in ("t", "x", "y", "vx", "vy", "ux", "uy"):
+        assert np.array_equal(traj[col], t[col]), col  # bit for bit: the CSV prints round-trip numbers
+    assert np.array_equal(r.positions[:, :, 0].ravel(), traj["x"])
+    clear = csv_columns(out / "clearances.csv")
+    assert np.array_equal(clear["robot_robot"], r.clearances["robot_robot"])
+    assert np.array_equal(clear["robot_obstacle"], r.clearances["robot_obstacle"])
+    summary = json.loads((out / "summary.json").read_text())
+    for k in ("wall_seconds", "steps_per_second"):
+        summary.pop(k)
+        r.summary.pop(k)
+    assert summary == r.summary
+
+
+def test_formation_and_contacts_arrays(worlds, tmp_path):
+    out = tmp_path / "collide"
+    r = formation.run(worlds / "collide.yaml", out=out)
+    contacts = np.genfromtxt(out / "contacts.csv", delimiter=",", names=True, dtype=None, encoding="utf-8", ndmin=1)
+    assert len(contacts) == len(r.contacts["step"]) > 0
+    assert np.array_equal(contacts["step"], r.contacts["step"])
+    assert r.summary["contacts"]["robot_obstacle"] == int(np.sum(r.contacts["kind"] == 1))
+    lf = formation.run(worlds / "compare" / "leader_follower.yaml", set={"time.duration": 20})
+    assert lf.formation is not None and lf.formation["shape_error"].shape == lf.step.shape
+    assert formation.run(worlds / "collide.yaml").formation is None
+
+
+def test_the_gil_is_released_while_cpp_runs(worlds):
+    world = formation.load(worlds / "crowd.yaml")
+    done = threading.Event()
+
+    def work():
+        formation.run(world)
+        done.set()
+
+    th = threading.Thread(target=work)
+    start = last = time.perf_counter()
+    longest = 0.0
+    th.start()
+    while not done.is_set():  # Python here keeps running while C++ runs there
+        now = time.perf_counter()
+        longest = max(longest, now - last)
+        last = now
+    th.join()
+    elapsed = time.perf_counter() - start
+    assert elapsed > 0.3, "the run was too short to tell"
+    # Holding the GIL, the run would stop this loop for as long as it runs.
+    assert longest < 0.5 * elapsed, "this thread stood still for %.3f s of %.3f s" % (longest, elapsed)
+
+
+def test_simulation_steps_by_hand(worlds):
+    sim = formation.Simulation(worlds / "paper.yaml")
+    s0 = sim.state
+    assert s0.positions.shape == (4, 2) and s0.step == 0
+    sim.step(np.zeros((4, 2)))
+    assert sim.state.step == 1
+    assert np.array_equal(sim.state.positions, s0.positions)  # at rest, no force: no motion
+    u = sim.compute()
+    assert u.shape == (4, 2) and np.all(np.isfinite(u))
+    sim.step(u)
+    assert not np.array_equal(sim.state.positions, s0.positions)
+    assert sim.clearances["robot_obstacle"] > 0
+    with pytest.raises(ValueError, match=r"\(N, 2\) array"):
+        sim.step(np.zeros((3, 2)))
+    with pytest.raises(formation.SimulationError):
+        sim.step(np.full((4, 2), np.inf))
