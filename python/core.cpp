@@ -236,7 +236,7 @@ class PySimulation {
     py::gil_scoped_release release;
     sim_.step(c);
   }
-  py::array_t<double> compute() { return vec2s(compute_now()); }
+  py::array_t<double> compute(const std::optional<State>& state) { return vec2s(compute_now(state ? &*state : nullptr)); }
   py::dict contacts() const { return contacts_dict(*world_, sim_.contacts()); }
   py::dict clearances() {
     const Clearances c = meter_.measure(sim_.state());
@@ -248,11 +248,15 @@ class PySimulation {
   std::shared_ptr<World> world() const { return world_; }
 
  private:
-  std::vector<Vec2> compute_now() {
+  // The world's controller's u at `state` (the current one if null).
+  std::vector<Vec2> compute_now(const State* state = nullptr) {
     if (!controller_) controller_ = make_controller(*world_);
+    const State& s = state ? *state : sim_.state();
+    if (s.position.size() != world_->robots.size() || s.velocity.size() != world_->robots.size())
+      throw py::value_error("the state is of another world");
     std::vector<Vec2> u;
     py::gil_scoped_release release;
-    controller_->compute(sim_.state(), u);
+    controller_->compute(s, u);
     return u;
   }
   std::shared_ptr<World> world_;
@@ -384,7 +388,7 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("state", &PySimulation::state, py::return_value_policy::copy)
       .def_property_readonly("world", &PySimulation::world)
       .def("step", &PySimulation::step, py::arg("u") = py::none())
-      .def("compute", &PySimulation::compute)
+      .def("compute", &PySimulation::compute, py::arg("state") = py::none())
       .def_property_readonly("contacts", &PySimulation::contacts)
       .def_property_readonly("clearances", &PySimulation::clearances);
 

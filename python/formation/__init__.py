@@ -159,9 +159,10 @@ def run(world, out=None, force=False, controller=None, set=None):
 class Simulation(_core.Simulation):
     """One world stepped by hand: ``state`` (positions, velocities as (N, 2) arrays),
     ``step(u)`` with u an (N, 2) array of accelerations (m/s^2; the force m u is applied)
-    or ``step()`` with the world's controller, ``compute()`` the world's controller's u
-    at the current state (call it once per step: it advances the controller's own
-    state), ``contacts`` (every contact begun) and ``clearances`` (of the current state)."""
+    or ``step()`` with the world's controller, ``compute(state=None)`` the world's
+    controller's u at ``state`` (by default the current one; call it once per step: it
+    advances the controller's own state), ``contacts`` (every contact begun) and
+    ``clearances`` (of the current state)."""
 
     def __init__(self, world, set=None):
         super().__init__(load(world, set=set))

@@ -78,6 +78,12 @@ def test_simulation_steps_by_hand(worlds):
     u = sim.compute()
     assert u.shape == (4, 2) and np.all(np.isfinite(u))
     sim.step(u)
+    # compute(state): apf keeps no state of its own, so another simulation's controller
+    # asked about this state agrees with this one's (and not with its own state's).
+    other = formation.Simulation(worlds / "paper.yaml")
+    here = sim.compute()
+    assert np.array_equal(other.compute(sim.state), here)
+    assert not np.array_equal(other.compute(), here)
     assert not np.array_equal(sim.state.positions, s0.positions)
     assert sim.clearances["robot_obstacle"] > 0
     with pytest.raises(ValueError, match=r"\(N, 2\) array"):
