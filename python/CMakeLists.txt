@@ -2,8 +2,13 @@
 # `cmake --install` puts it (FORMATION_PYTHON_DIR under the prefix).
 find_package(pybind11 2.6 CONFIG REQUIRED)  # Debian: pybind11-dev
 
-set(FORMATION_PYTHON_DIR "lib/python3/dist-packages" CACHE STRING
-    "Where under the install prefix the formation package goes (Debian's python3 reads lib/python3/dist-packages of /usr)")
+# Debian's python3 reads /usr/lib/python3/dist-packages and /usr/local/lib/python3.X/dist-packages.
+if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  set(_py_dir "lib/python3/dist-packages")
+else()
+  set(_py_dir "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages")
+endif()
+set(FORMATION_PYTHON_DIR "${_py_dir}" CACHE STRING "Where under the install prefix the formation package goes")
 
 pybind11_add_module(formation_python MODULE core.cpp)
 set_target_properties(formation_python PROPERTIES OUTPUT_NAME _core

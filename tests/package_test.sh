@@ -35,15 +35,15 @@ grep -q '"pursuit_gain": 0.8' "$work/out/world.json" || fail "world.json lacks t
 case "$cxxflags" in
   *sanitize*) echo "(the installed Python module is not tried in a sanitized build)" ;;
   *)
-    if [ -d "$prefix/lib/python3/dist-packages/formation" ]; then
-      PYTHONPATH="$prefix/lib/python3/dist-packages" /usr/bin/python3 -c "
+    module=$(find "$prefix/lib" -path '*dist-packages/formation/__init__.py' | head -n 1)
+    [ -n "$module" ] || fail "the install lacks the Python module"
+    PYTHONPATH="${module%/formation/__init__.py}" /usr/bin/python3 -c "
 import formation, sys
 formation.load_plugin(sys.argv[1])
 r = formation.run(sys.argv[2])
 assert r.summary['controller'] == 'pursuit' and r.expect_passed, r.summary
 print('python: the installed module ran the plug-in:', r)" "$work/example/libpursuit.so" "$world" ||
-        fail "the installed Python module"
-    fi ;;
+      fail "the installed Python module" ;;
 esac
 
 # Negative controls: the same world grazes a disc with less obstacle repulsion (exit 1),
