@@ -94,14 +94,23 @@ add_executable(formation
   apps/formation/validate.cpp
   apps/formation/compare.cpp
 )
-if(FORMATION_BUILD_RENDERER)
-  target_sources(formation PRIVATE apps/formation/figure.cpp apps/formation/sweep_figure.cpp)
-endif()
-target_link_libraries(formation PRIVATE formation_core CLI11::CLI11)
+target_link_libraries(formation PRIVATE formation_core CLI11::CLI11 ${CMAKE_DL_LIBS})
 target_compile_options(formation PRIVATE -Wall -Wextra)
 if(FORMATION_BUILD_RENDERER)
-  target_link_libraries(formation PRIVATE formation_render)
-  target_compile_definitions(formation PRIVATE FORMATION_HAVE_RENDERER=1)
+  # What the command draws is a module loaded on first use (draw.hpp), so a command that
+  # draws nothing starts without OSMesa, LLVM and FreeType.
+  add_library(formation_draw MODULE apps/formation/draw_module.cpp apps/formation/sweep_figure.cpp)
+  set_target_properties(formation_draw PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  target_link_libraries(formation_draw PRIVATE formation_render formation_core CLI11::CLI11)
+  target_compile_definitions(formation_draw PRIVATE FORMATION_HAVE_RENDERER=1)
+  target_compile_options(formation_draw PRIVATE -Wall -Wextra)
+  target_sources(formation PRIVATE apps/formation/figure.cpp apps/formation/draw_loader.cpp)
+  file(RELATIVE_PATH _formation_draw_rel "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}/formation")
+  target_compile_definitions(formation PRIVATE FORMATION_HAVE_RENDERER=1 FORMATION_DRAW_RELATIVE="${_formation_draw_rel}")
+  add_dependencies(formation formation_draw)
+  file(RELATIVE_PATH _formation_draw_rpath "${CMAKE_INSTALL_FULL_LIBDIR}/formation" "${CMAKE_INSTALL_FULL_LIBDIR}")
+  set_target_properties(formation_draw PROPERTIES INSTALL_RPATH "$ORIGIN/${_formation_draw_rpath}")
+  install(TARGETS formation_draw LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/formation)
 endif()
 
 if(FORMATION_BUILD_PYTHON)

@@ -215,10 +215,21 @@ if(FORMATION_BUILD_RENDERER)
            run ${PROJECT_SOURCE_DIR}/worlds/compare/consensus.yaml --frames ${cli_out}/heat_consensus --heatmap leader)
   cli_test(picture_option_alone 2 "--heatmap: draws nothing without --frames DIR or --video FILE"
            run ${paper} --heatmap leader)
-  foreach(binary formation formation_render_tests)
+  foreach(binary formation_draw formation_render_tests)
     add_test(NAME render.no_libgl.${binary}
              COMMAND ${CMAKE_COMMAND} -P ${CMAKE_CURRENT_SOURCE_DIR}/no_libgl.cmake -- $<TARGET_FILE:${binary}>)
   endforeach()
+  cli_test_path(draw_module_missing 4 "renderer error: the drawing module cannot be loaded; looked for /nonexistent/formation_draw.so"
+                ABSENT ${cli_out}/nodraw.png
+                ${CMAKE_COMMAND} -E env FORMATION_DRAW_MODULE=/nonexistent/formation_draw.so
+                $<TARGET_FILE:formation> figure ${paper} -o ${cli_out}/nodraw.png)
+  # Issue 11, item 13: a headless command maps no GL library; a drawing one does.
+  add_test(NAME cli.headless_maps_no_gl
+           COMMAND ${CMAKE_COMMAND} -DEXPECT=no -P ${CMAKE_CURRENT_SOURCE_DIR}/gl_mapped.cmake --
+                   $<TARGET_FILE:formation> run ${paper} --set time.duration=1 --set expect=null --out ${cli_out}/headless --force -q)
+  add_test(NAME cli.drawing_maps_gl
+           COMMAND ${CMAKE_COMMAND} -DEXPECT=yes -P ${CMAKE_CURRENT_SOURCE_DIR}/gl_mapped.cmake --
+                   $<TARGET_FILE:formation> figure ${paper} --set time.duration=1 --set expect=null -o ${cli_out}/mapped.png --force -q)
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/existing.png "not a picture of ours\n")
   cli_test(figure_exists 2 "existing.png: exists; pass --force" figure ${paper} -o ${CMAKE_CURRENT_BINARY_DIR}/existing.png)
 endif()

@@ -3,9 +3,7 @@
 #include <formation/plugin.hpp>
 #include <formation/world_loader.hpp>
 
-#ifdef FORMATION_HAVE_RENDERER
-#include <formation/render/image.hpp>
-#endif
+#include "draw.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -38,14 +36,10 @@ int exit_code(const std::exception_ptr& error, std::string& message) {
   } catch (const OutputError& e) {
     message = std::string("formation: error: ") + e.what();
     return kBadInput;
-#ifdef FORMATION_HAVE_RENDERER
-  } catch (const render::RenderOptionError& e) {
-    message = std::string("formation: error: ") + e.what();
-    return kBadInput;
-  } catch (const render::RenderError& e) {
-    message = std::string("formation: renderer error: ") + e.what() + " (no output written)";
-    return kNoRenderer;
-#endif
+  } catch (const DrawError& e) {
+    message = e.no_renderer ? std::string("formation: renderer error: ") + e.what() + " (no output written)"
+                            : std::string("formation: error: ") + e.what();
+    return e.no_renderer ? kNoRenderer : kBadInput;
   } catch (const PluginError& e) {
     message = std::string("formation: error: ") + e.what() + " (no output written)";
     return kBadInput;
@@ -202,34 +196,6 @@ void add_picture_options(CLI::App* cmd, PictureArgs& a) {
                   "Draw this robot's (by name) sensing range as a ring around it (worlds with a sensing range)");
 }
 
-render::RenderOptions picture_options(const World& w, const PictureArgs& a) {
-  render::RenderOptions o;
-  char x = 0;
-  std::sscanf(a.size.c_str(), "%d%c%d", &o.width, &x, &o.height);
-  o.names = a.names;
-  o.trails = !a.no_trails;
-  o.links = !a.no_links;
-  o.legend = !a.no_legend;
-  o.title = a.title;
-  if (!a.view.empty()) o.view = std::array<double, 4>{a.view[0], a.view[1], a.view[2], a.view[3]};
-  if (!a.heatmap.empty()) {
-    for (std::size_t i = 0; i < w.robots.size(); ++i)
-      if (w.robots[i].name == a.heatmap) o.heatmap_robot = i;
-    if (!o.heatmap_robot)
-      throw CLI::ValidationError("--heatmap", "no robot named '" + a.heatmap + "' in " + w.source +
-                                                  " (the leader is '" + w.robots[w.leader].name + "')");
-  }
-  if (!a.sensing_ring.empty()) {
-    for (std::size_t i = 0; i < w.robots.size(); ++i)
-      if (w.robots[i].name == a.sensing_ring) o.sensing_ring = i;
-    if (!o.sensing_ring)
-      throw CLI::ValidationError("--sensing-ring", "no robot named '" + a.sensing_ring + "' in " + w.source);
-    if (!std::isfinite(w.sensing[*o.sensing_ring].range))
-      throw CLI::ValidationError("--sensing-ring", "robot '" + a.sensing_ring + "' senses without a range in " +
-                                                        w.source + " (give it sensing: {range: M})");
-  }
-  return o;
-}
 #endif
 
 }  // namespace formation::cli

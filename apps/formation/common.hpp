@@ -7,9 +7,6 @@
 
 #include <CLI/CLI.hpp>
 
-#ifdef FORMATION_HAVE_RENDERER
-#include <formation/render/renderer.hpp>
-#endif
 
 #include <chrono>
 #include <csignal>
@@ -74,7 +71,6 @@ struct PictureArgs {
 CLI::Validator size_validator();
 // The options that say what a picture shows, shared by run, figure and compare.
 void add_picture_options(CLI::App* cmd, PictureArgs& a);
-render::RenderOptions picture_options(const World& w, const PictureArgs& a);
 #endif
 
 // The subcommands, one file each.
@@ -84,7 +80,7 @@ void setup_validate(CLI::App& app, int& code);
 void setup_compare(CLI::App& app, int& code);
 void setup_sweep(CLI::App& app, int& code);
 
-// formation sweep --figure (sweep_figure.cpp, with the renderer).
+// formation sweep --figure (sweep_figure.cpp, in the drawing module).
 struct SweepFigureArgs {
   std::string runs, x, y = "success", by, output, title, size = "1280x800";
   double dpi = 150;

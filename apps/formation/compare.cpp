@@ -5,10 +5,7 @@
 #include <formation/output_dir.hpp>
 #include <formation/world_loader.hpp>
 
-#ifdef FORMATION_HAVE_RENDERER
-#include <formation/render/image.hpp>
-#include <formation/render/renderer.hpp>
-#endif
+#include "draw.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -149,34 +146,24 @@ void setup_compare(CLI::App& app, int& code) {
 #ifdef FORMATION_HAVE_RENDERER
     PictureArgs picture;
     picture.size = args->size;
-    std::vector<render::Image> panels;
+    std::vector<Picture> panels;
 #endif
     for (const World& w : worlds) {
       Progress progress(!args->quiet);
       RunOptions opt = cancellable_run();
       opt.progress = [&progress](std::int64_t d, std::int64_t t) { progress(d, t); };
 #ifdef FORMATION_HAVE_RENDERER
-      std::unique_ptr<render::Renderer> renderer;
-      State last;
-      Reference reference;
-      std::vector<Obstacle> virtual_obstacles;
-      FunctionRecorder draw([&](const StepView& v) {
-        renderer->trace(v.state);
-        if (!v.last) return;
-        last = v.state;
-        reference = v.reference;
-        virtual_obstacles = v.virtual_obstacles;
-      });
       if (out) {
-        renderer = std::make_unique<render::Renderer>(w, picture_options(w, picture));
-        opt.recorders.push_back(&draw);
+        Summary s;
+        panels.push_back(draw().panel(w, opt, picture, s));
+        rows.push_back(Row{w.name, std::move(s)});
+      } else {
+        rows.push_back(Row{w.name, run_world(w, opt)});
       }
-#endif
+#else
       rows.push_back(Row{w.name, run_world(w, opt)});
-      progress.clear();
-#ifdef FORMATION_HAVE_RENDERER
-      if (renderer) panels.push_back(renderer->figure({last}, {&reference, &virtual_obstacles}));
 #endif
+      progress.clear();
     }
     if (!args->quiet) std::cout << table(rows, false);
     if (out) {
@@ -187,7 +174,7 @@ void setup_compare(CLI::App& app, int& code) {
       const int pw = panels.front().width, ph = panels.front().height;
       const int cols = std::min<int>(3, static_cast<int>(panels.size()));
       const int grid_rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
-      render::Image sheet;
+      Picture sheet;
       sheet.width = cols * pw;
       sheet.height = grid_rows * ph;
       sheet.rgba.assign(static_cast<std::size_t>(sheet.width) * sheet.height * 4, 255);
@@ -197,10 +184,7 @@ void setup_compare(CLI::App& app, int& code) {
           std::copy_n(&panels[k].rgba[static_cast<std::size_t>(y) * pw * 4], static_cast<std::size_t>(pw) * 4,
                       &sheet.rgba[(static_cast<std::size_t>(y0 + y) * sheet.width + x0) * 4]);
       }
-      render::PngOptions png;
-      png.compression = 9;
-      const std::vector<std::uint8_t> bytes = render::encode_png(sheet, png);
-      out->add("compare.png", std::string(bytes.begin(), bytes.end()));
+      out->add("compare.png", draw().png(sheet, 9, 0));
 #endif
       out->commit();
       if (!args->quiet)

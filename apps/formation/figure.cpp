@@ -1,7 +1,9 @@
 // formation figure: run one world and draw one figure of it, for a paper.
 #include "common.hpp"
 
-#include <formation/render/record.hpp>
+#include "draw.hpp"
+
+#include <formation/output_dir.hpp>
 #include <formation/world_loader.hpp>
 
 #include <cctype>
@@ -57,15 +59,14 @@ void setup_figure(CLI::App& app, int& code) {
     opt.progress = [&progress](std::int64_t d, std::int64_t t) { progress(d, t); };
     Summary s;
     std::vector<double> drawn;
-    const render::Image image = render::run_figure(w, args->times, picture_options(w, args->picture), opt, &s, &drawn);
-    render::PngOptions png;
-    png.compression = 9;  // a figure is written once; make it small
-    png.dpi = args->dpi;
+    const DrawApi& d = draw();
+    const Picture image = d.figure(w, args->times, args->picture, opt, s, drawn);
+    const std::string png = d.png(image, 9, args->dpi);  // a figure is written once; make it small
     const std::filesystem::path parent = std::filesystem::path(args->output).parent_path();
     std::error_code ec;
     if (!parent.empty()) std::filesystem::create_directories(parent, ec);
     if (ec) throw OutputError(args->output + ": cannot create its folder: " + ec.message());
-    render::write_png(args->output, image, png);
+    write_file_atomically(args->output, png);
     progress.clear();
     if (!args->quiet) {
       std::cout << "wrote " << args->output << " (" << image.width << "x" << image.height << "): the formation at t =";

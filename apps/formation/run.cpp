@@ -3,9 +3,7 @@
 
 #include <formation/world_loader.hpp>
 
-#ifdef FORMATION_HAVE_RENDERER
-#include <formation/render/record.hpp>
-#endif
+#include "draw.hpp"
 
 #include <iostream>
 #include <memory>
@@ -90,16 +88,13 @@ void setup_run(CLI::App& app, int& code) {
     std::int64_t frames = 0;
 #ifdef FORMATION_HAVE_RENDERER
     if (args->drawing()) {
-      render::FrameOutput fo;
-      fo.frames_dir = args->frames;
-      fo.video_path = args->video;
-      fo.every = args->every;
-      fo.fps = args->fps;
-      fo.force = args->force;
-      fo.render = picture_options(w, args->picture);
-      const render::Recording rec = render::run_recorded(w, opt, fo);
-      s = rec.summary;
-      frames = rec.frames;
+      FrameArgs fa;
+      fa.frames_dir = args->frames;
+      fa.video = args->video;
+      fa.every = args->every;
+      fa.fps = args->fps;
+      fa.force = args->force;
+      frames = draw().run_recorded(w, opt, fa, args->picture, s);
     } else {
       s = run_world(w, opt);
     }

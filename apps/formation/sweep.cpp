@@ -1,6 +1,7 @@
 // formation sweep: parameter sweeps and Monte Carlo trials of one base world, in-process
 // on a pool of threads, resumable, and split into shards for a cluster.
 #include "common.hpp"
+#include "draw.hpp"
 
 #include <formation/plugin.hpp>
 
@@ -183,7 +184,7 @@ void setup_sweep(CLI::App& app, int& code) {
       if (f.x.empty()) throw CLI::ValidationError("--figure", "name the x axis: --x KEY (a varied key of the sweep)");
       f.force = args->force;
       f.quiet = args->quiet;
-      sweep_figure(f);
+      draw().sweep_figure(f);
       code = kOk;
       return;
     }

@@ -1,0 +1,129 @@
+// formation_draw.so: everything the command draws, behind the DrawApi of draw.hpp.
+#include "draw.hpp"
+
+#include <formation/render/image.hpp>
+#include <formation/render/record.hpp>
+#include <formation/render/renderer.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+namespace formation::cli {
+namespace {
+
+render::RenderOptions picture_options(const World& w, const PictureArgs& a) {
+  render::RenderOptions o;
+  char x = 0;
+  std::sscanf(a.size.c_str(), "%d%c%d", &o.width, &x, &o.height);
+  o.names = a.names;
+  o.trails = !a.no_trails;
+  o.links = !a.no_links;
+  o.legend = !a.no_legend;
+  o.title = a.title;
+  if (!a.view.empty()) o.view = std::array<double, 4>{a.view[0], a.view[1], a.view[2], a.view[3]};
+  if (!a.heatmap.empty()) {
+    for (std::size_t i = 0; i < w.robots.size(); ++i)
+      if (w.robots[i].name == a.heatmap) o.heatmap_robot = i;
+    if (!o.heatmap_robot)
+      throw CLI::ValidationError("--heatmap", "no robot named '" + a.heatmap + "' in " + w.source +
+                                                  " (the leader is '" + w.robots[w.leader].name + "')");
+  }
+  if (!a.sensing_ring.empty()) {
+    for (std::size_t i = 0; i < w.robots.size(); ++i)
+      if (w.robots[i].name == a.sensing_ring) o.sensing_ring = i;
+    if (!o.sensing_ring)
+      throw CLI::ValidationError("--sensing-ring", "no robot named '" + a.sensing_ring + "' in " + w.source);
+    if (!std::isfinite(w.sensing[*o.sensing_ring].range))
+      throw CLI::ValidationError("--sensing-ring", "robot '" + a.sensing_ring + "' senses without a range in " +
+                                                        w.source + " (give it sensing: {range: M})");
+  }
+  return o;
+}
+
+Picture picture(render::Image&& img) {
+  Picture p;
+  p.width = img.width;
+  p.height = img.height;
+  p.rgba = std::move(img.rgba);
+  return p;
+}
+
+// Runs f, turning the renderer's errors into DrawError.
+template <class F>
+auto guarded(F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const render::RenderOptionError& e) {
+    throw DrawError(e.what(), false);
+  } catch (const render::RenderError& e) {
+    throw DrawError(e.what(), true);
+  }
+}
+
+void check_picture(const World& w, const PictureArgs& a) { picture_options(w, a); }
+
+std::int64_t run_recorded(const World& w, const RunOptions& run, const FrameArgs& f, const PictureArgs& a,
+                          Summary& summary) {
+  return guarded([&] {
+    render::FrameOutput fo;
+    fo.frames_dir = f.frames_dir;
+    fo.video_path = f.video;
+    fo.every = f.every;
+    fo.fps = f.fps;
+    fo.force = f.force;
+    fo.render = picture_options(w, a);
+    render::Recording rec = render::run_recorded(w, run, fo);
+    summary = std::move(rec.summary);
+    return rec.frames;
+  });
+}
+
+Picture figure(const World& w, const std::vector<double>& times, const PictureArgs& a, const RunOptions& run,
+               Summary& summary, std::vector<double>& drawn) {
+  return guarded([&] { return picture(render::run_figure(w, times, picture_options(w, a), run, &summary, &drawn)); });
+}
+
+Picture panel(const World& w, const RunOptions& run, const PictureArgs& a, Summary& summary) {
+  return guarded([&] {
+    render::Renderer renderer(w, picture_options(w, a));
+    State last;
+    Reference reference;
+    std::vector<Obstacle> virtual_obstacles;
+    FunctionRecorder draw([&](const StepView& v) {
+      renderer.trace(v.state);
+      if (!v.last) return;
+      last = v.state;
+      reference = v.reference;
+      virtual_obstacles = v.virtual_obstacles;
+    });
+    RunOptions o = run;
+    o.recorders.push_back(&draw);
+    summary = run_world(w, o);
+    return picture(renderer.figure({last}, {&reference, &virtual_obstacles}));
+  });
+}
+
+std::string png(const Picture& p, int compression, double dpi) {
+  return guarded([&] {
+    render::Image img;
+    img.width = p.width;
+    img.height = p.height;
+    img.rgba = p.rgba;
+    render::PngOptions o;
+    o.compression = compression;
+    o.dpi = dpi;
+    const std::vector<std::uint8_t> bytes = render::encode_png(img, o);
+    return std::string(bytes.begin(), bytes.end());
+  });
+}
+
+void chart(const SweepFigureArgs& args) {
+  guarded([&] { sweep_figure(args); });
+}
+
+const DrawApi kApi = {kDrawAbi, check_picture, run_recorded, figure, panel, png, chart};
+
+}  // namespace
+}  // namespace formation::cli
+
+extern "C" const formation::cli::DrawApi* formation_draw_api() { return &formation::cli::kApi; }
