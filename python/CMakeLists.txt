@@ -16,12 +16,21 @@ set_target_properties(formation_python PROPERTIES OUTPUT_NAME _core
 target_link_libraries(formation_python PRIVATE formation_core)
 target_compile_options(formation_python PRIVATE -Wall -Wextra)
 if(FORMATION_BUILD_RENDERER)
-  target_link_libraries(formation_python PRIVATE formation_render)
   target_compile_definitions(formation_python PRIVATE FORMATION_HAVE_RENDERER=1)
+  # Drawing is a module of its own, imported on first use: `import formation` maps no GL.
+  pybind11_add_module(formation_python_render MODULE render.cpp)
+  set_target_properties(formation_python_render PROPERTIES OUTPUT_NAME _render
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/formation)
+  target_link_libraries(formation_python_render PRIVATE formation_render formation_core)
+  target_compile_options(formation_python_render PRIVATE -Wall -Wextra)
 endif()
 configure_file(formation/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/formation/__init__.py COPYONLY)
 
 file(RELATIVE_PATH _py_rpath "${CMAKE_INSTALL_PREFIX}/${FORMATION_PYTHON_DIR}/formation" "${CMAKE_INSTALL_FULL_LIBDIR}")
 set_target_properties(formation_python PROPERTIES INSTALL_RPATH "$ORIGIN/${_py_rpath}")
 install(TARGETS formation_python LIBRARY DESTINATION ${FORMATION_PYTHON_DIR}/formation)
+if(FORMATION_BUILD_RENDERER)
+  set_target_properties(formation_python_render PROPERTIES INSTALL_RPATH "$ORIGIN/${_py_rpath}")
+  install(TARGETS formation_python_render LIBRARY DESTINATION ${FORMATION_PYTHON_DIR}/formation)
+endif()
 install(FILES formation/__init__.py DESTINATION ${FORMATION_PYTHON_DIR}/formation)

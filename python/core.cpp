@@ -1,6 +1,7 @@
 // formation._core: the C++ library seen from Python (pybind11, NumPy). The Python API
 // proper is formation/__init__.py; this file only moves data across and releases the GIL
-// while C++ works.
+// while C++ works. Drawing is formation._render (render.cpp), imported on first use so
+// that `import formation` maps no GL library.
 #include <formation/geometry.hpp>
 #include <formation/plugin.hpp>
 #include <formation/run.hpp>
@@ -8,11 +9,6 @@
 #include <formation/sweep.hpp>
 #include <formation/version.hpp>
 #include <formation/world_loader.hpp>
-#ifdef FORMATION_HAVE_RENDERER
-#include <formation/render/image.hpp>
-#include <formation/render/record.hpp>
-#include <formation/render/renderer.hpp>
-#endif
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -405,59 +401,7 @@ PYBIND11_MODULE(_core, m) {
   });
 
 #ifdef FORMATION_HAVE_RENDERER
-  m.attr("has_renderer") = true;
-  auto image_array = [](const render::Image& img) {
-    py::array_t<std::uint8_t> a({img.height, img.width, 3});
-    std::uint8_t* d = a.mutable_data();
-    for (std::size_t p = 0; p < static_cast<std::size_t>(img.width) * img.height; ++p)
-      std::memcpy(d + 3 * p, &img.rgba[4 * p], 3);
-    return a;
-  };
-  auto options = [](const World& w, int width, int height, const std::string& title) {
-    render::RenderOptions o;
-    o.width = width;
-    o.height = height;
-    o.title = title;
-    (void)w;
-    return o;
-  };
-  m.def("render", [=](std::shared_ptr<World> w, const State& s, int width, int height, const std::string& title) {
-    render::Image img;
-    {
-      py::gil_scoped_release release;
-      render::Renderer r(*w, options(*w, width, height, title));
-      img = r.frame(s);
-    }
-    return image_array(img);
-  });
-  m.def("figure", [=](std::shared_ptr<World> w, const std::vector<double>& at, const std::string& out, int width,
-                      int height, const std::string& title, double dpi) {
-    render::Image img;
-    {
-      py::gil_scoped_release release;
-      img = render::run_figure(*w, at, options(*w, width, height, title));
-      if (!out.empty()) {
-        render::PngOptions png;
-        png.compression = 9;
-        png.dpi = dpi;
-        render::write_png(out, img, png);
-      }
-    }
-    return image_array(img);
-  });
-  m.def("frames", [=](std::shared_ptr<World> w, const std::string& frames_dir, const std::string& video, std::int64_t every,
-                      bool force, int width, int height) {
-    render::FrameOutput f;
-    f.frames_dir = frames_dir;
-    f.video_path = video;
-    f.every = every;
-    f.force = force;
-    f.render = options(*w, width, height, "");
-    py::gil_scoped_release release;
-    return render::run_recorded(*w, {}, f).frames;
-  });
-  py::register_exception<render::RenderError>(m, "RenderError", PyExc_RuntimeError);
-  py::register_exception<render::RenderOptionError>(m, "RenderOptionError", PyExc_ValueError);
+  m.attr("has_renderer") = true;  // in formation._render, imported on first use
 #else
   m.attr("has_renderer") = false;
 #endif

@@ -178,37 +178,40 @@ def controller_types():
     return _core.controller_types()
 
 
-def _need_renderer():
+def _renderer():
+    """formation._render, imported on first use (so `import formation` maps no GL library)."""
     if not has_renderer:
         raise RuntimeError("this formation was built without its renderer (FORMATION_BUILD_RENDERER=OFF)")
+    from . import _render
+    return _render
 
 
 def render(world, state=None, size=(1280, 720), title=""):
     """The picture of ``state`` (the initial state by default) as an (H, W, 3) uint8 array."""
-    _need_renderer()
+    r = _renderer()
     w = load(world)
     if state is None:
         state = Simulation(w).state
-    return _core.render(w, state, int(size[0]), int(size[1]), title)
+    return r.render(w, state, int(size[0]), int(size[1]), title)
 
 
 def figure(world, out=None, at=(), size=(1280, 720), title="", dpi=0):
     """Runs the world and draws its trails and the formation at the times ``at`` (s; empty:
     five times up to the goal), as ``formation figure`` does; writes ``out`` (PNG) if given
     and returns the (H, W, 3) uint8 array."""
-    _need_renderer()
+    r = _renderer()
     w = load(world)
-    return _core.figure(w, [float(x) for x in at], os.fspath(out) if out else "", int(size[0]), int(size[1]),
+    return r.figure(w, [float(x) for x in at], os.fspath(out) if out else "", int(size[0]), int(size[1]),
                         title, float(dpi))
 
 
 def frames(world, frames_dir=None, video=None, every=0, force=False, size=(1280, 720)):
     """Runs the world, drawing every ``every``-th state into PNG frames and/or a video, as
     ``formation run --frames DIR --video FILE`` does; returns the number of frames."""
-    _need_renderer()
+    r = _renderer()
     if not frames_dir and not video:
         raise ValueError("frames() needs frames_dir or video")
-    return _core.frames(load(world), os.fspath(frames_dir) if frames_dir else "", os.fspath(video) if video else "",
+    return r.frames(load(world), os.fspath(frames_dir) if frames_dir else "", os.fspath(video) if video else "",
                         int(every), bool(force), int(size[0]), int(size[1]))
 
 

@@ -27,3 +27,15 @@ def test_sweep_returns_the_runs_table(worlds, tmp_path):
     assert list(runs["controller.beta"]) == [0.5, 0.5, 2, 2]
     assert len(runs["stats"]["point"]) == 2
     assert (tmp_path / "out" / "runs.csv").exists()
+
+
+def test_import_maps_no_gl_until_something_is_drawn(worlds):
+    import subprocess
+    import sys
+    code = ("import formation\n"
+            "before = 'libOSMesa' in open('/proc/self/maps').read()\n"
+            "formation.render(%r, size=(64, 64))\n"
+            "after = 'libOSMesa' in open('/proc/self/maps').read()\n"
+            "print(before, after)\n" % str(worlds / "paper.yaml"))
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+    assert out == ["False", "True"]  # the second shows the check sees OSMesa when it is there

@@ -1,0 +1,75 @@
+// formation._render: frames and figures (the renderer, OSMesa), imported by formation's
+// render(), figure() and frames() on first use. World and State are formation._core's.
+#include <formation/render/image.hpp>
+#include <formation/render/record.hpp>
+#include <formation/render/renderer.hpp>
+#include <formation/state.hpp>
+#include <formation/world.hpp>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace py = pybind11;
+using namespace formation;
+
+PYBIND11_MODULE(_render, m) {
+  m.doc() = "formation's renderer (use the formation package, not this module)";
+  py::module_::import("formation._core");  // World and State
+  auto image_array = [](const render::Image& img) {
+    py::array_t<std::uint8_t> a({img.height, img.width, 3});
+    std::uint8_t* d = a.mutable_data();
+    for (std::size_t p = 0; p < static_cast<std::size_t>(img.width) * img.height; ++p)
+      std::memcpy(d + 3 * p, &img.rgba[4 * p], 3);
+    return a;
+  };
+  auto options = [](int width, int height, const std::string& title) {
+    render::RenderOptions o;
+    o.width = width;
+    o.height = height;
+    o.title = title;
+    return o;
+  };
+  m.def("render", [=](std::shared_ptr<World> w, const State& s, int width, int height, const std::string& title) {
+    render::Image img;
+    {
+      py::gil_scoped_release release;
+      render::Renderer r(*w, options(width, height, title));
+      img = r.frame(s);
+    }
+    return image_array(img);
+  });
+  m.def("figure", [=](std::shared_ptr<World> w, const std::vector<double>& at, const std::string& out, int width,
+                      int height, const std::string& title, double dpi) {
+    render::Image img;
+    {
+      py::gil_scoped_release release;
+      img = render::run_figure(*w, at, options(width, height, title));
+      if (!out.empty()) {
+        render::PngOptions png;
+        png.compression = 9;
+        png.dpi = dpi;
+        render::write_png(out, img, png);
+      }
+    }
+    return image_array(img);
+  });
+  m.def("frames", [=](std::shared_ptr<World> w, const std::string& frames_dir, const std::string& video, std::int64_t every,
+                      bool force, int width, int height) {
+    render::FrameOutput f;
+    f.frames_dir = frames_dir;
+    f.video_path = video;
+    f.every = every;
+    f.force = force;
+    f.render = options(width, height, "");
+    py::gil_scoped_release release;
+    return render::run_recorded(*w, {}, f).frames;
+  });
+  py::register_exception<render::RenderError>(m, "RenderError", PyExc_RuntimeError);
+  py::register_exception<render::RenderOptionError>(m, "RenderOptionError", PyExc_ValueError);
+}
