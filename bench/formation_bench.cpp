@@ -28,7 +28,7 @@ namespace {
 // Another strategy keeps the formation the robots start in: each robot's slot is its
 // starting offset from the leader (shape: offsets, orientation 0), and consensus and
 // distance hear neighbours within a 3 m comm_range, so they use the grid.
-formation::World crowd(int n, const std::string& type = "apf", const std::string& extra = "") {
+std::string crowd_yaml(int n) {
   YAML::Node w = YAML::LoadFile(std::string(FORMATION_WORLDS_DIR) + "/crowd.yaml");
   const double scale = std::sqrt(n / 1000.0);
   auto region = [&](YAML::Node g) {
@@ -43,6 +43,13 @@ formation::World crowd(int n, const std::string& type = "apf", const std::string
   w["goal"]["position"] = std::vector<double>{8 + 64 * scale, 32 * scale};
   w["arena"]["max"] = std::vector<double>{10 + 64 * scale, 64 * scale};
   w["controller"]["robot_attraction"] = 0.01 / n;
+  YAML::Emitter out;
+  out << w;
+  return out.c_str();
+}
+
+formation::World crowd(int n, const std::string& type = "apf", const std::string& extra = "") {
+  YAML::Node w = YAML::Load(crowd_yaml(n));
   if (type != "apf") {
     YAML::Emitter plain;
     plain << w;
@@ -298,8 +305,31 @@ void BM_SweepRunAlone(benchmark::State& st) {
   st.counters["s_per_run"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+// Issue 11, item 14: `formation run` itself, a process per iteration, on the apf crowd of
+// N robots for 1,000 steps (10 s) from rest, loading and all; with range(1) = 1 it also
+// writes --out (20 recorded states). Per step against BM_BareBox2DStep of the same run.
+void BM_CommandRun(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  const bool out = st.range(1) != 0;
+  const std::string dir = sweep_dir();
+  const std::string world = dir + "/crowd_" + std::to_string(n) + ".yaml";
+  YAML::Node w = YAML::Load(crowd_yaml(n));
+  w["time"]["duration"] = 10;
+  w.remove("expect");
+  YAML::Emitter text;
+  text << w;
+  std::ofstream(world) << text.c_str() << "\n";
+  const std::string cmd = std::string(FORMATION_BINARY) + " run " + world + " -q" +
+                          (out ? " --out " + dir + "/command_out --force" : "") + " > /dev/null";
+  for (auto _ : st)
+    if (std::system(cmd.c_str()) != 0) st.SkipWithError(("failed: " + cmd).c_str());
+  st.counters["us_per_step"] =
+      benchmark::Counter(1000 * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 }  // namespace
 
+BENCHMARK(BM_CommandRun)->Args({10000, 0})->Args({10000, 1})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_Sweep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SweepRunAlone)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SummaryJson)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
