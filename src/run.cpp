@@ -6,21 +6,12 @@
 
 #include "metrics.hpp"
 #include "output.hpp"
-#include "run_overlap.hpp"
 #include "stall.hpp"
 
 #include <nlohmann/json.hpp>
 
-#include <omp.h>
-
 #include <chrono>
-#include <condition_variable>
 #include <cstdio>
-#include <exception>
-#include <functional>
-#include <mutex>
-#include <thread>
-#include <utility>
 #include <filesystem>
 #include <sys/statvfs.h>
 #include <cmath>
@@ -174,71 +165,7 @@ void check_space(const World& w, const std::string& out_dir) {
                     "(record.every) or pass --no-space-check");
 }
 
-// Runs one job at a time on a thread of its own: in a large world, what observes a
-// state (clearances, metrics, recorders, the stall monitor) runs there while Box2D
-// steps to the next state on this one (Box2D 2.4 steps on a single thread).
-class Observer {
- public:
-  Observer() : thread_([this] { loop(); }) {}
-  ~Observer() {
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      idle_.wait(lock, [this] { return !busy_; });
-      quit_ = true;
-    }
-    wake_.notify_all();
-    thread_.join();
-  }
-  void start(std::function<void()> job) {
-    {
-      const std::lock_guard<std::mutex> lock(mutex_);
-      job_ = std::move(job);
-      busy_ = true;
-    }
-    wake_.notify_all();
-  }
-  // Waits for the job; rethrows what it threw.
-  void wait() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    idle_.wait(lock, [this] { return !busy_; });
-    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
-  }
-
- private:
-  void loop() {
-    omp_set_num_threads(1);  // the other core steps Box2D meanwhile
-    std::unique_lock<std::mutex> lock(mutex_);
-    for (;;) {
-      wake_.wait(lock, [this] { return busy_ || quit_; });
-      if (!busy_) return;
-      std::function<void()> job = std::move(job_);
-      lock.unlock();
-      std::exception_ptr error;
-      try {
-        job();
-      } catch (...) {
-        error = std::current_exception();
-      }
-      lock.lock();
-      error_ = error;
-      busy_ = false;
-      idle_.notify_all();
-    }
-  }
-  std::mutex mutex_;
-  std::condition_variable wake_, idle_;
-  std::function<void()> job_;
-  std::exception_ptr error_;
-  bool busy_ = false, quit_ = false;
-  std::thread thread_;
-};
-
 }  // namespace
-
-std::size_t& detail::overlap_robots() {
-  static std::size_t n = 2048;
-  return n;
-}
 
 Summary run_world(const World& world, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -277,9 +204,12 @@ Summary run_world(const World& world, const RunOptions& options) {
   std::size_t next_event = 0;
   Vec2 goal = world.goal.position;
 
-  // Everything that observes state s, commanded by u: the view, the metrics, the
-  // recorders, the stall monitor, in this order, whichever thread it runs on.
-  auto observe = [&](const State& s, const std::vector<Contact>& contacts, bool recorded, bool done) {
+  for (;;) {
+    for (; next_event < world.events.size() && world.events[next_event].step <= sim.state().step; ++next_event)
+      apply_event(world, world.events[next_event], sim, *controller, stall, metrics, goal, records);
+    const State& s = sim.state();
+    controller->compute(s, u);
+    check_commands(world, s, u);
     const Clearances clearances = meter.measure(s);
     const Reference& ref = controller->reference();
     const Team& team = controller->team();
@@ -288,11 +218,13 @@ Summary run_world(const World& world, const RunOptions& options) {
       shape = detail::member_shape_error(s, team);
       tracking = detail::tracking_error(s, ref, team);
     }
+    const bool done = s.step == planned || (world.time.stop_at_goal && metrics.leader_at_goal(s, team, goal));
+    const bool recorded = done || s.step % world.record_every == 0;
     std::optional<NetworkStats> network;
     if (recorded) network = controller->network_stats(s);
-    const StepView view{world,    s,    u,    clearances, ref,     controller->virtual_obstacles(),
-                        contacts, team, goal, records,    shape,   tracking,
-                        network,  recorded, done};
+    const StepView view{world, s,       u,     clearances, ref,     controller->virtual_obstacles(),
+                        sim.contacts(), team,  goal,       records, shape,
+                        tracking,       network, recorded, done};
     metrics.observe(view);
     for (std::size_t k : metrics.take_recovered()) {
       const EventSummary& e = metrics.events()[k];
@@ -302,36 +234,9 @@ Summary run_world(const World& world, const RunOptions& options) {
     }
     for (Recorder* r : recorders) r->step(view);
     stall.observe(s, ref);
-    if (!done) metrics.applied(u);
-  };
-  // Large worlds observe a copy of each state while Box2D steps on; the results are the
-  // same bits (every observer still sees every state in order, one at a time).
-  const bool overlapped = world.robots.size() >= detail::overlap_robots();
-  State snapshot;
-  std::vector<Contact> contacts;  // those begun before the snapshot's state
-  std::unique_ptr<Observer> observer;  // last, so that it finishes before what it uses goes
-  if (overlapped) observer = std::make_unique<Observer>();
-
-  for (;;) {
-    for (; next_event < world.events.size() && world.events[next_event].step <= sim.state().step; ++next_event)
-      apply_event(world, world.events[next_event], sim, *controller, stall, metrics, goal, records);
-    const State& s = sim.state();
-    controller->compute(s, u);
-    check_commands(world, s, u);
-    const bool done = s.step == planned || (world.time.stop_at_goal && metrics.leader_at_goal(s, controller->team(), goal));
-    const bool recorded = done || s.step % world.record_every == 0;
-    if (overlapped && !done) {
-      snapshot = s;
-      contacts.insert(contacts.end(), sim.contacts().begin() + static_cast<std::ptrdiff_t>(contacts.size()),
-                      sim.contacts().end());
-      observer->start([&, recorded] { observe(snapshot, contacts, recorded, false); });
-      sim.step(u);
-      observer->wait();
-    } else {
-      observe(s, sim.contacts(), recorded, done);
-      if (done) break;
-      sim.step(u);
-    }
+    if (done) break;
+    metrics.applied(u);
+    sim.step(u);
     check_state(world, sim.state());
     if (options.progress) options.progress(sim.state().step, planned);
     if (options.cancelled && options.cancelled())

@@ -6,7 +6,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "run_overlap.hpp"
 #include "test_files.hpp"
 
 #include <cstdio>
@@ -192,41 +191,6 @@ TEST(Run, PaperWorldMatchesGoldenHash) {
   const std::uint64_t h = fnv1a(read(tmp / "o" / "trajectory.csv"));
   std::printf("paper trajectory.csv fnv1a: 0x%016llx\n", static_cast<unsigned long long>(h));
   EXPECT_EQ(h, 0x1530d8b5436d0993ull);
-}
-
-// Large worlds observe each state on a second thread while Box2D steps the next: forced
-// on for small worlds, the outputs are the bytes of the inline loop.
-TEST(Run, ObservingBesideBox2DGivesTheSameBytes) {
-  TempDir tmp;
-  std::size_t& threshold = formation::detail::overlap_robots();
-  const std::size_t saved = threshold;
-  for (const char* name : {"paper", "faults/leader_fails_virtual", "strategies/trap_virtual_obstacle",
-                           "network/loss_burst", "sensing/noise_mid"}) {
-    const formation::World w = shipped(name);
-    threshold = SIZE_MAX;
-    run_into(w, tmp / name / "inline");
-    threshold = 0;
-    run_into(w, tmp / name / "overlapped");
-    threshold = saved;
-    for (const char* f : {"trajectory.csv", "clearances.csv", "contacts.csv", "events.csv", "network.csv",
-                          "formation.csv", "obstacles.csv"}) {
-      if (!fs::exists(tmp / name / "inline" / f)) continue;
-      EXPECT_EQ(read(tmp / name / "inline" / f), read(tmp / name / "overlapped" / f)) << name << " " << f;
-    }
-  }
-  // The paper's golden hash holds in the overlapped loop too.
-  EXPECT_EQ(fnv1a(read(tmp / "paper" / "overlapped" / "trajectory.csv")), 0x1530d8b5436d0993ull);
-  // A recorder that throws there still ends the run, with nothing written.
-  threshold = 0;
-  formation::FunctionRecorder bad([](const formation::StepView& v) {
-    if (v.state.step == 50) throw std::runtime_error("recorder failed at 50");
-  });
-  formation::RunOptions o;
-  o.out_dir = (tmp / "throws").string();
-  o.recorders = {&bad};
-  EXPECT_THROW(formation::run_world(shipped("paper"), o), std::runtime_error);
-  threshold = saved;
-  EXPECT_FALSE(fs::exists(tmp / "throws" / "summary.json"));
 }
 
 TEST(Run, RefusesNonEmptyOutputFolderAndKeepsIt) {
