@@ -54,11 +54,7 @@ struct StepView {
 class Recorder {
  public:
   virtual ~Recorder() = default;
-  /// Called with every state, from step 0 to the last, one call at a time. In worlds of
-  /// 2,048 robots or more it is called on a second thread, with a copy of the state,
-  /// while Box2D steps to the next state on the run's thread; below that, on the run's
-  /// thread before the next step. Either way a recorder sees the same views in the same
-  /// order, and step() returns before the controller computes from the next state.
+  /// Called with every state, from step 0 to the last, before the next step is taken.
   virtual void step(const StepView& view) = 0;
   /// Called once the run has completed, with what it measured, before any output file
   /// is committed; throw to fail the run.
