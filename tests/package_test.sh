@@ -29,6 +29,9 @@ world=$src/examples/custom_controller/pursuit.yaml
 grep -q '"controller": "pursuit"' "$work/out/summary.json" || fail "summary.json does not name the plug-in's controller"
 grep -q '"pursuit_gain": 0.8' "$work/out/world.json" || fail "world.json lacks the plug-in's parameters"
 "$work/example/run_pursuit" "$world" "$work/pursuit.png" || fail "run_pursuit: exit $?"
+"$prefix/bin/formation" validate --plugin "$work/example/libpursuit.so" --controllers > "$work/controllers.txt" ||
+  fail "validate --controllers"
+grep -q "pursuit_gain: 0.8 in (0, 100\] 1/s^2" "$work/controllers.txt" || { cat "$work/controllers.txt"; fail "the plug-in's keys are not listed"; }
 # The installed command finds its drawing module (lib/formation/formation_draw.so).
 "$prefix/bin/formation" figure --plugin "$work/example/libpursuit.so" "$world" -o "$work/figure.png" -q ||
   fail "the installed formation figure: exit $?"
