@@ -203,6 +203,12 @@ if(FORMATION_BUILD_RENDERER)
   cli_test_path(video_disk_full 2 "ffmpeg failed to write .*full.mp4" ABSENT ${cli_out}/full.mp4
                 ${CMAKE_COMMAND} -E env PATH=${CMAKE_CURRENT_BINARY_DIR}/failing_ffmpeg:/usr/bin:/bin
                 $<TARGET_FILE:formation> run ${paper} --video ${cli_out}/full.mp4 --frame-every 1000 --size 64x64)
+  # Issue 11, item 3: the video fails after the run, and --out, which would be complete,
+  # is not left behind either (nor are the frames).
+  cli_test_path(video_disk_full_keeps_no_out 2 "ffmpeg failed to write .*full2.mp4" ABSENT ${cli_out}/full_out
+                ${CMAKE_COMMAND} -E env PATH=${CMAKE_CURRENT_BINARY_DIR}/failing_ffmpeg:/usr/bin:/bin
+                $<TARGET_FILE:formation> run ${paper} --out ${cli_out}/full_out --frames ${cli_out}/full_out/frames
+                --video ${cli_out}/full2.mp4 --frame-every 1000 --size 64x64)
   cli_test_path(figure 0 "wrote .*figure.png \\(320x200\\)" PRESENT ${cli_out}/figure.png
                   $<TARGET_FILE:formation> figure ${paper} -o ${cli_out}/figure.png --size 320x200 --at 0,50)
   cli_test_path(figure_bad_time 2 "figure time 500.* s is outside the run \\(0 to 150" ABSENT ${cli_out}/late.png

@@ -57,6 +57,7 @@ struct FrameSequence::Impl {
   std::int64_t pushed = 0;
   std::vector<std::pair<std::string, std::string>> extra_files;
   bool committed = false;
+  bool prepared = false;
   detail::WorkQueue<Job> queue;
 
   Impl(const std::string& d, bool f, const PngOptions& p, int threads)
@@ -99,11 +100,21 @@ struct FrameSequence::Impl {
     if (auto e = queue.error()) throw OutputError(*e);
   }
 
-  void commit() {
+  void prepare() {
+    if (prepared) return;
     queue.close();
     raise_if_failed();
-    std::error_code ec;
     ensure_staging();
+    for (const auto& [name, contents] : extra_files) {
+      const fs::path staged = staging / name;
+      write_file(staged.string(), contents.data(), contents.size());
+    }
+    prepared = true;
+  }
+
+  void commit() {
+    prepare();
+    std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec) throw OutputError("--frames " + dir.string() + ": cannot create folder: " + ec.message());
     if (force)
@@ -113,10 +124,9 @@ struct FrameSequence::Impl {
       fs::rename(staging / frame_name(k), dir / frame_name(k), ec);
       if (ec) throw OutputError("cannot move " + frame_name(k) + " into " + dir.string() + ": " + ec.message());
     }
-    for (const auto& [name, contents] : extra_files) {
-      const fs::path staged = staging / name;
-      write_file(staged.string(), contents.data(), contents.size());
-      fs::rename(staged, dir / name, ec);
+    for (const auto& entry : extra_files) {
+      const std::string& name = entry.first;
+      fs::rename(staging / name, dir / name, ec);
       if (ec) throw OutputError("cannot move " + name + " into " + dir.string() + ": " + ec.message());
     }
     fs::remove(staging, ec);
@@ -138,6 +148,7 @@ std::int64_t FrameSequence::count() const { return impl_->pushed; }
 void FrameSequence::add_file(const std::string& name, const std::string& contents) {
   impl_->extra_files.emplace_back(name, contents);
 }
+void FrameSequence::prepare() { impl_->prepare(); }
 void FrameSequence::commit() { impl_->commit(); }
 
 // ---- video ----------------------------------------------------------------------------
@@ -161,6 +172,7 @@ struct VideoWriter::Impl {
   std::vector<std::string> args;
   fs::path created;  // the first folder made for the video, removed again on failure
   bool committed = false;
+  bool prepared = false;
   pid_t pid = -1;
   int pipe_fd = -1;
   detail::WorkQueue<Image> queue;
@@ -253,11 +265,17 @@ struct VideoWriter::Impl {
     remove_made_folders(fs::path(temp).parent_path(), created);
   }
 
-  void commit() {
+  void prepare() {
+    if (prepared) return;
     start();  // a video of no frames still gets its (empty) file
     queue.close();
     if (auto e = queue.error()) throw OutputError(*e);
     if (!finish_ffmpeg()) throw OutputError("ffmpeg failed to write " + path + " (its message is above)");
+    prepared = true;
+  }
+
+  void commit() {
+    prepare();
     if (std::rename(temp.c_str(), path.c_str()) != 0)
       throw OutputError("cannot move the video to " + path + ": " + std::strerror(errno));
     committed = true;
@@ -272,6 +290,7 @@ void VideoWriter::push(Image frame) {
   impl_->start();
   if (!impl_->queue.push(std::move(frame))) throw OutputError(*impl_->queue.error());
 }
+void VideoWriter::prepare() { impl_->prepare(); }
 void VideoWriter::commit() { impl_->commit(); }
 
 }  // namespace formation::render

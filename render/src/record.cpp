@@ -39,15 +39,28 @@ Recording run_recorded(const World& world, const RunOptions& run, const FrameOut
     if (video) video->push(sequence ? Image(frame) : std::move(frame));  // a copy only if both want it
     if (sequence) sequence->push(std::move(frame));
   });
+  // The frames and the video are finished, aside, before run_world commits --out: a
+  // failure there (ffmpeg on a full disk, a frame that cannot be written) then leaves
+  // neither --out nor frames. What follows --out's commit is only renames.
+  struct Finish final : Recorder {
+    std::function<void()> f;
+    void step(const StepView&) override {}
+    void finish(const Summary&) override { f(); }
+  } finish;
+  finish.f = [&] {
+    if (sequence) {
+      sequence->add_file("frames.csv", index);
+      sequence->prepare();
+    }
+    if (video) video->prepare();
+  };
   RunOptions options = run;
   options.recorders.push_back(&frames);
+  options.recorders.push_back(&finish);
   const std::filesystem::path out_made = run.out_dir.empty() ? std::filesystem::path() : detail::first_missing(run.out_dir);
   try {
     rec.summary = run_world(world, options);
-    if (sequence) {
-      sequence->add_file("frames.csv", index);
-      sequence->commit();
-    }
+    if (sequence) sequence->commit();
     if (video) video->commit();
   } catch (...) {
     // run_world removes the --out folder it made only if it is empty; frames or a video

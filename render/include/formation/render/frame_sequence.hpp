@@ -29,8 +29,12 @@ class FrameSequence {
   /// A file to put into DIR beside the frames at commit (such as an index), replacing
   /// one of that name.
   void add_file(const std::string& name, const std::string& contents);
-  /// Waits for every frame, removes DIR's old frame_*.png (with `force`), and moves the
-  /// new ones in. Throws formation::OutputError.
+  /// Waits for every frame and writes the added files, all aside: what can fail does so
+  /// here, before DIR is touched. Throws formation::OutputError. commit() calls it if
+  /// it was not called.
+  void prepare();
+  /// Removes DIR's old frame_*.png (with `force`) and moves the new ones in. Throws
+  /// formation::OutputError.
   void commit();
 
  private:
@@ -55,7 +59,10 @@ class VideoWriter {
   /// Queues the next frame (blocks while a few frames wait). Throws formation::OutputError
   /// if ffmpeg stopped taking frames.
   void push(Image frame);
-  /// Finishes the file. Throws formation::OutputError if ffmpeg failed to write it.
+  /// Finishes the file aside: waits for ffmpeg. Throws formation::OutputError if it
+  /// failed to write it. commit() calls it if it was not called.
+  void prepare();
+  /// Moves the finished file to its path. Throws formation::OutputError.
   void commit();
 
  private:
