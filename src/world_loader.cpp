@@ -19,7 +19,9 @@
 #include <initializer_list>
 #include <map>
 #include <set>
+#include <istream>
 #include <sstream>
+#include <streambuf>
 
 namespace formation {
 
@@ -730,12 +732,39 @@ void apply_override(YAML::Node root, const Override& ov, const Origin& o, Marks&
 
 }  // namespace
 
-WorldSpec parse_world(const std::string& text, const std::string& file, const std::vector<Override>& overrides) {
+// The text as a stream that asks `cancelled` every 64 KiB, so that a signal stops
+// yaml-cpp's parse too (tens of seconds for a file near the size limit).
+class CancellableText final : public std::streambuf {
+ public:
+  CancellableText(const std::string& text, const CancelCheck& cancelled, const std::string& file)
+      : text_(text), cancelled_(cancelled), file_(file) {}
+
+ private:
+  int_type underflow() override {
+    if (pos_ >= text_.size()) return traits_type::eof();
+    if (cancelled_ && cancelled_()) throw Cancelled("stopped while parsing " + file_);
+    const std::size_t n = std::min<std::size_t>(1 << 16, text_.size() - pos_);
+    char* begin = const_cast<char*>(text_.data()) + pos_;  // read only: setg needs char*
+    setg(begin, begin, begin + n);
+    pos_ += n;
+    return traits_type::to_int_type(*begin);
+  }
+  const std::string& text_;
+  const CancelCheck& cancelled_;
+  const std::string& file_;
+  std::size_t pos_ = 0;
+};
+
+WorldSpec parse_world(const std::string& text, const std::string& file, const std::vector<Override>& overrides,
+                      const CancelCheck& cancelled) {
   WorldSpec spec;
   spec.file = file;
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    CancellableText buffer(text, cancelled, file);
+    std::istream in(&buffer);
+    in.exceptions(std::ios::badbit);  // rethrows Cancelled instead of setting badbit
+    root = YAML::Load(in);
   } catch (const YAML::Exception& e) {
     fail(file, loc(e.mark), "not valid YAML: " + e.msg);
   }
@@ -769,7 +798,7 @@ Override parse_override(const std::string& argument) {
 
 World load_world_string(const std::string& yaml, const std::string& source_name, const CancelCheck& cancelled,
                         const std::vector<Override>& overrides) {
-  return detail::compile(detail::parse_world(yaml, source_name, overrides), cancelled);
+  return detail::compile(detail::parse_world(yaml, source_name, overrides, cancelled), cancelled);
 }
 
 World load_world_file(const std::string& path, const CancelCheck& cancelled, const std::vector<Override>& overrides) {

@@ -55,8 +55,8 @@ Override parse_override(const std::string& argument);
 /// Reads, validates and compiles a world file. Throws LoadError on any problem,
 /// including a file that cannot be read, is empty, or is not YAML. `cancelled` is asked
 /// while the file is read (a FIFO may block) and while bodies are generated and
-/// checked; once it returns true, loading stops with Cancelled. Parsing the YAML itself
-/// (at most 64 MiB) is not interrupted. `overrides` apply in order, after the file is read.
+/// checked, and every 64 KiB while the YAML is parsed; once it returns true, loading
+/// stops with Cancelled. `overrides` apply in order, after the file is read.
 World load_world_file(const std::string& path, const CancelCheck& cancelled = {},
                       const std::vector<Override>& overrides = {});
 
