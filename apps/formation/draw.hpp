@@ -41,8 +41,6 @@ constexpr int kDrawAbi = 1;
 
 struct DrawApi {
   int abi;
-  // Checks the picture options against the world (a robot named by --heatmap exists ...).
-  void (*check_picture)(const World& w, const PictureArgs& picture);
   // formation run --frames/--video: runs the world, drawing; returns the frames drawn.
   std::int64_t (*run_recorded)(const World& w, const RunOptions& run, const FrameArgs& frames,
                                const PictureArgs& picture, Summary& summary);

@@ -60,8 +60,6 @@ auto guarded(F&& f) -> decltype(f()) {
   }
 }
 
-void check_picture(const World& w, const PictureArgs& a) { picture_options(w, a); }
-
 std::int64_t run_recorded(const World& w, const RunOptions& run, const FrameArgs& f, const PictureArgs& a,
                           Summary& summary) {
   return guarded([&] {
@@ -121,7 +119,7 @@ void chart(const SweepFigureArgs& args) {
   guarded([&] { sweep_figure(args); });
 }
 
-const DrawApi kApi = {kDrawAbi, check_picture, run_recorded, figure, panel, png, chart};
+const DrawApi kApi = {kDrawAbi, run_recorded, figure, panel, png, chart};
 
 }  // namespace
 }  // namespace formation::cli
