@@ -235,12 +235,16 @@ if(FORMATION_BUILD_RENDERER)
                 ABSENT ${cli_out}/nodraw.png
                 ${CMAKE_COMMAND} -E env FORMATION_DRAW_MODULE=/nonexistent/formation_draw.so
                 $<TARGET_FILE:formation> figure ${paper} -o ${cli_out}/nodraw.png)
-  # Issue 11, item 13: a headless command maps no GL library; a drawing one does.
+  # Issue 11, item 13: a headless command maps no GL library (the dynamic loader's
+  # LD_DEBUG=libs report names none); a drawing one does, which shows the check sees it.
+  set(osmesa_init "calling init: [^ ]*libOSMesa")
   add_test(NAME cli.headless_maps_no_gl
-           COMMAND ${CMAKE_COMMAND} -DEXPECT=no -P ${CMAKE_CURRENT_SOURCE_DIR}/gl_mapped.cmake --
+           COMMAND ${CMAKE_COMMAND} -DEXPECTED=0 "-DREGEX=calling init" "-DFORBID=${osmesa_init}"
+                   -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${EXPECT_EXIT} -- ${CMAKE_COMMAND} -E env LD_DEBUG=libs
                    $<TARGET_FILE:formation> run ${paper} --set time.duration=1 --set expect=null --out ${cli_out}/headless --force -q)
   add_test(NAME cli.drawing_maps_gl
-           COMMAND ${CMAKE_COMMAND} -DEXPECT=yes -P ${CMAKE_CURRENT_SOURCE_DIR}/gl_mapped.cmake --
+           COMMAND ${CMAKE_COMMAND} -DEXPECTED=0 "-DREGEX=${osmesa_init}" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
+                   -P ${EXPECT_EXIT} -- ${CMAKE_COMMAND} -E env LD_DEBUG=libs
                    $<TARGET_FILE:formation> figure ${paper} --set time.duration=1 --set expect=null -o ${cli_out}/mapped.png --force -q)
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/existing.png "not a picture of ours\n")
   cli_test(figure_exists 2 "existing.png: exists; pass --force" figure ${paper} -o ${CMAKE_CURRENT_BINARY_DIR}/existing.png)

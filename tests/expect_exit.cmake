@@ -1,6 +1,8 @@
 # Runs the command after "--" and checks its exit code and (stdout+stderr) against a regex.
-# cmake -DEXPECTED=N -DREGEX=... -DWORKDIR=dir [-DABSENT=path | -DPRESENT=path] -P expect_exit.cmake -- cmd args...
-# With ABSENT, the path must not exist afterwards; with PRESENT, it must (either is removed first).
+# cmake -DEXPECTED=N -DREGEX=... -DWORKDIR=dir [-DFORBID=regex] [-DABSENT=path | -DPRESENT=path]
+#       -P expect_exit.cmake -- cmd args...
+# With FORBID, the output must not match it. With ABSENT, the path must not exist
+# afterwards; with PRESENT, it must (either is removed first).
 set(cmd)
 set(seen_dashes FALSE)
 math(EXPR last "${CMAKE_ARGC} - 1")
@@ -22,6 +24,9 @@ endif()
 string(REGEX REPLACE "\n" " " flat "${all}")
 if(NOT flat MATCHES "${REGEX}")
   message(FATAL_ERROR "output does not match '${REGEX}'\n--- output ---\n${all}")
+endif()
+if(FORBID AND flat MATCHES "${FORBID}")
+  message(FATAL_ERROR "output matches '${FORBID}': ${CMAKE_MATCH_0}")
 endif()
 if(ABSENT AND EXISTS ${ABSENT})
   message(FATAL_ERROR "${ABSENT} exists after the command")
