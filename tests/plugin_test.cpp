@@ -184,6 +184,8 @@ TEST(Plugin, RegistrationRefusesWhatTheLoaderCouldNotServe) {
   p.name = "test_refused";
   p.params = {ParamSpec::number("beta", 1, 0, 2, "", "")};
   EXPECT_THAT(refused(p), HasSubstr("'beta' is a built-in controller key"));
+  p.params = {ParamSpec::integer("noise_every", 1, 1, 2, "")};  // one strategy's own key (behavior)
+  EXPECT_THAT(refused(p), HasSubstr("'noise_every' is a built-in controller key"));
   p.params = {ParamSpec::number("k", 5, 0, 2, "", "")};
   EXPECT_THAT(refused(p), HasSubstr("its default is outside its own range"));
   p.params = {ParamSpec::number("k", 0, 0, 2, "", "", true)};

@@ -116,7 +116,6 @@ const std::set<std::string>& builtin_keys() {
     std::set<std::string> k;
     for (const detail::Strategy& s : detail::strategies())
       for (const std::string& key : detail::controller_keys(s.type)) k.insert(key);
-    for (const char* key : {"edges", "reference", "noise_every", "obstacle_force"}) k.insert(key);
     return k;
   }();
   return keys;
