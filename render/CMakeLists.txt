@@ -7,6 +7,13 @@ find_package(Threads REQUIRED)
 find_file(FORMATION_FONT DejaVuSans.ttf PATHS /usr/share/fonts/truetype/dejavu
           DOC "Font for all text in frames (Debian: fonts-dejavu-core)" REQUIRED)
 
+# The heat-map shader evaluates the controller's own potential terms: the file is
+# C++ and GLSL at once, embedded here as the shader's source (re-read when it changes).
+set(potential_glsl ${PROJECT_SOURCE_DIR}/src/control/potential_terms.glsl)
+file(READ ${potential_glsl} FORMATION_POTENTIAL_GLSL)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${potential_glsl})
+configure_file(src/potential_glsl.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/potential_glsl.hpp @ONLY)
+
 add_library(formation_render SHARED
   src/gl_context.cpp
   src/layout.cpp
@@ -25,7 +32,7 @@ set_target_properties(formation_render PROPERTIES OUTPUT_NAME formation_render V
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR} EXPORT_NAME render)
 target_include_directories(formation_render
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(formation_render
   PUBLIC  formation_core
   PRIVATE PkgConfig::OSMESA Freetype::Freetype PNG::PNG Threads::Threads OpenMP::OpenMP_CXX)

@@ -73,12 +73,6 @@ void Renderer::Impl::make_pipelines() {
   composite = detail::make_program(sh::kCompositeVertex, sh::kCompositeFragment, "composite");
   glUseProgram(composite);
   glUniform1i(glGetUniformLocation(composite, "layer"), 0);
-  heat = detail::make_program(sh::kHeatVertex, sh::kHeatFragment, "heat map");
-  glUseProgram(heat);
-  glUniform1i(glGetUniformLocation(heat, "field"), 0);
-  heat_rect = glGetUniformLocation(heat, "rect");
-  heat_viewport = glGetUniformLocation(heat, "viewport");
-  heat_levels = glGetUniformLocation(heat, "levels");
   glGenVertexArrays(1, &empty_vao);
 
   glGenTextures(1, &atlas_tex);
@@ -89,20 +83,9 @@ void Renderer::Impl::make_pipelines() {
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
 
   static_tex = make_layer(&static_fbo, opt.heatmap_robot ? Rgba{0, 0, 0, 0} : kBackground);
-  if (opt.heatmap_robot) trail_tex = make_layer(&trail_fbo);
   out_tex = make_layer(&out_fbo);
 
-  if (opt.heatmap_robot) {
-    heat_w = std::max(2, static_cast<int>(std::ceil(L.plot.w() / 4)));
-    heat_h = std::max(2, static_cast<int>(std::ceil(L.plot.h() / 4)));
-    glGenTextures(1, &heat_tex);
-    glBindTexture(GL_TEXTURE_2D, heat_tex);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, heat_w, heat_h, 0, GL_RED, GL_FLOAT, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  }
+  if (opt.heatmap_robot) make_heat();
   glEnable(GL_BLEND);
   glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   glViewport(0, 0, opt.width, opt.height);

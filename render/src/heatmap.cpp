@@ -1,8 +1,13 @@
-// The heat map: the potential U (MODEL.md) a robot would feel, under the scene.
+// The heat map: the potential U (MODEL.md) a robot would feel, under the scene. Its
+// values are computed on the GPU from the controller's own terms (potential_terms.glsl).
 #include "renderer_impl.hpp"
+
+#include "potential_glsl.hpp"
+#include "shaders.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace formation::render {
 
@@ -11,21 +16,153 @@ Vec2 Renderer::Impl::heat_cell(int col, int row) const {
   return {L.world.x0 + (col + 0.5) / heat_w * L.world.w(), L.world.y0 + (row + 0.5) / heat_h * L.world.h()};
 }
 
-void Renderer::Impl::update_heat(const State& s) {
+Vec2 HeatMap::cell(int col, int row) const {
+  return {area[0] + (col + 0.5) / width * (area[2] - area[0]), area[1] + (row + 0.5) / height * (area[3] - area[1])};
+}
+
+void Renderer::Impl::make_heat() {
+  namespace sh = detail::shaders;
+  heat = detail::make_program(sh::kCompositeVertex, sh::kHeatFragment, "heat map");
+  glUseProgram(heat);
+  glUniform1i(glGetUniformLocation(heat, "field"), 0);
+  const std::string values = std::string(sh::kHeatValuesPrelude) + sh::kPotentialTerms + sh::kHeatValuesFragment;
+  heat_values_program = detail::make_program(sh::kCompositeVertex, values.c_str(), "heat-map values");
+  glGenBuffers(1, &heat_bodies);
+  glGenBuffers(1, &heat_tile_buffer);
+
+  heat_w = std::max(2, static_cast<int>(std::ceil(L.plot.w() / 4)));
+  heat_h = std::max(2, static_cast<int>(std::ceil(L.plot.h() / 4)));
+  heat_origin = Vec2(L.world.x0 + 0.5 * L.world.w(), L.world.y0 + 0.5 * L.world.h());
+  glGenTextures(1, &heat_tex);
+  glBindTexture(GL_TEXTURE_2D, heat_tex);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, heat_w, heat_h, 0, GL_RGBA, GL_FLOAT, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glGenFramebuffers(1, &heat_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, heat_fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, heat_tex, 0);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw RenderError("OpenGL cannot render into a float texture, which the heat map needs");
+}
+
+void Renderer::Impl::evaluate_heat(const State& s, bool scaled) {
   const std::size_t i = *opt.heatmap_robot;
-  heat_values.resize(static_cast<std::size_t>(heat_w) * heat_h);
-  // Cells are independent, so threads give the same values in any order.
-#pragma omp parallel for schedule(static)
-  for (int row = 0; row < heat_h; ++row)
-    for (int col = 0; col < heat_w; ++col) {
-      const Vec2 at = heat_cell(col, row);
-      heat_values[static_cast<std::size_t>(row) * heat_w + col] =
-          static_cast<float>(std::log1p(std::max(0.0, potential(world, s, i, at))));
+  const ControllerParams& c = world.controller;
+  const double r_i = world.robots[i].radius;
+  // The other robots, then the obstacles present (as potential() takes them), each with
+  // the distance from its centre beyond which it adds nothing (its barrier's reach).
+  heat_upload.assign(12, 0.0);  // area, cells and spread (set below), then the bodies
+  std::vector<double> reach;
+  Vec2 sum = Vec2::Zero();
+  int others = 0;
+  auto body = [&](const Vec2& p, double r, double kind, double range) {
+    const Vec2 q = p - heat_origin;
+    heat_upload.insert(heat_upload.end(), {q.x(), q.y(), r, kind});
+    reach.push_back(r_i + r + range);
+  };
+  for (std::size_t j = 0; j < world.robots.size(); ++j)
+    if (j != i) {
+      body(s.position[j], world.robots[j].radius, 0.0, c.robot_range);
+      sum += s.position[j] - heat_origin;
+      ++others;
     }
+  for (std::size_t k = 0; k < world.obstacles.size(); ++k) {
+    if (!world.obstacles[k].dynamic) body(world.obstacles[k].position, world.obstacles[k].radius, 1.0, c.obstacle_range);
+    else if (s.has_obstacle(k)) body(s.obstacle_at(world, k), world.obstacles[k].radius, 1.0, c.obstacle_range);
+  }
+  const Vec2 mean = others > 0 ? Vec2(sum / others) : Vec2::Zero();
+  double spread = 0;
+  for (std::size_t j = 0; j < world.robots.size(); ++j)
+    if (j != i) spread += (s.position[j] - heat_origin - mean).squaredNorm();
+
+  // Bin each body into the tiles its reach touches, in body order (so each cell adds its
+  // terms in the same order every time).
+  const int tiles_x = (heat_w + kHeatTile - 1) / kHeatTile, tiles_y = (heat_h + kHeatTile - 1) / kHeatTile;
+  const double cw = L.world.w() / heat_w, ch = L.world.h() / heat_h;
+  const std::size_t n_tiles = static_cast<std::size_t>(tiles_x) * tiles_y;
+  std::vector<std::pair<int, int>> span_x(reach.size()), span_y(reach.size());
+  // The tiles holding the cells whose centres may lie in [lo, hi] (m from the area's
+  // corner), one cell wider each side; first > second when there are none.
+  auto span = [](double lo, double hi, double cell, int cells) {
+    const double a = std::floor(lo / cell - 0.5), b = std::ceil(hi / cell - 0.5);
+    if (b < 0 || a > cells - 1) return std::pair<int, int>{1, 0};
+    return std::pair<int, int>{static_cast<int>(std::max(a, 0.0)) / kHeatTile,
+                               static_cast<int>(std::min(b, cells - 1.0)) / kHeatTile};
+  };
+  heat_tiles.assign(n_tiles + 1, 0);
+  for (std::size_t e = 0; e < reach.size(); ++e) {
+    const double x = heat_upload[12 + 4 * e] - (L.world.x0 - heat_origin.x());
+    const double y = heat_upload[12 + 4 * e + 1] - (L.world.y0 - heat_origin.y());
+    span_x[e] = span(x - reach[e], x + reach[e], cw, heat_w);
+    span_y[e] = span(y - reach[e], y + reach[e], ch, heat_h);
+    for (int ty = span_y[e].first; ty <= span_y[e].second; ++ty)
+      for (int tx = span_x[e].first; tx <= span_x[e].second; ++tx) ++heat_tiles[static_cast<std::size_t>(ty) * tiles_x + tx + 1];
+  }
+  for (std::size_t t = 0; t < n_tiles; ++t) heat_tiles[t + 1] += heat_tiles[t];
+  std::vector<int> fill(heat_tiles.begin(), heat_tiles.end() - 1);
+  heat_tiles.resize(n_tiles + 1 + static_cast<std::size_t>(heat_tiles[n_tiles]));
+  for (std::size_t t = 0; t <= n_tiles; ++t) heat_tiles[t] += static_cast<int>(n_tiles + 1);
+  for (std::size_t e = 0; e < reach.size(); ++e)
+    for (int ty = span_y[e].first; ty <= span_y[e].second; ++ty)
+      for (int tx = span_x[e].first; tx <= span_x[e].second; ++tx)
+        heat_tiles[n_tiles + 1 + static_cast<std::size_t>(fill[static_cast<std::size_t>(ty) * tiles_x + tx]++)] = static_cast<int>(e);
+
+  const double head[12] = {L.world.x0 - heat_origin.x(), L.world.y0 - heat_origin.y(), L.world.w(), L.world.h(),
+                           static_cast<double>(heat_w), static_cast<double>(heat_h), 0, 0,
+                           mean.x(), mean.y(), static_cast<double>(others), spread};
+  std::copy(std::begin(head), std::end(head), heat_upload.begin());
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, heat_bodies);
+  glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(heat_upload.size() * sizeof(double)), heat_upload.data(),
+               GL_STREAM_DRAW);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, heat_bodies);
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, heat_tile_buffer);
+  glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(heat_tiles.size() * sizeof(int)), heat_tiles.data(),
+               GL_STREAM_DRAW);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, heat_tile_buffer);
+
+  const GLuint p = heat_values_program;
+  glUseProgram(p);
+  auto at = [&](const char* name) { return glGetUniformLocation(p, name); };
+  glUniform2i(at("tiles"), tiles_x, tiles_y);
+  glUniform1i(at("tile_cells"), kHeatTile);
+  glUniform1f(at("r_i"), static_cast<float>(r_i));
+  glUniform3f(at("robot_terms"), static_cast<float>(c.robot_attraction), static_cast<float>(c.robot_repulsion),
+              static_cast<float>(c.robot_range));
+  glUniform4f(at("obstacle_terms"), static_cast<float>(c.obstacle_repulsion), static_cast<float>(c.obstacle_range),
+              static_cast<float>(c.sigma), i == world.leader ? static_cast<float>(c.goal_gain) : 0.f);
+  const Vec2 goal = world.goal.position - heat_origin;
+  glUniform2f(at("goal"), static_cast<float>(goal.x()), static_cast<float>(goal.y()));
+  glUniform2f(at("scale"), static_cast<float>(heat_lo), scaled ? static_cast<float>(1.0 / (heat_hi - heat_lo)) : 0.f);
+
+  glBindFramebuffer(GL_FRAMEBUFFER, heat_fbo);
+  glViewport(0, 0, heat_w, heat_h);
+  glDisable(GL_BLEND);
+  glBindVertexArray(empty_vao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glEnable(GL_BLEND);
+  glViewport(0, 0, opt.width, opt.height);
+}
+
+void Renderer::Impl::read_heat() {
+  const std::size_t n = static_cast<std::size_t>(heat_w) * heat_h;
+  std::vector<float> rgba(4 * n);
+  glBindFramebuffer(GL_FRAMEBUFFER, heat_fbo);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(0, 0, heat_w, heat_h, GL_RGBA, GL_FLOAT, rgba.data());
+  heat_values.resize(n);
+  for (std::size_t k = 0; k < n; ++k) heat_values[k] = rgba[4 * k + 3];
+}
+
+void Renderer::Impl::update_heat(const State& s) {
   // Fix the colour scale on the first map, so colours mean the same in every frame of a
   // sequence: from its minimum to its maximum away from every repulsion range (where U
   // is the smooth bowl of the attractions); the steep repulsion walls saturate.
   if (!heat_scaled) {
+    evaluate_heat(s, false);
+    read_heat();
+    const std::size_t i = *opt.heatmap_robot;
     const ControllerParams& c = world.controller;
     const double r_i = world.robots[i].radius;
     double lo = INFINITY, hi = -INFINITY;
@@ -46,19 +183,40 @@ void Renderer::Impl::update_heat(const State& s) {
     heat_hi = std::isfinite(hi) && hi > lo ? hi : lo + 1;
     heat_scaled = true;
   }
-  for (float& v : heat_values)
-    v = static_cast<float>(std::clamp((v - heat_lo) / (heat_hi - heat_lo), 0.0, 1.0));
+  evaluate_heat(s, true);
+
+  glBindFramebuffer(GL_FRAMEBUFFER, out_fbo);
+  glUseProgram(heat);
+  glUniform4f(glGetUniformLocation(heat, "rect"), static_cast<float>(L.plot.x0), static_cast<float>(L.plot.y0),
+              static_cast<float>(L.plot.x1), static_cast<float>(L.plot.y1));
+  glUniform3f(glGetUniformLocation(heat, "background"), kBackground.r / 255.f, kBackground.g / 255.f,
+              kBackground.b / 255.f);
+  glUniform1f(glGetUniformLocation(heat, "levels"), 12.0f);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, heat_tex);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, heat_w, heat_h, GL_RED, GL_FLOAT, heat_values.data());
-  glUseProgram(heat);
-  glUniform4f(heat_rect, static_cast<float>(L.plot.x0), static_cast<float>(L.plot.y0), static_cast<float>(L.plot.x1),
-              static_cast<float>(L.plot.y1));
-  glUniform2f(heat_viewport, static_cast<float>(opt.width), static_cast<float>(opt.height));
-  glUniform1f(heat_levels, 12.0f);
+  glCopyImageSubData(static_tex, GL_TEXTURE_2D, 0, 0, 0, 0, out_tex, GL_TEXTURE_2D, 0, 0, 0, 0, opt.width,
+                     opt.height, 1);
+  glBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_ONE);
   glBindVertexArray(empty_vao);
-  glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
 }
+
+HeatMap Renderer::Impl::heat_map(const State& s) {
+  if (!opt.heatmap_robot) throw RenderOptionError("heat_map() needs RenderOptions::heatmap_robot");
+  gl.make_current();
+  check_state(s);
+  evaluate_heat(s, false);
+  read_heat();
+  detail::check_gl("computing the heat map");
+  HeatMap m;
+  m.width = heat_w;
+  m.height = heat_h;
+  m.area = {L.world.x0, L.world.y0, L.world.x1, L.world.y1};
+  m.value = heat_values;
+  return m;
+}
+
+HeatMap Renderer::heat_map(const State& state) { return impl_->heat_map(state); }
 
 }  // namespace formation::render

@@ -40,10 +40,13 @@ Renderer::Impl::Impl(const World& w, const RenderOptions& o)
 
 Renderer::Impl::~Impl() {
   gl.make_current();
-  const GLuint textures[] = {atlas_tex, static_tex, trail_tex, heat_tex, out_tex};
-  glDeleteTextures(5, textures);
-  const GLuint fbos[] = {static_fbo, trail_fbo, out_fbo};
+  const GLuint textures[] = {atlas_tex, static_tex, heat_tex, out_tex};
+  glDeleteTextures(4, textures);
+  const GLuint fbos[] = {static_fbo, out_fbo, heat_fbo};
   glDeleteFramebuffers(3, fbos);
+  glDeleteBuffers(1, &heat_bodies);
+  glDeleteBuffers(1, &heat_tile_buffer);
+  glDeleteProgram(heat_values_program);
   for (Pipeline* p : {&disc, &segment, &glyph}) {
     glDeleteProgram(p->program);
     glDeleteVertexArrays(1, &p->vao);

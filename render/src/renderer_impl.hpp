@@ -69,17 +69,25 @@ struct Renderer::Impl {
 
   GLuint quad = 0, empty_vao = 0;
   Pipeline disc, segment, glyph;
-  GLuint composite = 0, heat = 0;
-  GLint heat_rect = -1, heat_viewport = -1, heat_levels = -1;
-  // The frame is drawn into out_fbo. Without a heat map, the static layer is opaque and
-  // trails accumulate in it, so a frame starts as a copy of it; with one, the static
-  // layer and the trail layer are transparent and laid over the map.
-  GLuint atlas_tex = 0, static_tex = 0, static_fbo = 0, trail_tex = 0, trail_fbo = 0, heat_tex = 0;
+  GLuint composite = 0;
+  // The frame is drawn into out_fbo. Trails accumulate in the static layer. Without a
+  // heat map, that layer is opaque and a frame starts as a copy of it; with one, it is
+  // transparent and laid over the map.
+  GLuint atlas_tex = 0, static_tex = 0, static_fbo = 0, heat_tex = 0;
   GLuint out_tex = 0, out_fbo = 0;
   std::vector<std::uint8_t> scratch;
+  // The heat map (heatmap.cpp): its values are computed on the GPU into heat_tex
+  // (heat_w x heat_h cells, through heat_fbo) from the bodies in heat_bodies, an SSBO.
+  // Bodies are binned into tiles of kHeatTile x kHeatTile cells (heat_tiles, in the
+  // SSBO heat_tile_buffer), so that a cell adds the repulsion of nearby bodies only.
+  static constexpr int kHeatTile = 16;
+  GLuint heat = 0, heat_values_program = 0, heat_fbo = 0, heat_bodies = 0, heat_tile_buffer = 0;
+  std::vector<int> heat_tiles;
   int heat_w = 0, heat_h = 0;
+  Vec2 heat_origin = Vec2::Zero();  // m; the shader's coordinates are relative to it
   bool heat_scaled = false;
   double heat_lo = 0, heat_hi = 1;
+  std::vector<double> heat_upload;
   std::vector<float> heat_values;
 
   std::vector<Vec2> trail_last;  // px, GL convention; NaN until the first trace
@@ -152,7 +160,14 @@ struct Renderer::Impl {
   // The world point at the centre of heat-map cell (col, row), m.
   Vec2 heat_cell(int col, int row) const;
 
+  void make_heat();
+  // Computes log(1 + U) per cell into heat_tex: raw, or mapped by the colour scale.
+  void evaluate_heat(const State& s, bool scaled);
+  // Reads heat_tex back into heat_values.
+  void read_heat();
+  // The map for s, scaled (the scale fixed on the first call), then the frame's base.
   void update_heat(const State& s);
+  HeatMap heat_map(const State& s);
 
   void trace(const State& s);
 

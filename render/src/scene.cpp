@@ -170,7 +170,7 @@ void Renderer::Impl::trace(const State& s) {
 
 // The parts every picture shares: background, heat map, static layer, trails.
 void Renderer::Impl::begin(const State& heat_state) {
-  glBindFramebuffer(GL_FRAMEBUFFER, opt.heatmap_robot ? trail_fbo : static_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, static_fbo);
   clip(true);
   flush(segment, trail_pending);
   flush(segment, leader_trail_pending);
@@ -180,11 +180,7 @@ void Renderer::Impl::begin(const State& heat_state) {
     glCopyImageSubData(static_tex, GL_TEXTURE_2D, 0, 0, 0, 0, out_tex, GL_TEXTURE_2D, 0, 0, 0, 0, opt.width,
                        opt.height, 1);
   } else {
-    glClearColor(kBackground.r / 255.f, kBackground.g / 255.f, kBackground.b / 255.f, 1);
-    glClear(GL_COLOR_BUFFER_BIT);
     update_heat(heat_state);
-    draw_layer(static_tex);
-    if (opt.trails) draw_layer(trail_tex);
   }
   clip(true);  // the formation; finish() lifts it for the text around the plot
 }

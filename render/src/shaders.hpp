@@ -118,24 +118,39 @@ out vec4 color;
 void main() { color = texelFetch(layer, ivec2(gl_FragCoord.xy), 0); }
 )";
 
-// The potential heat map over the plot: values in [0, 1] per cell, interpolated,
-// coloured along viridis' anchors, with a contour line every 1/levels.
-inline const char* kHeatVertex = R"(#version 450 core
-uniform vec4 rect;  // plot x0, y0, x1, y1 (px)
-uniform vec2 viewport;
-out vec2 uv;
-void main() {
-  vec2 q = vec2(float(gl_VertexID & 1), float((gl_VertexID >> 1) & 1));
-  uv = q;
-  gl_Position = vec4(mix(rect.xy, rect.zw, q) / viewport * 2.0 - 1.0, 0.0, 1.0);
-}
+// The heat map's values, one fragment per cell of the heat texture: log(1 + U), U the
+// potential (MODEL.md) robot i would feel at the cell's centre, every other body where
+// it is, from potential_terms.glsl (kPotentialTerms, placed before this), the formulas
+// the controller evaluates in double. Coordinates are metres from an origin near the
+// view, so that float keeps millimetres.
+inline const char* kHeatValuesPrelude = R"(#version 450 core
+#define FORMATION_FN
+#define real float
+const float CLEARANCE_EPSILON = 1e-6;
 )";
 
-inline const char* kHeatFragment = R"(#version 450 core
-in vec2 uv;
-uniform sampler2D field;
-uniform float levels;
-out vec4 color;
+inline const char* kHeatValuesFragment = R"(
+// The bodies near each tile of tile_cells x tile_cells cells: list[t] to list[t + 1]
+// (t = row * tiles.x + col) delimit indices into body, which come after the
+// tiles.x * tiles.y + 1 offsets; only these can repel a cell of the tile.
+// Doubles arrive through the buffer (OSMesa exports no glUniform*d): area (x0, y0 of the
+// mapped area and its width, height, m), cells (the heat texture's size), spread (the
+// other robots' mean x, y, m, their count, sum |p_j - mean|^2, m^2), then the bodies.
+layout(std430, binding = 0) readonly buffer Bodies {
+  dvec4 area;
+  dvec4 cells;
+  dvec4 spread;
+  dvec4 body[];                 // x, y, radius (m), 0 robot / 1 obstacle
+};
+layout(std430, binding = 1) readonly buffer Tiles { int list[]; };
+uniform ivec2 tiles;
+uniform int tile_cells;
+uniform float r_i;              // the robot's radius (m)
+uniform vec3 robot_terms;       // alpha, beta, rho0 between robots
+uniform vec4 obstacle_terms;    // beta, rho0, sigma of obstacles; the goal gain (0 for a follower)
+uniform vec2 goal;
+uniform vec2 scale;             // maps v to clamp((v - scale.x) * scale.y, 0, 1), unless scale.y == 0
+out vec4 value;                 // the cell's colour (viridis' anchors, lightened) and v; v alone, raw
 vec3 viridis(float t) {
   const vec3 c0 = vec3(0.267, 0.005, 0.329), c1 = vec3(0.231, 0.322, 0.545),
              c2 = vec3(0.129, 0.569, 0.549), c3 = vec3(0.369, 0.788, 0.384), c4 = vec3(0.992, 0.906, 0.145);
@@ -146,14 +161,53 @@ vec3 viridis(float t) {
   return mix(c3, c4, t - 3.0);
 }
 void main() {
-  float v = texture(field, uv).r;
+  // Distances in double, so that a clearance of a millimetre keeps its digits; the
+  // terms in float.
+  dvec2 at = area.xy + dvec2(gl_FragCoord.xy) / cells.xy * area.zw;
+  // Attraction to every other robot: sum_j |at - p_j|^2 = n |at - mean|^2 + sum_j |p_j - mean|^2.
+  dvec2 m = at - spread.xy;
+  float u = attraction_potential(robot_terms.x, float(spread.z * dot(m, m) + spread.w));
+  float rho_g = float(length(dvec2(goal) - at));
+  ivec2 t = ivec2(gl_FragCoord.xy) / tile_cells;
+  int k = t.y * tiles.x + t.x;
+  for (int e = list[k]; e < list[k + 1]; ++e) {
+    dvec4 b = body[list[e]];
+    float s = float(length(at - b.xy) - b.z) - r_i;
+    if (b.w == 0.0) u += barrier_potential(robot_terms.y, s, robot_terms.z);
+    else u += obstacle_potential(obstacle_terms.x, s, obstacle_terms.y, rho_g, obstacle_terms.z);
+  }
+  vec2 g = vec2(at - dvec2(goal));
+  u += attraction_potential(obstacle_terms.w, dot(g, g));
+  float v = log(1.0 + max(u, 0.0));
+  if (scale.y == 0.0) {
+    value = vec4(0.0, 0.0, 0.0, v);
+  } else {
+    v = clamp((v - scale.x) * scale.y, 0.0, 1.0);
+    value = vec4(mix(vec3(1.0), viridis(v), 0.8), v);
+  }
+}
+)";
+
+// A heat-map frame's base: the background, and the map over the plot (colours and
+// values in [0, 1] per cell, interpolated, with a contour line every 1/levels), drawn *under* the static layer already in the frame (blend ONE_MINUS_DST_ALPHA,
+// ONE), which saves reading that layer in the shader.
+inline const char* kHeatFragment = R"(#version 450 core
+uniform sampler2D field;
+uniform vec4 rect;  // plot x0, y0, x1, y1 (px)
+uniform vec3 background;
+uniform float levels;
+out vec4 color;
+void main() {
+  vec2 uv = (gl_FragCoord.xy - rect.xy) / (rect.zw - rect.xy);
+  vec4 cell = texture(field, uv);
+  float v = cell.a;
   float f = v * levels;
   float fw = max(fwidth(f), 1e-6);
   float line = 1.0 - clamp(abs(fract(f + 0.5) - 0.5) / fw, 0.0, 1.0);
   // No lines where the map saturates, nor where they would crowd closer than a pixel.
   line *= step(0.5 / levels, v) * step(v, 1.0 - 0.5 / levels) * clamp(2.0 - fw * 2.0, 0.0, 1.0);
-  vec3 rgb = mix(mix(vec3(1.0), viridis(v), 0.8), vec3(0.1), 0.45 * line);
-  color = vec4(rgb, 1.0);
+  bool inside = all(greaterThanEqual(gl_FragCoord.xy, rect.xy)) && all(lessThan(gl_FragCoord.xy, rect.zw));
+  color = vec4(inside ? mix(cell.rgb, vec3(0.1), 0.45 * line) : background, 1.0);
 }
 )";
 

@@ -20,7 +20,7 @@ Vec2 robot_attraction(const ControllerParams& c, const Vec2& p_i, const Vec2& p_
 }
 
 double robot_attraction_potential(const ControllerParams& c, const Vec2& p_i, const Vec2& p_j) {
-  return 0.5 * c.robot_attraction * (p_i - p_j).squaredNorm();
+  return detail::shared::attraction_potential(c.robot_attraction, (p_i - p_j).squaredNorm());
 }
 
 Vec2 robot_repulsion(const ControllerParams& c, const Vec2& p_i, double r_i, std::size_t i,
@@ -47,8 +47,7 @@ Vec2 obstacle_repulsion(const ControllerParams& c, const Vec2& p_i, double r_i,
 double obstacle_potential(const ControllerParams& c, const Vec2& p_i, double r_i,
                           const Obstacle& o, const Vec2& goal) {
   const double s = (p_i - o.position).norm() - r_i - o.radius;
-  return barrier_potential(c.obstacle_repulsion, s, c.obstacle_range) *
-         std::pow((goal - p_i).norm(), c.sigma);
+  return detail::shared::obstacle_potential(c.obstacle_repulsion, s, c.obstacle_range, (goal - p_i).norm(), c.sigma);
 }
 
 Vec2 goal_attraction(const ControllerParams& c, const Vec2& p_leader, const Vec2& goal) {
@@ -56,7 +55,7 @@ Vec2 goal_attraction(const ControllerParams& c, const Vec2& p_leader, const Vec2
 }
 
 double goal_potential(const ControllerParams& c, const Vec2& p_leader, const Vec2& goal) {
-  return 0.5 * c.goal_gain * (p_leader - goal).squaredNorm();
+  return detail::shared::attraction_potential(c.goal_gain, (p_leader - goal).squaredNorm());
 }
 
 Vec2 limit(const ControllerParams& c, const Vec2& a_in, const Vec2& v, double h) {

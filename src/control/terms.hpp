@@ -21,18 +21,19 @@ inline double away(const Vec2& p, const Vec2& q, bool tie_positive, Vec2& n) {
   return d;
 }
 
-// beta (1/s - 1/rho0) / s^2, the magnitude of eq 0.11 and 0.14 (without rho_g^sigma).
-inline double barrier(double beta, double s, double rho0) {
-  const double se = std::max(s, kClearanceEpsilon);
-  return beta * (1.0 / se - 1.0 / rho0) / (se * se);
-}
-
-inline double barrier_potential(double beta, double s, double rho0) {
-  if (s > rho0) return 0.0;
-  const double se = std::max(s, kClearanceEpsilon);
-  const double w = 1.0 / se - 1.0 / rho0;
-  return 0.5 * beta * w * w;
-}
+// barrier, barrier_potential, attraction_potential, goal_factor and obstacle_potential:
+// one definition, shared with the renderer's heat-map shader.
+namespace shared {
+using real = double;
+using std::max;
+using std::pow;
+inline constexpr real CLEARANCE_EPSILON = kClearanceEpsilon;
+#define FORMATION_FN inline
+#include "potential_terms.glsl"
+#undef FORMATION_FN
+}  // namespace shared
+using shared::barrier;
+using shared::barrier_potential;
 
 // Obstacle term given the clearance s, the direction n away from the obstacle,
 // and the robot's offset to the goal.

@@ -1,3 +1,4 @@
+#include <formation/controller.hpp>
 #include <formation/render/renderer.hpp>
 
 #include "test_worlds.hpp"
@@ -385,4 +386,89 @@ TEST(Renderer, SensingRingIsDrawnAtTheRange) {
   const auto a = pixel_at(without, r, on), b = pixel_at(with, r, on);
   EXPECT_TRUE(has_colour(a, 255, 255, 255));
   EXPECT_GT(std::abs(int(a[0]) - int(b[0])) + std::abs(int(a[1]) - int(b[1])), 30);
+}
+
+namespace heat {
+
+// Six robots, two of them inside each other's repulsion range, and two rocks near the
+// goal, so that the map has attraction, robot and obstacle terms and the goal's.
+World crowded_world() {
+  return formation::load_world_string(R"(
+name: crowded
+time: {dt: 0.01, duration: 1}
+arena: {min: [0, 0], max: [20, 10]}
+goal: {position: [17, 5]}
+controller: {type: apf, alpha: 0.05, beta: 0.4, rho0: 1.5, sigma: 1.5, goal_gain: 0.2}
+robots:
+  - {name: L, position: [6, 5], leader: true}
+  - {name: F1, position: [4.5, 6.2]}
+  - {name: F2, position: [4.8, 3.6]}
+  - {name: F3, position: [3, 5]}
+  - {name: F4, position: [8.2, 7.9]}
+  - {name: F5, position: [9.2, 7.3], radius: 0.4}
+obstacles:
+  - {name: rock, position: [12, 5], radius: 1.5}
+  - {name: pebble, position: [15, 2.5], radius: 0.5}
+)",
+                                      "crowded.yaml");
+}
+
+// The largest difference between the GPU's map and log(1 + U) from formation::potential
+// at the cell centres, relative to the map's range (the colour scale's span).
+double worst_error(const World& w, const State& s, std::size_t robot, std::size_t reference_robot,
+                   const World& reference_world) {
+  RenderOptions o = plain(1280, 640);  // 4 px cells: a tile of 16 cells is about 1.3 m
+  o.heatmap_robot = robot;
+  Renderer r(w, o);
+  const formation::render::HeatMap m = r.heat_map(s);
+  EXPECT_EQ(m.value.size(), static_cast<std::size_t>(m.width) * m.height);
+  double lo = INFINITY, hi = -INFINITY, worst = 0;
+  std::vector<double> want(m.value.size());
+  for (int row = 0; row < m.height; ++row)
+    for (int col = 0; col < m.width; ++col) {
+      const double u = formation::potential(reference_world, s, reference_robot, m.cell(col, row));
+      const double v = std::log1p(std::max(0.0, u));
+      want[static_cast<std::size_t>(row) * m.width + col] = v;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  for (std::size_t k = 0; k < want.size(); ++k) worst = std::max(worst, std::fabs(m.value[k] - want[k]));
+  return worst / (hi - lo);
+}
+
+}  // namespace heat
+
+// The shader evaluates potential_terms.glsl, the terms formation::potential uses: in
+// single precision it agrees to 1e-4 of the map's range (the colour scale has 1/256
+// steps), for the leader (with its goal term) and for a follower.
+TEST(Renderer, HeatMapValuesArePotentialAtEachCell) {
+  const World w = heat::crowded_world();
+  State s = State::initial(w);
+  for (std::size_t robot : {std::size_t{0}, std::size_t{4}})
+    EXPECT_LT(heat::worst_error(w, s, robot, robot, w), 1e-4) << "robot " << robot;
+  // Moved robots: the map follows the state, not the world's start.
+  s.position[1] = Vec2(11, 8);
+  s.position[5] = Vec2(13.5, 5.2);
+  EXPECT_LT(heat::worst_error(w, s, 0, 0, w), 1e-4);
+}
+
+// The comparison can fail: another robot's potential, or a 10% change of one gain,
+// differs by far more than the tolerance.
+TEST(Renderer, HeatMapComparisonSeesAWrongPotential) {
+  const World w = heat::crowded_world();
+  const State s = State::initial(w);
+  EXPECT_GT(heat::worst_error(w, s, 0, 1, w), 1e-2);
+  for (double formation::ControllerParams::*gain :
+       {&formation::ControllerParams::robot_attraction, &formation::ControllerParams::robot_repulsion,
+        &formation::ControllerParams::obstacle_repulsion, &formation::ControllerParams::goal_gain}) {
+    World changed = w;
+    changed.controller.*gain *= 1.1;
+    EXPECT_GT(heat::worst_error(w, s, 0, 0, changed), 1e-3);
+  }
+}
+
+TEST(Renderer, HeatMapValuesNeedAHeatMapRobot) {
+  const World w = heat::crowded_world();
+  Renderer r(w, plain());
+  EXPECT_THROW(r.heat_map(State::initial(w)), RenderOptionError);
 }

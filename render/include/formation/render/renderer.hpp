@@ -59,6 +59,18 @@ struct Overlay {
   const Vec2* goal = nullptr;
 };
 
+/// The heat map's values: log(1 + max(0, U)) at the centre of each cell, U the potential
+/// (MODEL.md, m^2/s^2) that RenderOptions::heatmap_robot would feel there, every other
+/// body where the state has it. Computed on the GPU in single precision, from the same
+/// terms as formation::potential; frames colour these values on a fixed scale.
+struct HeatMap {
+  int width = 0, height = 0;          ///< cells across and up (a cell is about 4 px of the plot)
+  std::array<double, 4> area{};       ///< the mapped part of the plane, m: x0, y0, x1, y1
+  std::vector<float> value;           ///< width * height values, row by row from the bottom (y0) up
+  /// The centre of cell (col, row), m.
+  Vec2 cell(int col, int row) const;
+};
+
 /// Draws frames of one world. Holds an OpenGL context of its own (made current again
 /// by each call that draws); use a Renderer from the thread that made it. `world`
 /// must outlive it.
@@ -82,6 +94,10 @@ class Renderer {
   /// The heat map, if any, is that of the last snapshot; `overlay` (the slots) is drawn
   /// with the last snapshot.
   Image figure(const std::vector<State>& snapshots, const Overlay& overlay = {});
+
+  /// The heat map's values for `state` (see HeatMap). Throws RenderOptionError without
+  /// RenderOptions::heatmap_robot.
+  HeatMap heat_map(const State& state);
 
   /// World point (m) to pixel (column from the left, row from the top, px).
   Vec2 to_pixel(const Vec2& world_point) const;
