@@ -70,9 +70,6 @@ void Renderer::Impl::make_pipelines() {
   glUseProgram(glyph.program);
   glUniform1i(glGetUniformLocation(glyph.program, "atlas"), 0);
 
-  composite = detail::make_program(sh::kCompositeVertex, sh::kCompositeFragment, "composite");
-  glUseProgram(composite);
-  glUniform1i(glGetUniformLocation(composite, "layer"), 0);
   glGenVertexArrays(1, &empty_vao);
 
   glGenTextures(1, &atlas_tex);
@@ -151,14 +148,6 @@ void Renderer::Impl::clip(bool on) {
   const int x0 = static_cast<int>(std::floor(L.plot.x0)), y0 = static_cast<int>(std::floor(L.plot.y0));
   glEnable(GL_SCISSOR_TEST);
   glScissor(x0, y0, static_cast<int>(std::ceil(L.plot.x1)) - x0 + 1, static_cast<int>(std::ceil(L.plot.y1)) - y0 + 1);
-}
-
-void Renderer::Impl::draw_layer(GLuint tex) {
-  glUseProgram(composite);
-  glBindVertexArray(empty_vao);
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, tex);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
 }
 
 }  // namespace formation::render

@@ -22,11 +22,11 @@ Vec2 HeatMap::cell(int col, int row) const {
 
 void Renderer::Impl::make_heat() {
   namespace sh = detail::shaders;
-  heat = detail::make_program(sh::kCompositeVertex, sh::kHeatFragment, "heat map");
+  heat = detail::make_program(sh::kFullScreenVertex, sh::kHeatFragment, "heat map");
   glUseProgram(heat);
   glUniform1i(glGetUniformLocation(heat, "field"), 0);
   const std::string values = std::string(sh::kHeatValuesPrelude) + sh::kPotentialTerms + sh::kHeatValuesFragment;
-  heat_values_program = detail::make_program(sh::kCompositeVertex, values.c_str(), "heat-map values");
+  heat_values_program = detail::make_program(sh::kFullScreenVertex, values.c_str(), "heat-map values");
   glGenBuffers(1, &heat_bodies);
   glGenBuffers(1, &heat_tile_buffer);
 

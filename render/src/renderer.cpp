@@ -52,7 +52,6 @@ Renderer::Impl::~Impl() {
     glDeleteVertexArrays(1, &p->vao);
     glDeleteBuffers(1, &p->instances);
   }
-  glDeleteProgram(composite);
   glDeleteProgram(heat);
   glDeleteBuffers(1, &quad);
   glDeleteVertexArrays(1, &empty_vao);

@@ -69,7 +69,6 @@ struct Renderer::Impl {
 
   GLuint quad = 0, empty_vao = 0;
   Pipeline disc, segment, glyph;
-  GLuint composite = 0;
   // The frame is drawn into out_fbo. Trails accumulate in the static layer. Without a
   // heat map, that layer is opaque and a frame starts as a copy of it; with one, it is
   // transparent and laid over the map.
@@ -138,7 +137,6 @@ struct Renderer::Impl {
   // Confines drawing to the plot, so that bodies outside a view stay off the margins.
   void clip(bool on);
 
-  void draw_layer(GLuint tex);
 
   // ---- the picture -----------------------------------------------------------------
   double px_x(double x) const { return L.px_x(x); }

@@ -104,19 +104,14 @@ void main() {
 }
 )";
 
-// A layer (premultiplied) laid over the whole frame, texel for pixel.
-inline const char* kCompositeVertex = R"(#version 450 core
+// A triangle that covers the whole viewport.
+inline const char* kFullScreenVertex = R"(#version 450 core
 void main() {
   vec2 p = vec2(float((gl_VertexID & 1) << 2) - 1.0, float((gl_VertexID & 2) << 1) - 1.0);
   gl_Position = vec4(p, 0.0, 1.0);
 }
 )";
 
-inline const char* kCompositeFragment = R"(#version 450 core
-uniform sampler2D layer;
-out vec4 color;
-void main() { color = texelFetch(layer, ivec2(gl_FragCoord.xy), 0); }
-)";
 
 // The heat map's values, one fragment per cell of the heat texture: log(1 + U), U the
 // potential (MODEL.md) robot i would feel at the cell's centre, every other body where
