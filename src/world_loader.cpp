@@ -5,6 +5,7 @@
 
 #include <formation/plugin.hpp>
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -755,10 +756,87 @@ class CancellableText final : public std::streambuf {
   std::size_t pos_ = 0;
 };
 
+namespace {
+
+// More than this many nodes: the node the count passed, to refuse at its line.
+struct TooManyNodes {
+  YAML::Mark at;
+};
+
+// Counts a document's nodes from yaml-cpp's events, without building its tree.
+class NodeCounter final : public YAML::EventHandler {
+ public:
+  explicit NodeCounter(std::int64_t limit) : limit_(limit) {}
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { count(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { count(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { count(m); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    count(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    count(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void count(const YAML::Mark& m) {
+    if (++n_ > limit_) throw TooManyNodes{m};
+  }
+  std::int64_t limit_, n_ = 0;
+};
+
+// At least the number of nodes in `text`, in one pass over its bytes: each node starts
+// a run of non-blank characters outside the indicators, or is a collection or an empty
+// value that one of ': - [ {' announces (a mapping and its empty values both hang on a
+// colon, hence two for each).
+std::int64_t node_bound(const std::string& text) {
+  std::int64_t n = 1;
+  bool in_run = false;
+  for (const char c : text) {
+    switch (c) {
+      case ':': n += 2; in_run = false; break;
+      case '-': case '[': case '{': n += 1; in_run = false; break;
+      case ' ': case '\t': case '\n': case '\r': case ',': case ']': case '}': case '#': in_run = false; break;
+      default:
+        if (!in_run) ++n;
+        in_run = true;
+    }
+  }
+  return n;
+}
+
+}  // namespace
+
+// Refuses a document of more than `limit` nodes at the line of the first one too many,
+// before yaml-cpp builds a tree of them (about 700 bytes a node). The exact count parses
+// the text a second time, so it runs only when the byte scan's bound exceeds the limit.
+void check_node_count(const std::string& text, const std::string& file, const CancelCheck& cancelled,
+                      std::int64_t limit) {
+  if (node_bound(text) <= limit) return;
+  try {
+    CancellableText buffer(text, cancelled, file);
+    std::istream in(&buffer);
+    in.exceptions(std::ios::badbit);
+    YAML::Parser parser(in);
+    NodeCounter counter(limit);
+    parser.HandleNextDocument(counter);
+  } catch (const TooManyNodes& e) {
+    fail(file, loc(e.at),
+         "the world file holds more than " + std::to_string(limit) +
+             " YAML nodes; write large teams as generators (robots: [{generate: grid, ...}]), not one by one");
+  } catch (const YAML::Exception&) {
+    // Not valid YAML: the parse proper reports it, with its line.
+  }
+}
+
 WorldSpec parse_world(const std::string& text, const std::string& file, const std::vector<Override>& overrides,
                       const CancelCheck& cancelled) {
   WorldSpec spec;
   spec.file = file;
+  check_node_count(text, file, cancelled, kMaxYamlNodes);
   YAML::Node root;
   try {
     CancellableText buffer(text, cancelled, file);

@@ -192,6 +192,11 @@ struct WorldSpec {
 // The message for a controller.type that is neither built in nor a registered plug-in.
 std::string unknown_controller_type(const std::string& name);
 
+// Raises LoadError at the first node of `text` past `limit` nodes (kMaxYamlNodes for a
+// world), before any tree is built; returns when there are at most `limit`.
+void check_node_count(const std::string& text, const std::string& file, const CancelCheck& cancelled,
+                      std::int64_t limit);
+
 // Validation and generation: spec -> World (world_compiler.cpp); `cancelled` is asked
 // every few thousand bodies.
 World compile(const WorldSpec& spec, const CancelCheck& cancelled);

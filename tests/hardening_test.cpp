@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "test_files.hpp"
+#include "world_spec.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -156,4 +157,55 @@ TEST(Hardening, AFailedCommitReplacesNothing) {
   EXPECT_EQ(formation::test::read(tmp / "out" / "summary.json"), before);
   for (const auto& e : fs::directory_iterator(tmp / "out"))
     EXPECT_NE(e.path().filename().string()[0], '.') << "left behind: " << e.path();
+}
+
+// 5. An explicit list of 1.27M robots (57 MB) took 94 s and 8.7 GB in yaml-cpp's node
+//    tree. The nodes are now counted before the tree is built, and the first node past
+//    the limit is named.
+namespace {
+
+std::string robot_list(int n) {
+  std::string t = kGoal + "robots:\n  - {name: r0, position: [0, 0], leader: true}\n";
+  for (int i = 1; i < n; ++i)
+    t += "  - {name: r" + std::to_string(i) + ", position: [" + std::to_string(2 * i) + ", 0]}\n";
+  return t;
+}
+
+// The message from check_node_count, or "" when it lets the text through.
+std::string count_error(const std::string& text, std::int64_t limit) {
+  try {
+    formation::detail::check_node_count(text, "list.yaml", {}, limit);
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Hardening, TooManyYamlNodesAreRefusedAtTheNodePastTheLimit) {
+  // goal: map + key + map + key + seq + 2 = 7 nodes; robots: key + seq; r0: 9; others: 7.
+  const std::string ten = robot_list(10);
+  EXPECT_EQ(count_error(ten, 7 + 2 + 9 + 9 * 7), "");
+  // One fewer: the last scalar of the last robot (its y, 0) is the one too many.
+  EXPECT_THAT(count_error(ten, 7 + 2 + 9 + 9 * 7 - 1),
+              HasSubstr("list.yaml:12:31: error: the world file holds more than 80 YAML nodes; write large teams as generators"));
+  // Comments and long names inflate the byte scan's bound but not the count: the exact
+  // count decides.
+  std::string commented = ten;
+  for (int k = 0; k < 200; ++k) commented += "# a b c d e f g h : - [ {\n";
+  EXPECT_EQ(count_error(commented, 81), "");
+  EXPECT_THAT(count_error(commented, 80), HasSubstr("more than 80 YAML nodes"));
+  // Not YAML: left to the parse proper, which names the line.
+  std::string broken = "robots: [a, b\n";
+  for (int k = 0; k < 20; ++k) broken += "# a b c d e f g h\n";
+  EXPECT_EQ(count_error(broken, 10), "");
+  EXPECT_THAT(error_of("robots: [a, b\n"), HasSubstr("not valid YAML"));
+}
+
+TEST(Hardening, AWorldOfTooManyNodesIsRefusedBeforeItsTreeIsBuilt) {
+  // 150,000 robots one by one: 1,050,000 nodes, past kMaxYamlNodes (1,000,000).
+  EXPECT_THAT(error_of(robot_list(150000)), HasSubstr("holds more than 1000000 YAML nodes"));
+  // 20,000 are fine.
+  EXPECT_EQ(load_world_string(robot_list(20000), "list.yaml").robots.size(), 20000u);
 }

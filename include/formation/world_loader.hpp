@@ -32,6 +32,10 @@ class LoadError : public std::runtime_error {
 
 /// Largest world file read, bytes (64 MiB).
 inline constexpr std::size_t kMaxWorldFileBytes = std::size_t{64} << 20;
+/// Most YAML nodes (scalars, sequences, mappings, aliases) a world file may hold: about
+/// 140,000 bodies written out one by one, and about 750 MB of parsed tree. Larger teams
+/// come from generators (`robots: [{generate: grid, ...}]`), which are a few nodes each.
+inline constexpr std::int64_t kMaxYamlNodes = 1000000;
 /// Most bodies (robots and obstacles) a world may have.
 inline constexpr std::int64_t kMaxBodies = 1000000;
 /// Most steps x robots a run may ask for.
