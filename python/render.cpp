@@ -44,6 +44,19 @@ PYBIND11_MODULE(_render, m) {
     }
     return image_array(img);
   });
+  m.def("heat_map", [=](std::shared_ptr<World> w, const State& s, std::size_t robot, int width, int height) {
+    render::HeatMap h;
+    {
+      py::gil_scoped_release release;
+      render::RenderOptions o = options(width, height, "");
+      o.heatmap_robot = robot;
+      render::Renderer r(*w, o);
+      h = r.heat_map(s);
+    }
+    py::array_t<float> a({h.height, h.width});
+    std::memcpy(a.mutable_data(), h.value.data(), h.value.size() * sizeof(float));
+    return py::make_tuple(a, py::make_tuple(h.area[0], h.area[2], h.area[1], h.area[3]));
+  });
   m.def("figure", [=](std::shared_ptr<World> w, const std::vector<double>& at, const std::string& out, int width,
                       int height, const std::string& title, double dpi) {
     render::Image img;

@@ -195,6 +195,27 @@ def render(world, state=None, size=(1280, 720), title=""):
     return r.render(w, state, int(size[0]), int(size[1]), title)
 
 
+def heat_map(world, robot=None, state=None, size=(1280, 720)):
+    """The potential U (MODEL.md) that ``robot`` (a name or an index; the leader by
+    default) would feel, as ``--heatmap`` draws it: ``(values, extent)``, ``values`` an
+    (H, W) float32 array of log(1 + U) at the centre of each 4 px cell of a picture of
+    ``size``, row 0 at the bottom, and ``extent`` (x0, x1, y0, y1) in metres, so that
+    ``matplotlib.pyplot.imshow(values, origin="lower", extent=extent)`` shows it. Computed
+    on the GPU in single precision from the controller's terms. apf only (ValueError
+    otherwise)."""
+    r = _renderer()
+    w = load(world)
+    if robot is None:
+        robot = w.leader
+    elif isinstance(robot, str):
+        if robot not in w.robots:
+            raise ValueError("no robot named %r in world %r" % (robot, w.name))
+        robot = w.robots.index(robot)
+    if state is None:
+        state = Simulation(w).state
+    return r.heat_map(w, state, int(robot), int(size[0]), int(size[1]))
+
+
 def figure(world, out=None, at=(), size=(1280, 720), title="", dpi=0):
     """Runs the world and draws its trails and the formation at the times ``at`` (s; empty:
     five times up to the goal), as ``formation figure`` does; writes ``out`` (PNG) if given

@@ -1,3 +1,4 @@
+import json
 import formation
 import numpy as np
 import pytest
@@ -9,6 +10,26 @@ def test_render_gives_an_rgb_array(worlds):
     img = formation.render(worlds / "paper.yaml", size=(320, 200))
     assert img.shape == (200, 320, 3) and img.dtype == np.uint8
     assert len(np.unique(img.reshape(-1, 3), axis=0)) > 10  # a picture, not a blank
+
+
+def test_heat_map_is_the_potential_at_each_cell(worlds):
+    w = formation.load(worlds / "paper.yaml")
+    values, (x0, x1, y0, y1) = formation.heat_map(w, "leader", size=(320, 200))
+    assert values.dtype == np.float32 and values.ndim == 2
+    rows, cols = values.shape
+    assert 10 < rows < 50 and 10 < cols < 80  # 4 px cells of the plot, inside the picture
+    # An independent check of one term: far from every obstacle and robot only the
+    # attractions remain, 0.5 alpha_g |p - g|^2 + sum 0.5 alpha_r |p - p_j|^2.
+    s = formation.Simulation(w).state
+    cfg = json.loads(w.json())["controller"]
+    col, row = 1, rows - 2  # top left: far from the obstacles
+    p = np.array([x0 + (col + 0.5) / cols * (x1 - x0), y0 + (row + 0.5) / rows * (y1 - y0)])
+    others = np.delete(s.positions, w.leader, axis=0)
+    u = 0.5 * cfg["goal_gain"] * np.sum((p - w.goal) ** 2) + 0.5 * cfg["robot_attraction"] * np.sum((p - others) ** 2)
+    assert values[row, col] == pytest.approx(np.log1p(u), rel=1e-5)
+    assert values[row, col] != pytest.approx(np.log1p(1.1 * u), rel=1e-5)
+    with pytest.raises(ValueError, match="no robot named 'nobody'"):
+        formation.heat_map(w, "nobody")
 
 
 def test_figure_writes_the_png_it_returns(worlds, tmp_path):
