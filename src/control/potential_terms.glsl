@@ -2,7 +2,7 @@
 // the controller and the renderer's heat-map shader evaluate the same formulas.
 // Compiled as C++ by terms.hpp (real = double) and as GLSL by the renderer (real =
 // float). The includer defines `real`, `FORMATION_FN` (`inline` in C++, empty in GLSL)
-// and `CLEARANCE_EPSILON` (kClearanceEpsilon, m), and provides max, pow and sqrt.
+// and `CLEARANCE_EPSILON` (kClearanceEpsilon, m), and provides max and pow.
 // Keep it to scalars, `if`, `return` and arithmetic: no vectors, no library calls.
 
 // beta (1/s - 1/rho0) / s^2: the magnitude of eq 0.11 and 0.14 without rho_g^sigma,
