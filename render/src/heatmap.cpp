@@ -54,7 +54,8 @@ void Renderer::Impl::evaluate_heat(const State& s, bool scaled) {
   // The other robots, then the obstacles present (as potential() takes them), each with
   // the distance from its centre beyond which it adds nothing (its barrier's reach).
   heat_upload.assign(12, 0.0);  // area, cells and spread (set below), then the bodies
-  std::vector<double> reach;
+  std::vector<double>& reach = heat_reach;
+  reach.clear();
   Vec2 sum = Vec2::Zero();
   int others = 0;
   auto body = [&](const Vec2& p, double r, double kind, double range) {
@@ -162,21 +163,21 @@ void Renderer::Impl::update_heat(const State& s) {
   if (!heat_scaled) {
     evaluate_heat(s, false);
     read_heat();
-    const std::size_t i = *opt.heatmap_robot;
-    const ControllerParams& c = world.controller;
-    const double r_i = world.robots[i].radius;
+    // A cell is repelled when a body's reach covers it; the tiles list every body that
+    // may reach each of their cells.
+    const int tiles_x = (heat_w + kHeatTile - 1) / kHeatTile;
     double lo = INFINITY, hi = -INFINITY;
     for (int row = 0; row < heat_h; ++row)
       for (int col = 0; col < heat_w; ++col) {
         const double v = heat_values[static_cast<std::size_t>(row) * heat_w + col];
         lo = std::min(lo, v);
-        const Vec2 at = heat_cell(col, row);
+        const Vec2 at = heat_cell(col, row) - heat_origin;
+        const std::size_t t = static_cast<std::size_t>(row / kHeatTile) * tiles_x + col / kHeatTile;
         bool repelled = false;
-        for (std::size_t k = 0; k < world.obstacles.size() && !repelled; ++k)
-          repelled = s.has_obstacle(k) &&
-                     (at - s.obstacle_at(world, k)).norm() < world.obstacles[k].radius + c.obstacle_range + r_i;
-        for (std::size_t j = 0; j < world.robots.size() && !repelled; ++j)
-          repelled = j != i && (at - s.position[j]).norm() < world.robots[j].radius + c.robot_range + r_i;
+        for (int e = heat_tiles[t]; e < heat_tiles[t + 1] && !repelled; ++e) {
+          const std::size_t b = static_cast<std::size_t>(heat_tiles[static_cast<std::size_t>(e)]);
+          repelled = (at - Vec2(heat_upload[12 + 4 * b], heat_upload[12 + 4 * b + 1])).norm() < heat_reach[b];
+        }
         if (!repelled) hi = std::max(hi, v);
       }
     heat_lo = lo;

@@ -82,6 +82,7 @@ struct Renderer::Impl {
   static constexpr int kHeatTile = 16;
   GLuint heat = 0, heat_values_program = 0, heat_fbo = 0, heat_bodies = 0, heat_tile_buffer = 0;
   std::vector<int> heat_tiles;
+  std::vector<double> heat_reach;  // per body in heat_upload: its barrier's reach from its centre, m
   int heat_w = 0, heat_h = 0;
   Vec2 heat_origin = Vec2::Zero();  // m; the shader's coordinates are relative to it
   bool heat_scaled = false;
