@@ -173,10 +173,11 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/slow_generator.yaml
 add_test(NAME cli.interrupted_generating
          COMMAND ${CMAKE_COMMAND} -DEXPECTED=130 "-DREGEX=interrupted" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${EXPECT_EXIT} -- timeout -k 5 --preserve-status -s INT 1 $<TARGET_FILE:formation> validate slow_generator.yaml)
-# ... and while yaml-cpp parses a long file (500,000 list entries: about 20 s uninterrupted).
+# ... and while yaml-cpp parses a long file: 140,000 list entries, 980,009 nodes, just under
+# kMaxYamlNodes, so both the node count and the parse proper run (about 7 s uninterrupted).
 add_test(NAME cli.interrupted_parsing
          COMMAND ${CMAKE_COMMAND} -DEXPECTED=130 "-DREGEX=interrupted: stopped while parsing long.yaml" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
-                 -P ${EXPECT_EXIT} -- sh -c "printf 'goal: {position: [1, 0]}\\nrobots:\\n' > long.yaml && yes '  - {name: r, position: [1, 2]}' | head -n 500000 >> long.yaml && timeout -k 5 --preserve-status -s INT 1 $<TARGET_FILE:formation> validate long.yaml")
+                 -P ${EXPECT_EXIT} -- sh -c "printf 'goal: {position: [1, 0]}\\nrobots:\\n' > long.yaml && yes '  - {name: r, position: [1, 2]}' | head -n 140000 >> long.yaml && timeout -k 5 --preserve-status -s INT 1 $<TARGET_FILE:formation> validate long.yaml")
 
 # Drawing from the command line: options, and the renderer's failures (exit 4) leaving nothing.
 if(FORMATION_BUILD_RENDERER)
