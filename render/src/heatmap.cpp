@@ -11,11 +11,6 @@
 
 namespace formation::render {
 
-// The world point at the centre of heat-map cell (col, row), m.
-Vec2 Renderer::Impl::heat_cell(int col, int row) const {
-  return {L.world.x0 + (col + 0.5) / heat_w * L.world.w(), L.world.y0 + (row + 0.5) / heat_h * L.world.h()};
-}
-
 Vec2 HeatMap::cell(int col, int row) const {
   return {area[0] + (col + 0.5) / width * (area[2] - area[0]), area[1] + (row + 0.5) / height * (area[3] - area[1])};
 }
@@ -30,12 +25,13 @@ void Renderer::Impl::make_heat() {
   glGenBuffers(1, &heat_bodies);
   glGenBuffers(1, &heat_tile_buffer);
 
-  heat_w = std::max(2, static_cast<int>(std::ceil(L.plot.w() / 4)));
-  heat_h = std::max(2, static_cast<int>(std::ceil(L.plot.h() / 4)));
+  heat_grid.width = std::max(2, static_cast<int>(std::ceil(L.plot.w() / 4)));
+  heat_grid.height = std::max(2, static_cast<int>(std::ceil(L.plot.h() / 4)));
+  heat_grid.area = {L.world.x0, L.world.y0, L.world.x1, L.world.y1};
   heat_origin = Vec2(L.world.x0 + 0.5 * L.world.w(), L.world.y0 + 0.5 * L.world.h());
   glGenTextures(1, &heat_tex);
   glBindTexture(GL_TEXTURE_2D, heat_tex);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, heat_w, heat_h, 0, GL_RGBA, GL_FLOAT, nullptr);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, heat_grid.width, heat_grid.height, 0, GL_RGBA, GL_FLOAT, nullptr);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -80,8 +76,8 @@ void Renderer::Impl::evaluate_heat(const State& s, bool scaled) {
 
   // Bin each body into the tiles its reach touches, in body order (so each cell adds its
   // terms in the same order every time).
-  const int tiles_x = (heat_w + kHeatTile - 1) / kHeatTile, tiles_y = (heat_h + kHeatTile - 1) / kHeatTile;
-  const double cw = L.world.w() / heat_w, ch = L.world.h() / heat_h;
+  const int tiles_x = (heat_grid.width + kHeatTile - 1) / kHeatTile, tiles_y = (heat_grid.height + kHeatTile - 1) / kHeatTile;
+  const double cw = L.world.w() / heat_grid.width, ch = L.world.h() / heat_grid.height;
   const std::size_t n_tiles = static_cast<std::size_t>(tiles_x) * tiles_y;
   std::vector<std::pair<int, int>> span_x(reach.size()), span_y(reach.size());
   // The tiles holding the cells whose centres may lie in [lo, hi] (m from the area's
@@ -96,8 +92,8 @@ void Renderer::Impl::evaluate_heat(const State& s, bool scaled) {
   for (std::size_t e = 0; e < reach.size(); ++e) {
     const double x = heat_upload[12 + 4 * e] - (L.world.x0 - heat_origin.x());
     const double y = heat_upload[12 + 4 * e + 1] - (L.world.y0 - heat_origin.y());
-    span_x[e] = span(x - reach[e], x + reach[e], cw, heat_w);
-    span_y[e] = span(y - reach[e], y + reach[e], ch, heat_h);
+    span_x[e] = span(x - reach[e], x + reach[e], cw, heat_grid.width);
+    span_y[e] = span(y - reach[e], y + reach[e], ch, heat_grid.height);
     for (int ty = span_y[e].first; ty <= span_y[e].second; ++ty)
       for (int tx = span_x[e].first; tx <= span_x[e].second; ++tx) ++heat_tiles[static_cast<std::size_t>(ty) * tiles_x + tx + 1];
   }
@@ -111,7 +107,7 @@ void Renderer::Impl::evaluate_heat(const State& s, bool scaled) {
         heat_tiles[n_tiles + 1 + static_cast<std::size_t>(fill[static_cast<std::size_t>(ty) * tiles_x + tx]++)] = static_cast<int>(e);
 
   const double head[12] = {L.world.x0 - heat_origin.x(), L.world.y0 - heat_origin.y(), L.world.w(), L.world.h(),
-                           static_cast<double>(heat_w), static_cast<double>(heat_h), 0, 0,
+                           static_cast<double>(heat_grid.width), static_cast<double>(heat_grid.height), 0, 0,
                            mean.x(), mean.y(), static_cast<double>(others), spread};
   std::copy(std::begin(head), std::end(head), heat_upload.begin());
   glBindBuffer(GL_SHADER_STORAGE_BUFFER, heat_bodies);
@@ -138,7 +134,7 @@ void Renderer::Impl::evaluate_heat(const State& s, bool scaled) {
   glUniform2f(at("scale"), static_cast<float>(heat_lo), scaled ? static_cast<float>(1.0 / (heat_hi - heat_lo)) : 0.f);
 
   glBindFramebuffer(GL_FRAMEBUFFER, heat_fbo);
-  glViewport(0, 0, heat_w, heat_h);
+  glViewport(0, 0, heat_grid.width, heat_grid.height);
   glDisable(GL_BLEND);
   glBindVertexArray(empty_vao);
   glDrawArrays(GL_TRIANGLES, 0, 3);
@@ -147,11 +143,11 @@ void Renderer::Impl::evaluate_heat(const State& s, bool scaled) {
 }
 
 void Renderer::Impl::read_heat() {
-  const std::size_t n = static_cast<std::size_t>(heat_w) * heat_h;
+  const std::size_t n = static_cast<std::size_t>(heat_grid.width) * heat_grid.height;
   std::vector<float> rgba(4 * n);
   glBindFramebuffer(GL_FRAMEBUFFER, heat_fbo);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glReadPixels(0, 0, heat_w, heat_h, GL_RGBA, GL_FLOAT, rgba.data());
+  glReadPixels(0, 0, heat_grid.width, heat_grid.height, GL_RGBA, GL_FLOAT, rgba.data());
   heat_values.resize(n);
   for (std::size_t k = 0; k < n; ++k) heat_values[k] = rgba[4 * k + 3];
 }
@@ -165,13 +161,13 @@ void Renderer::Impl::update_heat(const State& s) {
     read_heat();
     // A cell is repelled when a body's reach covers it; the tiles list every body that
     // may reach each of their cells.
-    const int tiles_x = (heat_w + kHeatTile - 1) / kHeatTile;
+    const int tiles_x = (heat_grid.width + kHeatTile - 1) / kHeatTile;
     double lo = INFINITY, hi = -INFINITY;
-    for (int row = 0; row < heat_h; ++row)
-      for (int col = 0; col < heat_w; ++col) {
-        const double v = heat_values[static_cast<std::size_t>(row) * heat_w + col];
+    for (int row = 0; row < heat_grid.height; ++row)
+      for (int col = 0; col < heat_grid.width; ++col) {
+        const double v = heat_values[static_cast<std::size_t>(row) * heat_grid.width + col];
         lo = std::min(lo, v);
-        const Vec2 at = heat_cell(col, row) - heat_origin;
+        const Vec2 at = heat_grid.cell(col, row) - heat_origin;
         const std::size_t t = static_cast<std::size_t>(row / kHeatTile) * tiles_x + col / kHeatTile;
         bool repelled = false;
         for (int e = heat_tiles[t]; e < heat_tiles[t + 1] && !repelled; ++e) {
@@ -210,10 +206,7 @@ HeatMap Renderer::Impl::heat_map(const State& s) {
   evaluate_heat(s, false);
   read_heat();
   detail::check_gl("computing the heat map");
-  HeatMap m;
-  m.width = heat_w;
-  m.height = heat_h;
-  m.area = {L.world.x0, L.world.y0, L.world.x1, L.world.y1};
+  HeatMap m = heat_grid;
   m.value = heat_values;
   return m;
 }

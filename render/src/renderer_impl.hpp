@@ -76,14 +76,14 @@ struct Renderer::Impl {
   GLuint out_tex = 0, out_fbo = 0;
   std::vector<std::uint8_t> scratch;
   // The heat map (heatmap.cpp): its values are computed on the GPU into heat_tex
-  // (heat_w x heat_h cells, through heat_fbo) from the bodies in heat_bodies, an SSBO.
+  // (heat_grid's cells, through heat_fbo) from the bodies in heat_bodies, an SSBO.
   // Bodies are binned into tiles of kHeatTile x kHeatTile cells (heat_tiles, in the
   // SSBO heat_tile_buffer), so that a cell adds the repulsion of nearby bodies only.
   static constexpr int kHeatTile = 16;
   GLuint heat = 0, heat_values_program = 0, heat_fbo = 0, heat_bodies = 0, heat_tile_buffer = 0;
   std::vector<int> heat_tiles;
   std::vector<double> heat_reach;  // per body in heat_upload: its barrier's reach from its centre, m
-  int heat_w = 0, heat_h = 0;
+  HeatMap heat_grid;  // its size and area; values in heat_values
   Vec2 heat_origin = Vec2::Zero();  // m; the shader's coordinates are relative to it
   bool heat_scaled = false;
   double heat_lo = 0, heat_hi = 1;
@@ -155,9 +155,6 @@ struct Renderer::Impl {
   void draw_static_layer();
 
   void draw_legend();
-
-  // The world point at the centre of heat-map cell (col, row), m.
-  Vec2 heat_cell(int col, int row) const;
 
   void make_heat();
   // Computes log(1 + U) per cell into heat_tex: raw, or mapped by the colour scale.
