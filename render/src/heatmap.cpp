@@ -191,8 +191,7 @@ void Renderer::Impl::update_heat(const State& s) {
   glUniform1f(glGetUniformLocation(heat, "levels"), 12.0f);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, heat_tex);
-  glCopyImageSubData(static_tex, GL_TEXTURE_2D, 0, 0, 0, 0, out_tex, GL_TEXTURE_2D, 0, 0, 0, 0, opt.width,
-                     opt.height, 1);
+  // Under what the frame holds already: the static layer with the trails.
   glBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_ONE);
   glBindVertexArray(empty_vao);
   glDrawArrays(GL_TRIANGLES, 0, 3);

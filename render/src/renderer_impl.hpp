@@ -69,9 +69,9 @@ struct Renderer::Impl {
 
   GLuint quad = 0, empty_vao = 0;
   Pipeline disc, segment, glyph;
-  // The frame is drawn into out_fbo. Trails accumulate in the static layer. Without a
-  // heat map, that layer is opaque and a frame starts as a copy of it; with one, it is
-  // transparent and laid over the map.
+  // The frame is drawn into out_fbo, starting as a copy of the static layer, in which
+  // the trails accumulate. With a heat map, that layer is transparent over the plot and
+  // the map is drawn under it.
   GLuint atlas_tex = 0, static_tex = 0, static_fbo = 0, heat_tex = 0;
   GLuint out_tex = 0, out_fbo = 0;
   std::vector<std::uint8_t> scratch;
@@ -138,7 +138,6 @@ struct Renderer::Impl {
   // Confines drawing to the plot, so that bodies outside a view stay off the margins.
   void clip(bool on);
 
-
   // ---- the picture -----------------------------------------------------------------
   double px_x(double x) const { return L.px_x(x); }
   double px_y(double y) const { return L.px_y(y); }
@@ -161,7 +160,8 @@ struct Renderer::Impl {
   void evaluate_heat(const State& s, bool scaled);
   // Reads heat_tex back into heat_values.
   void read_heat();
-  // The map for s, scaled (the scale fixed on the first call), then the frame's base.
+  // The map for s, scaled (the scale fixed on the first call), drawn into out_fbo under
+  // what it holds.
   void update_heat(const State& s);
   HeatMap heat_map(const State& s);
 

@@ -175,13 +175,10 @@ void Renderer::Impl::begin(const State& heat_state) {
   flush(segment, trail_pending);
   flush(segment, leader_trail_pending);
   clip(false);
+  glCopyImageSubData(static_tex, GL_TEXTURE_2D, 0, 0, 0, 0, out_tex, GL_TEXTURE_2D, 0, 0, 0, 0, opt.width,
+                     opt.height, 1);
+  if (opt.heatmap_robot) update_heat(heat_state);  // under the static layer
   glBindFramebuffer(GL_FRAMEBUFFER, out_fbo);
-  if (!opt.heatmap_robot) {
-    glCopyImageSubData(static_tex, GL_TEXTURE_2D, 0, 0, 0, 0, out_tex, GL_TEXTURE_2D, 0, 0, 0, 0, opt.width,
-                       opt.height, 1);
-  } else {
-    update_heat(heat_state);
-  }
   clip(true);  // the formation; finish() lifts it for the text around the plot
 }
 

@@ -116,8 +116,8 @@ void main() {
 // The heat map's values, one fragment per cell of the heat texture: log(1 + U), U the
 // potential (MODEL.md) robot i would feel at the cell's centre, every other body where
 // it is, from potential_terms.glsl (kPotentialTerms, placed before this), the formulas
-// the controller evaluates in double. Coordinates are metres from an origin near the
-// view, so that float keeps millimetres.
+// the controller evaluates in double. Positions are metres from an origin near the
+// view, and distances are taken in double.
 inline const char* kHeatValuesPrelude = R"(#version 450 core
 #define FORMATION_FN
 #define real float
@@ -184,8 +184,9 @@ void main() {
 )";
 
 // A heat-map frame's base: the background, and the map over the plot (colours and
-// values in [0, 1] per cell, interpolated, with a contour line every 1/levels), drawn *under* the static layer already in the frame (blend ONE_MINUS_DST_ALPHA,
-// ONE), which saves reading that layer in the shader.
+// values in [0, 1] per cell, interpolated, with a contour line every 1/levels), drawn
+// *under* the static layer already in the frame (blend ONE_MINUS_DST_ALPHA, ONE), which
+// saves reading that layer in the shader.
 inline const char* kHeatFragment = R"(#version 450 core
 uniform sampler2D field;
 uniform vec4 rect;  // plot x0, y0, x1, y1 (px)
