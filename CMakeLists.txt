@@ -29,7 +29,7 @@ find_package(Eigen3 3.3 CONFIG REQUIRED)
 find_package(yaml-cpp CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
-find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)
 find_package(spectra 1.0 CONFIG REQUIRED)
 
 # The core library: world loading, controller, Box2D adapter, recorders.
@@ -60,6 +60,7 @@ add_library(formation_core SHARED
   src/run.cpp
   src/sweep.cpp
   src/version.cpp
+  src/parallel.cpp
 )
 add_library(formation::core ALIAS formation_core)
 set_target_properties(formation_core PROPERTIES OUTPUT_NAME formation VERSION ${PROJECT_VERSION}
@@ -69,7 +70,7 @@ target_include_directories(formation_core
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(formation_core
   PUBLIC  Eigen3::Eigen
-  PRIVATE box2d::box2d yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX Spectra::Spectra ${CMAKE_DL_LIBS})
+  PRIVATE box2d::box2d yaml-cpp nlohmann_json::nlohmann_json Threads::Threads Spectra::Spectra ${CMAKE_DL_LIBS})
 target_compile_definitions(formation_core PRIVATE FORMATION_VERSION="${PROJECT_VERSION}"
   FORMATION_BOX2D_VERSION="${box2d_VERSION}" FORMATION_YAML_CPP_VERSION="${yaml-cpp_VERSION}")
 # Same arithmetic in every build type, so golden hashes hold for Debug and Release alike.

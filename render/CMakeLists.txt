@@ -35,7 +35,7 @@ target_include_directories(formation_render
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(formation_render
   PUBLIC  formation_core
-  PRIVATE PkgConfig::OSMESA Freetype::Freetype PNG::PNG Threads::Threads OpenMP::OpenMP_CXX)
+  PRIVATE PkgConfig::OSMESA Freetype::Freetype PNG::PNG Threads::Threads)
 target_compile_definitions(formation_render PRIVATE FORMATION_FONT_PATH="${FORMATION_FONT}")
 target_compile_options(formation_render PRIVATE -Wall -Wextra)
 

@@ -6,6 +6,7 @@
 
 #include "metrics.hpp"
 #include "output.hpp"
+#include "parallel.hpp"
 #include "stall.hpp"
 
 #include <nlohmann/json.hpp>
@@ -204,39 +205,67 @@ Summary run_world(const World& world, const RunOptions& options) {
   std::size_t next_event = 0;
   Vec2 goal = world.goal.position;
 
+  // What a state's observers do: its clearances and errors, the metrics, the recorders.
+  // `contacts` holds every contact begun before `at`'s step.
+  auto observe = [&](const State& at, const std::vector<Contact>& contacts, bool recorded, bool done) {
+    const Clearances clearances = meter.measure(at);
+    const Reference& ref = controller->reference();
+    const Team& team = controller->team();
+    std::optional<double> shape, tracking;
+    if (world.formation) {
+      shape = detail::member_shape_error(at, team);
+      tracking = detail::tracking_error(at, ref, team);
+    }
+    std::optional<NetworkStats> network;
+    if (recorded) network = controller->network_stats(at);
+    const StepView view{world,    at,    u,    clearances, ref,     controller->virtual_obstacles(),
+                        contacts, team,  goal, records,    shape,   tracking,
+                        network,  recorded, done};
+    metrics.observe(view);
+    for (std::size_t k : metrics.take_recovered()) {
+      const EventSummary& e = metrics.events()[k];
+      char after[64];
+      std::snprintf(after, sizeof after, "after=%.6g", at.time - e.at);
+      records.push_back(EventRecord{at.step, at.time, "recovered", e.subject, e.event + " " + after});
+    }
+    for (Recorder* r : recorders) r->step(view);
+    if (!done) metrics.applied(u);
+  };
+
+  // With only the built-in writers, a state is observed on a worker while Box2D takes the
+  // next step from it: the observers read a copy of the state and of the contacts, and
+  // nothing they read changes until the step is over. A caller's recorders (Python, the
+  // frames) see each state before its step, as Recorder promises, so with them the run
+  // observes in line.
+  const bool overlap = options.recorders.empty();
+  State seen;
+  std::vector<Contact> seen_contacts;
+  detail::Background observer;  // declared after all it reads, so it is joined first
+
   for (;;) {
     for (; next_event < world.events.size() && world.events[next_event].step <= sim.state().step; ++next_event)
       apply_event(world, world.events[next_event], sim, *controller, stall, metrics, goal, records);
     const State& s = sim.state();
     controller->compute(s, u);
     check_commands(world, s, u);
-    const Clearances clearances = meter.measure(s);
-    const Reference& ref = controller->reference();
-    const Team& team = controller->team();
-    std::optional<double> shape, tracking;
-    if (world.formation) {
-      shape = detail::member_shape_error(s, team);
-      tracking = detail::tracking_error(s, ref, team);
-    }
-    const bool done = s.step == planned || (world.time.stop_at_goal && metrics.leader_at_goal(s, team, goal));
+    const bool done =
+        s.step == planned || (world.time.stop_at_goal && metrics.leader_at_goal(s, controller->team(), goal));
     const bool recorded = done || s.step % world.record_every == 0;
-    std::optional<NetworkStats> network;
-    if (recorded) network = controller->network_stats(s);
-    const StepView view{world, s,       u,     clearances, ref,     controller->virtual_obstacles(),
-                        sim.contacts(), team,  goal,       records, shape,
-                        tracking,       network, recorded, done};
-    metrics.observe(view);
-    for (std::size_t k : metrics.take_recovered()) {
-      const EventSummary& e = metrics.events()[k];
-      char after[64];
-      std::snprintf(after, sizeof after, "after=%.6g", s.time - e.at);
-      records.push_back(EventRecord{s.step, s.time, "recovered", e.subject, e.event + " " + after});
+    if (overlap && !done) {
+      seen = s;
+      const std::vector<Contact>& all = sim.contacts();
+      seen_contacts.insert(seen_contacts.end(), all.begin() + static_cast<std::ptrdiff_t>(seen_contacts.size()),
+                           all.end());
+      observer.start([&observe, &seen, &seen_contacts, recorded] { observe(seen, seen_contacts, recorded, false); });
+      sim.step(u);
+      observer.wait();
+      stall.observe(seen, controller->reference());
+    } else {
+      observe(s, sim.contacts(), recorded, done);
+      stall.observe(s, controller->reference());
+      if (done) break;
+      sim.step(u);
     }
-    for (Recorder* r : recorders) r->step(view);
-    stall.observe(s, ref);
-    if (done) break;
-    metrics.applied(u);
-    sim.step(u);
     check_state(world, sim.state());
     if (options.progress) options.progress(sim.state().step, planned);
     if (options.cancelled && options.cancelled())

@@ -22,8 +22,9 @@ add_executable(formation_tests
   sweep_test.cpp
   sensing_test.cpp
   plugin_test.cpp
+  parallel_test.cpp
 )
-target_link_libraries(formation_tests PRIVATE formation_core GTest::gmock GTest::gtest_main OpenMP::OpenMP_CXX)
+target_link_libraries(formation_tests PRIVATE formation_core GTest::gmock GTest::gtest_main)
 target_compile_definitions(formation_tests PRIVATE
   FORMATION_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
   FORMATION_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

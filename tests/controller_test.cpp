@@ -2,7 +2,7 @@
 #include <formation/world_loader.hpp>
 
 #include <gtest/gtest.h>
-#include <omp.h>
+#include "parallel.hpp"
 
 #include <cmath>
 #include <functional>
@@ -249,14 +249,14 @@ TEST(Controller, LargeWorldsGiveTheSameBitsOnAnyThreadCount) {
   formation::Clearances c1, c2;
   const auto controller = formation::make_controller(w);
   formation::ClearanceMeter meter(w);
-  const int before = omp_get_max_threads();
-  omp_set_num_threads(1);
+  const int before = formation::detail::threads();
+  formation::detail::set_threads(1);
   controller->compute(s, one);
   c1 = meter.measure(s);
-  omp_set_num_threads(2);
+  formation::detail::set_threads(2);
   controller->compute(s, two);
   c2 = meter.measure(s);
-  omp_set_num_threads(before);
+  formation::detail::set_threads(before);
   ASSERT_EQ(one.size(), 3000u);
   for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "robot " << i;
   EXPECT_EQ(c1.robot_robot, c2.robot_robot);

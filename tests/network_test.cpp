@@ -13,7 +13,7 @@
 #include "test_files.hpp"
 
 #include <cmath>
-#include <omp.h>
+#include "parallel.hpp"
 
 using formation::Edges;
 using formation::State;
@@ -269,8 +269,8 @@ TEST(Network, LossAndRelayGiveTheSameBitsOnAnyThreadCount) {
   // 2,101 robots: the exchange runs on every thread (from 2,048 receivers).
   for (const char* type : {"consensus", "leader_follower"}) {
     auto last = [&](int threads) {
-      const int before = omp_get_max_threads();
-      omp_set_num_threads(threads);
+      const int before = formation::detail::threads();
+      formation::detail::set_threads(threads);
       std::vector<State> states;
       formation::FunctionRecorder rec([&](const formation::StepView& v) {
         if (v.last) states.push_back(v.state);
@@ -284,7 +284,7 @@ TEST(Network, LossAndRelayGiveTheSameBitsOnAnyThreadCount) {
                 "  - {generate: grid, origin: [-80, -40], rows: 50, cols: 42, spacing: 1.3}\n"
                 "communication: {range: 3, delay: 2, burst: {p_good_bad: 0.2, p_bad_good: 0.3, loss_bad: 0.9}}\n"),
           o);
-      omp_set_num_threads(before);
+      formation::detail::set_threads(before);
       return states.back().position;
     };
     EXPECT_EQ(last(1), last(2)) << type;

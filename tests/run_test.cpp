@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "parallel.hpp"
 #include "test_files.hpp"
 
 #include <cstdio>
@@ -182,6 +183,37 @@ TEST(Run, SameWorldTwiceGivesIdenticalBytes) {
     return out;
   };
   EXPECT_EQ(untimed(read(tmp / "a" / "summary.json")), untimed(read(tmp / "b" / "summary.json")));
+}
+
+// Without a recorder of the caller's, a state is observed on a worker while Box2D takes
+// the next step; with one, in line. Both must write the same bytes, on worlds whose
+// observers feed back: stall escapes (virtual discs, detours), faults and their
+// recoveries in events.csv, a graph that splits.
+TEST(Run, ObservingBesideTheStepWritesTheBytesOfObservingInLine) {
+  const int threads = formation::detail::threads();
+  formation::detail::set_threads(2);
+  for (const char* name : {"strategies/trap_virtual_obstacle", "strategies/trap_random_walk",
+                           "faults/follower_fails_in_gap", "faults/leader_fails_virtual", "network/consensus_split"}) {
+    TempDir tmp;
+    const formation::World w = shipped(name);
+    run_into(w, tmp / "beside");
+    formation::FunctionRecorder in_line([](const formation::StepView&) {});
+    formation::RunOptions o;
+    o.out_dir = (tmp / "in_line").string();
+    o.recorders = {&in_line};
+    formation::run_world(w, o);
+    for (const char* f : {"trajectory.csv", "clearances.csv", "contacts.csv", "events.csv", "formation.csv",
+                          "network.csv", "obstacles.csv"})
+      EXPECT_EQ(read(tmp / "beside" / f), read(tmp / "in_line" / f)) << name << ": " << f;
+    auto untimed = [](std::string j) {
+      std::string out;
+      for (const auto& l : lines(j))
+        if (l.find("wall_seconds") == std::string::npos && l.find("steps_per_second") == std::string::npos) out += l;
+      return out;
+    };
+    EXPECT_EQ(untimed(read(tmp / "beside" / "summary.json")), untimed(read(tmp / "in_line" / "summary.json"))) << name;
+  }
+  formation::detail::set_threads(threads);
 }
 
 TEST(Run, PaperWorldMatchesGoldenHash) {

@@ -7,7 +7,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <omp.h>
+#include "parallel.hpp"
 
 #include "test_files.hpp"
 
@@ -93,15 +93,15 @@ TEST(Sensing, DelayShiftsTheReactionExactly) {
 
 TEST(Sensing, ErrorsComeFromTheSeedAndNotTheThreadCount) {
   auto last = [](int seed, int threads) {
-    const int before = omp_get_max_threads();
-    omp_set_num_threads(threads);
+    const int before = formation::detail::threads();
+    formation::detail::set_threads(threads);
     const auto s = states_of(world(
         "seed: " + std::to_string(seed) +
         "\ntime: {dt: 0.01, duration: 0.2}\ncontroller: {type: leader_follower}\nformation: {shape: wedge, spacing: 1.5}\n"
         "goal: {position: [200, 0]}\nrobots:\n  - {name: L, position: [0, 0], leader: true}\n"
         "  - {generate: grid, origin: [-80, -40], rows: 50, cols: 42, spacing: 1.3}\n"
         "sensing: {range: 3, noise: {position: 0.1, velocity: 0.1}}\n"));
-    omp_set_num_threads(before);
+    formation::detail::set_threads(before);
     return s.back().position;
   };
   const auto a = last(1, 1);

@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "test_files.hpp"
-#include <omp.h>
+#include "parallel.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -462,12 +462,12 @@ TEST(Strategies, LargeWorldsGiveTheSameBitsOnAnyThreadCount) {
     State s = State::initial(w);
     for (std::size_t i = 0; i < s.velocity.size(); ++i) s.velocity[i] = Vec2(std::sin(i * 0.7), std::cos(i * 1.3));
     std::vector<Vec2> one, two;
-    const int before = omp_get_max_threads();
-    omp_set_num_threads(1);
+    const int before = formation::detail::threads();
+    formation::detail::set_threads(1);
     formation::make_controller(w)->compute(s, one);
-    omp_set_num_threads(2);
+    formation::detail::set_threads(2);
     formation::make_controller(w)->compute(s, two);
-    omp_set_num_threads(before);
+    formation::detail::set_threads(before);
     ASSERT_EQ(one.size(), 3001u);
     for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << type << " robot " << i;
   }

@@ -6,6 +6,7 @@
 #include <formation/shape.hpp>
 
 #include "../geometry/neighbor_grid.hpp"
+#include "../parallel.hpp"
 #include "sensing.hpp"
 #include "terms.hpp"
 
@@ -14,19 +15,19 @@
 
 namespace formation::detail {
 
-// Robot count from which a strategy splits its loop over threads (OpenMP).
-constexpr std::int64_t kParallelRobots = 2048;
+// Robot count from which a strategy splits its loop over threads (parallel.hpp).
+constexpr std::size_t kParallelRobots = 2048;
 
 // Calls f(slot) for slot = 0..n-1, on every thread for large n. Every u_i depends on
 // the snapshot alone, so any thread count gives the same bits.
 template <class F>
 void for_each_slot(std::size_t n, F&& f) {
-  const auto count = static_cast<std::int64_t>(n);
-  if (count >= kParallelRobots) {
-#pragma omp parallel for schedule(dynamic, 256)
-    for (std::int64_t slot = 0; slot < count; ++slot) f(static_cast<std::size_t>(slot));
+  if (n >= kParallelRobots) {
+    parallel_for(n, 256, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t slot = begin; slot < end; ++slot) f(slot);
+    });
   } else {
-    // Small worlds stay on one thread: starting the team would cost more than it saves.
+    // Small worlds stay on one thread: waking the workers would cost more than it saves.
     for (std::size_t slot = 0; slot < n; ++slot) f(slot);
   }
 }

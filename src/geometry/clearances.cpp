@@ -1,9 +1,11 @@
 #include <formation/geometry.hpp>
 
+#include "../parallel.hpp"
 #include "neighbor_grid.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 namespace formation {
 namespace {
@@ -28,8 +30,8 @@ double min_obstacle_gap(const World& world, const State& state) {
   return m;
 }
 
-// Robot count from which the search is split over threads (OpenMP).
-constexpr std::int64_t kParallelRobots = 2048;
+// Robot count from which the search is split over threads.
+constexpr std::size_t kParallelRobots = 2048;
 
 }  // namespace
 
@@ -78,11 +80,16 @@ Clearances ClearanceMeter::measure(const State& state) {
     for (std::size_t k : w.dynamic_obstacles)
       if (state.has_obstacle(k)) ro = std::min(ro, (p - state.obstacle_position[k]).norm() - r - w.obstacles[k].radius);
   };
-  const auto count = static_cast<std::int64_t>(n);
-  if (count >= kParallelRobots) {
-    // min is exact, so any thread count gives the same bits.
-#pragma omp parallel for schedule(dynamic, 256) reduction(min : min_rr, min_ro)
-    for (std::int64_t slot = 0; slot < count; ++slot) gaps(static_cast<std::size_t>(slot), min_rr, min_ro);
+  if (n >= kParallelRobots) {
+    // min is exact, so any thread count and any order of chunks give the same bits.
+    std::mutex merge;
+    detail::parallel_for(n, 256, [&](std::size_t begin, std::size_t end) {
+      double rr = std::numeric_limits<double>::infinity(), ro = rr;
+      for (std::size_t slot = begin; slot < end; ++slot) gaps(slot, rr, ro);
+      std::lock_guard<std::mutex> lock(merge);
+      min_rr = std::min(min_rr, rr);
+      min_ro = std::min(min_ro, ro);
+    });
   } else {
     for (std::size_t slot = 0; slot < n; ++slot) gaps(slot, min_rr, min_ro);
   }

@@ -1,0 +1,244 @@
+#include "parallel.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <cstdlib>
+#include <mutex>
+#include <new>
+#include <thread>
+#include <vector>
+
+#include <pthread.h>
+
+namespace formation::detail {
+namespace {
+
+thread_local bool in_worker = false;
+
+// How long an idle thread polls before it blocks: long enough to catch the next loop of
+// the same controller step, short enough to leave the core to Box2D's step.
+constexpr std::chrono::microseconds kSpin{100};
+
+inline void pause() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
+template <class Ready>
+bool spin_until(Ready ready) {
+  const auto until = std::chrono::steady_clock::now() + kSpin;
+  for (unsigned k = 1;; ++k) {
+    if (ready()) return true;
+    pause();
+    if (k % 64 == 0 && std::chrono::steady_clock::now() > until) return false;
+  }
+}
+
+class Pool {
+ public:
+  explicit Pool(int workers) {
+    for (int i = 0; i < workers; ++i) threads_.emplace_back([this, i] { loop(i); });
+  }
+  ~Pool() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& t : threads_) t.join();
+  }
+  int workers() const { return static_cast<int>(threads_.size()); }
+  bool try_acquire() { return !busy_.exchange(true, std::memory_order_acquire); }
+  void release() { busy_.store(false, std::memory_order_release); }
+
+  // Runs job on the first `count` workers; the caller holds the pool.
+  void post(int count, std::function<void()> job) {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      job_ = std::move(job);
+      assigned_ = count;
+      pending_.store(count, std::memory_order_relaxed);
+      generation_.fetch_add(1, std::memory_order_release);
+    }
+    wake_.notify_all();
+  }
+
+  // Until every worker of the last post() has finished.
+  void wait() {
+    auto done = [this] { return pending_.load(std::memory_order_acquire) == 0; };
+    if (spin_until(done)) return;
+    std::unique_lock<std::mutex> lock(m_);
+    done_.wait(lock, done);
+  }
+
+ private:
+  void loop(int index) {
+    in_worker = true;
+    std::uint64_t seen = 0;
+    auto posted = [&] { return generation_.load(std::memory_order_acquire) != seen; };
+    for (;;) {
+      spin_until(posted);
+      const std::function<void()>* job = nullptr;
+      {
+        std::unique_lock<std::mutex> lock(m_);
+        wake_.wait(lock, [&] { return stop_ || posted(); });
+        if (stop_) return;
+        seen = generation_.load(std::memory_order_relaxed);
+        if (index < assigned_) job = &job_;
+      }
+      if (!job) continue;
+      (*job)();
+      if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+        std::lock_guard<std::mutex> lock(m_);
+        done_.notify_all();
+      }
+    }
+  }
+
+  std::vector<std::thread> threads_;
+  std::mutex m_;
+  std::condition_variable wake_, done_;
+  std::atomic<std::uint64_t> generation_{0};
+  std::function<void()> job_;
+  int assigned_ = 0;
+  std::atomic<int> pending_{0};
+  bool stop_ = false;
+  std::atomic<bool> busy_{false};
+};
+
+std::mutex pool_mutex;
+int thread_setting = 0;  // 0: not read yet
+Pool* the_pool = nullptr;
+// Pools a fork left behind: their threads are gone in the child, so it makes a new one.
+std::vector<Pool*>* abandoned = nullptr;
+
+void forget_pool_in_child() {
+  new (&pool_mutex) std::mutex;
+  if (the_pool) {
+    if (!abandoned) abandoned = new std::vector<Pool*>;
+    abandoned->push_back(the_pool);
+    the_pool = nullptr;
+  }
+}
+
+int read_setting() {
+  for (const char* name : {"FORMATION_THREADS", "OMP_NUM_THREADS"}) {
+    const char* v = std::getenv(name);
+    if (!v) continue;
+    char* end = nullptr;
+    const long n = std::strtol(v, &end, 10);
+    if (end != v && n >= 1) return static_cast<int>(std::min(n, 256L));
+  }
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+int threads_locked() {
+  if (thread_setting == 0) thread_setting = read_setting();
+  return thread_setting;
+}
+
+// The pool, made on first use; null on one thread.
+Pool* pool() {
+  std::lock_guard<std::mutex> lock(pool_mutex);
+  if (!the_pool && threads_locked() > 1) {
+    static const bool registered = ::pthread_atfork(nullptr, nullptr, forget_pool_in_child) == 0;
+    (void)registered;
+    the_pool = new Pool(threads_locked() - 1);
+  }
+  return the_pool;
+}
+
+}  // namespace
+
+int threads() {
+  std::lock_guard<std::mutex> lock(pool_mutex);
+  return threads_locked();
+}
+
+void set_threads(int n) {
+  std::lock_guard<std::mutex> lock(pool_mutex);
+  delete the_pool;
+  the_pool = nullptr;
+  thread_setting = std::max(1, n);
+}
+
+void parallel_for(std::size_t n, std::size_t chunk, const std::function<void(std::size_t, std::size_t)>& body) {
+  if (n == 0) return;
+  chunk = std::max<std::size_t>(chunk, 1);
+  Pool* p = n > chunk && !in_worker ? pool() : nullptr;
+  if (!p || !p->try_acquire()) {
+    body(0, n);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  auto run = [&] {
+    try {
+      for (;;) {
+        const std::size_t begin = next.fetch_add(chunk, std::memory_order_relaxed);
+        if (begin >= n) break;
+        body(begin, std::min(n, begin + chunk));
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+      next.store(n, std::memory_order_relaxed);
+    }
+  };
+  const int helpers = static_cast<int>(std::min<std::size_t>(p->workers(), (n - 1) / chunk));
+  p->post(helpers, run);
+  run();
+  p->wait();
+  p->release();
+  if (error) std::rethrow_exception(error);
+}
+
+Background::~Background() {
+  try {
+    wait();
+  } catch (...) {
+    // The run is already ending with another error; this one goes with it.
+  }
+}
+
+void Background::start(std::function<void()> task) {
+  wait();
+  Pool* p = in_worker ? nullptr : pool();
+  if (!p || !p->try_acquire()) {
+    try {
+      task();
+    } catch (...) {
+      error_ = std::current_exception();
+    }
+    return;
+  }
+  pool_ = p;
+  static_cast<Pool*>(pool_)->post(1, [this, t = std::move(task)] {
+    try {
+      t();
+    } catch (...) {
+      error_ = std::current_exception();
+    }
+  });
+}
+
+void Background::wait() {
+  if (pool_) {
+    Pool* p = static_cast<Pool*>(pool_);
+    p->wait();
+    p->release();
+    pool_ = nullptr;
+  }
+  if (error_) {
+    std::exception_ptr e = std::move(error_);
+    error_ = nullptr;
+    std::rethrow_exception(e);
+  }
+}
+
+}  // namespace formation::detail

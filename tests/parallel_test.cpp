@@ -1,0 +1,158 @@
+#include "parallel.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace {
+
+using formation::detail::Background;
+using formation::detail::parallel_for;
+using formation::detail::set_threads;
+using formation::detail::threads;
+
+// Restores the thread count a test changed.
+struct Threads {
+  int before = threads();
+  explicit Threads(int n) { set_threads(n); }
+  ~Threads() { set_threads(before); }
+};
+
+// Which threads ran indices [0, n) in chunks of `chunk`, and how often each index ran.
+struct Coverage {
+  std::vector<int> runs;
+  std::vector<std::thread::id> by;
+};
+
+Coverage cover(std::size_t n, std::size_t chunk) {
+  Coverage c;
+  c.runs.assign(n, 0);
+  c.by.resize(n);
+  parallel_for(n, chunk, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      ++c.runs[i];
+      c.by[i] = std::this_thread::get_id();
+      // Long enough for the other thread to take chunks too.
+      const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(2);
+      while (std::chrono::steady_clock::now() < until) {
+      }
+    }
+  });
+  return c;
+}
+
+TEST(Parallel, EveryIndexRunsOnceOnAnyThreadCount) {
+  for (int t : {1, 2, 3}) {
+    Threads guard(t);
+    for (std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{255}, std::size_t{256}, std::size_t{257},
+                          std::size_t{10000}}) {
+      const Coverage c = cover(n, 256);
+      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(c.runs[i], 1) << "index " << i << " of " << n << ", threads " << t;
+    }
+  }
+}
+
+TEST(Parallel, TheWorkersTakeChunksAndOneThreadRunsAllOnTheCaller) {
+  const auto me = std::this_thread::get_id();
+  auto others = [&](const Coverage& c) {
+    std::size_t k = 0;
+    for (const auto& id : c.by) k += id != me;
+    return k;
+  };
+  {
+    Threads guard(2);
+    EXPECT_GT(others(cover(20000, 64)), 0u);  // the second thread did part of the loop
+  }
+  {
+    Threads guard(1);
+    EXPECT_EQ(others(cover(20000, 64)), 0u);
+  }
+}
+
+TEST(Parallel, ALoopInsideALoopRunsOnItsOwnThread) {
+  Threads guard(2);
+  std::vector<int> inner(64 * 64, 0);
+  parallel_for(64, 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const auto me = std::this_thread::get_id();
+      parallel_for(64, 1, [&](std::size_t b, std::size_t e) {
+        EXPECT_EQ(std::this_thread::get_id(), me);
+        for (std::size_t j = b; j < e; ++j) ++inner[i * 64 + j];
+      });
+    }
+  });
+  for (int v : inner) ASSERT_EQ(v, 1);
+}
+
+TEST(Parallel, AnExceptionInTheLoopReachesTheCaller) {
+  Threads guard(2);
+  EXPECT_THROW(parallel_for(10000, 16,
+                            [](std::size_t begin, std::size_t end) {
+                              for (std::size_t i = begin; i < end; ++i)
+                                if (i == 7777) throw std::runtime_error("at 7777");
+                            }),
+               std::runtime_error);
+  // The pool still works afterwards.
+  EXPECT_EQ(cover(1000, 16).runs, std::vector<int>(1000, 1));
+}
+
+TEST(Parallel, ABackgroundTaskRunsBesideTheCallerAndItsErrorComesAtWait) {
+  Threads guard(2);
+  const auto me = std::this_thread::get_id();
+  std::thread::id ran_on;
+  std::atomic<bool> go{false};
+  Background b;
+  b.start([&] {
+    ran_on = std::this_thread::get_id();
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    while (!go.load() && std::chrono::steady_clock::now() < until) {
+    }
+  });
+  go = true;  // had start() run the task here, it would have waited its 2 s for this
+  b.wait();
+  EXPECT_NE(ran_on, me);
+
+  b.start([] { throw std::runtime_error("from the task"); });
+  EXPECT_THROW(b.wait(), std::runtime_error);
+  b.wait();  // the error is given once
+
+  Threads one(1);
+  b.start([&] { ran_on = std::this_thread::get_id(); });
+  b.wait();
+  EXPECT_EQ(ran_on, me);
+}
+
+// A child forked after the workers started has none of them: without making its own,
+// its first loop would wait for threads that do not exist.
+TEST(Parallel, AForkedChildMakesItsOwnWorkers) {
+  Threads guard(2);
+  cover(10000, 64);  // the parent's workers exist now
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const Coverage c = cover(10000, 64);
+    ::_exit(c.runs == std::vector<int>(10000, 1) ? 0 : 1);
+  }
+  int status = 0;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (::waitpid(child, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > until) {
+      ::kill(child, SIGKILL);
+      ::waitpid(child, &status, 0);
+      FAIL() << "the child's loop never finished";
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+}
+
+}  // namespace
