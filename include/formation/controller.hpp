@@ -59,9 +59,18 @@ Vec2 limit(const ControllerParams& c, const Vec2& a, const Vec2& v, double h);
 
 }  // namespace apf
 
-/// Total potential U that robot `i` would feel at `at`, every other robot where
-/// `state` has it (attraction, repulsion, obstacles, and the goal for the leader).
+/// Total potential U (m^2/s^2) that robot `i` would feel at `at` (m), every other robot
+/// where `state` has it (attraction, repulsion, obstacles, and the goal for the
+/// world's leader), as at the start of a run: every robot a member, the world's goal.
 double potential(const World& world, const State& state, std::size_t i, const Vec2& at);
+
+/// The same, as faults and events have left the run (what apf's commands follow):
+/// attraction to `team`'s other members (to every other robot while none has failed)
+/// and to its virtual leader; repulsion from every other robot present in `state`; the
+/// obstacles present, with `goal` (m) in their rho_g; and the goal term at `goal` when
+/// robot `i` leads `team`. Escape discs of a stall are not included.
+double potential(const World& world, const State& state, const Team& team, const Vec2& goal, std::size_t i,
+                 const Vec2& at);
 
 /// A control law: commands for every robot from one state snapshot, all computed
 /// before any robot moves. A controller may own per-run state (a heading, a virtual

@@ -43,12 +43,18 @@ void Renderer::Impl::make_heat() {
     throw RenderError("OpenGL cannot render into a float texture, which the heat map needs");
 }
 
-void Renderer::Impl::evaluate_heat(const State& s, bool scaled) {
+void Renderer::Impl::evaluate_heat(const State& s, const Overlay& o, bool scaled) {
   const std::size_t i = *opt.heatmap_robot;
   const ControllerParams& c = world.controller;
   const double r_i = world.robots[i].radius;
-  // The other robots, then the obstacles present (as potential() takes them), each with
-  // the distance from its centre beyond which it adds nothing (its barrier's reach).
+  const Team* team = o.team;
+  const bool leads = team ? team->leads(i) : i == world.leader;
+  const Vec2 goal_now = o.goal ? *o.goal : world.goal.position;
+  // The attraction's robots: the team's other members (all others while none failed)
+  // and its virtual leader.
+  auto attracts = [&](std::size_t j) { return j != i && (!team || !team->faulted || team->member[j]); };
+  // The other robots present, then the obstacles present (as potential() takes them), each
+  // with the distance from its centre beyond which it adds nothing (its barrier's reach).
   heat_upload.assign(12, 0.0);  // area, cells and spread (set below), then the bodies
   std::vector<double>& reach = heat_reach;
   reach.clear();
@@ -59,12 +65,17 @@ void Renderer::Impl::evaluate_heat(const State& s, bool scaled) {
     heat_upload.insert(heat_upload.end(), {q.x(), q.y(), r, kind});
     reach.push_back(r_i + r + range);
   };
-  for (std::size_t j = 0; j < world.robots.size(); ++j)
-    if (j != i) {
-      body(s.position[j], world.robots[j].radius, 0.0, c.robot_range);
+  for (std::size_t j = 0; j < world.robots.size(); ++j) {
+    if (j != i && s.is_present(j)) body(s.position[j], world.robots[j].radius, 0.0, c.robot_range);
+    if (attracts(j)) {
       sum += s.position[j] - heat_origin;
       ++others;
     }
+  }
+  if (team && team->virtual_leader) {
+    sum += team->virtual_position - heat_origin;
+    ++others;
+  }
   for (std::size_t k = 0; k < world.obstacles.size(); ++k) {
     if (!world.obstacles[k].dynamic) body(world.obstacles[k].position, world.obstacles[k].radius, 1.0, c.obstacle_range);
     else if (s.has_obstacle(k)) body(s.obstacle_at(world, k), world.obstacles[k].radius, 1.0, c.obstacle_range);
@@ -72,7 +83,8 @@ void Renderer::Impl::evaluate_heat(const State& s, bool scaled) {
   const Vec2 mean = others > 0 ? Vec2(sum / others) : Vec2::Zero();
   double spread = 0;
   for (std::size_t j = 0; j < world.robots.size(); ++j)
-    if (j != i) spread += (s.position[j] - heat_origin - mean).squaredNorm();
+    if (attracts(j)) spread += (s.position[j] - heat_origin - mean).squaredNorm();
+  if (team && team->virtual_leader) spread += (team->virtual_position - heat_origin - mean).squaredNorm();
 
   // Bin each body into the tiles its reach touches, in body order (so each cell adds its
   // terms in the same order every time).
@@ -128,8 +140,8 @@ void Renderer::Impl::evaluate_heat(const State& s, bool scaled) {
   glUniform3f(at("robot_terms"), static_cast<float>(c.robot_attraction), static_cast<float>(c.robot_repulsion),
               static_cast<float>(c.robot_range));
   glUniform4f(at("obstacle_terms"), static_cast<float>(c.obstacle_repulsion), static_cast<float>(c.obstacle_range),
-              static_cast<float>(c.sigma), i == world.leader ? static_cast<float>(c.goal_gain) : 0.f);
-  const Vec2 goal = world.goal.position - heat_origin;
+              static_cast<float>(c.sigma), leads ? static_cast<float>(c.goal_gain) : 0.f);
+  const Vec2 goal = goal_now - heat_origin;
   glUniform2f(at("goal"), static_cast<float>(goal.x()), static_cast<float>(goal.y()));
   glUniform2f(at("scale"), static_cast<float>(heat_lo), scaled ? static_cast<float>(1.0 / (heat_hi - heat_lo)) : 0.f);
 
@@ -152,12 +164,12 @@ void Renderer::Impl::read_heat() {
   for (std::size_t k = 0; k < n; ++k) heat_values[k] = rgba[4 * k + 3];
 }
 
-void Renderer::Impl::update_heat(const State& s) {
+void Renderer::Impl::update_heat(const State& s, const Overlay& o) {
   // Fix the colour scale on the first map, so colours mean the same in every frame of a
   // sequence: from its minimum to its maximum away from every repulsion range (where U
   // is the smooth bowl of the attractions); the steep repulsion walls saturate.
   if (!heat_scaled) {
-    evaluate_heat(s, false);
+    evaluate_heat(s, o, false);
     read_heat();
     // A cell is repelled when a body's reach covers it; the tiles list every body that
     // may reach each of their cells.
@@ -180,7 +192,7 @@ void Renderer::Impl::update_heat(const State& s) {
     heat_hi = std::isfinite(hi) && hi > lo ? hi : lo + 1;
     heat_scaled = true;
   }
-  evaluate_heat(s, true);
+  evaluate_heat(s, o, true);
 
   glBindFramebuffer(GL_FRAMEBUFFER, out_fbo);
   glUseProgram(heat);
@@ -198,11 +210,11 @@ void Renderer::Impl::update_heat(const State& s) {
   glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
 }
 
-HeatMap Renderer::Impl::heat_map(const State& s) {
+HeatMap Renderer::Impl::heat_map(const State& s, const Overlay& o) {
   if (!opt.heatmap_robot) throw RenderOptionError("heat_map() needs RenderOptions::heatmap_robot");
   gl.make_current();
   check_state(s);
-  evaluate_heat(s, false);
+  evaluate_heat(s, o, false);
   read_heat();
   detail::check_gl("computing the heat map");
   HeatMap m = heat_grid;
@@ -210,6 +222,6 @@ HeatMap Renderer::Impl::heat_map(const State& s) {
   return m;
 }
 
-HeatMap Renderer::heat_map(const State& state) { return impl_->heat_map(state); }
+HeatMap Renderer::heat_map(const State& state, const Overlay& overlay) { return impl_->heat_map(state, overlay); }
 
 }  // namespace formation::render

@@ -156,19 +156,20 @@ struct Renderer::Impl {
   void draw_legend();
 
   void make_heat();
-  // Computes log(1 + U) per cell into heat_tex: raw, or mapped by the colour scale.
-  void evaluate_heat(const State& s, bool scaled);
+  // Computes log(1 + U) per cell into heat_tex: raw, or mapped by the colour scale; U as
+  // formation::potential with the overlay's team and goal (the world's start without).
+  void evaluate_heat(const State& s, const Overlay& o, bool scaled);
   // Reads heat_tex back into heat_values.
   void read_heat();
   // The map for s, scaled (the scale fixed on the first call), drawn into out_fbo under
   // what it holds.
-  void update_heat(const State& s);
-  HeatMap heat_map(const State& s);
+  void update_heat(const State& s, const Overlay& o);
+  HeatMap heat_map(const State& s, const Overlay& o);
 
   void trace(const State& s);
 
   // The parts every picture shares: background, heat map, static layer, trails.
-  void begin(const State& heat_state);
+  void begin(const State& heat_state, const Overlay& o);
 
   // The virtual body: a cross of four short arms and a small ring.
   void body_marker(double x, double y, double r);

@@ -169,7 +169,7 @@ void Renderer::Impl::trace(const State& s) {
 }
 
 // The parts every picture shares: background, heat map, static layer, trails.
-void Renderer::Impl::begin(const State& heat_state) {
+void Renderer::Impl::begin(const State& heat_state, const Overlay& o) {
   glBindFramebuffer(GL_FRAMEBUFFER, static_fbo);
   clip(true);
   flush(segment, trail_pending);
@@ -177,7 +177,7 @@ void Renderer::Impl::begin(const State& heat_state) {
   clip(false);
   glCopyImageSubData(static_tex, GL_TEXTURE_2D, 0, 0, 0, 0, out_tex, GL_TEXTURE_2D, 0, 0, 0, 0, opt.width,
                      opt.height, 1);
-  if (opt.heatmap_robot) update_heat(heat_state);  // under the static layer
+  if (opt.heatmap_robot) update_heat(heat_state, o);  // under the static layer
   glBindFramebuffer(GL_FRAMEBUFFER, out_fbo);
   clip(true);  // the formation; finish() lifts it for the text around the plot
 }
@@ -322,7 +322,7 @@ void Renderer::Impl::finish(const std::string& caption, Image& out) {
 Image Renderer::Impl::frame(const State& s, const Overlay& o) {
   check_state(s);
   gl.make_current();  // another Renderer on this thread may have made its context current
-  begin(s);
+  begin(s, o);
   overlay(o);
   faults(s, o);
   formation(s, 1.0, o.team);
@@ -338,7 +338,9 @@ Image Renderer::Impl::figure(const std::vector<State>& snapshots, const Overlay&
   if (snapshots.empty()) throw RenderError("a figure needs at least one state");
   gl.make_current();
   for (const State& s : snapshots) check_state(s);
-  begin(snapshots.back());
+  Overlay last = o;  // the heat map is the last snapshot's, with its team
+  if (o.snapshot_teams && o.snapshot_teams->size() == snapshots.size()) last.team = &o.snapshot_teams->back();
+  begin(snapshots.back(), last);
   overlay(o);
   faults(snapshots.back(), o);
   if (o.events) event_labels(*o.events, snapshots.back().time, 8);

@@ -90,16 +90,27 @@ void for_each_obstacle_now(const World& world, const State& state, F&& f) {
 }  // namespace
 
 double potential(const World& world, const State& state, std::size_t i, const Vec2& at) {
+  Team whole;
+  whole.member.assign(world.robots.size(), 1);
+  whole.count = world.robots.size();
+  whole.leader = world.leader;
+  return potential(world, state, whole, world.goal.position, i, at);
+}
+
+double potential(const World& world, const State& state, const Team& team, const Vec2& goal, std::size_t i,
+                 const Vec2& at) {
   const ControllerParams& c = world.controller;
   const double r_i = world.robots[i].radius;
   double u = 0;
   for (std::size_t j = 0; j < world.robots.size(); ++j) {
     if (j == i) continue;
-    u += apf::robot_attraction_potential(c, at, state.position[j]);
-    u += apf::robot_repulsion_potential(c, at, r_i, state.position[j], world.robots[j].radius);
+    if (!team.faulted || team.member[j]) u += apf::robot_attraction_potential(c, at, state.position[j]);
+    if (state.is_present(j))
+      u += apf::robot_repulsion_potential(c, at, r_i, state.position[j], world.robots[j].radius);
   }
-  for_each_obstacle_now(world, state, [&](const Obstacle& o) { u += apf::obstacle_potential(c, at, r_i, o, world.goal.position); });
-  if (i == world.leader) u += apf::goal_potential(c, at, world.goal.position);
+  if (team.virtual_leader) u += apf::robot_attraction_potential(c, at, team.virtual_position);
+  for_each_obstacle_now(world, state, [&](const Obstacle& o) { u += apf::obstacle_potential(c, at, r_i, o, goal); });
+  if (team.leads(i)) u += apf::goal_potential(c, at, goal);
   return u;
 }
 

@@ -413,27 +413,36 @@ obstacles:
                                       "crowded.yaml");
 }
 
-// The largest difference between the GPU's map and log(1 + U) from formation::potential
-// at the cell centres, relative to the map's range (the colour scale's span).
-double worst_error(const World& w, const State& s, std::size_t robot, std::size_t reference_robot,
-                   const World& reference_world) {
+// The largest difference between the GPU's map (drawn with `overlay`) and log(1 + U),
+// U = want(cell centre), at the cell centres, relative to the map's range (the colour
+// scale's span).
+template <class Want>
+double worst_error(const World& w, const State& s, std::size_t robot, const formation::render::Overlay& overlay,
+                   Want&& want_at) {
   RenderOptions o = plain(1280, 640);  // 4 px cells: a tile of 16 cells is about 1.3 m
   o.heatmap_robot = robot;
   Renderer r(w, o);
-  const formation::render::HeatMap m = r.heat_map(s);
+  const formation::render::HeatMap m = r.heat_map(s, overlay);
   EXPECT_EQ(m.value.size(), static_cast<std::size_t>(m.width) * m.height);
   double lo = INFINITY, hi = -INFINITY, worst = 0;
   std::vector<double> want(m.value.size());
   for (int row = 0; row < m.height; ++row)
     for (int col = 0; col < m.width; ++col) {
-      const double u = formation::potential(reference_world, s, reference_robot, m.cell(col, row));
-      const double v = std::log1p(std::max(0.0, u));
+      const double v = std::log1p(std::max(0.0, want_at(m.cell(col, row))));
       want[static_cast<std::size_t>(row) * m.width + col] = v;
       lo = std::min(lo, v);
       hi = std::max(hi, v);
     }
   for (std::size_t k = 0; k < want.size(); ++k) worst = std::max(worst, std::fabs(m.value[k] - want[k]));
   return worst / (hi - lo);
+}
+
+// The same against formation::potential for `reference_robot` in `reference_world`.
+double worst_error(const World& w, const State& s, std::size_t robot, std::size_t reference_robot,
+                   const World& reference_world) {
+  return worst_error(w, s, robot, {}, [&](const Vec2& at) {
+    return formation::potential(reference_world, s, reference_robot, at);
+  });
 }
 
 }  // namespace heat
@@ -465,6 +474,43 @@ TEST(Renderer, HeatMapComparisonSeesAWrongPotential) {
     changed.controller.*gain *= 1.1;
     EXPECT_GT(heat::worst_error(w, s, 0, 0, changed), 1e-3);
   }
+}
+
+// After faults and events: robot 2 removed, robot 3 stopped (a body, not a member),
+// robot 1 leading, the goal moved. The map follows that team and goal, as apf's commands
+// do, and not the world's start; then the same with a virtual leader.
+TEST(Renderer, HeatMapFollowsTheTeamAndGoalThatEventsLeave) {
+  const World w = heat::crowded_world();
+  State s = State::initial(w);
+  s.present.assign(w.robots.size(), 1);
+  s.present[2] = 0;
+  formation::Team team;
+  team.member.assign(w.robots.size(), 1);
+  team.member[2] = team.member[3] = 0;
+  team.mode.assign(w.robots.size(), formation::FailMode::Stop);
+  team.count = w.robots.size() - 2;
+  team.leader = 1;
+  team.faulted = true;
+  const Vec2 goal(4, 9);
+  formation::render::Overlay o;
+  o.team = &team;
+  o.goal = &goal;
+  for (std::size_t robot : {std::size_t{1}, std::size_t{4}}) {
+    EXPECT_LT(heat::worst_error(w, s, robot, o, [&](const Vec2& at) {
+      return formation::potential(w, s, team, goal, robot, at);
+    }), 1e-4) << "robot " << robot;
+    // The world's start (all members, robot 0 leading, the first goal) is another map.
+    EXPECT_GT(heat::worst_error(w, s, robot, o, [&](const Vec2& at) { return formation::potential(w, s, robot, at); }),
+              1e-3) << "robot " << robot;
+  }
+  team.virtual_leader = true;
+  team.virtual_position = Vec2(6, 2);
+  EXPECT_LT(heat::worst_error(w, s, 4, o, [&](const Vec2& at) { return formation::potential(w, s, team, goal, 4, at); }),
+            1e-4);
+  formation::Team without = team;
+  without.virtual_leader = false;
+  EXPECT_GT(heat::worst_error(w, s, 4, o, [&](const Vec2& at) { return formation::potential(w, s, without, goal, 4, at); }),
+            1e-3);
 }
 
 TEST(Renderer, HeatMapValuesNeedAHeatMapRobot) {

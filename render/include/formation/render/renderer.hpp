@@ -61,7 +61,8 @@ struct Overlay {
 
 /// The heat map's values: log(1 + max(0, U)) at the centre of each cell, U the potential
 /// (MODEL.md, m^2/s^2) that RenderOptions::heatmap_robot would feel there, every other
-/// body where the state has it. Computed on the GPU in single precision, from the same
+/// body where the state has it, with the team and goal that faults and events have left
+/// (Overlay::team, Overlay::goal). Computed on the GPU in single precision, from the same
 /// terms as formation::potential; frames colour these values on a fixed scale.
 struct HeatMap {
   int width = 0, height = 0;          ///< cells across and up (a cell is about 4 px of the plot)
@@ -95,9 +96,10 @@ class Renderer {
   /// with the last snapshot.
   Image figure(const std::vector<State>& snapshots, const Overlay& overlay = {});
 
-  /// The heat map's values for `state` (see HeatMap). Throws RenderOptionError without
-  /// RenderOptions::heatmap_robot.
-  HeatMap heat_map(const State& state);
+  /// The heat map's values for `state` (see HeatMap), with `overlay`'s team and goal when
+  /// it has them (as formation::potential's second form; frames do the same). Throws
+  /// RenderOptionError without RenderOptions::heatmap_robot.
+  HeatMap heat_map(const State& state, const Overlay& overlay = {});
 
   /// World point (m) to pixel (column from the left, row from the top, px).
   Vec2 to_pixel(const Vec2& world_point) const;
