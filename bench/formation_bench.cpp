@@ -248,6 +248,29 @@ void BM_FullStepSensedLossy(benchmark::State& st) {
   full_step(st, scene(n, "consensus", kImperfect), n);
 }
 
+// formation::run_world itself on the scene, 200 steps an iteration, no outputs: the
+// controller, then Box2D's step with the clearances, metrics and recorders beside it on
+// the second thread, as `formation run` does. Per step (us_per_step), against
+// BM_BareBox2DStep of the same run.
+void run_steps(benchmark::State& st, const formation::World& scene_world) {
+  constexpr int kSteps = 200;
+  formation::World w = scene_world;
+  w.time.steps = kSteps;
+  w.time.duration = kSteps * w.time.dt;
+  w.time.stop_at_goal = false;
+  for (auto _ : st) benchmark::DoNotOptimize(formation::run_world(w));
+  st.counters["us_per_step"] =
+      benchmark::Counter(kSteps * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void BM_RunSteps(benchmark::State& st) { run_steps(st, scene(static_cast<int>(st.range(0)))); }
+
+// The same for consensus with imperfect sensing and lossy messages (issue 8's target:
+// 0.6x BM_BareBox2DStep at N = 10,000).
+void BM_RunStepsSensedLossy(benchmark::State& st) {
+  run_steps(st, scene(static_cast<int>(st.range(0)), "consensus", kImperfect));
+}
+
 // summary.json for N robots (its path lengths are an object keyed by robot name).
 void BM_SummaryJson(benchmark::State& st) {
   const int n = static_cast<int>(st.range(0));
@@ -351,6 +374,8 @@ BENCHMARK(BM_LeaderFollowerSensedLossy)->Arg(1000)->Arg(10000)->Unit(benchmark::
 BENCHMARK(BM_Exchange)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_NetworkStats)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_FullStepSensedLossy)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_RunSteps)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RunStepsSensedLossy)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ControllerNaive)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 BENCHMARK_MAIN();
