@@ -10,7 +10,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
 #include <cstring>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -44,14 +46,21 @@ PYBIND11_MODULE(_render, m) {
     }
     return image_array(img);
   });
-  m.def("heat_map", [=](std::shared_ptr<World> w, const State& s, std::size_t robot, int width, int height) {
+  m.def("heat_map", [=](std::shared_ptr<World> w, const State& s, std::size_t robot, int width, int height,
+                        std::optional<std::array<double, 2>> goal) {
     render::HeatMap h;
     {
       py::gil_scoped_release release;
       render::RenderOptions o = options(width, height, "");
       o.heatmap_robot = robot;
       render::Renderer r(*w, o);
-      h = r.heat_map(s);
+      render::Overlay overlay;
+      Vec2 g;
+      if (goal) {
+        g = Vec2((*goal)[0], (*goal)[1]);
+        overlay.goal = &g;
+      }
+      h = r.heat_map(s, overlay);
     }
     py::array_t<float> a({h.height, h.width});
     std::memcpy(a.mutable_data(), h.value.data(), h.value.size() * sizeof(float));

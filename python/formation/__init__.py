@@ -195,14 +195,15 @@ def render(world, state=None, size=(1280, 720), title=""):
     return r.render(w, state, int(size[0]), int(size[1]), title)
 
 
-def heat_map(world, robot=None, state=None, size=(1280, 720)):
+def heat_map(world, robot=None, state=None, size=(1280, 720), goal=None):
     """The potential U (MODEL.md) that ``robot`` (a name or an index; the leader by
     default) would feel, as ``--heatmap`` draws it: ``(values, extent)``, ``values`` an
     (H, W) float32 array of log(1 + U) at the centre of each 4 px cell of a picture of
     ``size``, row 0 at the bottom, and ``extent`` (x0, x1, y0, y1) in metres, so that
-    ``matplotlib.pyplot.imshow(values, origin="lower", extent=extent)`` shows it. Computed
-    on the GPU in single precision from the controller's terms. apf only (ValueError
-    otherwise)."""
+    ``matplotlib.pyplot.imshow(values, origin="lower", extent=extent)`` shows it.
+    ``goal`` (x, y), m, is the goal now, where a ``goal:`` event moved it (default: the
+    world's). Computed on the GPU in single precision from the controller's terms. apf
+    only (ValueError otherwise)."""
     r = _renderer()
     w = load(world)
     if robot is None:
@@ -213,7 +214,9 @@ def heat_map(world, robot=None, state=None, size=(1280, 720)):
         robot = w.robots.index(robot)
     if state is None:
         state = Simulation(w).state
-    return r.heat_map(w, state, int(robot), int(size[0]), int(size[1]))
+    if goal is not None:
+        goal = [float(goal[0]), float(goal[1])]
+    return r.heat_map(w, state, int(robot), int(size[0]), int(size[1]), goal)
 
 
 def figure(world, out=None, at=(), size=(1280, 720), title="", dpi=0):

@@ -28,6 +28,12 @@ def test_heat_map_is_the_potential_at_each_cell(worlds):
     u = 0.5 * cfg["goal_gain"] * np.sum((p - w.goal) ** 2) + 0.5 * cfg["robot_attraction"] * np.sum((p - others) ** 2)
     assert values[row, col] == pytest.approx(np.log1p(u), rel=1e-5)
     assert values[row, col] != pytest.approx(np.log1p(1.1 * u), rel=1e-5)
+    # Where a goal event moved the goal, the leader's goal term follows it.
+    moved = np.array([10.0, 40.0])
+    at_goal, _ = formation.heat_map(w, "leader", size=(320, 200), goal=moved)
+    u = 0.5 * cfg["goal_gain"] * np.sum((p - moved) ** 2) + 0.5 * cfg["robot_attraction"] * np.sum((p - others) ** 2)
+    assert at_goal[row, col] == pytest.approx(np.log1p(u), rel=1e-5)
+    assert at_goal[row, col] != pytest.approx(values[row, col], rel=1e-3)
     with pytest.raises(ValueError, match="no robot named 'nobody'"):
         formation.heat_map(w, "nobody")
 
