@@ -756,6 +756,16 @@ class CancellableText final : public std::streambuf {
   std::size_t pos_ = 0;
 };
 
+// An istream over CancellableText; its reads rethrow Cancelled instead of setting badbit.
+struct CancellableStream {
+  CancellableText buffer;
+  std::istream in{&buffer};
+  CancellableStream(const std::string& text, const CancelCheck& cancelled, const std::string& file)
+      : buffer(text, cancelled, file) {
+    in.exceptions(std::ios::badbit);
+  }
+};
+
 namespace {
 
 // More than this many nodes: the node the count passed, to refuse at its line.
@@ -817,10 +827,8 @@ void check_node_count(const std::string& text, const std::string& file, const Ca
                       std::int64_t limit) {
   if (node_bound(text) <= limit) return;
   try {
-    CancellableText buffer(text, cancelled, file);
-    std::istream in(&buffer);
-    in.exceptions(std::ios::badbit);
-    YAML::Parser parser(in);
+    CancellableStream stream(text, cancelled, file);
+    YAML::Parser parser(stream.in);
     NodeCounter counter(limit);
     parser.HandleNextDocument(counter);
   } catch (const TooManyNodes& e) {
@@ -839,10 +847,8 @@ WorldSpec parse_world(const std::string& text, const std::string& file, const st
   check_node_count(text, file, cancelled, kMaxYamlNodes);
   YAML::Node root;
   try {
-    CancellableText buffer(text, cancelled, file);
-    std::istream in(&buffer);
-    in.exceptions(std::ios::badbit);  // rethrows Cancelled instead of setting badbit
-    root = YAML::Load(in);
+    CancellableStream stream(text, cancelled, file);
+    root = YAML::Load(stream.in);
   } catch (const YAML::Exception& e) {
     fail(file, loc(e.mark), "not valid YAML: " + e.msg);
   }

@@ -88,7 +88,7 @@ void Renderer::Impl::evaluate_heat(const State& s, const Overlay& o, bool scaled
 
   // Bin each body into the tiles its reach touches, in body order (so each cell adds its
   // terms in the same order every time).
-  const int tiles_x = (heat_grid.width + kHeatTile - 1) / kHeatTile, tiles_y = (heat_grid.height + kHeatTile - 1) / kHeatTile;
+  const int tiles_x = tiles_across(heat_grid.width), tiles_y = tiles_across(heat_grid.height);
   const double cw = L.world.w() / heat_grid.width, ch = L.world.h() / heat_grid.height;
   const std::size_t n_tiles = static_cast<std::size_t>(tiles_x) * tiles_y;
   std::vector<std::pair<int, int>> span_x(reach.size()), span_y(reach.size());
@@ -173,7 +173,7 @@ void Renderer::Impl::update_heat(const State& s, const Overlay& o) {
     read_heat();
     // A cell is repelled when a body's reach covers it; the tiles list every body that
     // may reach each of their cells.
-    const int tiles_x = (heat_grid.width + kHeatTile - 1) / kHeatTile;
+    const int tiles_x = tiles_across(heat_grid.width);
     double lo = INFINITY, hi = -INFINITY;
     for (int row = 0; row < heat_grid.height; ++row)
       for (int col = 0; col < heat_grid.width; ++col) {

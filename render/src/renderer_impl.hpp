@@ -80,6 +80,8 @@ struct Renderer::Impl {
   // Bodies are binned into tiles of kHeatTile x kHeatTile cells (heat_tiles, in the
   // SSBO heat_tile_buffer), so that a cell adds the repulsion of nearby bodies only.
   static constexpr int kHeatTile = 16;
+  // Tiles needed for `cells` cells in a row or column.
+  static int tiles_across(int cells) { return (cells + kHeatTile - 1) / kHeatTile; }
   GLuint heat = 0, heat_values_program = 0, heat_fbo = 0, heat_bodies = 0, heat_tile_buffer = 0;
   std::vector<int> heat_tiles;
   std::vector<double> heat_reach;  // per body in heat_upload: its barrier's reach from its centre, m
