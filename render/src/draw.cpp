@@ -79,7 +79,15 @@ void Renderer::Impl::make_pipelines() {
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
 
-  static_tex = make_layer(&static_fbo, opt.heatmap_robot ? Rgba{0, 0, 0, 0} : kBackground);
+  static_tex = make_layer(&static_fbo, kBackground);
+  if (opt.heatmap_robot) {
+    // Transparent where the heat map goes under it (the plot's clip rectangle) and opaque
+    // around it, so that the map's full-frame pass need only cover the plot.
+    clip(true);
+    glClearColor(0, 0, 0, 0);
+    glClear(GL_COLOR_BUFFER_BIT);
+    clip(false);
+  }
   out_tex = make_layer(&out_fbo);
 
   if (opt.heatmap_robot) make_heat();

@@ -203,10 +203,13 @@ void Renderer::Impl::update_heat(const State& s, const Overlay& o) {
   glUniform1f(glGetUniformLocation(heat, "levels"), 12.0f);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, heat_tex);
-  // Under what the frame holds already: the static layer with the trails.
+  // Under what the frame holds already: the static layer with the trails, which is
+  // transparent only inside the plot's clip rectangle.
   glBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_ONE);
+  clip(true);
   glBindVertexArray(empty_vao);
   glDrawArrays(GL_TRIANGLES, 0, 3);
+  clip(false);
   glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
 }
 
