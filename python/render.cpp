@@ -12,8 +12,8 @@
 
 #include <array>
 #include <cstring>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
