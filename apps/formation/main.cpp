@@ -28,7 +28,9 @@ int main(int argc, char** argv) {
                          "  formation figure worlds/paper.yaml -o paper.png --at 0,40,60,95\n"
 #endif
                          "\n") +
-             kExitCodes + "\nErrors in world files are reported as FILE:LINE:COL: error: MESSAGE.");
+             kExitCodes + "\nErrors in world files are reported as FILE:LINE:COL: error: MESSAGE.\n"
+                          "\nEnvironment: FORMATION_THREADS=N threads for large worlds (default: one per core;\n"
+                          "OMP_NUM_THREADS is read too); outputs are the same bytes at any N.");
   app.set_version_flag("-V,--version", std::string("formation ") + formation::version() + " (" +
                                            formation::dependency_versions() + ")");
   app.require_subcommand(1);
