@@ -15,7 +15,8 @@ command, with NumPy arrays in and out::
     formation.run(formation.load("worlds/compare/leader_follower.yaml"), controller=pursue)
 
 Errors in a world raise ``formation.LoadError`` (a ValueError) with ``file``, ``line``,
-``column`` and ``message``. C++ work runs with the GIL released.
+``column`` and ``message`` (for a dict, ``path`` names the key instead of a line). C++
+work runs with the GIL released.
 """
 
 import csv
@@ -58,18 +59,68 @@ def _sets(set):
     return out
 
 
+def _dict_text(world):
+    """``world`` as JSON text with one value or bracket a line, and for each line the key
+    path it holds, as ``--set`` names it (``robots.b.radius``: a list entry by its name,
+    else its index). NumPy arrays and scalars become lists and numbers."""
+    lines, paths = [], []
+
+    def emit(value, path, prefix, depth, last):
+        if hasattr(value, "tolist"):
+            value = value.tolist()
+        pad, comma = " " * depth, "" if last else ","
+        if isinstance(value, dict) and value:
+            lines.append(pad + prefix + "{")
+            paths.append(path)
+            items = list(value.items())
+            for k, (key, v) in enumerate(items):
+                emit(v, "%s.%s" % (path, key) if path else str(key), json.dumps(str(key)) + ": ", depth + 1,
+                     k == len(items) - 1)
+            lines.append(pad + "}" + comma)
+        elif isinstance(value, (list, tuple)) and value:
+            lines.append(pad + prefix + "[")
+            paths.append(path)
+            for k, v in enumerate(value):
+                entry = v.get("name") if isinstance(v, dict) else None
+                label = entry if isinstance(entry, str) and entry else str(k)
+                emit(v, "%s.%s" % (path, label) if path else label, "", depth + 1, k == len(value) - 1)
+            lines.append(pad + "]" + comma)
+        else:
+            lines.append(pad + prefix + json.dumps(value) + comma)
+        if len(paths) < len(lines):
+            paths.append(path)
+
+    emit(world, "", "", 0, True)
+    return "\n".join(lines) + "\n", paths
+
+
+def _dict_error(source, path, message):
+    """A LoadError for a dict: it names the key path, since the dict has no lines."""
+    err = LoadError("%s: %s: error: %s" % (source, path or "(the world)", message))
+    err.file, err.line, err.column, err.message, err.path = source, None, None, message, path
+    return err
+
+
 def load(world, set=None, name=None):
     """A World from a file path, YAML text or a dict (as the file's mapping).
 
     ``set``: ``{"controller.beta": 2, ...}`` or pairs, applied like ``--set KEY=VALUE``
     (values may be Python numbers, lists or None, or YAML text). ``name`` is the source
-    named in messages for text and dicts. Raises LoadError with file, line and column."""
+    named in messages for text and dicts. Raises LoadError with file, line and column; for
+    a dict, line and column are None and ``path`` names the key (``robots.b.radius``)."""
     if isinstance(world, World):
         if set:
             raise ValueError("set= applies while loading; load the world again from its file")
         return world
     if isinstance(world, dict):
-        return _core.load_string(json.dumps(world, indent=1), name or "<dict>", _sets(set))
+        source = name or "<dict>"
+        text, paths = _dict_text(world)
+        try:
+            return _core.load_string(text, source, _sets(set))
+        except LoadError as e:
+            if e.file != source or not 1 <= e.line <= len(paths):
+                raise
+            raise _dict_error(source, paths[e.line - 1], e.message) from None
     if isinstance(world, os.PathLike):
         return _core.load_file(os.fspath(world), _sets(set))
     if not isinstance(world, str):

@@ -1,4 +1,5 @@
 import formation
+import numpy as np
 import pytest
 
 
@@ -31,6 +32,33 @@ def test_errors_carry_file_line_and_column():
     assert "radius" in err.message
     assert str(err).startswith("w.yaml:3:55: error: ")
     assert isinstance(err, ValueError)
+
+
+def test_dict_errors_name_the_key_path():
+    world = {"goal": {"position": [10, 0]},
+             "robots": [{"name": "a", "position": [0, 0], "leader": True},
+                        {"name": "b", "position": [0, 3], "radius": -1}]}
+    with pytest.raises(formation.LoadError) as e:
+        formation.load(world)
+    err = e.value
+    assert (err.file, err.line, err.column, err.path) == ("<dict>", None, None, "robots.b.radius")
+    assert str(err).startswith("<dict>: robots.b.radius: error: ") and "radius" in err.message
+    # An entry without a name is named by its index; an unknown key by itself.
+    world["robots"][1]["radius"] = 0.5
+    world["obstacles"] = [{"position": [5, 0], "radius": 1}, {"position": [7, "x"], "radius": 1}]
+    with pytest.raises(formation.LoadError) as e:
+        formation.load(world, name="mine")
+    assert e.value.file == "mine" and e.value.path.startswith("obstacles.1.position")
+    del world["obstacles"]
+    world["bogus"] = 1
+    with pytest.raises(formation.LoadError) as e:
+        formation.load(world)
+    assert e.value.path == "bogus"
+    # NumPy values load as lists and numbers.
+    del world["bogus"]
+    world["robots"][1]["position"] = np.array([0.0, 3.0])
+    world["robots"][1]["mass"] = np.float32(2.0)
+    assert len(formation.load(world)) == 2
 
 
 def test_set_errors_name_the_argument(worlds):
