@@ -88,6 +88,11 @@ add_test(NAME cli.sweep_interrupted
                  ${CMAKE_CURRENT_BINARY_DIR}/sweep_interrupted)
 set_tests_properties(cli.sweep_interrupted PROPERTIES PASS_REGULAR_EXPRESSION "PASS: interrupted after"
                      FAIL_REGULAR_EXPRESSION "FAIL:")
+add_test(NAME cli.threads_same_bytes
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/threads_same_bytes.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/worlds
+                 ${CMAKE_CURRENT_BINARY_DIR}/threads_same_bytes)
+set_tests_properties(cli.threads_same_bytes PROPERTIES PASS_REGULAR_EXPRESSION "PASS: same bytes"
+                     FAIL_REGULAR_EXPRESSION "FAIL:")
 # The installed package, used by an out-of-tree project (examples/custom_controller).
 add_test(NAME package.custom_controller
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}

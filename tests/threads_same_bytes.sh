@@ -1,0 +1,16 @@
+#!/bin/sh
+# formation run writes the same bytes on one thread as on two, on a crowd of 3,000 robots:
+# enough for the controller's and the clearances' loops to be split over the threads,
+# and (on two) for each state to be observed beside Box2D's step.
+# Usage: threads_same_bytes.sh FORMATION WORLDS_DIR SCRATCH
+set -u
+formation=$1 worlds=$2 out=$3
+rm -rf "$out" && mkdir -p "$out" || { echo "FAIL: cannot make $out"; exit 1; }
+for t in 1 2; do
+  FORMATION_THREADS=$t "$formation" run "$worlds/crowd.yaml" --set time.duration=1 --set robots.r.count=3000 \
+    --out "$out/t$t" -q > /dev/null || { echo "FAIL: the run on $t thread(s) failed"; exit 1; }
+done
+for f in trajectory.csv clearances.csv contacts.csv network.csv events.csv world.json; do
+  cmp -s "$out/t1/$f" "$out/t2/$f" || { echo "FAIL: $f differs between 1 and 2 threads"; exit 1; }
+done
+echo "PASS: same bytes on 1 and 2 threads"
