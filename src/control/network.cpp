@@ -74,7 +74,11 @@ void Network::build_candidates(const std::vector<Vec2>& P) {
   // Receivers laid out in grid order (a range graph), so neighbours' entries lie near in
   // memory for this exchange and for the strategies' passes in their own grid order.
   order_.resize(n);
-  for (std::size_t k = 0; k < n; ++k) order_[k] = static_cast<std::uint32_t>(ranged ? grid_.id(k) : k);
+  rank_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    order_[k] = static_cast<std::uint32_t>(ranged ? grid_.id(k) : k);
+    rank_[order_[k]] = static_cast<std::uint32_t>(k);
+  }
   start_.assign(n, 0);
   count_.assign(n, 0);
   std::size_t total = 0;
@@ -84,7 +88,14 @@ void Network::build_candidates(const std::vector<Vec2>& P) {
     total += fresh_[i].size();
   }
   entry_.resize(total);
-  for_each_slot(n, [&](std::size_t i) { std::copy(fresh_[i].begin(), fresh_[i].end(), entry_.begin() + start_[i]); });
+  for_each_slot(n, [&](std::size_t i) {
+    Heard* out = entry_.data() + start_[i];
+    for (const Heard& h : fresh_[i]) {
+      *out = h;
+      out->rank = rank_[h.from];
+      ++out;
+    }
+  });
 }
 
 bool Network::moved_too_far(const std::vector<Vec2>& P) const {
@@ -137,6 +148,15 @@ void Network::exchange(const State& s, const Team& team, double theta) {
   const std::vector<LeaderInfo>& before = held_at(t - 1);
   in_.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) in_[i] = team.member[i] && s.is_present(i);
+  sent_p_.resize(n);
+  sent_v_.resize(n);
+  sent_in_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t j = order_[k];
+    sent_p_[k] = P[j];
+    sent_v_[k] = V[j];
+    sent_in_[k] = in_[j];
+  }
   const bool ranged = this->ranged();
   const double range = w_.controller.strategy.comm_range, r2 = range * range;
   const double forget = w_.communication.forget;
@@ -150,27 +170,28 @@ void Network::exchange(const State& s, const Team& team, double theta) {
     LeaderInfo best = relay_ ? before[i] : LeaderInfo{};
     if (!in_[i]) {
       // A receiver that is gone keeps nothing.
-      for (std::size_t k = 0; k < count; ++k) box[k] = Heard{box[k].from};
+      for (std::size_t k = 0; k < count; ++k) box[k] = Heard{box[k].from, box[k].rank};
       if (relay_) next_[i] = best;
       return;
     }
     // The key of (seed, sending step, receiver): each link's draw is one mix of it and the sender.
     const std::uint64_t key = splitmix(splitmix(stream_key_ ^ static_cast<std::uint64_t>(tau)) ^ i);
-    const Vec2 pi = P[i];
+    const Vec2 pi = sent_p_[slot];
     for (std::size_t k = 0; k < count; ++k) {
       Heard& h = box[k];
       const std::size_t j = h.from;
-      const bool linked = in_[j] && (!ranged || (P[j] - pi).squaredNorm() <= r2) && !down(i, j);
+      const std::uint32_t r = h.rank;
+      const bool linked = sent_in_[r] && (!ranged || (sent_p_[r] - pi).squaredNorm() <= r2) && !down(i, j);
       if (!linked) {
         // An entry whose link is gone stays until `forget` has passed since it was last linked.
-        if (h.linked != kNever && static_cast<double>(tau - h.linked) * w_.time.dt > forget) h = Heard{h.from};
+        if (h.linked != kNever && static_cast<double>(tau - h.linked) * w_.time.dt > forget) h = Heard{h.from, h.rank};
         continue;
       }
       h.linked = tau;
       if (delivered(key, j, h)) {
         h.sent = tau;
-        h.p = P[j];
-        h.v = V[j];
+        h.p = sent_p_[r];
+        h.v = sent_v_[r];
         if (relay_) {
           const LeaderInfo got = team.leads(j) ? LeaderInfo{j, P[j], V[j], theta_then, tau} : known_then[j];
           if (got.stamp > best.stamp) best = got;

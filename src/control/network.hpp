@@ -33,6 +33,7 @@ struct LeaderInfo {
 // The last message from one linked robot.
 struct Heard {
   std::uint32_t from = 0;
+  std::uint32_t rank = 0;      // where `from` lies in the receivers' order (Network's layout)
   std::int64_t sent = kNever;  // the step whose state it carries; kNever: none arrived yet
   Vec2 p = Vec2::Zero(), v = Vec2::Zero();
   std::int64_t linked = kNever;  // the last sending step at which the link was in the graph
@@ -127,6 +128,11 @@ class Network {
   std::vector<Vec2> built_at_;                        // positions the range lists were built on
   std::vector<LeaderInfo> next_;                      // what each knows after this step (relay only)
   std::vector<char> in_;                              // present members this step
+  std::vector<std::uint32_t> rank_;                   // rank_[order_[k]] = k
+  // This step's sent states and in_, in order_'s order: a receiver's senders lie near it
+  // there, so reading them stays in cache.
+  std::vector<Vec2> sent_p_, sent_v_;
+  std::vector<char> sent_in_;
   PointGrid grid_;                                    // for building range lists
   std::int64_t step_ = -1;
 };
