@@ -146,8 +146,6 @@ void Network::exchange(const State& s, const Team& team, double theta) {
   // before that step's messages (one hop per step).
   const std::vector<LeaderInfo>& known_then = held_at(tau - 1);
   const std::vector<LeaderInfo>& before = held_at(t - 1);
-  in_.assign(n, 0);
-  for (std::size_t i = 0; i < n; ++i) in_[i] = team.member[i] && s.is_present(i);
   sent_p_.resize(n);
   sent_v_.resize(n);
   sent_in_.resize(n);
@@ -155,7 +153,7 @@ void Network::exchange(const State& s, const Team& team, double theta) {
     const std::uint32_t j = order_[k];
     sent_p_[k] = P[j];
     sent_v_[k] = V[j];
-    sent_in_[k] = in_[j];
+    sent_in_[k] = team.member[j] && s.is_present(j);
   }
   const bool ranged = this->ranged();
   const double range = w_.controller.strategy.comm_range, r2 = range * range;
@@ -168,7 +166,7 @@ void Network::exchange(const State& s, const Team& team, double theta) {
     Heard* box = entry_.data() + start_[i];
     const std::size_t count = count_[i];
     LeaderInfo best = relay_ ? before[i] : LeaderInfo{};
-    if (!in_[i]) {
+    if (!sent_in_[slot]) {
       // A receiver that is gone keeps nothing.
       for (std::size_t k = 0; k < count; ++k) box[k] = Heard{box[k].from, box[k].rank};
       if (relay_) next_[i] = best;

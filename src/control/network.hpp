@@ -127,10 +127,9 @@ class Network {
   std::vector<std::vector<Heard>> fresh_;             // scratch for build_candidates
   std::vector<Vec2> built_at_;                        // positions the range lists were built on
   std::vector<LeaderInfo> next_;                      // what each knows after this step (relay only)
-  std::vector<char> in_;                              // present members this step
   std::vector<std::uint32_t> rank_;                   // rank_[order_[k]] = k
-  // This step's sent states and in_, in order_'s order: a receiver's senders lie near it
-  // there, so reading them stays in cache.
+  // This step's sent states, and whether each robot is a present member, in order_'s
+  // order: a receiver's senders lie near it there, so reading them stays in cache.
   std::vector<Vec2> sent_p_, sent_v_;
   std::vector<char> sent_in_;
   PointGrid grid_;                                    // for building range lists
