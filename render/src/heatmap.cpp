@@ -50,41 +50,36 @@ void Renderer::Impl::evaluate_heat(const State& s, const Overlay& o, bool scaled
   const Team* team = o.team;
   const bool leads = team ? team->leads(i) : i == world.leader;
   const Vec2 goal_now = o.goal ? *o.goal : world.goal.position;
-  // The attraction's robots: the team's other members (all others while none failed)
-  // and its virtual leader.
-  auto attracts = [&](std::size_t j) { return j != i && (!team || !team->faulted || team->member[j]); };
   // The other robots present, then the obstacles present (as potential() takes them), each
-  // with the distance from its centre beyond which it adds nothing (its barrier's reach).
+  // with the distance from its centre beyond which it adds nothing (its barrier's reach);
+  // and the attraction's bodies: the team's other members (all others while none failed)
+  // and its virtual leader, taken in closed form below.
   heat_upload.assign(12, 0.0);  // area, cells and spread (set below), then the bodies
   std::vector<double>& reach = heat_reach;
   reach.clear();
-  Vec2 sum = Vec2::Zero();
-  int others = 0;
+  std::vector<Vec2>& pulls = heat_pulls;
+  pulls.clear();
   auto body = [&](const Vec2& p, double r, double kind, double range) {
     const Vec2 q = p - heat_origin;
     heat_upload.insert(heat_upload.end(), {q.x(), q.y(), r, kind});
     reach.push_back(r_i + r + range);
   };
   for (std::size_t j = 0; j < world.robots.size(); ++j) {
-    if (j != i && s.is_present(j)) body(s.position[j], world.robots[j].radius, 0.0, c.robot_range);
-    if (attracts(j)) {
-      sum += s.position[j] - heat_origin;
-      ++others;
-    }
+    if (j == i) continue;
+    if (s.is_present(j)) body(s.position[j], world.robots[j].radius, 0.0, c.robot_range);
+    if (!team || !team->faulted || team->member[j]) pulls.push_back(s.position[j] - heat_origin);
   }
-  if (team && team->virtual_leader) {
-    sum += team->virtual_position - heat_origin;
-    ++others;
-  }
+  if (team && team->virtual_leader) pulls.push_back(team->virtual_position - heat_origin);
   for (std::size_t k = 0; k < world.obstacles.size(); ++k) {
     if (!world.obstacles[k].dynamic) body(world.obstacles[k].position, world.obstacles[k].radius, 1.0, c.obstacle_range);
     else if (s.has_obstacle(k)) body(s.obstacle_at(world, k), world.obstacles[k].radius, 1.0, c.obstacle_range);
   }
+  Vec2 sum = Vec2::Zero();
+  for (const Vec2& q : pulls) sum += q;
+  const int others = static_cast<int>(pulls.size());
   const Vec2 mean = others > 0 ? Vec2(sum / others) : Vec2::Zero();
   double spread = 0;
-  for (std::size_t j = 0; j < world.robots.size(); ++j)
-    if (attracts(j)) spread += (s.position[j] - heat_origin - mean).squaredNorm();
-  if (team && team->virtual_leader) spread += (team->virtual_position - heat_origin - mean).squaredNorm();
+  for (const Vec2& q : pulls) spread += (q - mean).squaredNorm();
 
   // Bin each body into the tiles its reach touches, in body order (so each cell adds its
   // terms in the same order every time).
