@@ -77,6 +77,7 @@ def _dict_text(world):
                 emit(v, "%s.%s" % (path, key) if path else str(key), json.dumps(str(key)) + ": ", depth + 1,
                      k == len(items) - 1)
             lines.append(pad + "}" + comma)
+            paths.append(path)
         elif isinstance(value, (list, tuple)) and value:
             lines.append(pad + prefix + "[")
             paths.append(path)
@@ -85,9 +86,9 @@ def _dict_text(world):
                 label = entry if isinstance(entry, str) and entry else str(k)
                 emit(v, "%s.%s" % (path, label) if path else label, "", depth + 1, k == len(value) - 1)
             lines.append(pad + "]" + comma)
+            paths.append(path)
         else:
             lines.append(pad + prefix + json.dumps(value) + comma)
-        if len(paths) < len(lines):
             paths.append(path)
 
     emit(world, "", "", 0, True)
