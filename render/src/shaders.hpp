@@ -183,10 +183,11 @@ void main() {
 }
 )";
 
-// A heat-map frame's base: the background, and the map over the plot (colours and
-// values in [0, 1] per cell, interpolated, with a contour line every 1/levels), drawn
-// *under* the static layer already in the frame (blend ONE_MINUS_DST_ALPHA, ONE), which
-// saves reading that layer in the shader.
+// A heat-map frame's base over the plot's clip rectangle (outside it the static layer is
+// opaque): the map inside the plot (colours and values in [0, 1] per cell, interpolated,
+// with a contour line every 1/levels) and the background on the rectangle's edge pixels
+// beyond it, drawn *under* the static layer already in the frame (blend
+// ONE_MINUS_DST_ALPHA, ONE), which saves reading that layer in the shader.
 inline const char* kHeatFragment = R"(#version 450 core
 uniform sampler2D field;
 uniform vec4 rect;  // plot x0, y0, x1, y1 (px)
