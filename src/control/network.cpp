@@ -191,7 +191,7 @@ void Network::exchange(const State& s, const Team& team, double theta) {
         h.p = sent_p_[r];
         h.v = sent_v_[r];
         if (relay_) {
-          const LeaderInfo got = team.leads(j) ? LeaderInfo{j, P[j], V[j], theta_then, tau} : known_then[j];
+          const LeaderInfo got = team.leads(j) ? LeaderInfo{j, h.p, h.v, theta_then, tau} : known_then[j];
           if (got.stamp > best.stamp) best = got;
         }
       }
