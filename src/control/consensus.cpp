@@ -50,6 +50,7 @@ class Consensus final : public Controller {
     }
     for_each_slot(grid.size(), [&](std::size_t slot) {
       const std::size_t i = grid.id(slot);
+      if (net && slot + 2 < grid.size()) net->prefetch(grid.id(slot + 2));
       if (!member(i)) return;
       const bool leads = team_.leads(i);
       const Vec2& v = s.velocity[i];

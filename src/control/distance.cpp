@@ -31,6 +31,7 @@ class Distance final : public Controller {
     }
     for_each_slot(grid.size(), [&](std::size_t slot) {
       const std::size_t i = grid.id(slot);
+      if (net && slot + 2 < grid.size()) net->prefetch(grid.id(slot + 2));
       if (!member(i)) return;
       const bool leads = team_.leads(i);
       const Vec2& p = s.position[i];

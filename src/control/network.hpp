@@ -72,6 +72,13 @@ class Network {
   // if it was linked when this step's messages were sent, or within the last
   // `communication.forget` seconds; otherwise `sent` is kNever (nothing to use).
   HeardList heard(std::size_t i) const { return {entry_.data() + start_[i], count_[i]}; }
+  // Asks the cache for i's entries ahead of heard(i): a strategy's pass visits receivers
+  // in its own grid order, so their entries are not where the last receiver's ended.
+  void prefetch(std::size_t i) const {
+    const char* b = reinterpret_cast<const char*>(entry_.data() + start_[i]);
+    const char* e = reinterpret_cast<const char*>(entry_.data() + start_[i] + count_[i]);
+    for (; b < e; b += 64) __builtin_prefetch(b);
+  }
   const LeaderInfo& leader_info(std::size_t i) const { return held_at(step_)[i]; }
   // The step whose states this step's messages carry (step - delay).
   std::int64_t sent_now() const { return step_ - w_.communication.delay; }

@@ -23,6 +23,11 @@ Sensing::Sensing(const World& w) : w_(w), seed_(w.seed), spec_(w.sensing) {
 }
 
 void Sensing::find_delays() {
+  uniform_ = std::all_of(spec_.begin(), spec_.end(), [&](const SensingSpec& s) {
+    const SensingSpec& a = spec_.front();
+    return s.range == a.range && s.position_noise == a.position_noise && s.velocity_noise == a.velocity_noise &&
+           s.delay == a.delay;
+  });
   delays_.clear();
   for (const SensingSpec& sp : spec_) delays_.push_back(sp.delay);
   std::sort(delays_.begin(), delays_.end());
@@ -32,6 +37,7 @@ void Sensing::find_delays() {
 void Sensing::set(std::size_t i, const SensingSpec& spec) {
   spec_[i] = spec;
   active_ = true;
+  only_ = nullptr;  // until the next update() builds the grids for the delays now in use
   build_obstacles();
   find_delays();
 }
@@ -60,6 +66,7 @@ void Sensing::update(const State& s) {
     past_in_[ring(step_)] = s.obstacle_present;
   }
   for (std::int64_t d : delays_) grids_[d].points.build(past_p_[ring(step_ - d)], radius_, cell_, s.present);
+  only_ = delays_.size() == 1 ? &grids_[delays_.front()] : nullptr;
 }
 
 }  // namespace formation::detail

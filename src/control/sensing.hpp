@@ -63,30 +63,36 @@ class Sensing {
   // errors only `with_position` (apf's attraction draws its summed error once).
   template <class F>
   void for_each_robot(std::size_t i, double reach, F&& f, bool with_velocity = false, bool with_position = true) const {
-    const SensingSpec& sp = spec_[i];
-    const Grid& g = grids_.at(sp.delay);
+    // Per-robot data is read from the grid, in slot order, rather than by index: at
+    // 10,000 robots the scattered reads of spec_[i], P[i] and radius_[j] were most of
+    // this scan's time (cache misses).
+    const SensingSpec& sp = uniform_ ? spec_.front() : spec_[i];
+    const Grid& g = only_ ? *only_ : grids_.at(sp.delay);
     const std::size_t slot = g.points.slot_of(i);
     if (slot == UINT32_MAX) return;
     const std::int64_t then = step_ - sp.delay;
     const std::vector<Vec2>& V = past_v_[ring(then)];
-    const Vec2 pi = past_p_[ring(then)][i];
-    const double ri = radius_[i];
+    // The grid of this delay holds the positions at `then`.
+    const Vec2 pi = g.points.position(slot);
+    const double ri = g.points.radius(slot);
     const double gate = std::min(sp.range, reach + margin(sp));
     const double centre = gate + ri + r_max_;
     const int rings = std::max(1, static_cast<int>(std::ceil(centre / g.points.cell())));
     const KeyedGauss gauss(seed_, then, i);
     const bool vel = with_velocity && sp.velocity_noise > 0;
     g.points.for_each_slot_near(slot, [&](std::size_t k) {
-      const std::size_t j = g.points.id(k);
-      const double rj = radius_[j];
+      const double rj = g.points.radius(k);
       const double dx = g.points.x(k) - pi.x(), dy = g.points.y(k) - pi.y();
       const double lim = gate + ri + rj;
       if (dx * dx + dy * dy > lim * lim) return;
+      const std::size_t j = g.points.id(k);
       Vec2 p(g.points.x(k), g.points.y(k));
-      Vec2 v = V[j];
       if (with_position && sp.position_noise > 0) p += sp.position_noise * gauss(j, 0);
-      if (vel) v += sp.velocity_noise * gauss(j, 1);
-      f(j, p, v, rj);
+      if (vel) {
+        f(j, p, Vec2(V[j] + sp.velocity_noise * gauss(j, 1)), rj);
+      } else {
+        f(j, p, V[j], rj);
+      }
     }, rings);
   }
 
@@ -94,10 +100,13 @@ class Sensing {
   // among those within `reach` (surface to surface, m) of i plus the margin.
   template <class F>
   void for_each_obstacle(std::size_t i, const Vec2& p_now, double reach, F&& f) const {
-    const SensingSpec& sp = spec_[i];
+    const SensingSpec& sp = uniform_ ? spec_.front() : spec_[i];
+    const Grid& g = only_ ? *only_ : grids_.at(sp.delay);
+    const std::size_t slot = g.points.slot_of(i);
+    if (slot == UINT32_MAX) return;
     const std::int64_t then = step_ - sp.delay;
-    const Vec2 pi = past_p_[ring(then)][i];
-    const double ri = radius_[i];
+    const Vec2 pi = g.points.position(slot);
+    const double ri = g.points.radius(slot);
     const double gate = std::min(sp.range, reach + margin(sp));
     const KeyedGauss gauss(seed_, then, i);
     auto seen = [&](std::size_t k, const Vec2& at) {
@@ -167,6 +176,8 @@ class Sensing {
   std::vector<std::vector<Vec2>> past_o_;   // dynamic obstacles' positions, same ring
   std::vector<std::vector<char>> past_in_;  // and whether they were there
   std::map<std::int64_t, Grid> grids_;  // one per delay in use
+  const Grid* only_ = nullptr;          // the one grid when one delay is in use
+  bool uniform_ = false;                // every robot senses alike (spec_ all equal)
   std::vector<std::int64_t> delays_;    // the delays in use, each once
   ObstacleGrid obstacles_;
   double cell_ = 1;
