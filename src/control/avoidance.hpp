@@ -91,10 +91,9 @@ class Avoidance {
         }
       }, rings_);
       const Vec2& goal = goal_;
-      obstacles_.for_each_near(p, [&](std::size_t k) {
-        const Obstacle& o = w_.obstacles[k];
+      obstacles_.for_each_near(p, [&](std::size_t, const Vec2& at, double radius) {
         Vec2 nrm;
-        const double s = away(p, o.position, true, nrm) - r - o.radius;
+        const double s = away(p, at, true, nrm) - r - radius;
         if (s > c.obstacle_range) return;
         a += obstacle_term(c, s, nrm, goal - p);
       });
@@ -134,9 +133,9 @@ class Avoidance {
       if (s <= c.robot_range) a += barrier(c.robot_repulsion, s, c.robot_range) * nrm;
     });
     const Vec2& goal = goal_;
-    sensing_.for_each_obstacle(i, p, c.obstacle_range, [&](std::size_t k, const Vec2& po) {
+    sensing_.for_each_obstacle(i, p, c.obstacle_range, [&](std::size_t, const Vec2& po, double rk) {
       Vec2 nrm;
-      const double s = away(p, po, true, nrm) - r - w_.obstacles[k].radius;
+      const double s = away(p, po, true, nrm) - r - rk;
       if (s <= c.obstacle_range) a += obstacle_term(c, s, nrm, goal - p);
     });
   }

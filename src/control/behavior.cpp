@@ -96,9 +96,10 @@ class Behavior final : public Controller {
         V += k.robot_weight * schema(gap, k.robot_sphere, k.robot_margin) * nrm;
       };
       if (sensing().active()) {
-        sensing().for_each_obstacle(i, p, k.obstacle_sphere, avoid_obstacle);
+        sensing().for_each_obstacle(i, p, k.obstacle_sphere,
+                                    [&](std::size_t o, const Vec2& at, double) { avoid_obstacle(o, at); });
       } else {
-        obstacles_.for_each_near(p, [&](std::size_t o) { avoid_obstacle(o, w.obstacles[o].position); });
+        obstacles_.for_each_near(p, [&](std::size_t o, const Vec2& at, double) { avoid_obstacle(o, at); });
         for (std::size_t o : w.dynamic_obstacles)
           if (s.has_obstacle(o)) avoid_obstacle(o, s.obstacle_position[o]);
       }

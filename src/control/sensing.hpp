@@ -96,7 +96,7 @@ class Sensing {
     }, rings);
   }
 
-  // Calls f(k, p) for every obstacle k that robot i senses now, at its sensed centre,
+  // Calls f(k, p, r_k) for every obstacle k that robot i senses now, at its sensed centre,
   // among those within `reach` (surface to surface, m) of i plus the margin.
   template <class F>
   void for_each_obstacle(std::size_t i, const Vec2& p_now, double reach, F&& f) const {
@@ -109,19 +109,19 @@ class Sensing {
     const double ri = g.points.radius(slot);
     const double gate = std::min(sp.range, reach + margin(sp));
     const KeyedGauss gauss(seed_, then, i);
-    auto seen = [&](std::size_t k, const Vec2& at) {
-      const double lim = gate + ri + w_.obstacles[k].radius;
+    auto seen = [&](std::size_t k, const Vec2& at, double rk) {
+      const double lim = gate + ri + rk;
       if ((at - pi).squaredNorm() > lim * lim) return;
       Vec2 p = at;
       if (sp.position_noise > 0) p += sp.position_noise * gauss(w_.robots.size() + k, 0);
-      f(k, p);
+      f(k, p, rk);
     };
-    obstacles_.for_each_near(p_now, [&](std::size_t k) { seen(k, w_.obstacles[k].position); });
+    obstacles_.for_each_near(p_now, [&](std::size_t k, const Vec2& at, double rk) { seen(k, at, rk); });
     if (!w_.dynamic_obstacles.empty()) {
       const std::vector<Vec2>& O = past_o_[ring(then)];
       const std::vector<char>& in = past_in_[ring(then)];
       for (std::size_t k : w_.dynamic_obstacles)
-        if (in[k]) seen(k, O[k]);
+        if (in[k]) seen(k, O[k], w_.obstacles[k].radius);
     }
   }
 

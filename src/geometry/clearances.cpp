@@ -73,9 +73,8 @@ Clearances ClearanceMeter::measure(const State& state) {
       const double dx = p.x() - xj, dy = p.y() - yj;
       rr = std::min(rr, std::sqrt(dx * dx + dy * dy) - r - rj);
     });
-    m.obstacles.for_each_near(p, [&](std::size_t k) {
-      const Obstacle& o = w.obstacles[k];
-      ro = std::min(ro, (p - o.position).norm() - r - o.radius);
+    m.obstacles.for_each_near(p, [&](std::size_t, const Vec2& at, double radius) {
+      ro = std::min(ro, (p - at).norm() - r - radius);
     });
     for (std::size_t k : w.dynamic_obstacles)
       if (state.has_obstacle(k)) ro = std::min(ro, (p - state.obstacle_position[k]).norm() - r - w.obstacles[k].radius);

@@ -170,18 +170,24 @@ class ObstacleGrid {
     }
     start_.assign(lists.size() + 1, 0);
     for (std::size_t c = 0; c < lists.size(); ++c) start_[c + 1] = start_[c] + lists[c].size();
-    ids_.clear();
-    for (const auto& l : lists) ids_.insert(ids_.end(), l.begin(), l.end());
+    entries_.clear();
+    for (const auto& l : lists)
+      for (std::uint32_t k : l) entries_.push_back({obstacles[k].position, obstacles[k].radius, k});
   }
 
-  // Calls f(k) for every obstacle whose influence disc may contain p.
+  // Calls f(k, centre, radius) for every obstacle k whose influence disc may contain p.
+  // Each cell's list holds the centres and radii themselves, so a robot reads one run of
+  // memory rather than World::obstacles at scattered indices.
   template <class F>
   void for_each_near(const Vec2& p, F&& f) const {
     if (empty_ || p.x() < ox_ || p.y() < oy_ || p.x() > hx_ || p.y() > hy_) return;
     const int cx = clampx(std::floor((p.x() - ox_) / cell_));
     const int cy = clampy(std::floor((p.y() - oy_) / cell_));
     const std::size_t c = static_cast<std::size_t>(cy) * nx_ + cx;
-    for (std::size_t s = start_[c]; s < start_[c + 1]; ++s) f(static_cast<std::size_t>(ids_[s]));
+    for (std::size_t s = start_[c]; s < start_[c + 1]; ++s) {
+      const Entry& e = entries_[s];
+      f(static_cast<std::size_t>(e.id), e.position, e.radius);
+    }
   }
 
  private:
@@ -191,8 +197,13 @@ class ObstacleGrid {
   bool empty_ = true;
   double cell_ = 1, ox_ = 0, oy_ = 0, hx_ = 0, hy_ = 0;
   int nx_ = 1, ny_ = 1;
+  struct Entry {
+    Vec2 position;
+    double radius;
+    std::uint32_t id;
+  };
   std::vector<std::size_t> start_;
-  std::vector<std::uint32_t> ids_;
+  std::vector<Entry> entries_;
 };
 
 }  // namespace formation::detail
