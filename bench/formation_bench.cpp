@@ -12,6 +12,8 @@
 #include <benchmark/benchmark.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -271,6 +273,59 @@ void BM_RunStepsSensedLossy(benchmark::State& st) {
   run_steps(st, scene(static_cast<int>(st.range(0)), "consensus", kImperfect));
 }
 
+// The same ratio paired in time: each iteration builds a b2World of the scene's bodies
+// (untimed, as BM_BareBox2DStep does once), times its first 100 steps, run_world for
+// 200 steps (as run_steps), then that world's next 100 steps, so a slow spell of this
+// shared machine falls on both sides of the ratio alike and both sides start from the
+// scene's state. Reports the median over iterations of bare / run per step (ratio; 1 =
+// as fast as bare Box2D) and the medians of each side. The bare side moves the scene's
+// bodies at their velocities with no forces, so it is the bare step of *this* scene's
+// motion: the consensus scene's is cheaper than apf's (slower, fewer contacts).
+void run_vs_bare(benchmark::State& st, const formation::World& scene_world) {
+  constexpr int kSteps = 200;
+  formation::World w = scene_world;
+  w.time.steps = kSteps;
+  w.time.duration = kSteps * w.time.dt;
+  w.time.stop_at_goal = false;
+  const auto dt = static_cast<float>(w.time.dt);
+  using clock = std::chrono::steady_clock;
+  auto seconds = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
+  std::vector<double> ratio, bare_us, run_us;
+  for (auto _ : st) {
+    st.PauseTiming();
+    auto b2 = std::make_unique<b2World>(b2Vec2(0, 0));
+    formation::detail::configure(*b2);
+    formation::detail::add_bodies(*b2, scene_world);
+    st.ResumeTiming();
+    auto bare = [&] {
+      const auto t = clock::now();
+      for (int k = 0; k < kSteps / 2; ++k) b2->Step(dt, 8, 3);
+      return seconds(t);
+    };
+    double b = bare();
+    const auto t = clock::now();
+    benchmark::DoNotOptimize(formation::run_world(w));
+    const double r = seconds(t);
+    b += bare();
+    ratio.push_back(b / r);
+    bare_us.push_back(b / kSteps * 1e6);
+    run_us.push_back(r / kSteps * 1e6);
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t m = v.size() / 2;
+    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+  };
+  st.counters["ratio"] = median(ratio);
+  st.counters["bare_us_per_step"] = median(bare_us);
+  st.counters["run_us_per_step"] = median(run_us);
+}
+
+void BM_RunVsBare(benchmark::State& st) { run_vs_bare(st, scene(static_cast<int>(st.range(0)))); }
+void BM_RunVsBareSensedLossy(benchmark::State& st) {
+  run_vs_bare(st, scene(static_cast<int>(st.range(0)), "consensus", kImperfect));
+}
+
 // summary.json for N robots (its path lengths are an object keyed by robot name).
 void BM_SummaryJson(benchmark::State& st) {
   const int n = static_cast<int>(st.range(0));
@@ -376,6 +431,8 @@ BENCHMARK(BM_NetworkStats)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)
 BENCHMARK(BM_FullStepSensedLossy)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_RunSteps)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RunStepsSensedLossy)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RunVsBare)->Arg(10000)->Iterations(9)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RunVsBareSensedLossy)->Arg(10000)->Iterations(9)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ControllerNaive)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 BENCHMARK_MAIN();
