@@ -241,6 +241,38 @@ TEST(Controller, PotentialIsConsistentWithTheForce) {
   }
 }
 
+TEST(Controller, PotentialWithEscapeDiscsIsConsistentWithTheForce) {
+  // A stall's escape discs repel every robot (the avoidance's last term); potential()
+  // with them is again the command's potential, and without them it is not.
+  formation::World w = random_world(40, 10, 3);
+  w.controller.damping = 0;
+  w.controller.max_accel = 1e9;
+  w.controller.max_speed = 1e9;
+  w.controller.obstacle_force = ObstacleForce::Gradient;
+  formation::State s = formation::State::initial(w);
+  const auto controller = formation::make_controller(w);
+  Obstacle disc;
+  disc.position = s.position[7] + Vec2(0.9, -0.4);
+  disc.radius = 0.3;
+  controller->add_virtual_obstacle(disc);
+  ASSERT_LT((s.position[7] - disc.position).norm() - w.robots[7].radius - disc.radius, w.stall.obstacle_range);
+  std::vector<Vec2> u;
+  controller->compute(s, u);
+  formation::Team whole;
+  whole.member.assign(w.robots.size(), 1);
+  whole.count = w.robots.size();
+  whole.leader = w.leader;
+  const std::vector<Obstacle> escapes{disc};
+  for (std::size_t i : {std::size_t{0}, std::size_t{7}}) {
+    const Vec2 fd = negative_gradient(
+        [&](const Vec2& x) { return formation::potential(w, s, whole, w.goal.position, i, x, escapes); }, s.position[i]);
+    expect_near(u[i], fd, 1e-4);
+  }
+  const Vec2 without = negative_gradient(
+      [&](const Vec2& x) { return formation::potential(w, s, whole, w.goal.position, 7, x); }, s.position[7]);
+  EXPECT_GT((u[7] - without).norm(), 1e-2);
+}
+
 TEST(Controller, LargeWorldsGiveTheSameBitsOnAnyThreadCount) {
   // 3000 robots: above the size where the loop is split over threads.
   const formation::World w = random_world(2999, 100, 21);

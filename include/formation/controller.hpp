@@ -67,10 +67,12 @@ double potential(const World& world, const State& state, std::size_t i, const Ve
 /// The same, as faults and events have left the run (what apf's commands follow):
 /// attraction to `team`'s other members (to every other robot while none has failed)
 /// and to its virtual leader; repulsion from every other robot present in `state`; the
-/// obstacles present, with `goal` (m) in their rho_g; and the goal term at `goal` when
-/// robot `i` leads `team`. Escape discs of a stall are not included.
+/// obstacles present, with `goal` (m) in their rho_g; the goal term at `goal` when
+/// robot `i` leads `team`; and the barrier of each escape disc in `escapes` (a stall's
+/// virtual obstacles, Controller::virtual_obstacles(): gain stall.obstacle_repulsion
+/// within stall.obstacle_range of clearance), which every strategy's avoidance adds.
 double potential(const World& world, const State& state, const Team& team, const Vec2& goal, std::size_t i,
-                 const Vec2& at);
+                 const Vec2& at, const std::vector<Obstacle>& escapes = {});
 
 /// A control law: commands for every robot from one state snapshot, all computed
 /// before any robot moves. A controller may own per-run state (a heading, a virtual

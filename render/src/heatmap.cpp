@@ -50,8 +50,9 @@ void Renderer::Impl::evaluate_heat(const State& s, const Overlay& o, bool scaled
   const Team* team = o.team;
   const bool leads = team ? team->leads(i) : i == world.leader;
   const Vec2 goal_now = o.goal ? *o.goal : world.goal.position;
-  // The other robots present, then the obstacles present (as potential() takes them), each
-  // with the distance from its centre beyond which it adds nothing (its barrier's reach);
+  // The other robots present, the obstacles present, then a stall's escape discs (as
+  // potential() takes them), each with the distance from its centre beyond which it adds
+  // nothing (its barrier's reach);
   // and the attraction's bodies: the team's other members (all others while none failed)
   // and its virtual leader, taken in closed form below.
   heat_upload.assign(12, 0.0);  // area, cells and spread (set below), then the bodies
@@ -74,6 +75,8 @@ void Renderer::Impl::evaluate_heat(const State& s, const Overlay& o, bool scaled
     if (!world.obstacles[k].dynamic) body(world.obstacles[k].position, world.obstacles[k].radius, 1.0, c.obstacle_range);
     else if (s.has_obstacle(k)) body(s.obstacle_at(world, k), world.obstacles[k].radius, 1.0, c.obstacle_range);
   }
+  if (o.virtual_obstacles)
+    for (const Obstacle& v : *o.virtual_obstacles) body(v.position, v.radius, 2.0, world.stall.obstacle_range);
   Vec2 sum = Vec2::Zero();
   for (const Vec2& q : pulls) sum += q;
   const int others = static_cast<int>(pulls.size());
@@ -136,6 +139,8 @@ void Renderer::Impl::evaluate_heat(const State& s, const Overlay& o, bool scaled
               static_cast<float>(c.robot_range));
   glUniform4f(at("obstacle_terms"), static_cast<float>(c.obstacle_repulsion), static_cast<float>(c.obstacle_range),
               static_cast<float>(c.sigma), leads ? static_cast<float>(c.goal_gain) : 0.f);
+  glUniform2f(at("escape_terms"), static_cast<float>(world.stall.obstacle_repulsion),
+              static_cast<float>(world.stall.obstacle_range));
   const Vec2 goal = goal_now - heat_origin;
   glUniform2f(at("goal"), static_cast<float>(goal.x()), static_cast<float>(goal.y()));
   glUniform2f(at("scale"), static_cast<float>(heat_lo), scaled ? static_cast<float>(1.0 / (heat_hi - heat_lo)) : 0.f);

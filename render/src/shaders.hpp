@@ -135,7 +135,7 @@ layout(std430, binding = 0) readonly buffer Bodies {
   dvec4 area;
   dvec4 cells;
   dvec4 spread;
-  dvec4 body[];                 // x, y, radius (m), 0 robot / 1 obstacle
+  dvec4 body[];                 // x, y, radius (m), 0 robot / 1 obstacle / 2 escape disc
 };
 layout(std430, binding = 1) readonly buffer Tiles { int list[]; };
 uniform ivec2 tiles;
@@ -143,6 +143,7 @@ uniform int tile_cells;
 uniform float r_i;              // the robot's radius (m)
 uniform vec3 robot_terms;       // alpha, beta, rho0 between robots
 uniform vec4 obstacle_terms;    // beta, rho0, sigma of obstacles; the goal gain (0 for a follower)
+uniform vec2 escape_terms;      // beta, rho0 of a stall's escape discs (a plain barrier)
 uniform vec2 goal;
 uniform vec2 scale;             // maps v to clamp((v - scale.x) * scale.y, 0, 1), unless scale.y == 0
 out vec4 value;                 // the cell's colour (viridis' anchors, lightened) and v; v alone, raw
@@ -169,7 +170,8 @@ void main() {
     dvec4 b = body[list[e]];
     float s = float(length(at - b.xy) - b.z) - r_i;
     if (b.w == 0.0) u += barrier_potential(robot_terms.y, s, robot_terms.z);
-    else u += obstacle_potential(obstacle_terms.x, s, obstacle_terms.y, rho_g, obstacle_terms.z);
+    else if (b.w == 1.0) u += obstacle_potential(obstacle_terms.x, s, obstacle_terms.y, rho_g, obstacle_terms.z);
+    else u += barrier_potential(escape_terms.x, s, escape_terms.y);
   }
   vec2 g = vec2(at - dvec2(goal));
   u += attraction_potential(obstacle_terms.w, dot(g, g));

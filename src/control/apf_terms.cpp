@@ -98,7 +98,7 @@ double potential(const World& world, const State& state, std::size_t i, const Ve
 }
 
 double potential(const World& world, const State& state, const Team& team, const Vec2& goal, std::size_t i,
-                 const Vec2& at) {
+                 const Vec2& at, const std::vector<Obstacle>& escapes) {
   const ControllerParams& c = world.controller;
   const double r_i = world.robots[i].radius;
   double u = 0;
@@ -111,6 +111,9 @@ double potential(const World& world, const State& state, const Team& team, const
   if (team.virtual_leader) u += apf::robot_attraction_potential(c, at, team.virtual_position);
   for_each_obstacle_now(world, state, [&](const Obstacle& o) { u += apf::obstacle_potential(c, at, r_i, o, goal); });
   if (team.leads(i)) u += apf::goal_potential(c, at, goal);
+  for (const Obstacle& o : escapes)
+    u += barrier_potential(world.stall.obstacle_repulsion, (at - o.position).norm() - r_i - o.radius,
+                           world.stall.obstacle_range);
   return u;
 }
 

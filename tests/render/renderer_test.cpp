@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 
+using formation::Obstacle;
 using formation::State;
 using formation::Vec2;
 using formation::World;
@@ -511,6 +512,32 @@ TEST(Renderer, HeatMapFollowsTheTeamAndGoalThatEventsLeave) {
   without.virtual_leader = false;
   EXPECT_GT(heat::worst_error(w, s, 4, o, [&](const Vec2& at) { return formation::potential(w, s, without, goal, 4, at); }),
             1e-3);
+}
+
+// A stall's escape discs, which the overlay carries, repel as in the controller's
+// avoidance: the map adds their barrier, and without them it is another map.
+TEST(Renderer, HeatMapHasTheEscapeDiscsOfAStall) {
+  const World w = heat::crowded_world();
+  const State s = State::initial(w);
+  Obstacle a, b;
+  a.position = Vec2(7.5, 4.2);
+  a.radius = 0.4;
+  b.position = Vec2(10, 8);
+  b.radius = 0.8;
+  const std::vector<Obstacle> escapes{a, b};
+  formation::render::Overlay o;
+  o.virtual_obstacles = &escapes;
+  formation::Team whole;
+  whole.member.assign(w.robots.size(), 1);
+  whole.count = w.robots.size();
+  whole.leader = w.leader;
+  for (std::size_t robot : {std::size_t{0}, std::size_t{4}}) {
+    EXPECT_LT(heat::worst_error(w, s, robot, o, [&](const Vec2& at) {
+      return formation::potential(w, s, whole, w.goal.position, robot, at, escapes);
+    }), 1e-4) << "robot " << robot;
+    EXPECT_GT(heat::worst_error(w, s, robot, o, [&](const Vec2& at) { return formation::potential(w, s, robot, at); }),
+              1e-3) << "robot " << robot;
+  }
 }
 
 TEST(Renderer, HeatMapValuesNeedAHeatMapRobot) {
