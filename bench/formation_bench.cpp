@@ -148,10 +148,7 @@ void BM_Exchange(benchmark::State& st) {
   const int n = static_cast<int>(st.range(0));
   const formation::World& w = scene(n, "consensus", kLossyOnly);
   formation::detail::Network net(w, false);
-  formation::Team team;
-  team.member.assign(w.robots.size(), 1);
-  team.count = w.robots.size();
-  team.leader = w.leader;
+  const formation::Team team = formation::Team::whole(w.robots.size(), w.leader);
   formation::State s = formation::State::initial(w);
   for (auto _ : st) {
     net.exchange(s, team, 0.0);
@@ -254,12 +251,20 @@ void BM_FullStepSensedLossy(benchmark::State& st) {
 // controller, then Box2D's step with the clearances, metrics and recorders beside it on
 // the second thread, as `formation run` does. Per step (us_per_step), against
 // BM_BareBox2DStep of the same run.
-void run_steps(benchmark::State& st, const formation::World& scene_world) {
-  constexpr int kSteps = 200;
+constexpr int kRunSteps = 200;
+
+// The scene as a run of kRunSteps steps that does not stop at the goal.
+formation::World run_of(const formation::World& scene_world) {
   formation::World w = scene_world;
-  w.time.steps = kSteps;
-  w.time.duration = kSteps * w.time.dt;
+  w.time.steps = kRunSteps;
+  w.time.duration = kRunSteps * w.time.dt;
   w.time.stop_at_goal = false;
+  return w;
+}
+
+void run_steps(benchmark::State& st, const formation::World& scene_world) {
+  constexpr int kSteps = kRunSteps;
+  const formation::World w = run_of(scene_world);
   for (auto _ : st) benchmark::DoNotOptimize(formation::run_world(w));
   st.counters["us_per_step"] =
       benchmark::Counter(kSteps * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
@@ -282,11 +287,8 @@ void BM_RunStepsSensedLossy(benchmark::State& st) {
 // bodies at their velocities with no forces, so it is the bare step of *this* scene's
 // motion: the consensus scene's is cheaper than apf's (slower, fewer contacts).
 void run_vs_bare(benchmark::State& st, const formation::World& scene_world) {
-  constexpr int kSteps = 200;
-  formation::World w = scene_world;
-  w.time.steps = kSteps;
-  w.time.duration = kSteps * w.time.dt;
-  w.time.stop_at_goal = false;
+  constexpr int kSteps = kRunSteps;
+  const formation::World w = run_of(scene_world);
   const auto dt = static_cast<float>(w.time.dt);
   using clock = std::chrono::steady_clock;
   auto seconds = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };

@@ -225,13 +225,19 @@ TEST(Controller, AttractionUsesEveryRobot) {
   EXPECT_NEAR(u[2].x(), 0.1 * (-10 - 6), 1e-12);
 }
 
-TEST(Controller, PotentialIsConsistentWithTheForce) {
-  // Without damping or limits, u_i is the negative gradient of the potential robot i sees.
+// 40 robots among 10 obstacles with no damping or limits, where u_i is the negative
+// gradient of the potential robot i sees.
+formation::World unlimited_world() {
   formation::World w = random_world(40, 10, 3);
   w.controller.damping = 0;
   w.controller.max_accel = 1e9;
   w.controller.max_speed = 1e9;
   w.controller.obstacle_force = ObstacleForce::Gradient;
+  return w;
+}
+
+TEST(Controller, PotentialIsConsistentWithTheForce) {
+  const formation::World w = unlimited_world();
   formation::State s = formation::State::initial(w);
   std::vector<Vec2> u;
   formation::make_controller(w)->compute(s, u);
@@ -244,11 +250,7 @@ TEST(Controller, PotentialIsConsistentWithTheForce) {
 TEST(Controller, PotentialWithEscapeDiscsIsConsistentWithTheForce) {
   // A stall's escape discs repel every robot (the avoidance's last term); potential()
   // with them is again the command's potential, and without them it is not.
-  formation::World w = random_world(40, 10, 3);
-  w.controller.damping = 0;
-  w.controller.max_accel = 1e9;
-  w.controller.max_speed = 1e9;
-  w.controller.obstacle_force = ObstacleForce::Gradient;
+  const formation::World w = unlimited_world();
   formation::State s = formation::State::initial(w);
   const auto controller = formation::make_controller(w);
   Obstacle disc;
@@ -258,10 +260,7 @@ TEST(Controller, PotentialWithEscapeDiscsIsConsistentWithTheForce) {
   ASSERT_LT((s.position[7] - disc.position).norm() - w.robots[7].radius - disc.radius, w.stall.obstacle_range);
   std::vector<Vec2> u;
   controller->compute(s, u);
-  formation::Team whole;
-  whole.member.assign(w.robots.size(), 1);
-  whole.count = w.robots.size();
-  whole.leader = w.leader;
+  const formation::Team whole = formation::Team::whole(w.robots.size(), w.leader);
   const std::vector<Obstacle> escapes{disc};
   for (std::size_t i : {std::size_t{0}, std::size_t{7}}) {
     const Vec2 fd = negative_gradient(

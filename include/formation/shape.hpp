@@ -42,6 +42,9 @@ struct Team {
   bool leads(std::size_t i) const { return !virtual_leader && member[i] && i == leader; }
   /// The members' indices, in world order.
   std::vector<std::size_t> members() const;
+  /// A run's team before any fault: all `robots` robots members (mode Stop), robot
+  /// `leader` leading, no slots.
+  static Team whole(std::size_t robots, std::size_t leader);
 };
 
 /// The slots of a generated shape ("column", "line", "wedge" or "circle") for n robots

@@ -90,11 +90,7 @@ void for_each_obstacle_now(const World& world, const State& state, F&& f) {
 }  // namespace
 
 double potential(const World& world, const State& state, std::size_t i, const Vec2& at) {
-  Team whole;
-  whole.member.assign(world.robots.size(), 1);
-  whole.count = world.robots.size();
-  whole.leader = world.leader;
-  return potential(world, state, whole, world.goal.position, i, at);
+  return potential(world, state, Team::whole(world.robots.size(), world.leader), world.goal.position, i, at);
 }
 
 double potential(const World& world, const State& state, const Team& team, const Vec2& goal, std::size_t i,

@@ -19,14 +19,20 @@ std::vector<std::size_t> Team::members() const {
   return out;
 }
 
+Team Team::whole(std::size_t robots, std::size_t leader) {
+  Team t;
+  t.member.assign(robots, 1);
+  t.mode.assign(robots, FailMode::Stop);
+  t.count = robots;
+  t.leader = leader;
+  return t;
+}
+
 Controller::Controller(const World& world)
     : world_(world), name_(controller_name(world.controller)), sensing_(std::make_unique<detail::Sensing>(world)), goal_(world.goal.position),
       target_(world.goal.position) {
   const std::size_t n = world.robots.size();
-  team_.member.assign(n, 1);
-  team_.mode.assign(n, FailMode::Stop);
-  team_.count = n;
-  team_.leader = world.leader;
+  team_ = Team::whole(n, world.leader);
   team_.slots = world.formation ? world.formation->slots : std::vector<Vec2>(n, Vec2::Zero());
 }
 

@@ -527,10 +527,7 @@ TEST(Renderer, HeatMapHasTheEscapeDiscsOfAStall) {
   const std::vector<Obstacle> escapes{a, b};
   formation::render::Overlay o;
   o.virtual_obstacles = &escapes;
-  formation::Team whole;
-  whole.member.assign(w.robots.size(), 1);
-  whole.count = w.robots.size();
-  whole.leader = w.leader;
+  const formation::Team whole = formation::Team::whole(w.robots.size(), w.leader);
   for (std::size_t robot : {std::size_t{0}, std::size_t{4}}) {
     EXPECT_LT(heat::worst_error(w, s, robot, o, [&](const Vec2& at) {
       return formation::potential(w, s, whole, w.goal.position, robot, at, escapes);
