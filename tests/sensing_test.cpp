@@ -7,10 +7,12 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include "control/sensing.hpp"
 #include "parallel.hpp"
 
 #include "test_files.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 using formation::State;
@@ -107,6 +109,77 @@ TEST(Sensing, ErrorsComeFromTheSeedAndNotTheThreadCount) {
   const auto a = last(1, 1);
   EXPECT_EQ(a, last(1, 2));
   EXPECT_NE(a, last(2, 1));
+}
+
+namespace gauss {
+
+// Kolmogorov-Smirnov distance of the samples z to the standard normal.
+double ks_distance(std::vector<double> z) {
+  std::sort(z.begin(), z.end());
+  const double n = static_cast<double>(z.size());
+  double d = 0;
+  for (std::size_t k = 0; k < z.size(); ++k) {
+    const double phi = 0.5 * std::erfc(-z[k] / std::sqrt(2.0));
+    d = std::max({d, (k + 1) / n - phi, phi - k / n});
+  }
+  return d;
+}
+
+double mean(const std::vector<double>& z) {
+  double m = 0;
+  for (double x : z) m += x;
+  return m / z.size();
+}
+
+double covariance(const std::vector<double>& a, const std::vector<double>& b) {
+  const double ma = mean(a), mb = mean(b);
+  double c = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) c += (a[k] - ma) * (b[k] - mb);
+  return c / a.size();
+}
+
+}  // namespace gauss
+
+// Each sensed position and velocity is off by a Gaussian of the stated sigma per axis:
+// four observers sense one still body for 20,000 steps, and each error over its sigma
+// has mean 0 and variance 1 within four standard errors, no correlation between axes
+// or between position and velocity, and a Kolmogorov-Smirnov distance to the standard
+// normal below its 1 % critical value. The same test rejects a sigma 5 % off.
+TEST(Sensing, ErrorsAreGaussianWithTheStatedSigmas) {
+  const World w = world(
+      "controller: {type: apf}\ngoal: {position: [50, 0]}\nrobots:\n"
+      "  - {name: B, position: [0, 0], leader: true}\n  - {name: a, position: [2, 0]}\n"
+      "  - {name: b, position: [0, 2]}\n  - {name: c, position: [-2, 0]}\n  - {name: d, position: [0, -2]}\n"
+      "sensing: {range: 5, noise: {position: 0.2, velocity: 0.1}}\n");
+  formation::detail::Sensing sensing(w);
+  State s = State::initial(w);
+  std::vector<double> px, py, vx, vy;
+  for (std::int64_t step = 0; step < 20000; ++step) {
+    s.step = step;
+    sensing.update(s);
+    for (std::size_t i = 1; i <= 4; ++i) {
+      Vec2 p, v;
+      ASSERT_TRUE(sensing.sense(i, 0, p, v));
+      px.push_back(p.x() / 0.2);
+      py.push_back(p.y() / 0.2);
+      vx.push_back(v.x() / 0.1);
+      vy.push_back(v.y() / 0.1);
+    }
+  }
+  const double n = static_cast<double>(px.size());
+  for (const auto* z : {&px, &py, &vx, &vy}) {
+    EXPECT_LT(std::fabs(gauss::mean(*z)), 4 / std::sqrt(n));
+    EXPECT_LT(std::fabs(gauss::covariance(*z, *z) - 1), 4 * std::sqrt(2 / n));
+    EXPECT_LT(gauss::ks_distance(*z), 1.628 / std::sqrt(n));
+  }
+  EXPECT_LT(std::fabs(gauss::covariance(px, py)), 4 / std::sqrt(n));
+  EXPECT_LT(std::fabs(gauss::covariance(px, vx)), 4 / std::sqrt(n));
+  EXPECT_LT(std::fabs(gauss::covariance(vx, vy)), 4 / std::sqrt(n));
+  // The negative control: the same samples as if sigma were 5 % larger.
+  std::vector<double> off = px;
+  for (double& x : off) x /= 1.05;
+  EXPECT_GT(gauss::ks_distance(off), 1.628 / std::sqrt(n));
+  EXPECT_GT(std::fabs(gauss::covariance(off, off) - 1), 4 * std::sqrt(2 / n));
 }
 
 TEST(Sensing, TheShapeErrorGrowsWithTheError) {
