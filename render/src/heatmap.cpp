@@ -52,9 +52,8 @@ void Renderer::Impl::evaluate_heat(const State& s, const Overlay& o, bool scaled
   const Vec2 goal_now = o.goal ? *o.goal : world.goal.position;
   // The other robots present, the obstacles present, then a stall's escape discs (as
   // potential() takes them), each with the distance from its centre beyond which it adds
-  // nothing (its barrier's reach);
-  // and the attraction's bodies: the team's other members (all others while none failed)
-  // and its virtual leader, taken in closed form below.
+  // nothing (its barrier's reach); and the attraction's bodies: the team's other members
+  // (all others while none failed) and its virtual leader, taken in closed form below.
   heat_upload.assign(12, 0.0);  // area, cells and spread (set below), then the bodies
   std::vector<double>& reach = heat_reach;
   reach.clear();

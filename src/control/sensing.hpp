@@ -63,30 +63,26 @@ class Sensing {
   // errors only `with_position` (apf's attraction draws its summed error once).
   template <class F>
   void for_each_robot(std::size_t i, double reach, F&& f, bool with_velocity = false, bool with_position = true) const {
-    // Per-robot data is read from the grid, in slot order, rather than by index: at
-    // 10,000 robots the scattered reads of spec_[i], P[i] and radius_[j] missed the
-    // cache, and perf put about 40 % of this scan's samples on them.
-    const SensingSpec& sp = uniform_ ? spec_.front() : spec_[i];
-    const Grid& g = only_ ? *only_ : grids_.at(sp.delay);
-    const std::size_t slot = g.points.slot_of(i);
-    if (slot == UINT32_MAX) return;
-    const std::int64_t then = step_ - sp.delay;
+    Observer o;
+    if (!observer(i, o)) return;
+    const SensingSpec& sp = *o.spec;
+    const PointGrid& g = *o.grid;
+    const std::int64_t then = o.then;
+    const Vec2 pi = o.position;
+    const double ri = o.radius;
     const std::vector<Vec2>& V = past_v_[ring(then)];
-    // The grid of this delay holds the positions at `then`.
-    const Vec2 pi = g.points.position(slot);
-    const double ri = g.points.radius(slot);
     const double gate = std::min(sp.range, reach + margin(sp));
     const double centre = gate + ri + r_max_;
-    const int rings = std::max(1, static_cast<int>(std::ceil(centre / g.points.cell())));
+    const int rings = std::max(1, static_cast<int>(std::ceil(centre / g.cell())));
     const KeyedGauss gauss(seed_, then, i);
     const bool vel = with_velocity && sp.velocity_noise > 0;
-    g.points.for_each_slot_near(slot, [&](std::size_t k) {
-      const double rj = g.points.radius(k);
-      const double dx = g.points.x(k) - pi.x(), dy = g.points.y(k) - pi.y();
+    g.for_each_slot_near(o.slot, [&](std::size_t k) {
+      const double rj = g.radius(k);
+      const double dx = g.x(k) - pi.x(), dy = g.y(k) - pi.y();
       const double lim = gate + ri + rj;
       if (dx * dx + dy * dy > lim * lim) return;
-      const std::size_t j = g.points.id(k);
-      Vec2 p(g.points.x(k), g.points.y(k));
+      const std::size_t j = g.id(k);
+      Vec2 p(g.x(k), g.y(k));
       if (with_position && sp.position_noise > 0) p += sp.position_noise * gauss(j, 0);
       if (vel) {
         f(j, p, Vec2(V[j] + sp.velocity_noise * gauss(j, 1)), rj);
@@ -100,13 +96,12 @@ class Sensing {
   // among those within `reach` (surface to surface, m) of i plus the margin.
   template <class F>
   void for_each_obstacle(std::size_t i, const Vec2& p_now, double reach, F&& f) const {
-    const SensingSpec& sp = uniform_ ? spec_.front() : spec_[i];
-    const Grid& g = only_ ? *only_ : grids_.at(sp.delay);
-    const std::size_t slot = g.points.slot_of(i);
-    if (slot == UINT32_MAX) return;
-    const std::int64_t then = step_ - sp.delay;
-    const Vec2 pi = g.points.position(slot);
-    const double ri = g.points.radius(slot);
+    Observer o;
+    if (!observer(i, o)) return;
+    const SensingSpec& sp = *o.spec;
+    const std::int64_t then = o.then;
+    const Vec2 pi = o.position;
+    const double ri = o.radius;
     const double gate = std::min(sp.range, reach + margin(sp));
     const KeyedGauss gauss(seed_, then, i);
     auto seen = [&](std::size_t k, const Vec2& at, double rk) {
@@ -116,7 +111,7 @@ class Sensing {
       if (sp.position_noise > 0) p += sp.position_noise * gauss(w_.robots.size() + k, 0);
       f(k, p, rk);
     };
-    obstacles_.for_each_near(p_now, [&](std::size_t k, const Vec2& at, double rk) { seen(k, at, rk); });
+    obstacles_.for_each_near(p_now, seen);
     if (!w_.dynamic_obstacles.empty()) {
       const std::vector<Vec2>& O = past_o_[ring(then)];
       const std::vector<char>& in = past_in_[ring(then)];
@@ -154,6 +149,30 @@ class Sensing {
   struct Grid {
     PointGrid points;
   };
+  // Robot i as it senses now: its spec, the grid of its delay (which holds the
+  // positions at `then`), its slot there, and its own position and radius then.
+  // Read from the grid, in slot order, rather than by index: at 10,000 robots the
+  // scattered reads of spec_[i], P[i] and radius_[j] missed the cache, and perf put
+  // about 40 % of the sensed scan's samples on them.
+  struct Observer {
+    const SensingSpec* spec = nullptr;
+    const PointGrid* grid = nullptr;
+    std::size_t slot = 0;
+    std::int64_t then = 0;
+    Vec2 position = Vec2::Zero();
+    double radius = 0;
+  };
+  // False when robot i is not in the world now.
+  bool observer(std::size_t i, Observer& o) const {
+    o.spec = uniform_ ? &spec_.front() : &spec_[i];
+    o.grid = only_ ? &only_->points : &grids_.at(o.spec->delay).points;
+    o.slot = o.grid->slot_of(i);
+    if (o.slot == UINT32_MAX) return false;
+    o.then = step_ - o.spec->delay;
+    o.position = o.grid->position(o.slot);
+    o.radius = o.grid->radius(o.slot);
+    return true;
+  }
   double margin(const SensingSpec& sp) const {
     return kSigmas * sp.position_noise + static_cast<double>(sp.delay) * w_.time.dt * 2.0 * w_.controller.max_speed;
   }
