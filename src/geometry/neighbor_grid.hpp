@@ -48,28 +48,37 @@ class PointGrid {
     nx_ = static_cast<int>(std::floor((hi_x - lo_x) * inv_cell_)) + 1;
     ny_ = static_cast<int>(std::floor((hi_y - lo_y) * inv_cell_)) + 1;
 
-    start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
-    for (std::size_t i = 0; i < total; ++i)
-      if (in(i)) ++start_[cell_index(points[i].x(), points[i].y()) + 1];
-    for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    // A counting sort: each point's cell once, the cells' ends by a running sum, then the
+    // points placed from the last to the first so each cell keeps them in index order and
+    // its end counts down to its start.
+    const std::size_t cells = static_cast<std::size_t>(nx_) * ny_;
+    start_.assign(cells + 1, 0);
+    cell_of_.resize(total);
+    for (std::size_t i = 0; i < total; ++i) {
+      if (!in(i)) continue;
+      const std::uint32_t c = cell_index(points[i].x(), points[i].y());
+      cell_of_[i] = c;
+      ++start_[c];
+    }
+    for (std::size_t c = 1; c < cells; ++c) start_[c] += start_[c - 1];
+    start_[cells] = static_cast<std::uint32_t>(n);
     id_.resize(n);
     x_.resize(n);
     y_.resize(n);
     r_.resize(n);
-    for (std::size_t i = 0; i < total; ++i) {
-      if (!in(i)) continue;
-      // start_[c] runs ahead as cell c fills, ending where cell c + 1 begins ...
-      const std::uint32_t slot = start_[cell_index(points[i].x(), points[i].y())]++;
+    slot_of_.resize(total);
+    for (std::size_t i = total; i-- > 0;) {
+      if (!in(i)) {
+        slot_of_[i] = UINT32_MAX;
+        continue;
+      }
+      const std::uint32_t slot = --start_[cell_of_[i]];
       id_[slot] = static_cast<std::uint32_t>(i);
       x_[slot] = points[i].x();
       y_[slot] = points[i].y();
       r_[slot] = radius[i];
+      slot_of_[i] = slot;
     }
-    // ... so shifting it back by one cell restores the starts.
-    for (std::size_t c = start_.size() - 1; c > 0; --c) start_[c] = start_[c - 1];
-    start_[0] = 0;
-    slot_of_.assign(total, UINT32_MAX);
-    for (std::size_t s = 0; s < n; ++s) slot_of_[id_[s]] = static_cast<std::uint32_t>(s);
   }
 
   std::size_t size() const { return id_.size(); }
@@ -118,7 +127,7 @@ class PointGrid {
 
   double cell_ = 1, inv_cell_ = 1, ox_ = 0, oy_ = 0;
   int nx_ = 1, ny_ = 1;
-  std::vector<std::uint32_t> start_, id_, slot_of_;
+  std::vector<std::uint32_t> start_, id_, slot_of_, cell_of_;
   std::vector<double> x_, y_, r_;
 };
 
