@@ -3,6 +3,7 @@
 #include <formation/render/image.hpp>
 #include <formation/render/record.hpp>
 #include <formation/render/renderer.hpp>
+#include <formation/shape.hpp>
 #include <formation/state.hpp>
 #include <formation/world.hpp>
 
@@ -47,7 +48,9 @@ PYBIND11_MODULE(_render, m) {
     return image_array(img);
   });
   m.def("heat_map", [=](std::shared_ptr<World> w, const State& s, std::size_t robot, int width, int height,
-                        std::optional<std::array<double, 2>> goal) {
+                        std::optional<std::array<double, 2>> goal, std::optional<std::vector<std::size_t>> members,
+                        std::optional<std::size_t> leader, std::optional<std::array<double, 2>> virtual_leader,
+                        const std::vector<std::array<double, 3>>& escapes) {
     render::HeatMap h;
     {
       py::gil_scoped_release release;
@@ -60,6 +63,29 @@ PYBIND11_MODULE(_render, m) {
         g = Vec2((*goal)[0], (*goal)[1]);
         overlay.goal = &g;
       }
+      // The team that faults left, as run_world's controller would hold it (the Python
+      // wrapper has checked the indices).
+      Team team = Team::whole(w->robots.size(), leader ? *leader : w->leader);
+      if (members) {
+        team.member.assign(w->robots.size(), 0);
+        for (std::size_t i : *members) team.member[i] = 1;
+        team.count = members->size();
+        team.faulted = team.count < w->robots.size();
+      }
+      if (virtual_leader) {
+        team.virtual_leader = true;
+        team.virtual_position = Vec2((*virtual_leader)[0], (*virtual_leader)[1]);
+      }
+      if (members || leader || virtual_leader) overlay.team = &team;
+      std::vector<Obstacle> discs;
+      for (const auto& e : escapes) {
+        Obstacle d;
+        d.name = "escape";
+        d.position = Vec2(e[0], e[1]);
+        d.radius = e[2];
+        discs.push_back(d);
+      }
+      if (!discs.empty()) overlay.virtual_obstacles = &discs;
       h = r.heat_map(s, overlay);
     }
     py::array_t<float> a({h.height, h.width});

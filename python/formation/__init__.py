@@ -247,28 +247,66 @@ def render(world, state=None, size=(1280, 720), title=""):
     return r.render(w, state, int(size[0]), int(size[1]), title)
 
 
-def heat_map(world, robot=None, state=None, size=(1280, 720), goal=None):
+def heat_map(world, robot=None, state=None, size=(1280, 720), goal=None, members=None, leader=None,
+             virtual_leader=None, escapes=()):
     """The potential U (MODEL.md) that ``robot`` (a name or an index; the leader by
     default) would feel, as ``--heatmap`` draws it: ``(values, extent)``, ``values`` an
     (H, W) float32 array of log(1 + U) at the centre of each 4 px cell of a picture of
     ``size``, row 0 at the bottom, and ``extent`` (x0, x1, y0, y1) in metres, so that
     ``matplotlib.pyplot.imshow(values, origin="lower", extent=extent)`` shows it.
-    ``goal`` (x, y), m, is the goal now, where a ``goal:`` event moved it (default: the
-    world's). Computed on the GPU in single precision from the controller's terms. apf
-    only (ValueError otherwise)."""
+    Computed on the GPU in single precision from the controller's terms. apf only
+    (ValueError otherwise).
+
+    What events and faults left, as a run's frames draw it (all optional):
+
+    - ``goal`` (x, y), m: the goal now, where a ``goal:`` event moved it (default: the
+      world's);
+    - ``members``: the robots still in the formation (names or indices; default: all).
+      The others attract no one, but still repel where ``state`` has them;
+    - ``leader``: the member that leads now (a name or an index; default: the world's
+      leader). Only the leader feels the goal term;
+    - ``virtual_leader`` (x, y), m: a virtual leader leads instead (``succession:
+      virtual``), and attracts every member as a robot would;
+    - ``escapes``: a stall's escape discs, ``[(x, y, radius), ...]`` in m, each repelling
+      with the world's ``stall.obstacle_repulsion`` within ``stall.obstacle_range``."""
     r = _renderer()
     w = load(world)
-    if robot is None:
-        robot = w.leader
-    elif isinstance(robot, str):
-        if robot not in w.robots:
-            raise ValueError("no robot named %r in world %r" % (robot, w.name))
-        robot = w.robots.index(robot)
+
+    def index(who, what):
+        if isinstance(who, str):
+            if who not in w.robots:
+                raise ValueError("no robot named %r in world %r" % (who, w.name))
+            return w.robots.index(who)
+        k = int(who)
+        if not 0 <= k < len(w.robots):
+            raise ValueError("%s %d is not a robot of world %r (0..%d)" % (what, k, w.name, len(w.robots) - 1))
+        return k
+
+    robot = w.leader if robot is None else index(robot, "robot")
     if state is None:
         state = Simulation(w).state
     if goal is not None:
         goal = [float(goal[0]), float(goal[1])]
-    return r.heat_map(w, state, int(robot), int(size[0]), int(size[1]), goal)
+    if members is not None:
+        members = sorted({index(m, "member") for m in members})
+    if leader is not None:
+        if virtual_leader is not None:
+            raise ValueError("give a leader or a virtual_leader, not both")
+        leader = index(leader, "leader")
+        if members is not None and leader not in members:
+            raise ValueError("the leader %r is not among the members" % w.robots[leader])
+    elif members is not None and virtual_leader is None and w.leader not in members:
+        raise ValueError("the world's leader %r is not among the members: name the leader now, or give a "
+                         "virtual_leader" % w.robots[w.leader])
+    if virtual_leader is not None:
+        virtual_leader = [float(virtual_leader[0]), float(virtual_leader[1])]
+    discs = []
+    for e in escapes:
+        x, y, radius = (float(v) for v in e)
+        if not radius > 0:
+            raise ValueError("an escape disc's radius must be > 0, not %r" % radius)
+        discs.append([x, y, radius])
+    return r.heat_map(w, state, robot, int(size[0]), int(size[1]), goal, members, leader, virtual_leader, discs)
 
 
 def figure(world, out=None, at=(), size=(1280, 720), title="", dpi=0):

@@ -38,6 +38,51 @@ def test_heat_map_is_the_potential_at_each_cell(worlds):
         formation.heat_map(w, "nobody")
 
 
+def test_heat_map_follows_the_team_and_escape_discs_a_run_left(worlds):
+    w = formation.load(worlds / "paper.yaml")
+    s = formation.Simulation(w).state
+    cfg = json.loads(w.json())["controller"]
+    alpha, goal_gain = cfg["robot_attraction"], cfg["goal_gain"]
+    plain, (x0, x1, y0, y1) = formation.heat_map(w, "follower1", size=(320, 200))
+    rows, cols = plain.shape
+    col, row = 1, rows - 2  # top left: far from every body
+    p = np.array([x0 + (col + 0.5) / cols * (x1 - x0), y0 + (row + 0.5) / rows * (y1 - y0)])
+
+    def pull(at, bodies):
+        return 0.5 * alpha * np.sum((at - np.asarray(bodies)) ** 2)
+
+    pos = s.positions
+    assert plain[row, col] == pytest.approx(np.log1p(pull(p, pos[[0, 2, 3]])), rel=1e-5)
+    # follower3 failed: it attracts no one; follower1 now leads and feels the goal.
+    got, _ = formation.heat_map(w, "follower1", size=(320, 200), members=["leader", "follower1", "follower2"],
+                                leader="follower1")
+    u = pull(p, pos[[0, 2]]) + 0.5 * goal_gain * np.sum((p - w.goal) ** 2)
+    assert got[row, col] == pytest.approx(np.log1p(u), rel=1e-5)
+    assert got[row, col] != pytest.approx(plain[row, col], rel=1e-3)
+    # The leader failed and a virtual leader leads from v: it attracts as a robot would.
+    v = np.array([30.0, 26.0])
+    got, _ = formation.heat_map(w, 1, size=(320, 200), members=[1, 2, 3], virtual_leader=v)
+    assert got[row, col] == pytest.approx(np.log1p(pull(p, [pos[2], pos[3], v])), rel=1e-5)
+    # An escape disc beside the cell adds its barrier 0.5 beta_v (1/s - 1/rho0_v)^2 (eq 0.10).
+    st = formation.load(worlds / "paper.yaml", set={"stall.escape": "virtual_obstacle"})
+    stall = json.loads(st.json())["stall"]
+    beta, rho0 = stall["obstacle_repulsion"], stall["obstacle_range"]
+    centre, radius = p + np.array([2.0, 0.0]), 0.5
+    got, _ = formation.heat_map(st, "follower1", size=(320, 200), escapes=[(centre[0], centre[1], radius)])
+    gap = 2.0 - radius - 0.5  # follower1's radius is 0.5
+    u = pull(p, pos[[0, 2, 3]]) + 0.5 * beta * (1 / gap - 1 / rho0) ** 2
+    assert got[row, col] == pytest.approx(np.log1p(u), rel=1e-4)
+    assert got[row, col] != pytest.approx(plain[row, col], rel=1e-3)
+    for bad, match in [({"members": ["follower1", "ghost"]}, "no robot named 'ghost'"),
+                       ({"members": [1, 2]}, "world's leader 'leader' is not among the members"),
+                       ({"members": [0, 1], "leader": 2}, "'follower2' is not among the members"),
+                       ({"leader": 1, "virtual_leader": (0, 0)}, "not both"),
+                       ({"escapes": [(0, 0, 0)]}, "radius must be > 0"),
+                       ({"members": [7]}, "member 7 is not a robot")]:
+        with pytest.raises(ValueError, match=match):
+            formation.heat_map(w, "follower1", size=(64, 64), **bad)
+
+
 def test_figure_writes_the_png_it_returns(worlds, tmp_path):
     from PIL import Image
     out = tmp_path / "fig.png"
