@@ -182,6 +182,24 @@ TEST(Sensing, ErrorsAreGaussianWithTheStatedSigmas) {
   EXPECT_GT(std::fabs(gauss::covariance(off, off) - 1), 4 * std::sqrt(2 / n));
 }
 
+// The sensed scans skip a body whose true position lies farther than a term's reach by
+// more than Sensing::kSigmas sigma, so no error may be longer: the longest draw (the
+// smallest first uniform, at every angle) stays within it, and is longer than 6.76 sigma,
+// so a gate of 6 sigma (as it once was) would miss bodies that do come within reach.
+TEST(Sensing, NoErrorIsLongerThanTheScansLookFor) {
+  using formation::detail::KeyedGauss;
+  using formation::detail::Sensing;
+  double longest = 0;
+  for (std::uint64_t high = 0; high < 4; ++high)
+    for (std::uint64_t low = 0; low < 4096; ++low) {
+      const std::uint64_t z = (high << 32) | (low * 1048573ull % 0x100000000ull);
+      longest = std::max(longest, KeyedGauss::from_bits(z).norm());
+    }
+  EXPECT_LE(longest, Sensing::kSigmas);
+  EXPECT_GT(longest, 6.76);
+  EXPECT_NEAR(longest, std::sqrt(-2.0 * std::log(0x1.0p-33)), 1e-12);
+}
+
 TEST(Sensing, TheShapeErrorGrowsWithTheError) {
   double previous = -1;
   for (const char* level : {"low", "mid", "high"}) {

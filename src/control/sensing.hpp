@@ -27,9 +27,16 @@ class KeyedGauss {
       : base_(splitmix(splitmix(splitmix(seed ^ (static_cast<std::uint64_t>(Stream::Sensing) << 56)) ^
                                 static_cast<std::uint64_t>(step)) ^
                        observer)) {}
+  // The longest draw there is: Box-Muller's radius sqrt(-2 ln u1) at the smallest u1,
+  // 2^-33, is 6.7637056; this rounds it up past the last bits of log and sqrt.
+  static constexpr double kMaxRadius = 6.764;
+
   // A 2-D standard Gaussian (Box-Muller on two 32-bit uniforms, the first kept off 0).
   Vec2 operator()(std::uint64_t body, std::uint64_t salt) const {
-    const std::uint64_t z = splitmix(base_ ^ (body * 0x9E3779B97F4A7C15ull) ^ (salt << 58));
+    return from_bits(splitmix(base_ ^ (body * 0x9E3779B97F4A7C15ull) ^ (salt << 58)));
+  }
+  // The draw of one 64-bit hash: its high half gives the radius, its low half the angle.
+  static Vec2 from_bits(std::uint64_t z) {
     const double u1 = (static_cast<double>(z >> 32) + 0.5) * 0x1.0p-32;
     const double u2 = static_cast<double>(z & 0xFFFFFFFFull) * 0x1.0p-32;
     const double r = std::sqrt(-2.0 * std::log(u1));
@@ -43,9 +50,10 @@ class KeyedGauss {
 
 class Sensing {
  public:
-  // Sensed errors beyond this many sigma are not looked for: a body whose true position is
-  // farther than a term's reach by more than this is skipped (probability < 2e-8 a pair).
-  static constexpr double kSigmas = 6.0;
+  // No sensed error is longer than this many sigma (KeyedGauss::kMaxRadius), so a body
+  // whose true position is farther than a term's reach by more than this can never be
+  // sensed within it, and skipping it changes nothing.
+  static constexpr double kSigmas = KeyedGauss::kMaxRadius;
 
   explicit Sensing(const World& w);
   // Some robot senses imperfectly (now, or after a sensor event).
