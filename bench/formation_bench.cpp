@@ -278,65 +278,14 @@ void BM_RunStepsSensedLossy(benchmark::State& st) {
   run_steps(st, scene(static_cast<int>(st.range(0)), "consensus", kImperfect));
 }
 
-// The same ratio paired in time: each iteration builds a b2World of the scene's bodies
-// (untimed, as BM_BareBox2DStep does once), times its first 100 steps, run_world for
-// 200 steps (as run_steps), then that world's next 100 steps, so a slow spell of this
-// shared machine falls on both sides of the ratio alike and both sides start from the
-// scene's state. Reports the median over iterations of bare / run per step (ratio; 1 =
-// as fast as bare Box2D) and the medians of each side. The bare side moves the scene's
-// bodies at their velocities with no forces, so it is the bare step of *this* scene's
-// motion: the consensus scene's is cheaper than apf's (slower, fewer contacts).
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t m = v.size() / 2;
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
-void run_vs_bare(benchmark::State& st, const formation::World& scene_world) {
-  constexpr int kSteps = kRunSteps;
-  const formation::World w = run_of(scene_world);
-  const auto dt = static_cast<float>(w.time.dt);
-  using clock = std::chrono::steady_clock;
-  auto seconds = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
-  std::vector<double> ratio, bare_us, run_us;
-  for (auto _ : st) {
-    st.PauseTiming();
-    auto b2 = std::make_unique<b2World>(b2Vec2(0, 0));
-    formation::detail::configure(*b2);
-    formation::detail::add_bodies(*b2, scene_world);
-    st.ResumeTiming();
-    auto bare = [&] {
-      const auto t = clock::now();
-      for (int k = 0; k < kSteps / 2; ++k) b2->Step(dt, 8, 3);
-      return seconds(t);
-    };
-    double b = bare();
-    const auto t = clock::now();
-    benchmark::DoNotOptimize(formation::run_world(w));
-    const double r = seconds(t);
-    b += bare();
-    ratio.push_back(b / r);
-    bare_us.push_back(b / kSteps * 1e6);
-    run_us.push_back(r / kSteps * 1e6);
-  }
-  st.counters["ratio"] = median(ratio);
-  st.counters["bare_us_per_step"] = median(bare_us);
-  st.counters["run_us_per_step"] = median(run_us);
-}
-
-void BM_RunVsBare(benchmark::State& st) { run_vs_bare(st, scene(static_cast<int>(st.range(0)))); }
-void BM_RunVsBareSensedLossy(benchmark::State& st) {
-  run_vs_bare(st, scene(static_cast<int>(st.range(0)), "consensus", kImperfect));
-}
-
-// What any controller could reach at best: the commands of one run of the scene,
-// recorded, then replayed by a controller that computes nothing, so the same forces
-// give Box2D the same motion (byte for byte) and run_world does all it does but think.
-// Each of 9 iterations times 100 bare steps, run_world with the strategy, run_world
-// replaying it, and 100 more bare steps. Reports the medians of bare / run (ratio), of
-// bare / replay (ceiling: the ratio with a controller that costs nothing), and of each
-// side's time per step. The replay drops the sensing and communication blocks: it
-// neither senses nor hears, only the bodies and the events remain.
+// A controller that replays the commands another run recorded (by step), computing
+// nothing, and one that records what the world's own controller commands.
 class Replay final : public formation::Controller {
  public:
   Replay(const formation::World& w, const std::vector<std::vector<formation::Vec2>>& u) : Controller(w), u_(u) {}
@@ -366,26 +315,46 @@ class Recorder final : public formation::Controller {
   std::vector<std::vector<formation::Vec2>>& u_;
 };
 
-void run_ceiling(benchmark::State& st, const formation::World& scene_world) {
+// The run against bare Box2D, paired in time: each iteration builds a b2World of the
+// scene's bodies (untimed, as BM_BareBox2DStep does once), times its first 100 steps,
+// run_world for 200 steps (as run_steps), then that world's next 100 steps, so a slow
+// spell of this shared machine falls on both sides of the ratio alike and both sides
+// start from the scene's state. Reports the median over iterations of bare / run per
+// step (ratio; 1 = as fast as bare Box2D) and the medians of each side. The bare side
+// moves the scene's bodies at their velocities with no forces, so it is the bare step
+// of *this* scene's motion: the consensus scene's is cheaper than apf's (slower, fewer
+// contacts).
+//
+// With `ceiling`, also what any controller could reach at best: the commands of one
+// run, recorded before the iterations, replayed right after each timed run by a
+// controller that computes nothing, so the same forces give Box2D the same motion
+// (checked by every path length and the control effort) and run_world does all it
+// does but think. The replay drops the sensing and communication blocks: it neither
+// senses nor hears. Reports the median of bare / replay (ceiling) and the replay's time
+// per step.
+void paired_with_bare(benchmark::State& st, const formation::World& scene_world, bool ceiling) {
   constexpr int kSteps = kRunSteps;
   const formation::World w = run_of(scene_world);
   formation::World bodies_only = w;
   bodies_only.sensing.assign(w.robots.size(), formation::SensingSpec{});
   bodies_only.communication = formation::CommunicationSpec{};
   std::vector<std::vector<formation::Vec2>> recorded;
-  formation::RunOptions record, replay;
-  record.controller = [&](const formation::World& at) { return std::make_unique<Recorder>(at, recorded); };
+  formation::RunOptions replay;
   replay.controller = [&](const formation::World& at) { return std::make_unique<Replay>(at, recorded); };
-  const formation::Summary a = formation::run_world(w, record);
-  const formation::Summary b = formation::run_world(bodies_only, replay);
-  if (a.path_length != b.path_length || a.control_effort != b.control_effort) {
-    st.SkipWithError("the replay did not move the bodies as the run did");
-    return;
+  if (ceiling) {
+    formation::RunOptions record;
+    record.controller = [&](const formation::World& at) { return std::make_unique<Recorder>(at, recorded); };
+    const formation::Summary a = formation::run_world(w, record);
+    const formation::Summary b = formation::run_world(bodies_only, replay);
+    if (a.path_length != b.path_length || a.control_effort != b.control_effort) {
+      st.SkipWithError("the replay did not move the bodies as the run did");
+      return;
+    }
   }
   const auto dt = static_cast<float>(w.time.dt);
   using clock = std::chrono::steady_clock;
   auto seconds = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
-  std::vector<double> ratio, ceiling, bare_us, run_us, replay_us;
+  std::vector<double> ratio, best, bare_us, run_us, replay_us;
   for (auto _ : st) {
     st.PauseTiming();
     auto b2 = std::make_unique<b2World>(b2Vec2(0, 0));
@@ -401,26 +370,37 @@ void run_ceiling(benchmark::State& st, const formation::World& scene_world) {
     auto t = clock::now();
     benchmark::DoNotOptimize(formation::run_world(w));
     const double t_run = seconds(t);
-    t = clock::now();
-    benchmark::DoNotOptimize(formation::run_world(bodies_only, replay));
-    const double t_replay = seconds(t);
+    double t_replay = 0;
+    if (ceiling) {
+      t = clock::now();
+      benchmark::DoNotOptimize(formation::run_world(bodies_only, replay));
+      t_replay = seconds(t);
+    }
     t_bare += bare();
     ratio.push_back(t_bare / t_run);
-    ceiling.push_back(t_bare / t_replay);
     bare_us.push_back(t_bare / kSteps * 1e6);
     run_us.push_back(t_run / kSteps * 1e6);
-    replay_us.push_back(t_replay / kSteps * 1e6);
+    if (ceiling) {
+      best.push_back(t_bare / t_replay);
+      replay_us.push_back(t_replay / kSteps * 1e6);
+    }
   }
   st.counters["ratio"] = median(ratio);
-  st.counters["ceiling"] = median(ceiling);
   st.counters["bare_us_per_step"] = median(bare_us);
   st.counters["run_us_per_step"] = median(run_us);
-  st.counters["replay_us_per_step"] = median(replay_us);
+  if (ceiling) {
+    st.counters["ceiling"] = median(best);
+    st.counters["replay_us_per_step"] = median(replay_us);
+  }
 }
 
-void BM_RunCeiling(benchmark::State& st) { run_ceiling(st, scene(static_cast<int>(st.range(0)))); }
+void BM_RunVsBare(benchmark::State& st) { paired_with_bare(st, scene(static_cast<int>(st.range(0))), false); }
+void BM_RunVsBareSensedLossy(benchmark::State& st) {
+  paired_with_bare(st, scene(static_cast<int>(st.range(0)), "consensus", kImperfect), false);
+}
+void BM_RunCeiling(benchmark::State& st) { paired_with_bare(st, scene(static_cast<int>(st.range(0))), true); }
 void BM_RunCeilingSensedLossy(benchmark::State& st) {
-  run_ceiling(st, scene(static_cast<int>(st.range(0)), "consensus", kImperfect));
+  paired_with_bare(st, scene(static_cast<int>(st.range(0)), "consensus", kImperfect), true);
 }
 
 // summary.json for N robots (its path lengths are an object keyed by robot name).
