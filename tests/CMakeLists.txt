@@ -122,7 +122,18 @@ add_test(NAME slurm.sweep_array
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/worlds
                  ${CMAKE_CURRENT_BINARY_DIR}/slurm_sweep)
 set_tests_properties(slurm.sweep_array PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 300
-                     FAIL_REGULAR_EXPRESSION "FAIL:")
+                     FAIL_REGULAR_EXPRESSION "FAIL:" RESOURCE_LOCK slurm)
+# The same with a plug-in controller (the example's, built here): each shard's and the
+# merge job's command must load it as the submitting command did.
+add_library(test_pursuit MODULE ${PROJECT_SOURCE_DIR}/examples/custom_controller/pursuit.cpp
+                                ${PROJECT_SOURCE_DIR}/examples/custom_controller/pursuit_plugin.cpp)
+target_link_libraries(test_pursuit PRIVATE formation_core)
+add_test(NAME slurm.sweep_plugin
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/worlds
+                 ${CMAKE_CURRENT_BINARY_DIR}/slurm_sweep_plugin $<TARGET_FILE:test_pursuit>
+                 ${PROJECT_SOURCE_DIR}/examples/custom_controller/pursuit.yaml)
+set_tests_properties(slurm.sweep_plugin PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 300
+                     FAIL_REGULAR_EXPRESSION "FAIL:" RESOURCE_LOCK slurm)
 if(FORMATION_BUILD_RENDERER)
   set_tests_properties(cli.sweep_runs PROPERTIES FIXTURES_SETUP sweep_out)
   cli_test_path(sweep_figure 0 "wrote .*sweep_figure.png \\(1 line\\)" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/sweep_figure.png
