@@ -61,6 +61,7 @@ add_library(formation_core SHARED
   src/sweep.cpp
   src/version.cpp
   src/parallel.cpp
+  src/box2d_timer.cpp
 )
 add_library(formation::core ALIAS formation_core)
 set_target_properties(formation_core PROPERTIES OUTPUT_NAME formation VERSION ${PROJECT_VERSION}

@@ -93,6 +93,26 @@ add_test(NAME cli.threads_same_bytes
                  ${CMAKE_CURRENT_BINARY_DIR}/threads_same_bytes)
 set_tests_properties(cli.threads_same_bytes PROPERTIES PASS_REGULAR_EXPRESSION "PASS: same bytes"
                      FAIL_REGULAR_EXPRESSION "FAIL:")
+# Box2D's profiling timers are no-ops wherever libformation is loaded (src/box2d_timer.cpp):
+# a probe linked with it reads a zero profile, the same probe with libbox2d alone (the
+# negative control) reads Box2D's own times, and the command and the Python module bind
+# libbox2d's timer calls to libformation.
+add_executable(box2d_timer_probe box2d_timer_probe.cpp)
+target_compile_definitions(box2d_timer_probe PRIVATE FORMATION_PROBE_WITH_CORE=1)
+target_link_libraries(box2d_timer_probe PRIVATE formation_core box2d::box2d)
+add_executable(box2d_timer_probe_stock box2d_timer_probe.cpp)
+target_link_libraries(box2d_timer_probe_stock PRIVATE box2d::box2d)
+if(FORMATION_BUILD_PYTHON AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  set(_timer_python ${Python3_EXECUTABLE})
+else()
+  set(_timer_python "")
+endif()
+add_test(NAME cli.box2d_timers_are_no_ops
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/box2d_timers.sh $<TARGET_FILE:formation> $<TARGET_FILE:box2d_timer_probe>
+                 $<TARGET_FILE:box2d_timer_probe_stock> ${PROJECT_SOURCE_DIR}/worlds/paper.yaml "${_timer_python}"
+                 ${PROJECT_BINARY_DIR}/python)
+set_tests_properties(cli.box2d_timers_are_no_ops PROPERTIES PASS_REGULAR_EXPRESSION "PASS: Box2D's timers"
+                     FAIL_REGULAR_EXPRESSION "FAIL:")
 # The installed package, used by an out-of-tree project (examples/custom_controller).
 add_test(NAME package.custom_controller
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}

@@ -29,6 +29,13 @@ world=$src/examples/custom_controller/pursuit.yaml
 grep -q '"controller": "pursuit"' "$work/out/summary.json" || fail "summary.json does not name the plug-in's controller"
 grep -q '"pursuit_gain": 0.8' "$work/out/world.json" || fail "world.json lacks the plug-in's parameters"
 "$work/example/run_pursuit" "$world" "$work/pursuit.png" || fail "run_pursuit: exit $?"
+# The out-of-tree program steps Box2D without its profiling timers: libbox2d's calls bind
+# to the installed libformation's no-ops (src/box2d_timer.cpp), not to libbox2d's own.
+LD_DEBUG=bindings LD_DEBUG_OUTPUT="$work/ld" "$work/example/run_pursuit" "$world" "$work/pursuit2.png" > /dev/null 2>&1 ||
+  fail "run_pursuit under LD_DEBUG"
+grep -h "binding file [^ ]*libbox2d[^ ]* .* to .*: normal symbol \`_ZNK7b2Timer15GetMillisecondsEv'" "$work"/ld.* |
+  grep -q " to $prefix/lib/[^ ]*libformation" ||
+  { grep -h "b2Timer" "$work"/ld.* | head -n 3; fail "the out-of-tree program keeps Box2D's timers"; }
 "$prefix/bin/formation" validate --plugin "$work/example/libpursuit.so" --controllers > "$work/controllers.txt" ||
   fail "validate --controllers"
 grep -q "pursuit_gain: 0.8 in (0, 100\] 1/s^2" "$work/controllers.txt" || { cat "$work/controllers.txt"; fail "the plug-in's keys are not listed"; }
