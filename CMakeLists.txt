@@ -64,6 +64,13 @@ add_library(formation_core SHARED
   src/box2d_timer.cpp
 )
 add_library(formation::core ALIAS formation_core)
+# Every file includes Eigen, and most nlohmann_json or yaml-cpp: compiled in batches of
+# seven, those headers are parsed four times instead of 28, which takes a third off the
+# 2-core build (docs/performance.md). The arithmetic is the same as file by file
+# (-ffp-contract=off, no fast-math), so every golden hash holds.
+set_target_properties(formation_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 7)
+# Its Impl holds a type of its own anonymous namespace, which g++ flags inside a batch.
+set_source_files_properties(src/simulation.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 set_target_properties(formation_core PROPERTIES OUTPUT_NAME formation VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR} EXPORT_NAME core)
 target_include_directories(formation_core
@@ -98,6 +105,9 @@ add_executable(formation
 )
 target_link_libraries(formation PRIVATE formation_core CLI11::CLI11 ${CMAKE_DL_LIBS})
 target_compile_options(formation PRIVATE -Wall -Wextra)
+# CLI11 (2.1, header-only) costs about 5 s of compiling in every file that includes it:
+# two unity batches compile it twice instead of ten times, one batch per core.
+set_target_properties(formation PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 5)
 if(FORMATION_BUILD_RENDERER)
   # What the command draws is a module loaded on first use (draw.hpp), so a command that
   # draws nothing starts without OSMesa, LLVM and FreeType.
@@ -106,6 +116,7 @@ if(FORMATION_BUILD_RENDERER)
   target_link_libraries(formation_draw PRIVATE formation_render formation_core CLI11::CLI11)
   target_compile_definitions(formation_draw PRIVATE FORMATION_HAVE_RENDERER=1)
   target_compile_options(formation_draw PRIVATE -Wall -Wextra)
+  set_target_properties(formation_draw PROPERTIES UNITY_BUILD ON)  # both files include CLI11
   target_sources(formation PRIVATE apps/formation/figure.cpp apps/formation/draw_loader.cpp)
   file(RELATIVE_PATH _formation_draw_rel "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}/formation")
   target_compile_definitions(formation PRIVATE FORMATION_HAVE_RENDERER=1 FORMATION_DRAW_RELATIVE="${_formation_draw_rel}")

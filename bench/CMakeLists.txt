@@ -12,3 +12,10 @@ if(FORMATION_BUILD_RENDERER)
   target_link_libraries(formation_render_bench PRIVATE formation_render benchmark::benchmark)
   target_compile_definitions(formation_render_bench PRIVATE FORMATION_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 endif()
+
+# Bare Box2D loops over a run's bodies (bench/end_to_end.py): with Box2D's own profiling
+# timers, as a user's program runs it, and with the project's no-ops (src/box2d_timer.cpp).
+add_executable(formation_bare_box2d bare_box2d.cpp)
+target_link_libraries(formation_bare_box2d PRIVATE box2d::box2d nlohmann_json::nlohmann_json)
+add_executable(formation_bare_box2d_untimed bare_box2d.cpp ${PROJECT_SOURCE_DIR}/src/box2d_timer.cpp)
+target_link_libraries(formation_bare_box2d_untimed PRIVATE box2d::box2d nlohmann_json::nlohmann_json)

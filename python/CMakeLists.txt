@@ -1,6 +1,10 @@
 # The Python module: `import formation` from build/python, or from where
 # `cmake --install` puts it (FORMATION_PYTHON_DIR under the prefix).
 find_package(pybind11 2.6 CONFIG REQUIRED)  # Debian: pybind11-dev
+# pybind11_add_module adds -flto unless CMAKE_INTERPROCEDURAL_OPTIMIZATION is defined. The
+# modules are thin bindings over libformation, so LTO buys nothing measurable, while g++
+# then links each module in one serial LTRANS job: tens of seconds of a 2-core build.
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 
 # Debian's python3 reads /usr/lib/python3/dist-packages and /usr/local/lib/python3.X/dist-packages.
 if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")

@@ -12,11 +12,13 @@
 #include <vector>
 
 #include <pthread.h>
+#include <sched.h>
 
 namespace formation::detail {
 namespace {
 
 thread_local bool in_worker = false;
+thread_local bool serial = false;  // inside a SerialScope that holds this thread to itself
 
 // How long an idle thread polls before it blocks: long enough to catch the next loop of
 // the same controller step, short enough to leave the core to Box2D's step.
@@ -133,7 +135,7 @@ int read_setting() {
     const long n = std::strtol(v, &end, 10);
     if (end != v && n >= 1) return static_cast<int>(std::min(n, 256L));
   }
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return cpus();
 }
 
 int threads_locked() {
@@ -154,6 +156,20 @@ Pool* pool() {
 
 }  // namespace
 
+int cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof set, &set) == 0) {
+    const int n = CPU_COUNT(&set);
+    if (n >= 1) return n;
+  }
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+SerialScope::SerialScope(bool on) : before_(serial) { serial = serial || on; }
+SerialScope::~SerialScope() { serial = before_; }
+bool serial_here() { return serial; }
+
 int threads() {
   std::lock_guard<std::mutex> lock(pool_mutex);
   return threads_locked();
@@ -169,7 +185,7 @@ void set_threads(int n) {
 void parallel_for(std::size_t n, std::size_t chunk, const std::function<void(std::size_t, std::size_t)>& body) {
   if (n == 0) return;
   chunk = std::max<std::size_t>(chunk, 1);
-  Pool* p = n > chunk && !in_worker ? pool() : nullptr;
+  Pool* p = n > chunk && !in_worker && !serial ? pool() : nullptr;
   if (!p || !p->try_acquire()) {
     body(0, n);
     return;
@@ -208,7 +224,7 @@ Background::~Background() {
 
 void Background::start(std::function<void()> task) {
   wait();
-  Pool* p = in_worker ? nullptr : pool();
+  Pool* p = in_worker || serial ? nullptr : pool();
   if (!p || !p->try_acquire()) {
     try {
       task();

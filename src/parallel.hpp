@@ -9,11 +9,36 @@
 
 namespace formation::detail {
 
+// The CPUs this process may run on: its affinity mask (sched_getaffinity), which taskset,
+// cgroups and a Slurm task narrow, else the cores the system has; at least 1.
+int cpus();
+
 // Threads a parallel loop uses, the caller included: FORMATION_THREADS, else the first
-// number of OMP_NUM_THREADS, else the number of cores; at least 1.
+// number of OMP_NUM_THREADS, else cpus(); at least 1.
 int threads();
 // Sets threads() for what follows (tests); not while a loop or a task runs.
 void set_threads(int n);
+
+// The smallest world, in robots, whose run uses threads: below it a second thread costs
+// more than it saves (waking it, copying the observed state, the cache lines it shares),
+// so the run keeps to the calling thread. Measured break-even, docs/performance.md.
+constexpr std::size_t kThreadedRobots = 64;
+
+// While one lives, parallel_for and Background on this thread run everything on it, as
+// with one thread: a small world's run, or each run of a sweep that runs several at once
+// (the sweep's jobs already use the cores). Scopes nest; the outer setting comes back.
+class SerialScope {
+ public:
+  explicit SerialScope(bool serial = true);
+  ~SerialScope();
+  SerialScope(const SerialScope&) = delete;
+  SerialScope& operator=(const SerialScope&) = delete;
+
+ private:
+  bool before_;
+};
+// Whether this thread is inside a SerialScope that holds it to itself.
+bool serial_here();
 
 // Calls body(begin, end) over [0, n) in chunks of `chunk`, on the caller and the
 // workers. Chunks go to whichever thread is free, so body must make each index's result

@@ -237,7 +237,11 @@ Summary run_world(const World& world, const RunOptions& options) {
   // nothing they read changes until the step is over. A caller's recorders (Python, the
   // frames) see each state before its step, as Recorder promises, so with them the run
   // observes in line.
-  const bool overlap = options.recorders.empty();
+  // Threads only where they pay: a world below kThreadedRobots runs on this thread alone.
+  const char* forced = std::getenv("FORMATION_THREADED_ROBOTS");  // measuring only (bench)
+  const std::size_t threaded = forced ? std::strtoull(forced, nullptr, 10) : detail::kThreadedRobots;
+  const detail::SerialScope serial(world.robots.size() < threaded);
+  const bool overlap = options.recorders.empty() && !detail::serial_here() && detail::threads() > 1;
   State seen;
   std::vector<Contact> seen_contacts;
   detail::Background observer;  // declared after all it reads, so it is joined first

@@ -8,6 +8,8 @@
 #include "output.hpp"
 #include "random.hpp"
 
+#include "parallel.hpp"
+
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
@@ -541,7 +543,7 @@ SweepResult run_sweep(const Sweep& s, const SweepOptions& o) {
     if (before.count(id)) ++result.skipped;
     else todo.push_back(id);
   }
-  const int jobs = std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
+  const int jobs = std::max(1, o.jobs > 0 ? o.jobs : detail::cpus());
   std::atomic<std::size_t> next{0};
   std::atomic<std::int64_t> done{0}, failed{0};
   std::atomic<bool> stop{false};
@@ -549,6 +551,8 @@ SweepResult run_sweep(const Sweep& s, const SweepOptions& o) {
   std::exception_ptr error;
   auto cancelled = [&] { return stop.load() || (o.cancelled && o.cancelled()); };
   auto worker = [&] {
+    // Several runs at once already use the cores: each run keeps to its own thread.
+    const detail::SerialScope serial(jobs > 1);
     for (;;) {
       const std::size_t k = next.fetch_add(1);
       if (k >= todo.size() || cancelled()) return;
