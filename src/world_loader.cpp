@@ -203,6 +203,12 @@ class Parser {
 
   void parse(const YAML::Node& root, WorldSpec& w) const {
     w.root = loc(root);
+    // A sweep file (base:, vary:) given where a world belongs: say what it is, at its base key.
+    if (root.IsMap() && root["base"] && (root["vary"] || root["trials"]) && !root["robots"])
+      for (const auto& kv : root)
+        if (kv.first.IsScalar() && kv.first.Scalar() == "base")
+          error(kv.first, "this is a sweep file (it has 'base' and '" + std::string(root["vary"] ? "vary" : "trials") +
+                              "'), not a world: run it with `formation sweep " + file_ + "`");
     for (auto& [key, v] : keys(root, "the world", {"name", "seed", "time", "arena", "controller", "goal",
                                                    "robot_defaults", "robots", "obstacles", "record", "expect", "formation",
                                                    "stall", "events", "leadership", "communication", "sensing"})) {

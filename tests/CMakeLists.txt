@@ -74,6 +74,13 @@ cli_test(set_bad_value 2 "--set controller.beta=abc:1:17: error: controller.beta
          run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --set controller.beta=abc)
 cli_test(set_no_equals 2 "--set beta:1:1: error: expected KEY=VALUE"
          figure ${PROJECT_SOURCE_DIR}/worlds/paper.yaml -o x.png --set beta)
+# A sweep file given where a world belongs is named as one, at its base key, with exit 2
+# (before, "unknown key 'base' in the world").
+foreach(sub check run validate compare)
+  cli_test(${sub}_sweep_file 2
+           "paper_beta.yaml:5:1: error: this is a sweep file \\(it has 'base' and 'vary'\\), not a world: run it with .formation sweep"
+           ${sub} ${PROJECT_SOURCE_DIR}/worlds/sweeps/paper_beta.yaml)
+endforeach()
 # formation sweep: the shipped sweep runs (3 points of it), its errors point at the sweep file.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sweep_small.yaml
      "base: ${PROJECT_SOURCE_DIR}/worlds/sweeps/random_field.yaml\nvary:\n  controller.beta: [0.5, 2]\ntrials: 2\n")

@@ -1,8 +1,14 @@
 #include "parallel.hpp"
 
+#include <formation/run.hpp>
+#include <formation/world_loader.hpp>
+
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <fstream>
+#include <sched.h>
+#include <string>
 #include <chrono>
 #include <csignal>
 #include <stdexcept>
@@ -15,6 +21,7 @@
 namespace {
 
 using formation::detail::Background;
+using formation::detail::SerialScope;
 using formation::detail::parallel_for;
 using formation::detail::set_threads;
 using formation::detail::threads;
@@ -153,6 +160,88 @@ TEST(Parallel, AForkedChildMakesItsOwnWorkers) {
   }
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
+}
+
+
+TEST(Parallel, ASerialScopeKeepsLoopsAndTasksOnTheCaller) {
+  Threads guard(2);
+  const auto me = std::this_thread::get_id();
+  auto others = [&](const Coverage& c) {
+    std::size_t k = 0;
+    for (const auto& id : c.by) k += id != me;
+    return k;
+  };
+  auto background_thread = [] {
+    Background b;
+    std::thread::id ran;
+    b.start([&] { ran = std::this_thread::get_id(); });
+    b.wait();
+    return ran;
+  };
+  EXPECT_GT(others(cover(20000, 64)), 0u);  // the control: two threads share the loop
+  EXPECT_NE(background_thread(), me);        // and the task runs on the worker
+  {
+    const SerialScope serial;
+    EXPECT_EQ(others(cover(20000, 64)), 0u);
+    EXPECT_EQ(background_thread(), me);
+    {
+      const SerialScope not_again(false);  // nested: the outer scope still holds
+      EXPECT_EQ(others(cover(20000, 64)), 0u);
+    }
+    EXPECT_TRUE(formation::detail::serial_here());
+  }
+  EXPECT_FALSE(formation::detail::serial_here());
+  EXPECT_GT(others(cover(20000, 64)), 0u);  // the scope's end gives the threads back
+  {
+    const SerialScope off(false);
+    EXPECT_GT(others(cover(20000, 64)), 0u);
+  }
+}
+
+TEST(Parallel, CpusFollowTheAffinityMask) {
+  if (formation::detail::cpus() < 2) GTEST_SKIP() << "one CPU: nothing to narrow";
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(sched_getcpu(), &one);
+    if (::sched_setaffinity(0, sizeof one, &one) != 0) ::_exit(3);
+    ::_exit(formation::detail::cpus() == 1 ? 0 : 1);  // hardware_concurrency() says 2 here
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "cpus() ignored a one-CPU affinity mask";
+}
+
+// The threads a forked child has after running `w` with two threads allowed.
+int threads_after_run(const formation::World& w) {
+  const pid_t child = ::fork();
+  if (child < 0) return -1;
+  if (child == 0) {
+    formation::run_world(w);
+    std::ifstream status("/proc/self/status");
+    for (std::string line; std::getline(status, line);)
+      if (line.rfind("Threads:", 0) == 0) ::_exit(std::stoi(line.substr(8)));
+    ::_exit(100);
+  }
+  int status = 0;
+  if (::waitpid(child, &status, 0) != child || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status);
+}
+
+TEST(Parallel, ASmallWorldRunsOnOneThreadAndALargeOneOnTwo) {
+  Threads guard(2);
+  const std::string worlds = FORMATION_WORLDS_DIR;
+  const formation::World small = formation::load_world_file(
+      worlds + "/paper.yaml", {}, {formation::parse_override("time.duration=1")});
+  const formation::World large = formation::load_world_file(
+      worlds + "/crowd.yaml", {}, {formation::parse_override("time.duration=0.05")});
+  ASSERT_LT(small.robots.size(), formation::detail::kThreadedRobots);
+  ASSERT_GE(large.robots.size(), formation::detail::kThreadedRobots);
+  EXPECT_EQ(threads_after_run(small), 1) << "a 4-robot run started the worker thread";
+  EXPECT_EQ(threads_after_run(large), 2) << "the control: a 1,001-robot run uses the worker";
 }
 
 }  // namespace
