@@ -9,6 +9,7 @@
 #include "random.hpp"
 
 #include "parallel.hpp"
+#include "world_spec.hpp"
 
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
@@ -389,6 +390,7 @@ std::pair<double, double> wilson_interval(std::int64_t k, std::int64_t n) {
 
 Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled) {
   const std::string text = read_all(path, "sweep file");
+  detail::check_node_count(text, path, cancelled, kMaxYamlNodes, {}, "the sweep file");  // alias cycles and bombs, before the tree
   YAML::Node root;
   try {
     root = YAML::Load(text);

@@ -660,6 +660,7 @@ void mark_tree(const YAML::Node& n, const Origin& o, Marks& marks) {
 void apply_override(YAML::Node root, const Override& ov, const Origin& o, Marks& marks) {
   auto bad = [&](int col, const std::string& msg) { throw LoadError("--set " + o.argument, 1, col + 1, msg); };
   YAML::Node value;
+  check_node_count(ov.value, "--set " + o.argument, {}, kMaxYamlNodes, Loc{0, o.offset, &o}, "the value");
   try {
     value = YAML::Load(ov.value);
   } catch (const YAML::Exception& e) {
@@ -778,30 +779,65 @@ namespace {
 struct TooManyNodes {
   YAML::Mark at;
 };
+// An alias inside the node its anchor names (`&x [*x]`): yaml-cpp would build a cyclic
+// graph, and every walk of it would recurse for ever.
+struct AliasCycle {
+  YAML::Mark at;
+};
 
-// Counts a document's nodes from yaml-cpp's events, without building its tree.
+// Counts a document's nodes from yaml-cpp's events, without building its tree. An alias
+// counts as the whole node its anchor names, as every walk of the tree (the checks, the
+// --set marks, a sweep's values) visits it again there, so a file of nested aliases that
+// would expand to millions of nodes is refused before anything expands it; an alias
+// inside its own anchor's node is refused as a cycle.
 class NodeCounter final : public YAML::EventHandler {
  public:
   explicit NodeCounter(std::int64_t limit) : limit_(limit) {}
   void OnDocumentStart(const YAML::Mark&) override {}
   void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { count(m); }
-  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { count(m); }
-  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { count(m); }
-  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
-    count(m);
+  void OnNull(const YAML::Mark& m, YAML::anchor_t a) override { leaf(m, a); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t a) override {
+    for (const Open& o : open_)
+      if (o.anchor == a) throw AliasCycle{m};
+    const auto it = size_.find(a);
+    count(m, it == size_.end() ? 1 : it->second);
   }
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
-    count(m);
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t a, const std::string&) override { leaf(m, a); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a, YAML::EmitterStyle::value) override {
+    open(m, a);
   }
-  void OnMapEnd() override {}
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a, YAML::EmitterStyle::value) override {
+    open(m, a);
+  }
+  void OnMapEnd() override { close(); }
 
  private:
-  void count(const YAML::Mark& m) {
-    if (++n_ > limit_) throw TooManyNodes{m};
+  struct Open {
+    YAML::anchor_t anchor;
+    std::int64_t first;  // n_ before it
+  };
+  void leaf(const YAML::Mark& m, YAML::anchor_t a) {
+    count(m, 1);
+    if (a) size_[a] = 1;
+  }
+  void open(const YAML::Mark& m, YAML::anchor_t a) {
+    open_.push_back(Open{a, n_});
+    count(m, 1);
+  }
+  void close() {
+    if (open_.empty()) return;
+    const Open o = open_.back();
+    open_.pop_back();
+    if (o.anchor) size_[o.anchor] = n_ - o.first;
+  }
+  void count(const YAML::Mark& m, std::int64_t k) {
+    n_ += k;
+    if (n_ > limit_) throw TooManyNodes{m};
   }
   std::int64_t limit_, n_ = 0;
+  std::vector<Open> open_;
+  std::map<YAML::anchor_t, std::int64_t> size_;
 };
 
 // At least the number of nodes in `text`, in one pass over its bytes: each node starts
@@ -826,21 +862,33 @@ std::int64_t node_bound(const std::string& text) {
 
 }  // namespace
 
-// Refuses a document of more than `limit` nodes at the line of the first one too many,
-// before yaml-cpp builds a tree of them (about 700 bytes a node). The exact count parses
-// the text a second time, so it runs only when the byte scan's bound exceeds the limit.
+// Refuses a document of more than `limit` nodes (aliases counted as what they repeat) at
+// the line of the first one too many, and an alias cycle at the alias, before yaml-cpp
+// builds a tree of them (about 700 bytes a node). The exact count parses the text a
+// second time, so it runs only when the byte scan's bound exceeds the limit or the text
+// may hold an alias.
 void check_node_count(const std::string& text, const std::string& file, const CancelCheck& cancelled,
-                      std::int64_t limit) {
-  if (node_bound(text) <= limit) return;
+                      std::int64_t limit, Loc base, const char* what) {
+  if (node_bound(text) <= limit && text.find('*') == std::string::npos) return;
+  auto at = [&](const YAML::Mark& m) {
+    Loc l = base;
+    const Loc here = loc(m);
+    l.line += here.line;
+    l.col = here.line == 0 ? base.col + here.col : here.col;
+    return l;
+  };
   try {
     CancellableStream stream(text, cancelled, file);
     YAML::Parser parser(stream.in);
     NodeCounter counter(limit);
     parser.HandleNextDocument(counter);
   } catch (const TooManyNodes& e) {
-    fail(file, loc(e.at),
-         "the world file holds more than " + std::to_string(limit) +
-             " YAML nodes; write large teams as generators (robots: [{generate: grid, ...}]), not one by one");
+    fail(file, at(e.at),
+         std::string(what) + " holds more than " + std::to_string(limit) +
+             " YAML nodes; write large teams as generators (robots: [{generate: grid, ...}]), not one by one"
+             " (an alias counts as the nodes it repeats)");
+  } catch (const AliasCycle& e) {
+    fail(file, at(e.at), "this alias is inside the node its anchor names: YAML aliases may not form a cycle");
   } catch (const YAML::Exception&) {
     // Not valid YAML: the parse proper reports it, with its line.
   }
@@ -850,7 +898,7 @@ WorldSpec parse_world(const std::string& text, const std::string& file, const st
                       const CancelCheck& cancelled) {
   WorldSpec spec;
   spec.file = file;
-  check_node_count(text, file, cancelled, kMaxYamlNodes);
+  check_node_count(text, file, cancelled, kMaxYamlNodes, Loc{});
   YAML::Node root;
   try {
     CancellableStream stream(text, cancelled, file);

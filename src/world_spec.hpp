@@ -193,9 +193,11 @@ struct WorldSpec {
 std::string unknown_controller_type(const std::string& name);
 
 // Raises LoadError at the first node of `text` past `limit` nodes (kMaxYamlNodes for a
-// world), before any tree is built; returns when there are at most `limit`.
+// world), each alias counted as the nodes it repeats, and at an alias inside its own
+// anchor's node, before any tree is built; returns when there are at most `limit` and no
+// cycle. `base` is where the text starts (a --set value's column in its argument).
 void check_node_count(const std::string& text, const std::string& file, const CancelCheck& cancelled,
-                      std::int64_t limit);
+                      std::int64_t limit, Loc base = {}, const char* what = "the world file");
 
 // Validation and generation: spec -> World (world_compiler.cpp); `cancelled` is asked
 // every few thousand bodies.

@@ -81,6 +81,17 @@ foreach(sub check run validate compare)
            "paper_beta.yaml:5:1: error: this is a sweep file \\(it has 'base' and 'vary'\\), not a world: run it with .formation sweep"
            ${sub} ${PROJECT_SOURCE_DIR}/worlds/sweeps/paper_beta.yaml)
 endforeach()
+# YAML alias cycles and alias bombs are refused at the alias before any tree is built, in
+# --set, in a world file and in a sweep file (before: a crash in mark_tree, "invalid node",
+# or gigabytes of expansion).
+cli_test(set_alias_cycle 2 "--set stall=&x \\[\\*x\\]:1:11: error: this alias is inside the node its anchor names"
+         validate ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --set "stall=&x [*x]")
+cli_test(world_alias_cycle 2 "alias_cycle.yaml:3:12: error: this alias is inside the node its anchor names"
+         validate ${CMAKE_CURRENT_SOURCE_DIR}/data/alias_cycle.yaml)
+cli_test(sweep_alias_cycle 2 "sweep_alias_cycle.yaml:3:14: error: this alias is inside the node its anchor names"
+         sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_alias_cycle.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_alias_out)
+cli_test(set_alias_bomb 2 ":1:201: error: the value holds more than 1000000 YAML nodes.*an alias counts as the nodes it repeats"
+         validate ${PROJECT_SOURCE_DIR}/worlds/paper.yaml "--set=stall=[&a [x,x,x,x,x,x,x,x,x], &b [*a,*a,*a,*a,*a,*a,*a,*a,*a], &c [*b,*b,*b,*b,*b,*b,*b,*b,*b], &d [*c,*c,*c,*c,*c,*c,*c,*c,*c], &e [*d,*d,*d,*d,*d,*d,*d,*d,*d], &f [*e,*e,*e,*e,*e,*e,*e,*e,*e], &g [*f,*f,*f,*f,*f,*f,*f,*f,*f], &h [*g,*g,*g,*g,*g,*g,*g,*g,*g], &i [*h,*h,*h,*h,*h,*h,*h,*h,*h]]")
 # formation sweep: the shipped sweep runs (3 points of it), its errors point at the sweep file.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sweep_small.yaml
      "base: ${PROJECT_SOURCE_DIR}/worlds/sweeps/random_field.yaml\nvary:\n  controller.beta: [0.5, 2]\ntrials: 2\n")

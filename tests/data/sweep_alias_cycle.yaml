@@ -1,0 +1,3 @@
+base: ../../worlds/paper.yaml
+vary:
+  stall: &x [*x]
