@@ -50,9 +50,14 @@ py::array_t<T> owned(std::vector<T>&& v) {
 // u from an (n, 2) array-like, checked.
 std::vector<Vec2> commands_of(const py::handle& obj, std::size_t n, const char* what) {
   const Array a = Array::ensure(obj);
-  if (!a || a.ndim() != 2 || a.shape(0) != static_cast<py::ssize_t>(n) || a.shape(1) != 2)
-    throw py::value_error(std::string(what) + " must be an (N, 2) array of accelerations with N = " + std::to_string(n) +
-                          " robots, got shape " + std::string(py::str(py::array::ensure(obj).attr("shape"))));
+  const std::string want = std::string(what) + " must be an (N, 2) array of accelerations with N = " + std::to_string(n);
+  // A ragged list ([[0, 0], [0]]) or non-numbers make no float array at all: say so, as
+  // there is no shape to report (asking for one dereferenced a null handle).
+  if (!a)
+    throw py::value_error(want + " robots, got a " + std::string(py::str(py::type::handle_of(obj).attr("__name__"))) +
+                          " that is not a rectangular array of numbers (ragged rows, or entries that are not numbers)");
+  if (a.ndim() != 2 || a.shape(0) != static_cast<py::ssize_t>(n) || a.shape(1) != 2)
+    throw py::value_error(want + " robots, got shape " + std::string(py::str(a.attr("shape"))));
   std::vector<Vec2> u(n);
   const double* d = a.data();
   for (std::size_t i = 0; i < n; ++i) u[i] = Vec2(d[2 * i], d[2 * i + 1]);

@@ -65,3 +65,20 @@ def test_a_view_kept_past_its_step_refuses_to_be_read(worlds):
                   controller=lambda v: (kept.append(v), np.zeros((4, 2)))[1])
     with pytest.raises(ValueError, match="step that is over"):
         kept[0].positions
+
+
+def test_a_ragged_or_non_numeric_result_is_a_clear_error_not_a_crash(worlds):
+    # Before: a segmentation fault in the error path (a null array handle asked for its shape).
+    world = formation.load(worlds / "paper.yaml", set={"time.duration": 0.1})
+    ragged = "not a rectangular array of numbers"
+    with pytest.raises(formation.ControllerError, match=ragged):
+        formation.run(world, controller=lambda v: [[0, 0], [0]])
+    sim = formation.Simulation(world)
+    with pytest.raises(ValueError, match=ragged):
+        sim.step([[0, 0], [0]])
+    with pytest.raises(ValueError, match=ragged):
+        sim.step("ab")
+    with pytest.raises(ValueError, match=r"got shape \(1, 2\)"):
+        sim.step([[0, 0]])
+    sim.step(np.zeros((4, 2)))  # the Simulation is still usable after the refusals
+    assert sim.state.step == 1
