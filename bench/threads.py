@@ -31,12 +31,18 @@ sys.path.insert(0, HERE)
 from command_ab import crowd_sets  # noqa: E402
 
 
-def steps_per_second(formation, world, sets, threads):
+def env_with(threads):
+    """This environment with FORMATION_THREADS=threads, or with neither thread variable (the default)."""
     env = dict(os.environ)
     env.pop("FORMATION_THREADS", None)
     env.pop("OMP_NUM_THREADS", None)
     if threads:
         env["FORMATION_THREADS"] = str(threads)
+    return env
+
+
+def steps_per_second(formation, world, sets, threads):
+    env = env_with(threads)
     p = subprocess.run([formation, "run", world] + sum([["--set", s] for s in sets], []), env=env,
                        capture_output=True, text=True)
     m = re.search(r"([0-9.e+]+) steps/s", p.stdout)
@@ -46,11 +52,7 @@ def steps_per_second(formation, world, sets, threads):
 
 
 def sweep_seconds(formation, sweep, out, jobs, threads):
-    env = dict(os.environ)
-    env.pop("FORMATION_THREADS", None)
-    env.pop("OMP_NUM_THREADS", None)
-    if threads:
-        env["FORMATION_THREADS"] = str(threads)
+    env = env_with(threads)
     t = time.perf_counter()
     subprocess.run([formation, "sweep", sweep, "--out", out, "--force", "-j", str(jobs), "-q"], env=env,
                    check=True, stdout=subprocess.DEVNULL)
@@ -58,7 +60,7 @@ def sweep_seconds(formation, sweep, out, jobs, threads):
 
 
 def two_at_once_seconds(formation, sweep, work):
-    env = dict(os.environ, FORMATION_THREADS="1")
+    env = env_with(1)
     t = time.perf_counter()
     ps = [subprocess.Popen([formation, "sweep", sweep, "--out", os.path.join(work, f"p{k}"), "--force", "-j", "1", "-q"],
                            env=env, stdout=subprocess.DEVNULL) for k in range(2)]
