@@ -215,16 +215,24 @@ TEST(Parallel, CpusFollowTheAffinityMask) {
   EXPECT_EQ(WEXITSTATUS(status), 0) << "cpus() ignored a one-CPU affinity mask";
 }
 
-// The threads a forked child has after running `w` with two threads allowed.
+// This process's threads, from /proc; -1 if unreadable.
+int thread_count() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("Threads:", 0) == 0) return std::stoi(line.substr(8));
+  return -1;
+}
+
+// The threads a forked child has after running `w` with two threads allowed, beyond those
+// it had before the run (a sanitizer's runtime may hold some of its own): 0 or 1.
 int threads_after_run(const formation::World& w) {
   const pid_t child = ::fork();
   if (child < 0) return -1;
   if (child == 0) {
+    const int before = thread_count();
     formation::run_world(w);
-    std::ifstream status("/proc/self/status");
-    for (std::string line; std::getline(status, line);)
-      if (line.rfind("Threads:", 0) == 0) ::_exit(std::stoi(line.substr(8)));
-    ::_exit(100);
+    const int after = thread_count();
+    ::_exit(before < 0 || after < before ? 100 : after - before);
   }
   int status = 0;
   if (::waitpid(child, &status, 0) != child || !WIFEXITED(status)) return -1;
@@ -240,8 +248,8 @@ TEST(Parallel, ASmallWorldRunsOnOneThreadAndALargeOneOnTwo) {
       worlds + "/crowd.yaml", {}, {formation::parse_override("time.duration=0.05")});
   ASSERT_LT(small.robots.size(), formation::detail::kThreadedRobots);
   ASSERT_GE(large.robots.size(), formation::detail::kThreadedRobots);
-  EXPECT_EQ(threads_after_run(small), 1) << "a 4-robot run started the worker thread";
-  EXPECT_EQ(threads_after_run(large), 2) << "the control: a 1,001-robot run uses the worker";
+  EXPECT_EQ(threads_after_run(small), 0) << "a 4-robot run started the worker thread";
+  EXPECT_EQ(threads_after_run(large), 1) << "the control: a 1,001-robot run uses the worker";
 }
 
 }  // namespace
