@@ -13,9 +13,13 @@ if(FORMATION_BUILD_RENDERER)
   target_compile_definitions(formation_render_bench PRIVATE FORMATION_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 endif()
 
-# Bare Box2D loops over a run's bodies (bench/end_to_end.py): with Box2D's own profiling
-# timers, as a user's program runs it, and with the project's no-ops (src/box2d_timer.cpp).
-add_executable(formation_bare_box2d bare_box2d.cpp)
-target_link_libraries(formation_bare_box2d PRIVATE box2d::box2d nlohmann_json::nlohmann_json)
-add_executable(formation_bare_box2d_untimed bare_box2d.cpp ${PROJECT_SOURCE_DIR}/src/box2d_timer.cpp)
-target_link_libraries(formation_bare_box2d_untimed PRIVATE box2d::box2d nlohmann_json::nlohmann_json)
+# Bare Box2D loops over a run's bodies (bench/end_to_end.py), made by the simulator's own
+# src/box2d_bodies.cpp: with Box2D's own profiling timers, as a user's program runs it,
+# and with the project's no-ops (src/box2d_timer.cpp). Neither links libformation.
+set(_bare_sources bare_box2d.cpp ${PROJECT_SOURCE_DIR}/src/box2d_bodies.cpp)
+add_executable(formation_bare_box2d ${_bare_sources})
+add_executable(formation_bare_box2d_untimed ${_bare_sources} ${PROJECT_SOURCE_DIR}/src/box2d_timer.cpp)
+foreach(bare formation_bare_box2d formation_bare_box2d_untimed)
+  target_include_directories(${bare} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(${bare} PRIVATE box2d::box2d nlohmann_json::nlohmann_json Eigen3::Eigen)
+endforeach()
