@@ -25,7 +25,12 @@ add_executable(formation_tests
   parallel_test.cpp
 )
 target_link_libraries(formation_tests PRIVATE formation_core GTest::gmock GTest::gtest_main)
+# A plug-in whose registration throws half-way (plugin_test.cpp loads it).
+add_library(test_throwing_plugin MODULE plugins/throwing_plugin.cpp)
+target_link_libraries(test_throwing_plugin PRIVATE formation_core)
+add_dependencies(formation_tests test_throwing_plugin)
 target_compile_definitions(formation_tests PRIVATE
+  FORMATION_THROWING_PLUGIN="$<TARGET_FILE:test_throwing_plugin>"
   FORMATION_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
   FORMATION_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_compile_options(formation_tests PRIVATE -Wall -Wextra)

@@ -122,6 +122,67 @@ const std::string kTwo =
     "  - {name: leader, position: [0, 0], leader: true}\n"
     "  - {name: f1, position: [0, 3]}\n";
 
+
+bool registered(const std::string& name) {
+  for (const std::string& t : controller_types())
+    if (t == name) return true;
+  return false;
+}
+
+TEST(Plugin, ARegistrationThatThrowsAnythingIsAPluginErrorAndRegistersNothing) {
+  const std::string lib = FORMATION_THROWING_PLUGIN;
+  for (const char* how : {"int", "runtime"}) {
+    ::setenv("FORMATION_TEST_PLUGIN_THROW", how, 1);
+    try {
+      load_plugin(lib);
+      FAIL() << "a registration that throws (" << how << ") loaded";
+    } catch (const PluginError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("plug-in '" + lib + "': its registration "));
+      if (std::string(how) == "runtime") EXPECT_THAT(e.what(), HasSubstr("the second controller's table is missing"));
+      else EXPECT_THAT(e.what(), HasSubstr("not a std::exception"));
+    }
+    EXPECT_FALSE(registered("test_half_first")) << "the first controller stayed registered (" << how << ")";
+  }
+  // The control: the same library, registering in full, loads both.
+  ::unsetenv("FORMATION_TEST_PLUGIN_THROW");
+  EXPECT_NO_THROW(load_plugin(lib));
+  EXPECT_TRUE(registered("test_half_first"));
+  EXPECT_TRUE(registered("test_half_second"));
+}
+
+TEST(Plugin, AFactoryOrComputeThatThrowsANonStandardExceptionIsAPluginError) {
+  static const bool done = [] {
+    class Throws final : public CustomController {
+     public:
+      void compute(const ControlView&, std::vector<Vec2>&) override { throw 42; }
+    };
+    ControllerPlugin m;
+    m.name = "test_make_throws";
+    m.make = [](const World&) -> std::unique_ptr<CustomController> { throw 42; };
+    register_controller(m);
+    ControllerPlugin c;
+    c.name = "test_compute_throws";
+    c.make = [](const World&) { return std::make_unique<Throws>(); };
+    register_controller(c);
+    return true;
+  }();
+  (void)done;
+  try {
+    run_world(load_world_string(kTwo + "controller: {type: test_make_throws}\n", "w.yaml"));
+    FAIL() << "the run went on";
+  } catch (const PluginError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("controller 'test_make_throws' could not be made: its factory threw an exception "
+                                    "that is not a std::exception"));
+  }
+  try {
+    run_world(load_world_string(kTwo + "controller: {type: test_compute_throws}\n", "w.yaml"));
+    FAIL() << "the run went on";
+  } catch (const PluginError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("controller 'test_compute_throws' failed at step 0: it threw an exception that is "
+                                    "not a std::exception"));
+  }
+}
+
 }  // namespace
 
 TEST(Plugin, ParametersAreCheckedAgainstTheSchemaAtTheirLine) {

@@ -221,10 +221,26 @@ void load_plugin(const std::string& path) {
     throw PluginError("plug-in '" + path + "' was built for plug-in ABI " + std::to_string(theirs) +
                       ", this formation has ABI " + std::to_string(FORMATION_PLUGIN_ABI) + "; rebuild it");
   }
+  // All or nothing: a registration that throws (anything at all) half-way takes back the
+  // controllers it had registered, and the library is not recorded, so loading it again
+  // tries the whole registration again.
+  std::size_t before = 0;
+  {
+    const std::lock_guard<std::mutex> lock(r.mutex);
+    before = r.plugins.size();
+  }
+  auto undo = [&] {
+    const std::lock_guard<std::mutex> lock(r.mutex);
+    r.plugins.resize(std::min(before, r.plugins.size()));
+  };
   try {
     reg();
-  } catch (const PluginError& e) {
-    throw PluginError("plug-in '" + path + "': " + e.what());
+  } catch (const std::exception& e) {
+    undo();
+    throw PluginError("plug-in '" + path + "': its registration failed: " + e.what());
+  } catch (...) {
+    undo();
+    throw PluginError("plug-in '" + path + "': its registration threw an exception that is not a std::exception");
   }
   // The library stays loaded: its code runs the controllers it registered.
   const std::lock_guard<std::mutex> lock(r.mutex);
@@ -267,6 +283,9 @@ class PluginController final : public Controller, private ControlView {
       throw;
     } catch (const std::exception& e) {
       throw PluginError("controller '" + name_ + "' failed at step " + std::to_string(s.step) + ": " + e.what());
+    } catch (...) {
+      throw PluginError("controller '" + name_ + "' failed at step " + std::to_string(s.step) +
+                        ": it threw an exception that is not a std::exception");
     }
     if (u.size() != n)
       throw PluginError("controller '" + name_ + "' resized its commands to " + std::to_string(u.size()) +
@@ -332,7 +351,18 @@ class PluginController final : public Controller, private ControlView {
 std::unique_ptr<Controller> make_plugin(const World& w) {
   const ControllerPlugin* p = find_controller_plugin(w.controller.plugin);
   if (!p) throw PluginError("controller type '" + w.controller.plugin + "' is not registered (load its plug-in first)");
-  return std::make_unique<PluginController>(w, p->make(w), p->name);
+  std::unique_ptr<CustomController> law;
+  try {
+    law = p->make(w);
+  } catch (const PluginError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw PluginError("controller '" + p->name + "' could not be made: " + e.what());
+  } catch (...) {
+    throw PluginError("controller '" + p->name + "' could not be made: its factory threw an exception that is not a "
+                      "std::exception");
+  }
+  return std::make_unique<PluginController>(w, std::move(law), p->name);
 }
 
 }  // namespace detail
