@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -228,19 +229,52 @@ py::dict run(std::shared_ptr<World> world, const std::string& out, bool force, p
   return d;
 }
 
+// One Simulation may be used from several Python threads: step() and compute() release
+// the GIL while Box2D or the controller runs, so every method takes mutex_, with the GIL
+// released (a thread holding mutex_ never waits for the GIL while it does), and reads
+// copy what they return under it.
 class PySimulation {
  public:
   explicit PySimulation(std::shared_ptr<World> w) : world_(std::move(w)), sim_(*world_), meter_(*world_) {}
-  const State& state() const { return sim_.state(); }
-  void step(py::object u) {
-    std::vector<Vec2> c = u.is_none() ? compute_now() : commands_of(u, world_->robots.size(), "u");
+  State state() const {
     py::gil_scoped_release release;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return sim_.state();
+  }
+  void step(py::object u) {
+    const bool own = u.is_none();
+    std::vector<Vec2> c;
+    if (!own) c = commands_of(u, world_->robots.size(), "u");
+    py::gil_scoped_release release;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (own) c = compute_locked(sim_.state());  // the command of the state it steps
     sim_.step(c);
   }
-  py::array_t<double> compute(const std::optional<State>& state) { return vec2s(compute_now(state ? &*state : nullptr)); }
-  py::dict contacts() const { return contacts_dict(*world_, sim_.contacts()); }
+  py::array_t<double> compute(const std::optional<State>& state) {
+    std::vector<Vec2> u;
+    {
+      py::gil_scoped_release release;
+      const std::lock_guard<std::mutex> lock(mutex_);
+      u = compute_locked(state ? *state : sim_.state());
+    }
+    return vec2s(u);
+  }
+  py::dict contacts() const {
+    std::vector<Contact> c;
+    {
+      py::gil_scoped_release release;
+      const std::lock_guard<std::mutex> lock(mutex_);
+      c = sim_.contacts();
+    }
+    return contacts_dict(*world_, c);
+  }
   py::dict clearances() {
-    const Clearances c = meter_.measure(sim_.state());
+    Clearances c;
+    {
+      py::gil_scoped_release release;
+      const std::lock_guard<std::mutex> lock(mutex_);
+      c = meter_.measure(sim_.state());
+    }
     py::dict d;
     d["robot_robot"] = std::isfinite(c.robot_robot) ? py::cast(c.robot_robot) : py::none();
     d["robot_obstacle"] = std::isfinite(c.robot_obstacle) ? py::cast(c.robot_obstacle) : py::none();
@@ -249,14 +283,12 @@ class PySimulation {
   std::shared_ptr<World> world() const { return world_; }
 
  private:
-  // The world's controller's u at `state` (the current one if null).
-  std::vector<Vec2> compute_now(const State* state = nullptr) {
+  // The world's controller's u at `s`; mutex_ held, the GIL not.
+  std::vector<Vec2> compute_locked(const State& s) {
     if (!controller_) controller_ = make_controller(*world_);
-    const State& s = state ? *state : sim_.state();
     if (s.position.size() != world_->robots.size() || s.velocity.size() != world_->robots.size())
       throw py::value_error("the state is of another world");
     std::vector<Vec2> u;
-    py::gil_scoped_release release;
     controller_->compute(s, u);
     return u;
   }
@@ -264,6 +296,7 @@ class PySimulation {
   Simulation sim_;
   ClearanceMeter meter_;
   std::unique_ptr<Controller> controller_;
+  mutable std::mutex mutex_;
 };
 
 }  // namespace
@@ -386,7 +419,7 @@ PYBIND11_MODULE(_core, m) {
 
   py::class_<PySimulation>(m, "Simulation")
       .def(py::init<std::shared_ptr<World>>())
-      .def_property_readonly("state", &PySimulation::state, py::return_value_policy::copy)
+      .def_property_readonly("state", &PySimulation::state)
       .def_property_readonly("world", &PySimulation::world)
       .def("step", &PySimulation::step, py::arg("u") = py::none())
       .def("compute", &PySimulation::compute, py::arg("state") = py::none())

@@ -82,3 +82,30 @@ def test_a_ragged_or_non_numeric_result_is_a_clear_error_not_a_crash(worlds):
         sim.step([[0, 0]])
     sim.step(np.zeros((4, 2)))  # the Simulation is still usable after the refusals
     assert sim.state.step == 1
+
+
+def test_one_simulation_stepped_from_four_threads_at_once_is_serialised(worlds):
+    # Before: step() released the GIL and nothing serialised the object, so two threads in
+    # Box2D at once aborted the interpreter (b2StackAllocator's assertion).
+    import threading
+    world = formation.load(worlds / "paper.yaml")
+    sim = formation.Simulation(world)
+    errors = []
+
+    def drive():
+        try:
+            for _ in range(300):
+                sim.step()  # the world's own controller, at the state it steps
+                sim.step(np.zeros((4, 2)))
+                assert sim.state.positions.shape == (4, 2)
+                sim.clearances
+        except Exception as e:  # noqa: BLE001: any error fails the test below
+            errors.append(e)
+
+    threads = [threading.Thread(target=drive) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors, errors
+    assert sim.state.step == 4 * 300 * 2  # every step counted once: none lost, none doubled
