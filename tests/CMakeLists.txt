@@ -160,10 +160,18 @@ if(FORMATION_BUILD_PYTHON)
     set_tests_properties(python.${name} PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 300)
   endforeach()
 endif()
+# The generated Slurm scripts and printed shard commands, with hostile folder names, run
+# by sh in a scratch folder (no Slurm needed).
+add_test(NAME cli.slurm_scripts_hostile_names
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm_scripts_hostile.sh $<TARGET_FILE:formation>
+                 ${PROJECT_SOURCE_DIR}/worlds ${CMAKE_CURRENT_BINARY_DIR}/slurm_hostile)
+set_tests_properties(cli.slurm_scripts_hostile_names PROPERTIES PASS_REGULAR_EXPRESSION "PASS: hostile names"
+                     FAIL_REGULAR_EXPRESSION "FAIL:")
 # A real Slurm cluster (scripts/with-local-slurm.sh brings one up): skipped without one.
+# Its folder's name holds a space and a '%', which the #SBATCH lines must carry.
 add_test(NAME slurm.sweep_array
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/worlds
-                 ${CMAKE_CURRENT_BINARY_DIR}/slurm_sweep)
+                 "${CMAKE_CURRENT_BINARY_DIR}/slurm sweep 50%")
 set_tests_properties(slurm.sweep_array PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 300
                      FAIL_REGULAR_EXPRESSION "FAIL:" RESOURCE_LOCK slurm)
 # The same with a plug-in controller (the example's, built here): each shard's and the

@@ -5,6 +5,7 @@
 
 #include <formation/plugin.hpp>
 
+#include <formation/output_dir.hpp>
 #include <formation/sweep.hpp>
 
 #include <cstdio>
@@ -44,6 +45,27 @@ std::string plugin_arguments() {
 
 std::string absolute(const std::string& p) { return std::filesystem::absolute(p).lexically_normal().string(); }
 
+// A path that goes into a script or a printed command: refused if it holds a control
+// character (a newline would end an #SBATCH line and start a command), else absolute.
+std::string script_path(const std::string& p, const char* option) {
+  for (const unsigned char c : p)
+    if (c < 0x20 || c == 0x7f)
+      throw CLI::ValidationError(option, "the path holds a control character (a newline, a tab...); a script cannot "
+                                         "carry it safely: rename it");
+  return absolute(p);
+}
+
+// An #SBATCH file name: double-quoted for sbatch's own parsing of the line, with each '%'
+// doubled (Slurm's literal percent), so spaces and '%' in the folder stay what they are.
+// '"' and '\\' have no safe spelling there and are refused.
+std::string sbatch_file(const std::string& dir, const std::string& pattern) {
+  if (dir.find_first_of("\"\\") != std::string::npos)
+    throw CLI::ValidationError("--out", "a Slurm output folder may not hold '\"' or '\\': rename it");
+  std::string out = "\"";
+  for (const char c : dir) out += c == '%' ? std::string("%%") : std::string(1, c);
+  return out + "/" + pattern + "\"";
+}
+
 // Runs `command`, returning its standard output; throws OutputError when it fails.
 std::string capture(const std::string& command) {
   std::FILE* p = ::popen((command + " 2>&1").c_str(), "r");
@@ -70,27 +92,31 @@ void write_slurm(const Sweep& s, const SweepArgs& a, int& code) {
   o.resume = a.resume;
   o.force = a.force;
   o.shards = k;  // the folder is for shards: each task adds its own runs
+  // The names the scripts will carry, checked before the folder is made.
+  const std::string exe = script_path(std::filesystem::read_symlink("/proc/self/exe").string(), "formation");
+  const std::string dir = script_path(a.out, "--out"), sweep = script_path(a.sweep, "sweep");
+  for (const std::string& p : loaded_plugins()) script_path(p, "--plugin");
+  sbatch_file(dir, "");
   prepare_sweep(s, o);
-  const std::string exe = std::filesystem::read_symlink("/proc/self/exe").string();
-  const std::string dir = absolute(a.out), sweep = absolute(a.sweep);
   std::string head = "#!/bin/sh\n";
   if (!a.partition.empty()) head += "#SBATCH --partition=" + a.partition + "\n";
   if (!a.time.empty()) head += "#SBATCH --time=" + a.time + "\n";
   std::string array = head + "#SBATCH --job-name=formation-sweep\n#SBATCH --array=0-" + std::to_string(k - 1) +
-                      "\n#SBATCH --cpus-per-task=" + std::to_string(a.cpus) + "\n#SBATCH --output=" + dir +
-                      "/slurm-%A_%a.out\n"
-                      "# Task I runs the runs whose id % " + std::to_string(k) + " == I into the shared folder.\n"
+                      "\n#SBATCH --cpus-per-task=" + std::to_string(a.cpus) + "\n#SBATCH --output=" +
+                      sbatch_file(dir, "slurm-%A_%a.out") + "\n"
+                      "# Task I runs the runs whose id % " + std::to_string(k) + " == I into the shared folder,\n"
+                      "# on the CPUs Slurm gave the task.\n"
+                      "FORMATION_THREADS=\"${SLURM_CPUS_PER_TASK:-" + std::to_string(a.cpus) + "}\"\n"
+                      "export FORMATION_THREADS\n"
                       "exec " + shell_quote(exe) + " sweep" + plugin_arguments() + " " + shell_quote(sweep) + " --out " + shell_quote(dir) +
                       " --shard \"$SLURM_ARRAY_TASK_ID/" + std::to_string(k) + "\" -j " + std::to_string(a.cpus) +
                       " --resume -q\n";
-  std::string merge = head + "#SBATCH --job-name=formation-merge\n#SBATCH --output=" + dir +
-                      "/slurm-merge-%j.out\n"
+  std::string merge = head + "#SBATCH --job-name=formation-merge\n#SBATCH --output=" +
+                      sbatch_file(dir, "slurm-merge-%j.out") + "\n"
                       "exec " + shell_quote(exe) + " sweep" + plugin_arguments() + " --merge " + shell_quote(dir) + "\n";
-  for (const auto& [name, text] : {std::pair<std::string, std::string>{"sweep.sbatch", array}, {"merge.sbatch", merge}}) {
-    std::ofstream f(dir + "/" + name);
-    f << text;
-    if (!f) throw OutputError(dir + "/" + name + ": cannot write");
-  }
+  // Atomically, and never through a link planted at either name: a new file takes its place.
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"sweep.sbatch", array}, {"merge.sbatch", merge}})
+    write_file_atomically(std::filesystem::path(dir) / name, text);
   if (!a.quiet)
     std::cout << "wrote " << dir << "/sweep.sbatch (" << k << " tasks for " << s.runs() << " runs) and merge.sbatch\n";
   if (a.submit) {
@@ -100,8 +126,8 @@ void write_slurm(const Sweep& s, const SweepArgs& a, int& code) {
         capture("sbatch --parsable --dependency=afterok:" + job + " " + shell_quote(dir + "/merge.sbatch"));
     std::cout << "submitted job array " << job << " and merge job " << mid.substr(0, mid.find(';')) << "\n";
   } else if (!a.quiet) {
-    std::cout << "submit with: jid=$(sbatch --parsable " << dir << "/sweep.sbatch) && sbatch --dependency=afterok:${jid%%;*} "
-              << dir << "/merge.sbatch\n";
+    std::cout << "submit with: jid=$(sbatch --parsable " << shell_quote(dir + "/sweep.sbatch")
+              << ") && sbatch --dependency=afterok:${jid%%;*} " << shell_quote(dir + "/merge.sbatch") << "\n";
   }
   code = kOk;
 }
@@ -210,13 +236,18 @@ void setup_sweep(CLI::App& app, int& code) {
       o.resume = args->resume;
       o.force = args->force;
       o.shards = args->shards;
+      // Commands to paste: every path quoted and absolute, so they run from anywhere as
+      // printed; checked before the folder is made.
+      const std::string out = shell_quote(script_path(args->out, "--out"));
+      const std::string sweep = shell_quote(script_path(args->sweep, "sweep"));
+      for (const std::string& p : loaded_plugins()) script_path(p, "--plugin");
       prepare_sweep(s, o);
       std::cout << "prepared " << args->out << " for " << args->shards << " shards of " << s.runs()
                 << " runs; run each, on any machine that sees the folder, then merge:\n";
       for (std::int64_t i = 0; i < args->shards; ++i)
-        std::cout << "  formation sweep" << plugin_arguments() << " " << args->sweep << " --out " << args->out << " --shard " << i << "/" << args->shards
-                  << " --resume\n";
-      std::cout << "  formation sweep --merge " << args->out << "\n";
+        std::cout << "  formation sweep" << plugin_arguments() << " " << sweep << " --out " << out << " --shard " << i
+                  << "/" << args->shards << " --resume\n";
+      std::cout << "  formation sweep" << plugin_arguments() << " --merge " << out << "\n";
       code = kOk;
       return;
     }
