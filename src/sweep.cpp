@@ -80,8 +80,44 @@ std::string flow(const YAML::Node& n) {
 struct SweepMarks {
   std::vector<std::vector<YAML::Mark>> values;  // per key, per value
   std::vector<YAML::Mark> samples;  // per sampled key, its range
+  std::vector<YAML::Mark> vary_keys, sample_keys;  // each key itself
   YAML::Mark trials, base;
 };
+
+// A dotted key with every list entry named by its index in `base` (robots.leader.mass
+// -> robots.0.mass), so that two spellings of one place compare equal. A name the base
+// does not hold stays as written (the run's own load reports it).
+std::string canonical_key(const YAML::Node& base, const std::string& key) {
+  std::string out;
+  YAML::Node node = base;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t dot = key.find('.', start);
+    std::string name = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    YAML::Node next;
+    if (node && node.IsSequence()) {
+      const bool numeric = !name.empty() && name.find_first_not_of("0123456789") == std::string::npos;
+      for (std::size_t e = 0; e < node.size(); ++e) {
+        const YAML::Node entry = node[e];
+        const bool hit = numeric ? std::to_string(e) == name
+                                 : entry.IsMap() && entry["name"] && entry["name"].IsScalar() &&
+                                       entry["name"].Scalar() == name;
+        if (hit) {
+          name = std::to_string(e);
+          next.reset(entry);
+          break;
+        }
+      }
+    } else if (node && node.IsMap()) {
+      const YAML::Node& map = node;  // a const lookup adds no key
+      if (map[name]) next.reset(map[name]);
+    }
+    out += (out.empty() ? "" : ".") + name;
+    if (dot == std::string::npos) return out;
+    node.reset(next);
+    start = dot + 1;
+  }
+}
 
 // sample: {method: latin_hypercube | uniform, n: N, ranges: {KEY: [LO, HI], ...}, seed: S}.
 // Latin hypercube: each key's range cut into N equal strata, one value drawn in each,
@@ -138,6 +174,7 @@ void parse_sample(const std::string& path, const YAML::Node& v, Sweep& s, SweepM
     if (!ok || !std::isfinite(lo) || !std::isfinite(hi) || !(lo <= hi))
       fail_at(path, r, "sample.ranges." + kv.first.Scalar() + " must be [LO, HI] with LO <= HI, got " + flow(r));
     s.sample_keys.push_back(kv.first.Scalar());
+    marks.sample_keys.push_back(kv.first.Mark());
     marks.samples.push_back(r.Mark());
     lims.emplace_back(lo, hi);
   }
@@ -418,6 +455,7 @@ Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled) {
       if (!v.IsMap()) fail_at(path, v, "vary must map each dotted key to a list of values (controller.beta: [0.5, 1, 2])");
       for (const auto& e : v) {
         const std::string k = e.first.Scalar();
+        marks.vary_keys.push_back(e.first.Mark());
         if (!e.second.IsSequence() || e.second.size() == 0)
           fail_at(path, e.second, "vary." + k + " must be a non-empty list of values");
         std::vector<std::string> values;
@@ -454,12 +492,57 @@ Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled) {
     }
   }
   if (!has_base) throw LoadError(path, 1, 1, "the sweep needs 'base: WORLD.yaml', the world it varies");
-  const double runs = static_cast<double>(s.points()) * static_cast<double>(s.trials);
-  if (runs > 1e7) throw LoadError(path, 1, 1, "the sweep makes " + number_text(runs) + " runs; at most 10,000,000");
+  // The run count in checked arithmetic, refused at the key that takes it past the cap:
+  // a product of list sizes can pass 2^63 (and wrap to a negative or a small count).
+  constexpr std::int64_t kMaxRuns = 10000000;
+  auto too_many = [&](const YAML::Mark& at) {
+    throw LoadError(path, at.line + 1, at.column + 1, "the sweep makes more than 10,000,000 runs; at most 10,000,000");
+  };
+  std::int64_t count = s.samples.empty() ? 1 : static_cast<std::int64_t>(s.samples.size());
+  for (std::size_t k = 0; k < s.vary.size(); ++k)
+    if (__builtin_mul_overflow(count, static_cast<std::int64_t>(s.vary[k].second.size()), &count) || count > kMaxRuns)
+      too_many(marks.vary_keys[k]);
+  if (__builtin_mul_overflow(count, s.trials, &count) || count > kMaxRuns) too_many(marks.trials);
+  std::string base_text;
   try {
-    s.base_hash = fnv1a_hex(read_all(s.base, "base world"));
+    base_text = read_all(s.base, "base world");
+    s.base_hash = fnv1a_hex(base_text);
   } catch (const LoadError& e) {
     throw LoadError(path, marks.base.line + 1, marks.base.column + 1, e.message() + " (" + s.base + ")");
+  }
+  // One place, one key: two keys that name the same place (robots.0.mass and
+  // robots.leader.mass), or one inside the other, would give a column whose value is not
+  // what ran; and `seed` is the trial number's when trials is given.
+  {
+    YAML::Node base;
+    try {
+      detail::check_node_count(base_text, s.base, cancelled, kMaxYamlNodes);
+      base = YAML::Load(base_text);
+    } catch (const YAML::Exception&) {
+      // Not valid YAML: every run's load below reports it, at its line.
+    }
+    std::vector<std::pair<std::string, YAML::Mark>> places;
+    for (std::size_t k = 0; k < s.vary.size(); ++k) places.emplace_back(s.vary[k].first, marks.vary_keys[k]);
+    for (std::size_t k = 0; k < s.sample_keys.size(); ++k) places.emplace_back(s.sample_keys[k], marks.sample_keys[k]);
+    std::vector<std::string> canon;
+    for (std::size_t i = 0; i < places.size(); ++i) {
+      const auto& [key, at] = places[i];
+      canon.push_back(canonical_key(base, key));
+      if (s.seeded && canon.back() == "seed")
+        throw LoadError(path, at.line + 1, at.column + 1,
+                        "seed cannot be varied beside trials: trial T runs with seed T; drop one of them");
+      for (std::size_t j = 0; j < i; ++j) {
+        const std::string& a = canon[j];
+        const std::string& b = canon[i];
+        const bool same = a == b;
+        const bool inside = b.rfind(a + ".", 0) == 0 || a.rfind(b + ".", 0) == 0;
+        if (same || inside)
+          throw LoadError(path, at.line + 1, at.column + 1,
+                          "'" + key + "' " + (same ? "names the same place as" : "overlaps") + " '" + places[j].first +
+                              "' (both " + (same ? "are " + b : "set " + (a.size() < b.size() ? a : b)) +
+                              "): each place may be varied once");
+      }
+    }
   }
   // Every run's world, loaded as it will be run: the first bad one is reported, once.
   for (std::int64_t id = 0; id < s.runs(); ++id) {

@@ -97,6 +97,29 @@ cli_test(sweep_alias_cycle 2 "sweep_alias_cycle.yaml:3:14: error: this alias is 
          sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_alias_cycle.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_alias_out)
 cli_test(set_alias_bomb 2 ":1:201: error: the value holds more than 1000000 YAML nodes.*an alias counts as the nodes it repeats"
          validate ${PROJECT_SOURCE_DIR}/worlds/paper.yaml "--set=stall=[&a [x,x,x,x,x,x,x,x,x], &b [*a,*a,*a,*a,*a,*a,*a,*a,*a], &c [*b,*b,*b,*b,*b,*b,*b,*b,*b], &d [*c,*c,*c,*c,*c,*c,*c,*c,*c], &e [*d,*d,*d,*d,*d,*d,*d,*d,*d], &f [*e,*e,*e,*e,*e,*e,*e,*e,*e], &g [*f,*f,*f,*f,*f,*f,*f,*f,*f], &h [*g,*g,*g,*g,*g,*g,*g,*g,*g], &i [*h,*h,*h,*h,*h,*h,*h,*h,*h]]")
+# Sweeps whose columns would not say what ran, refused at the key (before: two columns
+# with the last value's results, or a seed,seed header while the runs used 0 and 1).
+cli_test(sweep_key_twice 2 "sweep_key_twice.yaml:4:3: error: 'controller.beta' names the same place as 'controller.beta'"
+         sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_key_twice.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_dup_out)
+cli_test(sweep_same_robot_twice 2
+         "sweep_same_robot_twice.yaml:4:3: error: 'robots.leader.mass' names the same place as 'robots.0.mass' \\(both are robots.0.mass\\)"
+         sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_same_robot_twice.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_dup_out)
+cli_test(sweep_seed_and_trials 2 "sweep_seed_and_trials.yaml:3:3: error: seed cannot be varied beside trials"
+         sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_seed_and_trials.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_dup_out)
+# Nine lists of 1,000 values: 10^27 runs, which wrapped int64 to -6930898827444486144 and
+# ran nothing with exit 0; now refused at the third key, where the count passes the cap.
+set(_thousand "")
+foreach(i RANGE 1 1000)
+  string(APPEND _thousand "${i},")
+endforeach()
+string(REGEX REPLACE ",$" "" _thousand "${_thousand}")
+set(_big "base: ${PROJECT_SOURCE_DIR}/worlds/paper.yaml\nvary:\n")
+foreach(k beta alpha sigma damping goal_gain max_speed max_accel robot_range obstacle_range)
+  string(APPEND _big "  controller.${k}: [${_thousand}]\n")
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sweep_overflow.yaml "${_big}")
+cli_test(sweep_run_count_overflow 2 "sweep_overflow.yaml:5:3: error: the sweep makes more than 10,000,000 runs"
+         sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep_overflow.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_overflow_out)
 # formation sweep: the shipped sweep runs (3 points of it), its errors point at the sweep file.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sweep_small.yaml
      "base: ${PROJECT_SOURCE_DIR}/worlds/sweeps/random_field.yaml\nvary:\n  controller.beta: [0.5, 2]\ntrials: 2\n")
