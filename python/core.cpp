@@ -427,14 +427,19 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("clearances", &PySimulation::clearances);
 
   m.def("sweep", [](const std::string& path, const std::string& out, int jobs, bool resume, bool force) {
-    py::gil_scoped_release release;
-    const Sweep s = load_sweep_file(path);
-    SweepOptions o;
-    o.out_dir = out;
-    o.jobs = jobs;
-    o.resume = resume;
-    o.force = force;
-    const SweepResult r = run_sweep(s, o);
+    SweepResult r;
+    {
+      py::gil_scoped_release release;
+      const Sweep s = load_sweep_file(path);
+      SweepOptions o;
+      o.out_dir = out;
+      o.jobs = jobs;
+      o.resume = resume;
+      o.force = force;
+      r = run_sweep(s, o);
+    }
+    for (const std::string& w : r.warnings)
+      if (PyErr_WarnEx(PyExc_RuntimeWarning, w.c_str(), 1) != 0) throw py::error_already_set();
     return std::make_pair(r.ran, r.complete);
   });
 

@@ -238,13 +238,38 @@ double quantile(const std::vector<double>& sorted, double q) {
 struct Layout {
   std::vector<std::string> keys;
   std::int64_t runs = 0, trials = 1;
+  std::string identity;  // the sweep file's and the base world's hashes: which sweep a record is of
 };
 
-Layout layout_of(const json& meta) {
+std::string identity_of(const Sweep& s) { return s.sweep_hash + ":" + s.base_hash; }
+Layout layout_of(const Sweep& s) { return Layout{s.columns(), s.runs(), s.trials, identity_of(s)}; }
+
+// What sweep.json's layout_hash covers: everything a merge trusts it for.
+std::string layout_hash(const Layout& l) {
+  std::string text = std::to_string(l.runs) + "|" + std::to_string(l.trials) + "|" + l.identity;
+  for (const std::string& k : l.keys) text += "|" + k;
+  return fnv1a_hex(text);
+}
+
+// sweep.json's layout, refused (OutputError) unless it is whole and as the sweep wrote it:
+// an edited count would make a merge allocate for 1e15 runs or write empty tables.
+Layout layout_of(const json& meta, const std::string& where) {
   Layout l;
-  for (const auto& k : meta.at("columns")) l.keys.push_back(k.get<std::string>());
-  l.runs = meta.at("runs").get<std::int64_t>();
-  l.trials = meta.at("trials").get<std::int64_t>();
+  try {
+    for (const auto& k : meta.at("columns")) l.keys.push_back(k.get<std::string>());
+    l.runs = meta.at("runs").get<std::int64_t>();
+    l.trials = meta.at("trials").get<std::int64_t>();
+    l.identity = meta.at("sweep_hash").get<std::string>() + ":" + meta.at("base_hash").get<std::string>();
+    if (!meta.at("runs").is_number_integer() || !meta.at("trials").is_number_integer())
+      throw std::invalid_argument("runs and trials must be whole numbers");
+    if (meta.at("layout_hash").get<std::string>() != layout_hash(l))
+      throw std::invalid_argument("its runs, trials, columns or hashes were edited (layout_hash does not match)");
+  } catch (const std::exception& e) {
+    throw OutputError(where + ": not a sweep.json this version wrote, or changed since: " + e.what());
+  }
+  if (l.trials < 1 || l.runs < l.trials || l.runs > 10000000 || l.runs % l.trials != 0)
+    throw OutputError(where + ": runs " + std::to_string(l.runs) + " and trials " + std::to_string(l.trials) +
+                      " are not a sweep's");
   return l;
 }
 
@@ -254,22 +279,58 @@ fs::path record_path(const fs::path& dir, std::int64_t id) {
   return dir / "runs" / name;
 }
 
-// Reads every record of out_dir (the run ids it holds, in order).
-std::map<std::int64_t, json> read_records(const fs::path& dir) {
+// Why `r`, read from the record file of run `id`, is not a finished run of the sweep `l`
+// as write_tables reads it; empty if it is.
+std::string record_problem(const json& r, std::int64_t id, const Layout& l) {
+  try {
+    if (r.at("sweep").get<std::string>() != l.identity) return "it is a record of another sweep";
+    if (r.at("run").get<std::int64_t>() != id) return "it says it is run " + r.at("run").dump();
+    if (id >= l.runs) return "the sweep has " + std::to_string(l.runs) + " runs";
+    if (r.at("point").get<std::int64_t>() != id / l.trials || r.at("trial").get<std::int64_t>() != id % l.trials)
+      return "its point and trial are not run " + std::to_string(id) + "'s";
+    const json& v = r.at("values");
+    if (!v.is_array() || v.size() != l.keys.size()) return "it has other columns than the sweep";
+    for (const auto& x : v) x.get<std::string>();
+    r.at("seed").get<std::int64_t>();
+    r.at("reason").get<std::string>();
+    const std::string status = r.at("status").get<std::string>();
+    const json& m = r.at("metrics");
+    if (!m.is_object()) return "its metrics are not a mapping";
+    if (status == "ok") {
+      for (const std::string& name : sweep_metrics())
+        if (!m.contains(name) || !(m.at(name).is_null() || m.at(name).is_number())) return "it lacks the metric " + name;
+    } else if (status != "failed") {
+      return "its status is '" + status + "'";
+    }
+  } catch (const std::exception& e) {
+    return std::string("it is not a whole record (") + e.what() + ")";
+  }
+  return {};
+}
+
+// Reads every record of out_dir that is a finished run of the sweep `l` (by run id, in
+// order). A record that does not parse, names another run or another sweep, or lacks a
+// field is left out, so a resume redoes its run and a merge names it missing; each one
+// adds a line to `warnings` naming its file.
+std::map<std::int64_t, json> read_records(const fs::path& dir, const Layout& l, std::vector<std::string>& warnings) {
   std::map<std::int64_t, json> out;
   std::error_code ec;
   if (!fs::is_directory(dir / "runs", ec)) return out;
   for (const auto& e : fs::directory_iterator(dir / "runs")) {
     const std::string name = e.path().filename().string();
     if (name.size() != 13 || name.substr(8) != ".json") continue;  // temporaries start with '.'
-    std::ifstream in(e.path());
+    if (name.find_first_not_of("0123456789") != 8) continue;      // not a record's name
+    const std::int64_t id = std::stoll(name.substr(0, 8));
+    std::string problem;
+    json r;
     try {
-      json r = json::parse(in);
-      const auto id = r.at("run").get<std::int64_t>();
-      out.emplace(id, std::move(r));
-    } catch (const std::exception&) {
-      // A record that does not parse was not written by a finished run: it is redone.
+      r = json::parse(read_all(e.path().string(), "run record"));
+      problem = record_problem(r, id, l);
+    } catch (const std::exception& x) {
+      problem = std::string("it does not parse (") + x.what() + ")";
     }
+    if (problem.empty()) out.emplace(id, std::move(r));
+    else warnings.push_back(e.path().string() + ": not a finished run of this sweep, so it is not counted (its run is done again): " + problem);
   }
   return out;
 }
@@ -362,6 +423,7 @@ ordered_json sweep_meta(const Sweep& s) {
   j["seeded"] = s.seeded;
   j["points"] = s.points();
   j["runs"] = s.runs();
+  j["layout_hash"] = layout_hash(layout_of(s));
   return j;
 }
 
@@ -620,9 +682,9 @@ SweepResult run_sweep(const Sweep& s, const SweepOptions& o) {
   // The base world as it was checked: read once, and refused if it changed since.
   const std::string base_text = read_all(s.base, "base world");
   if (fnv1a_hex(base_text) != s.base_hash) throw OutputError(s.base + ": changed since the sweep was checked");
-  const std::map<std::int64_t, json> before = read_records(dir);
-  std::vector<std::int64_t> todo;
   SweepResult result;
+  const std::map<std::int64_t, json> before = read_records(dir, layout_of(s), result.warnings);
+  std::vector<std::int64_t> todo;
   result.total = s.runs();
   for (std::int64_t id = o.shard; id < s.runs(); id += o.shards) {
     if (before.count(id)) ++result.skipped;
@@ -644,6 +706,7 @@ SweepResult run_sweep(const Sweep& s, const SweepOptions& o) {
       const std::int64_t id = todo[k];
       ordered_json r;
       r["run"] = id;
+      r["sweep"] = identity_of(s);
       r["point"] = id / s.trials;
       r["trial"] = id % s.trials;
       r["values"] = s.values(id);
@@ -705,11 +768,12 @@ SweepResult run_sweep(const Sweep& s, const SweepOptions& o) {
   if (cancelled()) throw Cancelled("sweep stopped; " + std::to_string(done.load()) + " runs recorded, --resume finishes it");
   result.ran = done;
   result.failed = failed;
-  const std::map<std::int64_t, json> records = read_records(dir);
+  std::vector<std::string> unread;  // our own records, all read a moment ago: none is expected
+  const std::map<std::int64_t, json> records = read_records(dir, layout_of(s), unread);
   result.complete = static_cast<std::int64_t>(records.size()) == s.runs();
   for (const auto& [id, r] : records)
     if (r.at("status") == "ok" && r.at("metrics").at("expect_passed").get<double>() != 0) ++result.succeeded;
-  if (result.complete) write_tables(dir, Layout{s.columns(), s.runs(), s.trials}, records);
+  if (result.complete) write_tables(dir, layout_of(s), records);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ordered_json timed = meta;
   timed["timing"] = {{"wall_seconds", result.wall_seconds},
@@ -729,19 +793,20 @@ SweepResult merge_sweep(const std::string& out_dir) {
   } catch (const std::exception&) {
     throw OutputError(out_dir + ": no sweep.json; not a sweep folder");
   }
-  const Layout l = layout_of(meta);
-  const std::map<std::int64_t, json> records = read_records(dir);
+  const Layout l = layout_of(meta, (dir / "sweep.json").string());
   SweepResult result;
+  const std::map<std::int64_t, json> records = read_records(dir, l, result.warnings);
   result.total = l.runs;
-  std::vector<std::int64_t> missing;
-  for (std::int64_t id = 0; id < l.runs; ++id)
-    if (!records.count(id)) missing.push_back(id);
-  if (!missing.empty()) {
+  const std::int64_t missing = l.runs - static_cast<std::int64_t>(records.size());
+  if (missing > 0) {
     std::string list;
-    for (std::size_t k = 0; k < std::min<std::size_t>(missing.size(), 10); ++k)
-      list += (list.empty() ? "" : ", ") + std::to_string(missing[k]);
-    throw OutputError(out_dir + ": " + std::to_string(missing.size()) + " of " + std::to_string(l.runs) +
-                      " runs are not recorded yet (" + list + (missing.size() > 10 ? ", ..." : "") + ")");
+    int listed = 0;
+    for (std::int64_t id = 0; id < l.runs && listed < 10; ++id)
+      if (!records.count(id)) list += (listed++ ? ", " : "") + std::to_string(id);
+    std::string why;
+    for (const std::string& w : result.warnings) why += "\n  " + w;
+    throw OutputError(out_dir + ": " + std::to_string(missing) + " of " + std::to_string(l.runs) +
+                      " runs are not recorded yet (" + list + (missing > 10 ? ", ..." : "") + ")" + why);
   }
   for (const auto& [id, r] : records)
     if (r.at("status") == "ok" && r.at("metrics").at("expect_passed").get<double>() != 0) ++result.succeeded;

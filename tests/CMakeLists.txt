@@ -134,6 +134,11 @@ add_test(NAME cli.sweep_interrupted
                  ${CMAKE_CURRENT_BINARY_DIR}/sweep_interrupted)
 set_tests_properties(cli.sweep_interrupted PROPERTIES PASS_REGULAR_EXPRESSION "PASS: interrupted after"
                      FAIL_REGULAR_EXPRESSION "FAIL:")
+add_test(NAME cli.sweep_records_checked
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sweep_records.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/worlds
+                 ${CMAKE_CURRENT_BINARY_DIR}/sweep_records)
+set_tests_properties(cli.sweep_records_checked PROPERTIES PASS_REGULAR_EXPRESSION "PASS: only this sweep's records"
+                     FAIL_REGULAR_EXPRESSION "FAIL:")
 add_test(NAME cli.threads_same_bytes
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/threads_same_bytes.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/worlds
                  ${CMAKE_CURRENT_BINARY_DIR}/threads_same_bytes)

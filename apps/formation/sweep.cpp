@@ -275,6 +275,7 @@ void setup_sweep(CLI::App& app, int& code) {
       return;
     }
     progress.clear();
+    for (const std::string& w : r.warnings) std::cerr << "formation: warning: " << w << "\n";
     if (!args->quiet) {
       std::cout << "sweep " << args->sweep << ": " << s.points() << " points x " << s.trials << " trials = " << r.total
                 << " runs; ran " << r.ran << (r.skipped ? ", kept " + std::to_string(r.skipped) + " recorded" : "")

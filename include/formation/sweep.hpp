@@ -76,6 +76,9 @@ struct SweepResult {
   std::int64_t total = 0;    ///< runs of the sweep
   double wall_seconds = 0;
   bool complete = false;     ///< every run is recorded, so runs.csv and stats.csv were written
+  /// One line per record file found that was not a finished run of this sweep (it did not
+  /// parse, named another run or sweep, or lacked a field): it was not counted.
+  std::vector<std::string> warnings;
 };
 
 /// Checks options.out_dir as run_sweep does (refusing another sweep's folder unless
