@@ -37,12 +37,11 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using nlohmann::ordered_json;
 
-std::string read_all(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LoadError(path, 1, 1, "cannot read the " + what + ": " + std::strerror(errno));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+// A file a sweep reads (the sweep file, its base world, sweep.json, a record), through the
+// world loader's reader: bounded, and stopped by `cancelled` while a FIFO blocks it.
+std::string read_all(const std::string& path, const std::string& what, const CancelCheck& cancelled = {},
+                     std::size_t limit = kMaxWorldFileBytes) {
+  return detail::read_file(path, what, cancelled, limit);
 }
 
 std::string fnv1a_hex(const std::string& bytes) {
@@ -324,7 +323,7 @@ std::map<std::int64_t, json> read_records(const fs::path& dir, const Layout& l, 
     std::string problem;
     json r;
     try {
-      r = json::parse(read_all(e.path().string(), "run record"));
+      r = json::parse(read_all(e.path().string(), "run record", {}, std::size_t{1} << 20));
       problem = record_problem(r, id, l);
     } catch (const std::exception& x) {
       problem = std::string("it does not parse (") + x.what() + ")";
@@ -488,7 +487,7 @@ std::pair<double, double> wilson_interval(std::int64_t k, std::int64_t n) {
 }
 
 Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled) {
-  const std::string text = read_all(path, "sweep file");
+  const std::string text = read_all(path, "sweep file", cancelled);
   detail::check_node_count(text, path, cancelled, kMaxYamlNodes, {}, "the sweep file");  // alias cycles and bombs, before the tree
   YAML::Node root;
   try {
@@ -567,7 +566,7 @@ Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled) {
   if (__builtin_mul_overflow(count, s.trials, &count) || count > kMaxRuns) too_many(marks.trials);
   std::string base_text;
   try {
-    base_text = read_all(s.base, "base world");
+    base_text = read_all(s.base, "base world", cancelled);
     s.base_hash = fnv1a_hex(base_text);
   } catch (const LoadError& e) {
     throw LoadError(path, marks.base.line + 1, marks.base.column + 1, e.message() + " (" + s.base + ")");
@@ -650,8 +649,7 @@ void prepare_sweep(const Sweep& s, const SweepOptions& o) {
   if (fs::exists(dir / "sweep.json", ec)) {
     json old;
     try {
-      std::ifstream in(dir / "sweep.json");
-      old = json::parse(in);
+      old = json::parse(read_all((dir / "sweep.json").string(), "sweep.json"));
     } catch (const std::exception&) {
       old = json::object();
     }
@@ -680,7 +678,7 @@ SweepResult run_sweep(const Sweep& s, const SweepOptions& o) {
   const ordered_json meta = sweep_meta(s);
 
   // The base world as it was checked: read once, and refused if it changed since.
-  const std::string base_text = read_all(s.base, "base world");
+  const std::string base_text = read_all(s.base, "base world", o.cancelled);
   if (fnv1a_hex(base_text) != s.base_hash) throw OutputError(s.base + ": changed since the sweep was checked");
   SweepResult result;
   const std::map<std::int64_t, json> before = read_records(dir, layout_of(s), result.warnings);
@@ -788,8 +786,7 @@ SweepResult merge_sweep(const std::string& out_dir) {
   const fs::path dir(out_dir);
   json meta;
   try {
-    std::ifstream in(dir / "sweep.json");
-    meta = json::parse(in);
+    meta = json::parse(read_all((dir / "sweep.json").string(), "sweep.json"));
   } catch (const std::exception&) {
     throw OutputError(out_dir + ": no sweep.json; not a sweep folder");
   }

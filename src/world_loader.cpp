@@ -939,10 +939,12 @@ World load_world_string(const std::string& yaml, const std::string& source_name,
   return detail::compile(detail::parse_world(yaml, source_name, overrides, cancelled), cancelled);
 }
 
-World load_world_file(const std::string& path, const CancelCheck& cancelled, const std::vector<Override>& overrides) {
+namespace detail {
+
+std::string read_file(const std::string& path, const std::string& what, const CancelCheck& cancelled,
+                      std::size_t limit, const std::string& hint) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw LoadError(path, 1, 1, "cannot read the world file: it is a directory");
+  if (std::filesystem::is_directory(path, ec)) throw LoadError(path, 1, 1, "cannot read the " + what + ": it is a directory");
   // POSIX calls, so that a signal interrupts a blocked open() or read() (of a FIFO, say)
   // and the caller's check can stop it; otherwise an interrupted call is tried again.
   auto stop_if_asked = [&] {
@@ -950,7 +952,7 @@ World load_world_file(const std::string& path, const CancelCheck& cancelled, con
   };
   int fd;
   while ((fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC)) < 0) {
-    if (errno != EINTR) throw LoadError(path, 1, 1, std::string("cannot read the world file: ") + std::strerror(errno));
+    if (errno != EINTR) throw LoadError(path, 1, 1, "cannot read the " + what + ": " + std::strerror(errno));
     stop_if_asked();
   }
   struct Closer {
@@ -963,16 +965,24 @@ World load_world_file(const std::string& path, const CancelCheck& cancelled, con
   for (;;) {
     const ssize_t n = ::read(fd, chunk, sizeof chunk);
     if (n < 0) {
-      if (errno != EINTR) throw LoadError(path, 1, 1, std::string("cannot read the world file: ") + std::strerror(errno));
+      if (errno != EINTR) throw LoadError(path, 1, 1, "cannot read the " + what + ": " + std::strerror(errno));
       stop_if_asked();
       continue;
     }
     if (n == 0) break;
     text.append(chunk, static_cast<std::size_t>(n));
-    if (text.size() > kMaxWorldFileBytes)
-      throw LoadError(path, 1, 1, "the world file is larger than 64 MiB; generators describe large worlds in a few lines");
+    if (text.size() > limit)
+      throw LoadError(path, 1, 1, "the " + what + " is larger than " + std::to_string(limit >> 20) + " MiB" + hint);
     stop_if_asked();
   }
+  return text;
+}
+
+}  // namespace detail
+
+World load_world_file(const std::string& path, const CancelCheck& cancelled, const std::vector<Override>& overrides) {
+  const std::string text = detail::read_file(path, "world file", cancelled, kMaxWorldFileBytes,
+                                             "; generators describe large worlds in a few lines");
   return load_world_string(text, path, cancelled, overrides);
 }
 

@@ -192,6 +192,13 @@ struct WorldSpec {
 // The message for a controller.type that is neither built in nor a registered plug-in.
 std::string unknown_controller_type(const std::string& name);
 
+// The bytes of the file at `path` (the `what`, "world file" say, in messages), read with
+// POSIX calls: at most `limit` bytes (LoadError past it, ending with `hint`, so an endless
+// /dev/zero ends), a directory refused, and a blocked read of a FIFO stopped by
+// `cancelled` (Cancelled). Every file the project reads goes through it.
+std::string read_file(const std::string& path, const std::string& what, const CancelCheck& cancelled,
+                      std::size_t limit, const std::string& hint = "");
+
 // Raises LoadError at the first node of `text` past `limit` nodes (kMaxYamlNodes for a
 // world), each alias counted as the nodes it repeats, and at an alias inside its own
 // anchor's node, before any tree is built; returns when there are at most `limit` and no

@@ -275,6 +275,18 @@ add_test(NAME cli.interrupted_parsing
          COMMAND ${CMAKE_COMMAND} -DEXPECTED=130 "-DREGEX=interrupted: stopped while parsing long.yaml" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${EXPECT_EXIT} -- sh -c "printf 'goal: {position: [1, 0]}\\nrobots:\\n' > long.yaml && yes '  - {name: r, position: [1, 2]}' | head -n 140000 >> long.yaml && timeout -k 5 --preserve-status -s INT 1 $<TARGET_FILE:formation> validate long.yaml")
 
+# A sweep's files go through the same bounded reader: /dev/zero as the sweep file or as
+# its base world is refused at once (before: read without limit, deaf to Ctrl-C), and
+# Ctrl-C on a FIFO sweep file exits 130 (before: 2, "Interrupted system call").
+cli_test(sweep_endless_file 2 "/dev/zero:1:1: error: the sweep file is larger than 64 MiB" sweep /dev/zero --out zero_out)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sweep_zero_base.yaml "base: /dev/zero\nvary:\n  controller.beta: [1]\n")
+cli_test(sweep_endless_base 2 "sweep_zero_base.yaml:1:7: error: the base world is larger than 64 MiB"
+         sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep_zero_base.yaml --out zero_out)
+add_test(NAME cli.interrupted_sweep_fifo
+         COMMAND ${CMAKE_COMMAND} -DEXPECTED=130 "-DREGEX=interrupted: stopped while reading sweep_fifo.yaml"
+                 -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${EXPECT_EXIT}
+                 -- sh -c "rm -f sweep_fifo.yaml && mkfifo sweep_fifo.yaml && timeout -k 5 --preserve-status -s INT 1 $<TARGET_FILE:formation> sweep sweep_fifo.yaml --out fifo_out")
+
 # Drawing from the command line: options, and the renderer's failures (exit 4) leaving nothing.
 if(FORMATION_BUILD_RENDERER)
   set(paper ${PROJECT_SOURCE_DIR}/worlds/paper.yaml)
