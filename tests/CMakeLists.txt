@@ -207,6 +207,10 @@ set_tests_properties(slurm.sweep_array PROPERTIES LABELS slurm SKIP_RETURN_CODE 
 add_library(test_pursuit MODULE ${PROJECT_SOURCE_DIR}/examples/custom_controller/pursuit.cpp
                                 ${PROJECT_SOURCE_DIR}/examples/custom_controller/pursuit_plugin.cpp)
 target_link_libraries(test_pursuit PRIVATE formation_core)
+# --plugin repeats, as README says and the shard commands write it (before: "At Most 1
+# required but received 2").
+cli_test(plugin_twice 0 "pursuit .*test_half_first .*test_half_second"
+         validate --plugin $<TARGET_FILE:test_pursuit> --plugin $<TARGET_FILE:test_throwing_plugin> --controllers)
 add_test(NAME slurm.sweep_plugin
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/worlds
                  ${CMAKE_CURRENT_BINARY_DIR}/slurm_sweep_plugin $<TARGET_FILE:test_pursuit>

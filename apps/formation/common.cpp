@@ -99,6 +99,7 @@ void add_plugin_option(CLI::App* cmd) {
                               "reading worlds, so their controller.type may name its controllers; repeatable")
       ->type_name("LIB.so")
       ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)  // each occurrence loads one library
       ->each([](const std::string& path) { load_plugin(path); });
 }
 
