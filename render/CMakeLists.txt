@@ -32,7 +32,8 @@ set_target_properties(formation_render PROPERTIES OUTPUT_NAME formation_render V
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR} EXPORT_NAME render)
 target_include_directories(formation_render
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated
+          ${PROJECT_SOURCE_DIR}/src)  # file_mode.hpp, shared with the core's writers
 target_link_libraries(formation_render
   PUBLIC  formation_core
   PRIVATE PkgConfig::OSMESA Freetype::Freetype PNG::PNG Threads::Threads)

@@ -1,4 +1,5 @@
 #include "output.hpp"
+#include "file_mode.hpp"
 
 #include <formation/run.hpp>
 
@@ -218,7 +219,7 @@ std::FILE* open_temp_beside(const fs::path& final_path, std::string& temp) {
   temp = (final_path.parent_path() / ("." + final_path.filename().string() + ".partial-XXXXXX")).string();
   const int fd = ::mkstemp(temp.data());
   if (fd < 0) throw OutputError("cannot write into " + final_path.parent_path().string() + ": " + std::strerror(errno));
-  ::fchmod(fd, 0644);  // mkstemp makes 0600; outputs are for everyone who may read the folder
+  ::fchmod(fd, detail::new_file_mode());  // mkstemp makes 0600; an output gets what the umask allows
   std::FILE* f = ::fdopen(fd, "wb");
   if (!f) {
     const int err = errno;

@@ -139,6 +139,16 @@ add_test(NAME cli.sweep_records_checked
                  ${CMAKE_CURRENT_BINARY_DIR}/sweep_records)
 set_tests_properties(cli.sweep_records_checked PROPERTIES PASS_REGULAR_EXPRESSION "PASS: only this sweep's records"
                      FAIL_REGULAR_EXPRESSION "FAIL:")
+if(FORMATION_BUILD_RENDERER)
+  set(_umask_renderer 1)
+else()
+  set(_umask_renderer 0)
+endif()
+add_test(NAME cli.outputs_follow_the_umask
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/umask_modes.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/worlds
+                 ${CMAKE_CURRENT_BINARY_DIR}/umask_modes ${_umask_renderer})
+set_tests_properties(cli.outputs_follow_the_umask PROPERTIES PASS_REGULAR_EXPRESSION "PASS: outputs follow the umask"
+                     FAIL_REGULAR_EXPRESSION "FAIL:")
 add_test(NAME cli.threads_same_bytes
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/threads_same_bytes.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/worlds
                  ${CMAKE_CURRENT_BINARY_DIR}/threads_same_bytes)

@@ -39,7 +39,7 @@ inline int write_and_close(int fd, const void* data, std::size_t size) {
 // Writes `size` bytes to a new file at `path`, which must not exist yet (never through
 // a name, or a symlink, that was there before); 0 on success, else the errno.
 inline int write_bytes(const std::string& path, const void* data, std::size_t size) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);  // less the umask
   if (fd < 0) return errno;
   return write_and_close(fd, data, size);
 }

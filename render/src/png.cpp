@@ -2,6 +2,7 @@
 #include <formation/run.hpp>
 
 #include "files.hpp"
+#include "file_mode.hpp"
 
 #include <sys/stat.h>
 
@@ -73,7 +74,7 @@ void write_png(const std::string& path, const Image& image, const PngOptions& op
   std::string temp = path + ".partial-XXXXXX";
   const int fd = ::mkstemp(temp.data());
   if (fd < 0) throw OutputError("cannot write " + path + ": " + std::strerror(errno));
-  ::fchmod(fd, 0644);
+  ::fchmod(fd, formation::detail::new_file_mode());  // mkstemp makes 0600; the umask decides
   int err = detail::write_and_close(fd, bytes.data(), bytes.size());
   if (err == 0 && std::rename(temp.c_str(), path.c_str()) != 0) err = errno;
   if (err != 0) {
