@@ -14,12 +14,14 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace py = pybind11;
@@ -427,16 +429,44 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("clearances", &PySimulation::clearances);
 
   m.def("sweep", [](const std::string& path, const std::string& out, int jobs, bool resume, bool force) {
+    // Ctrl-C, as in run(): only Python's main thread sees signals, while the sweep asks
+    // from each of its workers; the calling thread (which runs runs too) asks Python every
+    // 50 ms, and every worker reads what it found.
+    struct Interrupt {
+      std::thread::id caller = std::this_thread::get_id();
+      std::atomic<bool> seen{false};
+      std::chrono::steady_clock::time_point next = std::chrono::steady_clock::now();
+    };
+    const auto interrupt = std::make_shared<Interrupt>();
+    const py::module_ threading = py::module_::import("threading");
+    const bool main_thread =
+        threading.attr("main_thread")().attr("ident").cast<long long>() == threading.attr("get_ident")().cast<long long>();
+    CancelCheck cancelled;
+    if (main_thread)
+      cancelled = [interrupt] {
+        if (interrupt->seen.load()) return true;
+        if (std::this_thread::get_id() != interrupt->caller) return false;
+        const auto now = std::chrono::steady_clock::now();
+        if (now < interrupt->next) return false;
+        interrupt->next = now + std::chrono::milliseconds(50);
+        py::gil_scoped_acquire gil;
+        if (PyErr_CheckSignals() != 0) interrupt->seen = true;
+        return interrupt->seen.load();
+      };
     SweepResult r;
-    {
+    try {
       py::gil_scoped_release release;
-      const Sweep s = load_sweep_file(path);
+      const Sweep s = load_sweep_file(path, cancelled);
       SweepOptions o;
       o.out_dir = out;
       o.jobs = jobs;
       o.resume = resume;
       o.force = force;
+      o.cancelled = cancelled;
       r = run_sweep(s, o);
+    } catch (const Cancelled&) {
+      if (interrupt->seen) throw py::error_already_set();  // the KeyboardInterrupt PyErr_CheckSignals raised
+      throw;
     }
     for (const std::string& w : r.warnings)
       if (PyErr_WarnEx(PyExc_RuntimeWarning, w.c_str(), 1) != 0) throw py::error_already_set();

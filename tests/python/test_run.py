@@ -90,3 +90,31 @@ def test_simulation_steps_by_hand(worlds):
         sim.step(np.zeros((3, 2)))
     with pytest.raises(formation.SimulationError):
         sim.step(np.full((4, 2), np.inf))
+
+
+def test_ctrl_c_stops_a_sweep_at_once(worlds, tmp_path):
+    # Before: formation.sweep ignored SIGINT until every run had finished. Forty runs of the
+    # 1,001-robot crowd take about half a minute; Ctrl-C after 1.5 s must end it within a
+    # few seconds with KeyboardInterrupt, the runs recorded so far kept for resume=True.
+    import signal
+    import subprocess
+    import sys
+    import time
+    sweep = tmp_path / "crowd.yaml"
+    sweep.write_text(f"base: {worlds / 'crowd.yaml'}\nvary:\n  controller.damping: [0.5]\ntrials: 40\n")
+    code = ("import formation, sys\n"
+            "formation.sweep(sys.argv[1], out=sys.argv[2], jobs=2)\n")
+    p = subprocess.Popen([sys.executable, "-c", code, str(sweep), str(tmp_path / "out")],
+                         stderr=subprocess.PIPE, text=True)
+    time.sleep(1.5)
+    start = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    try:
+        _, err = p.communicate(timeout=15)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        p.communicate()
+        pytest.fail("the sweep went on for 15 s after Ctrl-C")
+    assert time.monotonic() - start < 10
+    assert p.returncode != 0
+    assert "KeyboardInterrupt" in err, err
