@@ -172,6 +172,10 @@ void parse_sample(const std::string& path, const YAML::Node& v, Sweep& s, SweepM
     }
     if (!ok || !std::isfinite(lo) || !std::isfinite(hi) || !(lo <= hi))
       fail_at(path, r, "sample.ranges." + kv.first.Scalar() + " must be [LO, HI] with LO <= HI, got " + flow(r));
+    // A draw is LO + u (HI - LO): a range wider than a double holds would draw inf.
+    if (!std::isfinite(hi - lo))
+      fail_at(path, r, "sample.ranges." + kv.first.Scalar() + " is wider than a double can hold (HI - LO overflows), got " +
+                           flow(r));
     s.sample_keys.push_back(kv.first.Scalar());
     marks.sample_keys.push_back(kv.first.Mark());
     marks.samples.push_back(r.Mark());
@@ -493,7 +497,7 @@ Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw LoadError(path, std::max(e.mark.line, 0) + 1, std::max(e.mark.column, 0) + 1, "not valid YAML: " + e.msg);
+    throw LoadError(path, std::max(e.mark.line, 0) + 1, std::max(e.mark.column, 0) + 1, detail::yaml_problem(e));
   }
   if (!root.IsMap()) throw LoadError(path, 1, 1, "a sweep file is a mapping with 'base' and 'vary' (and 'trials', 'keep')");
   Sweep s;
@@ -633,7 +637,8 @@ Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled) {
           }
         throw LoadError(path, marks.trials.line + 1, marks.trials.column + 1, e.message() + " (with " + made + ")");
       }
-      throw LoadError(path, 1, 1, "the world made with " + made + " is bad: " + e.what());
+      throw LoadError(path, 1, 1, (made.empty() ? "the base world is bad: " : "the world made with " + made + " is bad: ") +
+                                      e.what());
     }
   }
   return s;

@@ -6,6 +6,7 @@
 #include <formation/plugin.hpp>
 
 #include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -60,6 +61,14 @@ LoadError::LoadError(std::string file, int line, int column, std::string message
       message_(printable(message, 400)) {}
 
 namespace detail {
+
+std::string yaml_problem(const YAML::Exception& e) {
+  // yaml-cpp 0.7 gives its depth limit the message "bad file".
+  if (const auto* deep = dynamic_cast<const YAML::DeepRecursion*>(&e))
+    return "not valid YAML here: lists or mappings nest " + std::to_string(deep->depth()) +
+           " deep, deeper than yaml-cpp reads";
+  return "not valid YAML: " + e.msg;
+}
 
 void fail(const std::string& file, Loc at, const std::string& message) {
   if (at.origin) throw LoadError("--set " + at.origin->argument, at.line + 1, at.col + 1, message);
@@ -662,9 +671,13 @@ void apply_override(YAML::Node root, const Override& ov, const Origin& o, Marks&
   YAML::Node value;
   check_node_count(ov.value, "--set " + o.argument, {}, kMaxYamlNodes, Loc{0, o.offset, &o}, "the value");
   try {
-    value = YAML::Load(ov.value);
+    const std::vector<YAML::Node> documents = YAML::LoadAll(ov.value);
+    if (documents.size() > 1)
+      bad(o.offset, "the value holds " + std::to_string(documents.size()) +
+                        " YAML documents (a line '---' starts another); give one value");
+    if (!documents.empty()) value = documents.front();
   } catch (const YAML::Exception& e) {
-    bad(o.offset + std::max(e.mark.column, 0), "the value is not valid YAML: " + e.msg);
+    bad(o.offset + std::max(e.mark.column, 0), "the value is " + yaml_problem(e));
   }
   // The path's names, each with its column in the argument.
   std::vector<std::pair<std::string, int>> names;
@@ -904,7 +917,7 @@ WorldSpec parse_world(const std::string& text, const std::string& file, const st
     CancellableStream stream(text, cancelled, file);
     root = YAML::Load(stream.in);
   } catch (const YAML::Exception& e) {
-    fail(file, loc(e.mark), "not valid YAML: " + e.msg);
+    fail(file, loc(e.mark), yaml_problem(e));
   }
   if (!root || root.IsNull()) fail(file, Loc{}, "the world file is empty; it needs at least 'goal' and 'robots'");
   if (!root.IsMap())

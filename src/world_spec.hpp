@@ -3,6 +3,8 @@
 // place in the file it came from, before validation and generation.
 
 #include <formation/cancel.hpp>
+
+#include <yaml-cpp/exceptions.h>
 #include <formation/world.hpp>
 
 #include <cstdint>
@@ -188,6 +190,10 @@ struct WorldSpec {
 
 // Raises LoadError at `at` in `file` (or in the --set argument it came from).
 [[noreturn]] void fail(const std::string& file, Loc at, const std::string& message);
+
+// What went wrong in yaml-cpp's parse, as a message: "not valid YAML: ...", or that the
+// text nests deeper than yaml-cpp reads (which yaml-cpp itself calls "bad file").
+std::string yaml_problem(const YAML::Exception& e);
 
 // The message for a controller.type that is neither built in nor a registered plug-in.
 std::string unknown_controller_type(const std::string& name);

@@ -120,6 +120,20 @@ endforeach()
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sweep_overflow.yaml "${_big}")
 cli_test(sweep_run_count_overflow 2 "sweep_overflow.yaml:5:3: error: the sweep makes more than 10,000,000 runs"
          sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep_overflow.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_overflow_out)
+# Messages that said something untrue (before: "the world made with  is bad", "got 'inf'"
+# for a finite range, "not valid YAML: bad file" for deep nesting) or said nothing (a
+# second YAML document in a --set value was dropped without a word).
+cli_test(sweep_bad_base 2 "sweep_bad_base.yaml:1:1: error: the base world is bad: .*overlaps robot 'a'"
+         sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_bad_base.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_msg_out)
+cli_test(sweep_range_too_wide 2 "sweep_range_too_wide.yaml:2:59: error: sample.ranges.controller.beta is wider than a double can hold"
+         sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_range_too_wide.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_msg_out)
+cli_test(set_two_documents 2 ":1:17: error: the value holds 2 YAML documents"
+         validate ${PROJECT_SOURCE_DIR}/worlds/paper.yaml "--set=controller.beta=2\n---\n3")
+string(REPEAT "[" 600 _open)
+string(REPEAT "]" 600 _close)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/deep.yaml "a: ${_open}${_close}\n")
+cli_test(deep_nesting 2 "deep.yaml:1:[0-9]+: error: not valid YAML here: lists or mappings nest 500 deep, deeper than yaml-cpp reads"
+         validate ${CMAKE_CURRENT_BINARY_DIR}/deep.yaml)
 # formation sweep: the shipped sweep runs (3 points of it), its errors point at the sweep file.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sweep_small.yaml
      "base: ${PROJECT_SOURCE_DIR}/worlds/sweeps/random_field.yaml\nvary:\n  controller.beta: [0.5, 2]\ntrials: 2\n")

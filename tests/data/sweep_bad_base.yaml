@@ -1,0 +1,2 @@
+base: overlapping_robots.yaml
+vary: {}
