@@ -47,6 +47,13 @@ __all__ = [
 has_renderer = _core.has_renderer
 
 
+def _plain(value):
+    """A NumPy scalar or array as the Python number or list json.dumps can write."""
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    raise TypeError("set= values are numbers, lists, None, NumPy values or YAML text, not %s" % type(value).__name__)
+
+
 def _sets(set):
     if set is None:
         return []
@@ -54,7 +61,8 @@ def _sets(set):
     out = []
     for key, value in items:
         if not isinstance(value, str):
-            value = json.dumps(value)  # JSON is YAML: 2 -> "2", [60, 25] -> "[60, 25]", None -> "null"
+            # JSON is YAML: 2 -> "2", [60, 25] -> "[60, 25]", None -> "null", np.int64(2) -> "2"
+            value = json.dumps(value, default=_plain)
         out.append((str(key), value))
     return out
 

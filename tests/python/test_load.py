@@ -71,3 +71,14 @@ def test_set_errors_name_the_argument(worlds):
 def test_a_missing_file_is_a_load_error():
     with pytest.raises(formation.LoadError):
         formation.load("/nonexistent/world.yaml")
+
+
+def test_set_takes_numpy_values(worlds):
+    # Before: set={"k": np.int64(2)} raised TypeError (json.dumps cannot write NumPy types).
+    w = formation.load(worlds / "paper.yaml", set={"time.duration": np.int64(2), "controller.beta": np.float32(1.5),
+                                                    "goal.position": np.array([60.0, 25.0])})
+    assert w.steps == 200
+    assert '"robot_repulsion": 1.5' in w.json()  # beta is the repulsion gain
+    assert list(w.goal) == [60.0, 25.0]
+    with pytest.raises(TypeError, match="set= values are numbers"):
+        formation.load(worlds / "paper.yaml", set={"controller.beta": object()})
