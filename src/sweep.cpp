@@ -490,7 +490,7 @@ std::pair<double, double> wilson_interval(std::int64_t k, std::int64_t n) {
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
-Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled) {
+Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled, bool check_worlds) {
   const std::string text = read_all(path, "sweep file", cancelled);
   detail::check_node_count(text, path, cancelled, kMaxYamlNodes, {}, "the sweep file");  // alias cycles and bombs, before the tree
   YAML::Node root;
@@ -610,7 +610,7 @@ Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled) {
     }
   }
   // Every run's world, loaded as it will be run: the first bad one is reported, once.
-  for (std::int64_t id = 0; id < s.runs(); ++id) {
+  for (std::int64_t id = 0; check_worlds && id < s.runs(); ++id) {
     if (cancelled && cancelled()) throw Cancelled("stopped while checking the sweep's worlds");
     const std::vector<Override> o = s.overrides(id);
     try {

@@ -134,6 +134,14 @@ string(REPEAT "]" 600 _close)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/deep.yaml "a: ${_open}${_close}\n")
 cli_test(deep_nesting 2 "deep.yaml:1:[0-9]+: error: not valid YAML here: lists or mappings nest 500 deep, deeper than yaml-cpp reads"
          validate ${CMAKE_CURRENT_BINARY_DIR}/deep.yaml)
+# A shard task loads only its own runs' worlds (before: every task re-checked all of them,
+# about 17 minutes at the 10,000,000-run cap): shard 0/2 of a sweep whose run 1 is bad
+# runs run 0, while the whole sweep is refused at the bad value.
+cli_test(sweep_shard_checks_its_own_runs 0 "shard done"
+         sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_one_bad_value.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_shard_own
+         --shard 0/2 --force)
+cli_test(sweep_whole_checks_every_run 2 "sweep_one_bad_value.yaml:3:24: error: controller.beta must be >= 0"
+         sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_one_bad_value.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_whole_bad)
 # formation sweep: the shipped sweep runs (3 points of it), its errors point at the sweep file.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sweep_small.yaml
      "base: ${PROJECT_SOURCE_DIR}/worlds/sweeps/random_field.yaml\nvary:\n  controller.beta: [0.5, 2]\ntrials: 2\n")

@@ -227,7 +227,9 @@ void setup_sweep(CLI::App& app, int& code) {
     }
     if (args->sweep.empty()) throw CLI::ValidationError("sweep", "name a sweep file (or --merge DIR)");
     if (args->out.empty()) throw CLI::ValidationError("--out", "a sweep needs --out DIR for its records and tables");
-    const Sweep s = load_sweep_file(args->sweep, stop_requested);
+    // A shard task's sweep was checked whole when its folder was prepared (--shards,
+    // --slurm); it loads only its own runs' worlds, as it runs them.
+    const Sweep s = load_sweep_file(args->sweep, stop_requested, args->shard.empty());
     if (args->submit && !args->slurm) throw CLI::ValidationError("--submit", "goes with --slurm");
     if (args->shards > 0 && args->shard.empty() && !args->slurm) {
       // The split is fixed (run id % K), so preparing the folder is all there is to do.

@@ -47,8 +47,10 @@ struct Sweep {
 /// Reads a sweep file and loads the world of every run it makes, so that a bad value
 /// fails before anything runs. Errors are LoadError at the sweep file's line (with the
 /// base world's place, where the value led to an error there). `cancelled` is asked
-/// between worlds.
-Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled = {});
+/// between worlds. With `check_worlds` false the file itself is checked but the runs'
+/// worlds are not loaded: a shard task, whose sweep was checked when its folder was
+/// prepared, loads only its own runs' worlds, as it runs them.
+Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled = {}, bool check_worlds = true);
 
 /// The metrics of runs.csv, in column order (after run, point, trial, the varied keys and
 /// seed, and before status and reason).

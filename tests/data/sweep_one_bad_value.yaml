@@ -1,0 +1,3 @@
+base: ../../worlds/paper.yaml
+vary:
+  controller.beta: [1, -2]
