@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with ASan and UBSan (clang) and runs each for SECONDS
-# (default 60) from the seed corpus in tests/fuzz/corpus, on a copy, so the repository
+# (default 60) from its seed corpus (tests/fuzz/corpus: world files for the loader and
+# the run; tests/fuzz/sweep_corpus: a --set line and a sweep file), on a copy, so the repository
 # is not written to. Exits non-zero on any crash or sanitizer report; libFuzzer leaves
 # the input that caused it as crash-* / leak-* / timeout-* in the build folder.
 #   scripts/fuzz.sh [SECONDS]
@@ -11,10 +12,11 @@ build=build-fuzz
 CXX=${CXX:-clang++} cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFORMATION_BUILD_FUZZERS=ON \
   -DFORMATION_BUILD_TESTS=OFF -DFORMATION_BUILD_RENDERER=OFF \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined" > /dev/null
-cmake --build "$build" -j2 --target formation_fuzz_loader formation_fuzz_run
-for target in loader run; do
+cmake --build "$build" -j2 --target formation_fuzz_loader formation_fuzz_run formation_fuzz_sweep
+for target in loader run sweep; do
   corpus=$(mktemp -d)
-  cp tests/fuzz/corpus/* "$corpus"/
+  # World files for the loader and the run; sweep files after a --set line for the sweep.
+  if [ "$target" = sweep ]; then cp tests/fuzz/sweep_corpus/* "$corpus"/; else cp tests/fuzz/corpus/* "$corpus"/; fi
   echo "== fuzzing $target for $seconds s"
   log="$build/fuzz_$target.log"
   if ! (cd "$build" && UBSAN_OPTIONS=print_stacktrace=1 ./tests/fuzz/formation_fuzz_$target \
