@@ -806,7 +806,11 @@ struct AliasCycle {
 class NodeCounter final : public YAML::EventHandler {
  public:
   explicit NodeCounter(std::int64_t limit) : limit_(limit) {}
-  void OnDocumentStart(const YAML::Mark&) override {}
+  // Anchors name nodes within their document; the count goes on over every document.
+  void OnDocumentStart(const YAML::Mark&) override {
+    open_.clear();
+    size_.clear();
+  }
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark& m, YAML::anchor_t a) override { leaf(m, a); }
   void OnAlias(const YAML::Mark& m, YAML::anchor_t a) override {
@@ -894,7 +898,10 @@ void check_node_count(const std::string& text, const std::string& file, const Ca
     CancellableStream stream(text, cancelled, file);
     YAML::Parser parser(stream.in);
     NodeCounter counter(limit);
-    parser.HandleNextDocument(counter);
+    // Every document: a --set value is read with LoadAll, and a bomb after a first short
+    // document would otherwise pass unseen.
+    while (parser.HandleNextDocument(counter)) {
+    }
   } catch (const TooManyNodes& e) {
     fail(file, at(e.at),
          std::string(what) + " holds more than " + std::to_string(limit) +

@@ -95,6 +95,10 @@ cli_test(world_alias_cycle 2 "alias_cycle.yaml:3:12: error: this alias is inside
          validate ${CMAKE_CURRENT_SOURCE_DIR}/data/alias_cycle.yaml)
 cli_test(sweep_alias_cycle 2 "sweep_alias_cycle.yaml:3:14: error: this alias is inside the node its anchor names"
          sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_alias_cycle.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_alias_out)
+# The same bomb after a first, short YAML document (found by the sweep fuzzer: the count
+# read one document while LoadAll read them all, and took minutes).
+cli_test(set_alias_bomb_second_document 2 ":1:[0-9]+: error: the value holds more than 1000000 YAML nodes"
+         validate ${PROJECT_SOURCE_DIR}/worlds/paper.yaml "--set=stall=[x], [&a [x,x,x,x,x,x,x,x,x], &b [*a,*a,*a,*a,*a,*a,*a,*a,*a], &c [*b,*b,*b,*b,*b,*b,*b,*b,*b], &d [*c,*c,*c,*c,*c,*c,*c,*c,*c], &e [*d,*d,*d,*d,*d,*d,*d,*d,*d], &f [*e,*e,*e,*e,*e,*e,*e,*e,*e], &g [*f,*f,*f,*f,*f,*f,*f,*f,*f], &h [*g,*g,*g,*g,*g,*g,*g,*g,*g], &i [*h,*h,*h,*h,*h,*h,*h,*h,*h]]")
 cli_test(set_alias_bomb 2 ":1:201: error: the value holds more than 1000000 YAML nodes.*an alias counts as the nodes it repeats"
          validate ${PROJECT_SOURCE_DIR}/worlds/paper.yaml "--set=stall=[&a [x,x,x,x,x,x,x,x,x], &b [*a,*a,*a,*a,*a,*a,*a,*a,*a], &c [*b,*b,*b,*b,*b,*b,*b,*b,*b], &d [*c,*c,*c,*c,*c,*c,*c,*c,*c], &e [*d,*d,*d,*d,*d,*d,*d,*d,*d], &f [*e,*e,*e,*e,*e,*e,*e,*e,*e], &g [*f,*f,*f,*f,*f,*f,*f,*f,*f], &h [*g,*g,*g,*g,*g,*g,*g,*g,*g], &i [*h,*h,*h,*h,*h,*h,*h,*h,*h]]")
 # Sweeps whose columns would not say what ran, refused at the key (before: two columns
