@@ -669,13 +669,9 @@ void mark_tree(const YAML::Node& n, const Origin& o, Marks& marks) {
 void apply_override(YAML::Node root, const Override& ov, const Origin& o, Marks& marks) {
   auto bad = [&](int col, const std::string& msg) { throw LoadError("--set " + o.argument, 1, col + 1, msg); };
   YAML::Node value;
-  check_node_count(ov.value, "--set " + o.argument, {}, kMaxYamlNodes, Loc{0, o.offset, &o}, "the value");
+  check_node_count(ov.value, "--set " + o.argument, {}, kMaxYamlNodes, Loc{0, o.offset, &o}, "the value", true);
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(ov.value);
-    if (documents.size() > 1)
-      bad(o.offset, "the value holds " + std::to_string(documents.size()) +
-                        " YAML documents (a line '---' starts another); give one value");
-    if (!documents.empty()) value = documents.front();
+    value = YAML::Load(ov.value);
   } catch (const YAML::Exception& e) {
     bad(o.offset + std::max(e.mark.column, 0), "the value is " + yaml_problem(e));
   }
@@ -807,10 +803,14 @@ class NodeCounter final : public YAML::EventHandler {
  public:
   explicit NodeCounter(std::int64_t limit) : limit_(limit) {}
   // Anchors name nodes within their document; the count goes on over every document.
-  void OnDocumentStart(const YAML::Mark&) override {
+  void OnDocumentStart(const YAML::Mark& m) override {
     open_.clear();
     size_.clear();
+    ++documents_;
+    document_ = m;
   }
+  int documents() const { return documents_; }
+  const YAML::Mark& document() const { return document_; }  // where the last one began
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark& m, YAML::anchor_t a) override { leaf(m, a); }
   void OnAlias(const YAML::Mark& m, YAML::anchor_t a) override {
@@ -853,6 +853,8 @@ class NodeCounter final : public YAML::EventHandler {
     if (n_ > limit_) throw TooManyNodes{m};
   }
   std::int64_t limit_, n_ = 0;
+  int documents_ = 0;
+  YAML::Mark document_;
   std::vector<Open> open_;
   std::map<YAML::anchor_t, std::int64_t> size_;
 };
@@ -885,8 +887,8 @@ std::int64_t node_bound(const std::string& text) {
 // second time, so it runs only when the byte scan's bound exceeds the limit or the text
 // may hold an alias.
 void check_node_count(const std::string& text, const std::string& file, const CancelCheck& cancelled,
-                      std::int64_t limit, Loc base, const char* what) {
-  if (node_bound(text) <= limit && text.find('*') == std::string::npos) return;
+                      std::int64_t limit, Loc base, const char* what, bool one_document) {
+  if (!one_document && node_bound(text) <= limit && text.find('*') == std::string::npos) return;
   auto at = [&](const YAML::Mark& m) {
     Loc l = base;
     const Loc here = loc(m);
@@ -898,10 +900,14 @@ void check_node_count(const std::string& text, const std::string& file, const Ca
     CancellableStream stream(text, cancelled, file);
     YAML::Parser parser(stream.in);
     NodeCounter counter(limit);
-    // Every document: a --set value is read with LoadAll, and a bomb after a first short
-    // document would otherwise pass unseen.
-    while (parser.HandleNextDocument(counter)) {
-    }
+    // The first document: what YAML::Load reads. (Never parse on to the end: on some
+    // bytes yaml-cpp 0.7 yields empty documents for ever, which made LoadAll hang.)
+    parser.HandleNextDocument(counter);
+    // One step more finds a second document, counted too (a bomb may sit there), and
+    // refused where only one may be.
+    if (one_document && parser.HandleNextDocument(counter) && counter.documents() > 1)
+      fail(file, at(counter.document()),
+           std::string(what) + " holds more than one YAML document (a line '---' starts another); give one");
   } catch (const TooManyNodes& e) {
     fail(file, at(e.at),
          std::string(what) + " holds more than " + std::to_string(limit) +

@@ -208,9 +208,12 @@ std::string read_file(const std::string& path, const std::string& what, const Ca
 // Raises LoadError at the first node of `text` past `limit` nodes (kMaxYamlNodes for a
 // world), each alias counted as the nodes it repeats, and at an alias inside its own
 // anchor's node, before any tree is built; returns when there are at most `limit` and no
-// cycle. `base` is where the text starts (a --set value's column in its argument).
+// cycle. `base` is where the text starts (a --set value's column in its argument). It
+// reads the first YAML document, as YAML::Load does; with `one_document` it always runs
+// and also refuses a second document.
 void check_node_count(const std::string& text, const std::string& file, const CancelCheck& cancelled,
-                      std::int64_t limit, Loc base = {}, const char* what = "the world file");
+                      std::int64_t limit, Loc base = {}, const char* what = "the world file",
+                      bool one_document = false);
 
 // Validation and generation: spec -> World (world_compiler.cpp); `cancelled` is asked
 // every few thousand bodies.

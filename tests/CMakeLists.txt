@@ -96,9 +96,16 @@ cli_test(world_alias_cycle 2 "alias_cycle.yaml:3:12: error: this alias is inside
 cli_test(sweep_alias_cycle 2 "sweep_alias_cycle.yaml:3:14: error: this alias is inside the node its anchor names"
          sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_alias_cycle.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_alias_out)
 # The same bomb after a first, short YAML document (found by the sweep fuzzer: the count
-# read one document while LoadAll read them all, and took minutes).
-cli_test(set_alias_bomb_second_document 2 ":1:[0-9]+: error: the value holds more than 1000000 YAML nodes"
+# read one document while LoadAll read them all, and took minutes): a second document is
+# refused before anything is built.
+cli_test(set_alias_bomb_second_document 2 ":1:10: error: the value holds more than one YAML document"
          validate ${PROJECT_SOURCE_DIR}/worlds/paper.yaml "--set=stall=[x], [&a [x,x,x,x,x,x,x,x,x], &b [*a,*a,*a,*a,*a,*a,*a,*a,*a], &c [*b,*b,*b,*b,*b,*b,*b,*b,*b], &d [*c,*c,*c,*c,*c,*c,*c,*c,*c], &e [*d,*d,*d,*d,*d,*d,*d,*d,*d], &f [*e,*e,*e,*e,*e,*e,*e,*e,*e], &g [*f,*f,*f,*f,*f,*f,*f,*f,*f], &h [*g,*g,*g,*g,*g,*g,*g,*g,*g], &i [*h,*h,*h,*h,*h,*h,*h,*h,*h]]")
+# Bytes on which yaml-cpp 0.7's LoadAll yields empty documents for ever (found by the
+# sweep fuzzer; before: minutes, then gigabytes).
+add_test(NAME cli.set_endless_documents
+         COMMAND ${CMAKE_COMMAND} -DEXPECTED=2 "-DREGEX=:1:[0-9]+: error: the value holds more than one YAML document"
+                 -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${EXPECT_EXIT}
+                 -- sh -c "timeout 20 $<TARGET_FILE:formation> validate ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --set \"$(cat ${CMAKE_CURRENT_SOURCE_DIR}/data/set_endless_documents.txt)\"")
 cli_test(set_alias_bomb 2 ":1:201: error: the value holds more than 1000000 YAML nodes.*an alias counts as the nodes it repeats"
          validate ${PROJECT_SOURCE_DIR}/worlds/paper.yaml "--set=stall=[&a [x,x,x,x,x,x,x,x,x], &b [*a,*a,*a,*a,*a,*a,*a,*a,*a], &c [*b,*b,*b,*b,*b,*b,*b,*b,*b], &d [*c,*c,*c,*c,*c,*c,*c,*c,*c], &e [*d,*d,*d,*d,*d,*d,*d,*d,*d], &f [*e,*e,*e,*e,*e,*e,*e,*e,*e], &g [*f,*f,*f,*f,*f,*f,*f,*f,*f], &h [*g,*g,*g,*g,*g,*g,*g,*g,*g], &i [*h,*h,*h,*h,*h,*h,*h,*h,*h]]")
 # Sweeps whose columns would not say what ran, refused at the key (before: two columns
@@ -131,7 +138,7 @@ cli_test(sweep_bad_base 2 "sweep_bad_base.yaml:1:1: error: the base world is bad
          sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_bad_base.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_msg_out)
 cli_test(sweep_range_too_wide 2 "sweep_range_too_wide.yaml:2:59: error: sample.ranges.controller.beta is wider than a double can hold"
          sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_range_too_wide.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_msg_out)
-cli_test(set_two_documents 2 ":1:17: error: the value holds 2 YAML documents"
+cli_test(set_two_documents 2 ":2:1: error: the value holds more than one YAML document"
          validate ${PROJECT_SOURCE_DIR}/worlds/paper.yaml "--set=controller.beta=2\n---\n3")
 string(REPEAT "[" 600 _open)
 string(REPEAT "]" 600 _close)
