@@ -8,11 +8,16 @@
 #include <cstdlib>
 #include <mutex>
 #include <new>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include <pthread.h>
+#include <fcntl.h>
 #include <sched.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace formation::detail {
 namespace {
@@ -127,7 +132,8 @@ void forget_pool_in_child() {
   }
 }
 
-int read_setting() {
+// An explicit thread count (FORMATION_THREADS, else OMP_NUM_THREADS), or 0.
+int explicit_setting() {
   for (const char* name : {"FORMATION_THREADS", "OMP_NUM_THREADS"}) {
     const char* v = std::getenv(name);
     if (!v) continue;
@@ -135,8 +141,14 @@ int read_setting() {
     const long n = std::strtol(v, &end, 10);
     if (end != v && n >= 1) return static_cast<int>(std::min(n, 256L));
   }
-  return cpus();
+  return 0;
 }
+
+int read_setting() {
+  const int n = explicit_setting();
+  return n > 0 ? n : cpus();
+}
+bool setting_explicit = false;  // FORMATION_THREADS, OMP_NUM_THREADS or set_threads()
 
 int threads_locked() {
   if (thread_setting == 0) thread_setting = read_setting();
@@ -155,6 +167,40 @@ Pool* pool() {
 }
 
 }  // namespace
+
+CpuClaim::CpuClaim() {
+  if (threads_explicit()) {
+    count_ = threads();
+    return;
+  }
+  const char* folder = std::getenv("FORMATION_CPU_LOCKS");
+  count_ = claim_cpus(folder && *folder ? folder : "/dev/shm", fds_);
+}
+
+CpuClaim::~CpuClaim() {
+  for (int fd : fds_) ::close(fd);  // closing lets the lock go
+}
+
+int claim_cpus(const std::string& folder, std::vector<int>& held) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof set, &set) != 0) return cpus();
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+    if (!CPU_ISSET(cpu, &set)) continue;
+    const std::string path = folder + "/formation-cpu-" + std::to_string(cpu);
+    // Read-only, so another user's process can lock the same file.
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
+    if (fd < 0) {  // no shared folder to agree through: every CPU, as before
+      for (int h : held) ::close(h);
+      held.clear();
+      return cpus();
+    }
+    ::fchmod(fd, 0644);  // other users' processes must open it too; it holds nothing (fails unless ours)
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) held.push_back(fd);
+    else ::close(fd);
+  }
+  return std::max<int>(1, static_cast<int>(held.size()));
+}
 
 int cpus() {
   cpu_set_t set;
@@ -175,11 +221,17 @@ int threads() {
   return threads_locked();
 }
 
+bool threads_explicit() {
+  std::lock_guard<std::mutex> lock(pool_mutex);
+  return setting_explicit || explicit_setting() > 0;
+}
+
 void set_threads(int n) {
   std::lock_guard<std::mutex> lock(pool_mutex);
   delete the_pool;
   the_pool = nullptr;
   thread_setting = std::max(1, n);
+  setting_explicit = true;
 }
 
 void parallel_for(std::size_t n, std::size_t chunk, const std::function<void(std::size_t, std::size_t)>& body) {

@@ -6,12 +6,41 @@
 #include <cstddef>
 #include <exception>
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace formation::detail {
 
 // The CPUs this process may run on: its affinity mask (sched_getaffinity), which taskset,
 // cgroups and a Slurm task narrow, else the cores the system has; at least 1.
 int cpus();
+
+// Whether the thread count was given (FORMATION_THREADS, OMP_NUM_THREADS, set_threads()):
+// then it is used as given, whatever other processes do.
+bool threads_explicit();
+
+// The CPUs of the affinity mask that no other formation process has claimed, claimed now
+// through one lock file a CPU in `folder` (formation-cpu-ID, flock) whose descriptors go
+// into `held`: closing them lets the CPUs go. At least 1 (the calling thread runs in any
+// case); cpus(), holding nothing, where `folder` cannot be used.
+int claim_cpus(const std::string& folder, std::vector<int>& held);
+
+// The CPUs a run or a sweep may use by default, claimed for as long as it lives, so that
+// runs and sweeps started together share the CPUs instead of each taking them all. With
+// threads_explicit(), threads() and no claim. The folder is FORMATION_CPU_LOCKS, default
+// /dev/shm.
+class CpuClaim {
+ public:
+  CpuClaim();
+  ~CpuClaim();
+  CpuClaim(const CpuClaim&) = delete;
+  CpuClaim& operator=(const CpuClaim&) = delete;
+  int count() const { return count_; }
+
+ private:
+  std::vector<int> fds_;
+  int count_ = 1;
+};
 
 // Threads a parallel loop uses, the caller included: FORMATION_THREADS, else the first
 // number of OMP_NUM_THREADS, else cpus(); at least 1.

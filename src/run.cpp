@@ -18,6 +18,7 @@
 #include <sys/statvfs.h>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <variant>
 
 namespace formation {
@@ -241,7 +242,12 @@ Summary run_world(const World& world, const RunOptions& options) {
   // Threads only where they pay: a world below kThreadedRobots runs on this thread alone.
   const char* forced = std::getenv("FORMATION_THREADED_ROBOTS");  // measuring only (bench)
   const std::size_t threaded = forced ? std::strtoull(forced, nullptr, 10) : detail::kThreadedRobots;
-  const detail::SerialScope serial(world.robots.size() < threaded);
+  // A large world claims the CPUs no other run or sweep holds (unless the thread count was
+  // given), and keeps to one thread if it finds one: runs started together share the CPUs.
+  const bool small = world.robots.size() < threaded;
+  std::optional<detail::CpuClaim> claim;
+  if (!small && !detail::serial_here()) claim.emplace();
+  const detail::SerialScope serial(small || (claim && claim->count() < 2));
   const bool overlap = options.recorders.empty() && !detail::serial_here() && detail::threads() > 1;
   State seen;
   std::vector<Contact> seen_contacts;

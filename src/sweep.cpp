@@ -25,6 +25,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -693,7 +694,11 @@ SweepResult run_sweep(const Sweep& s, const SweepOptions& o) {
     if (before.count(id)) ++result.skipped;
     else todo.push_back(id);
   }
-  const int jobs = std::max(1, o.jobs > 0 ? o.jobs : detail::cpus());
+  // By default one job per CPU that no other formation run or sweep holds, for as long as
+  // this sweep runs.
+  std::optional<detail::CpuClaim> claim;
+  if (o.jobs <= 0) claim.emplace();
+  const int jobs = std::max(1, o.jobs > 0 ? o.jobs : claim->count());
   std::atomic<std::size_t> next{0};
   std::atomic<std::int64_t> done{0}, failed{0};
   std::atomic<bool> stop{false};

@@ -759,7 +759,10 @@ class CancellableText final : public std::streambuf {
  private:
   int_type underflow() override {
     if (pos_ >= text_.size()) return traits_type::eof();
-    if (cancelled_ && cancelled_()) throw Cancelled("stopped while parsing " + file_);
+    // Not on the first chunk: yaml-cpp reads it inside its Stream's constructor, and an
+    // exception there skips the destructor that frees the Stream's buffer (LeakSanitizer,
+    // from the sweep fuzzer). The next chunk, 64 KiB on, is asked as before.
+    if (pos_ > 0 && cancelled_ && cancelled_()) throw Cancelled("stopped while parsing " + file_);
     const std::size_t n = std::min<std::size_t>(1 << 16, text_.size() - pos_);
     char* begin = const_cast<char*>(text_.data()) + pos_;  // read only: setg needs char*
     setg(begin, begin, begin + n);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <filesystem>
 #include <fstream>
 #include <sched.h>
 #include <string>
@@ -15,6 +16,8 @@
 #include <thread>
 #include <vector>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -250,6 +253,49 @@ TEST(Parallel, ASmallWorldRunsOnOneThreadAndALargeOneOnTwo) {
   ASSERT_GE(large.robots.size(), formation::detail::kThreadedRobots);
   EXPECT_EQ(threads_after_run(small), 0) << "a 4-robot run started the worker thread";
   EXPECT_EQ(threads_after_run(large), 1) << "the control: a 1,001-robot run uses the worker";
+}
+
+
+// What claim_cpus(folder) gives in a new process (a forked child) while this one holds
+// the locks it holds.
+int claimed_in_a_child(const std::string& folder) {
+  const pid_t child = ::fork();
+  if (child < 0) return -1;
+  if (child == 0) {
+    std::vector<int> held;
+    ::_exit(formation::detail::claim_cpus(folder, held));
+  }
+  int status = 0;
+  if (::waitpid(child, &status, 0) != child || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status);
+}
+
+TEST(Parallel, ProcessesShareTheCpusInsteadOfEachTakingThemAll) {
+  const int n = formation::detail::cpus();
+  if (n < 2) GTEST_SKIP() << "one CPU: nothing to share";
+  char name[] = "/tmp/formation-cpu-locks-XXXXXX";
+  ASSERT_NE(::mkdtemp(name), nullptr);
+  const std::string folder = name;
+  EXPECT_EQ(claimed_in_a_child(folder), n) << "the control: alone, a process claims every CPU";
+  // This process claims them all, as a formation run beside it would.
+  std::vector<int> held;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  ASSERT_EQ(::sched_getaffinity(0, sizeof set, &set), 0);
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu)
+    if (CPU_ISSET(cpu, &set)) {
+      const int fd = ::open((folder + "/formation-cpu-" + std::to_string(cpu)).c_str(), O_RDONLY | O_CREAT, 0644);
+      ASSERT_GE(fd, 0);
+      ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+      held.push_back(fd);
+    }
+  EXPECT_EQ(claimed_in_a_child(folder), 1) << "a second process took CPUs another holds";
+  ::close(held.back());  // one CPU let go
+  held.pop_back();
+  EXPECT_EQ(claimed_in_a_child(folder), 1) << "it takes the one free CPU";
+  for (int fd : held) ::close(fd);
+  EXPECT_EQ(claimed_in_a_child(folder), n) << "all let go: every CPU again";
+  std::filesystem::remove_all(folder);
 }
 
 }  // namespace

@@ -30,9 +30,9 @@ int main(int argc, char** argv) {
                          "\n") +
              kExitCodes + "\nErrors in world files are reported as FILE:LINE:COL: error: MESSAGE.\n"
                           "\nEnvironment: FORMATION_THREADS=N threads for worlds of 64 robots or more (default:\n"
-                          "one per CPU this process may use, as taskset or Slurm set it; OMP_NUM_THREADS is\n"
-                          "read too); smaller worlds, and each run of a sweep with -j > 1, use one thread.\n"
-                          "Outputs are the same bytes at any N.");
+                          "one per CPU this process may use, as taskset or Slurm set it, and that no other\n"
+                          "formation run holds; OMP_NUM_THREADS is read too); smaller worlds, and each run\n"
+                          "of a sweep with -j > 1, use one thread. Outputs are the same bytes at any N.");
   app.set_version_flag("-V,--version", std::string("formation ") + formation::version() + " (" +
                                            formation::dependency_versions() + ")");
   app.require_subcommand(1);
