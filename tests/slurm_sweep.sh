@@ -2,7 +2,8 @@
 # A real Slurm job array: the shards of a sweep and the dependent merge job, submitted
 # with `formation sweep --slurm --submit`, must give runs.csv and stats.csv
 # byte-identical to the same sweep run locally. Without a reachable cluster (SLURM_CONF,
-# sinfo), it exits 77, which ctest reports as skipped.
+# sinfo), it exits 77, which ctest reports as skipped, unless FORMATION_REQUIRE_SLURM=1
+# (as CI sets it), when it fails.
 # Usage: slurm_sweep.sh FORMATION WORLDS_DIR WORKDIR [PLUGIN BASE_WORLD]
 # With PLUGIN, the sweep loads it (--plugin) and varies its controller's own key over
 # BASE_WORLD (examples/custom_controller/pursuit.yaml): every shard and the merge job
@@ -10,6 +11,12 @@
 set -u
 formation=$1 worlds=$2 work=$3 plugin=${4:-} base=${5:-}
 if ! command -v sbatch >/dev/null 2>&1 || ! sinfo -h >/dev/null 2>&1; then
+  # CI sets FORMATION_REQUIRE_SLURM=1: there a cluster that did not start is a failure,
+  # not a skip that leaves the run green.
+  if [ "${FORMATION_REQUIRE_SLURM:-0}" = 1 ]; then
+    echo "FAIL: no Slurm cluster reachable (SLURM_CONF=${SLURM_CONF:-unset}) and FORMATION_REQUIRE_SLURM=1"
+    exit 1
+  fi
   echo "SKIP: no Slurm cluster reachable (SLURM_CONF=${SLURM_CONF:-unset}); scripts/with-local-slurm.sh starts one"
   exit 77
 fi
