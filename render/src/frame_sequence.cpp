@@ -3,6 +3,7 @@
 #include <formation/run.hpp>
 
 #include "files.hpp"
+#include "file_mode.hpp"
 #include "work_queue.hpp"
 
 #include <cerrno>
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -73,25 +75,32 @@ struct FrameSequence::Impl {
       if (!force && !fs::is_empty(dir, ec))
         throw OutputError("--frames " + d + ": folder exists and is not empty; pass --force to replace its frames");
     }
-    const fs::path absolute = fs::absolute(dir, ec);
-    staging = absolute.parent_path() /
-              ("." + absolute.filename().string() + ".frames-partial-" + std::to_string(::getpid()));
   }
 
   // Made at the first frame, not before, so that an --out folder checked for emptiness
-  // after this sequence was set up does not see it.
+  // after this sequence was set up does not see it. A fresh folder of mkdtemp's (0700,
+  // a name nobody chose), never one found at a predictable name: a folder or symlink
+  // planted there beforehand would have received the frames.
   void ensure_staging() {
-    if (!created.empty() || fs::exists(staging)) return;
+    if (!staging.empty()) return;
     std::error_code ec;
-    created = first_missing(staging);
-    fs::create_directories(staging, ec);
-    if (ec) throw OutputError("--frames " + dir.string() + ": cannot create " + staging.string() + ": " + ec.message());
+    const fs::path absolute = fs::absolute(dir, ec);
+    const fs::path parent = absolute.parent_path();
+    created = first_missing(parent);
+    fs::create_directories(parent, ec);
+    if (ec) throw OutputError("--frames " + dir.string() + ": cannot create " + parent.string() + ": " + ec.message());
+    std::string name = (parent / ("." + absolute.filename().string() + ".frames-partial-XXXXXX")).string();
+    if (!::mkdtemp(name.data()))
+      throw OutputError("--frames " + dir.string() + ": cannot create a folder in " + parent.string() + ": " +
+                        std::strerror(errno));
+    staging = name;
   }
 
   ~Impl() {
     queue.close();
     if (committed) return;
     std::error_code ec;
+    if (staging.empty()) return;
     fs::remove_all(staging, ec);
     remove_made_folders(staging.parent_path(), created);
   }
@@ -185,9 +194,6 @@ struct VideoWriter::Impl {
                         "--frames works without it");
     std::error_code ec;
     if (fs::exists(path, ec) && !force) throw OutputError("--video " + path + ": exists; pass --force to replace it");
-    const fs::path fp = fs::absolute(path, ec);
-    temp = (fp.parent_path() / ("." + fp.stem().string() + ".partial-" + std::to_string(::getpid()) +
-                                fp.extension().string())).string();
     char size[64], rate[32];
     std::snprintf(size, sizeof size, "%dx%d", width, height);
     std::snprintf(rate, sizeof rate, "%g", fps);
@@ -196,7 +202,7 @@ struct VideoWriter::Impl {
             "-i", "-", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
             "-c:v", "libx264", "-preset", "veryfast", "-crf", "18", "-pix_fmt", "yuv420p",
             "-fflags", "+bitexact", "-flags:v", "+bitexact", "-map_metadata", "-1",
-            "-movflags", "+faststart", temp};
+            "-movflags", "+faststart", ""};  // the output: start() makes it
   }
 
   // ffmpeg starts with the first frame, so that an --out folder checked for emptiness
@@ -204,10 +210,29 @@ struct VideoWriter::Impl {
   void start() {
     if (pid > 0) return;
     std::error_code ec;
-    const fs::path folder = fs::path(temp).parent_path();
+    const fs::path fp = fs::absolute(path, ec);
+    const fs::path folder = fp.parent_path();
     created = first_missing(folder);
     fs::create_directories(folder, ec);
     if (ec) throw OutputError("--video " + path + ": cannot create " + folder.string() + ": " + ec.message());
+    // The temporary video: a file of mkstemps' (O_EXCL, a name nobody chose), which ffmpeg
+    // writes through /proc/self/fd/N, the descriptor it inherits: whatever is renamed or
+    // planted at the name meanwhile, ffmpeg writes this file and no other.
+    const std::string ext = fp.extension().string();
+    std::string name = (folder / ("." + fp.stem().string() + ".partial-XXXXXX" + ext)).string();
+    const int out = ::mkstemps(name.data(), static_cast<int>(ext.size()));
+    if (out < 0) throw OutputError("--video " + path + ": cannot create a file in " + folder.string() + ": " +
+                                   std::strerror(errno));
+    ::fchmod(out, formation::detail::new_file_mode());  // mkstemps makes 0600; the umask decides
+    temp = name;
+    // That name has no extension to choose the container by: name it, from the video's.
+    std::string format = "mp4";
+    for (const auto& [e, f] : {std::pair<const char*, const char*>{".mov", "mov"}, {".mkv", "matroska"},
+                               {".avi", "avi"}, {".webm", "webm"}, {".m4v", "mp4"}})
+      if (ext == e) format = f;
+    args.back() = "-f";
+    args.push_back(format);
+    args.push_back("/proc/self/fd/" + std::to_string(out));
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -221,6 +246,7 @@ struct VideoWriter::Impl {
     const int rc = posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     ::close(fds[0]);
+    ::close(out);  // ffmpeg has its own copy
     if (rc != 0) {
       ::close(fds[1]);
       pid = -1;
@@ -261,6 +287,7 @@ struct VideoWriter::Impl {
     if (pid > 0) ::kill(pid, SIGTERM);
     queue.close();
     finish_ffmpeg();
+    if (temp.empty()) return;
     std::remove(temp.c_str());
     remove_made_folders(fs::path(temp).parent_path(), created);
   }

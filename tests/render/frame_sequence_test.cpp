@@ -135,14 +135,63 @@ TEST(VideoWriter, EncodesEveryFrame) {
   }
   ASSERT_TRUE(fs::exists(f));
   EXPECT_THAT(entries(d), testing::ElementsAre("clip.mp4"));
+  // ffprobe comes with ffmpeg: a file it cannot read fails the test (before, a corrupt
+  // video passed whenever ffprobe failed on it).
   const std::string probe = "ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames "
                             "-of csv=p=0 " + f.string() + " > " + (d / "n.txt").string();
-  if (std::system(probe.c_str()) == 0) {
-    std::ifstream in(d / "n.txt");
-    int n = 0;
-    in >> n;
-    EXPECT_EQ(n, 12);
+  ASSERT_EQ(std::system(probe.c_str()), 0) << "ffprobe cannot read " << f;
+  std::ifstream in(d / "n.txt");
+  int n = 0;
+  in >> n;
+  EXPECT_EQ(n, 12);
+}
+
+// The names the writers used before (with this process's id) are predictable: a link
+// planted there must not receive the frames or the video. The writers now make fresh
+// names with mkdtemp and mkstemps, and ffmpeg writes its file through a descriptor.
+TEST(FrameSequence, NeverWritesThroughALinkPlantedAtAStagingName) {
+  const fs::path d = fresh("planted_frames");
+  // The victim holds a file of a frame's name: a writer that goes through the link meets
+  // it (and, before, stopped with "cannot write"); one that never goes there does not.
+  fs::create_directories(d / "victim");
+  std::ofstream(d / "victim" / "frame_000000.png") << "precious\n";
+  fs::create_directory_symlink(d / "victim", d / (".frames.frames-partial-" + std::to_string(::getpid())));
+  {
+    FrameSequence seq((d / "frames").string(), false, {}, 1);
+    seq.push(solid(8, 8, 10));
+    seq.push(solid(8, 8, 20));
+    EXPECT_NO_THROW(seq.commit()) << "the frames went through the planted link";
   }
+  EXPECT_THAT(entries(d / "victim"), testing::ElementsAre("frame_000000.png"));
+  std::ifstream precious(d / "victim" / "frame_000000.png");
+  std::string text;
+  std::getline(precious, text);
+  EXPECT_EQ(text, "precious");
+  EXPECT_THAT(entries(d / "frames"), testing::ElementsAre("frame_000000.png", "frame_000001.png"));
+}
+
+TEST(VideoWriter, NeverWritesThroughALinkPlantedAtATemporaryName) {
+  if (formation::render::find_ffmpeg().empty()) GTEST_SKIP() << "ffmpeg is not installed";
+  const fs::path d = fresh("planted_video");
+  fs::create_directories(d);
+  std::ofstream(d / "victim.txt") << "precious\n";
+  fs::create_symlink(d / "victim.txt", d / (".clip.partial-" + std::to_string(::getpid()) + ".mp4"));
+  {
+    VideoWriter v((d / "clip.mp4").string(), 64, 48, 10, false);
+    for (int k = 0; k < 3; ++k) v.push(solid(64, 48, static_cast<std::uint8_t>(k * 60)));
+    v.commit();
+  }
+  std::ifstream victim(d / "victim.txt");
+  std::string text;
+  std::getline(victim, text);
+  EXPECT_EQ(text, "precious") << "ffmpeg wrote through the planted link";
+  const std::string probe = "ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames "
+                            "-of csv=p=0 " + (d / "clip.mp4").string() + " > " + (d / "n.txt").string();
+  ASSERT_EQ(std::system(probe.c_str()), 0);
+  std::ifstream in(d / "n.txt");
+  int n = 0;
+  in >> n;
+  EXPECT_EQ(n, 3);
 }
 
 TEST(VideoWriter, AbandonedVideoLeavesNothing) {
