@@ -154,6 +154,7 @@ Summary Metrics::finish(const State& last, const std::vector<Contact>& contacts)
   s.control_effort = effort_;
   s.events = events_;
   s.network = net_;
+  s.network.connected_at_end = !apart_since_;
   if (apart_since_) s.network.longest_disconnected = std::max(s.network.longest_disconnected, last_time_ - *apart_since_);
   if (w_.formation) {
     FormationSummary f;
@@ -245,6 +246,41 @@ void evaluate_expectations(const World& w, const std::vector<Contact>& contacts,
     else if (!*x.stalled && s.stall)
       s.expect_failures.push_back("expected no stall, but the reference body stalled at t=" + fmt(s.stall->at) +
                                   " s at (" + fmt(s.stall->position.x()) + ", " + fmt(s.stall->position.y()) + ")");
+  }
+  if (x.leader_after) {
+    const std::string& who = s.leader_at_end;
+    if (who != *x.leader_after)
+      s.expect_failures.push_back("expected '" + *x.leader_after + "' to lead at the end, but '" + who + "' did");
+  }
+  if (x.connected_at_end && *x.connected_at_end != s.network.connected_at_end)
+    s.expect_failures.push_back(*x.connected_at_end
+                                    ? "expected the communication graph connected at the end, but it was split into components"
+                                    : "expected the communication graph split at the end, but it was connected");
+  if (x.formed_at_end) {
+    const double e = s.formation->shape_error_final;
+    const bool formed = e <= w.formation->formed_tolerance;
+    if (formed != *x.formed_at_end)
+      s.expect_failures.push_back(std::string(*x.formed_at_end ? "expected the shape formed" : "expected the shape not formed") +
+                                  " at the end (error <= " + fmt(w.formation->formed_tolerance) + " m), but the error was " +
+                                  fmt(e) + " m");
+  }
+  if (x.formed_after) {
+    const FormationSummary& f = *s.formation;
+    if (f.formed_at && *f.formed_at < *x.formed_after)
+      s.expect_failures.push_back("expected the shape to form no earlier than t=" + fmt(*x.formed_after) +
+                                  " s, but it formed at t=" + fmt(*f.formed_at) + " s");
+  }
+  if (x.goal_distance_below && !(s.final_goal_distance < *x.goal_distance_below))
+    s.expect_failures.push_back("expected the leader to end within " + fmt(*x.goal_distance_below) +
+                                " m of the goal, but it ended " + fmt(s.final_goal_distance) + " m away");
+  if (x.follower_distance_below && !(s.max_follower_distance.value_or(0) < *x.follower_distance_below))
+    s.expect_failures.push_back("expected every follower to end within " + fmt(*x.follower_distance_below) +
+                                " m of the leader, but one ended " + fmt(s.max_follower_distance.value_or(0)) + " m away");
+  if (x.contacts_at_most) {
+    const std::int64_t n = s.contacts_robot_robot + s.contacts_robot_obstacle;
+    if (n > *x.contacts_at_most)
+      s.expect_failures.push_back("expected at most " + std::to_string(*x.contacts_at_most) + " contact(s), but " +
+                                  std::to_string(n) + " began");
   }
   s.expect_passed = s.expect_failures.empty();
 }

@@ -287,6 +287,8 @@ Summary run_world(const World& world, const RunOptions& options) {
   Summary summary = metrics.finish(sim.state(), sim.contacts());
   summary.controller = controller->name();
   summary.stall = stall.report();
+  summary.leader_at_end =
+      controller->team().virtual_leader ? std::string("virtual") : world.robots[controller->team().leader].name;
   detail::evaluate_expectations(world, sim.contacts(), metrics, summary);
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.steps_per_second = summary.wall_seconds > 0 ? static_cast<double>(summary.steps) / summary.wall_seconds : 0;
@@ -473,6 +475,7 @@ std::string summary_json(const Summary& s) {
   j["reached_goal"] = s.reached_goal;
   j["time_to_goal"] = opt(s.time_to_goal);
   j["final_goal_distance"] = s.final_goal_distance;
+  j["leader_at_end"] = s.leader_at_end;
   j["collision_free"] = s.contacts_robot_robot + s.contacts_robot_obstacle == 0;
   j["contacts"] = {{"robot_robot", s.contacts_robot_robot}, {"robot_obstacle", s.contacts_robot_obstacle}};
   j["min_clearance"] = {{"robot_robot", opt(s.min_clearance_robot_robot)},
@@ -511,7 +514,8 @@ std::string summary_json(const Summary& s) {
   j["network"] = {{"lambda2_min", s.network.lambda2_min},
                   {"components_max", s.network.components_max},
                   {"longest_disconnected", s.network.longest_disconnected},
-                  {"first_disconnected_at", opt(s.network.first_disconnected_at)}};
+                  {"first_disconnected_at", opt(s.network.first_disconnected_at)},
+                  {"connected_at_end", s.network.connected_at_end}};
   j["wall_seconds"] = s.wall_seconds;
   j["steps_per_second"] = s.steps_per_second;
   j["expect"] = {{"passed", s.expect_passed}, {"failures", s.expect_failures}};

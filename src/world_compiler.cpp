@@ -161,12 +161,50 @@ class Compiler {
     if (s_.expect_recovered_within.set) {
       if (!w.formation)
         fail(f_, s_.expect_recovered_within.at, "expect.recovered_within needs a 'formation' block: there is no shape to recover");
+      if (std::none_of(w.events.begin(), w.events.end(), [](const Event& e) { return e.kind == EventKind::Fail; }))
+        fail(f_, s_.expect_recovered_within.at,
+             "expect.recovered_within needs a 'fail' event in 'events': there is no fault to recover from");
       w.expect.recovered_within = positive(s_.expect_recovered_within, 0, "expect.recovered_within", "s");
     }
+    compile_expect_extra(w);
     return w;
   }
 
  private:
+  // The expectations on how a run ends and on its counts (leader_after and the rest).
+  void compile_expect_extra(World& w) const {
+    Expect& x = w.expect;
+    if (s_.expect_leader_after.set) {
+      const std::string& who = *s_.expect_leader_after;
+      const bool robot = std::any_of(w.robots.begin(), w.robots.end(), [&](const Robot& r) { return r.name == who; });
+      if (!robot && who != "virtual")
+        fail(f_, s_.expect_leader_after.at,
+             "expect.leader_after names no robot: '" + who + "' (a robot's name, or 'virtual' for a virtual leader)");
+      x.leader_after = who;
+    }
+    if (s_.expect_connected_at_end.set) x.connected_at_end = *s_.expect_connected_at_end;
+    for (const Field<bool>* f : {&s_.expect_formed_at_end})
+      if (f->set && !w.formation)
+        fail(f_, f->at, "expect.formed_at_end needs a 'formation' block: there is no shape to measure against");
+    if (s_.expect_formed_after.set && !w.formation)
+      fail(f_, s_.expect_formed_after.at, "expect.formed_after needs a 'formation' block: there is no shape to measure against");
+    if (s_.expect_formed_at_end.set) x.formed_at_end = *s_.expect_formed_at_end;
+    if (s_.expect_formed_after.set) x.formed_after = non_negative(s_.expect_formed_after, 0, "expect.formed_after");
+    if (s_.expect_goal_distance_below.set)
+      x.goal_distance_below = positive(s_.expect_goal_distance_below, 0, "expect.goal_distance_below", "m");
+    if (s_.expect_follower_distance_below.set) {
+      if (w.robots.size() < 2)
+        fail(f_, s_.expect_follower_distance_below.at, "expect.follower_distance_below needs a follower: there is one robot");
+      x.follower_distance_below = positive(s_.expect_follower_distance_below, 0, "expect.follower_distance_below", "m");
+    }
+    if (s_.expect_contacts_at_most.set) {
+      if (*s_.expect_contacts_at_most < 0)
+        fail(f_, s_.expect_contacts_at_most.at,
+             "expect.contacts_at_most must be >= 0, got " + std::to_string(*s_.expect_contacts_at_most));
+      x.contacts_at_most = *s_.expect_contacts_at_most;
+    }
+  }
+
   double positive(const Field<double>& f, double fallback, const std::string& key, const std::string& unit) const {
     if (!f.set) return fallback;
     if (!(*f > 0)) fail(f_, f.at, key + " must be > 0 " + unit + ", got " + num(*f));

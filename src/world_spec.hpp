@@ -172,6 +172,10 @@ struct WorldSpec {
   Field<bool> expect_stalled;
   Field<double> expect_recovered_within;
   Field<bool> expect_connected;
+  Field<std::string> expect_leader_after;
+  Field<bool> expect_connected_at_end, expect_formed_at_end;
+  Field<double> expect_goal_distance_below, expect_follower_distance_below, expect_formed_after;
+  Field<std::int64_t> expect_contacts_at_most;
   SensingBlock sensing;
   // communication:
   bool has_communication = false;

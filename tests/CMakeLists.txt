@@ -23,6 +23,7 @@ add_executable(formation_tests
   sensing_test.cpp
   plugin_test.cpp
   parallel_test.cpp
+  temp_name_spy.cpp
 )
 target_link_libraries(formation_tests PRIVATE formation_core GTest::gmock GTest::gtest_main)
 # A plug-in whose registration throws half-way (plugin_test.cpp loads it).
@@ -451,6 +452,7 @@ if(FORMATION_BUILD_RENDERER)
     render/frame_sequence_test.cpp
     render/record_test.cpp
     render/chart_test.cpp
+    temp_name_spy.cpp
   )
   target_link_libraries(formation_render_tests PRIVATE formation_render GTest::gmock GTest::gtest_main)
   # The internal headers (gl.hpp, layout.hpp) and OSMesa's, for the context tests.

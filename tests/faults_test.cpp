@@ -190,13 +190,53 @@ TEST(Faults, OffsetsLoseTheFailedRobotsSlotAndKeepTheOthers) {
 }
 
 TEST(Faults, ReassignmentPicksTheNearestArrangement) {
-  // After c fails, a and b hold the wedge's two back slots; the one on the left (+y)
-  // must be a, which stands there, whatever the world order says.
-  const World w = world(wedge("events: [{at: 15, fail: c, mode: remove}]\n"));
+  // Five robots in a wedge, each follower standing on a slot other than its world-order
+  // one; b fails at once. The three survivors get the slots (-2, 2), (-2, -2), (-4, 4):
+  // - in world order a, c, d would take them in turn: a (-2, 2), c (-2, -2), d (-4, 4);
+  // - keeping slots, c would keep (-4, 4) and d take what is left, (-2, -2);
+  // - the optimal assignment puts each where it stands: a (-4, 4), c (-2, 2), d (-2, -2).
+  const std::string y =
+      "time: {dt: 0.01, duration: 2}\n"
+      "controller: {type: leader_follower, goal_gain: 0.5}\n"
+      "goal: {position: [30, 0], tolerance: 0.5}\n"
+      "robots:\n"
+      "  - {name: lead, position: [0, 0], leader: true}\n"
+      "  - {name: a, position: [-4, 4]}\n"
+      "  - {name: b, position: [-8, 0]}\n"
+      "  - {name: c, position: [-2, 2]}\n"
+      "  - {name: d, position: [-2, -2]}\n"
+      "formation: {shape: wedge, spacing: 2}\n"
+      "events: [{at: 0.2, fail: b, mode: remove}]\n";
+  const World w = world(y);
+  ASSERT_EQ(w.formation->slots[1], Vec2(-2, 2));  // world order gave a the first slot
+  ASSERT_EQ(w.formation->slots[3], Vec2(-4, 4));
   const Trace t = trace(w);
-  const formation::Team& team = t.teams.back();
-  EXPECT_GT(team.slots[1].y(), 0);
-  EXPECT_LT(team.slots[2].y(), 0);
+  std::size_t k = 0;
+  while (k < t.teams.size() && t.teams[k].member[2]) ++k;
+  ASSERT_LT(k, t.teams.size()) << "b never failed";
+  const formation::Team& team = t.teams[k];
+  EXPECT_EQ(team.slots[1], Vec2(-4, 4));
+  EXPECT_EQ(team.slots[3], Vec2(-2, 2));
+  EXPECT_EQ(team.slots[4], Vec2(-2, -2));
+  // Brute force over the 3! arrangements, from where the survivors stood at the fault
+  // (about the leader, heading east): the chosen one costs least, and by a wide margin.
+  const State& s = t.states[k];
+  const std::vector<std::size_t> who = {1, 3, 4};
+  const std::vector<Vec2> slot = {Vec2(-2, 2), Vec2(-2, -2), Vec2(-4, 4)};
+  std::vector<std::size_t> perm = {0, 1, 2};
+  double chosen = -1, best_other = 1e300;
+  do {
+    double c = 0;
+    bool same = true;
+    for (std::size_t a = 0; a < 3; ++a) {
+      c += (s.position[who[a]] - s.position[0] - slot[perm[a]]).squaredNorm();
+      same = same && team.slots[who[a]] == slot[perm[a]];
+    }
+    if (same) chosen = c;
+    else best_other = std::min(best_other, c);
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  ASSERT_GE(chosen, 0) << "the survivors' slots are not an arrangement of the wedge of four";
+  EXPECT_LT(chosen + 4.0, best_other);
 }
 
 TEST(Faults, SuccessionNextInOrderTakesTheNextRobot) {
@@ -330,4 +370,28 @@ TEST(Obstacles, LoaderChecksObstacleEvents) {
   std::string fast = base;
   fast.replace(fast.find("radius: 1}"), 10, "radius: 1, velocity: [100, 0]}");
   EXPECT_THAT(error_of(fast), HasSubstr("obstacle 'rock' moves 1 m per step"));
+}
+
+TEST(Faults, RecoveredWithinWithoutAFaultIsRefused) {
+  // Without a fail event the check had nothing to look at and passed silently.
+  EXPECT_THAT(error_of(wedge("expect: {recovered_within: 10}\n")),
+              HasSubstr("w.yaml:10:28: error: expect.recovered_within needs a 'fail' event"));
+  EXPECT_EQ(error_of(wedge("events: [{at: 5, fail: a}]\nexpect: {recovered_within: 10}\n")), "(no error)");
+}
+
+TEST(Faults, LeaderAfterNamesWhoLeadsAtTheEnd) {
+  const std::string y = wedge("events: [{at: 5, fail: lead, mode: stop}]\nexpect: {leader_after: a}\n");
+  const formation::Summary s = formation::run_world(world(y));
+  EXPECT_EQ(s.leader_at_end, "a");
+  EXPECT_TRUE(s.expect_passed);
+  std::string wrong = y;
+  wrong.replace(wrong.find("leader_after: a"), 15, "leader_after: b");
+  const formation::Summary f = formation::run_world(world(wrong));
+  ASSERT_EQ(f.expect_failures.size(), 1u);
+  EXPECT_EQ(f.expect_failures[0], "expected 'b' to lead at the end, but 'a' did");
+  std::string v = y;
+  v.replace(v.find("leader_after: a"), 15, "leader_after: virtual");
+  v += "leadership: {succession: virtual}\n";
+  EXPECT_TRUE(formation::run_world(world(v)).expect_passed);
+  EXPECT_THAT(error_of(wedge("expect: {leader_after: nobody}\n")), HasSubstr("expect.leader_after names no robot: 'nobody'"));
 }

@@ -1,5 +1,6 @@
 // Hostile and absurd inputs (issue 11): each finding a regression test, seen to fail
 // before its fix.
+#include "temp_name_spy.hpp"
 #include <formation/run.hpp>
 #include <formation/world_loader.hpp>
 
@@ -9,6 +10,7 @@
 #include "test_files.hpp"
 #include "world_spec.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
@@ -120,20 +122,32 @@ TEST(Hardening, MessagesAreOneReadableLine) {
   EXPECT_THAT(e2, HasSubstr("xxx..."));
 }
 
-// 10. A symlink planted at the temporary name redirected the write to its target.
+// 10. A symlink planted at the temporary name redirected the write to its target. Every
+//     output is now staged in a file mkstemp makes (O_EXCL at a fresh name), so no name
+//     can be planted first; a link planted at an output's own name is replaced by the
+//     rename, never written through. A writer that opened either name itself fails here.
 TEST(Hardening, TemporaryFilesNeverFollowAPlantedSymlink) {
   formation::test::TempDir tmp;
   fs::create_directories(tmp / "out");
   const fs::path victim = tmp / "victim.txt";
   std::ofstream(victim) << "precious";
-  for (const char* name : {"summary.json", "world.json", "trajectory.csv", "contacts.csv", "clearances.csv"})
-    fs::create_symlink(victim, tmp / "out" / ("." + std::string(name) + ".partial-" + std::to_string(::getpid())));
+  const std::vector<std::string> names = {"summary.json", "world.json", "trajectory.csv", "contacts.csv",
+                                          "clearances.csv"};
+  for (const std::string& name : names) fs::create_symlink(victim, tmp / "out" / name);
   formation::RunOptions o;
   o.out_dir = (tmp / "out").string();
   o.force = true;
+  formation::test::clear_temp_templates();
   formation::run_world(load_world_string("time: {duration: 0.1}\n" + kGoal +
                                          "robots:\n  - {name: a, position: [0, 0], leader: true}\n"),
                        o);
+  const std::vector<std::string> templates = formation::test::temp_templates();
+  for (const std::string& name : names) {
+    const std::string expected = (tmp / "out" / ("." + name + ".partial-XXXXXX")).string();
+    EXPECT_NE(std::find(templates.begin(), templates.end(), expected), templates.end())
+        << name << " was not staged through mkstemp";
+    EXPECT_FALSE(fs::is_symlink(tmp / "out" / name)) << name;
+  }
   EXPECT_EQ(formation::test::read(victim), "precious");
   EXPECT_THAT(formation::test::read(tmp / "out" / "summary.json"), HasSubstr("\"steps\": 10"));
 }

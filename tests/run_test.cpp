@@ -270,6 +270,53 @@ TEST(Run, ExpectationsPassAndFail) {
   EXPECT_THAT(late.expect_failures.at(0), HasSubstr("by t=1 s"));
 }
 
+TEST(Run, ExpectationsOnHowTheRunEnds) {
+  // Each key both ways on one small run: a bound it meets passes, one it misses fails and
+  // says by how much.
+  const formation::Summary base = formation::run_world(formation::load_world_string(kSmall));
+  const double gd = base.final_goal_distance, fd = *base.max_follower_distance;
+  const std::int64_t contacts = base.contacts_robot_robot + base.contacts_robot_obstacle;
+  auto failures = [&](const std::string& expect) {
+    return formation::run_world(formation::load_world_string(std::string(kSmall) + "expect: {" + expect + "}\n"))
+        .expect_failures;
+  };
+  auto num = [](double v) { return std::to_string(v); };
+  EXPECT_TRUE(failures("goal_distance_below: " + num(gd + 0.01)).empty());
+  EXPECT_THAT(failures("goal_distance_below: " + num(gd - 0.01)).at(0), HasSubstr("m of the goal, but it ended"));
+  EXPECT_TRUE(failures("follower_distance_below: " + num(fd + 0.01)).empty());
+  EXPECT_THAT(failures("follower_distance_below: " + num(fd - 0.01)).at(0), HasSubstr("m of the leader, but one ended"));
+  EXPECT_TRUE(failures("contacts_at_most: " + std::to_string(contacts + 1)).empty());
+  EXPECT_TRUE(failures("connected_at_end: true").empty());
+  EXPECT_THAT(failures("connected_at_end: false").at(0), HasSubstr("split at the end, but it was connected"));
+  EXPECT_THAT(formation::test::error_of(std::string(kSmall) + "expect: {formed_at_end: true}\n"),
+              HasSubstr("expect.formed_at_end needs a 'formation' block"));
+  EXPECT_THAT(formation::test::error_of(std::string(kSmall) + "expect: {contacts_at_most: -1}\n"),
+              HasSubstr("expect.contacts_at_most must be >= 0"));
+  // A run with contacts: at most none fails.
+  const std::string hit = "goal: {position: [20, 0]}\ntime: {dt: 0.01, duration: 20}\n"
+                          "controller: {alpha: 0.5, goal_gain: 0.5, beta: 0, damping: 0.5}\n"
+                          "robots:\n  - {name: a, position: [0, 0], leader: true}\n  - {name: b, position: [0, 4]}\n"
+                          "obstacles:\n  - {name: wall, position: [10, 0.5], radius: 2}\n";
+  const formation::Summary h = formation::run_world(formation::load_world_string(hit + "expect: {contacts_at_most: 0}\n"));
+  ASSERT_FALSE(h.expect_passed);
+  EXPECT_THAT(h.expect_failures[0], HasSubstr("expected at most 0 contact(s), but"));
+  // formed_at_end and formed_after on a wedge that forms at some time T.
+  std::string wedge = std::string(kSmall) + "formation: {shape: wedge, spacing: 2, formed_tolerance: 0.5}\n";
+  wedge.replace(wedge.find("duration: 3}"), 12, "duration: 30}");
+  wedge.replace(wedge.find("{alpha: 0.1, beta: 0.5, rho0: 1.5, damping: 0.5}"), 48, "{type: leader_follower, goal_gain: 0.5}");
+  const formation::Summary w = formation::run_world(formation::load_world_string(wedge));
+  ASSERT_TRUE(w.formation && w.formation->formed_at);
+  const double T = *w.formation->formed_at;
+  auto wf = [&](const std::string& expect) {
+    return formation::run_world(formation::load_world_string(wedge + "expect: {" + expect + "}\n")).expect_failures;
+  };
+  const bool formed_end = w.formation->shape_error_final <= 0.5;
+  EXPECT_EQ(wf(std::string("formed_at_end: ") + (formed_end ? "true" : "false")).size(), 0u);
+  EXPECT_EQ(wf(std::string("formed_at_end: ") + (formed_end ? "false" : "true")).size(), 1u);
+  EXPECT_TRUE(wf("formed_after: " + num(T - 0.05)).empty());
+  EXPECT_THAT(wf("formed_after: " + num(T + 0.05)).at(0), HasSubstr("no earlier than"));
+}
+
 TEST(Run, ContactsNameBothBodiesOfEachKind) {
   // Repulsion off: the leader 'a' runs into 'wall', then 'a' and 'b' are pulled together.
   const formation::World w = formation::load_world_string(

@@ -26,4 +26,6 @@ robots:
 obstacles:
   - {generate: random, name: rock, region: {min: [32, 6], max: [78, 54]}, count: 20, radius: 1.8, min_separation: 4}
 record: {every: 20}
-expect: {collision_free: true}
+# The leader ends near the goal (4.8 m) and the last follower 56 m behind it: a swarm that
+# stood still would end 71 m from the goal and 89 m from its leader.
+expect: {collision_free: true, goal_distance_below: 8, follower_distance_below: 70}

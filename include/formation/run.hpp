@@ -50,6 +50,7 @@ struct NetworkSummary {
   /// first such state to the next connected one (or the last state), s.
   double longest_disconnected = 0;
   std::optional<double> first_disconnected_at;  ///< s; none if always connected
+  bool connected_at_end = true;     ///< whether the graph was connected in the last recorded state
 };
 
 /// One world event and how the formation came back from it.
@@ -75,6 +76,7 @@ struct Summary {
   bool reached_goal = false;        ///< the leader came within goal.tolerance in some state
   std::optional<double> time_to_goal;  ///< first such time, s
   double final_goal_distance = 0;   ///< leader centre to goal in the last state, m
+  std::string leader_at_end;        ///< the robot leading in the last state, or "virtual"
   std::int64_t contacts_robot_robot = 0;
   std::int64_t contacts_robot_obstacle = 0;
   std::optional<double> min_clearance_robot_robot;     ///< smallest surface gap over the run, m

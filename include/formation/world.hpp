@@ -278,12 +278,21 @@ struct Expect {
   std::optional<bool> stalled;              ///< true: a stall must be detected; false: none may be
   std::optional<double> recovered_within;   ///< after every fault the shape error is back within formed_tolerance within this many s
   std::optional<bool> connected;            ///< true: the communication graph is connected in every recorded state
+  std::optional<std::string> leader_after;  ///< the robot leading at the end ("virtual": a virtual leader)
+  std::optional<bool> connected_at_end;     ///< the communication graph is connected (true) or split (false) in the last recorded state
+  std::optional<bool> formed_at_end;        ///< the shape error is (true) or is not (false) within formed_tolerance at the end
+  std::optional<double> formed_after;       ///< the shape first forms at this time or later, s (a slow law stays slow)
+  std::optional<double> goal_distance_below;      ///< the leader ends closer to the goal than this, m
+  std::optional<double> follower_distance_below;  ///< every follower ends closer to the leader than this, m
+  std::optional<std::int64_t> contacts_at_most;   ///< at most this many contacts begin (robot-robot and robot-obstacle)
 
   /// Whether the world states any expectation at all.
   bool any() const {
     return collision_free.has_value() || reach_goal_within.has_value() || formed_within.has_value() ||
            shape_error_below.has_value() || stalled.has_value() || recovered_within.has_value() ||
-           connected.has_value();
+           connected.has_value() || leader_after.has_value() || connected_at_end.has_value() ||
+           formed_at_end.has_value() || formed_after.has_value() || goal_distance_below.has_value() ||
+           follower_distance_below.has_value() || contacts_at_most.has_value();
   }
 };
 

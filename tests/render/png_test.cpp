@@ -1,3 +1,4 @@
+#include "../temp_name_spy.hpp"
 #include <formation/render/image.hpp>
 #include <formation/run.hpp>
 
@@ -101,19 +102,26 @@ TEST(Png, BadInputIsAClearError) {
 }
 
 TEST(Png, WriteNeverFollowsAPlantedSymlink) {
-  // The temporary name the writer used to take, planted as a link to a file of someone else's.
+  // A link planted at the output's own name is replaced, not written through; and the
+  // temporary file is made by mkstemp (O_EXCL at a fresh name), never at a name an
+  // attacker could guess and plant first. A writer that opened either name itself fails.
   const auto dir = formation::render::test::fresh("png_symlink");
   std::filesystem::create_directories(dir);
   const auto victim = dir / "victim.txt";
   std::ofstream(victim) << "precious";
   const auto out = dir / "figure.png";
-  std::filesystem::create_symlink(victim, out.string() + ".partial-" + std::to_string(::getpid()));
+  std::filesystem::create_symlink(victim, out);
   Image img;
   img.width = img.height = 16;
   img.rgba.assign(16 * 16 * 4, 200);
+  formation::test::clear_temp_templates();
   formation::render::write_png(out.string(), img);
+  const auto templates = formation::test::temp_templates();
+  ASSERT_EQ(templates.size(), 1u) << "the PNG was not staged through mkstemp";
+  EXPECT_EQ(templates[0], out.string() + ".partial-XXXXXX");
   std::ifstream in(victim);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text, "precious");
+  EXPECT_FALSE(std::filesystem::is_symlink(out));
   EXPECT_EQ(formation::render::read_png(out.string()).width, 16);
 }

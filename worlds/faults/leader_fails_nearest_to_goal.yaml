@@ -32,4 +32,6 @@ controller:
 leadership: {succession: nearest_to_goal}
 events:
   - {at: 25, fail: leader, mode: stop}
-expect: {collision_free: true, recovered_within: 40}
+# follower1, the nearest to the goal at t = 25 s, takes over: next_in_order would pick
+# follower3. The new leader then takes the team to the goal.
+expect: {collision_free: true, recovered_within: 40, leader_after: follower1, reach_goal_within: 90}

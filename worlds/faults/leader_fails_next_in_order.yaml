@@ -32,4 +32,6 @@ controller:
 leadership: {succession: next_in_order}
 events:
   - {at: 25, fail: leader, mode: stop}
-expect: {collision_free: true, recovered_within: 40}
+# follower3 (next after the leader in world order) takes over, though it stands at the back:
+# nearest_to_goal would pick follower1. The new leader then takes the team to the goal.
+expect: {collision_free: true, recovered_within: 40, leader_after: follower3, reach_goal_within: 80}

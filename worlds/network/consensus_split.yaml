@@ -22,4 +22,7 @@ controller:
 communication: {range: 3.7}
 formation: {shape: column, spacing: 3.0, formed_tolerance: 0.25}
 record: {every: 10}
-expect: {collision_free: true, connected: false, reach_goal_within: 60, shape_error_below: 3}
+# It splits, joins again and the column is formed at the end: without the range it would
+# never split; without the rejoin the four behind would not close up on the leader.
+expect: {collision_free: true, connected: false, connected_at_end: true, formed_at_end: true,
+         reach_goal_within: 60, shape_error_below: 3}

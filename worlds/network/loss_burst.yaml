@@ -34,4 +34,6 @@ controller:
   max_speed: 2.0
   formation_gain: 1.0
   velocity_gain: 2.0
-expect: {collision_free: false, reach_goal_within: 60, formed_within: 60}
+# Three contacts begin (the two above, and follower1 and follower2 again at t = 109 s): the
+# bursts cost a few touches, not a pile-up.
+expect: {collision_free: false, contacts_at_most: 3, reach_goal_within: 60, formed_within: 60}

@@ -21,4 +21,6 @@ controller:
   velocity_gain: 2.0
 formation: {shape: column, spacing: 3.0, formed_tolerance: 0.1}
 record: {every: 10}
-expect: {collision_free: true, formed_within: 90, reach_goal_within: 120}
+# The column forms at t = 72 s, after the leader stopped at t = 53 s: with every robot
+# hearing every other (comm_range ignored) it would form long before.
+expect: {collision_free: true, formed_within: 90, formed_after: 55, reach_goal_within: 120}
