@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with ASan and UBSan (clang) and runs each for SECONDS
-# (default 60) from its seed corpus (tests/fuzz/corpus: world files for the loader and
-# the run; tests/fuzz/sweep_corpus: a --set line and a sweep file), on a copy, so the repository
+# (default 60) from its seed corpus (tests/fuzz/corpus and every world in worlds/: world
+# files for the loader and the run; tests/fuzz/sweep_corpus: a --set line and a sweep file), on a copy, so the repository
 # is not written to. Exits non-zero on any crash or sanitizer report; libFuzzer leaves
 # the input that caused it as crash-* / leak-* / timeout-* in the build folder.
 #   scripts/fuzz.sh [SECONDS]
@@ -16,7 +16,11 @@ cmake --build "$build" -j2 --target formation_fuzz_loader formation_fuzz_run for
 for target in loader run sweep; do
   corpus=$(mktemp -d)
   # World files for the loader and the run; sweep files after a --set line for the sweep.
-  if [ "$target" = sweep ]; then cp tests/fuzz/sweep_corpus/* "$corpus"/; else cp tests/fuzz/corpus/* "$corpus"/; fi
+  if [ "$target" = sweep ]; then cp tests/fuzz/sweep_corpus/* "$corpus"/; else
+    cp tests/fuzz/corpus/* "$corpus"/
+    # Every shipped world too, named by its path (worlds/faults/x.yaml: worlds_faults_x.yaml).
+    find worlds -name '*.yaml' | while read -r w; do cp "$w" "$corpus/$(echo "$w" | tr / _)"; done
+  fi
   echo "== fuzzing $target for $seconds s"
   log="$build/fuzz_$target.log"
   if ! (cd "$build" && UBSAN_OPTIONS=print_stacktrace=1 ./tests/fuzz/formation_fuzz_$target \

@@ -185,7 +185,7 @@ set_tests_properties(cli.outputs_follow_the_umask PROPERTIES PASS_REGULAR_EXPRES
                      FAIL_REGULAR_EXPRESSION "FAIL:")
 add_test(NAME cli.threads_same_bytes
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/threads_same_bytes.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/worlds
-                 ${CMAKE_CURRENT_BINARY_DIR}/threads_same_bytes)
+                 ${CMAKE_CURRENT_BINARY_DIR}/threads_same_bytes ${CMAKE_CURRENT_SOURCE_DIR}/data/threads_formation.yaml)
 set_tests_properties(cli.threads_same_bytes PROPERTIES PASS_REGULAR_EXPRESSION "PASS: same bytes"
                      FAIL_REGULAR_EXPRESSION "FAIL:")
 # Box2D's profiling timers are no-ops wherever libformation is loaded (src/box2d_timer.cpp):
@@ -432,7 +432,7 @@ add_test(NAME cli.compare
                  ${PROJECT_SOURCE_DIR}/worlds/compare/apf.yaml --out ${compare_out} --force)
 add_test(NAME cli.compare_files
          COMMAND ${CMAKE_COMMAND} -DOUT=${compare_out} -DRENDERER=${FORMATION_BUILD_RENDERER}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_files.cmake)
+                 -DFORMATION=$<TARGET_FILE:formation> -DWORLDS=${PROJECT_SOURCE_DIR}/worlds -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_files.cmake)
 set_tests_properties(cli.compare_files PROPERTIES DEPENDS cli.compare)
 cli_test(compare_bad_world 2 "unknown_key.yaml:7:3: error: unknown key 'alpah'"
          compare ${PROJECT_SOURCE_DIR}/worlds/compare/apf.yaml ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown_key.yaml)

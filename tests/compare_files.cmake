@@ -1,3 +1,4 @@
+cmake_policy(SET CMP0007 NEW)  # keep the empty cells of a CSV row
 # After cli.compare: compare.csv has the documented header and one row per world, in the
 # order given; compare.md is a Markdown table; compare.png exists when the renderer does.
 file(STRINGS ${OUT}/compare.csv rows)
@@ -16,9 +17,50 @@ if(NOT first MATCHES "^consensus,consensus,true,[0-9.]+,true,")
   message(FATAL_ERROR "first row: ${first}")
 endif()
 # apf has a wedge to be measured against but never forms it: formed_at and the max are empty.
-if(NOT second MATCHES "^apf,apf,true,94.7,true,[0-9.e-]+,[0-9.e-]+,,[0-9.e-]+,,")
+if(NOT second MATCHES "^apf,apf,true,[0-9.]+,true,[0-9.e-]+,[0-9.e-]+,,[0-9.e-]+,,")
   message(FATAL_ERROR "second row: ${second}")
 endif()
+# Its numbers are the world's own run's: `formation run` of the same file writes them in
+# summary.json, which is read here field by field (the row's time_to_goal, the clearances,
+# the shape error, the path length and the effort).
+execute_process(COMMAND ${FORMATION} run ${WORLDS}/compare/apf.yaml --out ${OUT}/apf_run --force -q
+                RESULT_VARIABLE rc OUTPUT_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "formation run of compare/apf.yaml exited ${rc}")
+endif()
+file(READ ${OUT}/apf_run/summary.json summary)
+# The numbers as summary.json spells them (string(JSON) would print them again, longer).
+function(summary_number var pattern)
+  string(REGEX MATCH "${pattern}: (-?[0-9.e+-]+)" m "${summary}")
+  if(NOT m)
+    message(FATAL_ERROR "summary.json has no ${pattern}")
+  endif()
+  set(${var} ${CMAKE_MATCH_1} PARENT_SCOPE)
+endfunction()
+summary_number(t "\"time_to_goal\"")
+summary_number(rr "\"min_clearance\": {[^}]*\"robot_robot\"")
+summary_number(ro "\"min_clearance\": {[^}]*\"robot_obstacle\"")
+summary_number(ef "\"shape_error\": {[^}]*\"final\"")
+summary_number(pl "\"path_length_total\"")
+summary_number(ce "\"control_effort\"")
+string(REPLACE "," ";" cells "${second}")
+list(GET cells 3 c_t)
+list(GET cells 5 c_rr)
+list(GET cells 6 c_ro)
+list(GET cells 8 c_ef)
+list(GET cells 10 c_pl)
+list(GET cells 11 c_ce)
+foreach(pair "time_to_goal;${c_t};${t}" "min_clearance_robot_robot;${c_rr};${rr}"
+             "min_clearance_robot_obstacle;${c_ro};${ro}" "shape_error_final;${c_ef};${ef}"
+             "path_length_total;${c_pl};${pl}" "control_effort;${c_ce};${ce}")
+  list(GET pair 0 name)
+  list(GET pair 1 got)
+  list(GET pair 2 want)
+  # Both print the shortest spelling that reads back to the same double.
+  if(NOT got STREQUAL want)
+    message(FATAL_ERROR "compare.csv apf ${name} is ${got}, but its own run's summary.json says ${want}")
+  endif()
+endforeach()
 file(READ ${OUT}/compare.md md)
 if(NOT md MATCHES "^\\| world +\\| controller +\\|")
   message(FATAL_ERROR "compare.md is not a Markdown table:\n${md}")

@@ -48,6 +48,7 @@ std::string wedge(const std::string& extra, const std::string& type = "leader_fo
 // Runs and keeps every state, with the team as it was.
 struct Trace {
   std::vector<State> states;
+  std::vector<std::vector<Vec2>> commands;
   std::vector<formation::Team> teams;
   formation::Summary summary;
 };
@@ -55,6 +56,7 @@ Trace trace(const World& w, const std::string& out = "") {
   Trace t;
   formation::FunctionRecorder rec([&](const formation::StepView& v) {
     t.states.push_back(v.state);
+    t.commands.push_back(v.commands);
     t.teams.push_back(v.team);
   });
   formation::RunOptions o;
@@ -353,6 +355,34 @@ TEST(Obstacles, AddedAndRemovedObstaclesComeAndGo) {
   EXPECT_EQ(come.states[50].obstacle_present[0], 0);
   ASSERT_EQ(come.summary.events.size(), 2u);
   EXPECT_EQ(come.summary.events[0].event, "add_obstacle");
+  // The law without the rock, asked about each state the run passed through: it gives the
+  // run's own command before the rock comes and after it goes, and another while it is
+  // there (the rock's repulsion). Removed, the rock repels no more.
+  const World bare = world(base);
+  const auto law = formation::make_controller(bare);
+  std::vector<Vec2> u;
+  int differs_while_there = 0;
+  for (std::size_t k = 0; k < come.states.size(); ++k) {
+    State s = come.states[k];
+    s.obstacle_position.clear();
+    s.obstacle_present.clear();
+    law->compute(s, u);
+    if (k < 100 || k >= 301) EXPECT_EQ(u[0], come.commands[k][0]) << "state " << k;
+    else differs_while_there += u[0] != come.commands[k][0];
+  }
+  EXPECT_GT(differs_while_there, 100);
+  // The control: a rock that stayed would still repel in those later states.
+  const World kept = world(base + "obstacles:\n  - {name: box, position: [6, 0.2], radius: 1}\n");
+  const auto with_rock = formation::make_controller(kept);
+  int would_differ_after = 0;
+  for (std::size_t k = 301; k < come.states.size(); ++k) {
+    State s = come.states[k];
+    s.obstacle_position.assign(1, Vec2(6, 0.2));
+    s.obstacle_present.assign(1, 1);
+    with_rock->compute(s, u);
+    would_differ_after += u[0] != come.commands[k][0];
+  }
+  EXPECT_GT(would_differ_after, 50);
 }
 
 TEST(Obstacles, LoaderChecksObstacleEvents) {

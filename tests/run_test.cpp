@@ -117,7 +117,11 @@ TEST(Run, TrajectoryNumbersRoundTripToTheSimulatedState) {
       ASSERT_EQ(std::stoll(f[0]), k);
       ASSERT_EQ(std::strtod(f[3].c_str(), nullptr), sim.state().position[i].x());
       ASSERT_EQ(std::strtod(f[4].c_str(), nullptr), sim.state().position[i].y());
+      ASSERT_EQ(f.size(), 9u);
+      ASSERT_EQ(std::strtod(f[1].c_str(), nullptr), sim.state().time);
       ASSERT_EQ(std::strtod(f[5].c_str(), nullptr), sim.state().velocity[i].x());
+      ASSERT_EQ(std::strtod(f[6].c_str(), nullptr), sim.state().velocity[i].y());
+      ASSERT_EQ(std::strtod(f[7].c_str(), nullptr), u[i].x());
       ASSERT_EQ(std::strtod(f[8].c_str(), nullptr), u[i].y());
     }
     if (k < w.time.steps) sim.step(u);
@@ -333,7 +337,25 @@ TEST(Run, ContactsNameBothBodiesOfEachKind) {
   EXPECT_THAT(csv, HasSubstr(",a,b,robot-robot\n"));
   EXPECT_THAT(csv, HasSubstr(",a,wall,robot-obstacle\n"));
   ASSERT_FALSE(s.expect_passed);
-  EXPECT_THAT(s.expect_failures.at(0), HasSubstr("the first: 'a' and 'wall' at t=4.28 s"));
+  // The time the message names is when trajectory.csv first puts a within touching
+  // distance (0.5 + 2 m) of the wall's centre, to within a step: Box2D finds the contact
+  // from the state a step ends in.
+  double touch = -1;
+  for (const std::string& l : lines(read(tmp / "o" / "trajectory.csv"))) {
+    std::vector<std::string> c;
+    std::stringstream in(l);
+    for (std::string x; std::getline(in, x, ',');) c.push_back(x);
+    if (c.size() < 5 || c[2] != "a") continue;
+    if (std::hypot(std::stod(c[3]) - 10, std::stod(c[4]) - 0.5) < 2.5) {
+      touch = std::stod(c[1]);
+      break;
+    }
+  }
+  ASSERT_GT(touch, 0) << "a never came within 2.5 m of the wall's centre";
+  const std::string& m = s.expect_failures.at(0);
+  ASSERT_THAT(m, HasSubstr("the first: 'a' and 'wall' at t="));
+  const double said = std::stod(m.substr(m.find("at t=") + 5));
+  EXPECT_NEAR(said, touch, 0.0100001) << m;
 }
 
 TEST(Run, StopAtGoalEndsAtTheFirstStateWithin) {

@@ -66,8 +66,14 @@ TEST(Shape, ErrorIsZeroForTheShapeMovedAndTurned) {
   for (const Vec2& x : d) p.push_back(formation::rotate(1.1, x) + Vec2(7, -3));
   EXPECT_NEAR(formation::shape_error(p, d), 0, 1e-12);
   // A mirror image is not a rotation: the error sees it.
+  // The moved wedge mirrored: this wedge has no axis of symmetry (its fourth slot is on the
+  // left alone), so its mirror image is no rotation of it, and the error, the brute-force
+  // minimum over rotations and translations, is well above zero.
   std::vector<Vec2> mirrored;
   for (const Vec2& x : p) mirrored.emplace_back(-x.x(), x.y());
+  const double e_mirror = formation::shape_error(mirrored, d);
+  EXPECT_GT(e_mirror, 0.5);
+  EXPECT_NEAR(e_mirror, brute_force_error(mirrored, d), 1e-7);
   EXPECT_GT(formation::shape_error({{0, 0}, {1, 0}, {0, 2}}, {{0, 0}, {1, 0}, {0, -2}}), 0.1);
   // One robot off by 1 m in a square: E^2 = (3/4)/4 (a 1 m offset, less what a best fit takes back).
   const std::vector<Vec2> square = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};

@@ -517,18 +517,35 @@ std::pair<std::uint64_t, std::uint64_t> hashes(const std::string& name) {
 }  // namespace
 
 // Update only on purpose (a change of a law), with the values these print; see README.
+const std::pair<const char*, std::pair<std::uint64_t, std::uint64_t>> kGolden[] = {
+    {"compare/leader_follower", {0xe47f86bcbf9024bdull, 0x79880495e3677e8full}},
+    {"compare/virtual_structure", {0x8bd0b2cb69b0e420ull, 0xe79557ed2a1a111bull}},
+    {"compare/consensus", {0x819a6c4399ed34e9ull, 0x85a47497f94136abull}},
+    {"compare/distance", {0x69461803f509f4b5ull, 0x297a1a07b2f46195ull}},
+    {"compare/behavior", {0xb23db0901b4723ebull, 0xf6bca08bae6a174bull}},
+    {"strategies/trap_random_walk", {0xf23a523fd44e334dull, 0}},
+    {"strategies/trap_virtual_obstacle", {0xdd27a52f881d0cb7ull, 0}}};
+
 TEST(Strategies, GoldenHashes) {
-  const std::pair<const char*, std::pair<std::uint64_t, std::uint64_t>> golden[] = {
-      {"compare/leader_follower", {0xe47f86bcbf9024bdull, 0x79880495e3677e8full}},
-      {"compare/virtual_structure", {0x8bd0b2cb69b0e420ull, 0xe79557ed2a1a111bull}},
-      {"compare/consensus", {0x819a6c4399ed34e9ull, 0x85a47497f94136abull}},
-      {"compare/distance", {0x69461803f509f4b5ull, 0x297a1a07b2f46195ull}},
-      {"compare/behavior", {0xb23db0901b4723ebull, 0xf6bca08bae6a174bull}},
-      {"strategies/trap_random_walk", {0xf23a523fd44e334dull, 0}},
-      {"strategies/trap_virtual_obstacle", {0xdd27a52f881d0cb7ull, 0}}};
-  for (const auto& [name, want] : golden) {
+  for (const auto& [name, want] : kGolden) {
     const auto got = hashes(name);
     EXPECT_EQ(got.first, want.first) << name << " trajectory.csv";
     EXPECT_EQ(got.second, want.second) << name << " formation.csv";
   }
+}
+
+// The same bytes when the hashed worlds' loops are split over two threads: these small
+// worlds normally keep to one (below kThreadedRobots), so the threshold is lowered to one
+// robot for the test, as FORMATION_THREADED_ROBOTS does for the benchmarks.
+TEST(Strategies, GoldenHashesOnTwoThreads) {
+  const int before = formation::detail::threads();
+  ::setenv("FORMATION_THREADED_ROBOTS", "1", 1);
+  formation::detail::set_threads(2);
+  for (const auto& [name, want] : kGolden) {
+    const auto got = hashes(name);
+    EXPECT_EQ(got.first, want.first) << name << " trajectory.csv on two threads";
+    EXPECT_EQ(got.second, want.second) << name << " formation.csv on two threads";
+  }
+  formation::detail::set_threads(before);
+  ::unsetenv("FORMATION_THREADED_ROBOTS");
 }

@@ -11,6 +11,8 @@
 #include "test_files.hpp"
 
 #include <filesystem>
+#include <set>
+#include <sstream>
 #include <algorithm>
 #include <fstream>
 
@@ -99,10 +101,25 @@ TEST(Sweep, SameTablesAtAnyJobCountAndAfterResumingOrMergingShards) {
   run(s, f.out("j2"), 2);
   const std::string expected = tables(f.out("j1"));
   EXPECT_EQ(tables(f.out("j2")), expected);
-  // Trials differ (other obstacle fields), so the check above compares real numbers.
+  // Trials differ (other obstacle fields), so the check above compares real numbers: the
+  // three trials of each point give three different rows once their indices are cut off,
+  // and the four points differ too.
   const std::string runs = read(f.out("j1") / "runs.csv");
   EXPECT_THAT(runs, HasSubstr("\n0,0,0,0.5,\"[20, 0]\",0,ok,"));
   EXPECT_THAT(runs, HasSubstr("\"[20, 3]\""));
+  std::vector<std::string> rows;
+  {
+    std::istringstream in(runs);
+    std::string line;
+    std::getline(in, line);  // the header
+    while (std::getline(in, line)) rows.push_back(line);
+  }
+  ASSERT_EQ(rows.size(), 12u);
+  // What follows the status "ok," is the run's metrics.
+  auto metrics = [](const std::string& row) { return row.substr(row.find(",ok,") + 4); };
+  std::set<std::string> distinct;
+  for (const std::string& r : rows) distinct.insert(metrics(r));
+  EXPECT_EQ(distinct.size(), 12u) << runs;
 
   // An interrupted sweep: some records gone; --resume redoes exactly those.
   fs::copy(f.out("j1"), f.out("resumed"), fs::copy_options::recursive);

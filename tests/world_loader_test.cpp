@@ -150,10 +150,17 @@ TEST(WorldLoader, StepTooLongForContactDetection) {
 }
 
 TEST(WorldLoader, ArenaChecks) {
-  EXPECT_THAT(error_of(kMinimal + "arena: {min: [0, 0], max: [-1, 5]}\n"),
-              HasSubstr("arena.max (-1, 5) must be above and right of arena.min"));
-  EXPECT_THAT(error_of(kMinimal + "arena: {min: [0, 1], max: [20, 5]}\n"),
-              HasSubstr("w.yaml:3:"));
+  EXPECT_EQ(error_of(kMinimal + "arena: {min: [0, 0], max: [-1, 5]}\n"),
+            "w.yaml:5:27: error: arena.max (-1, 5) must be above and right of arena.min (0, 0)");
+  // The leader at (0, 0) lies below an arena from y = 1: the error is at the robot's position.
+  EXPECT_EQ(error_of(kMinimal + "arena: {min: [0, 1], max: [20, 5]}\n"),
+            "w.yaml:3:30: error: robot 'leader' at (0, 0) starts outside the arena");
+  EXPECT_EQ(error_of("goal: {position: [30, 3]}\nrobots:\n  - {name: a, position: [2, 3], leader: true}\n"
+                     "arena: {min: [0, 1], max: [20, 5]}\n"),
+            "w.yaml:1:18: error: goal (30, 3) is outside the arena");
+  EXPECT_EQ(error_of("goal: {position: [10, 3]}\nrobots:\n  - {name: a, position: [2, 3], leader: true}\n"
+                     "arena: {min: [0, 1], max: [20, 5]}\n"),
+            "(no error)");
 }
 
 TEST(WorldLoader, NotYamlEmptyOrWrongShape) {

@@ -24,6 +24,23 @@ def test_a_python_controller_runs_on_the_same_physics(worlds):
     assert r.summary["reached_goal"]
     assert r.summary["contacts"] == {"robot_robot": 0, "robot_obstacle": 0}
     assert formation.run(world, controller=pursue, set={"time.duration": 5}).summary["controller"] == "pursue"
+    # The same physics: with the built-in leader_follower set to the same law (its leader
+    # feedback off, gains 0.8 and 1.5), the two runs follow the same paths, to rounding (the
+    # sums are taken in another order). A law with a gain 2% off strays by centimetres.
+    same = {"controller.obstacle_repulsion": 1.0, "controller.leader_feedback": 0,
+            "controller.formation_gain": 0.8, "controller.velocity_gain": 1.5}
+    builtin = formation.run(world, set=same)
+    for col in ("x", "y", "vx", "vy"):
+        assert np.max(np.abs(r.trajectory[col] - builtin.trajectory[col])) < 1e-6, col
+
+    class Off(Pursuit):
+        def compute(self, view):
+            u = Pursuit.compute(self, view)
+            u[np.arange(len(u)) != self.leader] *= 1.02
+            return u
+
+    off = formation.run(world, controller=Off(), set={"controller.obstacle_repulsion": 1.0})
+    assert np.max(np.abs(off.trajectory["x"] - builtin.trajectory["x"])) > 1e-2
 
 
 def test_a_controller_that_drives_robots_together_is_caught(worlds):

@@ -99,6 +99,14 @@ def test_sweep_returns_the_runs_table(worlds, tmp_path):
     assert list(runs["controller.beta"]) == [0.5, 0.5, 2, 2]
     assert len(runs["stats"]["point"]) == 2
     assert (tmp_path / "out" / "runs.csv").exists()
+    # The measured columns are the runs' own: each row as its world, run alone with the
+    # row's overrides, reports it (and the trials differ, their obstacle fields too).
+    for k in range(4):
+        alone = formation.run(worlds / "sweeps" / "random_field.yaml",
+                              set={"controller.beta": runs["controller.beta"][k], "seed": int(runs["seed"][k])})
+        assert runs["path_length_total"][k] == alone.summary["path_length_total"], k
+        assert runs["control_effort"][k] == alone.summary["control_effort"], k
+    assert runs["path_length_total"][0] != runs["path_length_total"][1]
 
 
 def test_import_maps_no_gl_until_something_is_drawn(worlds):

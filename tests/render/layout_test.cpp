@@ -25,13 +25,37 @@ TEST(Layout, TickLabelsCarryTheDecimalsTheStepNeeds) {
 }
 
 TEST(Layout, ExtentHoldsArenaBodiesGoalAndInfluenceRanges) {
-  const formation::World w = formation::render::test::pixel_world();
+  // The arena sets the left (0), bottom (0) and top (10); the rock's influence range,
+  // radius 0.5 + obstacle_range 2 from x = 19.5, reaches x = 22 past the arena's right
+  // edge at 20. Then 4% of each side is added.
+  const formation::World w = formation::load_world_string(R"(
+time: {dt: 0.01, duration: 1}
+arena: {min: [0, 0], max: [20, 10]}
+controller: {obstacle_range: 2}
+goal: {position: [18, 5]}
+robots:
+  - {name: L, position: [4, 8], leader: true}
+obstacles:
+  - {name: rock, position: [19.5, 5], radius: 0.5}
+)");
   const Box b = world_extent(w);
-  EXPECT_LE(b.x0, 0);
-  EXPECT_GE(b.x1, 20);
-  EXPECT_LE(b.y0, 0);
-  EXPECT_GE(b.y1, 10);
-  EXPECT_LT(b.x0, -0.5) << "a 4% margin";
+  EXPECT_DOUBLE_EQ(b.x0, 0 - 0.04 * 22);
+  EXPECT_DOUBLE_EQ(b.x1, 22 + 0.04 * 22);
+  EXPECT_DOUBLE_EQ(b.y0, 0 - 0.04 * 10);
+  EXPECT_DOUBLE_EQ(b.y1, 10 + 0.04 * 10);
+  // Without an arena, a robot and the goal set it: the robot's disc on the left, the goal's
+  // tolerance disc on the right.
+  const formation::World open = formation::load_world_string(R"(
+time: {dt: 0.01, duration: 1}
+goal: {position: [30, 2], tolerance: 1}
+robots:
+  - {name: L, position: [-5, 0], radius: 0.5, leader: true}
+)");
+  const Box o = world_extent(open);
+  EXPECT_DOUBLE_EQ(o.x0, -5.5 - 0.04 * 36.5);
+  EXPECT_DOUBLE_EQ(o.x1, 31 + 0.04 * 36.5);
+  EXPECT_DOUBLE_EQ(o.y0, -0.5 - 0.04 * 3.5);
+  EXPECT_DOUBLE_EQ(o.y1, 3 + 0.04 * 3.5);
 }
 
 TEST(Layout, ScaleIsEqualOnBothAxesAndThePlotFits) {

@@ -371,6 +371,24 @@ TEST(Renderer, FaultsShowAsCrossesDashesRingsAndLabels) {
   const std::vector<formation::EventRecord> events = {{0, 0.0, "fail", "F", "mode=stop"}};
   const Image labelled = r.frame(s, {nullptr, nullptr, &team, nullptr, &events});
   EXPECT_NE(labelled.rgba, cut.rgba);
+  // A goal an event moved is ringed where it is now: the green ring at its tolerance, 0.5 m
+  // east of (10, 8), where the frame without the moved goal is blank.
+  const Vec2 moved(10, 8);
+  const Image ringed = r.frame(s, {nullptr, nullptr, &team, nullptr, nullptr, &moved});
+  const double tol = w.goal.tolerance;
+  auto greenish = [&](const Image& img) {
+    int count = 0;
+    for (double dx = tol - 0.1; dx <= tol + 0.1; dx += 0.01) {
+      const auto c = pixel_at(img, r, {moved.x() + dx, moved.y()});
+      count += c[1] > c[0] + 40 && c[1] > c[2] + 40;
+    }
+    return count;
+  };
+  EXPECT_GT(greenish(ringed), 0) << "no ring at the moved goal's tolerance";
+  EXPECT_EQ(greenish(cut), 0);
+  // And nothing green half-way to the ring: it is a ring, not a filled disc of the stroke's colour.
+  const auto inside = pixel_at(ringed, r, {moved.x() + tol / 2, moved.y()});
+  EXPECT_FALSE(inside[1] > inside[0] + 40 && inside[1] > inside[2] + 40);
 }
 
 TEST(Renderer, SensingRingIsDrawnAtTheRange) {
