@@ -53,6 +53,7 @@ add_library(formation_core SHARED
   src/control/behavior.cpp
   src/control/plugin.cpp
   src/stall.cpp
+  src/escape.cpp
   src/simulation.cpp
   src/box2d_bodies.cpp
   src/metrics.cpp

@@ -2,10 +2,34 @@
 
 #include <formation/shape.hpp>
 
+#include <algorithm>
+#include <limits>
 #include <cmath>
 #include <string>
 
 namespace formation::detail {
+
+namespace {
+// random_walk: a detour leg is split into pieces of at most this, m, and a waypoint
+// within this of the reference body (or the goal's tolerance, if larger) counts as reached.
+constexpr double kLeg = 4.0, kNear = 1.5;
+constexpr double kQuarterTurn = 1.5707963267948966;  // pi / 2, rad
+}  // namespace
+
+std::vector<Disc> StallMonitor::discs(const State& s) const {
+  std::vector<Disc> out;
+  for (std::size_t k = 0; k < w_.obstacles.size(); ++k)
+    if (s.has_obstacle(k)) out.push_back({s.obstacle_at(w_, k), w_.obstacles[k].radius});
+  return out;
+}
+
+bool StallMonitor::held_by_own_discs(const Reference& ref) const {
+  const double r = w_.robots[w_.leader].radius;
+  const std::vector<Obstacle>& own = c_.virtual_obstacles();
+  return std::any_of(own.begin(), own.end(), [&](const Obstacle& o) {
+    return clearance(ref.position, Disc{o.position, o.radius}) - r <= w_.stall.obstacle_range;
+  });
+}
 
 void StallMonitor::observe(const State& s, const Reference& ref) {
   const StallSpec& st = w_.stall;
@@ -13,9 +37,23 @@ void StallMonitor::observe(const State& s, const Reference& ref) {
   // Once the reference body has reached the goal, no escape starts: a slow approach that
   // settles just outside the tolerance is the end of the task, not a trap.
   reached_ = reached_ || to_goal <= w_.goal.tolerance;
-  if (walk_until_ && (s.time >= *walk_until_ || reached_ || (ref.position - c_.goal()).norm() <= w_.goal.tolerance)) {
-    c_.set_goal(goal_);  // the detour is over: back to the goal
-    walk_until_.reset();
+  if (leg_until_) walk(s, ref);
+  // The virtual discs go once the reference body is out of every disc's reach and nearer
+  // the goal, by a disc's radius, than where the trap held it (or at the goal).
+  // So do they once it is nearer the goal than any part of the trap the disc fills.
+  if (!c_.virtual_obstacles().empty() && episode_goal_distance_) {
+    const bool away = !held_by_own_discs(ref);
+    bool past = false;
+    if (filling_) {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (std::size_t k : trap_.members) nearest = std::min(nearest, clearance(goal_, trap_discs_[k]));
+      past = to_goal < nearest;
+    }
+    if (reached_ || past || (away && to_goal < *episode_goal_distance_ - st.obstacle_radius)) {
+      c_.clear_virtual_obstacles();
+      episode_goal_distance_.reset();
+      filling_ = false;
+    }
   }
   const bool slow = ref.velocity.norm() < st.speed && to_goal > w_.goal.tolerance;
   if (!slow) {
@@ -25,35 +63,154 @@ void StallMonitor::observe(const State& s, const Reference& ref) {
   if (!slow_since_) slow_since_ = s.time;
   // Half a step of slack: times are step * dt, so t - since may round below a whole t_stall.
   if (s.time - *slow_since_ + 0.5 * w_.time.dt < st.time) return;
-  ++stalls_;
+  // A stall the escape's own discs cause is the same trap still: not counted again.
+  const bool own = held_by_own_discs(ref);
+  if (!own) ++stalls_;
   if (!report_) report_ = StallReport{s.time, ref.position, 0, 0};
   slow_since_ = s.time;  // a further stall needs another t_stall from here
-  if (st.escape != Escape::None && escapes_ < st.max_escapes && !reached_) escape(s, ref);
+  if (st.escape != Escape::None && escapes_ < st.max_escapes && !reached_) escape(s, ref, own);
   report_->stalls = stalls_;
   report_->escapes = escapes_;
 }
 
-void StallMonitor::escape(const State& s, const Reference& ref) {
+void StallMonitor::escape(const State& s, const Reference& ref, bool own) {
   const StallSpec& st = w_.stall;
   ++escapes_;
-  if (st.escape == Escape::RandomWalk) {
-    // A detour to a point walk_distance away in a direction drawn from the seed's
-    // escape stream (one angle per escape), for at most walk_time.
-    const double a = rng_.angle();
-    c_.set_goal(ref.position + st.walk_distance * Vec2(std::cos(a), std::sin(a)));
-    walk_until_ = s.time + st.walk_time;
+  if (st.escape == Escape::VirtualObstacle) {
+    place_disc(s, ref, own);
     return;
   }
-  // A virtual disc where the reference body stalled, touching the leader-sized disc there
-  // on the side obstacle_angle to the right of the goal direction: it fills the trap from
-  // its bottom, and its offset turns the formation always the same way around what the
-  // discs build up (a symmetric trap would otherwise hold it on its axis).
+  // random_walk. One draw per escape from the seed's escape stream: the side the detour
+  // goes round, or, with no trap to go round, the direction of a plain detour.
+  const double a = rng_.angle();
+  const int side = a < 3.14159265358979323846 ? 1 : -1;
+  const double r = w_.max_robot_radius();
+  find(s, ref);
+  const double clear = r + w_.controller.obstacle_range + 1.0;
+  plan_ = plan_detour(trap_discs_, trap_, ref.position, goal_, clear, r + 0.25, kLeg, side, w_.arena, r + 0.5);
+  if (plan_.empty()) {
+    trap_ = Trap{};
+    plan_ = {ref.position + st.walk_distance * Vec2(std::cos(a), std::sin(a))};
+  }
+  leg_ = 0;
+  best_gap_ = (ref.position - plan_[0]).norm();
+  leg_until_ = s.time + st.walk_time;
+  walk(s, ref);
+}
+
+void StallMonitor::walk(const State& s, const Reference& ref) {
+  const Vec2& p = ref.position;
+  // At the goal, or walk_time without getting nearer the waypoint: the detour is over (a
+  // new stall starts another).
+  if (reached_ || s.time >= *leg_until_) {
+    end_walk();
+    return;
+  }
+  const double gap = (p - plan_[leg_]).norm();
+  if (gap < best_gap_ - 0.1) {
+    best_gap_ = gap;
+    leg_until_ = s.time + w_.stall.walk_time;
+  }
+  const double clear = w_.max_robot_radius() + w_.controller.obstacle_range + 1.0;
+  const double near = std::max(kNear, w_.goal.tolerance);
+  // Steer to the next point as soon as this one is reached or the next can be seen past
+  // the trap; past the last, back to the goal.
+  for (;;) {
+    const bool last = leg_ + 1 >= plan_.size();
+    const Vec2& next = last ? goal_ : plan_[leg_ + 1];
+    const bool reached = (p - plan_[leg_]).norm() <= near;
+    const bool sees = !trap_.members.empty() && segment_clear(trap_discs_, trap_, p, next, clear);
+    if (!reached && !sees) break;
+    if (last) {
+      end_walk();
+      return;
+    }
+    ++leg_;
+    best_gap_ = (p - plan_[leg_]).norm();
+    leg_until_ = s.time + w_.stall.walk_time;
+  }
+  // The goal term pulls in proportion to the distance (MODEL.md), so a near waypoint
+  // would pull weakly: the goal is set toward it, walk_distance away at least.
+  const Vec2 to = plan_[leg_] - p;
+  const double d = to.norm();
+  if (d > 0) c_.set_goal(p + std::max(d, w_.stall.walk_distance) * (to / d));
+}
+
+void StallMonitor::end_walk() {
+  c_.set_goal(goal_);  // the detour is over: back to the goal
+  plan_.clear();
+  leg_until_.reset();
+}
+
+void StallMonitor::find(const State& s, const Reference& ref) {
+  const ControllerParams& c = w_.controller;
+  const double r = w_.max_robot_radius();
+  trap_discs_ = discs(s);
+  // The trap: what holds the reference body (within the obstacle range and half a metre),
+  // grown by every gap the formation cannot take, up to 3 walk_distance from the stall.
+  trap_ = find_trap(trap_discs_, ref.position, c.obstacle_range + r + 0.5, 2 * (r + c.obstacle_range),
+                    3 * w_.stall.walk_distance);
+}
+
+void StallMonitor::place_disc(const State& s, const Reference& ref, bool own) {
+  const StallSpec& st = w_.stall;
   const Vec2 to_goal = goal_ - ref.position;
   const double n = to_goal.norm();
-  const Vec2 dir = rotate(-st.obstacle_angle, n > 0 ? Vec2(to_goal / n) : Vec2(1, 0));
+  const Vec2 g = n > 0 ? Vec2(to_goal / n) : Vec2(1, 0);
+  if (!episode_goal_distance_) episode_goal_distance_ = n;
+  const double shift = st.obstacle_radius * std::sin(std::abs(st.obstacle_angle));
+  // A disc is kept a goal tolerance away from the goal, its reach (radius and
+  // obstacle_range) included: the radius it may have at `at`.
+  auto room = [&](const Vec2& at) { return (at - goal_).norm() - st.obstacle_range - w_.goal.tolerance; };
+  if (own && filling_) {
+    // The formation rests against the disc that fills the trap: the disc moves further to
+    // the right, so that its edge turns the formation round the trap.
+    offset_ += shift;
+  } else {
+    find(s, ref);
+    const double r = w_.max_robot_radius();
+    const std::optional<Vec2> out =
+        exit_direction(trap_discs_, trap_, ref.position, r + w_.controller.obstacle_range + 1.0, r + 0.25);
+    filling_ = out.has_value();
+    if (filling_) {
+      expel_ = *out;
+      goal_side_ = g;
+      right_ = rotate(st.obstacle_angle < 0 ? kQuarterTurn : -kQuarterTurn, g);
+      offset_ = shift;
+    }
+  }
+  if (filling_) {
+    // One disc over the whole trap, its centre offset_ to the right of the trap's: a robot
+    // inside it is pushed out through the trap's mouth (expel_), and outside it the
+    // formation meets one convex body whose offset turns it one way round.
+    // Where its reach would come near the goal, it slides away from the goal (toward the
+    // mouth, the trap's back being real) until it does not, as long as it still holds the
+    // reference body, which it must push out.
+    const double radius = trap_.radius + offset_;
+    Vec2 at = trap_.centre + offset_ * right_;
+    for (int k = 0; k < 64 && room(at) < radius; ++k) at -= 0.25 * radius * goal_side_;
+    if (room(at) >= radius && (ref.position - at).norm() < radius) {
+      c_.clear_virtual_obstacles();
+      Obstacle o{"virtual" + std::to_string(escapes_ - 1), at, radius};
+      o.expel = expel_;
+      c_.add_virtual_obstacle(o);
+      return;
+    }
+    filling_ = false;  // too near the goal to fill: a small disc where it stalled instead
+  }
+  // No trap to fill (a stall in the open, against robots or a body alone): a virtual disc
+  // where the reference body stalled, touching the leader-sized disc there on the side
+  // obstacle_angle to the right of the goal direction, made smaller (to a quarter of
+  // obstacle_radius) where it would reach near the goal, and left out below that.
+  const Vec2 dir = rotate(-st.obstacle_angle, g);
   const double r_ref = w_.robots[w_.leader].radius;
-  c_.add_virtual_obstacle(Obstacle{"virtual" + std::to_string(escapes_ - 1),
-                                   ref.position + (st.obstacle_radius + r_ref) * dir, st.obstacle_radius});
+  for (double f : {1.0, 0.75, 0.5, 0.25}) {
+    const double radius = f * st.obstacle_radius;
+    const Vec2 at = ref.position + (radius + r_ref) * dir;
+    if (radius > room(at)) continue;
+    c_.add_virtual_obstacle(Obstacle{"virtual" + std::to_string(escapes_ - 1), at, radius});
+    return;
+  }
 }
 
 }  // namespace formation::detail

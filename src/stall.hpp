@@ -1,9 +1,11 @@
 #pragma once
-// Stall detection (STRATEGIES.md "Metrics") and the two escapes (world key `stall`).
+// Stall detection (STRATEGIES.md "Metrics") and the two escapes (world key `stall`;
+// docs/escapes.md says what each does and cannot do).
 
 #include <formation/controller.hpp>
 #include <formation/run.hpp>
 
+#include "escape.hpp"
 #include "random.hpp"
 
 #include <optional>
@@ -23,16 +25,40 @@ class StallMonitor {
   const std::optional<StallReport>& report() const { return report_; }
 
  private:
-  void escape(const State& s, const Reference& ref);
+  // own: the stall is within reach of the escape's own discs (the same trap still).
+  void escape(const State& s, const Reference& ref, bool own);
+  void walk(const State& s, const Reference& ref);
+  void end_walk();
+  void place_disc(const State& s, const Reference& ref, bool own);
+  // The trap the reference body stalled in, into trap_ and trap_discs_.
+  void find(const State& s, const Reference& ref);
+  // Whether the reference body is within reach of one of the escape's virtual discs.
+  bool held_by_own_discs(const Reference& ref) const;
+  // The obstacles where they are in s (absent ones far away), as discs.
+  std::vector<Disc> discs(const State& s) const;
 
   const World& w_;
   Controller& c_;
   Rng rng_;
   Vec2 goal_;
-  std::optional<double> slow_since_, walk_until_;
+  std::optional<double> slow_since_;
   std::optional<StallReport> report_;
   std::int64_t stalls_ = 0, escapes_ = 0;
   bool reached_ = false;
+  // random_walk: the detour's waypoints and the one steered to.
+  std::vector<Vec2> plan_;
+  std::size_t leg_ = 0;
+  double best_gap_ = 0;  // the nearest it has come to that waypoint, m
+  std::optional<double> leg_until_;  // when the detour gives up, unless it gets nearer first
+  Trap trap_;
+  std::vector<Disc> trap_discs_;
+  // virtual_obstacle: the reference body's goal distance at the episode's first stall;
+  // whether one disc fills the trap, pushing what is inside it out along expel_, its
+  // centre offset_ (m) along right_ from the trap's.
+  std::optional<double> episode_goal_distance_;
+  bool filling_ = false;
+  Vec2 expel_ = Vec2::Zero(), right_ = Vec2::Zero(), goal_side_ = Vec2::Zero();
+  double offset_ = 0;
 };
 
 }  // namespace formation::detail

@@ -183,6 +183,11 @@ add_test(NAME cli.outputs_follow_the_umask
                  ${CMAKE_CURRENT_BINARY_DIR}/umask_modes ${_umask_renderer})
 set_tests_properties(cli.outputs_follow_the_umask PROPERTIES PASS_REGULAR_EXPRESSION "PASS: outputs follow the umask"
                      FAIL_REGULAR_EXPRESSION "FAIL:")
+add_test(NAME cli.escape_rates
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/escape_rates.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/worlds
+                 ${CMAKE_CURRENT_BINARY_DIR}/escape_rates)
+set_tests_properties(cli.escape_rates PROPERTIES PASS_REGULAR_EXPRESSION "PASS: every escape"
+                     FAIL_REGULAR_EXPRESSION "FAIL")
 add_test(NAME cli.threads_same_bytes
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/threads_same_bytes.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/worlds
                  ${CMAKE_CURRENT_BINARY_DIR}/threads_same_bytes ${CMAKE_CURRENT_SOURCE_DIR}/data/threads_formation.yaml)

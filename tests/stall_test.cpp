@@ -1,10 +1,18 @@
-// Stall detection and escape (src/stall.cpp), through whole runs.
+// Stall detection and escape (src/stall.cpp), through whole runs, and the escapes'
+// geometry (src/escape.cpp) on its own.
 #include <formation/run.hpp>
 #include <formation/world_loader.hpp>
 
+#include <formation/controller.hpp>
+
 #include <gtest/gtest.h>
 
+#include "control/terms.hpp"
+#include "escape.hpp"
 #include "test_files.hpp"
+
+#include <algorithm>
+#include <cmath>
 
 namespace {
 
@@ -66,4 +74,112 @@ TEST(Stall, RandomWalksComeFromTheSeed) {
   const auto b = formation::run_world(formation::load_world_string(yaml));
   EXPECT_EQ(*a.time_to_goal, *again.time_to_goal);
   EXPECT_NE(*a.time_to_goal, *b.time_to_goal);
+}
+
+// ---- The escapes' geometry (src/escape.cpp) and the virtual discs' guarantees ----
+
+namespace {
+
+using formation::Vec2;
+using formation::detail::Disc;
+
+// A U of discs of radius r on an arc of radius R about c, opening toward -x (the goal
+// lies toward +x), spanning +-105 degrees.
+std::vector<Disc> u_trap(const Vec2& c, double R, double r, int n) {
+  std::vector<Disc> d;
+  for (int k = 0; k < n; ++k) {
+    const double a = (-105.0 + 210.0 * k / (n - 1)) * 3.14159265358979323846 / 180.0;
+    d.push_back({c + R * Vec2(std::cos(a), std::sin(a)), r});
+  }
+  return d;
+}
+
+}  // namespace
+
+TEST(Escape, TheTrapIsTheConnectedWallAroundTheStall) {
+  std::vector<Disc> obstacles = u_trap(Vec2(0, 0), 5, 1, 17);
+  obstacles.push_back({Vec2(30, 0), 1});   // far away: not part of it
+  obstacles.push_back({Vec2(0, 9), 1});    // 2 m beyond the wall's top: a gap of 2 m is too narrow, so it is
+  const auto t = formation::detail::find_trap(obstacles, Vec2(2.5, 0), 2.5, 4.0, 30);
+  EXPECT_EQ(t.members.size(), 18u);
+  EXPECT_EQ(std::count(t.members.begin(), t.members.end(), 17u), 0);
+  // Nothing within reach of the stall: no trap.
+  EXPECT_TRUE(formation::detail::find_trap(obstacles, Vec2(-20, 0), 2.5, 4.0, 30).members.empty());
+}
+
+TEST(Escape, TheWayOutIsTheMouthAndTheDetourEndsInSightOfTheGoal) {
+  const std::vector<Disc> obstacles = u_trap(Vec2(0, 0), 5, 1, 17);
+  const auto t = formation::detail::find_trap(obstacles, Vec2(2.5, 0), 2.5, 4.0, 30);
+  const auto out = formation::detail::exit_direction(obstacles, t, Vec2(2.5, 0), 3.0, 0.75);
+  ASSERT_TRUE(out);
+  EXPECT_LT(out->x(), -0.99) << out->transpose();  // straight out of the mouth, toward -x
+  const Vec2 goal(15, 0);
+  for (int side : {1, -1}) {
+    const auto plan = formation::detail::plan_detour(obstacles, t, Vec2(2.5, 0), goal, 3.0, 0.75, 4.0, side,
+                                                     std::nullopt, 1.0);
+    ASSERT_GE(plan.size(), 3u);
+    // Every leg keeps 0.75 m from every wall disc, and the last waypoint sees the goal.
+    Vec2 from(2.5, 0);
+    for (const Vec2& p : plan) {
+      for (const Disc& d : obstacles) EXPECT_GE(formation::detail::clearance(from, p, d), 0.75) << p.transpose();
+      from = p;
+    }
+    EXPECT_TRUE(formation::detail::segment_clear(obstacles, t, plan.back(), goal, 3.0));
+    // Counter-clockwise (+1) from the mouth, on the -x side, runs round through -y.
+    EXPECT_LT(side * plan.back().y(), 0) << "went round the wrong side";
+  }
+  // The control: from the stall itself the goal cannot be seen, so a detour is needed.
+  EXPECT_FALSE(formation::detail::segment_clear(obstacles, t, Vec2(2.5, 0), goal, 3.0));
+  // A ring with no gap: no way out.
+  const std::vector<Disc> ring = [] {
+    std::vector<Disc> d;
+    for (int k = 0; k < 24; ++k) d.push_back({5 * Vec2(std::cos(k * 0.2618), std::sin(k * 0.2618)), 1});
+    return d;
+  }();
+  const auto closed = formation::detail::find_trap(ring, Vec2(2.5, 0), 2.5, 4.0, 30);
+  EXPECT_FALSE(formation::detail::exit_direction(ring, closed, Vec2(2.5, 0), 3.0, 0.75));
+}
+
+TEST(Escape, AVirtualPushNeverOverpowersARealBarrier) {
+  // A robot 0.3 m from a real obstacle on its +x side (away from it: -x), whose barrier
+  // pushes 2 m/s^2 away; a virtual push of 10 m/s^2 straight at it.
+  formation::detail::RealNear near;
+  near.add(Vec2(-1, 0), Vec2(-2, 0));
+  const Vec2 f = formation::detail::keep_off_real(Vec2(10, 3), near);
+  EXPECT_NEAR(f.x(), 2.0, 1e-12);  // at most the barrier's own push toward it, so the sum is not into it
+  EXPECT_NEAR(f.y(), 3.0, 1e-12);  // the part along the obstacle is kept
+  EXPECT_EQ(formation::detail::keep_off_real(Vec2(-5, 1), near), Vec2(-5, 1));  // away from it: untouched
+  // Two obstacles at right angles, both pushed at: every bound holds at the end.
+  near.add(Vec2(0, -1), Vec2(0, -0.5));
+  const Vec2 g = formation::detail::keep_off_real(Vec2(8, 8), near);
+  EXPECT_LE(g.x(), 2.0 + 1e-12);
+  EXPECT_LE(g.y(), 0.5 + 1e-12);
+}
+
+TEST(Escape, VirtualDiscsKeepOffTheGoalAndGoOnceTheTrapIsLeft) {
+  // The goal 2.5 m behind the U's back wall: no disc may reach within the goal tolerance.
+  std::vector<formation::Obstacle> seen;
+  bool cleared = false;
+  formation::FunctionRecorder rec([&](const formation::StepView& v) {
+    for (const formation::Obstacle& o : v.virtual_obstacles)
+      if (std::find_if(seen.begin(), seen.end(), [&](const auto& x) { return x.position == o.position && x.radius == o.radius; }) == seen.end())
+        seen.push_back(o);
+    cleared = cleared || (!seen.empty() && v.virtual_obstacles.empty());
+  });
+  const formation::World w = formation::load_world_file(std::string(FORMATION_WORLDS_DIR) + "/traps/u_goal_close.yaml",
+                                                        {}, {{"stall.escape", "virtual_obstacle"}});
+  formation::RunOptions o;
+  o.recorders = {&rec};
+  const formation::Summary s = formation::run_world(w, o);
+  ASSERT_FALSE(seen.empty());
+  for (const formation::Obstacle& d : seen)
+    EXPECT_GE((d.position - w.goal.position).norm() - d.radius - w.stall.obstacle_range, w.goal.tolerance - 1e-9)
+        << d.name << " reaches near the goal";
+  EXPECT_TRUE(cleared) << "the discs stayed after the trap was left";
+  EXPECT_TRUE(s.reached_goal);
+  EXPECT_EQ(s.contacts_robot_obstacle, 0);
+  // Stalls against its own disc are the same trap: one trap, one stall counted, and more escapes.
+  ASSERT_TRUE(s.stall);
+  EXPECT_EQ(s.stall->stalls, 1);
+  EXPECT_GE(s.stall->escapes, 1);
 }

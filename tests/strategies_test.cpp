@@ -523,8 +523,10 @@ const std::pair<const char*, std::pair<std::uint64_t, std::uint64_t>> kGolden[] 
     {"compare/consensus", {0x819a6c4399ed34e9ull, 0x85a47497f94136abull}},
     {"compare/distance", {0x69461803f509f4b5ull, 0x297a1a07b2f46195ull}},
     {"compare/behavior", {0xb23db0901b4723ebull, 0xf6bca08bae6a174bull}},
-    {"strategies/trap_random_walk", {0xf23a523fd44e334dull, 0}},
-    {"strategies/trap_virtual_obstacle", {0xdd27a52f881d0cb7ull, 0}}};
+    // The two escapes were rebuilt on purpose (issue 22: detours round the trap, one disc
+    // filling it), which moved these two; the laws' five did not move.
+    {"strategies/trap_random_walk", {0x4507e06e83083836ull, 0}},
+    {"strategies/trap_virtual_obstacle", {0x61d2642130beae0dull, 0}}};
 
 TEST(Strategies, GoldenHashes) {
   for (const auto& [name, want] : kGolden) {

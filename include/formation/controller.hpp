@@ -129,6 +129,8 @@ class Controller {
   /// Escape from a stall: a repulsive disc that only the controller sees (no Box2D body,
   /// no contact), with the world's `stall.obstacle_range` and `stall.obstacle_repulsion`.
   void add_virtual_obstacle(const Obstacle& o) { virtual_obstacles_.push_back(o); }
+  /// Removes every virtual disc: the escape is over.
+  void clear_virtual_obstacles() { virtual_obstacles_.clear(); }
   const std::vector<Obstacle>& virtual_obstacles() const { return virtual_obstacles_; }
 
  protected:

@@ -169,6 +169,9 @@ struct Obstacle {
   bool present_at_start = true;  ///< false for an obstacle an `add_obstacle` event brings
   /// It moves, or an event adds or removes it: its place is in State, not here.
   bool dynamic = false;
+  /// An escape's virtual disc only: where a robot inside it is pushed (a unit vector, out
+  /// of the trap it fills); zero pushes it straight out from the centre.
+  Vec2 expel = Vec2::Zero();
 };
 
 /// The goal the leader is attracted to.

@@ -69,8 +69,10 @@ class Avoidance {
     const Vec2 p = robots_.position(slot);
     const double r = robots_.radius(slot);
     const double within2 = within * within;
+    RealNear real;  // the real obstacles in range, for the virtual discs' push (if any)
+    const bool collect = !virtual_obstacles.empty();
     if (sensing_.active()) {
-      add_sensed(slot, a, within, near);
+      add_sensed(slot, a, within, near, collect ? &real : nullptr);
     } else {
       robots_.for_each_slot_near(slot, [&](std::size_t k) {
         const std::size_t j = robots_.id(k);
@@ -95,27 +97,38 @@ class Avoidance {
         Vec2 nrm;
         const double s = away(p, at, true, nrm) - r - radius;
         if (s > c.obstacle_range) return;
-        a += obstacle_term(c, s, nrm, goal - p);
+        const Vec2 term = obstacle_term(c, s, nrm, goal - p);
+        a += term;
+        if (collect) real.add(nrm, term);
       });
       for (std::size_t k : w_.dynamic_obstacles) {
         if (!state_->has_obstacle(k)) continue;
         Vec2 nrm;
         const double s = away(p, state_->obstacle_position[k], true, nrm) - r - w_.obstacles[k].radius;
-        if (s <= c.obstacle_range) a += obstacle_term(c, s, nrm, goal - p);
+        if (s <= c.obstacle_range) {
+          const Vec2 term = obstacle_term(c, s, nrm, goal - p);
+          a += term;
+          if (collect) real.add(nrm, term);
+        }
       }
     }
+    if (virtual_obstacles.empty()) return;
+    Vec2 push = Vec2::Zero();
+    const double range = w_.stall.obstacle_range, beta = w_.stall.obstacle_repulsion;
     for (const Obstacle& o : virtual_obstacles) {
       Vec2 nrm;
       const double s = away(p, o.position, true, nrm) - r - o.radius;
-      if (s <= w_.stall.obstacle_range) a += barrier(w_.stall.obstacle_repulsion, s, w_.stall.obstacle_range) * nrm;
+      if (s < 0 && o.expel != Vec2::Zero()) push += barrier(beta, 0.25 * range, range) * o.expel;
+      else if (s <= range) push += barrier(beta, s, range) * nrm;
     }
+    a += keep_off_real(push, real);
   }
 
  private:
   // The same terms from the bodies robot i senses, at their sensed positions; neighbours
   // within `within` still come from the true state (they are heard, not sensed).
   template <class Near>
-  void add_sensed(std::size_t slot, Vec2& a, double within, Near&& near) const {
+  void add_sensed(std::size_t slot, Vec2& a, double within, Near&& near, RealNear* real) const {
     const ControllerParams& c = w_.controller;
     const std::size_t i = robots_.id(slot);
     const Vec2 p = robots_.position(slot);
@@ -136,7 +149,11 @@ class Avoidance {
     sensing_.for_each_obstacle(i, p, c.obstacle_range, [&](std::size_t, const Vec2& po, double rk) {
       Vec2 nrm;
       const double s = away(p, po, true, nrm) - r - rk;
-      if (s <= c.obstacle_range) a += obstacle_term(c, s, nrm, goal - p);
+      if (s <= c.obstacle_range) {
+        const Vec2 term = obstacle_term(c, s, nrm, goal - p);
+        a += term;
+        if (real) real->add(nrm, term);
+      }
     });
   }
 

@@ -85,10 +85,13 @@ class Behavior final : public Controller {
           V += k.formation_weight * m * (e / ne);
         }
       }
+      RealNear real;  // the real obstacles within the sphere, for the virtual discs' push
       auto avoid_obstacle = [&](std::size_t o, const Vec2& at) {
         Vec2 nrm;
         const double gap = away(p, at, true, nrm) - ri - w.obstacles[o].radius;
-        V += k.obstacle_weight * schema(gap, k.obstacle_sphere, k.obstacle_margin) * nrm;
+        const Vec2 term = k.obstacle_weight * schema(gap, k.obstacle_sphere, k.obstacle_margin) * nrm;
+        V += term;
+        if (gap <= k.obstacle_sphere) real.add(nrm, term);
       };
       auto avoid_robot = [&](std::size_t j, const Vec2& at, double rj) {
         Vec2 nrm;
@@ -103,11 +106,14 @@ class Behavior final : public Controller {
         for (std::size_t o : w.dynamic_obstacles)
           if (s.has_obstacle(o)) avoid_obstacle(o, s.obstacle_position[o]);
       }
+      Vec2 push = Vec2::Zero();
       for (const Obstacle& ob : virtual_obstacles_) {
         Vec2 nrm;
         const double gap = away(p, ob.position, true, nrm) - ri - ob.radius;
-        V += k.obstacle_weight * schema(gap, w.stall.obstacle_range, 0.0) * nrm;
+        if (gap < 0 && ob.expel != Vec2::Zero()) push += k.obstacle_weight * ob.expel;
+        else push += k.obstacle_weight * schema(gap, w.stall.obstacle_range, 0.0) * nrm;
       }
+      V += keep_off_real(push, real);
       if (sensing().active()) {
         sensing().for_each_robot(i, k.robot_sphere,
                                  [&](std::size_t j, const Vec2& at, const Vec2&, double rj) { avoid_robot(j, at, rj); });

@@ -48,4 +48,45 @@ inline Vec2 obstacle_term(const ControllerParams& c, double s, const Vec2& n, co
   return a;
 }
 
+// The real obstacles within range of one robot: the direction away from each (a unit
+// vector) and how hard its own barrier pushes that way (m/s^2), for keep_off_real.
+// Holds a fixed number; past it, `full` is set.
+struct RealNear {
+  static constexpr std::size_t kMost = 16;
+  Vec2 away[kMost];
+  double push[kMost];
+  std::size_t count = 0;
+  bool full = false;
+  void add(const Vec2& n, const Vec2& term) {
+    if (count == kMost) {
+      full = true;
+      return;
+    }
+    away[count] = n;
+    push[count++] = std::max(0.0, term.dot(n));
+  }
+};
+
+// The escape's virtual discs' push f, kept from overpowering a real obstacle's barrier:
+// toward each real obstacle within range, f may push at most as hard as that obstacle's
+// own barrier pushes away. The part beyond is cut, obstacle by obstacle; then, if cuts
+// for one undid another's (two obstacles at an angle), f is scaled down until every
+// bound holds. Continuous in f and in the barriers, so it does not chatter; and as a
+// barrier grows without bound near contact, the virtual discs can never press a robot
+// into a real obstacle. With more obstacles near than RealNear holds, f is dropped.
+inline Vec2 keep_off_real(Vec2 f, const RealNear& near) {
+  if (near.count == 0) return f;
+  if (near.full) return Vec2::Zero();
+  for (std::size_t k = 0; k < near.count; ++k) {
+    const double toward = -f.dot(near.away[k]);
+    if (toward > near.push[k]) f += (toward - near.push[k]) * near.away[k];
+  }
+  double t = 1.0;
+  for (std::size_t k = 0; k < near.count; ++k) {
+    const double toward = -f.dot(near.away[k]);
+    if (toward > near.push[k]) t = std::min(t, near.push[k] / toward);
+  }
+  return t * f;
+}
+
 }  // namespace formation::detail

@@ -1,6 +1,7 @@
 # A U-shaped trap of 15 discs (radius 1 m, on an arc of 5 m around (30, 25), open toward
-# the start) between the formation and the goal: the APF local minimum. random_walk: each stall sends the
-# leader on a 20 m detour in a direction drawn from the seed; the formation follows it out.
+# the start) between the formation and the goal: the APF local minimum. random_walk: the stall's
+# neighbourhood shows the trap; the leader is steered out of its mouth and round it (the
+# side drawn from the seed) until it sees the goal past it; the formation follows it out.
 name: trap_random_walk
 seed: 1
 time: {dt: 0.01, duration: 300}

@@ -1,6 +1,7 @@
 # A U-shaped trap of 15 discs (radius 1 m, on an arc of 5 m around (30, 25), open toward
-# the start) between the formation and the goal: the APF local minimum. virtual_obstacle: each stall leaves a
-# repulsive 2 m disc, 45 degrees right of the goal direction; they fill the cup and turn the formation around it.
+# the start) between the formation and the goal: the APF local minimum. virtual_obstacle: the stall
+# leaves one virtual disc over the whole trap, its centre 1.4 m right of the trap's; it pushes the
+# formation out of the mouth, then turns it round the trap, and goes once the trap is passed.
 name: trap_virtual_obstacle
 seed: 1
 time: {dt: 0.01, duration: 300}
