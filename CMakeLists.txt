@@ -35,6 +35,7 @@ find_package(spectra 1.0 CONFIG REQUIRED)
 # The core library: world loading, controller, Box2D adapter, recorders.
 add_library(formation_core SHARED
   src/world_loader.cpp
+  src/loader/model_block.cpp
   src/world_compiler.cpp
   src/geometry/clearances.cpp
   src/geometry/shape.cpp
@@ -55,6 +56,11 @@ add_library(formation_core SHARED
   src/stall.cpp
   src/escape.cpp
   src/simulation.cpp
+  src/robots/registry.cpp
+  src/robots/control_point.cpp
+  src/robots/double_integrator.cpp
+  src/robots/unicycle.cpp
+  src/robots/differential_drive.cpp
   src/box2d_bodies.cpp
   src/metrics.cpp
   src/output.cpp

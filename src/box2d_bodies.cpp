@@ -52,7 +52,9 @@ std::vector<b2Body*> add_bodies(b2World& b2, const World& w, std::vector<b2Body*
     bd.type = b2_dynamicBody;
     bd.position = to_b2(r.position, [&] { return "position of robot '" + r.name + "'"; });
     bd.linearVelocity = to_b2(r.velocity, [&] { return "velocity of robot '" + r.name + "'"; });
-    bd.fixedRotation = true;
+    // A heading model turns: a disc with rotation (its velocities are set each step).
+    bd.fixedRotation = !r.model.heading();
+    bd.angle = r.model.heading() ? static_cast<float>(r.heading) : 0.0f;
     bd.allowSleep = false;
     bd.awake = true;
     bd.linearDamping = 0.0f;
@@ -64,7 +66,8 @@ std::vector<b2Body*> add_bodies(b2World& b2, const World& w, std::vector<b2Body*
     b2MassData md;
     md.mass = to_float(r.mass, [&] { return "mass of robot '" + r.name + "'"; });
     md.center.SetZero();
-    md.I = 0.0f;
+    // A uniform disc's inertia about its centre for a heading model, m r^2 / 2.
+    md.I = r.model.heading() ? static_cast<float>(0.5 * r.mass * r.radius * r.radius) : 0.0f;
     body->SetMassData(&md);
     bodies.push_back(body);
   }

@@ -46,8 +46,15 @@ std::string csv_field(const std::string& s) {
 }
 
 TrajectoryWriter::TrajectoryWriter(std::FILE* f, const World& w) : f_(f) {
-  for (const Robot& r : w.robots) names_.push_back(csv_field(r.name));
-  std::fputs("step,t,robot,x,y,vx,vy,ux,uy\n", f_);
+  for (const Robot& r : w.robots) {
+    names_.push_back(csv_field(r.name));
+    headings_ = headings_ || r.model.heading();
+    wheels_ = wheels_ || r.model.type == ModelType::DifferentialDrive;
+  }
+  std::fputs(wheels_     ? "step,t,robot,x,y,vx,vy,ux,uy,theta,omega,wheel_left,wheel_right\n"
+             : headings_ ? "step,t,robot,x,y,vx,vy,ux,uy,theta,omega\n"
+                         : "step,t,robot,x,y,vx,vy,ux,uy\n",
+             f_);
 }
 
 void TrajectoryWriter::step(const StepView& v) {
@@ -63,6 +70,18 @@ void TrajectoryWriter::step(const StepView& v) {
     for (double x : {s.position[i].x(), s.position[i].y(), s.velocity[i].x(), s.velocity[i].y(), u[i].x(), u[i].y()}) {
       buf_ += ',';
       append_number(buf_, x);
+    }
+    if (headings_) {
+      // The heading within (-pi, pi]; Box2D's angle runs on past a turn.
+      buf_ += ',';
+      append_number(buf_, std::atan2(std::sin(s.heading[i]), std::cos(s.heading[i])));
+      buf_ += ',';
+      append_number(buf_, s.angular_velocity[i]);
+      if (wheels_)
+        for (double x : {s.wheel_left[i], s.wheel_right[i]}) {
+          buf_ += ',';
+          append_number(buf_, x);
+        }
     }
     buf_ += '\n';
   }

@@ -22,7 +22,8 @@ void write_checked(std::FILE* f, const std::string& bytes);
 // Shortest text that reads back as the same double.
 void append_number(std::string& out, double v);
 
-// trajectory.csv: step,t,robot,x,y,vx,vy,ux,uy on the recorded states.
+// trajectory.csv: step,t,robot,x,y,vx,vy,ux,uy on the recorded states, then theta,omega
+// with a heading model, and wheel_left,wheel_right with differential_drive.
 class TrajectoryWriter : public Recorder {
  public:
   TrajectoryWriter(std::FILE* f, const World& w);
@@ -32,6 +33,7 @@ class TrajectoryWriter : public Recorder {
   std::FILE* f_;
   std::vector<std::string> names_;
   std::string buf_;
+  bool headings_ = false, wheels_ = false;
 };
 
 // clearances.csv: the smallest gaps in each recorded state, empty where there is no

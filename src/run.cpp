@@ -7,6 +7,8 @@
 #include "metrics.hpp"
 #include "output.hpp"
 #include "parallel.hpp"
+#include "loader/model_block.hpp"
+#include "robots/control_point.hpp"
 #include "stall.hpp"
 
 #include <nlohmann/json.hpp>
@@ -61,9 +63,10 @@ const char* succession_name(Succession s) {
 
 // Applies one world event before the step of the state `sim` holds, and records it (and
 // the new leader it makes) for events.csv and the metrics.
-void apply_event(const World& w, const Event& e, Simulation& sim, Controller& controller, detail::StallMonitor& stall,
-                 detail::Metrics& metrics, Vec2& goal, std::vector<EventRecord>& records) {
-  const State& s = sim.state();
+// `s` is that state as the controller sees it (robots with a heading model at their
+// control points).
+void apply_event(const World& w, const Event& e, const State& s, Simulation& sim, Controller& controller,
+                 detail::StallMonitor& stall, detail::Metrics& metrics, Vec2& goal, std::vector<EventRecord>& records) {
   auto pair = [](const char* key, const Vec2& v) {
     std::string out = std::string(key) + "_x=";
     detail::append_number(out, v.x());
@@ -196,11 +199,23 @@ Summary run_world(const World& world, const RunOptions& options) {
   recorders.insert(recorders.end(), options.recorders.begin(), options.recorders.end());
 
   Simulation sim(world);
-  const std::unique_ptr<Controller> controller = options.controller ? options.controller(world) : make_controller(world);
+  // Robots with a heading model are driven through their control points: the controller
+  // (and the stall monitor, which watches its reference) are built on the world as they
+  // see it, and given each state as they see it.
+  const bool headings = world.has_heading_models();
+  const World control_world = headings ? detail::control_world(world) : World{};
+  const World& cw = headings ? control_world : world;
+  State control_state;
+  auto as_seen = [&](const State& s) -> const State& {
+    if (!headings) return s;
+    detail::to_control(world, s, control_state);
+    return control_state;
+  };
+  const std::unique_ptr<Controller> controller = options.controller ? options.controller(cw) : make_controller(cw);
   if (!controller) throw std::invalid_argument("RunOptions::controller made no controller");
   ClearanceMeter meter(world);
   detail::Metrics metrics(world);
-  detail::StallMonitor stall(world, *controller);
+  detail::StallMonitor stall(cw, *controller);
   std::vector<Vec2> u;
   const std::int64_t planned = world.time.steps;
   std::vector<EventRecord> records;
@@ -255,9 +270,9 @@ Summary run_world(const World& world, const RunOptions& options) {
 
   for (;;) {
     for (; next_event < world.events.size() && world.events[next_event].step <= sim.state().step; ++next_event)
-      apply_event(world, world.events[next_event], sim, *controller, stall, metrics, goal, records);
+      apply_event(world, world.events[next_event], as_seen(sim.state()), sim, *controller, stall, metrics, goal, records);
     const State& s = sim.state();
-    controller->compute(s, u);
+    controller->compute(as_seen(s), u);
     check_commands(world, s, u);
     const bool done =
         s.step == planned || (world.time.stop_at_goal && metrics.leader_at_goal(s, controller->team(), goal));
@@ -287,6 +302,11 @@ Summary run_world(const World& world, const RunOptions& options) {
   Summary summary = metrics.finish(sim.state(), sim.contacts());
   summary.controller = controller->name();
   summary.stall = stall.report();
+  for (ModelType t : {ModelType::DoubleIntegrator, ModelType::Unicycle, ModelType::DifferentialDrive}) {
+    ModelSummary m{detail::model_type_name(t), 0, sim.saturation(t)};
+    for (const Robot& r : world.robots) m.robots += r.model.type == t;
+    if (m.robots > 0) summary.models.push_back(m);
+  }
   summary.leader_at_end =
       controller->team().virtual_leader ? std::string("virtual") : world.robots[controller->team().leader].name;
   detail::evaluate_expectations(world, sim.contacts(), metrics, summary);
@@ -409,6 +429,28 @@ std::string world_json(const World& w) {
     const Robot& r = w.robots[i];
     robots.push_back({{"name", r.name}, {"leader", i == w.leader}, {"position", vec(r.position)},
                       {"velocity", vec(r.velocity)}, {"radius", r.radius}, {"mass", r.mass}});
+    if (r.model.heading()) {
+      const RobotModel& m = r.model;
+      ordered_json model = {{"type", detail::model_type_name(m.type)}};
+      if (!m.preset.empty()) model["preset"] = m.preset;
+      model["control_point"] = m.control_point;
+      model["max_speed"] = m.max_speed;
+      model["max_angular_speed"] = m.max_angular_speed;
+      model["max_linear_accel"] = m.max_linear_accel;
+      model["max_angular_accel"] = m.max_angular_accel;
+      model["reverse"] = m.reverse;
+      if (m.type == ModelType::DifferentialDrive) {
+        model["wheel_radius"] = m.wheel_radius;
+        model["wheel_base"] = m.wheel_base;
+        model["max_wheel_speed"] = m.max_wheel_speed;
+        model["max_wheel_accel"] = m.max_wheel_accel;
+        model["wheel_saturation"] = detail::wheel_saturation_name(m.wheel_saturation);
+      }
+      robots.back()["model"] = model;
+      robots.back()["heading"] = r.heading * 180.0 / 3.14159265358979323846;  // degrees, as written
+    } else {
+      robots.back()["model"] = {{"type", "double_integrator"}};
+    }
     if (i < w.sensing.size() && !w.sensing[i].ideal()) robots.back()["sensing"] = sensing_json(w.sensing[i]);
   }
   j["robots"] = robots;
@@ -511,6 +553,21 @@ std::string summary_json(const Summary& s) {
     events.push_back({{"at", e.at}, {"event", e.event}, {"subject", e.subject}, {"detail", e.detail},
                       {"recovered_at", opt(e.recovered_at)}, {"worst_shape_error", opt(e.worst_shape_error)}});
   j["events"] = events;
+  ordered_json models = ordered_json::object();
+  for (const ModelSummary& m : s.models) {
+    ordered_json one = {{"robots", m.robots}};
+    if (m.type != "double_integrator") {
+      const Saturation& k = m.saturated;
+      one["saturated"] = {{"linear_accel", k.linear_accel}, {"angular_accel", k.angular_accel}, {"speed", k.speed},
+                          {"angular_speed", k.angular_speed}};
+      if (m.type == "differential_drive") {
+        one["saturated"]["wheel_speed"] = k.wheel_speed;
+        one["saturated"]["wheel_accel"] = k.wheel_accel;
+      }
+    }
+    models[m.type] = one;
+  }
+  j["models"] = models;
   j["network"] = {{"lambda2_min", s.network.lambda2_min},
                   {"components_max", s.network.components_max},
                   {"longest_disconnected", s.network.longest_disconnected},

@@ -1,6 +1,9 @@
 #include <formation/simulation.hpp>
 
 #include "box2d_bodies.hpp"
+#include "robots/model.hpp"
+
+#include <array>
 
 #include <cmath>
 #include <string>
@@ -13,6 +16,27 @@ State State::initial(const World& world) {
     // Box2D keeps single precision: start from exactly what it will hold.
     s.position.emplace_back(static_cast<float>(r.position.x()), static_cast<float>(r.position.y()));
     s.velocity.emplace_back(static_cast<float>(r.velocity.x()), static_cast<float>(r.velocity.y()));
+  }
+  if (world.has_heading_models()) {
+    for (std::size_t i = 0; i < world.robots.size(); ++i) {
+      const Robot& r = world.robots[i];
+      const Vec2& v = s.velocity[i];
+      if (r.model.heading()) {
+        const double theta = static_cast<float>(r.heading);  // as Box2D holds it
+        const double speed = v.x() * std::cos(theta) + v.y() * std::sin(theta);
+        s.heading.push_back(theta);
+        s.speed.push_back(speed);
+        const bool wheels = r.model.type == ModelType::DifferentialDrive;
+        s.wheel_left.push_back(wheels ? speed / r.model.wheel_radius : 0.0);
+        s.wheel_right.push_back(wheels ? speed / r.model.wheel_radius : 0.0);
+      } else {
+        s.heading.push_back(v.norm() > 0 ? std::atan2(v.y(), v.x()) : 0.0);
+        s.speed.push_back(v.norm());
+        s.wheel_left.push_back(0);
+        s.wheel_right.push_back(0);
+      }
+      s.angular_velocity.push_back(0);
+    }
   }
   if (!world.dynamic_obstacles.empty()) {
     for (const Obstacle& o : world.obstacles) {
@@ -57,6 +81,10 @@ struct Simulation::Impl {
   std::vector<b2Body*> bodies;
   std::vector<b2Body*> obstacle_bodies;
   std::vector<b2Vec2> forces;
+  std::vector<detail::Actuation> actuation;
+  std::vector<const detail::Model*> models;
+  std::array<Saturation, 3> saturated;
+  bool headings = false;
   State state;
   std::vector<Contact> contacts;
   Listener listener;
@@ -66,6 +94,19 @@ struct Simulation::Impl {
     b2.SetContactListener(&listener);
     listener.out = &contacts;
     bodies = detail::add_bodies(b2, w, &obstacle_bodies);
+    headings = w.has_heading_models();
+    for (const Robot& r : w.robots) models.push_back(&detail::model_of(r.model.type));
+  }
+
+  detail::Motion motion(std::size_t i) const {
+    return {state.heading[i], state.speed[i], state.angular_velocity[i], state.wheel_left[i], state.wheel_right[i]};
+  }
+  void keep(std::size_t i, const detail::Motion& m) {
+    state.heading[i] = m.theta;
+    state.speed[i] = m.v;
+    state.angular_velocity[i] = m.omega;
+    state.wheel_left[i] = m.wheel_left;
+    state.wheel_right[i] = m.wheel_right;
   }
 
   void read_back() {
@@ -75,6 +116,11 @@ struct Simulation::Impl {
       const b2Vec2& v = bodies[i]->GetLinearVelocity();
       state.position[i] = Vec2(p.x, p.y);
       state.velocity[i] = Vec2(v.x, v.y);
+      if (headings) {
+        detail::Motion m = motion(i);
+        models[i]->read_back(m, state.velocity[i], bodies[i]->GetAngle(), bodies[i]->GetAngularVelocity());
+        keep(i, m);
+      }
     }
     for (std::size_t k : world.dynamic_obstacles) {
       const b2Vec2& p = obstacle_bodies[k]->GetPosition();
@@ -93,12 +139,45 @@ const std::vector<Contact>& Simulation::contacts() const { return impl_->contact
 void Simulation::step(const std::vector<Vec2>& u) {
   Impl& m = *impl_;
   m.forces.resize(m.bodies.size());
-  for (std::size_t i = 0; i < m.bodies.size(); ++i)
-    m.forces[i] = detail::to_b2(m.world.robots[i].mass * u[i], [&] {
-      return "force on robot '" + m.world.robots[i].name + "' at step " + std::to_string(m.state.step);
-    });
-  for (std::size_t i = 0; i < m.bodies.size(); ++i)
-    if (m.state.is_present(i)) m.bodies[i]->ApplyForceToCenter(m.forces[i], false);
+  if (!m.headings) {
+    for (std::size_t i = 0; i < m.bodies.size(); ++i)
+      m.forces[i] = detail::to_b2(m.world.robots[i].mass * u[i], [&] {
+        return "force on robot '" + m.world.robots[i].name + "' at step " + std::to_string(m.state.step);
+      });
+    for (std::size_t i = 0; i < m.bodies.size(); ++i)
+      if (m.state.is_present(i)) m.bodies[i]->ApplyForceToCenter(m.forces[i], false);
+  } else {
+    // Each robot's model says what to set; every value is checked before any is set.
+    m.actuation.resize(m.bodies.size());
+    std::vector<b2Vec2> linear(m.bodies.size());
+    std::vector<float> angular(m.bodies.size(), 0.0f);
+    for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+      if (!m.state.is_present(i)) continue;
+      const Robot& r = m.world.robots[i];
+      detail::Motion mo = m.motion(i);
+      auto where = [&] { return "command of robot '" + r.name + "' at step " + std::to_string(m.state.step); };
+      detail::to_b2(u[i], where);
+      m.actuation[i] =
+          m.models[i]->actuate(r, mo, u[i], m.world.time.dt, m.saturated[static_cast<std::size_t>(r.model.type)]);
+      m.state.wheel_left[i] = mo.wheel_left;
+      m.state.wheel_right[i] = mo.wheel_right;
+      if (m.actuation[i].set_velocity) {
+        linear[i] = detail::to_b2(m.actuation[i].linear, where);
+        angular[i] = detail::to_float(m.actuation[i].angular, where);
+      } else {
+        m.forces[i] = detail::to_b2(m.actuation[i].force, where);
+      }
+    }
+    for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+      if (!m.state.is_present(i)) continue;
+      if (m.actuation[i].set_velocity) {
+        m.bodies[i]->SetLinearVelocity(linear[i]);
+        m.bodies[i]->SetAngularVelocity(angular[i]);
+      } else {
+        m.bodies[i]->ApplyForceToCenter(m.forces[i], false);
+      }
+    }
+  }
   // b2World::Step updates contacts on the current positions before it integrates.
   m.listener.step = m.state.step;
   m.b2.Step(static_cast<float>(m.world.time.dt), 8, 3);
@@ -107,12 +186,20 @@ void Simulation::step(const std::vector<Vec2>& u) {
   m.read_back();
 }
 
+const Saturation& Simulation::saturation(ModelType type) const {
+  return impl_->saturated[static_cast<std::size_t>(type)];
+}
+
 void Simulation::remove(std::size_t i) {
   Impl& m = *impl_;
   if (!m.state.is_present(i)) return;
   if (m.state.present.empty()) m.state.present.assign(m.bodies.size(), 1);
   m.state.present[i] = 0;
   m.state.velocity[i] = Vec2::Zero();
+  if (m.headings) {
+    m.state.speed[i] = m.state.angular_velocity[i] = 0;
+    m.state.wheel_left[i] = m.state.wheel_right[i] = 0;
+  }
   m.bodies[i]->SetEnabled(false);
 }
 
@@ -132,6 +219,10 @@ void Simulation::push(std::size_t i, const Vec2& impulse) {
   m.bodies[i]->ApplyLinearImpulseToCenter(j, true);
   const b2Vec2& v = m.bodies[i]->GetLinearVelocity();
   m.state.velocity[i] = Vec2(v.x, v.y);
+  // A heading model keeps the push's part along its heading; the sideways part is
+  // dropped at the next step (no slip).
+  if (m.headings && m.world.robots[i].model.heading())
+    m.state.speed[i] = v.x * std::cos(m.state.heading[i]) + v.y * std::sin(m.state.heading[i]);
 }
 
 void Simulation::detect_contacts() {

@@ -1,6 +1,7 @@
 // Stage two of loading: WorldSpec -> World. Checks every value against its valid
 // range, runs the generators, and checks the initial configuration.
 #include "world_spec.hpp"
+#include "loader/model_block.hpp"
 #include "control/registry.hpp"
 #include "random.hpp"
 
@@ -24,6 +25,12 @@ double World::max_robot_radius() const {
   double m = 0;
   for (const Robot& r : robots) m = std::max(m, r.radius);
   return m;
+}
+
+bool World::has_heading_models() const {
+  for (const Robot& r : robots)
+    if (r.model.heading()) return true;
+  return false;
 }
 
 double World::max_obstacle_radius() const {
@@ -758,6 +765,9 @@ class Compiler {
         Robot r{b.name.get_or("robot" + std::to_string(w.robots.size())), *b.position,
                 b.velocity.get_or(Vec2::Zero()), radius(b.radius, default_radius_, where + ".radius"),
                 mass(b.mass, default_mass_, where + ".mass")};
+        r.model = compile_model(f_, s_.default_model, b.model, r.radius, b.radius.set || s_.default_radius.set,
+                                w.time.dt, where);
+        set_heading(r, b.heading, b.velocity, b.model.set ? b.model.at : b.at, where);
         if (b.leader.get_or(false)) {
           if (leaders++ > 0)
             fail(f_, b.leader.at, "a second leader '" + r.name + "': exactly one robot may have leader: true "
@@ -773,10 +783,14 @@ class Compiler {
       } else {
         const GeneratorSpec& g = e.gen;
         Body tmpl{radius(g.radius, default_radius_, where + ".radius"), mass(g.mass, default_mass_, where + ".mass")};
+        const RobotModel model = compile_model(f_, s_.default_model, g.model, tmpl.radius,
+                                               g.radius.set || s_.default_radius.set, w.time.dt, where);
         std::size_t k = 0;
         for (const Placed& p : generate(g, where, "robot", tmpl)) {
           w.robots.push_back(Robot{prefix(g, "robot") + std::to_string(k++), p.position,
                                    g.velocity.get_or(Vec2::Zero()), p.radius, tmpl.mass});
+          w.robots.back().model = model;
+          set_heading(w.robots.back(), g.heading, g.velocity, g.model.set ? g.model.at : g.at, where);
           robot_at_.push_back(g.at);
           robot_sensing_.push_back(&g.sensing);
           name_at_.push_back(g.at);
@@ -794,6 +808,32 @@ class Compiler {
     double radius;
     double mass;
   };
+
+  // A heading model's initial heading: `heading` (degrees), else the direction of the
+  // initial velocity, else 0. The velocity must lie along it (forward, unless reverse).
+  void set_heading(Robot& r, const Field<double>& heading, const Field<Vec2>& velocity, Loc model_at,
+                   const std::string& where) const {
+    if (!r.model.heading()) {
+      if (heading.set) fail(f_, heading.at, where + ".heading is for a robot with a heading model (model: {type: unicycle} or differential_drive)");
+      return;
+    }
+    const Vec2 v = r.velocity;
+    if (heading.set) r.heading = *heading * kPi / 180.0;
+    else if (v.norm() > 0) r.heading = std::atan2(v.y(), v.x());
+    const Vec2 e(std::cos(r.heading), std::sin(r.heading));
+    const double along = v.dot(e), across = v.x() * e.y() - v.y() * e.x();
+    const Loc at = velocity.set ? velocity.at : model_at;
+    if (std::abs(across) > 1e-9 * std::max(1.0, v.norm()))
+      fail(f_, at, where + ".velocity (" + num(v.x()) + ", " + num(v.y()) + ") is off the robot's heading (" +
+                       num(r.heading * 180.0 / kPi) + " degrees): a robot with a heading model starts moving along it");
+    if (along < 0 && !r.model.reverse)
+      fail(f_, at, where + ".velocity points backward, and the model has reverse: false");
+    if (std::abs(along) > r.model.max_speed)
+      fail(f_, at, where + ".velocity's speed " + num(std::abs(along)) + " m/s is above the model's max_speed (" +
+                       num(r.model.max_speed) + " m/s)");
+    // Box2D holds single precision: the velocity exactly along the heading it will hold.
+    r.velocity = along == 0 ? Vec2::Zero() : Vec2(along * e);
+  }
 
   // How many bodies an entry asks for, as far as its counts say (0 where they are
   // missing or out of range: generate() reports those at their line).

@@ -2,6 +2,8 @@
 #include <formation/world_loader.hpp>
 
 #include "world_spec.hpp"
+#include "loader/model_block.hpp"
+#include "loader/reader.hpp"
 
 #include <formation/plugin.hpp>
 
@@ -77,138 +79,9 @@ void fail(const std::string& file, Loc at, const std::string& message) {
 
 namespace {
 
-// yaml-cpp marks -1 where it knows no position.
-Loc loc(const YAML::Mark& m) { return Loc{std::max(m.line, 0), std::max(m.column, 0)}; }
-Loc loc(const YAML::Node& n) { return loc(n.Mark()); }
-
-std::string kind_of(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null: return "nothing";
-    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a mapping";
-    default: return "an undefined value";
-  }
-}
-
-// Nodes that came from --set arguments, and where in them each stands.
-using Marks = std::vector<std::pair<YAML::Node, Loc>>;
-
-class Parser {
+class Parser : public Reader {
  public:
-  explicit Parser(std::string file, const Marks& marks = {}) : file_(std::move(file)), marks_(marks) {}
-
-  // Where n stands: in the file, or in the --set argument it came from.
-  Loc loc(const YAML::Node& n) const {
-    for (const auto& [node, at] : marks_)
-      if (n.is(node)) return at;
-    return formation::detail::loc(n);
-  }
-
-  [[noreturn]] void error(const YAML::Node& n, const std::string& msg) const { fail(file_, loc(n), msg); }
-
-  // The keys of a mapping, each checked against `allowed`; unknown and repeated keys are errors.
-  std::vector<std::pair<std::string, YAML::Node>> keys(const YAML::Node& map, const std::string& where,
-                                                       std::initializer_list<const char*> allowed) const {
-    return keys(map, where, std::vector<const char*>(allowed));
-  }
-  std::vector<std::pair<std::string, YAML::Node>> keys(const YAML::Node& map, const std::string& where,
-                                                       const std::vector<const char*>& allowed) const {
-    if (!map.IsMap()) error(map, where + " must be a mapping of keys, got " + kind_of(map));
-    std::vector<std::pair<std::string, YAML::Node>> out;
-    std::set<std::string> seen;
-    for (const auto& kv : map) {
-      const YAML::Node& k = kv.first;
-      if (!k.IsScalar()) error(k, "keys in " + where + " must be plain names");
-      const std::string key = k.Scalar();
-      bool ok = false;
-      for (const char* a : allowed) ok = ok || key == a;
-      if (!ok) {
-        std::string list;
-        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-        error(k, "unknown key '" + key + "' in " + where + " (allowed: " + list + ")");
-      }
-      if (!seen.insert(key).second) error(k, "key '" + key + "' appears twice in " + where);
-      out.emplace_back(key, kv.second);
-    }
-    return out;
-  }
-
-  // Where each key of a mapping stands (its name, not its value).
-  std::map<std::string, Loc> key_places(const YAML::Node& map) const {
-    std::map<std::string, Loc> at;
-    for (const auto& kv : map)
-      if (kv.first.IsScalar()) at.emplace(kv.first.Scalar(), loc(kv.first));
-    return at;
-  }
-
-  template <class T, class F>
-  void set(Field<T>& f, const YAML::Node& n, F&& convert) const {
-    f.value = convert(n);
-    f.at = loc(n);
-    f.set = true;
-  }
-
-  double number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) error(n, key + " must be a number, got " + kind_of(n));
-    std::string s = n.Scalar();
-    std::string low;
-    for (char ch : s) low += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    for (const char* bad : {".inf", "+.inf", "-.inf", ".nan", "inf", "-inf", "+inf", "nan", "infinity",
-                            "-infinity"})
-      if (low == bad) error(n, key + " must be a finite number, got '" + s + "'");
-    if (s.empty()) error(n, key + " must be a number, got nothing");
-    if (low.find("0x") != std::string::npos) error(n, key + " must be a decimal number, got '" + s + "'");
-    errno = 0;
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (end == s.c_str() || *end != '\0') error(n, key + " must be a number, got '" + s + "'");
-    if (!std::isfinite(v) || errno == ERANGE) error(n, key + " must be a finite number, got '" + s + "'");
-    return v;
-  }
-
-  std::int64_t integer(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) error(n, key + " must be a whole number, got " + kind_of(n));
-    const std::string& s = n.Scalar();
-    errno = 0;
-    char* end = nullptr;
-    const long long v = std::strtoll(s.c_str(), &end, 10);
-    if (s.empty() || end == s.c_str() || *end != '\0') error(n, key + " must be a whole number, got '" + s + "'");
-    if (errno == ERANGE) error(n, key + " is out of range: '" + s + "'");
-    return v;
-  }
-
-  bool boolean(const YAML::Node& n, const std::string& key) const {
-    if (n.IsScalar()) {
-      const std::string& s = n.Scalar();
-      if (s == "true" || s == "True" || s == "TRUE") return true;
-      if (s == "false" || s == "False" || s == "FALSE") return false;
-    }
-    error(n, key + " must be true or false, got " + kind_of(n));
-  }
-
-  std::string string(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar() || n.Scalar().empty()) error(n, key + " must be a non-empty text, got " + kind_of(n));
-    return n.Scalar();
-  }
-
-  Vec2 vec2(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsSequence() || n.size() != 2) error(n, key + " must be a pair [x, y], got " + kind_of(n));
-    const Vec2 v(number(n[0], key + "[0]"), number(n[1], key + "[1]"));
-    // Box2D holds single precision: beyond this, steps of a centimetre are lost.
-    if (std::abs(v.x()) > 1e5 || std::abs(v.y()) > 1e5)
-      error(n, key + " must lie within +-1e5 (Box2D computes in single precision)");
-    return v;
-  }
-
-  // A number s or a pair [sx, sy].
-  Vec2 spacing(const YAML::Node& n, const std::string& key) const {
-    if (n.IsScalar()) {
-      const double v = number(n, key);
-      return Vec2(v, v);
-    }
-    return vec2(n, key);
-  }
+  using Reader::Reader;
 
   void parse(const YAML::Node& root, WorldSpec& w) const {
     w.root = loc(root);
@@ -583,8 +456,9 @@ class Parser {
   }
 
   void parse_defaults(const YAML::Node& v, WorldSpec& w) const {
-    for (auto& [k, x] : keys(v, "robot_defaults", {"radius", "mass"})) {
+    for (auto& [k, x] : keys(v, "robot_defaults", {"radius", "mass", "model"})) {
       if (k == "radius") set(w.default_radius, x, [&](auto& n) { return number(n, "robot_defaults.radius"); });
+      else if (k == "model") parse_model(*this, x, "robot_defaults.model", w.default_model);
       else set(w.default_mass, x, [&](auto& n) { return number(n, "robot_defaults.mass"); });
     }
   }
@@ -606,7 +480,8 @@ class Parser {
 
   void parse_body(const YAML::Node& e, const std::string& where, bool robot, BodySpec& b) const {
     b.at = loc(e);
-    const auto ks = robot ? keys(e, where, {"name", "position", "velocity", "radius", "mass", "leader", "sensing"})
+    const auto ks = robot ? keys(e, where, {"name", "position", "velocity", "radius", "mass", "leader", "sensing",
+                                            "model", "heading"})
                           : keys(e, where, {"name", "position", "radius", "velocity"});
     for (auto& [k, x] : ks) {
       const std::string key = where + "." + k;
@@ -616,6 +491,8 @@ class Parser {
       else if (k == "radius") set(b.radius, x, [&](auto& n) { return number(n, key); });
       else if (k == "mass") set(b.mass, x, [&](auto& n) { return number(n, key); });
       else if (k == "sensing") parse_sensing(x, key, b.sensing, true);
+      else if (k == "model") parse_model(*this, x, key, b.model);
+      else if (k == "heading") set(b.heading, x, [&](auto& n) { return number(n, key); });
       else set(b.leader, x, [&](auto& n) { return boolean(n, key); });
     }
     if (!b.position.set) error(e, where + " needs 'position: [x, y]'");
@@ -628,7 +505,7 @@ class Parser {
     if (robot)
       ks = keys(e, where, {"generate", "name", "origin", "rows", "cols", "spacing", "center", "ring_radius",
                            "start_angle", "count", "region", "min_separation", "max_attempts", "radius", "mass",
-                           "velocity", "sensing"});
+                           "velocity", "sensing", "model", "heading"});
     else
       ks = keys(e, where, {"generate", "name", "origin", "rows", "cols", "spacing", "center", "ring_radius",
                            "start_angle", "count", "region", "min_separation", "max_attempts", "radius", "velocity"});
@@ -650,6 +527,8 @@ class Parser {
       else if (k == "radius") set(g.radius, x, [&](auto& n) { return number(n, key); });
       else if (k == "mass") set(g.mass, x, [&](auto& n) { return number(n, key); });
       else if (k == "sensing") parse_sensing(x, key, g.sensing, true);
+      else if (k == "model") parse_model(*this, x, key, g.model);
+      else if (k == "heading") set(g.heading, x, [&](auto& n) { return number(n, key); });
       else if (k == "region") {
         for (auto& [rk, rx] : keys(x, key, {"min", "max"})) {
           if (rk == "min") set(g.region_min, rx, [&](auto& n) { return vec2(n, key + ".min"); });
@@ -660,8 +539,6 @@ class Parser {
     }
   }
 
-  std::string file_;
-  const Marks& marks_;
 };
 
 // Every node of a value from a --set argument, with its place in the argument.

@@ -45,6 +45,17 @@ struct SensingBlock {
   Field<std::int64_t> delay;
 };
 
+// A model: block (robot_defaults' or a robot's), key by key; a robot's keys override
+// robot_defaults' (src/loader/model_block.cpp).
+struct ModelBlock {
+  bool set = false;
+  Loc at;
+  Field<std::string> type, preset, wheel_saturation;
+  Field<double> control_point, max_speed, max_angular_speed, max_linear_accel, max_angular_accel;
+  Field<double> wheel_radius, wheel_base, max_wheel_speed, max_wheel_accel;
+  Field<bool> reverse;
+};
+
 // One entry of robots: or obstacles: an explicit body.
 struct BodySpec {
   Loc at;
@@ -55,6 +66,8 @@ struct BodySpec {
   Field<double> mass;
   Field<bool> leader;
   SensingBlock sensing;
+  ModelBlock model;
+  Field<double> heading;  // degrees
 };
 
 // One entry of robots: or obstacles: a generator (`generate: grid|ring|random`).
@@ -66,6 +79,8 @@ struct GeneratorSpec {
   Field<std::int64_t> rows, cols, count, max_attempts;
   Field<double> ring_radius, start_angle, min_separation, radius, mass;
   SensingBlock sensing;
+  ModelBlock model;
+  Field<double> heading;  // degrees
 };
 
 struct EntrySpec {
@@ -161,6 +176,7 @@ struct WorldSpec {
   Field<Vec2> goal_position;
   Field<double> goal_tolerance;
   Field<double> default_radius, default_mass;
+  ModelBlock default_model;
   bool has_robots = false;
   Loc robots_at;
   std::vector<EntrySpec> robots;

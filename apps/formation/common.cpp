@@ -122,6 +122,19 @@ void print_summary(const World& w, const Summary& s, const std::string& out) {
   if (s.time_to_goal) std::cout << "reached at t = " << fmt(*s.time_to_goal) << " s";
   else std::cout << "not reached";
   std::cout << "; leader " << fmt(s.final_goal_distance, 3) << " m from it at the end\n";
+  if (s.models.size() > 1 || (s.models.size() == 1 && s.models[0].type != "double_integrator")) {
+    std::cout << "  robots      ";
+    for (std::size_t k = 0; k < s.models.size(); ++k) {
+      const ModelSummary& m = s.models[k];
+      const Saturation& q = m.saturated;
+      std::cout << (k ? "; " : "") << m.robots << " " << m.type;
+      if (m.type != "double_integrator") {
+        const std::int64_t bound = q.linear_accel + q.angular_accel + q.speed + q.angular_speed + q.wheel_speed + q.wheel_accel;
+        std::cout << " (limits bound in " << bound << " robot-steps)";
+      }
+    }
+    std::cout << "\n";
+  }
   const auto total = s.contacts_robot_robot + s.contacts_robot_obstacle;
   std::cout << "  contacts    " << (total == 0 ? "none" : std::to_string(total)) << " (robot-robot "
             << s.contacts_robot_robot << ", robot-obstacle " << s.contacts_robot_obstacle << ")\n";

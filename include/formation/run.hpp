@@ -66,6 +66,13 @@ struct EventSummary {
   std::optional<double> worst_shape_error;
 };
 
+/// The robots of one model in a run, and how often each of its limits bound.
+struct ModelSummary {
+  std::string type;          ///< double_integrator, unicycle or differential_drive
+  std::int64_t robots = 0;   ///< robots of this model
+  Saturation saturated;      ///< robot-steps in which each limit bound (heading models)
+};
+
 /// What a run measured; written as summary.json.
 struct Summary {
   std::string world;
@@ -89,6 +96,7 @@ struct Summary {
   std::optional<StallReport> stall;           ///< none if the reference body never stalled
   std::vector<EventSummary> events;           ///< the world's events, in the order they applied
   NetworkSummary network;
+  std::vector<ModelSummary> models;  ///< per model that ran, in the order double_integrator, unicycle, differential_drive
   double wall_seconds = 0;          ///< not deterministic
   double steps_per_second = 0;      ///< not deterministic
   bool expect_passed = true;

@@ -34,6 +34,17 @@ struct Contact {
   std::size_t b;      ///< robot index, or obstacle index for RobotObstacle
 };
 
+/// How often each limit of a heading model bound, in robot-steps (summary.json's
+/// `saturated`; docs/robots.md).
+struct Saturation {
+  std::int64_t linear_accel = 0;   ///< |dv/dt| clamped to max_linear_accel
+  std::int64_t angular_accel = 0;  ///< |domega/dt| clamped to max_angular_accel
+  std::int64_t speed = 0;          ///< v clamped to max_speed (or to 0 without reverse)
+  std::int64_t angular_speed = 0;  ///< |omega| clamped to max_angular_speed
+  std::int64_t wheel_speed = 0;    ///< differential_drive: a wheel past max_wheel_speed
+  std::int64_t wheel_accel = 0;    ///< differential_drive: a wheel's change past max_wheel_accel
+};
+
 /// The name of a contact's second body: robot b's, or obstacle b's for RobotObstacle.
 const std::string& name_of_b(const World& world, const Contact& c);
 
@@ -51,10 +62,16 @@ class Simulation {
   /// The current state, read back from Box2D (its single-precision values, exactly).
   const State& state() const;
 
-  /// Applies the force m_i * u_i (N) to every robot and advances one step of time.dt.
-  /// Contacts touching in the state before the step are detected by it. Throws
-  /// SimulationError, before anything moves, if a force is not finite in single precision.
+  /// Advances one step of time.dt under the commands u (m/s^2): a double integrator gets
+  /// the force m_i u_i (N); a robot with a heading model takes u_i as its control point's
+  /// acceleration, through its limits and wheels, and its body's velocities are set
+  /// (docs/robots.md). Contacts touching in the state before the step are detected by
+  /// it. Throws SimulationError, before anything moves, if a value is not finite in
+  /// single precision.
   void step(const std::vector<Vec2>& u);
+
+  /// How often each limit bound so far, over the robots of model `type`.
+  const Saturation& saturation(ModelType type) const;
 
   /// Removes robot i from the world (a fault of mode `remove`): its body no longer moves
   /// or touches anything; State::present marks it. Removing it twice does nothing.

@@ -24,6 +24,12 @@ struct State {
   std::vector<Vec2> obstacle_position;
   std::vector<char> obstacle_present;
 
+  /// Per robot, when the world has a heading model (all empty otherwise): heading theta
+  /// (rad), forward speed v (m/s), yaw rate omega (rad/s) and, for differential_drive,
+  /// the wheel speeds (rad/s; 0 for other robots). A double integrator's heading is the
+  /// direction of its velocity (kept while it stands), its speed |v| and its omega 0.
+  std::vector<double> heading, speed, angular_velocity, wheel_left, wheel_right;
+
   /// Whether robot i is a body in the world.
   bool is_present(std::size_t i) const { return present.empty() || present[i] != 0; }
   /// Where obstacle k of `world` is now, and whether it is there.

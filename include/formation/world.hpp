@@ -151,13 +151,47 @@ struct StallSpec {
   std::int64_t max_escapes = 20;    ///< escapes tried at most, >= 1
 };
 
+/// How a robot turns its command into motion (`model.type`; docs/robots.md).
+enum class ModelType {
+  DoubleIntegrator,  ///< MODEL.md: the force m u on a disc that does not turn
+  Unicycle,          ///< drives along its heading and turns; u is its control point's acceleration
+  DifferentialDrive  ///< a unicycle through two wheels, each with its speed and acceleration limits
+};
+
+/// How differential_drive fits wheel speeds past max_wheel_speed (`model.wheel_saturation`).
+enum class WheelSaturation {
+  Scale,  ///< both wheels scaled by one factor: the curvature is kept
+  Clip    ///< each wheel clamped on its own (as Robotarium does): the curvature changes
+};
+
+/// A robot's model, resolved from its preset and keys (`model:` in robot_defaults or a robot).
+struct RobotModel {
+  ModelType type = ModelType::DoubleIntegrator;
+  std::string preset;               ///< the preset it started from (gritsbot, turtlebot3_burger, e_puck), or empty
+  double control_point = 0;         ///< d: the point a distance d ahead of the centre that the law drives, m, > 0
+  double max_speed = 0;             ///< |v| at most, m/s
+  double max_angular_speed = 0;     ///< |omega| at most, rad/s
+  double max_linear_accel = 0;      ///< |dv/dt| at most, m/s^2
+  double max_angular_accel = 0;     ///< |domega/dt| at most, rad/s^2
+  bool reverse = true;              ///< whether v may be negative
+  double wheel_radius = 0;          ///< differential_drive: r_w, m
+  double wheel_base = 0;            ///< differential_drive: L, the axle track, m
+  double max_wheel_speed = 0;       ///< differential_drive: |w_L|, |w_R| at most, rad/s
+  double max_wheel_accel = 0;       ///< differential_drive: a wheel's speed changes by at most this, rad/s^2
+  WheelSaturation wheel_saturation = WheelSaturation::Scale;
+  /// Whether it has a heading (unicycle or differential_drive).
+  bool heading() const { return type != ModelType::DoubleIntegrator; }
+};
+
 /// One robot: a dynamic disc. Indices into World::robots identify robots everywhere.
 struct Robot {
   std::string name;   ///< unique among robots and obstacles
   Vec2 position;      ///< initial centre, m
-  Vec2 velocity;      ///< initial velocity, m/s
+  Vec2 velocity;      ///< initial velocity, m/s (along the heading for a heading model)
   double radius;      ///< m, > 0
   double mass;        ///< kg, > 0
+  RobotModel model;   ///< double_integrator unless `model:` says otherwise
+  double heading = 0; ///< initial theta, rad (heading models; `heading:` in degrees)
 };
 
 /// One circular obstacle: static, or moving at a constant velocity (a kinematic body).
@@ -324,6 +358,8 @@ struct World {
 
   /// Largest robot radius, m (0 with no robots).
   double max_robot_radius() const;
+  /// Whether any robot has a heading model (unicycle or differential_drive).
+  bool has_heading_models() const;
   /// Largest obstacle radius, m (0 with no obstacles).
   double max_obstacle_radius() const;
 };
