@@ -367,13 +367,18 @@ class Compiler {
     p.goal_slow_radius = positive(s_.goal_slow_radius, d.goal_slow_radius, "controller.goal_slow_radius", "m");
     p.dead_zone = non_negative(s_.dead_zone, d.dead_zone, "controller.dead_zone");
     p.control_zone = positive(s_.control_zone, d.control_zone, "controller.control_zone", "m");
-    above(p.control_zone, s_.control_zone, "control_zone", p.dead_zone, s_.dead_zone, "dead_zone");
+    if (c.type == ControllerType::Behavior)
+      above(p.control_zone, s_.control_zone, "control_zone", p.dead_zone, s_.dead_zone, "dead_zone");
+    // behavior's zones are checked for behavior alone: another type takes none of these
+    // keys, and the spheres' defaults (obstacle_range, robot_range) must not refuse it.
     p.obstacle_margin = non_negative(s_.obstacle_margin, d.obstacle_margin, "controller.obstacle_margin");
     p.obstacle_sphere = positive(s_.obstacle_sphere, c.obstacle_range, "controller.obstacle_sphere", "m");
-    above(p.obstacle_sphere, s_.obstacle_sphere, "obstacle_sphere", p.obstacle_margin, s_.obstacle_margin, "obstacle_margin");
+    if (c.type == ControllerType::Behavior)
+      above(p.obstacle_sphere, s_.obstacle_sphere, "obstacle_sphere", p.obstacle_margin, s_.obstacle_margin, "obstacle_margin");
     p.robot_margin = non_negative(s_.robot_margin, d.robot_margin, "controller.robot_margin");
     p.robot_sphere = positive(s_.robot_sphere, c.robot_range, "controller.robot_sphere", "m");
-    above(p.robot_sphere, s_.robot_sphere, "robot_sphere", p.robot_margin, s_.robot_margin, "robot_margin");
+    if (c.type == ControllerType::Behavior)
+      above(p.robot_sphere, s_.robot_sphere, "robot_sphere", p.robot_margin, s_.robot_margin, "robot_margin");
     if (s_.has_edges) {
       if (s_.comm_range.set)
         fail(f_, s_.edges_at, "give controller.edges or controller.comm_range, not both (comm_range is on line " +

@@ -415,7 +415,8 @@ endif()
 
 # Every shipped world with an expect block is a test of itself: world.NAME, or
 # world.FOLDER.NAME for worlds/compare/ and worlds/strategies/.
-file(GLOB shipped_worlds CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/worlds/*.yaml ${PROJECT_SOURCE_DIR}/worlds/*/*.yaml)
+file(GLOB shipped_worlds CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/worlds/*.yaml ${PROJECT_SOURCE_DIR}/worlds/*/*.yaml
+     ${PROJECT_SOURCE_DIR}/worlds/*/*/*.yaml)
 foreach(world ${shipped_worlds})
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${world})
   file(READ ${world} text)
@@ -446,6 +447,9 @@ cli_test(compare_expect_fails 1 "expect_fail +apf .*false *$"
          compare ${CMAKE_CURRENT_SOURCE_DIR}/data/expect_fail.yaml)
 cli_test(key_for_another_type 2 "wrong_key.yaml:5:3: error: controller.robot_attraction is not used by controller type 'leader_follower'"
          validate ${CMAKE_CURRENT_SOURCE_DIR}/data/wrong_key.yaml)
+# Wheels that saturate: the curvature scale keeps is lost with clip, which arrives later.
+cli_test(wheels_clip_is_slower 1 "expected the leader at the goal by t=4.2 s, but it arrived at t=5.41 s"
+         check ${PROJECT_SOURCE_DIR}/worlds/robots/wheels_scale.yaml --set robot_defaults.model.wheel_saturation=clip)
 cli_test(help_lists_compare 0 "compare.*Run several worlds" --help)
 
 # The renderer's tests, in an executable of their own: the core tests above never need OpenGL.

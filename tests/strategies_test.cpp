@@ -526,7 +526,12 @@ const std::pair<const char*, std::pair<std::uint64_t, std::uint64_t>> kGolden[] 
     // The two escapes were rebuilt on purpose (issue 22: detours round the trap, one disc
     // filling it), which moved these two; the laws' five did not move.
     {"strategies/trap_random_walk", {0x4507e06e83083836ull, 0}},
-    {"strategies/trap_virtual_obstacle", {0x61d2642130beae0dull, 0}}};
+    {"strategies/trap_virtual_obstacle", {0x61d2642130beae0dull, 0}},
+    // Differential-drive robots (docs/robots.md): a Robotarium team, TurtleBots through a
+    // gap, and wheels that clip.
+    {"compare/robots/leader_follower", {0xf960a6f4d124b1beull, 0xf3b81aeddd5ddcc5ull}},
+    {"robots/turtlebot_gap", {0xe105a0152c6b705aull, 0x258267dffb02c225ull}},
+    {"robots/wheels_clip", {0x5ed811875f1527efull, 0}}};
 
 TEST(Strategies, GoldenHashes) {
   for (const auto& [name, want] : kGolden) {
