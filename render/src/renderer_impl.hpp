@@ -187,6 +187,10 @@ struct Renderer::Impl {
   void dynamic_obstacles(const State& s, double alpha);
   // A cross over a failed robot.
   void failed_marker(double x, double y, double r, Rgba c);
+  // Robots with a heading model: a line from the centre to the rim along the heading, the
+  // two wheels of a differential drive, and the control point as a dot when it lies
+  // beyond half the radius.
+  void headings(const State& s, double alpha);
   // A dashed segment.
   void dashed(double x0, double y0, double x1, double y1, double w, Rgba c);
   // Cut links, the sensing ring and a moved goal, over state s.

@@ -233,6 +233,7 @@ void Renderer::Impl::formation(const State& s, double alpha, const Team* team) {
   if (!virtual_lead && member(leader) && shown(leader))
     add_disc(lx, ly, robot_px(world.robots[leader]), faded(kLeader, alpha), faded(kLeaderStroke, alpha), stroke_w());
   flush_all();
+  headings(s, alpha);
   if (opt.names)
     for (std::size_t i = 0; i < n; ++i) {
       if (!shown(i)) continue;
@@ -254,6 +255,32 @@ void Renderer::Impl::dynamic_obstacles(const State& s, double alpha) {
     if (s.has_obstacle(k))
       add_disc(px_x(s.obstacle_position[k].x()), px_y(s.obstacle_position[k].y()), world.obstacles[k].radius * L.scale,
                faded(kObstacleFill, alpha), faded(kObstacleStroke, alpha), obstacle_stroke_w());
+  flush_all();
+}
+
+void Renderer::Impl::headings(const State& s, double alpha) {
+  if (s.heading.empty()) return;
+  const Rgba ink = faded(kText, alpha);
+  for (std::size_t i = 0; i < world.robots.size(); ++i) {
+    const Robot& r = world.robots[i];
+    if (!r.model.heading() || !s.is_present(i)) continue;
+    const Vec2& p = s.position[i];
+    const Vec2 e(std::cos(s.heading[i]), std::sin(s.heading[i])), ep(-e.y(), e.x());
+    const Vec2 rim = p + r.radius * e;
+    add_segment(px_x(p.x()), px_y(p.y()), px_x(rim.x()), px_y(rim.y()), std::max(0.75, line_w() * 0.8), ink);
+    if (r.model.type == ModelType::DifferentialDrive) {
+      const double half = std::max(0.75, 0.25 * r.model.wheel_radius * L.scale);
+      for (double side : {-1.0, 1.0}) {
+        const Vec2 c = p + side * std::min(r.model.wheel_base / 2, r.radius) * ep;
+        const Vec2 a = c - r.model.wheel_radius * e, b = c + r.model.wheel_radius * e;
+        add_segment(px_x(a.x()), px_y(a.y()), px_x(b.x()), px_y(b.y()), half, ink);
+      }
+    }
+    if (r.model.control_point > r.radius / 2) {
+      const Vec2 xi = p + r.model.control_point * e;
+      add_disc(px_x(xi.x()), px_y(xi.y()), std::max(1.5, 0.12 * r.radius * L.scale), ink, ink, 0.0);
+    }
+  }
   flush_all();
 }
 
