@@ -42,6 +42,21 @@ py::array_t<double> vec2s(const std::vector<Vec2>& v) {
   return a;
 }
 
+// Each robot's heading (rad), forward speed (m/s) and yaw rate (rad/s), as ControlView's:
+// the model's, or a double integrator's velocity direction, |v| and 0.
+py::array_t<double> per_robot(const State& s, int which) {
+  const std::size_t n = s.position.size();
+  py::array_t<double> a({static_cast<py::ssize_t>(n)});
+  double* d = a.mutable_data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& v = s.velocity[i];
+    if (which == 0) d[i] = !s.heading.empty() ? s.heading[i] : (v.norm() > 0 ? std::atan2(v.y(), v.x()) : 0.0);
+    else if (which == 1) d[i] = !s.speed.empty() ? s.speed[i] : v.norm();
+    else d[i] = !s.angular_velocity.empty() ? s.angular_velocity[i] : 0.0;
+  }
+  return a;
+}
+
 // A 1-D array that owns `v` (no copy): NumPy frees it with the array.
 template <class T>
 py::array_t<T> owned(std::vector<T>&& v) {
@@ -363,6 +378,9 @@ PYBIND11_MODULE(_core, m) {
   py::class_<State>(m, "State")
       .def_property_readonly("positions", [](const State& s) { return vec2s(s.position); })
       .def_property_readonly("velocities", [](const State& s) { return vec2s(s.velocity); })
+      .def_property_readonly("headings", [](const State& s) { return per_robot(s, 0); })
+      .def_property_readonly("speeds", [](const State& s) { return per_robot(s, 1); })
+      .def_property_readonly("angular_velocities", [](const State& s) { return per_robot(s, 2); })
       .def_readonly("step", &State::step)
       .def_readonly("time", &State::time)
       .def("__repr__", [](const State& s) { return "<formation.State step " + std::to_string(s.step) + ">"; });
@@ -370,6 +388,12 @@ PYBIND11_MODULE(_core, m) {
   py::class_<PyView>(m, "View", "What a Python controller sees at one step")
       .def_property_readonly("positions", [](const PyView& p) { return vec2s(p.v().state().position); })
       .def_property_readonly("velocities", [](const PyView& p) { return vec2s(p.v().state().velocity); })
+      .def_property_readonly("headings", [](const PyView& p) { return per_robot(p.v().state(), 0); },
+                             "heading per robot, rad (a heading model's; a double integrator's velocity direction)")
+      .def_property_readonly("speeds", [](const PyView& p) { return per_robot(p.v().state(), 1); },
+                             "forward speed per robot, m/s (a double integrator's |v|)")
+      .def_property_readonly("angular_velocities", [](const PyView& p) { return per_robot(p.v().state(), 2); },
+                             "yaw rate per robot, rad/s (0 for a double integrator)")
       .def_property_readonly("step", [](const PyView& p) { return p.v().state().step; })
       .def_property_readonly("time", [](const PyView& p) { return p.v().state().time; })
       .def_property_readonly("dt", [](const PyView& p) { return p.v().world().time.dt; })

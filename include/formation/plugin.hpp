@@ -58,8 +58,15 @@ class ControlView {
  public:
   virtual ~ControlView();
   virtual const World& world() const = 0;
-  /// The snapshot: positions, velocities, step and time.
+  /// The snapshot: positions, velocities, step and time. A robot with a heading model
+  /// (unicycle, differential_drive) is its control point here: its position, velocity
+  /// and the radius world() gives it are the control point's (docs/robots.md).
   virtual const State& state() const = 0;
+  /// Robot i's heading (rad), forward speed (m/s) and yaw rate (rad/s): its model's, or a
+  /// double integrator's velocity direction (0 at rest), |v| and 0.
+  double heading(std::size_t i) const;
+  double speed(std::size_t i) const;
+  double angular_velocity(std::size_t i) const;
   /// Who is in the formation after the faults so far, who leads, each member's slot d_i.
   virtual const Team& team() const = 0;
   /// The slots r_i = p_L + R(theta) d_i placed around the leader (or virtual leader), with

@@ -87,6 +87,23 @@ std::string controller_name(const ControllerParams& c) {
 }
 
 ControlView::~ControlView() = default;
+
+double ControlView::heading(std::size_t i) const {
+  const State& s = state();
+  if (!s.heading.empty()) return s.heading[i];
+  const Vec2& v = s.velocity[i];
+  return v.norm() > 0 ? std::atan2(v.y(), v.x()) : 0.0;
+}
+
+double ControlView::speed(std::size_t i) const {
+  const State& s = state();
+  return s.speed.empty() ? s.velocity[i].norm() : s.speed[i];
+}
+
+double ControlView::angular_velocity(std::size_t i) const {
+  const State& s = state();
+  return s.angular_velocity.empty() ? 0.0 : s.angular_velocity[i];
+}
 CustomController::~CustomController() = default;
 
 // ---- the registry -----------------------------------------------------------

@@ -126,3 +126,23 @@ def test_one_simulation_stepped_from_four_threads_at_once_is_serialised(worlds):
         t.join()
     assert not errors, errors
     assert sim.state.step == 4 * 300 * 2  # every step counted once: none lost, none doubled
+
+
+def test_a_python_controller_runs_on_differential_drive_robots(worlds):
+    # The same law on TurtleBots: it sees control points, and the view gives each robot's
+    # heading, forward speed and yaw rate.
+    seen = []
+
+    def law(view):
+        seen.append((view.headings.copy(), view.speeds.copy(), view.angular_velocities.copy()))
+        return 0.8 * (view.slots - view.positions) - 1.5 * view.velocities + view.avoidance()
+
+    r = formation.run(worlds / "robots" / "turtlebot_gap.yaml", controller=law, set={"time.duration": 10})
+    assert r.summary["models"]["differential_drive"]["robots"] == 4
+    headings = np.array([h for h, _, _ in seen])
+    speeds = np.array([v for _, v, _ in seen])
+    omegas = np.array([w for _, _, w in seen])
+    assert headings.shape == (len(seen), 4)
+    assert np.ptp(headings[:, 3]) > 0.05         # tb3 starts 20 degrees off and turns
+    assert np.all(np.abs(speeds) <= 0.22 + 1e-9)  # the preset's max_speed
+    assert np.any(np.abs(omegas) > 0)
