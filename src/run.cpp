@@ -208,7 +208,7 @@ Summary run_world(const World& world, const RunOptions& options) {
   State control_state;
   auto as_seen = [&](const State& s) -> const State& {
     if (!headings) return s;
-    detail::to_control(world, s, control_state);
+    detail::to_control(world, s, sim.heading_directions(), control_state);
     return control_state;
   };
   const std::unique_ptr<Controller> controller = options.controller ? options.controller(cw) : make_controller(cw);

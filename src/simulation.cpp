@@ -82,6 +82,9 @@ struct Simulation::Impl {
   std::vector<b2Body*> obstacle_bodies;
   std::vector<b2Vec2> forces;
   std::vector<detail::Actuation> actuation;
+  std::vector<Vec2> dir;  // each robot's (cos theta, sin theta) at the current state
+  std::vector<b2Vec2> linear;
+  std::vector<float> angular;
   std::vector<const detail::Model*> models;
   std::array<Saturation, 3> saturated;
   bool headings = false;
@@ -96,10 +99,13 @@ struct Simulation::Impl {
     bodies = detail::add_bodies(b2, w, &obstacle_bodies);
     headings = w.has_heading_models();
     for (const Robot& r : w.robots) models.push_back(&detail::model_of(r.model.type));
+    if (headings)
+      for (double th : state.heading) dir.emplace_back(std::cos(th), std::sin(th));
   }
 
   detail::Motion motion(std::size_t i) const {
-    return {state.heading[i], state.speed[i], state.angular_velocity[i], state.wheel_left[i], state.wheel_right[i]};
+    return {state.heading[i], state.speed[i], state.angular_velocity[i], state.wheel_left[i], state.wheel_right[i],
+            dir[i]};
   }
   void keep(std::size_t i, const detail::Motion& m) {
     state.heading[i] = m.theta;
@@ -107,6 +113,7 @@ struct Simulation::Impl {
     state.angular_velocity[i] = m.omega;
     state.wheel_left[i] = m.wheel_left;
     state.wheel_right[i] = m.wheel_right;
+    dir[i] = Vec2(std::cos(m.theta), std::sin(m.theta));
   }
 
   void read_back() {
@@ -149,8 +156,10 @@ void Simulation::step(const std::vector<Vec2>& u) {
   } else {
     // Each robot's model says what to set; every value is checked before any is set.
     m.actuation.resize(m.bodies.size());
-    std::vector<b2Vec2> linear(m.bodies.size());
-    std::vector<float> angular(m.bodies.size(), 0.0f);
+    m.linear.resize(m.bodies.size());
+    m.angular.resize(m.bodies.size());
+    std::vector<b2Vec2>& linear = m.linear;
+    std::vector<float>& angular = m.angular;
     for (std::size_t i = 0; i < m.bodies.size(); ++i) {
       if (!m.state.is_present(i)) continue;
       const Robot& r = m.world.robots[i];
@@ -185,6 +194,8 @@ void Simulation::step(const std::vector<Vec2>& u) {
   m.state.time = static_cast<double>(m.state.step) * m.world.time.dt;
   m.read_back();
 }
+
+const std::vector<Vec2>& Simulation::heading_directions() const { return impl_->dir; }
 
 const Saturation& Simulation::saturation(ModelType type) const {
   return impl_->saturated[static_cast<std::size_t>(type)];

@@ -73,6 +73,10 @@ class Simulation {
   /// How often each limit bound so far, over the robots of model `type`.
   const Saturation& saturation(ModelType type) const;
 
+  /// Each robot's (cos theta, sin theta) in the current state, with a heading model in
+  /// the world (empty otherwise): computed once a step, for the control points.
+  const std::vector<Vec2>& heading_directions() const;
+
   /// Removes robot i from the world (a fault of mode `remove`): its body no longer moves
   /// or touches anything; State::present marks it. Removing it twice does nothing.
   void remove(std::size_t i);

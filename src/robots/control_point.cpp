@@ -18,7 +18,7 @@ World control_world(const World& world) {
   return w;
 }
 
-void to_control(const World& world, const State& s, State& out) {
+void to_control(const World& world, const State& s, const std::vector<Vec2>& dirs, State& out) {
   out.step = s.step;
   out.time = s.time;
   out.position = s.position;
@@ -34,9 +34,11 @@ void to_control(const World& world, const State& s, State& out) {
   for (std::size_t i = 0; i < world.robots.size(); ++i) {
     const RobotModel& m = world.robots[i].model;
     if (!m.heading()) continue;
-    const Motion mo{s.heading[i], s.speed[i], s.angular_velocity[i], 0, 0};
-    out.position[i] = control_point(m, s.position[i], mo.theta);
-    out.velocity[i] = control_velocity(m, mo);
+    const double v = s.speed[i], w = s.angular_velocity[i];
+    const Vec2& e = dirs[i];
+    const Vec2 ep(-e.y(), e.x());
+    out.position[i] = s.position[i] + m.control_point * e;
+    out.velocity[i] = v * e + m.control_point * w * ep;
   }
 }
 

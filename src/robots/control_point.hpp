@@ -14,6 +14,7 @@ World control_world(const World& world);
 
 /// The state the controllers are given: heading robots at their control points. Only
 /// what differs is rewritten into `out` (which keeps its storage from step to step).
-void to_control(const World& world, const State& s, State& out);
+/// `dirs`: each robot's (cos theta, sin theta) for s (Simulation::heading_directions()).
+void to_control(const World& world, const State& s, const std::vector<Vec2>& dirs, State& out);
 
 }  // namespace formation::detail

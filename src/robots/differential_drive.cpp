@@ -41,7 +41,7 @@ class DifferentialDrive final : public Model {
     m.wheel_left = w_l;
     v = k.wheel_radius * (w_r + w_l) / 2;
     omega = k.wheel_radius * (w_r - w_l) / k.wheel_base;
-    return drive(m.theta, v, omega);
+    return drive(m.e, v, omega);
   }
   void read_back(Motion& m, const Vec2& velocity, double angle, double angular) const override {
     read_heading_back(m, velocity, angle, angular);

@@ -16,6 +16,7 @@ struct Motion {
   double omega = 0;        ///< yaw rate, rad/s
   double wheel_left = 0;   ///< rad/s (differential_drive)
   double wheel_right = 0;  ///< rad/s (differential_drive)
+  Vec2 e = Vec2(1, 0);     ///< (cos theta, sin theta), computed once a step
 };
 
 /// What the step sets on a body: a force, or its linear and angular velocity.
@@ -59,8 +60,8 @@ const Model& differential_drive();
 /// u as forward and angular rates, limited, into (v', omega').
 void unicycle_speeds(const RobotModel& model, const Motion& m, const Vec2& u, double h, Saturation& sat, double& v,
                      double& omega);
-/// Step 4: the body's velocities for speeds (v, omega) at heading theta.
-Actuation drive(double theta, double v, double omega);
+/// Step 4: the body's velocities for speeds (v, omega) along the heading e.
+Actuation drive(const Vec2& e, double v, double omega);
 /// Step 5 for both heading models.
 void read_heading_back(Motion& m, const Vec2& velocity, double angle, double angular);
 }  // namespace models

@@ -9,7 +9,7 @@ namespace formation::detail::models {
 
 void unicycle_speeds(const RobotModel& k, const Motion& m, const Vec2& u, double h, Saturation& sat, double& v,
                      double& omega) {
-  const double c = std::cos(m.theta), s = std::sin(m.theta);
+  const double c = m.e.x(), s = m.e.y();
   // 1. The control point's acceleration as forward and sideways parts.
   const double a_f = c * u.x() + s * u.y();
   const double a_l = -s * u.x() + c * u.y();
@@ -37,10 +37,10 @@ void unicycle_speeds(const RobotModel& k, const Motion& m, const Vec2& u, double
   }
 }
 
-Actuation drive(double theta, double v, double omega) {
+Actuation drive(const Vec2& e, double v, double omega) {
   Actuation a;
   a.set_velocity = true;
-  a.linear = v * Vec2(std::cos(theta), std::sin(theta));
+  a.linear = v * e;
   a.angular = omega;
   return a;
 }
@@ -48,7 +48,7 @@ Actuation drive(double theta, double v, double omega) {
 void read_heading_back(Motion& m, const Vec2& velocity, double angle, double angular) {
   // 5. The forward part of the body's velocity along the heading the step started with:
   // without a contact the speed set; a contact's sideways push is dropped (no slip).
-  m.v = velocity.x() * std::cos(m.theta) + velocity.y() * std::sin(m.theta);
+  m.v = velocity.dot(m.e);
   m.omega = angular;
   m.theta = angle;
 }
@@ -60,7 +60,7 @@ class Unicycle final : public Model {
   Actuation actuate(const Robot& r, Motion& m, const Vec2& u, double h, Saturation& sat) const override {
     double v = 0, omega = 0;
     unicycle_speeds(r.model, m, u, h, sat, v, omega);
-    return drive(m.theta, v, omega);
+    return drive(m.e, v, omega);
   }
   void read_back(Motion& m, const Vec2& velocity, double angle, double angular) const override {
     read_heading_back(m, velocity, angle, angular);
