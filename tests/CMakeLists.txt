@@ -259,6 +259,10 @@ add_library(test_pursuit MODULE ${PROJECT_SOURCE_DIR}/examples/custom_controller
 target_link_libraries(test_pursuit PRIVATE formation_core)
 # --plugin repeats, as README says and the shard commands write it (before: "At Most 1
 # required but received 2").
+# A plug-in's law on differential-drive robots: it sees control points, unchanged.
+cli_test(plugin_on_differential_drive 0 "PASS .*pursuit, 12000 steps, no contact, goal at t=.*formed at"
+         check ${PROJECT_SOURCE_DIR}/examples/custom_controller/pursuit.yaml --plugin $<TARGET_FILE:test_pursuit>
+         --set "robot_defaults.model={type: differential_drive, max_speed: 1.5, max_angular_speed: 3}" --set "obstacles=[]")
 cli_test(plugin_twice 0 "pursuit .*test_half_first .*test_half_second"
          validate --plugin $<TARGET_FILE:test_pursuit> --plugin $<TARGET_FILE:test_throwing_plugin> --controllers)
 add_test(NAME slurm.sweep_plugin

@@ -305,3 +305,35 @@ TEST(Robots, LoaderRefusesWhatTheModelCannotDo) {
   const World w = formation::load_world_string(base + "velocity: [0, 0.2], model: {type: unicycle}}\n");
   EXPECT_NEAR(w.robots[0].heading, kPi / 2, 1e-12);
 }
+
+TEST(Robots, MixedTeamsRunEachRobotOnItsOwnModel) {
+  // One of each model under leader_follower: each moves by its own law, the double
+  // integrator's heading is its velocity's direction, and the outputs hold every column.
+  const World w = formation::load_world_string(R"(
+time: {dt: 0.01, duration: 30}
+goal: {position: [6, 0], tolerance: 0.2}
+controller: {type: leader_follower, goal_gain: 0.5, max_accel: 1, max_speed: 0.5}
+robot_defaults: {radius: 0.2}
+robots:
+  - {name: L, position: [0, 0], leader: true, model: {type: differential_drive, max_speed: 0.4}}
+  - {name: u, position: [-1, 1], heading: 45, model: {type: unicycle, max_speed: 0.6}}
+  - {name: d, position: [-1, -1]}
+formation: {shape: wedge, spacing: 0.8}
+)");
+  formation::test::TempDir tmp;
+  formation::RunOptions o;
+  o.out_dir = (tmp / "o").string();
+  const formation::Summary s = formation::run_world(w, o);
+  EXPECT_TRUE(s.reached_goal);
+  EXPECT_EQ(s.contacts_robot_robot + s.contacts_robot_obstacle, 0);
+  ASSERT_EQ(s.models.size(), 3u);
+  EXPECT_EQ(s.models[0].type, "double_integrator");
+  EXPECT_EQ(s.models[1].type, "unicycle");
+  EXPECT_EQ(s.models[2].type, "differential_drive");
+  const std::string csv = formation::test::read(tmp / "o" / "trajectory.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "step,t,robot,x,y,vx,vy,ux,uy,theta,omega,wheel_left,wheel_right");
+  EXPECT_EQ(csv.find("nan"), std::string::npos);
+  const std::string summary = formation::test::read(tmp / "o" / "summary.json");
+  EXPECT_THAT(summary, HasSubstr("\"differential_drive\": {\n      \"robots\": 1,\n      \"saturated\""));
+  EXPECT_THAT(formation::test::read(tmp / "o" / "world.json"), HasSubstr("\"type\": \"unicycle\""));
+}
