@@ -769,7 +769,7 @@ class Compiler {
         const BodySpec& b = e.body;
         Robot r{b.name.get_or("robot" + std::to_string(w.robots.size())), *b.position,
                 b.velocity.get_or(Vec2::Zero()), radius(b.radius, default_radius_, where + ".radius"),
-                mass(b.mass, default_mass_, where + ".mass")};
+                mass(b.mass, default_mass_, where + ".mass"), RobotModel{}, 0.0};
         r.model = compile_model(f_, s_.default_model, b.model, r.radius, b.radius.set || s_.default_radius.set,
                                 w.time.dt, where);
         set_heading(r, b.heading, b.velocity, b.model.set ? b.model.at : b.at, where);
@@ -793,7 +793,7 @@ class Compiler {
         std::size_t k = 0;
         for (const Placed& p : generate(g, where, "robot", tmpl)) {
           w.robots.push_back(Robot{prefix(g, "robot") + std::to_string(k++), p.position,
-                                   g.velocity.get_or(Vec2::Zero()), p.radius, tmpl.mass});
+                                   g.velocity.get_or(Vec2::Zero()), p.radius, tmpl.mass, RobotModel{}, 0.0});
           w.robots.back().model = model;
           set_heading(w.robots.back(), g.heading, g.velocity, g.model.set ? g.model.at : g.at, where);
           robot_at_.push_back(g.at);
