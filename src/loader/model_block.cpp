@@ -59,7 +59,8 @@ void parse_model(const Reader& p, const YAML::Node& v, const std::string& where,
                               "max_angular_accel", "reverse", "wheel_radius", "wheel_base", "max_wheel_speed",
                               "max_wheel_accel", "wheel_saturation"})) {
     const std::string key = where + "." + k;
-    auto number = [&](Field<double>& f) { p.set(f, x, [&](auto& n) { return p.number(n, key); }); };
+    const YAML::Node& node = x;  // clang 14 cannot capture a structured binding
+    auto number = [&](Field<double>& f) { p.set(f, node, [&](auto& n) { return p.number(n, key); }); };
     if (k == "type") p.set(m.type, x, [&](auto& n) { return p.string(n, key); });
     else if (k == "preset") p.set(m.preset, x, [&](auto& n) { return p.string(n, key); });
     else if (k == "wheel_saturation") p.set(m.wheel_saturation, x, [&](auto& n) { return p.string(n, key); });
