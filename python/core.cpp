@@ -120,6 +120,12 @@ class ArrayRecorder final : public Recorder {
       for (double x : {v.state.position[i].x(), v.state.position[i].y(), v.state.velocity[i].x(),
                        v.state.velocity[i].y(), v.commands[i].x(), v.commands[i].y()})
         rows_.push_back(x);
+    // With a heading model: theta (within (-pi, pi], as trajectory.csv), omega and the wheels.
+    if (!v.state.heading.empty())
+      for (std::size_t i = 0; i < n; ++i)
+        for (double x : {std::atan2(std::sin(v.state.heading[i]), std::cos(v.state.heading[i])),
+                         v.state.angular_velocity[i], v.state.wheel_left[i], v.state.wheel_right[i]})
+          motion_.push_back(x);
     const double nan = std::numeric_limits<double>::quiet_NaN();
     rr_.push_back(std::isfinite(v.clearances.robot_robot) ? v.clearances.robot_robot : nan);
     ro_.push_back(std::isfinite(v.clearances.robot_obstacle) ? v.clearances.robot_obstacle : nan);
@@ -139,6 +145,12 @@ class ArrayRecorder final : public Recorder {
     auto* heap = new std::vector<double>(std::move(rows_));
     py::capsule free(heap, [](void* p) { delete static_cast<std::vector<double>*>(p); });
     out["trajectory"] = py::array_t<double>({states, n, py::ssize_t{6}}, heap->data(), free);
+    if (!motion_.empty()) {
+      // motion: (states, robots, 4) = theta, omega, wheel_left, wheel_right.
+      auto* m = new std::vector<double>(std::move(motion_));
+      py::capsule free_m(m, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+      out["motion"] = py::array_t<double>({states, n, py::ssize_t{4}}, m->data(), free_m);
+    }
     out["step"] = owned(std::move(step_));
     out["t"] = owned(std::move(t_));
     out["robot_robot"] = owned(std::move(rr_));
@@ -154,7 +166,7 @@ class ArrayRecorder final : public Recorder {
 
  private:
   std::vector<std::int64_t> step_;
-  std::vector<double> t_, rows_, rr_, ro_, shape_, tracking_, theta_;
+  std::vector<double> t_, rows_, rr_, ro_, shape_, tracking_, theta_, motion_;
   std::vector<Contact> contacts_;
 };
 

@@ -145,8 +145,11 @@ class Result:
     - ``summary``: summary.json as a dict;
     - ``step``, ``t``: (states,) step index and time of each recorded state;
     - ``positions``, ``velocities``, ``commands``: (states, robots, 2) arrays;
-    - ``trajectory``: trajectory.csv's columns (step, t, robot, x, y, vx, vy, ux, uy),
-      one entry per robot per state, robot as its index into ``robots``;
+    - ``trajectory``: trajectory.csv's columns (step, t, robot, x, y, vx, vy, ux, uy,
+      and with a heading model theta, omega, wheel_left, wheel_right), one entry per
+      robot per state, robot as its index into ``robots``;
+    - ``headings``, ``angular_velocities``: (states, robots) arrays with a heading model
+      in the world (docs/robots.md), else None;
     - ``clearances``: step, t, robot_robot, robot_obstacle (NaN: no such pair);
     - ``formation``: step, t, shape_error, tracking_error, theta (None without a shape);
     - ``contacts``: step, t, a, b, kind (0 robot-robot, 1 robot-obstacle: b an obstacle).
@@ -163,6 +166,9 @@ class Result:
         self.positions = data[:, :, 0:2]
         self.velocities = data[:, :, 2:4]
         self.commands = data[:, :, 4:6]
+        self._motion = raw.get("motion")  # (states, robots, 4): theta, omega, wheel_left, wheel_right
+        self.headings = None if self._motion is None else self._motion[:, :, 0]
+        self.angular_velocities = None if self._motion is None else self._motion[:, :, 1]
         self.clearances = {"step": self.step, "t": self.t, "robot_robot": raw["robot_robot"],
                            "robot_obstacle": raw["robot_obstacle"]}
         self.formation = None
@@ -175,9 +181,18 @@ class Result:
     def trajectory(self):
         states, n, _ = self._data.shape
         flat = self._data.reshape(states * n, 6)
-        return {"step": np.repeat(self.step, n), "t": np.repeat(self.t, n),
-                "robot": np.tile(np.arange(n), states), "x": flat[:, 0], "y": flat[:, 1],
-                "vx": flat[:, 2], "vy": flat[:, 3], "ux": flat[:, 4], "uy": flat[:, 5]}
+        out = {"step": np.repeat(self.step, n), "t": np.repeat(self.t, n),
+               "robot": np.tile(np.arange(n), states), "x": flat[:, 0], "y": flat[:, 1],
+               "vx": flat[:, 2], "vy": flat[:, 3], "ux": flat[:, 4], "uy": flat[:, 5]}
+        if self._motion is not None:
+            m = self._motion.reshape(states * n, 4)
+            out.update({"theta": m[:, 0], "omega": m[:, 1]})
+            if any(r.get("model", {}).get("type") == "differential_drive" for r in self._world_robots()):
+                out.update({"wheel_left": m[:, 2], "wheel_right": m[:, 3]})
+        return out
+
+    def _world_robots(self):
+        return json.loads(self.world.json()).get("robots", [])
 
     @property
     def expect_passed(self):

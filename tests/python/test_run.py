@@ -118,3 +118,18 @@ def test_ctrl_c_stops_a_sweep_at_once(worlds, tmp_path):
     assert time.monotonic() - start < 10
     assert p.returncode != 0
     assert "KeyboardInterrupt" in err, err
+
+
+def test_heading_columns_equal_the_csv(worlds, tmp_path):
+    # With a heading model, trajectory.csv's theta, omega and wheel columns are the
+    # Result's, bit for bit; a world of double integrators has none.
+    out = tmp_path / "tb"
+    r = formation.run(worlds / "robots" / "turtlebot_gap.yaml", out=out, set={"time.duration": 5})
+    traj = csv_columns(out / "trajectory.csv")
+    t = r.trajectory
+    for col in ("theta", "omega", "wheel_left", "wheel_right"):
+        assert np.array_equal(traj[col], t[col]), col
+    assert r.headings.shape == (len(r.step), 4)
+    assert np.array_equal(r.headings.ravel(), traj["theta"])
+    plain = formation.run(worlds / "paper.yaml", set={"time.duration": 1})
+    assert plain.headings is None and "theta" not in plain.trajectory
