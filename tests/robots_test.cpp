@@ -337,3 +337,16 @@ formation: {shape: wedge, spacing: 0.8}
   EXPECT_THAT(summary, HasSubstr("\"differential_drive\": {\n      \"robots\": 1,\n      \"saturated\""));
   EXPECT_THAT(formation::test::read(tmp / "o" / "world.json"), HasSubstr("\"type\": \"unicycle\""));
 }
+
+TEST(Robots, ARobotMayLeaveRobotDefaultsModelForAPlainDisc) {
+  const World w = formation::load_world_string(R"(
+goal: {position: [5, 5]}
+robot_defaults: {model: {preset: gritsbot}}
+robots:
+  - {name: g, position: [0, 0], leader: true}
+  - {name: disc, position: [1, 0], radius: 0.1, model: {type: double_integrator}}
+)");
+  EXPECT_EQ(w.robots[0].model.type, formation::ModelType::DifferentialDrive);
+  EXPECT_EQ(w.robots[1].model.type, formation::ModelType::DoubleIntegrator);
+  EXPECT_TRUE(w.robots[1].model.preset.empty());
+}

@@ -81,8 +81,13 @@ RobotModel compile_model(const std::string& file, const ModelBlock& defaults, co
                          bool radius_explicit, double dt, const std::string& where) {
   RobotModel m;
   if (!defaults.set && !own.set) return m;
-  const Field<std::string>& type = pick(own.type, defaults.type);
-  const Field<std::string>& preset_name = pick(own.preset, defaults.preset);
+  // A robot that names its own type leaves robot_defaults' model behind when that type is
+  // double_integrator (a team of GRITSbots may hold one plain disc).
+  const bool own_plain = own.type.set && *own.type == "double_integrator";
+  const ModelBlock none;
+  const ModelBlock& base = own_plain ? none : defaults;
+  const Field<std::string>& type = pick(own.type, base.type);
+  const Field<std::string>& preset_name = pick(own.preset, base.preset);
   const Preset* preset = nullptr;
   if (preset_name.set) {
     preset = find_preset(*preset_name);
