@@ -56,7 +56,7 @@ namespace models {
 const Model& double_integrator();
 const Model& unicycle();
 const Model& differential_drive();
-/// ROBOTS.md steps 1-2, shared by both heading models: the control point's acceleration
+/// docs/robots.md steps 1-2, shared by both heading models: the control point's acceleration
 /// u as forward and angular rates, limited, into (v', omega').
 void unicycle_speeds(const RobotModel& model, const Motion& m, const Vec2& u, double h, Saturation& sat, double& v,
                      double& omega);
