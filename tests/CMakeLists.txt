@@ -451,6 +451,9 @@ cli_test(compare_expect_fails 1 "expect_fail +apf .*false *$"
          compare ${CMAKE_CURRENT_SOURCE_DIR}/data/expect_fail.yaml)
 cli_test(key_for_another_type 2 "wrong_key.yaml:5:3: error: controller.robot_attraction is not used by controller type 'leader_follower'"
          validate ${CMAKE_CURRENT_SOURCE_DIR}/data/wrong_key.yaml)
+# The printed summary names the models that ran.
+cli_test(summary_names_the_models 0 "robots +6 differential_drive \\(limits bound in [0-9]+ robot-steps\\)"
+         run ${PROJECT_SOURCE_DIR}/worlds/compare/robots/leader_follower.yaml)
 # Wheels that saturate: the curvature scale keeps is lost with clip, which arrives later.
 cli_test(wheels_clip_is_slower 1 "expected the leader at the goal by t=4.2 s, but it arrived at t=5.41 s"
          check ${PROJECT_SOURCE_DIR}/worlds/robots/wheels_scale.yaml --set robot_defaults.model.wheel_saturation=clip)
