@@ -46,7 +46,7 @@ py::array_t<double> vec2s(const std::vector<Vec2>& v) {
 // the model's, or a double integrator's velocity direction, |v| and 0.
 py::array_t<double> per_robot(const State& s, int which) {
   const std::size_t n = s.position.size();
-  py::array_t<double> a({static_cast<py::ssize_t>(n)});
+  py::array_t<double> a(static_cast<py::ssize_t>(n));
   double* d = a.mutable_data();
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2& v = s.velocity[i];
