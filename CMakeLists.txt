@@ -36,6 +36,7 @@ find_package(spectra 1.0 CONFIG REQUIRED)
 add_library(formation_core SHARED
   src/world_loader.cpp
   src/loader/model_block.cpp
+  src/loader/expect_block.cpp
   src/world_compiler.cpp
   src/geometry/clearances.cpp
   src/geometry/shape.cpp

@@ -1,6 +1,7 @@
 // Stage two of loading: WorldSpec -> World. Checks every value against its valid
 // range, runs the generators, and checks the initial configuration.
 #include "world_spec.hpp"
+#include "loader/expect_block.hpp"
 #include "loader/model_block.hpp"
 #include "control/registry.hpp"
 #include "random.hpp"
@@ -152,66 +153,11 @@ class Compiler {
     if (s_.record_every.set && *s_.record_every < 1)
       fail(f_, s_.record_every.at, "record.every must be >= 1, got " + std::to_string(*s_.record_every));
     w.record_every = s_.record_every.get_or(1);
-    if (s_.expect_collision_free.set) w.expect.collision_free = *s_.expect_collision_free;
-    if (s_.expect_reach_goal_within.set)
-      w.expect.reach_goal_within = positive(s_.expect_reach_goal_within, 0, "expect.reach_goal_within", "s");
-    for (const Field<double>* f : {&s_.expect_formed_within, &s_.expect_shape_error_below})
-      if (f->set && !w.formation)
-        fail(f_, f->at, std::string(f == &s_.expect_formed_within ? "expect.formed_within" : "expect.shape_error_below") +
-                            " needs a 'formation' block: there is no shape to measure against");
-    if (s_.expect_formed_within.set)
-      w.expect.formed_within = non_negative(s_.expect_formed_within, 0, "expect.formed_within");
-    if (s_.expect_shape_error_below.set)
-      w.expect.shape_error_below = positive(s_.expect_shape_error_below, 0, "expect.shape_error_below", "m");
-    if (s_.expect_stalled.set) w.expect.stalled = *s_.expect_stalled;
-    if (s_.expect_connected.set) w.expect.connected = *s_.expect_connected;
-    if (s_.expect_recovered_within.set) {
-      if (!w.formation)
-        fail(f_, s_.expect_recovered_within.at, "expect.recovered_within needs a 'formation' block: there is no shape to recover");
-      if (std::none_of(w.events.begin(), w.events.end(), [](const Event& e) { return e.kind == EventKind::Fail; }))
-        fail(f_, s_.expect_recovered_within.at,
-             "expect.recovered_within needs a 'fail' event in 'events': there is no fault to recover from");
-      w.expect.recovered_within = positive(s_.expect_recovered_within, 0, "expect.recovered_within", "s");
-    }
-    compile_expect_extra(w);
+    compile_expect(f_, s_, w);
     return w;
   }
 
  private:
-  // The expectations on how a run ends and on its counts (leader_after and the rest).
-  void compile_expect_extra(World& w) const {
-    Expect& x = w.expect;
-    if (s_.expect_leader_after.set) {
-      const std::string& who = *s_.expect_leader_after;
-      const bool robot = std::any_of(w.robots.begin(), w.robots.end(), [&](const Robot& r) { return r.name == who; });
-      if (!robot && who != "virtual")
-        fail(f_, s_.expect_leader_after.at,
-             "expect.leader_after names no robot: '" + who + "' (a robot's name, or 'virtual' for a virtual leader)");
-      x.leader_after = who;
-    }
-    if (s_.expect_connected_at_end.set) x.connected_at_end = *s_.expect_connected_at_end;
-    for (const Field<bool>* f : {&s_.expect_formed_at_end})
-      if (f->set && !w.formation)
-        fail(f_, f->at, "expect.formed_at_end needs a 'formation' block: there is no shape to measure against");
-    if (s_.expect_formed_after.set && !w.formation)
-      fail(f_, s_.expect_formed_after.at, "expect.formed_after needs a 'formation' block: there is no shape to measure against");
-    if (s_.expect_formed_at_end.set) x.formed_at_end = *s_.expect_formed_at_end;
-    if (s_.expect_formed_after.set) x.formed_after = non_negative(s_.expect_formed_after, 0, "expect.formed_after");
-    if (s_.expect_goal_distance_below.set)
-      x.goal_distance_below = positive(s_.expect_goal_distance_below, 0, "expect.goal_distance_below", "m");
-    if (s_.expect_follower_distance_below.set) {
-      if (w.robots.size() < 2)
-        fail(f_, s_.expect_follower_distance_below.at, "expect.follower_distance_below needs a follower: there is one robot");
-      x.follower_distance_below = positive(s_.expect_follower_distance_below, 0, "expect.follower_distance_below", "m");
-    }
-    if (s_.expect_contacts_at_most.set) {
-      if (*s_.expect_contacts_at_most < 0)
-        fail(f_, s_.expect_contacts_at_most.at,
-             "expect.contacts_at_most must be >= 0, got " + std::to_string(*s_.expect_contacts_at_most));
-      x.contacts_at_most = *s_.expect_contacts_at_most;
-    }
-  }
-
   double positive(const Field<double>& f, double fallback, const std::string& key, const std::string& unit) const {
     if (!f.set) return fallback;
     if (!(*f > 0)) fail(f_, f.at, key + " must be > 0 " + unit + ", got " + num(*f));

@@ -2,6 +2,7 @@
 #include <formation/world_loader.hpp>
 
 #include "world_spec.hpp"
+#include "loader/expect_block.hpp"
 #include "loader/model_block.hpp"
 #include "loader/reader.hpp"
 
@@ -121,37 +122,7 @@ class Parser : public Reader {
         for (auto& [k, x] : keys(v, "record", {"every"}))
           if (k == "every") set(w.record_every, x, [&](auto& n) { return integer(n, "record.every"); });
       } else if (key == "expect") {
-        for (auto& [k, x] : keys(v, "expect", {"collision_free", "reach_goal_within", "formed_within",
-                                                "shape_error_below", "stalled", "recovered_within", "connected",
-                                                "leader_after", "connected_at_end", "formed_at_end",
-                                                "goal_distance_below", "follower_distance_below", "formed_after",
-                                                "contacts_at_most"})) {
-          if (k == "collision_free")
-            set(w.expect_collision_free, x, [&](auto& n) { return boolean(n, "expect.collision_free"); });
-          else if (k == "stalled") set(w.expect_stalled, x, [&](auto& n) { return boolean(n, "expect.stalled"); });
-          else if (k == "connected") set(w.expect_connected, x, [&](auto& n) { return boolean(n, "expect.connected"); });
-          else if (k == "formed_within")
-            set(w.expect_formed_within, x, [&](auto& n) { return number(n, "expect.formed_within"); });
-          else if (k == "shape_error_below")
-            set(w.expect_shape_error_below, x, [&](auto& n) { return number(n, "expect.shape_error_below"); });
-          else if (k == "leader_after")
-            set(w.expect_leader_after, x, [&](auto& n) { return string(n, "expect.leader_after"); });
-          else if (k == "connected_at_end")
-            set(w.expect_connected_at_end, x, [&](auto& n) { return boolean(n, "expect.connected_at_end"); });
-          else if (k == "formed_at_end")
-            set(w.expect_formed_at_end, x, [&](auto& n) { return boolean(n, "expect.formed_at_end"); });
-          else if (k == "goal_distance_below")
-            set(w.expect_goal_distance_below, x, [&](auto& n) { return number(n, "expect.goal_distance_below"); });
-          else if (k == "follower_distance_below")
-            set(w.expect_follower_distance_below, x, [&](auto& n) { return number(n, "expect.follower_distance_below"); });
-          else if (k == "formed_after")
-            set(w.expect_formed_after, x, [&](auto& n) { return number(n, "expect.formed_after"); });
-          else if (k == "contacts_at_most")
-            set(w.expect_contacts_at_most, x, [&](auto& n) { return integer(n, "expect.contacts_at_most"); });
-          else if (k == "recovered_within")
-            set(w.expect_recovered_within, x, [&](auto& n) { return number(n, "expect.recovered_within"); });
-          else set(w.expect_reach_goal_within, x, [&](auto& n) { return number(n, "expect.reach_goal_within"); });
-        }
+        parse_expect(*this, v, w);
       }
     }
   }
