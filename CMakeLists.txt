@@ -31,17 +31,22 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(spectra 1.0 CONFIG REQUIRED)
+find_package(PNG REQUIRED)
 
 # The core library: world loading, controller, Box2D adapter, recorders.
 add_library(formation_core SHARED
   src/world_loader.cpp
   src/loader/model_block.cpp
   src/loader/expect_block.cpp
+  src/loader/shape_block.cpp
+  src/loader/map_block.cpp
   src/world_compiler.cpp
   src/geometry/clearances.cpp
   src/geometry/shape.cpp
   src/geometry/assignment.cpp
   src/geometry/graph.cpp
+  src/geometry/polygon.cpp
+  src/geometry/occupancy.cpp
   src/control/network.cpp
   src/control/sensing.cpp
   src/control/team.cpp
@@ -86,7 +91,7 @@ target_include_directories(formation_core
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(formation_core
   PUBLIC  Eigen3::Eigen
-  PRIVATE box2d::box2d yaml-cpp nlohmann_json::nlohmann_json Threads::Threads Spectra::Spectra ${CMAKE_DL_LIBS})
+  PRIVATE box2d::box2d yaml-cpp nlohmann_json::nlohmann_json Threads::Threads Spectra::Spectra PNG::PNG ${CMAKE_DL_LIBS})
 target_compile_definitions(formation_core PRIVATE FORMATION_VERSION="${PROJECT_VERSION}"
   FORMATION_BOX2D_VERSION="${box2d_VERSION}" FORMATION_YAML_CPP_VERSION="${yaml-cpp_VERSION}")
 # Same arithmetic in every build type, so golden hashes hold for Debug and Release alike.

@@ -13,9 +13,44 @@ constexpr double kStep = kHalfTurn / 6;       // 30 degrees a waypoint around th
 constexpr int kMostAround = 12;         // a whole turn at most
 }  // namespace
 
-double clearance(const Vec2& p, const Disc& d) { return (p - d.centre).norm() - d.radius; }
+namespace {
+
+Vec2 nearest_on(const Vec2& a, const Vec2& b, const Vec2& p) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return a + t * ab;
+}
+
+double cross(const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); }
+
+// Surface gap between two pieces.
+double gap(const Disc& m, const Disc& o) {
+  if (!m.segment && !o.segment) return (o.centre - m.centre).norm() - o.radius - m.radius;
+  return segment_distance(m.centre, m.segment ? m.end : m.centre, o.centre, o.segment ? o.end : o.centre) - o.radius -
+         m.radius;
+}
+
+}  // namespace
+
+double segment_distance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  const Vec2 r = b - a, s = d - c;
+  const double den = cross(r, s);
+  if (den != 0) {
+    const double t = cross(c - a, s) / den, u = cross(c - a, r) / den;
+    if (t >= 0 && t <= 1 && u >= 0 && u <= 1) return 0;
+  }
+  return std::min({(a - nearest_on(c, d, a)).norm(), (b - nearest_on(c, d, b)).norm(),
+                   (c - nearest_on(a, b, c)).norm(), (d - nearest_on(a, b, d)).norm()});
+}
+
+double clearance(const Vec2& p, const Disc& d) {
+  if (d.segment) return (p - nearest_on(d.centre, d.end, p)).norm() - d.radius;
+  return (p - d.centre).norm() - d.radius;
+}
 
 double clearance(const Vec2& a, const Vec2& b, const Disc& d) {
+  if (d.segment) return segment_distance(a, b, d.centre, d.end) - d.radius;
   const Vec2 ab = b - a;
   const double len2 = ab.squaredNorm();
   const double t = len2 > 0 ? std::clamp((d.centre - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
@@ -36,8 +71,8 @@ Trap find_trap(const std::vector<Disc>& obstacles, const Vec2& at, double hold, 
     for (std::size_t k = 0; k < obstacles.size(); ++k) {
       if (in[k]) continue;
       const Disc& o = obstacles[k];
-      if ((o.centre - at).norm() > reach) continue;
-      if ((o.centre - m.centre).norm() - o.radius - m.radius <= pass) {
+      if (((o.segment ? nearest_on(o.centre, o.end, at) : o.centre) - at).norm() > reach) continue;
+      if (gap(m, o) <= pass) {
         in[k] = 1;
         t.members.push_back(k);
       }
@@ -47,12 +82,14 @@ Trap find_trap(const std::vector<Disc>& obstacles, const Vec2& at, double hold, 
   Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (std::size_t k : t.members) {
     const Disc& o = obstacles[k];
-    lo = lo.cwiseMin(o.centre - Vec2::Constant(o.radius));
-    hi = hi.cwiseMax(o.centre + Vec2::Constant(o.radius));
+    const Vec2 tip = o.segment ? o.end : o.centre;
+    lo = lo.cwiseMin(o.centre.cwiseMin(tip) - Vec2::Constant(o.radius));
+    hi = hi.cwiseMax(o.centre.cwiseMax(tip) + Vec2::Constant(o.radius));
   }
   t.centre = (lo + hi) / 2;
   for (std::size_t k : t.members)
-    t.radius = std::max(t.radius, (obstacles[k].centre - t.centre).norm() + obstacles[k].radius);
+    t.radius = std::max({t.radius, (obstacles[k].centre - t.centre).norm() + obstacles[k].radius,
+                         obstacles[k].segment ? (obstacles[k].end - t.centre).norm() + obstacles[k].radius : 0.0});
   return t;
 }
 

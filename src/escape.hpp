@@ -10,11 +10,17 @@
 
 namespace formation::detail {
 
-/// An obstacle as the escape sees it: a disc, m.
+/// An obstacle piece as the escape sees it, m: a disc, or with `segment` the capsule
+/// from `centre` to `end` of that radius (one of a shape's capsules, docs/rooms.md).
 struct Disc {
   Vec2 centre;
   double radius = 0;
+  bool segment = false;
+  Vec2 end = Vec2::Zero();
 };
+
+/// The shortest distance between segments a-b and c-d, m (0 when they cross).
+double segment_distance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d);
 
 /// The obstacles that hold a stall, and the circle that holds them.
 struct Trap {
@@ -23,7 +29,7 @@ struct Trap {
   double radius = 0;                 ///< from centre to the farthest member's surface, m
 };
 
-/// Surface distance from point `p` to disc `d` (negative inside), m.
+/// Surface distance from point `p` to disc (or capsule) `d` (negative inside), m.
 double clearance(const Vec2& p, const Disc& d);
 /// Smallest surface distance from the segment a-b to disc `d` (negative if it cuts it), m.
 double clearance(const Vec2& a, const Vec2& b, const Disc& d);

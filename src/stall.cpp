@@ -19,7 +19,14 @@ constexpr double kQuarterTurn = 1.5707963267948966;  // pi / 2, rad
 std::vector<Disc> StallMonitor::discs(const State& s) const {
   std::vector<Disc> out;
   for (std::size_t k = 0; k < w_.obstacles.size(); ++k)
-    if (s.has_obstacle(k)) out.push_back({s.obstacle_at(w_, k), w_.obstacles[k].radius});
+    if (s.has_obstacle(k)) {
+      const Obstacle& o = w_.obstacles[k];
+      const Vec2 at = s.obstacle_at(w_, k);
+      if (o.disc() || o.capsules.empty()) out.push_back({at, o.radius});
+      // A shape as its capsules (docs/rooms.md): the escape reasons about surfaces.
+      else
+        for (const Capsule& c : o.capsules) out.push_back({Vec2(at + c.a), c.radius, true, Vec2(at + c.b)});
+    }
   return out;
 }
 

@@ -2,7 +2,11 @@
 // range, runs the generators, and checks the initial configuration.
 #include "world_spec.hpp"
 #include "loader/expect_block.hpp"
+#include "loader/map_block.hpp"
 #include "loader/model_block.hpp"
+#include "loader/shape_block.hpp"
+#include "geometry/capsule.hpp"
+#include "geometry/neighbor_grid.hpp"
 #include "control/registry.hpp"
 #include "random.hpp"
 
@@ -137,6 +141,14 @@ class Compiler {
       Arena a{*s_.arena_min, *s_.arena_max};
       if (!(a.min.x() < a.max.x() && a.min.y() < a.max.y()))
         fail(f_, s_.arena_max.at, "arena.max " + pt(a.max) + " must be above and right of arena.min " + pt(a.min));
+      if (s_.arena_walls.get_or(false)) {
+        a.walls = true;
+        a.wall_thickness = positive(s_.arena_wall_thickness, 0.2, "arena.wall_thickness", "m");
+        if (a.wall_thickness < kMinEdge)
+          fail(f_, s_.arena_wall_thickness.at, "arena.wall_thickness must be at least " + num(kMinEdge) + " m");
+      } else if (s_.arena_wall_thickness.set) {
+        fail(f_, s_.arena_wall_thickness.at, "arena.wall_thickness is for 'walls: true'");
+      }
       w.arena = a;
     }
     rng_ = std::make_unique<Rng>(w.seed);
@@ -534,7 +546,7 @@ class Compiler {
         ev.kind = EventKind::Goal;
         ev.value = *e.value;
         for (const Obstacle& o : w.obstacles)
-          if ((ev.value - o.position).norm() < o.radius)
+          if (nearest(w, o, o.position, ev.value, 0.0).s < 0)
             fail(f_, e.value.at, "events: the goal " + pt(ev.value) + " lies inside obstacle '" + o.name + "'");
       } else if (e.kind == "add_obstacle") {
         ev.kind = EventKind::AddObstacle;
@@ -543,9 +555,8 @@ class Compiler {
           if (r.name == *b.name) fail(f_, b.name.at, "events: add_obstacle: the name '" + *b.name + "' is a robot's");
         for (const Obstacle& o : w.obstacles)
           if (o.name == *b.name) fail(f_, b.name.at, "events: add_obstacle: an obstacle is already named '" + *b.name + "'");
-        Obstacle o{*b.name, *b.position, radius(b.radius, 0, "events: add_obstacle.radius", true)};
-        if (!b.radius.set) fail(f_, b.at, "events: add_obstacle needs 'radius'");
-        o.velocity = b.velocity.get_or(Vec2::Zero());
+        if (b.radius.set) radius(b.radius, 0, "events: add_obstacle.radius", true);
+        Obstacle o = compile_obstacle(f_, b, *b.name, "events: add_obstacle");
         o.present_at_start = false;
         ev.obstacle = w.obstacles.size();
         w.obstacles.push_back(o);
@@ -676,10 +687,18 @@ class Compiler {
     if (!s_.has_robots) fail(f_, s_.root, "missing required key 'robots' (a list with exactly one leader)");
     check_work(w);
     // Explicit bodies are known before any generator runs, so random ones avoid them all.
+    // Discs, boxes and polygons by their bounding disc (walls and maps are not avoided by
+    // generators: a robot placed on one is refused at the start, at its line).
+    std::vector<Obstacle> explicit_obstacles(s_.obstacles.size());
     for (std::size_t k = 0; k < s_.obstacles.size(); ++k)
-      if (!s_.obstacles[k].generated)
-        placed_.push_back({*s_.obstacles[k].body.position,
-                           radius(s_.obstacles[k].body.radius, 0, "obstacles[" + std::to_string(k) + "].radius", true)});
+      if (!s_.obstacles[k].generated) {
+        const BodySpec& b = s_.obstacles[k].body;
+        const std::string where = "obstacles[" + std::to_string(k) + "]";
+        if (b.radius.set) radius(b.radius, 0, where + ".radius", true);
+        explicit_obstacles[k] = compile_obstacle(f_, b, b.name.get_or("obstacle"), where);
+        const Obstacle& o = explicit_obstacles[k];
+        if (o.shape != ShapeKind::Wall) placed_.push_back({o.position, o.radius});
+      }
     for (std::size_t k = 0; k < s_.robots.size(); ++k)
       if (!s_.robots[k].generated)
         placed_.push_back({*s_.robots[k].body.position,
@@ -690,9 +709,8 @@ class Compiler {
       const std::string where = "obstacles[" + std::to_string(index++) + "]";
       if (!e.generated) {
         const BodySpec& b = e.body;
-        w.obstacles.push_back(Obstacle{b.name.get_or("obstacle" + std::to_string(w.obstacles.size())),
-                                       *b.position, *b.radius});
-        w.obstacles.back().velocity = b.velocity.get_or(Vec2::Zero());
+        w.obstacles.push_back(explicit_obstacles[index - 1]);
+        w.obstacles.back().name = b.name.get_or("obstacle" + std::to_string(w.obstacles.size() - 1));
         name_at_.push_back(b.name.set ? b.name.at : b.at);
         name_generated_.push_back(false);
       } else {
@@ -704,6 +722,20 @@ class Compiler {
           name_at_.push_back(e.gen.at);
           name_generated_.push_back(true);
         }
+      }
+    }
+    // The arena's walls, then the map's components, after the listed obstacles.
+    if (w.arena && w.arena->walls) {
+      w.obstacles.push_back(arena_walls(*w.arena, "arena"));
+      name_at_.push_back(s_.arena_at);
+      name_generated_.push_back(false);
+    }
+    if (s_.map.set) {
+      const std::size_t before = w.obstacles.size();
+      compile_map(f_, s_.map, w);
+      for (std::size_t k = before; k < w.obstacles.size(); ++k) {
+        name_at_.push_back(s_.map.at);
+        name_generated_.push_back(true);
       }
     }
     index = 0;
@@ -934,19 +966,42 @@ class Compiler {
                                    w.robots[hit.id].name + "' at the start (surface gap " + num(hit.gap) + " m)");
       robots.add(i, a.position, a.radius);
     }
-    PlacedHash obstacles(rmax + std::max(w.max_obstacle_radius(), 1e-9));
+    // Discs through the hash, as always; every other shape by its nearest point (docs/rooms.md).
+    double disc_max = 0;
+    for (const Obstacle& o : w.obstacles)
+      if (o.disc()) disc_max = std::max(disc_max, o.radius);
+    PlacedHash obstacles(rmax + std::max(disc_max, 1e-9));
     for (std::size_t k = 0; k < w.obstacles.size(); ++k)
-      if (w.obstacles[k].present_at_start) obstacles.add(k, w.obstacles[k].position, w.obstacles[k].radius);
+      if (w.obstacles[k].present_at_start && w.obstacles[k].disc())
+        obstacles.add(k, w.obstacles[k].position, w.obstacles[k].radius);
+    std::vector<std::size_t> shapes;
+    for (std::size_t k = 0; k < w.obstacles.size(); ++k)
+      if (w.obstacles[k].present_at_start && !w.obstacles[k].disc() && w.obstacles[k].dynamic) shapes.push_back(k);
+    detail::ObstacleGrid grid;
+    const bool any_static_shape = std::any_of(w.obstacles.begin(), w.obstacles.end(),
+                                              [](const Obstacle& o) { return !o.disc() && !o.dynamic; });
+    if (any_static_shape) grid.build(w, rmax, true);  // the hash has the discs
+    auto overlap = [&](std::size_t i, std::size_t k, double gap) {
+      const Robot& a = w.robots[i];
+      fail(f_, robot_at_[i], "robot '" + a.name + "' at " + pt(a.position) + " overlaps obstacle '" + w.obstacles[k].name +
+                                 "' at the start (surface gap " + num(gap) + " m)");
+    };
     for (std::size_t i = 0; i < w.robots.size(); ++i) {
       tick();
       const Robot& a = w.robots[i];
-      if (const auto hit = obstacles.first_closer(a.position, a.radius))
-        fail(f_, robot_at_[i], "robot '" + a.name + "' at " + pt(a.position) + " overlaps obstacle '" +
-                                   w.obstacles[hit.id].name + "' at the start (surface gap " + num(hit.gap) + " m)");
+      if (const auto hit = obstacles.first_closer(a.position, a.radius)) overlap(i, hit.id, hit.gap);
+      if (any_static_shape)
+        grid.for_each_near(a.position, a.radius, [&](std::size_t k, const detail::Near& nr) {
+          if (nr.s <= 0) overlap(i, k, nr.s);
+        });
+      for (std::size_t k : shapes) {
+        const double gap = nearest(w, w.obstacles[k], w.obstacles[k].position, a.position, a.radius).s;
+        if (gap <= 0) overlap(i, k, gap);
+      }
     }
     const Robot& leader = w.robots[w.leader];
     for (const Obstacle& o : w.obstacles)
-      if (!o.dynamic && (w.goal.position - o.position).norm() < o.radius + leader.radius)
+      if (!o.dynamic && nearest(w, o, o.position, w.goal.position, leader.radius).s < 0)
         fail(f_, s_.goal_position.at, "goal " + pt(w.goal.position) + " lies inside obstacle '" + o.name +
                                           "' (the leader's centre cannot get there)");
     if (w.arena) {

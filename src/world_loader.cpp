@@ -3,7 +3,9 @@
 
 #include "world_spec.hpp"
 #include "loader/expect_block.hpp"
+#include "loader/map_block.hpp"
 #include "loader/model_block.hpp"
+#include "loader/shape_block.hpp"
 #include "loader/reader.hpp"
 
 #include <formation/plugin.hpp>
@@ -94,7 +96,7 @@ class Parser : public Reader {
                               "'), not a world: run it with `formation sweep " + file_ + "`");
     for (auto& [key, v] : keys(root, "the world", {"name", "seed", "time", "arena", "controller", "goal",
                                                    "robot_defaults", "robots", "obstacles", "record", "expect", "formation",
-                                                   "stall", "events", "leadership", "communication", "sensing"})) {
+                                                   "stall", "events", "leadership", "communication", "sensing", "map"})) {
       if (key == "name") set(w.name, v, [&](auto& n) { return string(n, "name"); });
       else if (key == "seed") set(w.seed, v, [&](auto& n) { return integer(n, "seed"); });
       else if (key == "time") parse_time(v, w);
@@ -111,6 +113,7 @@ class Parser : public Reader {
           if (k == "succession") set(w.succession, x, [&](auto& n) { return string(n, "leadership.succession"); });
       }
       else if (key == "robot_defaults") parse_defaults(v, w);
+      else if (key == "map") parse_map(*this, v, file_, w.map);
       else if (key == "robots") {
         w.has_robots = true;
         w.robots_at = loc(v);
@@ -140,9 +143,11 @@ class Parser : public Reader {
   void parse_arena(const YAML::Node& v, WorldSpec& w) const {
     w.has_arena = true;
     w.arena_at = loc(v);
-    for (auto& [k, x] : keys(v, "arena", {"min", "max"})) {
+    for (auto& [k, x] : keys(v, "arena", {"min", "max", "walls", "wall_thickness"})) {
       if (k == "min") set(w.arena_min, x, [&](auto& n) { return vec2(n, "arena.min"); });
-      else set(w.arena_max, x, [&](auto& n) { return vec2(n, "arena.max"); });
+      else if (k == "max") set(w.arena_max, x, [&](auto& n) { return vec2(n, "arena.max"); });
+      else if (k == "walls") set(w.arena_walls, x, [&](auto& n) { return boolean(n, "arena.walls"); });
+      else set(w.arena_wall_thickness, x, [&](auto& n) { return number(n, "arena.wall_thickness"); });
     }
     if (!w.arena_min.set) error(v, "arena needs 'min: [x, y]'");
     if (!w.arena_max.set) error(v, "arena needs 'max: [x, y]'");
@@ -453,7 +458,8 @@ class Parser : public Reader {
     b.at = loc(e);
     const auto ks = robot ? keys(e, where, {"name", "position", "velocity", "radius", "mass", "leader", "sensing",
                                             "model", "heading"})
-                          : keys(e, where, {"name", "position", "radius", "velocity"});
+                          : keys(e, where, {"name", "position", "velocity", "radius", "box", "angle", "polygon",
+                                            "wall", "thickness"});
     for (auto& [k, x] : ks) {
       const std::string key = where + "." + k;
       if (k == "name") set(b.name, x, [&](auto& n) { return string(n, key); });
@@ -464,10 +470,11 @@ class Parser : public Reader {
       else if (k == "sensing") parse_sensing(x, key, b.sensing, true);
       else if (k == "model") parse_model(*this, x, key, b.model);
       else if (k == "heading") set(b.heading, x, [&](auto& n) { return number(n, key); });
-      else set(b.leader, x, [&](auto& n) { return boolean(n, key); });
+      else if (k == "leader") set(b.leader, x, [&](auto& n) { return boolean(n, key); });
+      else parse_shape_key(*this, k, x, where, b.shape);
     }
-    if (!b.position.set) error(e, where + " needs 'position: [x, y]'");
-    if (!robot && !b.radius.set) error(e, where + " needs 'radius'");
+    if (robot && !b.position.set) error(e, where + " needs 'position: [x, y]'");
+    if (!robot) check_shape_keys(*this, e, where, b);
   }
 
   void parse_generator(const YAML::Node& e, const std::string& where, bool robot, GeneratorSpec& g) const {

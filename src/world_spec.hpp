@@ -56,6 +56,31 @@ struct ModelBlock {
   Field<bool> reverse;
 };
 
+// An obstacle's shape keys (docs/rooms.md): box, polygon or wall, beside radius.
+struct ShapeBlock {
+  Field<Vec2> box;           // [width, height]
+  Field<double> angle;       // degrees
+  Field<double> thickness;   // wall
+  bool polygon = false, wall = false;
+  Loc points_at;             // the polygon: or wall: list
+  std::vector<Vec2> points;
+  std::vector<Loc> point_at; // each vertex
+};
+
+// `map:` (docs/rooms.md "Maps"): a map_server YAML file or the same keys inline.
+struct MapBlock {
+  bool set = false;
+  Loc at;
+  std::string file;          // the map's YAML file ("" inline)
+  std::string dir;           // where its image path is relative to
+  Field<std::string> image, unknown, mode;
+  Field<double> resolution, occupied_thresh, free_thresh;
+  Field<Vec2> origin;
+  Field<double> origin_yaw;
+  Field<std::int64_t> negate;
+  Loc origin_at;
+};
+
 // One entry of robots: or obstacles: an explicit body.
 struct BodySpec {
   Loc at;
@@ -68,6 +93,7 @@ struct BodySpec {
   SensingBlock sensing;
   ModelBlock model;
   Field<double> heading;  // degrees
+  ShapeBlock shape;        // obstacles: box, polygon, wall
 };
 
 // One entry of robots: or obstacles: a generator (`generate: grid|ring|random`).
@@ -155,6 +181,9 @@ struct WorldSpec {
   bool has_arena = false;
   Loc arena_at;
   Field<Vec2> arena_min, arena_max;
+  Field<bool> arena_walls;
+  Field<double> arena_wall_thickness;
+  MapBlock map;
   Field<std::string> controller_type, obstacle_force;
   Field<double> alpha, beta, rho0, sigma, damping, max_accel, max_speed, goal_gain,
       robot_attraction, robot_repulsion, robot_range, obstacle_repulsion, obstacle_range;

@@ -396,7 +396,7 @@ TEST(Obstacles, LoaderChecksObstacleEvents) {
   EXPECT_THAT(error_of(base + "events: [{at: 1, add_obstacle: {name: L, position: [1, 1], radius: 1}}]\n"),
               HasSubstr("the name 'L' is a robot's"));
   EXPECT_THAT(error_of(base + "events: [{at: 1, add_obstacle: {position: [1, 1], radius: 1}}]\n"), HasSubstr("needs 'name'"));
-  EXPECT_THAT(error_of(base + "events: [{at: 1, add_obstacle: {name: b, position: [1, 1]}}]\n"), HasSubstr("needs 'radius'"));
+  EXPECT_THAT(error_of(base + "events: [{at: 1, add_obstacle: {name: b, position: [1, 1]}}]\n"), HasSubstr("needs a shape: 'radius' (a disc)"));
   std::string fast = base;
   fast.replace(fast.find("radius: 1}"), 10, "radius: 1, velocity: [100, 0]}");
   EXPECT_THAT(error_of(fast), HasSubstr("obstacle 'rock' moves 1 m per step"));

@@ -107,7 +107,7 @@ TEST(WorldLoader, MissingRequiredKeys) {
   EXPECT_THAT(error_of("goal: {position: [1, 1]}\n"), HasSubstr("missing required key 'robots'"));
   EXPECT_THAT(error_of("goal: {tolerance: 1}\nrobots: []\n"), HasSubstr("w.yaml:1:7: error: goal needs 'position"));
   EXPECT_THAT(error_of(kMinimal + "  - {name: f2}\n"), HasSubstr("w.yaml:5:5: error: robots[2] needs 'position"));
-  EXPECT_THAT(error_of(kMinimal + "obstacles:\n  - {position: [5, 5]}\n"), HasSubstr("obstacles[0] needs 'radius'"));
+  EXPECT_THAT(error_of(kMinimal + "obstacles:\n  - {position: [5, 5]}\n"), HasSubstr("obstacles[0] needs a shape: 'radius' (a disc)"));
 }
 
 TEST(WorldLoader, LeaderCount) {

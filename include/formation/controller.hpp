@@ -40,13 +40,15 @@ Vec2 robot_repulsion(const ControllerParams& c, const Vec2& p_i, double r_i, std
 double robot_repulsion_potential(const ControllerParams& c, const Vec2& p_i, double r_i,
                                  const Vec2& p_j, double r_j);
 
-/// Repulsion of a robot at p_i (radius r_i) from an obstacle, in the mode of
-/// c.obstacle_force (eq 0.14, or the full gradient of eq 0.13).
+/// Repulsion of a robot at p_i (radius r_i) from an obstacle at its nearest point, in
+/// the mode of c.obstacle_force (eq 0.14, or the full gradient of eq 0.13). `map`: the
+/// world's map, which tells whether p_i lies inside a map component (obstacles of kind Map).
 Vec2 obstacle_repulsion(const ControllerParams& c, const Vec2& p_i, double r_i,
-                        const Obstacle& o, const Vec2& goal);
-/// U = beta_o/2 (1/s - 1/rho0_o)^2 rho_g^sigma for s <= rho0_o, else 0 (eq 0.13).
+                        const Obstacle& o, const Vec2& goal, const OccupancyMap* map = nullptr);
+/// U = beta_o/2 (1/s - 1/rho0_o)^2 rho_g^sigma for s <= rho0_o, else 0 (eq 0.13), with s
+/// the clearance to the obstacle's nearest point.
 double obstacle_potential(const ControllerParams& c, const Vec2& p_i, double r_i,
-                          const Obstacle& o, const Vec2& goal);
+                          const Obstacle& o, const Vec2& goal, const OccupancyMap* map = nullptr);
 
 /// Leader's goal attraction alpha_g (p_g - p_L) (eq 0.16).
 Vec2 goal_attraction(const ControllerParams& c, const Vec2& p_leader, const Vec2& goal);

@@ -194,11 +194,30 @@ struct Robot {
   double heading = 0; ///< initial theta, rad (heading models; `heading:` in degrees)
 };
 
-/// One circular obstacle: static, or moving at a constant velocity (a kinematic body).
+/// What an obstacle is (docs/rooms.md).
+enum class ShapeKind {
+  Disc,     ///< `radius` about `position`
+  Box,      ///< `box: [width, height]` about `position`, turned by `angle`
+  Polygon,  ///< `polygon:` a simple polygon, convex or not
+  Wall,     ///< `wall:` a polyline of capsules `thickness` wide
+  Map       ///< one 8-connected component of occupied cells of the world's `map:`
+};
+
+/// The one primitive every shape is made of: the points within `radius` of the segment
+/// [a, b] (a disc when a = b). Coordinates relative to Obstacle::position, m.
+struct Capsule {
+  Vec2 a;
+  Vec2 b;
+  double radius = 0;  ///< m, >= 0
+};
+
+/// One obstacle: static, or moving at a constant velocity (a kinematic body, which
+/// translates and never turns). Every term measures to its nearest point (docs/rooms.md).
 struct Obstacle {
   std::string name;   ///< unique among robots and obstacles
-  Vec2 position;      ///< centre, m (at the start, or when an event adds it)
-  double radius;      ///< m, > 0
+  Vec2 position;      ///< reference point, m (at the start, or when an event adds it): a disc's or box's
+                      ///< centre, the centre of a polygon's or wall's bounding box, a map's origin
+  double radius;      ///< disc: its radius; other shapes: the largest distance of the shape from position, m
   Vec2 velocity = Vec2::Zero();  ///< m/s; non-zero: it moves, whatever it meets
   bool present_at_start = true;  ///< false for an obstacle an `add_obstacle` event brings
   /// It moves, or an event adds or removes it: its place is in State, not here.
@@ -206,6 +225,45 @@ struct Obstacle {
   /// An escape's virtual disc only: where a robot inside it is pushed (a unit vector, out
   /// of the trap it fills); zero pushes it straight out from the centre.
   Vec2 expel = Vec2::Zero();
+  ShapeKind shape = ShapeKind::Disc;
+  /// The boundary as capsules, relative to position: a disc's one (a = b = 0), a box's or
+  /// polygon's edges (radius 0), a wall's segments, a map component's boundary edges
+  /// (collinear ones merged). Empty for a disc built in code: `radius` then is the shape.
+  std::vector<Capsule> capsules{};
+  /// Box and polygon: the outline, relative to position, counter-clockwise; its interior is
+  /// inside the obstacle (clearance negative there).
+  std::vector<Vec2> outline{};
+  /// Box and polygon: the convex pieces (at most 8 vertices each, counter-clockwise,
+  /// relative to position) Box2D holds; map: the merged rectangles of its cells, as 4 corners.
+  std::vector<std::vector<Vec2>> pieces{};
+  double angle = 0;      ///< box: its turn, rad
+  double thickness = 0;  ///< wall: its width, m
+  std::size_t component = 0;  ///< map: which component of World::map (1-based label)
+
+  /// Whether this is a plain disc (the shape every term of the first model knew).
+  bool disc() const { return shape == ShapeKind::Disc; }
+};
+
+/// An occupancy grid from a ROS `map_server` map (docs/rooms.md "Maps").
+struct OccupancyMap {
+  std::string image;        ///< the image file it came from
+  double resolution = 0.05; ///< m per cell, > 0
+  Vec2 origin = Vec2::Zero();  ///< world position of the image's bottom-left corner, m
+  int width = 0;            ///< cells per row (image columns)
+  int height = 0;           ///< rows (image rows)
+  double occupied_thresh = 0.65, free_thresh = 0.196;
+  bool negate = false;
+  bool unknown_occupied = true;  ///< `unknown: occupied` (default) or `free`
+  /// Per cell, row-major from the image's top row: 0 free, else the 1-based label of its
+  /// 8-connected component of occupied cells.
+  std::vector<std::uint32_t> label;
+  std::size_t components = 0;  ///< how many components (each an Obstacle of kind Map)
+  std::size_t occupied = 0;    ///< occupied cells
+  std::size_t rectangles = 0;  ///< merged rectangles Box2D holds
+  std::size_t first_obstacle = 0;  ///< index into World::obstacles of component 1
+
+  /// The label of the cell holding world point p (0 outside the image or free).
+  std::uint32_t label_at(const Vec2& p) const;
 };
 
 /// The goal the leader is attracted to.
@@ -226,6 +284,8 @@ struct TimeSpec {
 struct Arena {
   Vec2 min;  ///< lower-left corner, m
   Vec2 max;  ///< upper-right corner, m
+  bool walls = false;          ///< `walls: true`: a wall obstacle "arena" with its inner faces on the border
+  double wall_thickness = 0.2; ///< `wall_thickness`, m, > 0
 };
 
 /// What a failed robot does (`events[].mode`).
@@ -347,6 +407,7 @@ struct World {
   std::size_t leader = 0;    ///< index into robots of the one leader
   std::vector<Obstacle> obstacles;  ///< every obstacle of the run, those events add at the end
   std::vector<std::size_t> dynamic_obstacles;  ///< indices of the dynamic ones, in order
+  std::optional<OccupancyMap> map;  ///< `map:`; its components are obstacles of kind Map
   std::optional<FormationSpec> formation;  ///< the desired shape; required by every type but apf
   StallSpec stall;
   std::int64_t record_every = 1;  ///< trajectory.csv keeps every k-th state, >= 1

@@ -1,5 +1,6 @@
 #include <formation/controller.hpp>
 
+#include "../geometry/capsule.hpp"
 #include "terms.hpp"
 
 #include <algorithm>
@@ -37,16 +38,15 @@ double robot_repulsion_potential(const ControllerParams& c, const Vec2& p_i, dou
 }
 
 Vec2 obstacle_repulsion(const ControllerParams& c, const Vec2& p_i, double r_i,
-                        const Obstacle& o, const Vec2& goal) {
-  Vec2 n;
-  const double s = away(p_i, o.position, true, n) - r_i - o.radius;
-  if (s > c.obstacle_range) return Vec2::Zero();
-  return obstacle_term(c, s, n, goal - p_i);
+                        const Obstacle& o, const Vec2& goal, const OccupancyMap* map) {
+  const detail::Near nr = detail::nearest(map, o, o.position, p_i, r_i);
+  if (nr.s > c.obstacle_range) return Vec2::Zero();
+  return obstacle_term(c, nr.s, nr.n, goal - p_i);
 }
 
 double obstacle_potential(const ControllerParams& c, const Vec2& p_i, double r_i,
-                          const Obstacle& o, const Vec2& goal) {
-  const double s = (p_i - o.position).norm() - r_i - o.radius;
+                          const Obstacle& o, const Vec2& goal, const OccupancyMap* map) {
+  const double s = o.disc() ? (p_i - o.position).norm() - r_i - o.radius : detail::nearest(map, o, o.position, p_i, r_i).s;
   return detail::shared::obstacle_potential(c.obstacle_repulsion, s, c.obstacle_range, (goal - p_i).norm(), c.sigma);
 }
 
@@ -105,7 +105,7 @@ double potential(const World& world, const State& state, const Team& team, const
       u += apf::robot_repulsion_potential(c, at, r_i, state.position[j], world.robots[j].radius);
   }
   if (team.virtual_leader) u += apf::robot_attraction_potential(c, at, team.virtual_position);
-  for_each_obstacle_now(world, state, [&](const Obstacle& o) { u += apf::obstacle_potential(c, at, r_i, o, goal); });
+  for_each_obstacle_now(world, state, [&](const Obstacle& o) { u += apf::obstacle_potential(c, at, r_i, o, goal, detail::map_of(world)); });
   if (team.leads(i)) u += apf::goal_potential(c, at, goal);
   for (const Obstacle& o : escapes)
     u += barrier_potential(world.stall.obstacle_repulsion, (at - o.position).norm() - r_i - o.radius,
@@ -126,7 +126,7 @@ void compute_controls_naive(const World& world, const State& state, std::vector<
       a += apf::robot_attraction(c, p, state.position[j]);
       a += apf::robot_repulsion(c, p, r, i, state.position[j], world.robots[j].radius, j);
     }
-    for_each_obstacle_now(world, state, [&](const Obstacle& o) { a += apf::obstacle_repulsion(c, p, r, o, world.goal.position); });
+    for_each_obstacle_now(world, state, [&](const Obstacle& o) { a += apf::obstacle_repulsion(c, p, r, o, world.goal.position, detail::map_of(world)); });
     if (i == world.leader) a += apf::goal_attraction(c, p, world.goal.position);
     a -= c.damping * state.velocity[i];
     u[i] = apf::limit(c, a, state.velocity[i], world.time.dt);

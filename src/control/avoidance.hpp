@@ -39,7 +39,7 @@ class Avoidance {
   // `goal`: the goal now (the obstacle term's rho_g), owned by the controller.
   Avoidance(const World& w, const Sensing& sensing, const Vec2& goal) : w_(w), sensing_(sensing), goal_(goal) {
     for (const Robot& r : w.robots) radius_.push_back(r.radius);
-    obstacles_.build(w.obstacles, w.controller.obstacle_range + w.max_robot_radius());
+    obstacles_.build(w, w.controller.obstacle_range + w.max_robot_radius());
   }
 
   // Buckets the robots of `s`; call once per step before add(). Any pair with clearance
@@ -61,9 +61,9 @@ class Avoidance {
   }
   // The same, and near(j, slot_j) for every other robot within centre distance `within`
   // (m; the grid must have been updated with also_within >= within), in grid order.
-  template <class Near>
+  template <class NearFn>
   void add(std::size_t slot, Vec2& a, const std::vector<Obstacle>& virtual_obstacles, double within,
-           Near&& near) const {
+           NearFn&& near) const {
     const ControllerParams& c = w_.controller;
     const std::size_t i = robots_.id(slot);
     const Vec2 p = robots_.position(slot);
@@ -93,22 +93,20 @@ class Avoidance {
         }
       }, rings_);
       const Vec2& goal = goal_;
-      obstacles_.for_each_near(p, [&](std::size_t, const Vec2& at, double radius) {
-        Vec2 nrm;
-        const double s = away(p, at, true, nrm) - r - radius;
-        if (s > c.obstacle_range) return;
-        const Vec2 term = obstacle_term(c, s, nrm, goal - p);
+      // One term per obstacle, at its nearest point (docs/rooms.md).
+      obstacles_.for_each_near(p, r, [&](std::size_t, const Near& nr) {
+        if (nr.s > c.obstacle_range) return;
+        const Vec2 term = obstacle_term(c, nr.s, nr.n, goal - p);
         a += term;
-        if (collect) real.add(nrm, term);
+        if (collect) real.add(nr.n, term);
       });
       for (std::size_t k : w_.dynamic_obstacles) {
         if (!state_->has_obstacle(k)) continue;
-        Vec2 nrm;
-        const double s = away(p, state_->obstacle_position[k], true, nrm) - r - w_.obstacles[k].radius;
-        if (s <= c.obstacle_range) {
-          const Vec2 term = obstacle_term(c, s, nrm, goal - p);
+        const Near nr = nearest(w_, w_.obstacles[k], state_->obstacle_position[k], p, r);
+        if (nr.s <= c.obstacle_range) {
+          const Vec2 term = obstacle_term(c, nr.s, nr.n, goal - p);
           a += term;
-          if (collect) real.add(nrm, term);
+          if (collect) real.add(nr.n, term);
         }
       }
     }
@@ -127,8 +125,8 @@ class Avoidance {
  private:
   // The same terms from the bodies robot i senses, at their sensed positions; neighbours
   // within `within` still come from the true state (they are heard, not sensed).
-  template <class Near>
-  void add_sensed(std::size_t slot, Vec2& a, double within, Near&& near, RealNear* real) const {
+  template <class NearFn>
+  void add_sensed(std::size_t slot, Vec2& a, double within, NearFn&& near, RealNear* real) const {
     const ControllerParams& c = w_.controller;
     const std::size_t i = robots_.id(slot);
     const Vec2 p = robots_.position(slot);
@@ -146,13 +144,11 @@ class Avoidance {
       if (s <= c.robot_range) a += barrier(c.robot_repulsion, s, c.robot_range) * nrm;
     });
     const Vec2& goal = goal_;
-    sensing_.for_each_obstacle(i, p, c.obstacle_range, [&](std::size_t, const Vec2& po, double rk) {
-      Vec2 nrm;
-      const double s = away(p, po, true, nrm) - r - rk;
-      if (s <= c.obstacle_range) {
-        const Vec2 term = obstacle_term(c, s, nrm, goal - p);
+    sensing_.for_each_obstacle(i, p, r, c.obstacle_range, [&](std::size_t, const Near& nr) {
+      if (nr.s <= c.obstacle_range) {
+        const Vec2 term = obstacle_term(c, nr.s, nr.n, goal - p);
         a += term;
-        if (real) real->add(nrm, term);
+        if (real) real->add(nr.n, term);
       }
     });
   }

@@ -19,7 +19,7 @@ class Behavior final : public Controller {
   explicit Behavior(const World& w) : Controller(w), track_(w), noise_rng_(w.seed, Stream::BehaviorNoise) {
     const StrategyParams& k = w.controller.strategy;
     for (const Robot& r : w.robots) radius_.push_back(r.radius);
-    obstacles_.build(w.obstacles, k.obstacle_sphere + w.max_robot_radius());
+    obstacles_.build(w, k.obstacle_sphere + w.max_robot_radius());
     noise_.assign(w.robots.size(), Vec2::Zero());
   }
 
@@ -86,12 +86,11 @@ class Behavior final : public Controller {
         }
       }
       RealNear real;  // the real obstacles within the sphere, for the virtual discs' push
-      auto avoid_obstacle = [&](std::size_t o, const Vec2& at) {
-        Vec2 nrm;
-        const double gap = away(p, at, true, nrm) - ri - w.obstacles[o].radius;
-        const Vec2 term = k.obstacle_weight * schema(gap, k.obstacle_sphere, k.obstacle_margin) * nrm;
+      // One schema per obstacle, at its nearest point (docs/rooms.md).
+      auto avoid_obstacle = [&](const Near& nr) {
+        const Vec2 term = k.obstacle_weight * schema(nr.s, k.obstacle_sphere, k.obstacle_margin) * nr.n;
         V += term;
-        if (gap <= k.obstacle_sphere) real.add(nrm, term);
+        if (nr.s <= k.obstacle_sphere) real.add(nr.n, term);
       };
       auto avoid_robot = [&](std::size_t j, const Vec2& at, double rj) {
         Vec2 nrm;
@@ -99,12 +98,11 @@ class Behavior final : public Controller {
         V += k.robot_weight * schema(gap, k.robot_sphere, k.robot_margin) * nrm;
       };
       if (sensing().active()) {
-        sensing().for_each_obstacle(i, p, k.obstacle_sphere,
-                                    [&](std::size_t o, const Vec2& at, double) { avoid_obstacle(o, at); });
+        sensing().for_each_obstacle(i, p, ri, k.obstacle_sphere, [&](std::size_t, const Near& nr) { avoid_obstacle(nr); });
       } else {
-        obstacles_.for_each_near(p, [&](std::size_t o, const Vec2& at, double) { avoid_obstacle(o, at); });
+        obstacles_.for_each_near(p, ri, [&](std::size_t, const Near& nr) { avoid_obstacle(nr); });
         for (std::size_t o : w.dynamic_obstacles)
-          if (s.has_obstacle(o)) avoid_obstacle(o, s.obstacle_position[o]);
+          if (s.has_obstacle(o)) avoid_obstacle(nearest(w, w.obstacles[o], s.obstacle_position[o], p, ri));
       }
       Vec2 push = Vec2::Zero();
       for (const Obstacle& ob : virtual_obstacles_) {

@@ -46,7 +46,7 @@ void Sensing::build_obstacles() {
   double margin_max = 0;
   for (const SensingSpec& s : spec_) margin_max = std::max(margin_max, margin(s));
   const double reach = std::max(w_.controller.obstacle_range, w_.controller.strategy.obstacle_sphere);
-  obstacles_.build(w_.obstacles, reach + r_max_ + margin_max);
+  obstacles_.build(w_, reach + r_max_ + margin_max);
 }
 
 void Sensing::update(const State& s) {

@@ -100,10 +100,13 @@ class Sensing {
     }, rings);
   }
 
-  // Calls f(k, p, r_k) for every obstacle k that robot i senses now, at its sensed centre,
-  // among those within `reach` (surface to surface, m) of i plus the margin.
+  // Calls f(k, near) for every obstacle k that robot i senses now, with its nearest point
+  // to the robot disc (p_now, r_now) as sensed: the obstacle where it was `delay` steps
+  // ago, moved by the sensing error (a shape translates; it never turns). Among those
+  // within `reach` (surface to surface, m) of i plus the margin; an obstacle farther than
+  // i's range from where i was then is not sensed.
   template <class F>
-  void for_each_obstacle(std::size_t i, const Vec2& p_now, double reach, F&& f) const {
+  void for_each_obstacle(std::size_t i, const Vec2& p_now, double r_now, double reach, F&& f) const {
     Observer o;
     if (!observer(i, o)) return;
     const SensingSpec& sp = *o.spec;
@@ -112,19 +115,42 @@ class Sensing {
     const double ri = o.radius;
     const double gate = std::min(sp.range, reach + margin(sp));
     const KeyedGauss gauss(seed_, then, i);
-    auto seen = [&](std::size_t k, const Vec2& at, double rk) {
-      const double lim = gate + ri + rk;
-      if ((at - pi).squaredNorm() > lim * lim) return;
-      Vec2 p = at;
-      if (sp.position_noise > 0) p += sp.position_noise * gauss(w_.robots.size() + k, 0);
-      f(k, p, rk);
+    auto error = [&](std::size_t k) {
+      return sp.position_noise > 0 ? Vec2(sp.position_noise * gauss(w_.robots.size() + k, 0)) : Vec2(Vec2::Zero());
     };
-    obstacles_.for_each_near(p_now, seen);
+    obstacles_.for_each_span(p_now, [&](std::size_t k, const PlacedCapsule* first, const PlacedCapsule* last) {
+      const Obstacle& ob = w_.obstacles[k];
+      if (ob.disc()) {
+        // A disc as the first model sensed it, to the bit.
+        const double lim = gate + ri + ob.radius;
+        if ((ob.position - pi).squaredNorm() > lim * lim) return;
+        Vec2 at = ob.position;
+        if (sp.position_noise > 0) at += sp.position_noise * gauss(w_.robots.size() + k, 0);
+        f(k, disc_near(at, ob.radius, p_now, r_now));
+        return;
+      }
+      // The shape's span in this cell holds its capsules within reach of p_now, and so
+      // its nearest point to pi when that is within the gate.
+      if (nearest(w_, ob, ob.position, pi, ri).s > gate) return;
+      f(k, obstacles_.near_span(k, first, last, error(k), p_now, r_now));
+    });
     if (!w_.dynamic_obstacles.empty()) {
       const std::vector<Vec2>& O = past_o_[ring(then)];
       const std::vector<char>& in = past_in_[ring(then)];
-      for (std::size_t k : w_.dynamic_obstacles)
-        if (in[k]) seen(k, O[k], w_.obstacles[k].radius);
+      for (std::size_t k : w_.dynamic_obstacles) {
+        if (!in[k]) continue;
+        const Obstacle& ob = w_.obstacles[k];
+        if (ob.disc()) {
+          const double lim = gate + ri + ob.radius;
+          if ((O[k] - pi).squaredNorm() > lim * lim) continue;
+          Vec2 at = O[k];
+          if (sp.position_noise > 0) at += sp.position_noise * gauss(w_.robots.size() + k, 0);
+          f(k, disc_near(at, ob.radius, p_now, r_now));
+          continue;
+        }
+        if (nearest(w_, ob, O[k], pi, ri).s > gate) continue;
+        f(k, nearest(w_, ob, Vec2(O[k] + error(k)), p_now, r_now));
+      }
     }
   }
 

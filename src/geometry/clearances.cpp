@@ -25,8 +25,9 @@ double min_obstacle_gap(const World& world, const State& state) {
   for (std::size_t i = 0; i < world.robots.size(); ++i)
     for (std::size_t k = 0; k < world.obstacles.size(); ++k)
       if (state.is_present(i) && state.has_obstacle(k))
-        m = std::min(m, (state.position[i] - state.obstacle_at(world, k)).norm() - world.robots[i].radius -
-                            world.obstacles[k].radius);
+        m = std::min(m, detail::nearest(world, world.obstacles[k], state.obstacle_at(world, k), state.position[i],
+                                        world.robots[i].radius)
+                            .s);
   return m;
 }
 
@@ -51,7 +52,7 @@ struct ClearanceMeter::Impl {
     // Gaps up to this are found through the grids; a state with none that close is searched in full.
     reach_rr = std::max(w.controller.robot_range, 4 * w.max_robot_radius());
     reach_ro = std::max(w.controller.obstacle_range, 2 * w.max_robot_radius());
-    obstacles.build(w.obstacles, reach_ro + w.max_robot_radius());
+    obstacles.build(w, reach_ro + w.max_robot_radius());
   }
 };
 
@@ -73,11 +74,10 @@ Clearances ClearanceMeter::measure(const State& state) {
       const double dx = p.x() - xj, dy = p.y() - yj;
       rr = std::min(rr, std::sqrt(dx * dx + dy * dy) - r - rj);
     });
-    m.obstacles.for_each_near(p, [&](std::size_t, const Vec2& at, double radius) {
-      ro = std::min(ro, (p - at).norm() - r - radius);
-    });
+    m.obstacles.for_each_near(p, r, [&](std::size_t, const detail::Near& nr) { ro = std::min(ro, nr.s); });
     for (std::size_t k : w.dynamic_obstacles)
-      if (state.has_obstacle(k)) ro = std::min(ro, (p - state.obstacle_position[k]).norm() - r - w.obstacles[k].radius);
+      if (state.has_obstacle(k))
+        ro = std::min(ro, detail::nearest(w, w.obstacles[k], state.obstacle_position[k], p, r).s);
   };
   if (n >= kParallelRobots) {
     // min is exact, so any thread count and any order of chunks give the same bits.

@@ -3,6 +3,8 @@
 
 #include <formation/world.hpp>
 
+#include "capsule.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -131,25 +133,42 @@ class PointGrid {
   std::vector<double> x_, y_, r_;
 };
 
-// Static obstacles, each listed in every cell its influence disc (radius R_o + reach)
-// touches, so a robot needs to look in its own cell only. Dynamic obstacles (moving,
-// or coming and going) are left out: their users scan World::dynamic_obstacles.
+// Static obstacles by their extent: each capsule (a disc is one) is listed in every cell
+// its influence region (the capsule grown by `reach`) touches, so a robot needs to look
+// in its own cell only, and a long wall is found from every cell it crosses. Each cell
+// lists its capsules by obstacle, in obstacle order. Dynamic obstacles (moving, or
+// coming and going) are left out: their users scan World::dynamic_obstacles.
 class ObstacleGrid {
  public:
-  void build(const std::vector<Obstacle>& obstacles, double reach) {
-    empty_ = std::all_of(obstacles.begin(), obstacles.end(), [](const Obstacle& o) { return o.dynamic; });
+  // With `skip_discs`, the static shapes but discs.
+  void build(const World& w, double reach, bool skip_discs = false) {
+    w_ = &w;
+    const std::vector<Obstacle>& obstacles = w.obstacles;
+    auto left_out = [&](const Obstacle& o) { return o.dynamic || (skip_discs && o.disc()); };
+    empty_ = std::all_of(obstacles.begin(), obstacles.end(), left_out);
     if (empty_) return;
-    double lo_x = 1e300, lo_y = 1e300, hi_x = -1e300, hi_y = -1e300, biggest = 0;
-    for (const Obstacle& o : obstacles) {
-      if (o.dynamic) continue;
-      const double r = o.radius + reach;
-      biggest = std::max(biggest, r);
-      lo_x = std::min(lo_x, o.position.x() - r);
-      hi_x = std::max(hi_x, o.position.x() + r);
-      lo_y = std::min(lo_y, o.position.y() - r);
-      hi_y = std::max(hi_y, o.position.y() + r);
+    // Every static capsule in world coordinates, in obstacle order.
+    std::vector<PlacedCapsule> all;
+    for (std::size_t k = 0; k < obstacles.size(); ++k) {
+      const Obstacle& o = obstacles[k];
+      if (left_out(o)) continue;
+      if (o.disc()) {
+        all.push_back({o.position, o.position, o.radius, static_cast<std::uint32_t>(k)});
+      } else {
+        for (const Capsule& c : o.capsules)
+          all.push_back({Vec2(o.position + c.a), Vec2(o.position + c.b), c.radius, static_cast<std::uint32_t>(k)});
+      }
     }
-    const double max_cells = std::max<double>(16.0 * obstacles.size(), 1024.0);
+    double lo_x = 1e300, lo_y = 1e300, hi_x = -1e300, hi_y = -1e300, biggest = 0;
+    for (const PlacedCapsule& c : all) {
+      const double r = c.c + reach;
+      biggest = std::max(biggest, r);
+      lo_x = std::min(lo_x, std::min(c.a.x(), c.b.x()) - r);
+      hi_x = std::max(hi_x, std::max(c.a.x(), c.b.x()) + r);
+      lo_y = std::min(lo_y, std::min(c.a.y(), c.b.y()) - r);
+      hi_y = std::max(hi_y, std::max(c.a.y(), c.b.y()) + r);
+    }
+    const double max_cells = std::max<double>(16.0 * all.size(), 1024.0);
     cell_ = biggest;
     auto count = [&](double c) { return std::ceil((hi_x - lo_x) / c) * std::ceil((hi_y - lo_y) / c); };
     while (count(cell_) > max_cells) cell_ *= 2;
@@ -160,59 +179,81 @@ class ObstacleGrid {
     nx_ = std::max(1, static_cast<int>(std::ceil((hi_x - lo_x) / cell_)));
     ny_ = std::max(1, static_cast<int>(std::ceil((hi_y - lo_y) / cell_)));
     std::vector<std::vector<std::uint32_t>> lists(static_cast<std::size_t>(nx_) * ny_);
-    for (std::size_t k = 0; k < obstacles.size(); ++k) {
-      const Obstacle& o = obstacles[k];
-      if (o.dynamic) continue;
-      const double r = o.radius + reach;
-      const int x0 = clampx(std::floor((o.position.x() - r - ox_) / cell_));
-      const int x1 = clampx(std::floor((o.position.x() + r - ox_) / cell_));
-      const int y0 = clampy(std::floor((o.position.y() - r - oy_) / cell_));
-      const int y1 = clampy(std::floor((o.position.y() + r - oy_) / cell_));
+    for (std::size_t e = 0; e < all.size(); ++e) {
+      const PlacedCapsule& c = all[e];
+      const double r = c.c + reach;
+      const int x0 = clampx(std::floor((std::min(c.a.x(), c.b.x()) - r - ox_) / cell_));
+      const int x1 = clampx(std::floor((std::max(c.a.x(), c.b.x()) + r - ox_) / cell_));
+      const int y0 = clampy(std::floor((std::min(c.a.y(), c.b.y()) - r - oy_) / cell_));
+      const int y1 = clampy(std::floor((std::max(c.a.y(), c.b.y()) + r - oy_) / cell_));
       for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-          // Keep only cells the influence disc really reaches.
-          const double nx = std::clamp(o.position.x(), ox_ + x * cell_, ox_ + (x + 1) * cell_);
-          const double ny = std::clamp(o.position.y(), oy_ + y * cell_, oy_ + (y + 1) * cell_);
-          const double dx = nx - o.position.x(), dy = ny - o.position.y();
-          if (dx * dx + dy * dy <= r * r) lists[y * nx_ + x].push_back(static_cast<std::uint32_t>(k));
-        }
+        for (int x = x0; x <= x1; ++x)
+          // Keep only cells the grown capsule really reaches.
+          if (segment_box_distance(c.a, c.b, ox_ + x * cell_, oy_ + y * cell_, ox_ + (x + 1) * cell_,
+                                   oy_ + (y + 1) * cell_) <= r)
+            lists[y * nx_ + x].push_back(static_cast<std::uint32_t>(e));
     }
     start_.assign(lists.size() + 1, 0);
     for (std::size_t c = 0; c < lists.size(); ++c) start_[c + 1] = start_[c] + lists[c].size();
     entries_.clear();
+    entries_.reserve(start_.back());
     for (const auto& l : lists)
-      for (std::uint32_t k : l) entries_.push_back({obstacles[k].position, obstacles[k].radius, k});
+      for (std::uint32_t e : l) entries_.push_back(all[e]);
   }
 
-  // Calls f(k, centre, radius) for every obstacle k whose influence disc may contain p.
-  // Each cell's list holds the centres and radii themselves, so a robot reads one run of
-  // memory rather than World::obstacles at scattered indices.
+  // Calls f(k, first, last) for every obstacle k with a capsule whose influence region may
+  // contain p: [first, last) are those of k's capsules listed in p's cell, which hold
+  // every capsule of k within `reach` of p. Each cell's list holds the capsules
+  // themselves, so a robot reads one run of memory.
   template <class F>
-  void for_each_near(const Vec2& p, F&& f) const {
+  void for_each_span(const Vec2& p, F&& f) const {
     if (empty_ || p.x() < ox_ || p.y() < oy_ || p.x() > hx_ || p.y() > hy_) return;
     const int cx = clampx(std::floor((p.x() - ox_) / cell_));
     const int cy = clampy(std::floor((p.y() - oy_) / cell_));
     const std::size_t c = static_cast<std::size_t>(cy) * nx_ + cx;
-    for (std::size_t s = start_[c]; s < start_[c + 1]; ++s) {
-      const Entry& e = entries_[s];
-      f(static_cast<std::size_t>(e.id), e.position, e.radius);
+    const PlacedCapsule* e = entries_.data();
+    for (std::size_t s = start_[c], end = start_[c + 1]; s < end;) {
+      std::size_t t = s + 1;
+      while (t < end && e[t].id == e[s].id) ++t;
+      f(static_cast<std::size_t>(e[s].id), e + s, e + t);
+      s = t;
     }
+  }
+
+  // Calls f(k, near) for every obstacle k that may lie within `reach` of the robot disc
+  // (p, r), with its nearest point (exact whenever the clearance is within reach).
+  template <class F>
+  void for_each_near(const Vec2& p, double r, F&& f) const {
+    for_each_span(p, [&](std::size_t k, const PlacedCapsule* first, const PlacedCapsule* last) {
+      f(k, near_span(k, first, last, Vec2::Zero(), p, r));
+    });
+  }
+
+  // The nearest point of obstacle k, from its capsules [first, last) moved by `shift`, to
+  // the robot disc (p, r).
+  Near near_span(std::size_t k, const PlacedCapsule* first, const PlacedCapsule* last, const Vec2& shift, const Vec2& p,
+                 double r) const {
+    const Obstacle& o = w_->obstacles[k];
+    if (o.disc()) return disc_near(first->a + shift, first->c, p, r);
+    return nearest_of(map_of(*w_), o, Vec2(o.position + shift), first, last,
+                      [&](const PlacedCapsule& c, Vec2& a, Vec2& b, double& radius) {
+                        a = c.a + shift;
+                        b = c.b + shift;
+                        radius = c.c;
+                      },
+                      p, r);
   }
 
  private:
   int clampx(double v) const { return std::clamp(static_cast<int>(v), 0, nx_ - 1); }
   int clampy(double v) const { return std::clamp(static_cast<int>(v), 0, ny_ - 1); }
 
+  const World* w_ = nullptr;
   bool empty_ = true;
   double cell_ = 1, ox_ = 0, oy_ = 0, hx_ = 0, hy_ = 0;
   int nx_ = 1, ny_ = 1;
-  struct Entry {
-    Vec2 position;
-    double radius;
-    std::uint32_t id;
-  };
   std::vector<std::size_t> start_;
-  std::vector<Entry> entries_;
+  std::vector<PlacedCapsule> entries_;
 };
 
 }  // namespace formation::detail

@@ -26,12 +26,6 @@ const Preset* find_preset(const std::string& name) {
   return nullptr;
 }
 
-std::string shown(double v) {
-  std::ostringstream o;
-  o.precision(6);
-  o << v;
-  return o.str();
-}
 
 // The robot's key if it has it, else robot_defaults'.
 template <class T>

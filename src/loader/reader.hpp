@@ -15,11 +15,20 @@
 #include <initializer_list>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace formation::detail {
+
+// A number as messages show it: six significant digits.
+inline std::string shown(double v) {
+  std::ostringstream o;
+  o.precision(6);
+  o << v;
+  return o.str();
+}
 
 // yaml-cpp marks -1 where it knows no position.
 inline Loc loc(const YAML::Mark& m) { return Loc{std::max(m.line, 0), std::max(m.column, 0)}; }
