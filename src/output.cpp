@@ -1,4 +1,6 @@
 #include "output.hpp"
+
+#include "loader/shape_block.hpp"
 #include "file_mode.hpp"
 
 #include <formation/run.hpp>
@@ -176,11 +178,12 @@ std::string events_csv(const std::vector<EventRecord>& events) {
 }
 
 std::string contacts_csv(const World& w, const std::vector<Contact>& contacts) {
-  std::string out = "step,t,a,b,kind\n";
+  std::string out = "step,t,a,b,kind,shape\n";
   for (const Contact& c : contacts) {
     append_step_time(out, c.step, static_cast<double>(c.step) * w.time.dt);
     out += csv_field(w.robots[c.a].name) + "," + csv_field(name_of_b(w, c));
-    out += c.kind == ContactKind::RobotRobot ? ",robot-robot\n" : ",robot-obstacle\n";
+    out += c.kind == ContactKind::RobotRobot ? ",robot-robot,disc\n"
+                                             : std::string(",robot-obstacle,") + shape_name(w.obstacles[c.b].shape) + "\n";
   }
   return out;
 }

@@ -24,6 +24,7 @@ add_executable(formation_tests
   plugin_test.cpp
   parallel_test.cpp
   robots_test.cpp
+  rooms_test.cpp
   temp_name_spy.cpp
 )
 target_link_libraries(formation_tests PRIVATE formation_core GTest::gmock GTest::gtest_main)

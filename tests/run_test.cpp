@@ -82,7 +82,7 @@ TEST(Run, WritesAllFilesWithTheDocumentedHeaders) {
   EXPECT_THAT(gaps[1], testing::StartsWith("0,0,1,"));  // f,1 at (0, 2) is 1 m from lead
   const auto traj = lines(read(tmp / "out" / "trajectory.csv"));
   EXPECT_EQ(traj.front(), "step,t,robot,x,y,vx,vy,ux,uy");
-  EXPECT_EQ(lines(read(tmp / "out" / "contacts.csv")).front(), "step,t,a,b,kind");
+  EXPECT_EQ(lines(read(tmp / "out" / "contacts.csv")).front(), "step,t,a,b,kind,shape");
   // States 0, 7, ..., 294 and the final 300, three robots each.
   EXPECT_EQ(traj.size(), 1 + 3 * (43 + 1));
   EXPECT_THAT(traj[1], testing::StartsWith("0,0,lead,0,0,0,0,"));

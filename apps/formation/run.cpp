@@ -32,7 +32,7 @@ void setup_run(CLI::App& app, int& code) {
       "  world.json      the world as compiled: every generated robot and obstacle, every default, every slot\n"
       "  trajectory.csv  step,t,robot,x,y,vx,vy,ux,uy every record.every steps and the last state\n"
       "  clearances.csv  step,t,robot_robot,robot_obstacle: smallest surface gaps, same states\n"
-      "  contacts.csv    step,t,a,b,kind for every contact that began\n"
+      "  contacts.csv    step,t,a,b,kind,shape for every contact that began\n"
       "  events.csv      step,t,event,subject,detail: the world's events and what they caused (new leader, recovery)\n"
       "  network.csv     step,t,edges,components,lambda2: the communication graph, same states as trajectory.csv\n"
       "  obstacles.csv   step,t,obstacle,x,y,present: moving, added or removed obstacles, same states\n"

@@ -70,6 +70,18 @@ void Renderer::Impl::make_pipelines() {
   glUseProgram(glyph.program);
   glUniform1i(glGetUniformLocation(glyph.program, "atlas"), 0);
 
+  tri_program = detail::make_program(sh::kTriangleVertex, sh::kTriangleFragment, "triangle");
+  tri_viewport = glGetUniformLocation(tri_program, "viewport");
+  glGenVertexArrays(1, &tri_vao);
+  glBindVertexArray(tri_vao);
+  glGenBuffers(1, &tri_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, tri_vbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(TriangleVertex), reinterpret_cast<const void*>(offsetof(TriangleVertex, x)));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(TriangleVertex),
+                        reinterpret_cast<const void*>(offsetof(TriangleVertex, color)));
+
   glGenVertexArrays(1, &empty_vao);
 
   glGenTextures(1, &atlas_tex);
@@ -96,8 +108,27 @@ void Renderer::Impl::make_pipelines() {
   glViewport(0, 0, opt.width, opt.height);
 }
 
-// Discs, then segments, then text, each in one draw call.
+void Renderer::Impl::flush_triangles() {
+  if (triangles.empty()) return;
+  glUseProgram(tri_program);
+  glUniform2f(tri_viewport, static_cast<float>(opt.width), static_cast<float>(opt.height));
+  glBindVertexArray(tri_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, tri_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(triangles.size() * sizeof(TriangleVertex)), triangles.data(),
+               GL_STREAM_DRAW);
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(triangles.size()));
+  triangles.clear();
+}
+
+void Renderer::Impl::add_convex(const std::vector<Vec2>& px, Rgba c) {
+  for (std::size_t i = 1; i + 1 < px.size(); ++i)
+    for (const Vec2* v : {&px[0], &px[i], &px[i + 1]})
+      triangles.push_back({static_cast<float>(v->x()), static_cast<float>(v->y()), c});
+}
+
+// Triangles, discs, then segments, then text, each in one draw call.
 void Renderer::Impl::flush_all() {
+  flush_triangles();
   flush(disc, discs);
   flush(segment, segments);
   if (!glyphs.empty()) {

@@ -20,7 +20,17 @@ Box world_extent(const World& w) {
     add(w.arena->max, 0);
   }
   for (const Robot& r : w.robots) add(r.position, r.radius);
-  for (const Obstacle& o : w.obstacles) add(o.position, o.radius + w.controller.obstacle_range);
+  // A shape by the extent of its capsules, each grown by its radius and the range.
+  for (const Obstacle& o : w.obstacles) {
+    if (o.disc() || o.capsules.empty()) {
+      add(o.position, o.radius + w.controller.obstacle_range);
+      continue;
+    }
+    for (const Capsule& c : o.capsules) {
+      add(o.position + c.a, c.radius + w.controller.obstacle_range);
+      add(o.position + c.b, c.radius + w.controller.obstacle_range);
+    }
+  }
   // Never thinner than a metre, then a 4% margin.
   auto widen = [](double& lo, double& hi) {
     if (hi - lo < 1) {

@@ -53,6 +53,9 @@ Renderer::Impl::~Impl() {
     glDeleteBuffers(1, &p->instances);
   }
   glDeleteProgram(heat);
+  glDeleteProgram(tri_program);
+  glDeleteVertexArrays(1, &tri_vao);
+  glDeleteBuffers(1, &tri_vbo);
   glDeleteBuffers(1, &quad);
   glDeleteVertexArrays(1, &empty_vao);
 }

@@ -30,6 +30,10 @@ struct SegmentInstance {
   float x0, y0, x1, y1, half_width;
   Rgba color;
 };
+struct TriangleVertex {
+  float x, y;
+  Rgba color;
+};
 struct GlyphInstance {
   float x0, y0, x1, y1;
   float u0, v0, u1, v1;
@@ -69,6 +73,10 @@ struct Renderer::Impl {
 
   GLuint quad = 0, empty_vao = 0;
   Pipeline disc, segment, glyph;
+  // Filled polygons: plain triangles (not instanced), drawn before everything else.
+  GLuint tri_program = 0, tri_vao = 0, tri_vbo = 0;
+  GLint tri_viewport = -1;
+  std::vector<TriangleVertex> triangles;
   // The frame is drawn into out_fbo, starting as a copy of the static layer, in which
   // the trails accumulate. With a heat map, that layer is transparent over the plot and
   // the map is drawn under it.
@@ -135,6 +143,15 @@ struct Renderer::Impl {
                    std::vector<SegmentInstance>* to = nullptr);
   // A filled rectangle, drawn as a glyph of the atlas' one solid texel.
   void add_rect(const Box& b, Rgba c);
+  // A filled convex polygon (px, GL convention), as a fan of triangles.
+  void add_convex(const std::vector<Vec2>& px, Rgba c);
+  void flush_triangles();
+
+  // An obstacle's shape standing at `at` (docs/rooms.md "Drawing"): boxes and polygons
+  // filled, walls as capsules, a map as its cells; each outlined.
+  void draw_shape(const Obstacle& o, const Vec2& at, double alpha);
+  // Its influence region, the shape grown by `range` (m), filled in `c`.
+  void draw_shape_range(const Obstacle& o, const Vec2& at, double range, Rgba c);
   // Text with its baseline at y, starting at, centred on or ending at x (px, GL convention).
   void add_text(const std::string& s, double x, double y, int px, Rgba c, Align align = Align::Left);
 

@@ -63,19 +63,22 @@ void Renderer::Impl::draw_static_layer() {
   const Box& P = L.plot;
   const double lw = line_w();
   clip(true);
+  // The shapes' influence bands, opaque (the faint range colour over the background, so
+  // that overlapping pieces of one band do not darken), under the grid.
+  for (const Obstacle& o : world.obstacles)
+    if (!o.dynamic && !o.disc()) draw_shape_range(o, o.position, world.controller.obstacle_range, over_background(kRangeFill));
+  flush_all();
   for (double t : L.xticks) add_segment(px_x(t), P.y0, px_x(t), P.y1, lw, kGrid);
   for (double t : L.yticks) add_segment(P.x0, px_y(t), P.x1, px_y(t), lw, kGrid);
   flush_all();
   // Moving obstacles and those events add or remove are drawn with each state instead.
   for (const Obstacle& o : world.obstacles)
-    if (!o.dynamic)
+    if (!o.dynamic && o.disc())
       add_disc(px_x(o.position.x()), px_y(o.position.y()), (o.radius + world.controller.obstacle_range) * L.scale,
                kRangeFill, kRangeStroke, stroke_w());
   flush_all();
   for (const Obstacle& o : world.obstacles)
-    if (!o.dynamic)
-      add_disc(px_x(o.position.x()), px_y(o.position.y()), o.radius * L.scale, kObstacleFill, kObstacleStroke,
-               obstacle_stroke_w());
+    if (!o.dynamic) draw_shape(o, o.position, 1.0);
   goal_marker(px_x(world.goal.position.x()), px_y(world.goal.position.y()),
               std::max(2.0, world.goal.tolerance * L.scale), std::max(3.0, L.tick_px * 0.4));
   flush_all();
@@ -246,16 +249,84 @@ void Renderer::Impl::formation(const State& s, double alpha, const Team* team) {
 void Renderer::Impl::dynamic_obstacles(const State& s, double alpha) {
   if (s.obstacle_position.empty()) return;
   for (std::size_t k : world.dynamic_obstacles)
-    if (s.has_obstacle(k))
+    if (s.has_obstacle(k) && !world.obstacles[k].disc())
+      draw_shape_range(world.obstacles[k], s.obstacle_position[k], world.controller.obstacle_range,
+                       faded(over_background(kRangeFill), alpha));
+  flush_all();
+  for (std::size_t k : world.dynamic_obstacles)
+    if (s.has_obstacle(k) && world.obstacles[k].disc())
       add_disc(px_x(s.obstacle_position[k].x()), px_y(s.obstacle_position[k].y()),
                (world.obstacles[k].radius + world.controller.obstacle_range) * L.scale, faded(kRangeFill, alpha),
                faded(kRangeStroke, alpha), stroke_w());
   flush_all();
   for (std::size_t k : world.dynamic_obstacles)
-    if (s.has_obstacle(k))
-      add_disc(px_x(s.obstacle_position[k].x()), px_y(s.obstacle_position[k].y()), world.obstacles[k].radius * L.scale,
-               faded(kObstacleFill, alpha), faded(kObstacleStroke, alpha), obstacle_stroke_w());
+    if (s.has_obstacle(k)) draw_shape(world.obstacles[k], s.obstacle_position[k], alpha);
+}
+
+void Renderer::Impl::draw_shape(const Obstacle& o, const Vec2& at, double alpha) {
+  const Rgba fill = faded(kObstacleFill, alpha), stroke = faded(kObstacleStroke, alpha);
+  const double sw = obstacle_stroke_w();
+  auto px = [&](const Vec2& p) { return Vec2(px_x(p.x()), px_y(p.y())); };
+  switch (o.shape) {
+    case ShapeKind::Disc:
+      add_disc(px_x(at.x()), px_y(at.y()), o.radius * L.scale, fill, stroke, sw);
+      break;
+    case ShapeKind::Box:
+    case ShapeKind::Polygon: {
+      for (const std::vector<Vec2>& piece : o.pieces) {
+        std::vector<Vec2> v;
+        for (const Vec2& q : piece) v.push_back(px(at + q));
+        add_convex(v, fill);
+      }
+      flush_all();
+      for (const Capsule& c : o.capsules) {
+        const Vec2 a = px(at + c.a), b = px(at + c.b);
+        add_segment(a.x(), a.y(), b.x(), b.y(), sw / 2, stroke);
+      }
+      break;
+    }
+    case ShapeKind::Map: {
+      for (const std::vector<Vec2>& r : o.pieces) {
+        const Vec2 lo = px(at + r[0]), hi = px(at + r[2]);
+        add_rect(Box{lo.x(), lo.y(), hi.x(), hi.y()}, fill);
+      }
+      flush_all();
+      for (const Capsule& c : o.capsules) {
+        const Vec2 a = px(at + c.a), b = px(at + c.b);
+        add_segment(a.x(), a.y(), b.x(), b.y(), std::max(0.5, sw / 3), stroke);
+      }
+      break;
+    }
+    case ShapeKind::Wall: {
+      // Capsules: the outline as a wider capsule in the stroke colour, then the fill, so
+      // that the segments of one wall join without seams.
+      for (const Capsule& c : o.capsules) {
+        const Vec2 a = px(at + c.a), b = px(at + c.b);
+        add_segment(a.x(), a.y(), b.x(), b.y(), std::max(0.75, c.radius * L.scale), stroke);
+      }
+      flush_all();
+      for (const Capsule& c : o.capsules) {
+        const Vec2 a = px(at + c.a), b = px(at + c.b);
+        const double inner = c.radius * L.scale - sw;
+        if (inner > 0.5) add_segment(a.x(), a.y(), b.x(), b.y(), inner, fill);
+      }
+      break;
+    }
+  }
   flush_all();
+}
+
+void Renderer::Impl::draw_shape_range(const Obstacle& o, const Vec2& at, double range, Rgba c) {
+  auto px = [&](const Vec2& p) { return Vec2(px_x(p.x()), px_y(p.y())); };
+  for (const std::vector<Vec2>& piece : o.pieces) {
+    std::vector<Vec2> v;
+    for (const Vec2& q : piece) v.push_back(px(at + q));
+    add_convex(v, c);
+  }
+  for (const Capsule& k : o.capsules) {
+    const Vec2 a = px(at + k.a), b = px(at + k.b);
+    add_segment(a.x(), a.y(), b.x(), b.y(), (k.radius + range) * L.scale, c);
+  }
 }
 
 void Renderer::Impl::headings(const State& s, double alpha) {

@@ -75,6 +75,23 @@ void main() {
 }
 )";
 
+inline const char* kTriangleVertex = R"(#version 450 core
+layout(location = 0) in vec2 p;       // px
+layout(location = 1) in vec4 col;
+uniform vec2 viewport;
+flat out vec4 c;
+void main() {
+  c = col;
+  gl_Position = vec4(p / viewport * 2.0 - 1.0, 0.0, 1.0);
+}
+)";
+
+inline const char* kTriangleFragment = R"(#version 450 core
+flat in vec4 c;
+out vec4 color;
+void main() { color = vec4(c.rgb * c.a, c.a); }
+)";
+
 inline const char* kGlyphVertex = R"(#version 450 core
 layout(location = 0) in vec2 corner;
 layout(location = 1) in vec4 rect;    // x0, y0 (bottom left), x1, y1 (px)

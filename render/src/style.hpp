@@ -36,6 +36,14 @@ inline constexpr Rgba kSensing{40, 130, 90, 150};
 inline constexpr Rgba kLegendFill{255, 255, 255, 235};
 inline constexpr Rgba kLegendStroke{190, 190, 190};
 
+// A translucent colour as it shows over the background, opaque.
+inline Rgba over_background(Rgba c) {
+  auto mix = [&](std::uint8_t f, std::uint8_t b) {
+    return static_cast<std::uint8_t>((f * c.a + b * (255 - c.a) + 127) / 255);
+  };
+  return Rgba{mix(c.r, kBackground.r), mix(c.g, kBackground.g), mix(c.b, kBackground.b), 255};
+}
+
 inline Rgba faded(Rgba c, double alpha) {
   c.a = static_cast<std::uint8_t>(std::lround(c.a * alpha));
   return c;
