@@ -6,6 +6,7 @@
 
 #include "metrics.hpp"
 #include "output.hpp"
+#include "loader/shape_block.hpp"
 #include "parallel.hpp"
 #include "loader/model_block.hpp"
 #include "robots/control_point.hpp"
@@ -456,13 +457,51 @@ std::string world_json(const World& w) {
   j["robots"] = robots;
   ordered_json obstacles = ordered_json::array();
   for (const Obstacle& o : w.obstacles) {
-    obstacles.push_back({{"name", o.name}, {"position", vec(o.position)}, {"radius", o.radius}});
+    if (o.shape == ShapeKind::Map) continue;  // the map block below stands for its components
+    if (o.disc()) {
+      obstacles.push_back({{"name", o.name}, {"position", vec(o.position)}, {"radius", o.radius}});
+    } else {
+      // The shape resolved (docs/rooms.md): world coordinates at the start.
+      ordered_json x = {{"name", o.name}, {"shape", detail::shape_name(o.shape)}, {"position", vec(o.position)}};
+      ordered_json pts = ordered_json::array();
+      if (o.shape == ShapeKind::Wall) {
+        pts.push_back(vec(o.position + o.capsules.front().a));
+        for (const Capsule& c : o.capsules) pts.push_back(vec(o.position + c.b));
+        x["points"] = pts;
+        x["thickness"] = o.thickness;
+      } else {
+        for (const Vec2& v : o.outline) pts.push_back(vec(o.position + v));
+        if (o.shape == ShapeKind::Box) {
+          x["size"] = {(o.outline[1] - o.outline[0]).norm(), (o.outline[2] - o.outline[1]).norm()};
+          x["angle"] = o.angle * 180.0 / 3.14159265358979323846;
+        }
+        x["vertices"] = pts;  // counter-clockwise
+        x["convex_pieces"] = o.pieces.size();
+      }
+      obstacles.push_back(x);
+    }
     if (o.dynamic) {
       obstacles.back()["velocity"] = vec(o.velocity);
       obstacles.back()["present_at_start"] = o.present_at_start;
     }
   }
   j["obstacles"] = obstacles;
+  if (w.map) {
+    const OccupancyMap& m = *w.map;
+    j["map"] = {{"image", m.image},
+                {"resolution", m.resolution},
+                {"origin", vec(m.origin)},
+                {"width", m.width},
+                {"height", m.height},
+                {"occupied_thresh", m.occupied_thresh},
+                {"free_thresh", m.free_thresh},
+                {"negate", m.negate ? 1 : 0},
+                {"unknown", m.unknown_occupied ? "occupied" : "free"},
+                {"occupied_cells", m.occupied},
+                {"components", m.components},
+                {"rectangles", m.rectangles}};
+  }
+  if (w.arena && w.arena->walls) j["arena"]["wall_thickness"] = w.arena->wall_thickness;
   j["record_every"] = w.record_every;
   {
     const CommunicationSpec& c = w.communication;

@@ -59,10 +59,26 @@ void Renderer::Impl::evaluate_heat(const State& s, const Overlay& o, bool scaled
   reach.clear();
   std::vector<Vec2>& pulls = heat_pulls;
   pulls.clear();
-  auto body = [&](const Vec2& p, double r, double kind, double range) {
-    const Vec2 q = p - heat_origin;
-    heat_upload.insert(heat_upload.end(), {q.x(), q.y(), r, kind});
+  // Each body is a capsule (a disc: a = b) with its group: an obstacle's capsules share
+  // one, so that the shader adds one term per obstacle, at its nearest point
+  // (docs/rooms.md), as potential() does.
+  std::vector<std::pair<Vec2, Vec2>>& ends = heat_ends;
+  ends.clear();
+  double group = 0;
+  auto capsule = [&](const Vec2& a, const Vec2& b, double r, double kind, double range) {
+    const Vec2 qa = a - heat_origin, qb = b - heat_origin;
+    heat_upload.insert(heat_upload.end(), {qa.x(), qa.y(), qb.x(), qb.y(), r, kind, group, 0.0});
     reach.push_back(r_i + r + range);
+    ends.emplace_back(qa, qb);
+  };
+  auto body = [&](const Vec2& p, double r, double kind, double range) {
+    capsule(p, p, r, kind, range);
+    group += 1;
+  };
+  auto shape = [&](const Obstacle& ob, const Vec2& at) {
+    if (ob.disc() || ob.capsules.empty()) return body(at, ob.radius, 1.0, c.obstacle_range);
+    for (const Capsule& k : ob.capsules) capsule(at + k.a, at + k.b, k.radius, 1.0, c.obstacle_range);
+    group += 1;
   };
   for (std::size_t j = 0; j < world.robots.size(); ++j) {
     if (j == i) continue;
@@ -71,8 +87,8 @@ void Renderer::Impl::evaluate_heat(const State& s, const Overlay& o, bool scaled
   }
   if (team && team->virtual_leader) pulls.push_back(team->virtual_position - heat_origin);
   for (std::size_t k = 0; k < world.obstacles.size(); ++k) {
-    if (!world.obstacles[k].dynamic) body(world.obstacles[k].position, world.obstacles[k].radius, 1.0, c.obstacle_range);
-    else if (s.has_obstacle(k)) body(s.obstacle_at(world, k), world.obstacles[k].radius, 1.0, c.obstacle_range);
+    if (!world.obstacles[k].dynamic) shape(world.obstacles[k], world.obstacles[k].position);
+    else if (s.has_obstacle(k)) shape(world.obstacles[k], s.obstacle_at(world, k));
   }
   if (o.virtual_obstacles)
     for (const Obstacle& v : *o.virtual_obstacles) body(v.position, v.radius, 2.0, world.stall.obstacle_range);
@@ -99,10 +115,10 @@ void Renderer::Impl::evaluate_heat(const State& s, const Overlay& o, bool scaled
   };
   heat_tiles.assign(n_tiles + 1, 0);
   for (std::size_t e = 0; e < reach.size(); ++e) {
-    const double x = heat_upload[12 + 4 * e] - (L.world.x0 - heat_origin.x());
-    const double y = heat_upload[12 + 4 * e + 1] - (L.world.y0 - heat_origin.y());
-    span_x[e] = span(x - reach[e], x + reach[e], cw, heat_grid.width);
-    span_y[e] = span(y - reach[e], y + reach[e], ch, heat_grid.height);
+    const Vec2 o(L.world.x0 - heat_origin.x(), L.world.y0 - heat_origin.y());
+    const Vec2 a = ends[e].first - o, b = ends[e].second - o;
+    span_x[e] = span(std::min(a.x(), b.x()) - reach[e], std::max(a.x(), b.x()) + reach[e], cw, heat_grid.width);
+    span_y[e] = span(std::min(a.y(), b.y()) - reach[e], std::max(a.y(), b.y()) + reach[e], ch, heat_grid.height);
     for (int ty = span_y[e].first; ty <= span_y[e].second; ++ty)
       for (int tx = span_x[e].first; tx <= span_x[e].second; ++tx) ++heat_tiles[static_cast<std::size_t>(ty) * tiles_x + tx + 1];
   }

@@ -94,6 +94,7 @@ struct Renderer::Impl {
   std::vector<int> heat_tiles;
   std::vector<double> heat_reach;  // per body in heat_upload: its barrier's reach from its centre, m
   std::vector<Vec2> heat_pulls;    // the bodies that attract, m from heat_origin
+  std::vector<std::pair<Vec2, Vec2>> heat_ends;  // per body in heat_upload: its capsule's ends, m from heat_origin
   HeatMap heat_grid;  // its size and area; values in heat_values
   Vec2 heat_origin = Vec2::Zero();  // m; the shader's coordinates are relative to it
   bool heat_scaled = false;

@@ -64,9 +64,11 @@ void Renderer::Impl::draw_static_layer() {
   const double lw = line_w();
   clip(true);
   // The shapes' influence bands, opaque (the faint range colour over the background, so
-  // that overlapping pieces of one band do not darken), under the grid.
+  // that overlapping pieces of one band do not darken), under the grid; over a heat map,
+  // which shows the range itself, none.
   for (const Obstacle& o : world.obstacles)
-    if (!o.dynamic && !o.disc()) draw_shape_range(o, o.position, world.controller.obstacle_range, over_background(kRangeFill));
+    if (!o.dynamic && !o.disc() && !opt.heatmap_robot)
+      draw_shape_range(o, o.position, world.controller.obstacle_range, over_background(kRangeFill));
   flush_all();
   for (double t : L.xticks) add_segment(px_x(t), P.y0, px_x(t), P.y1, lw, kGrid);
   for (double t : L.yticks) add_segment(P.x0, px_y(t), P.x1, px_y(t), lw, kGrid);
@@ -249,7 +251,7 @@ void Renderer::Impl::formation(const State& s, double alpha, const Team* team) {
 void Renderer::Impl::dynamic_obstacles(const State& s, double alpha) {
   if (s.obstacle_position.empty()) return;
   for (std::size_t k : world.dynamic_obstacles)
-    if (s.has_obstacle(k) && !world.obstacles[k].disc())
+    if (s.has_obstacle(k) && !world.obstacles[k].disc() && !opt.heatmap_robot)
       draw_shape_range(world.obstacles[k], s.obstacle_position[k], world.controller.obstacle_range,
                        faded(over_background(kRangeFill), alpha));
   flush_all();

@@ -152,7 +152,8 @@ layout(std430, binding = 0) readonly buffer Bodies {
   dvec4 area;
   dvec4 cells;
   dvec4 spread;
-  dvec4 body[];                 // x, y, radius (m), 0 robot / 1 obstacle / 2 escape disc
+  dvec4 body[];                 // per body two: a.x, a.y, b.x, b.y (m), then its radius (m),
+                                // 0 robot / 1 obstacle / 2 escape disc, its group, 0
 };
 layout(std430, binding = 1) readonly buffer Tiles { int list[]; };
 uniform ivec2 tiles;
@@ -183,12 +184,27 @@ void main() {
   float rho_g = float(length(dvec2(goal) - at));
   ivec2 t = ivec2(gl_FragCoord.xy) / tile_cells;
   int k = t.y * tiles.x + t.x;
-  for (int e = list[k]; e < list[k + 1]; ++e) {
-    dvec4 b = body[list[e]];
-    float s = float(length(at - b.xy) - b.z) - r_i;
-    if (b.w == 0.0) u += barrier_potential(robot_terms.y, s, robot_terms.z);
-    else if (b.w == 1.0) u += obstacle_potential(obstacle_terms.x, s, obstacle_terms.y, rho_g, obstacle_terms.z);
-    else u += barrier_potential(escape_terms.x, s, escape_terms.y);
+  // A body's term once its group ends: the least distance over the group's capsules
+  // (one obstacle's), so one term per obstacle at its nearest point.
+  double best = 0.0, kind = -1.0, group = -1.0;
+  for (int e = list[k]; e <= list[k + 1]; ++e) {
+    dvec4 ends = e < list[k + 1] ? body[2 * list[e]] : dvec4(0.0);
+    dvec4 tag = e < list[k + 1] ? body[2 * list[e] + 1] : dvec4(0.0, -1.0, -2.0, 0.0);
+    if (tag.z != group && kind >= 0.0) {
+      float s = float(best) - r_i;
+      if (kind == 0.0) u += barrier_potential(robot_terms.y, s, robot_terms.z);
+      else if (kind == 1.0) u += obstacle_potential(obstacle_terms.x, s, obstacle_terms.y, rho_g, obstacle_terms.z);
+      else u += barrier_potential(escape_terms.x, s, escape_terms.y);
+      kind = -1.0;
+    }
+    if (e == list[k + 1]) break;
+    dvec2 a = ends.xy, ab = ends.zw - ends.xy;
+    double l2 = dot(ab, ab);
+    double h = l2 > 0.0 ? clamp(dot(at - a, ab) / l2, 0.0, 1.0) : 0.0;
+    double d = length(at - (a + h * ab)) - tag.x;
+    if (kind < 0.0 || d < best) best = d;
+    kind = tag.y;
+    group = tag.z;
   }
   vec2 g = vec2(at - dvec2(goal));
   u += attraction_potential(obstacle_terms.w, dot(g, g));

@@ -1,4 +1,5 @@
 #include <formation/controller.hpp>
+#include <formation/geometry.hpp>
 #include <formation/render/renderer.hpp>
 
 #include "test_worlds.hpp"
@@ -478,6 +479,108 @@ TEST(Renderer, HeatMapValuesArePotentialAtEachCell) {
   s.position[1] = Vec2(11, 8);
   s.position[5] = Vec2(13.5, 5.2);
   EXPECT_LT(heat::worst_error(w, s, 0, 0, w), 1e-4);
+}
+
+// Rooms (docs/rooms.md): a box, a polygon, a wall and an occupancy map, each one term at
+// its nearest point. Cells inside a solid shape are left out (the shape is drawn over
+// them, and there the shader measures to the boundary without a sign).
+namespace heat {
+
+World room_world(const std::string& extra = "") {
+  const std::string dir = ::testing::TempDir();
+  std::string cells(6 * 4, '\xff');
+  for (int i : {1, 2, 7, 8, 14}) cells[static_cast<std::size_t>(i)] = '\0';
+  {
+    std::FILE* f = std::fopen((dir + "/heat_map.pgm").c_str(), "wb");
+    std::fputs("P5\n6 4\n255\n", f);
+    std::fwrite(cells.data(), 1, cells.size(), f);
+    std::fclose(f);
+  }
+  return formation::load_world_string(R"(
+name: rooms
+time: {dt: 0.01, duration: 1}
+arena: {min: [0, 0], max: [20, 10]}
+goal: {position: [17, 5]}
+controller: {type: apf, alpha: 0.05, beta: 0.4, rho0: 1.5, sigma: 1.5, goal_gain: 0.2, obstacle_range: 1.2}
+robots:
+  - {name: L, position: [6, 5], leader: true}
+  - {name: F1, position: [4.5, 6.2]}
+obstacles:
+  - {name: crate, position: [12, 5], box: [2, 1], angle: 30}
+  - {name: ell, polygon: [[13, 7], [16, 7], [16, 7.6], [13.6, 7.6], [13.6, 9.5], [13, 9.5]]}
+  - {name: fence, wall: [[9, 1], [12, 2.5], [15, 1]], thickness: 0.3}
+)" + extra + "map: {image: " + dir + "/heat_map.pgm, resolution: 0.5, origin: [2, 1, 0]}\n",
+                                      "rooms.yaml");
+}
+
+}  // namespace heat
+
+TEST(Renderer, HeatMapAgreesWithPotentialNearEveryShape) {
+  const World w = heat::room_world();
+  const State s = State::initial(w);
+  RenderOptions o = plain(1280, 640);
+  o.heatmap_robot = 0;
+  Renderer r(w, o);
+  const formation::render::HeatMap m = r.heat_map(s, {});
+  // Inside a solid shape: left out. Near each shape (within its range): compared.
+  auto inside = [&](const Vec2& at) {
+    if (w.map->label_at(at) != 0) return true;
+    for (const Obstacle& ob : w.obstacles)
+      if ((ob.shape == formation::ShapeKind::Box || ob.shape == formation::ShapeKind::Polygon)) {
+        // The crossing rule over the outline.
+        bool in = false;
+        const auto& v = ob.outline;
+        for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
+          const Vec2 a = ob.position + v[i], b = ob.position + v[j];
+          if ((a.y() > at.y()) != (b.y() > at.y()) && at.x() < (b.x() - a.x()) * (at.y() - a.y()) / (b.y() - a.y()) + a.x())
+            in = !in;
+        }
+        if (in) return true;
+      }
+    return false;
+  };
+  auto worst = [&](const World& reference) {
+    double lo = INFINITY, hi = -INFINITY, err = 0;
+    std::size_t compared = 0;
+    std::vector<double> want(m.value.size(), NAN);
+    for (int row = 0; row < m.height; ++row)
+      for (int col = 0; col < m.width; ++col) {
+        const Vec2 at = m.cell(col, row);
+        if (inside(at)) continue;
+        // The barrier's last centimetre is left out too: there single precision holds too
+        // few digits of the clearance (as for discs, whose test never lands that close).
+        State here = s;
+        here.position[0] = at;
+        const formation::Clearances gap = formation::clearances_naive(w, here);
+        if (gap.robot_obstacle < 0.01 || gap.robot_robot < 0.01) continue;
+        ++compared;
+        const double v = std::log1p(std::max(0.0, formation::potential(reference, s, 0, at)));
+        want[static_cast<std::size_t>(row) * m.width + col] = v;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+    std::size_t at = 0;
+    for (std::size_t k = 0; k < want.size(); ++k)
+      if (!std::isnan(want[k]) && std::fabs(m.value[k] - want[k]) > err) {
+        err = std::fabs(m.value[k] - want[k]);
+        at = k;
+      }
+    const Vec2 c = m.cell(static_cast<int>(at % m.width), static_cast<int>(at / m.width));
+    std::printf("worst at (%g, %g): map %g, potential %g\n", c.x(), c.y(), m.value[at], want[at]);
+    EXPECT_GT(compared, m.value.size() / 2);
+    return err / (hi - lo);
+  };
+  EXPECT_LT(worst(w), 1e-4);
+  // The negative control: the fence as two obstacles (two terms where one is meant).
+  World split = w;
+  Obstacle second = split.obstacles[2];
+  split.obstacles[2].capsules.resize(1);
+  second.capsules.erase(second.capsules.begin());
+  second.name = "fence2";
+  split.obstacles.insert(split.obstacles.begin() + 3, second);
+  for (std::size_t k = 0; k < split.map->components; ++k) split.obstacles[4 + k].component = k + 1;
+  split.map->first_obstacle = 4;
+  EXPECT_GT(worst(split), 1e-3);
 }
 
 // The comparison can fail: another robot's potential, or a 10% change of one gain,
