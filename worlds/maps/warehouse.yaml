@@ -1,0 +1,8 @@
+# A map_server map, written by scripts/make_warehouse_map.py (do not edit by hand).
+image: warehouse.pgm
+resolution: 0.1
+origin: [0.0, 0.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
+mode: trinary
