@@ -455,3 +455,58 @@ TEST(Rooms, LoaderRefusesBadMapsAtTheirLine) {
   EXPECT_THAT(err("map: absent.yaml\n"), HasSubstr("w.yaml:4:6: error: map: "));
   EXPECT_EQ(err("map: {image: ok.pgm, resolution: 0.1, origin: [0, 0, 0]}\n"), "loaded");
 }
+
+TEST(Rooms, OnePassageOfOneObstacleFlipsItsPushOnTheCentreLine) {
+  // A passage 3 m wide (faces at y = 23.5 and 26.5) whose sides are one wall, against the
+  // same sides as two walls. One obstacle is one term at its nearest point: just above the
+  // centre line it pushes down at full strength, just below it pushes up. Two obstacles
+  // push both ways at once, and on the centre line they cancel.
+  const std::string head = "goal: {position: [70, 25]}\ncontroller: {type: apf, obstacle_range: 1.5}\n"
+                           "robots:\n  - {name: a, position: [10, 25], leader: true}\nobstacles:\n";
+  const World one = formation::load_world_string(
+      head + "  - {name: c, thickness: 0.5, wall: [[55, 26.75], [35, 26.75], [30, 40], [15, 40], [15, 10], [30, 10], "
+             "[35, 23.25], [55, 23.25]]}\n", "one.yaml");
+  const World two = formation::load_world_string(
+      head + "  - {name: n, thickness: 0.5, wall: [[35, 26.75], [55, 26.75]]}\n"
+             "  - {name: s, thickness: 0.5, wall: [[35, 23.25], [55, 23.25]]}\n", "two.yaml");
+  const formation::ControllerParams& c = one.controller;
+  auto push = [&](const World& w, double y) {
+    Vec2 a = Vec2::Zero();
+    for (const Obstacle& o : w.obstacles) a += formation::apf::obstacle_repulsion(c, Vec2(45, y), 0.5, o, w.goal.position);
+    return a;
+  };
+  const double eps = 1e-3;
+  const Vec2 above = push(one, 25 + eps), below = push(one, 25 - eps);
+  EXPECT_LT(above.y(), 0);
+  EXPECT_GT(below.y(), 0);
+  EXPECT_NEAR(above.y(), -below.y(), 1e-3 * std::abs(above.y()));
+  // The negative control: two walls nearly cancel there.
+  EXPECT_LT(std::abs(push(two, 25 + eps).y()), 0.01 * std::abs(above.y()));
+  EXPECT_NEAR(push(two, 25).y(), 0, 1e-12);
+}
+
+TEST(Rooms, MovingAndAddedShapesTranslate) {
+  // A box sliding at 1 m/s into a robot that stands still, and a wall an event adds
+  // across its way: obstacles.csv records each by its reference point, the contact is
+  // the box's, and the added wall is there from its event on.
+  TempDir tmp;
+  const World w = formation::load_world_string(
+      "time: {dt: 0.01, duration: 6}\ngoal: {position: [0, 0], tolerance: 0.5}\n"
+      "controller: {type: apf, obstacle_repulsion: 0, goal_gain: 1, damping: 2}\n"
+      "robots:\n  - {name: a, position: [0, 0], leader: true, radius: 0.3}\n"
+      "obstacles:\n  - {name: slider, position: [-4, 0], box: [1, 2], velocity: [1, 0]}\n"
+      "events:\n  - {at: 1, add_obstacle: {name: gate, wall: [[5, -3], [5, 3]], thickness: 0.2}}\n",
+      (tmp / "w.yaml").string());
+  ASSERT_TRUE(w.obstacles[0].dynamic);
+  formation::RunOptions o;
+  o.out_dir = (tmp / "o").string();
+  const formation::Summary s = formation::run_world(w, o);
+  EXPECT_GE(s.contacts_robot_obstacle, 1);
+  const std::string contacts = formation::test::read(tmp / "o" / "contacts.csv");
+  EXPECT_THAT(contacts, HasSubstr(",a,slider,robot-obstacle,box"));
+  const std::string obstacles = formation::test::read(tmp / "o" / "obstacles.csv");
+  // At t = 2 s the box's centre is at x = -2 (it moves whatever it meets).
+  EXPECT_THAT(obstacles, HasSubstr("\n200,2,slider,-2.0000"));  // single precision: -2.0000019
+  EXPECT_THAT(obstacles, HasSubstr("0,0,gate,5,0,0"));
+  EXPECT_THAT(obstacles, HasSubstr("100,1,gate,5,0,1"));
+}

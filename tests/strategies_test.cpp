@@ -531,7 +531,13 @@ const std::pair<const char*, std::pair<std::uint64_t, std::uint64_t>> kGolden[] 
     // gap, and wheels that clip.
     {"compare/robots/leader_follower", {0xf960a6f4d124b1beull, 0xf3b81aeddd5ddcc5ull}},
     {"robots/turtlebot_gap", {0xe105a0152c6b705aull, 0x258267dffb02c225ull}},
-    {"robots/wheels_clip", {0x5ed811875f1527efull, 0}}};
+    {"robots/wheels_clip", {0x5ed811875f1527efull, 0}},
+    // Rooms (docs/rooms.md): walls, one wall round a passage, a door, a map, and a box.
+    {"rooms/corridor", {0xeb7675230aa24ce9ull, 0xbc0fe773407c10e8ull}},
+    {"rooms/corridor_one_wall", {0x297d69f6f03965fcull, 0x31d82b94faae5bbdull}},
+    {"rooms/room_with_door", {0x966ecc8aac42a5a3ull, 0}},
+    {"rooms/warehouse", {0x8e9a3c9a9a79786bull, 0}},
+    {"rooms/strategies/consensus", {0x1e89b82fba67b06eull, 0x3e7d7ea634a30844ull}}};
 
 TEST(Strategies, GoldenHashes) {
   for (const auto& [name, want] : kGolden) {
