@@ -23,3 +23,9 @@ foreach(bare formation_bare_box2d formation_bare_box2d_untimed)
   target_include_directories(${bare} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/include)
   target_link_libraries(${bare} PRIVATE box2d::box2d nlohmann_json::nlohmann_json Eigen3::Eigen)
 endforeach()
+
+# Rooms at scale (docs/performance.md "Rooms"): a warehouse map against discs, and a big map's load.
+add_executable(formation_rooms_bench rooms_bench.cpp)
+target_link_libraries(formation_rooms_bench PRIVATE formation_core)
+target_compile_definitions(formation_rooms_bench PRIVATE FORMATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FORMATION_BINARY="$<TARGET_FILE:formation>")

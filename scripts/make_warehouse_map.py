@@ -3,7 +3,8 @@
 
 The floor is what a SLAM run of a small warehouse would save: outer walls with a loading
 door, rows of shelving racks with aisles between them, a few pillars, a sensor-noise
-speckle on the walls, and unknown space (grey 205) outside the building. Everything is a
+speckle on the walls' faces, ghost returns in open space, and unknown space (grey 205)
+outside the building. Everything is a
 function of the arguments, so the files are the same bytes on every run.
 
     scripts/make_warehouse_map.py worlds/maps/warehouse          # 600 x 400 cells, 0.1 m
@@ -52,14 +53,22 @@ def warehouse(width, height, seed):
     for k in range(1, 4):
         x = m + t + inner_w * k // 4
         box(x - p, m + t + inner_h * 3 // 4, x + p, m + t + inner_h * 3 // 4 + 2 * p, OCCUPIED)
-    # Speckle: a few cells the scanner saw grey or dark on the walls' faces.
-    for _ in range(width * height // 2000):
-        x, y = rng.randrange(width), rng.randrange(height)
-        if img[y][x] == FREE:
-            near_wall = any(0 <= y + dy < height and 0 <= x + dx < width and img[y + dy][x + dx] == OCCUPIED
-                            for dx in (-1, 0, 1) for dy in (-1, 0, 1))
-            if near_wall:
-                img[y][x] = OCCUPIED if rng.random() < 0.5 else UNKNOWN
+    # Speckle: about 2 in 100 cells along the walls' and racks' faces seen dark or grey by
+    # the scanner, and ghost returns in open space (1 cell in 5,000), each its own component.
+    faces = []
+    for y in range(1, height - 1):
+        row, up, down = img[y], img[y - 1], img[y + 1]
+        for x in range(1, width - 1):
+            if row[x] == FREE and (row[x - 1] == OCCUPIED or row[x + 1] == OCCUPIED or up[x] == OCCUPIED or
+                                   down[x] == OCCUPIED):
+                faces.append((x, y))
+    for x, y in faces:
+        if rng.random() < 0.02:
+            img[y][x] = OCCUPIED if rng.random() < 0.5 else UNKNOWN
+    for _ in range(width * height // 5000):
+        x, y = rng.randrange(2, width - 2), rng.randrange(2, height - 2)
+        if all(img[y + dy][x + dx] == FREE for dx in (-2, -1, 0, 1, 2) for dy in (-2, -1, 0, 1, 2)):
+            img[y][x] = OCCUPIED
     return img
 
 

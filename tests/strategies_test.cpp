@@ -536,7 +536,7 @@ const std::pair<const char*, std::pair<std::uint64_t, std::uint64_t>> kGolden[] 
     {"rooms/corridor", {0xeb7675230aa24ce9ull, 0xbc0fe773407c10e8ull}},
     {"rooms/corridor_one_wall", {0x297d69f6f03965fcull, 0x31d82b94faae5bbdull}},
     {"rooms/room_with_door", {0x966ecc8aac42a5a3ull, 0}},
-    {"rooms/warehouse", {0x8e9a3c9a9a79786bull, 0}},
+    {"rooms/warehouse", {0x95cf9765f3ae8ab1ull, 0}},
     {"rooms/strategies/consensus", {0x1e89b82fba67b06eull, 0x3e7d7ea634a30844ull}}};
 
 TEST(Strategies, GoldenHashes) {
