@@ -334,8 +334,8 @@ TEST(Run, ContactsNameBothBodiesOfEachKind) {
   EXPECT_GT(s.contacts_robot_robot, 0);
   EXPECT_GT(s.contacts_robot_obstacle, 0);
   const std::string csv = read(tmp / "o" / "contacts.csv");
-  EXPECT_THAT(csv, HasSubstr(",a,b,robot-robot\n"));
-  EXPECT_THAT(csv, HasSubstr(",a,wall,robot-obstacle\n"));
+  EXPECT_THAT(csv, HasSubstr(",a,b,robot-robot,disc\n"));
+  EXPECT_THAT(csv, HasSubstr(",a,wall,robot-obstacle,disc\n"));
   ASSERT_FALSE(s.expect_passed);
   // The time the message names is when trajectory.csv first puts a within touching
   // distance (0.5 + 2 m) of the wall's centre, to within a step: Box2D finds the contact
