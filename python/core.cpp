@@ -380,6 +380,36 @@ PYBIND11_MODULE(_core, m) {
         }
         return a;
       })
+      .def_property_readonly("shapes", [](const World& w) {
+        // Every obstacle as docs/rooms.md resolves it: its kind and its capsules in world
+        // coordinates at the start, (K, 5) rows of ax, ay, bx, by, radius; a box's or
+        // polygon's outline (counter-clockwise, (M, 2)); a map component's number.
+        static const char* kinds[] = {"disc", "box", "polygon", "wall", "map"};
+        py::list out;
+        for (const Obstacle& o : w.obstacles) {
+          py::dict d;
+          d["name"] = o.name;
+          d["shape"] = kinds[static_cast<int>(o.shape)];
+          d["position"] = vec2s({o.position}).attr("reshape")(2);
+          std::vector<Capsule> caps = o.capsules;
+          if (caps.empty()) caps.push_back({Vec2::Zero(), Vec2::Zero(), o.radius});
+          py::array_t<double> c({static_cast<py::ssize_t>(caps.size()), py::ssize_t{5}});
+          for (std::size_t k = 0; k < caps.size(); ++k) {
+            const Vec2 a = o.position + caps[k].a, b = o.position + caps[k].b;
+            for (int j = 0; j < 5; ++j)
+              c.mutable_at(k, j) = j == 0 ? a.x() : j == 1 ? a.y() : j == 2 ? b.x() : j == 3 ? b.y() : caps[k].radius;
+          }
+          d["capsules"] = c;
+          std::vector<Vec2> outline;
+          for (const Vec2& v : o.outline) outline.push_back(o.position + v);
+          d["outline"] = vec2s(outline);
+          if (o.shape == ShapeKind::Map) d["component"] = o.component;
+          d["moves"] = o.dynamic;
+          out.append(d);
+        }
+        return out;
+      }, "Every obstacle's shape: a dict of name, shape (disc, box, polygon, wall, map), position, "
+         "capsules (K, 5: ax, ay, bx, by, radius, world coordinates), outline (M, 2), and for a map component its number")
       .def("json", [](const World& w) { return world_json(w); })
       .def("__len__", [](const World& w) { return w.robots.size(); })
       .def("__repr__", [](const World& w) {

@@ -82,3 +82,25 @@ def test_set_takes_numpy_values(worlds):
     assert list(w.goal) == [60.0, 25.0]
     with pytest.raises(TypeError, match="set= values are numbers"):
         formation.load(worlds / "paper.yaml", set={"controller.beta": object()})
+
+
+def test_shapes_give_every_obstacle_as_capsules(worlds):
+    """docs/rooms.md: boxes, polygons, walls and map components as capsules in world
+    coordinates; an independent clearance from them (numpy) matches the run's."""
+    w = formation.load(worlds / "rooms" / "warehouse.yaml")
+    shapes = w.shapes
+    kinds = {s["shape"] for s in shapes}
+    assert kinds == {"map"}
+    assert all(s["capsules"].shape[1] == 5 and (s["capsules"][:, 4] == 0).all() for s in shapes)
+    w = formation.load(worlds / "rooms" / "strategies" / "consensus.yaml")
+    by = {s["name"]: s for s in w.shapes}
+    assert by["crate"]["shape"] == "box" and by["crate"]["outline"].shape == (4, 2)
+    assert by["arena"]["shape"] == "wall" and by["arena"]["capsules"].shape == (4, 5)
+    assert by["upper"]["shape"] == "disc" and by["upper"]["capsules"][0, 4] == 3
+    # The box's clearance from a point, by projection onto each edge.
+    p = np.array([60.0, 27.0])
+    c = by["crate"]["capsules"]
+    a, b = c[:, 0:2], c[:, 2:4]
+    t = np.clip(((p - a) * (b - a)).sum(1) / ((b - a) ** 2).sum(1), 0, 1)
+    d = np.linalg.norm(p - (a + t[:, None] * (b - a)), axis=1).min()
+    assert 3.0 < d < 5.0
