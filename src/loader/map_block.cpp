@@ -2,6 +2,8 @@
 
 #include "../geometry/occupancy.hpp"
 
+#include <formation/world_loader.hpp>
+
 #include <png.h>
 
 #include <algorithm>
