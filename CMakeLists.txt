@@ -71,6 +71,7 @@ add_library(formation_core SHARED
   src/metrics.cpp
   src/output.cpp
   src/run.cpp
+  src/run_json.cpp
   src/sweep.cpp
   src/version.cpp
   src/parallel.cpp
