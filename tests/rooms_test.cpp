@@ -510,3 +510,58 @@ TEST(Rooms, MovingAndAddedShapesTranslate) {
   EXPECT_THAT(obstacles, HasSubstr("0,0,gate,5,0,0"));
   EXPECT_THAT(obstacles, HasSubstr("100,1,gate,5,0,1"));
 }
+
+TEST(Rooms, PngMapsReadAsThePgmDoes) {
+  // The 4 x 3 image of PixelsBecomeCellsByTheThresholds as an 8-bit grey PNG, and as an
+  // RGBA PNG whose channels are equal (luminance = the grey value; alpha ignored).
+  TempDir tmp;
+  const std::string px = std::string("\x00\xff\x64\x32", 4) + std::string("\xdc\xa0\x00\xff", 4) +
+                         std::string("\xff\x00\xff\x64", 4);
+  const World pgm = map_world(tmp.path(), px, 4, 3);
+  for (const char* png : {"map_4x3_grey.png", "map_4x3_rgba.png"}) {
+    const World w = formation::load_world_string(
+        "goal: {position: [-4, -4]}\nrobot_defaults: {radius: 0.1}\nrobots:\n  - {name: a, position: [-5, -5], leader: true}\n"
+        "map: {image: " + std::string(FORMATION_TEST_DATA_DIR) + "/" + png + ", resolution: 0.5, origin: [1, 2, 0]}\n",
+        "w.yaml");
+    EXPECT_EQ(w.map->label, pgm.map->label) << png;
+    EXPECT_EQ(w.map->width, 4);
+    EXPECT_EQ(w.map->height, 3);
+  }
+  // Neither format: refused at the image line.
+  std::ofstream(tmp / "x.pgm") << "P2\n4 3\n255\n0 0 0\n";
+  EXPECT_THAT(error_of("goal: {position: [-4, -4]}\nrobots:\n  - {name: a, position: [-5, -5], leader: true}\n"
+                       "map: {image: " + (tmp / "x.pgm").string() + ", resolution: 0.5, origin: [1, 2, 0]}\n"),
+              HasSubstr("is neither a binary PGM (P5) nor a PNG"));
+}
+
+TEST(Rooms, SensingSeesShapesByTheirSurfaces) {
+  // A wide sensing range with no error sees every shape as it is: the commands of the
+  // ideal path, to 1e-12. A range shorter than the walls' clearance hides them (the
+  // negative control), surface to surface: a wall whose centre is far but whose
+  // surface is near is still sensed.
+  const std::string base =
+      "goal: {position: [30, 3]}\ncontroller: {type: apf, obstacle_range: 2, obstacle_repulsion: 0.5}\n"
+      "robots:\n  - {name: a, position: [5, 1], leader: true}\n  - {name: b, position: [8, 4.2]}\n"
+      "obstacles:\n  - {name: w, wall: [[-50, 0], [50, 0]], thickness: 0.2}\n"
+      "  - {name: k, position: [9, 6], box: [2, 1], angle: 30}\n";
+  const std::string alone =
+      "goal: {position: [30, 3]}\ncontroller: {type: apf, obstacle_range: 2, obstacle_repulsion: 0.5}\n"
+      "robots:\n  - {name: a, position: [5, 1], leader: true}\n"
+      "obstacles:\n  - {name: w, wall: [[-50, 0], [50, 0]], thickness: 0.2}\n";
+  auto commands = [](const World& w) {
+    auto c = formation::make_controller(w);
+    std::vector<Vec2> u;
+    c->compute(State::initial(w), u);
+    return u;
+  };
+  const auto ideal = commands(formation::load_world_string(base, "a.yaml"));
+  const auto wide = commands(formation::load_world_string(base + "sensing: {range: 100}\n", "b.yaml"));
+  const auto lone = commands(formation::load_world_string(alone, "c.yaml"));
+  const auto near = commands(formation::load_world_string(alone + "sensing: {range: 0.45}\n", "d.yaml"));
+  const auto blind = commands(formation::load_world_string(alone + "sensing: {range: 0.1}\n", "e.yaml"));
+  for (std::size_t i = 0; i < ideal.size(); ++i) EXPECT_LT((ideal[i] - wide[i]).norm(), 1e-12) << i;
+  // Robot a's surface is 0.4 m from the wall (whose centre line is 50 m long): sensed at
+  // 0.45 m, not at 0.1 m.
+  EXPECT_LT((lone[0] - near[0]).norm(), 1e-12);
+  EXPECT_GT((lone[0] - blind[0]).norm(), 1e-3);
+}
