@@ -7,6 +7,7 @@
 #include "metrics.hpp"
 #include "output.hpp"
 #include "run_json.hpp"
+#include "loader/shape_block.hpp"
 #include "parallel.hpp"
 #include "loader/model_block.hpp"
 #include "robots/control_point.hpp"
@@ -107,9 +108,14 @@ void apply_event(const World& w, const Event& e, const State& s, Simulation& sim
       r.event = add ? "add_obstacle" : "remove_obstacle";
       r.subject = w.obstacles[e.obstacle].name;
       if (add) {
-        r.detail = pair("position", w.obstacles[e.obstacle].position);
-        r.detail += " radius=";
-        detail::append_number(r.detail, w.obstacles[e.obstacle].radius);
+        const Obstacle& o = w.obstacles[e.obstacle];
+        r.detail = pair("position", o.position);
+        if (o.disc()) {
+          r.detail += " radius=";
+          detail::append_number(r.detail, o.radius);
+        } else {
+          r.detail += std::string(" shape=") + detail::shape_name(o.shape);  // docs/rooms.md
+        }
       }
       sim.set_obstacle(e.obstacle, add);
       break;
