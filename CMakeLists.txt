@@ -40,6 +40,7 @@ add_library(formation_core SHARED
   src/loader/expect_block.cpp
   src/loader/shape_block.cpp
   src/loader/map_block.cpp
+  src/loader/safety_block.cpp
   src/world_compiler.cpp
   src/geometry/clearances.cpp
   src/geometry/shape.cpp
@@ -72,6 +73,10 @@ add_library(formation_core SHARED
   src/output.cpp
   src/run.cpp
   src/run_json.cpp
+  src/safety/lp.cpp
+  src/safety/cbf.cpp
+  src/safety/orca.cpp
+  src/safety/filter.cpp
   src/sweep.cpp
   src/version.cpp
   src/parallel.cpp

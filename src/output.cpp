@@ -111,6 +111,23 @@ void ClearanceWriter::step(const StepView& v) {
   write_checked(f_, buf_);
 }
 
+SafetyWriter::SafetyWriter(std::FILE* f) : f_(f) {
+  std::fputs("step,t,interventions,infeasible,max_correction,min_barrier\n", f_);
+}
+
+void SafetyWriter::step(const StepView& v) {
+  if (!v.recorded || !v.safety) return;
+  const SafetyStep& k = *v.safety;
+  buf_.clear();
+  append_step_time(buf_, v.state.step, v.state.time);
+  buf_ += std::to_string(k.interventions) + ',' + std::to_string(k.infeasible) + ',';
+  append_number(buf_, k.max_correction);
+  buf_ += ',';
+  if (std::isfinite(k.min_barrier)) append_number(buf_, k.min_barrier);
+  buf_ += '\n';
+  write_checked(f_, buf_);
+}
+
 FormationWriter::FormationWriter(std::FILE* f) : f_(f) { std::fputs("step,t,shape_error,tracking_error,theta\n", f_); }
 
 void FormationWriter::step(const StepView& v) {

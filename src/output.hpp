@@ -48,6 +48,18 @@ class ClearanceWriter : public Recorder {
   std::string buf_;
 };
 
+// safety.csv (docs/safety.md): step,t,interventions,infeasible,max_correction,min_barrier
+// on the recorded states, with a safety filter only (min_barrier empty without a cbf row).
+class SafetyWriter : public Recorder {
+ public:
+  explicit SafetyWriter(std::FILE* f);
+  void step(const StepView& v) override;
+
+ private:
+  std::FILE* f_;
+  std::string buf_;
+};
+
 // formation.csv: step,t,shape_error,tracking_error,theta on the recorded states.
 class FormationWriter : public Recorder {
  public:

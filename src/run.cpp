@@ -1,5 +1,6 @@
 #include <formation/controller.hpp>
 #include <formation/run.hpp>
+#include <formation/safety.hpp>
 #include <formation/simulation.hpp>
 
 #include <formation/shape.hpp>
@@ -21,6 +22,7 @@
 #include <filesystem>
 #include <sys/statvfs.h>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <variant>
@@ -182,6 +184,8 @@ Summary run_world(const World& world, const RunOptions& options) {
     if (world.formation) writers.push_back(std::make_unique<detail::FormationWriter>(out->open("formation.csv")));
     writers.push_back(std::make_unique<detail::NetworkWriter>(out->open("network.csv")));
     writers.push_back(std::make_unique<detail::ObstacleWriter>(out->open("obstacles.csv"), world));
+    if (world.safety.type != SafetyType::None)
+      writers.push_back(std::make_unique<detail::SafetyWriter>(out->open("safety.csv")));
   }
   std::vector<Recorder*> recorders;
   for (const auto& w : writers) recorders.push_back(w.get());
@@ -205,7 +209,12 @@ Summary run_world(const World& world, const RunOptions& options) {
   ClearanceMeter meter(world);
   detail::Metrics metrics(world);
   detail::StallMonitor stall(cw, *controller);
-  std::vector<Vec2> u;
+  // The safety filter (docs/safety.md) sees what the law sees: the control points.
+  SafetyFilter safety(cw);
+  SafetySummary safety_total;
+  SafetyStep safety_step;
+  double min_barrier = std::numeric_limits<double>::infinity();
+  std::vector<Vec2> u, u_hat;
   const std::int64_t planned = world.time.steps;
   std::vector<EventRecord> records;
   std::size_t next_event = 0;
@@ -226,7 +235,8 @@ Summary run_world(const World& world, const RunOptions& options) {
     if (recorded) network = controller->network_stats(at);
     const StepView view{world,    at,    u,    clearances, ref,     controller->virtual_obstacles(),
                         contacts, team,  goal, records,    shape,   tracking,
-                        network,  recorded, done};
+                        network,  recorded, done, safety.active() ? &u_hat : nullptr,
+                        safety.active() ? &safety_step : nullptr};
     metrics.observe(view);
     for (std::size_t k : metrics.take_recovered()) {
       const EventSummary& e = metrics.events()[k];
@@ -261,8 +271,19 @@ Summary run_world(const World& world, const RunOptions& options) {
     for (; next_event < world.events.size() && world.events[next_event].step <= sim.state().step; ++next_event)
       apply_event(world, world.events[next_event], as_seen(sim.state()), sim, *controller, stall, metrics, goal, records);
     const State& s = sim.state();
-    controller->compute(as_seen(s), u);
+    const State& seen_now = as_seen(s);
+    controller->compute(seen_now, u);
     check_commands(world, s, u);
+    if (safety.active()) {
+      u_hat = u;
+      safety_step = safety.filter(seen_now, u);
+      check_commands(world, s, u);
+      safety_total.interventions += safety_step.interventions;
+      safety_total.infeasible += safety_step.infeasible;
+      safety_total.over_max_accel += safety_step.over_max_accel;
+      safety_total.max_correction = std::max(safety_total.max_correction, safety_step.max_correction);
+      min_barrier = std::min(min_barrier, safety_step.min_barrier);
+    }
     const bool done =
         s.step == planned || (world.time.stop_at_goal && metrics.leader_at_goal(s, controller->team(), goal));
     const bool recorded = done || s.step % world.record_every == 0;
@@ -295,6 +316,18 @@ Summary run_world(const World& world, const RunOptions& options) {
     ModelSummary m{detail::model_type_name(t), 0, sim.saturation(t)};
     for (const Robot& r : world.robots) m.robots += r.model.type == t;
     if (m.robots > 0) summary.models.push_back(m);
+  }
+  if (safety.active()) {
+    safety_total.type = world.safety.type == SafetyType::Cbf ? "cbf" : "orca";
+    if (std::isfinite(min_barrier)) safety_total.min_barrier = min_barrier;
+    summary.safety = safety_total;
+    const Expect& x = world.expect;
+    if (x.safety_infeasible_below && safety_total.infeasible >= *x.safety_infeasible_below) {
+      summary.expect_failures.push_back("expected fewer than " + std::to_string(*x.safety_infeasible_below) +
+                                        " infeasible robot-steps of the safety filter, but there were " +
+                                        std::to_string(safety_total.infeasible));
+      summary.expect_passed = false;
+    }
   }
   summary.leader_at_end =
       controller->team().virtual_leader ? std::string("virtual") : world.robots[controller->team().leader].name;

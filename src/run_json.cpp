@@ -200,6 +200,15 @@ std::string world_json(const World& w) {
       obstacles.back()["present_at_start"] = o.present_at_start;
     }
   }
+  if (w.safety.type != SafetyType::None) {
+    const SafetySpec& k = w.safety;
+    if (k.type == SafetyType::Cbf)
+      j["safety"] = {{"type", "cbf"}, {"gain", k.gain}, {"margin", k.margin}, {"range", k.range}};
+    else
+      j["safety"] = {{"type", "orca"},          {"time_horizon", k.time_horizon},
+                     {"time_horizon_obstacle", k.time_horizon_obstacle}, {"neighbor_dist", k.neighbor_dist},
+                     {"max_neighbors", k.max_neighbors}, {"margin", k.margin}};
+  }
   j["obstacles"] = obstacles;
   if (w.map) {
     const OccupancyMap& m = *w.map;
@@ -322,6 +331,17 @@ std::string summary_json(const Summary& s) {
     models[m.type] = one;
   }
   j["models"] = models;
+  if (s.safety) {
+    const SafetySummary& k = *s.safety;
+    j["safety"] = {{"type", k.type},
+                   {"interventions", k.interventions},
+                   {"infeasible", k.infeasible},
+                   {"max_correction", k.max_correction},
+                   {"min_barrier", opt(k.min_barrier)},
+                   {"over_max_accel", k.over_max_accel}};
+  } else {
+    j["safety"] = nullptr;
+  }
   j["network"] = {{"lambda2_min", s.network.lambda2_min},
                   {"components_max", s.network.components_max},
                   {"longest_disconnected", s.network.longest_disconnected},

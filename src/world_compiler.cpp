@@ -4,6 +4,7 @@
 #include "loader/expect_block.hpp"
 #include "loader/map_block.hpp"
 #include "loader/model_block.hpp"
+#include "loader/safety_block.hpp"
 #include "loader/shape_block.hpp"
 #include "geometry/capsule.hpp"
 #include "geometry/neighbor_grid.hpp"
@@ -165,6 +166,7 @@ class Compiler {
     if (s_.record_every.set && *s_.record_every < 1)
       fail(f_, s_.record_every.at, "record.every must be >= 1, got " + std::to_string(*s_.record_every));
     w.record_every = s_.record_every.get_or(1);
+    compile_safety(f_, s_.safety, w);
     compile_expect(f_, s_, w);
     return w;
   }

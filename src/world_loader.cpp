@@ -5,6 +5,7 @@
 #include "loader/expect_block.hpp"
 #include "loader/map_block.hpp"
 #include "loader/model_block.hpp"
+#include "loader/safety_block.hpp"
 #include "loader/shape_block.hpp"
 #include "loader/reader.hpp"
 
@@ -96,7 +97,8 @@ class Parser : public Reader {
                               "'), not a world: run it with `formation sweep " + file_ + "`");
     for (auto& [key, v] : keys(root, "the world", {"name", "seed", "time", "arena", "controller", "goal",
                                                    "robot_defaults", "robots", "obstacles", "record", "expect", "formation",
-                                                   "stall", "events", "leadership", "communication", "sensing", "map"})) {
+                                                   "stall", "events", "leadership", "communication", "sensing", "map",
+                                                   "safety"})) {
       if (key == "name") set(w.name, v, [&](auto& n) { return string(n, "name"); });
       else if (key == "seed") set(w.seed, v, [&](auto& n) { return integer(n, "seed"); });
       else if (key == "time") parse_time(v, w);
@@ -114,6 +116,7 @@ class Parser : public Reader {
       }
       else if (key == "robot_defaults") parse_defaults(v, w);
       else if (key == "map") parse_map(*this, v, file_, w.map);
+      else if (key == "safety") parse_safety(*this, v, w.safety);
       else if (key == "robots") {
         w.has_robots = true;
         w.robots_at = loc(v);

@@ -81,6 +81,15 @@ struct MapBlock {
   Loc origin_at;
 };
 
+// `safety:` (docs/safety.md).
+struct SafetyBlock {
+  bool set = false;
+  Loc at;
+  Field<std::string> type;
+  Field<double> gain, margin, range, time_horizon, time_horizon_obstacle, neighbor_dist;
+  Field<std::int64_t> max_neighbors;
+};
+
 // One entry of robots: or obstacles: an explicit body.
 struct BodySpec {
   Loc at;
@@ -221,6 +230,8 @@ struct WorldSpec {
   Field<bool> expect_connected_at_end, expect_formed_at_end;
   Field<double> expect_goal_distance_below, expect_follower_distance_below, expect_formed_after;
   Field<std::int64_t> expect_contacts_at_most;
+  Field<std::int64_t> expect_safety_infeasible_below;
+  SafetyBlock safety;
   SensingBlock sensing;
   // communication:
   bool has_communication = false;

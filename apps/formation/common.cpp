@@ -169,6 +169,14 @@ void print_summary(const World& w, const Summary& s, const std::string& out) {
     std::cout << "  stall       at t = " << fmt(s.stall->at) << " s at (" << fmt(s.stall->position.x()) << ", "
               << fmt(s.stall->position.y()) << "); " << s.stall->stalls << " stall(s), " << s.stall->escapes
               << " escape(s)\n";
+  if (s.safety) {
+    const SafetySummary& k = *s.safety;
+    std::cout << "  safety      " << k.type << ": changed " << k.interventions << " robot-step command(s), "
+              << k.infeasible << " infeasible, largest correction " << fmt(k.max_correction, 3) << " m/s^2";
+    if (k.min_barrier) std::cout << ", smallest barrier h " << fmt(*k.min_barrier, 3) << " m/s";
+    if (k.type == "orca") std::cout << ", " << k.over_max_accel << " above max_accel";
+    std::cout << "\n";
+  }
   std::cout << "  expect      ";
   if (!w.expect.any()) std::cout << "none given\n";
   else if (s.expect_passed) std::cout << "PASS\n";
@@ -178,7 +186,7 @@ void print_summary(const World& w, const Summary& s, const std::string& out) {
   }
   if (!out.empty())
     std::cout << "  outputs     " << out << "/{summary.json, world.json, trajectory.csv, clearances.csv, contacts.csv, events.csv, network.csv, obstacles.csv"
-              << (w.formation ? ", formation.csv" : "") << "}\n";
+              << (w.formation ? ", formation.csv" : "") << (s.safety ? ", safety.csv" : "") << "}\n";
 }
 
 #ifdef FORMATION_HAVE_RENDERER

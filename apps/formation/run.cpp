@@ -37,6 +37,7 @@ void setup_run(CLI::App& app, int& code) {
       "  network.csv     step,t,edges,components,lambda2: the communication graph, same states as trajectory.csv\n"
       "  obstacles.csv   step,t,obstacle,x,y,present: moving, added or removed obstacles, same states\n"
       "  formation.csv   step,t,shape_error,tracking_error,theta, same states (worlds with a formation block)\n"
+      "  safety.csv      step,t,interventions,infeasible,max_correction,min_barrier, same states (worlds with safety:)\n"
 #ifdef FORMATION_HAVE_RENDERER
       "With --frames DIR it draws states 0, K, 2K, ... and the last (K = --frame-every) into\n"
       "DIR/frame_000000.png, frame_000001.png, ... and DIR/frames.csv (frame,step,t); with\n"

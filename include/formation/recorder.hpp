@@ -7,6 +7,7 @@
 #include <formation/network.hpp>
 #include <formation/shape.hpp>
 #include <formation/simulation.hpp>
+#include <formation/safety.hpp>
 #include <formation/state.hpp>
 #include <formation/world.hpp>
 
@@ -47,6 +48,10 @@ struct StepView {
   std::optional<NetworkStats> network;   ///< the communication graph, on recorded states only
   bool recorded;                         ///< one of the states trajectory.csv keeps (every record.every-th, and the last)
   bool last;                             ///< the run's final state
+  /// With a safety filter (docs/safety.md): the law's commands before it (`commands`
+  /// are after it) and what it did at this state; both null without one.
+  const std::vector<Vec2>* unfiltered = nullptr;
+  const SafetyStep* safety = nullptr;
 };
 
 /// Sees every state of a run in order. An exception thrown from a recorder ends the

@@ -74,6 +74,16 @@ struct ModelSummary {
 };
 
 /// What a run measured; written as summary.json.
+/// What the safety filter did over a run (docs/safety.md).
+struct SafetySummary {
+  std::string type;                 ///< cbf or orca
+  std::int64_t interventions = 0;   ///< robot-steps where u != u_hat
+  std::int64_t infeasible = 0;      ///< robot-steps with no feasible command (the least-violation one taken)
+  std::int64_t over_max_accel = 0;  ///< orca: robot-steps whose command exceeds controller.max_accel
+  double max_correction = 0;        ///< largest |u - u_hat|, m/s^2
+  std::optional<double> min_barrier;  ///< cbf: the smallest h seen, m/s
+};
+
 struct Summary {
   std::string world;
   std::string controller;           ///< controller.type
@@ -97,6 +107,7 @@ struct Summary {
   std::vector<EventSummary> events;           ///< the world's events, in the order they applied
   NetworkSummary network;
   std::vector<ModelSummary> models;  ///< per model that ran, in the order double_integrator, unicycle, differential_drive
+  std::optional<SafetySummary> safety;  ///< with a safety filter only
   double wall_seconds = 0;          ///< not deterministic
   double steps_per_second = 0;      ///< not deterministic
   bool expect_passed = true;

@@ -382,6 +382,7 @@ struct Expect {
   std::optional<double> goal_distance_below;      ///< the leader ends closer to the goal than this, m
   std::optional<double> follower_distance_below;  ///< every follower ends closer to the leader than this, m
   std::optional<std::int64_t> contacts_at_most;   ///< at most this many contacts begin (robot-robot and robot-obstacle)
+  std::optional<std::int64_t> safety_infeasible_below;  ///< fewer robot-steps than this where the safety filter found no feasible command
 
   /// Whether the world states any expectation at all.
   bool any() const {
@@ -389,8 +390,28 @@ struct Expect {
            shape_error_below.has_value() || stalled.has_value() || recovered_within.has_value() ||
            connected.has_value() || leader_after.has_value() || connected_at_end.has_value() ||
            formed_at_end.has_value() || formed_after.has_value() || goal_distance_below.has_value() ||
-           follower_distance_below.has_value() || contacts_at_most.has_value();
+           follower_distance_below.has_value() || contacts_at_most.has_value() ||
+           safety_infeasible_below.has_value();
   }
+};
+
+/// Which safety filter runs between the law and the robots (docs/safety.md).
+enum class SafetyType {
+  None,  ///< the law's commands as they are
+  Cbf,   ///< decentralized double-integrator barrier certificates (Wang, Ames, Egerstedt 2017)
+  Orca   ///< optimal reciprocal collision avoidance, as RVO2 2.0 builds it
+};
+
+/// `safety:` (docs/safety.md).
+struct SafetySpec {
+  SafetyType type = SafetyType::None;
+  double gain = 1.0;     ///< cbf: gamma, s/m^2, > 0
+  double margin = 0.05;  ///< both: added to the sum of radii (cbf) or to every radius (orca), m, >= 0
+  double range = 2.0;    ///< cbf: clearance within which a body constrains a robot, m, > 0
+  double time_horizon = 2.0;           ///< orca: tau for robots, s, > 0
+  double time_horizon_obstacle = 1.0;  ///< orca: tau for obstacles, s, > 0
+  double neighbor_dist = 5.0;          ///< orca: centre distance within which robots are neighbours, m, > 0
+  std::int64_t max_neighbors = 10;     ///< orca: the nearest this many, >= 0
 };
 
 /// An immutable world, compiled from a validated world file.
@@ -415,6 +436,7 @@ struct World {
   std::vector<SensingSpec> sensing;  ///< per robot: the world's `sensing` block with the robot's own overrides
   std::vector<Event> events;      ///< in the order they apply (by step, then as written)
   Succession succession = Succession::NextInOrder;
+  SafetySpec safety;
   Expect expect;
 
   /// Largest robot radius, m (0 with no robots).

@@ -26,6 +26,9 @@ struct Near {
   double s = std::numeric_limits<double>::infinity();
   Vec2 n = Vec2(1, 0);
   Vec2 q = Vec2::Zero();
+  double c = 0;        // the nearest capsule's radius, m
+  bool end = true;     // q is an end of its segment (or the segment is a point): false inside one
+  bool inside = false; // p lies inside the shape's solid part
 };
 
 // The nearest point of segment [a, b] to p: a + t (b - a), t clamped to [0, 1] (t = 0 when a = b).
@@ -101,6 +104,9 @@ inline Near make_near(const Vec2& p, double r, const Vec2& q, double d, double c
                       const Vec2& eb) {
   Near out;
   out.q = q;
+  out.c = c;
+  out.end = q == ea || q == eb;
+  out.inside = inside;
   if (d > 0) {
     const Vec2 n((p.x() - q.x()) / d, (p.y() - q.y()) / d);
     out.n = inside ? Vec2(-n) : n;
@@ -126,6 +132,7 @@ inline Near disc_near(const Vec2& centre, double R, const Vec2& p, double r) {
   out.q = centre;
   out.n = d > 0 ? Vec2(dx / d, dy / d) : Vec2(1, 0);
   out.s = d - r - R;
+  out.c = R;
   return out;
 }
 

@@ -30,7 +30,8 @@ void parse_expect(const Reader& p, const YAML::Node& v, WorldSpec& w) {
   for (auto& [k, x] : p.keys(v, "expect",
                              {"collision_free", "reach_goal_within", "formed_within", "shape_error_below", "stalled",
                               "recovered_within", "connected", "leader_after", "connected_at_end", "formed_at_end",
-                              "goal_distance_below", "follower_distance_below", "formed_after", "contacts_at_most"})) {
+                              "goal_distance_below", "follower_distance_below", "formed_after", "contacts_at_most",
+                              "safety_infeasible_below"})) {
     const std::string key = "expect." + k;
     const YAML::Node& node = x;  // clang 14 cannot capture a structured binding
     auto boolean = [&](Field<bool>& f) { p.set(f, node, [&](auto& n) { return p.boolean(n, key); }); };
@@ -48,6 +49,8 @@ void parse_expect(const Reader& p, const YAML::Node& v, WorldSpec& w) {
     else if (k == "recovered_within") number(w.expect_recovered_within);
     else if (k == "reach_goal_within") number(w.expect_reach_goal_within);
     else if (k == "leader_after") p.set(w.expect_leader_after, node, [&](auto& n) { return p.string(n, key); });
+    else if (k == "safety_infeasible_below")
+      p.set(w.expect_safety_infeasible_below, node, [&](auto& n) { return p.integer(n, key); });
     else p.set(w.expect_contacts_at_most, node, [&](auto& n) { return p.integer(n, key); });
   }
 }
@@ -98,6 +101,16 @@ void compile_expect(const std::string& file, const WorldSpec& s, World& w) {
       fail(file, s.expect_follower_distance_below.at, "expect.follower_distance_below needs a follower: there is one robot");
     x.follower_distance_below =
         positive_value(file, s.expect_follower_distance_below, "expect.follower_distance_below", "m");
+  }
+  if (s.expect_safety_infeasible_below.set) {
+    if (w.safety.type == SafetyType::None)
+      fail(file, s.expect_safety_infeasible_below.at,
+           "expect.safety_infeasible_below needs a safety filter (safety: {type: cbf} or orca)");
+    if (*s.expect_safety_infeasible_below < 1)
+      fail(file, s.expect_safety_infeasible_below.at,
+           "expect.safety_infeasible_below must be >= 1 (fewer than this many infeasible robot-steps), got " +
+               std::to_string(*s.expect_safety_infeasible_below));
+    x.safety_infeasible_below = *s.expect_safety_infeasible_below;
   }
   if (s.expect_contacts_at_most.set) {
     if (*s.expect_contacts_at_most < 0)

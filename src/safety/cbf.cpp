@@ -1,0 +1,119 @@
+// `safety: {type: cbf}`: decentralized barrier certificates for double integrators
+// (Wang, Ames, Egerstedt 2017), as docs/safety.md states them: one row per body within
+// `range` of clearance, obstacles first (by distance), then robots (by distance), ties
+// by index; the command nearest u_hat within the rows and |u| <= max_accel.
+#include "filter.hpp"
+#include "lp.hpp"
+
+#include "../geometry/capsule.hpp"
+#include "../geometry/neighbor_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+namespace formation::detail::safety {
+
+namespace {
+
+class Cbf final : public Filter {
+ public:
+  explicit Cbf(const World& w) : w_(w) {
+    for (const Robot& r : w.robots) {
+      radius_.push_back(r.radius);
+      rmax_ = std::max(rmax_, r.radius);
+    }
+    obstacles_.build(w, w.safety.range + rmax_);
+  }
+
+  void prepare(const State& s) override {
+    state_ = &s;
+    robots_.build(s.position, radius_, w_.safety.range + 2 * rmax_, s.present);
+  }
+
+  RobotResult robot(const State& s, std::size_t i, const Vec2& u_hat) const override {
+    const SafetySpec& k = w_.safety;
+    const double alpha = w_.controller.max_accel, gamma = k.gain;
+    const Vec2 p = s.position[i], v = s.velocity[i];
+    const double rho = radius_[i];
+    RobotResult out;
+    // (distance, index, row a, row b, is obstacle)
+    struct Row {
+      double distance;
+      std::size_t index;
+      Vec2 a;
+      double b;
+    };
+    std::vector<Row> obstacle_rows, robot_rows;
+    // One body's row: -n . u <= share * b when D > Ds, else n . u >= alpha (push apart at full braking).
+    auto row = [&](const Vec2& n, double D, double Ds, const Vec2& dv, double A, double share, bool curved,
+                   std::vector<Row>& rows, std::size_t index) {
+      if (D > Ds) {
+        const double root = std::sqrt(2 * A * (D - Ds));
+        const double along = n.dot(dv);
+        const double h = root + along;
+        out.min_barrier = std::min(out.min_barrier, h);
+        double b = gamma * h * h * h + A * along / root;
+        if (curved) b += (dv.squaredNorm() - along * along) / D;
+        rows.push_back({D, index, Vec2(-n), share * b});
+      } else {
+        rows.push_back({D, index, Vec2(-n), -alpha});
+      }
+    };
+    auto obstacle = [&](std::size_t k_index, const Near& nr, const Vec2& vo) {
+      if (nr.s > k.range) return;
+      const double D = (p - nr.q).norm();
+      const double Ds = rho + nr.c + k.margin;
+      // Inside a solid shape: the D <= Ds case, pushed out along n.
+      row(nr.n, nr.inside ? 0.0 : D, Ds, Vec2(v - vo), alpha, 1.0, nr.end, obstacle_rows, k_index);
+    };
+    obstacles_.for_each_near(p, rho, [&](std::size_t k_index, const Near& nr) { obstacle(k_index, nr, Vec2::Zero()); });
+    for (std::size_t kd : w_.dynamic_obstacles) {
+      if (!state_->has_obstacle(kd)) continue;
+      const Obstacle& o = w_.obstacles[kd];
+      obstacle(kd, nearest(w_, o, state_->obstacle_position[kd], p, rho), o.velocity);
+    }
+    const std::size_t slot = robots_.slot_of(i);
+    const int rings = std::max(1, static_cast<int>(std::ceil((k.range + 2 * rmax_) / robots_.cell())));
+    robots_.for_each_slot_near(slot, [&](std::size_t sj) {
+      const std::size_t j = robots_.id(sj);
+      const Vec2 dp = p - robots_.position(sj);
+      const double D = dp.norm();
+      if (D - rho - robots_.radius(sj) > k.range) return;
+      const Vec2 n = D > 0 ? Vec2(dp / D) : Vec2(i < j ? 1.0 : -1.0, 0.0);
+      row(n, D, rho + robots_.radius(sj) + k.margin, Vec2(v - s.velocity[j]), 2 * alpha, 0.5, true, robot_rows, j);
+    }, rings);
+    auto by_distance = [](const Row& x, const Row& y) { return std::tie(x.distance, x.index) < std::tie(y.distance, y.index); };
+    std::sort(obstacle_rows.begin(), obstacle_rows.end(), by_distance);
+    std::sort(robot_rows.begin(), robot_rows.end(), by_distance);
+    std::vector<Line> lines;
+    lines.reserve(obstacle_rows.size() + robot_rows.size());
+    for (const Row& r : obstacle_rows) lines.push_back(half_plane(r.a, r.b));
+    for (const Row& r : robot_rows) lines.push_back(half_plane(r.a, r.b));
+    if (lines.empty()) {
+      out.u = u_hat;
+      return out;
+    }
+    Vec2 u = u_hat;
+    out.feasible = solve(lines, obstacle_rows.size(), alpha, u_hat, u);
+    // Untouched when u_hat met every row: keep its bits.
+    bool met = u_hat.norm() <= alpha;
+    for (const Line& l : lines) met = met && violation(l, u_hat) <= 0;
+    out.u = met ? u_hat : u;
+    return out;
+  }
+
+ private:
+  const World& w_;
+  const State* state_ = nullptr;
+  std::vector<double> radius_;
+  double rmax_ = 0;
+  PointGrid robots_;
+  ObstacleGrid obstacles_;
+};
+
+}  // namespace
+
+std::unique_ptr<Filter> make_cbf(const World& w) { return std::make_unique<Cbf>(w); }
+
+}  // namespace formation::detail::safety
