@@ -481,3 +481,19 @@ if(FORMATION_BUILD_RENDERER)
   target_compile_options(formation_render_tests PRIVATE -Wall -Wextra)
   gtest_discover_tests(formation_render_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# The safety worlds' plug-in (examples/safety/traffic.cpp), built where the worlds' comments say.
+add_library(traffic MODULE ${PROJECT_SOURCE_DIR}/examples/safety/traffic.cpp)
+target_link_libraries(traffic PRIVATE formation_core)
+set_target_properties(traffic PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/examples/safety)
+# The safety worlds with crossing traffic (docs/safety.md): under each filter no contact;
+# without one (the negative control) contacts.
+foreach(world circle crossing)
+  set(_w ${PROJECT_SOURCE_DIR}/examples/safety/${world}.yaml)
+  cli_test(safety_${world}_none 1 "expected collision_free, but [0-9]+ contact" check ${_w} --plugin $<TARGET_FILE:traffic>
+           --set safety.type=none)
+  cli_test(safety_${world}_cbf 0 "PASS .*no contact" check ${_w} --plugin $<TARGET_FILE:traffic> --set safety.type=cbf)
+  cli_test(safety_${world}_orca 0 "PASS .*no contact" check ${_w} --plugin $<TARGET_FILE:traffic> --set safety.type=orca)
+endforeach()
+cli_test(safety_deadlock_none 1 "expected collision_free, but 1 contact.*'leader' and 'pillar'"
+         check ${PROJECT_SOURCE_DIR}/worlds/safety/deadlock_cbf.yaml --set safety.type=none)

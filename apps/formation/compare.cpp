@@ -41,6 +41,11 @@ const Column kColumns[] = {
     {"path_length_total", [](const Summary& s) { return std::optional<double>(s.path_length_total); }},
     {"control_effort", [](const Summary& s) { return std::optional<double>(s.control_effort); }},
     {"stalled", [](const Summary& s) { return yes_no(s.stall.has_value()); }, true},
+    // With a safety filter (docs/safety.md): robot-steps it changed, and those it found infeasible.
+    {"safety_interventions",
+     [](const Summary& s) { return s.safety ? std::optional<double>(static_cast<double>(s.safety->interventions)) : std::nullopt; }},
+    {"safety_infeasible",
+     [](const Summary& s) { return s.safety ? std::optional<double>(static_cast<double>(s.safety->infeasible)) : std::nullopt; }},
     {"expect_passed", [](const Summary& s) { return yes_no(s.expect_passed); }, true},
 };
 
@@ -120,7 +125,8 @@ void setup_compare(CLI::App& app, int& code) {
   auto* cmd = app.add_subcommand("compare", "Run several worlds and compare what each measured, one row per world");
   cmd->footer(
       "Prints one table: world, controller, reached_goal, time_to_goal, collision_free, the smallest\n"
-      "clearances, formed_at, the shape errors, path_length_total, control_effort, stalled, expect_passed.\n"
+      "clearances, formed_at, the shape errors, path_length_total, control_effort, stalled, the safety filter's\n"
+      "interventions and infeasible robot-steps (\"-\" without one), expect_passed.\n"
       "With --out DIR it writes the same as compare.csv and compare.md"
 #ifdef FORMATION_HAVE_RENDERER
       ", and compare.png: one panel per\nworld with its trajectories and, at the end, the formation and its slots"
