@@ -25,6 +25,7 @@ add_executable(formation_tests
   parallel_test.cpp
   robots_test.cpp
   rooms_test.cpp
+  safety_test.cpp
   temp_name_spy.cpp
 )
 target_link_libraries(formation_tests PRIVATE formation_core GTest::gmock GTest::gtest_main)

@@ -4,6 +4,7 @@
 // by index; the command nearest u_hat within the rows and |u| <= max_accel.
 #include "filter.hpp"
 #include "lp.hpp"
+#include "rows.hpp"
 
 #include "../geometry/capsule.hpp"
 #include "../geometry/neighbor_grid.hpp"
@@ -13,6 +14,25 @@
 #include <tuple>
 
 namespace formation::detail::safety {
+
+BarrierRow barrier_row(const Vec2& n, double D, double Ds, const Vec2& dv, double A, double share, bool curved,
+                       double gamma, double alpha_i) {
+  BarrierRow out;
+  out.n = n;
+  if (D > Ds) {
+    const double root = std::sqrt(2 * A * (D - Ds));
+    const double along = n.dot(dv);
+    out.h = root + along;
+    // b = gamma h^3 + A (n . dv) / sqrt(2 A (D - Ds)) [+ (|dv|^2 - (n . dv)^2) / D]: the row
+    // h_dot >= -gamma h^3 solved for the accelerations, robot i's share of it.
+    double b = gamma * out.h * out.h * out.h + A * along / root;
+    if (curved) b += (dv.squaredNorm() - along * along) / D;
+    out.bound = share * b;
+  } else {
+    out.bound = -alpha_i;  // push apart at full braking: n . u >= alpha_i
+  }
+  return out;
+}
 
 namespace {
 
@@ -48,17 +68,9 @@ class Cbf final : public Filter {
     // One body's row: -n . u <= share * b when D > Ds, else n . u >= alpha (push apart at full braking).
     auto row = [&](const Vec2& n, double D, double Ds, const Vec2& dv, double A, double share, bool curved,
                    std::vector<Row>& rows, std::size_t index) {
-      if (D > Ds) {
-        const double root = std::sqrt(2 * A * (D - Ds));
-        const double along = n.dot(dv);
-        const double h = root + along;
-        out.min_barrier = std::min(out.min_barrier, h);
-        double b = gamma * h * h * h + A * along / root;
-        if (curved) b += (dv.squaredNorm() - along * along) / D;
-        rows.push_back({D, index, Vec2(-n), share * b});
-      } else {
-        rows.push_back({D, index, Vec2(-n), -alpha});
-      }
+      const BarrierRow r = barrier_row(n, D, Ds, dv, A, share, curved, gamma, alpha);
+      if (!std::isnan(r.h)) out.min_barrier = std::min(out.min_barrier, r.h);
+      rows.push_back({D, index, Vec2(-n), r.bound});
     };
     auto obstacle = [&](std::size_t k_index, const Near& nr, const Vec2& vo) {
       if (nr.s > k.range) return;

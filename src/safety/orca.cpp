@@ -10,6 +10,7 @@
 // obstacle lines; u = (v_new - v) / h.
 #include "filter.hpp"
 #include "lp.hpp"
+#include "rows.hpp"
 
 #include "../geometry/neighbor_grid.hpp"
 
@@ -19,16 +20,6 @@
 #include <tuple>
 
 namespace formation::detail::safety {
-
-namespace {
-
-// An obstacle vertex as RVO2 keeps it: the edge from `point` to the next vertex.
-struct Vertex {
-  Vec2 point;
-  std::size_t next, previous;
-  Vec2 direction;  // unit, toward next
-  bool convex;
-};
 
 // Appends one closed counter-clockwise polygon's vertices.
 void add_polygon(const std::vector<Vec2>& ccw, std::vector<Vertex>& out) {
@@ -48,34 +39,6 @@ void add_polygon(const std::vector<Vec2>& ccw, std::vector<Vertex>& out) {
   }
 }
 
-// Every polygon of obstacle o standing at `at`, counter-clockwise.
-void polygons_of(const Obstacle& o, const Vec2& at, std::vector<std::vector<Vec2>>& out) {
-  switch (o.shape) {
-    case ShapeKind::Disc: return;
-    case ShapeKind::Box:
-    case ShapeKind::Polygon: {
-      std::vector<Vec2> p;
-      for (const Vec2& v : o.outline) p.push_back(at + v);
-      out.push_back(p);
-      return;
-    }
-    case ShapeKind::Map:
-      for (const auto& r : o.pieces) {
-        std::vector<Vec2> p;
-        for (const Vec2& v : r) p.push_back(at + v);
-        out.push_back(p);
-      }
-      return;
-    case ShapeKind::Wall:
-      // Each capsule as the rectangle that holds it: its segment grown by c every way.
-      for (const Capsule& c : o.capsules) {
-        const Vec2 a = at + c.a, b = at + c.b, e = (b - a).normalized(), n(-e.y(), e.x());
-        const double h = c.radius;
-        out.push_back({Vec2(a - h * e - h * n), Vec2(b + h * e - h * n), Vec2(b + h * e + h * n), Vec2(a - h * e + h * n)});
-      }
-      return;
-  }
-}
 
 // The ORCA line of a body at relative position `rel` (other minus self), relative
 // velocity `rel_v` (self minus other), combined radius `r`, horizon `inv_tau` (1/s), and
@@ -115,6 +78,37 @@ Line velocity_obstacle_line(const Vec2& v, const Vec2& rel, const Vec2& rel_v, d
   }
   line.point = v + share * u;
   return line;
+}
+
+namespace {
+
+// Every polygon of obstacle o standing at `at`, counter-clockwise.
+void polygons_of(const Obstacle& o, const Vec2& at, std::vector<std::vector<Vec2>>& out) {
+  switch (o.shape) {
+    case ShapeKind::Disc: return;
+    case ShapeKind::Box:
+    case ShapeKind::Polygon: {
+      std::vector<Vec2> p;
+      for (const Vec2& v : o.outline) p.push_back(at + v);
+      out.push_back(p);
+      return;
+    }
+    case ShapeKind::Map:
+      for (const auto& r : o.pieces) {
+        std::vector<Vec2> p;
+        for (const Vec2& v : r) p.push_back(at + v);
+        out.push_back(p);
+      }
+      return;
+    case ShapeKind::Wall:
+      // Each capsule as the rectangle that holds it: its segment grown by c every way.
+      for (const Capsule& c : o.capsules) {
+        const Vec2 a = at + c.a, b = at + c.b, e = (b - a).normalized(), n(-e.y(), e.x());
+        const double h = c.radius;
+        out.push_back({Vec2(a - h * e - h * n), Vec2(b + h * e - h * n), Vec2(b + h * e + h * n), Vec2(a - h * e + h * n)});
+      }
+      return;
+  }
 }
 
 class Orca final : public Filter {
@@ -240,105 +234,6 @@ class Orca final : public Filter {
   }
 
  private:
-  // RVO2's obstacle line for the edge starting at vertex e (unless lines already cover it).
-  static void obstacle_line(const std::vector<Vertex>& vs, std::size_t e, const Vec2& p, const Vec2& v, double radius,
-                            double inv_tau, std::vector<Line>& lines) {
-    const Vertex* o1 = &vs[e];
-    const Vertex* o2 = &vs[o1->next];
-    const Vec2 rel1 = o1->point - p, rel2 = o2->point - p;
-    // Already covered by the lines built so far?
-    for (const Line& l : lines)
-      if (det(inv_tau * rel1 - l.point, l.direction) - inv_tau * radius >= -kParallel &&
-          det(inv_tau * rel2 - l.point, l.direction) - inv_tau * radius >= -kParallel)
-        return;
-    const double d1 = rel1.squaredNorm(), d2 = rel2.squaredNorm(), r2 = radius * radius;
-    const Vec2 edge = o2->point - o1->point;
-    const double s = (-rel1).dot(edge) / edge.squaredNorm();
-    const double dline = (-rel1 - s * edge).squaredNorm();
-    Line line;
-    if (s < 0 && d1 <= r2) {
-      // Touching the left vertex: only a convex one counts.
-      if (o1->convex) lines.push_back(Line{Vec2::Zero(), Vec2(-rel1.y(), rel1.x()).normalized()});
-      return;
-    }
-    if (s > 1 && d2 <= r2) {
-      // Touching the right vertex: the next edge takes it unless convex and facing.
-      if (o2->convex && det(rel2, o2->direction) >= 0)
-        lines.push_back(Line{Vec2::Zero(), Vec2(-rel2.y(), rel2.x()).normalized()});
-      return;
-    }
-    if (s >= 0 && s <= 1 && dline <= r2) {
-      // Touching the edge itself.
-      lines.push_back(Line{Vec2::Zero(), Vec2(-o1->direction)});
-      return;
-    }
-    // The legs: both from one vertex when the edge is seen end-on.
-    auto left_leg = [&](const Vec2& rel, double dist2) {
-      const double leg = std::sqrt(dist2 - r2);
-      return Vec2(Vec2(rel.x() * leg - rel.y() * radius, rel.x() * radius + rel.y() * leg) / dist2);
-    };
-    auto right_leg = [&](const Vec2& rel, double dist2) {
-      const double leg = std::sqrt(dist2 - r2);
-      return Vec2(Vec2(rel.x() * leg + rel.y() * radius, -rel.x() * radius + rel.y() * leg) / dist2);
-    };
-    Vec2 left, right;
-    if (s < 0 && dline <= r2) {
-      if (!o1->convex) return;
-      o2 = o1;
-      left = left_leg(rel1, d1);
-      right = right_leg(rel1, d1);
-    } else if (s > 1 && dline <= r2) {
-      if (!o2->convex) return;
-      o1 = o2;
-      left = left_leg(rel2, d2);
-      right = right_leg(rel2, d2);
-    } else {
-      left = o1->convex ? left_leg(rel1, d1) : Vec2(-o1->direction);   // a concave vertex extends the cutoff
-      right = o2->convex ? right_leg(rel2, d2) : Vec2(o1->direction);
-    }
-    // A leg pointing into the neighbouring edge is replaced by that edge (a "foreign" leg).
-    const Vertex& left_neighbour = vs[o1->previous];
-    bool left_foreign = false, right_foreign = false;
-    if (o1->convex && det(left, -left_neighbour.direction) >= 0) {
-      left = -left_neighbour.direction;
-      left_foreign = true;
-    }
-    if (o2->convex && det(right, o2->direction) <= 0) {
-      right = o2->direction;
-      right_foreign = true;
-    }
-    const Vec2 cut_l = inv_tau * (o1->point - p), cut_r = inv_tau * (o2->point - p), cut = cut_r - cut_l;
-    const bool same = o1 == o2;
-    const double t = same ? 0.5 : (v - cut_l).dot(cut) / cut.squaredNorm();
-    const double t_l = (v - cut_l).dot(left), t_r = (v - cut_r).dot(right);
-    if ((t < 0 && t_l < 0) || (same && t_l < 0 && t_r < 0)) {
-      const Vec2 unit = (v - cut_l).normalized();
-      lines.push_back(Line{Vec2(cut_l + radius * inv_tau * unit), Vec2(unit.y(), -unit.x())});
-      return;
-    }
-    if (t > 1 && t_r < 0) {
-      const Vec2 unit = (v - cut_r).normalized();
-      lines.push_back(Line{Vec2(cut_r + radius * inv_tau * unit), Vec2(unit.y(), -unit.x())});
-      return;
-    }
-    const double inf = std::numeric_limits<double>::infinity();
-    const double dc = (t < 0 || t > 1 || same) ? inf : (v - (cut_l + t * cut)).squaredNorm();
-    const double dl = t_l < 0 ? inf : (v - (cut_l + t_l * left)).squaredNorm();
-    const double dr = t_r < 0 ? inf : (v - (cut_r + t_r * right)).squaredNorm();
-    auto with_offset = [&](const Vec2& at, const Vec2& dir) {
-      return Line{Vec2(at + radius * inv_tau * Vec2(-dir.y(), dir.x())), dir};
-    };
-    if (dc <= dl && dc <= dr) {
-      lines.push_back(with_offset(cut_l, Vec2(-o1->direction)));
-      return;
-    }
-    if (dl <= dr) {
-      if (!left_foreign) lines.push_back(with_offset(cut_l, left));
-      return;
-    }
-    if (!right_foreign) lines.push_back(with_offset(cut_r, Vec2(-right)));
-  }
-
   // The static edges, in a uniform grid by extent: each listed in every cell its segment
   // grown by the obstacle range touches.
   void build_edge_grid() {
@@ -398,6 +293,106 @@ class Orca final : public Filter {
 };
 
 }  // namespace
+
+// RVO2's obstacle line for the edge starting at vertex e (unless lines already cover it).
+void obstacle_line(const std::vector<Vertex>& vs, std::size_t e, const Vec2& p, const Vec2& v, double radius,
+                          double inv_tau, std::vector<Line>& lines) {
+  const Vertex* o1 = &vs[e];
+  const Vertex* o2 = &vs[o1->next];
+  const Vec2 rel1 = o1->point - p, rel2 = o2->point - p;
+  // Already covered by the lines built so far?
+  for (const Line& l : lines)
+    if (det(inv_tau * rel1 - l.point, l.direction) - inv_tau * radius >= -kParallel &&
+        det(inv_tau * rel2 - l.point, l.direction) - inv_tau * radius >= -kParallel)
+      return;
+  const double d1 = rel1.squaredNorm(), d2 = rel2.squaredNorm(), r2 = radius * radius;
+  const Vec2 edge = o2->point - o1->point;
+  const double s = (-rel1).dot(edge) / edge.squaredNorm();
+  const double dline = (-rel1 - s * edge).squaredNorm();
+  Line line;
+  if (s < 0 && d1 <= r2) {
+    // Touching the left vertex: only a convex one counts.
+    if (o1->convex) lines.push_back(Line{Vec2::Zero(), Vec2(-rel1.y(), rel1.x()).normalized()});
+    return;
+  }
+  if (s > 1 && d2 <= r2) {
+    // Touching the right vertex: the next edge takes it unless convex and facing.
+    if (o2->convex && det(rel2, o2->direction) >= 0)
+      lines.push_back(Line{Vec2::Zero(), Vec2(-rel2.y(), rel2.x()).normalized()});
+    return;
+  }
+  if (s >= 0 && s <= 1 && dline <= r2) {
+    // Touching the edge itself.
+    lines.push_back(Line{Vec2::Zero(), Vec2(-o1->direction)});
+    return;
+  }
+  // The legs: both from one vertex when the edge is seen end-on.
+  auto left_leg = [&](const Vec2& rel, double dist2) {
+    const double leg = std::sqrt(dist2 - r2);
+    return Vec2(Vec2(rel.x() * leg - rel.y() * radius, rel.x() * radius + rel.y() * leg) / dist2);
+  };
+  auto right_leg = [&](const Vec2& rel, double dist2) {
+    const double leg = std::sqrt(dist2 - r2);
+    return Vec2(Vec2(rel.x() * leg + rel.y() * radius, -rel.x() * radius + rel.y() * leg) / dist2);
+  };
+  Vec2 left, right;
+  if (s < 0 && dline <= r2) {
+    if (!o1->convex) return;
+    o2 = o1;
+    left = left_leg(rel1, d1);
+    right = right_leg(rel1, d1);
+  } else if (s > 1 && dline <= r2) {
+    if (!o2->convex) return;
+    o1 = o2;
+    left = left_leg(rel2, d2);
+    right = right_leg(rel2, d2);
+  } else {
+    left = o1->convex ? left_leg(rel1, d1) : Vec2(-o1->direction);   // a concave vertex extends the cutoff
+    right = o2->convex ? right_leg(rel2, d2) : Vec2(o1->direction);
+  }
+  // A leg pointing into the neighbouring edge is replaced by that edge (a "foreign" leg).
+  const Vertex& left_neighbour = vs[o1->previous];
+  bool left_foreign = false, right_foreign = false;
+  if (o1->convex && det(left, -left_neighbour.direction) >= 0) {
+    left = -left_neighbour.direction;
+    left_foreign = true;
+  }
+  if (o2->convex && det(right, o2->direction) <= 0) {
+    right = o2->direction;
+    right_foreign = true;
+  }
+  const Vec2 cut_l = inv_tau * (o1->point - p), cut_r = inv_tau * (o2->point - p), cut = cut_r - cut_l;
+  const bool same = o1 == o2;
+  const double t = same ? 0.5 : (v - cut_l).dot(cut) / cut.squaredNorm();
+  const double t_l = (v - cut_l).dot(left), t_r = (v - cut_r).dot(right);
+  if ((t < 0 && t_l < 0) || (same && t_l < 0 && t_r < 0)) {
+    const Vec2 unit = (v - cut_l).normalized();
+    lines.push_back(Line{Vec2(cut_l + radius * inv_tau * unit), Vec2(unit.y(), -unit.x())});
+    return;
+  }
+  if (t > 1 && t_r < 0) {
+    const Vec2 unit = (v - cut_r).normalized();
+    lines.push_back(Line{Vec2(cut_r + radius * inv_tau * unit), Vec2(unit.y(), -unit.x())});
+    return;
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  const double dc = (t < 0 || t > 1 || same) ? inf : (v - (cut_l + t * cut)).squaredNorm();
+  const double dl = t_l < 0 ? inf : (v - (cut_l + t_l * left)).squaredNorm();
+  const double dr = t_r < 0 ? inf : (v - (cut_r + t_r * right)).squaredNorm();
+  auto with_offset = [&](const Vec2& at, const Vec2& dir) {
+    return Line{Vec2(at + radius * inv_tau * Vec2(-dir.y(), dir.x())), dir};
+  };
+  if (dc <= dl && dc <= dr) {
+    lines.push_back(with_offset(cut_l, Vec2(-o1->direction)));
+    return;
+  }
+  if (dl <= dr) {
+    if (!left_foreign) lines.push_back(with_offset(cut_l, left));
+    return;
+  }
+  if (!right_foreign) lines.push_back(with_offset(cut_r, Vec2(-right)));
+}
+
 
 std::unique_ptr<Filter> make_orca(const World& w) { return std::make_unique<Orca>(w); }
 

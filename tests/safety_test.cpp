@@ -1,0 +1,436 @@
+// Safety filters (docs/safety.md): the two linear programs and ORCA's lines on cases
+// computed by hand from the geometry, the barrier row against a numerical derivative of
+// h, the filtered command against a brute-force grid over the disc, and collision-free
+// encounters under each filter with the unfiltered law colliding as the negative control.
+#include <formation/plugin.hpp>
+#include <formation/run.hpp>
+#include <formation/safety.hpp>
+#include <formation/world_loader.hpp>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "parallel.hpp"
+#include "safety/lp.hpp"
+#include "safety/rows.hpp"
+#include "test_files.hpp"
+
+#include <cmath>
+#include <random>
+
+using formation::State;
+using formation::Vec2;
+using formation::World;
+using formation::test::error_of;
+using testing::HasSubstr;
+namespace sf = formation::detail::safety;
+
+namespace {
+
+void expect_vec(const Vec2& got, const Vec2& want, double tol = 1e-12) {
+  EXPECT_NEAR(got.x(), want.x(), tol);
+  EXPECT_NEAR(got.y(), want.y(), tol);
+}
+
+}  // namespace
+
+TEST(SafetyLp, TheTwoProgramsOnHandCases) {
+  Vec2 r;
+  // No line: the target, or its radial projection on the disc.
+  EXPECT_TRUE(sf::solve({}, 0, 3, Vec2(1, 2), r));
+  expect_vec(r, Vec2(1, 2));
+  EXPECT_TRUE(sf::solve({}, 0, 2, Vec2(5, 0), r));
+  expect_vec(r, Vec2(2, 0));
+  // x <= 1: the target (2, 0) moves to (1, 0); x <= 1 and y <= 1 take (2, 2) to the corner.
+  EXPECT_TRUE(sf::solve({sf::half_plane(Vec2(1, 0), 1)}, 0, 3, Vec2(2, 0), r));
+  expect_vec(r, Vec2(1, 0));
+  EXPECT_TRUE(sf::solve({sf::half_plane(Vec2(1, 0), 1), sf::half_plane(Vec2(0, 1), 1)}, 0, 3, Vec2(2, 2), r));
+  expect_vec(r, Vec2(1, 1));
+  // The line and the disc: x >= 1 within |u| <= 2, target (0, 3): the nearest point on
+  // the arc is where the line meets the circle, (1, sqrt(3)).
+  EXPECT_TRUE(sf::solve({sf::half_plane(Vec2(-1, 0), -1)}, 0, 2, Vec2(0, 3), r));
+  expect_vec(r, Vec2(1, std::sqrt(3.0)), 1e-12);
+  // Infeasible: x >= 1 and x <= -1. With both soft the least largest violation is x = 0
+  // (1 each); with the first, x >= 1, hard (an obstacle line) it is kept: x = 1.
+  const std::vector<sf::Line> clash = {sf::half_plane(Vec2(-1, 0), -1), sf::half_plane(Vec2(1, 0), -1)};
+  EXPECT_FALSE(sf::solve(clash, 0, 3, Vec2(0, 0.5), r));
+  EXPECT_NEAR(r.x(), 0, 1e-12);
+  EXPECT_FALSE(sf::solve(clash, 1, 3, Vec2(0, 0.5), r));
+  EXPECT_NEAR(r.x(), 1, 1e-12);
+  // The same two lines, compatible (x >= -1 and x >= 1): feasible, x = 1.
+  EXPECT_TRUE(sf::solve({sf::half_plane(Vec2(-1, 0), 1), sf::half_plane(Vec2(-1, 0), -1)}, 0, 3, Vec2(0, 0.5), r));
+  expect_vec(r, Vec2(1, 0.5));
+  // A line the disc cannot reach: x >= 5 within |u| <= 2, soft: the best is (2, 0).
+  EXPECT_FALSE(sf::solve({sf::half_plane(Vec2(-1, 0), -5)}, 0, 2, Vec2(0, 1), r));
+  expect_vec(r, Vec2(2, 0), 1e-12);
+  // The negative control of the comparison: a wrong answer is far from these.
+  EXPECT_GT((Vec2(1, 1) - Vec2(1.5, 1)).norm(), 1e-3);
+}
+
+TEST(SafetyLp, NearestFeasiblePointAgainstABruteForceGrid) {
+  // Random half-planes: when the grid finds feasible points, the solver's point is
+  // feasible (to 1e-9) and no farther from the target than the nearest of them.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2, 2), a(0, 6.283185307179586);
+  int compared = 0;
+  for (int t = 0; t < 300; ++t) {
+    std::vector<sf::Line> lines;
+    const int n = 1 + t % 5;
+    for (int k = 0; k < n; ++k) lines.push_back(sf::half_plane(Vec2(std::cos(a(rng)), std::sin(a(rng))), u(rng)));
+    const Vec2 target(u(rng), u(rng));
+    const double radius = 1.5;
+    Vec2 got;
+    const bool ok = sf::solve(lines, 0, radius, target, got);
+    double best = INFINITY;
+    for (double x = -radius; x <= radius; x += 0.01)
+      for (double y = -radius; y <= radius; y += 0.01) {
+        const Vec2 q(x, y);
+        if (q.norm() > radius) continue;
+        bool in = true;
+        for (const sf::Line& l : lines) in = in && sf::violation(l, q) <= 0;
+        if (in) best = std::min(best, (q - target).norm());
+      }
+    if (std::isfinite(best)) {
+      ASSERT_TRUE(ok) << "case " << t << ": the grid found a feasible point";
+      for (const sf::Line& l : lines) EXPECT_LE(sf::violation(l, got), 1e-9);
+      EXPECT_LE(got.norm(), radius + 1e-12);
+      EXPECT_LE((got - target).norm(), best + 1e-9) << "case " << t;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 100);
+}
+
+TEST(SafetyOrca, AgentLinesOnHandCases) {
+  // Robot at the origin, the other at (5, 0), combined radius 2, tau 2 s (1/tau = 0.5).
+  const Vec2 rel(5, 0);
+  // The left leg: tangent from the origin to the circle of radius 2 about (5, 0), at
+  // asin(2/5) above the axis; the relative velocity (3, 1) lies past it.
+  {
+    const Vec2 rv(3, 1), v(3, 1);
+    const sf::Line l = sf::velocity_obstacle_line(v, rel, rv, 2, 0.5, 0.1, 0.5);
+    const Vec2 leg(std::sqrt(21.0) / 5, 2.0 / 5);
+    expect_vec(l.direction, leg);
+    const Vec2 u = rv.dot(leg) * leg - rv;  // onto the leg
+    expect_vec(l.point, v + 0.5 * u);
+  }
+  // The right leg: the mirror case.
+  {
+    const Vec2 rv(3, -1), v(3, -1);
+    const sf::Line l = sf::velocity_obstacle_line(v, rel, rv, 2, 0.5, 0.1, 0.5);
+    const Vec2 leg(std::sqrt(21.0) / 5, -2.0 / 5);
+    expect_vec(l.direction, Vec2(-leg));
+    expect_vec(l.point, v + 0.5 * Vec2(rv.dot(leg) * leg - rv));
+  }
+  // The cutoff circle (centre rel/tau = (2.5, 0), radius 2/tau = 1): rv = (1, 0.5) lies
+  // beside it, nearest the circle: u points from rv toward the circle's rim.
+  {
+    const Vec2 rv(1, 0.5), v(0, 0);
+    const sf::Line l = sf::velocity_obstacle_line(v, rel, rv, 2, 0.5, 0.1, 0.5);
+    const Vec2 w = rv - Vec2(2.5, 0);
+    const Vec2 unit = w / w.norm();
+    expect_vec(l.direction, Vec2(unit.y(), -unit.x()));
+    expect_vec(l.point, v + 0.5 * ((1.0 - w.norm()) * unit));
+  }
+  // Overlapping (distance 1 < 2): the cutoff of one step, h = 0.1: centre rel/h = (10, 0),
+  // radius 20; rv = 0 lies inside it, pushed out along -x by 20 - 10 = 10.
+  {
+    const sf::Line l = sf::velocity_obstacle_line(Vec2(0, 0), Vec2(1, 0), Vec2(0, 0), 2, 0.5, 0.1, 0.5);
+    expect_vec(l.direction, Vec2(0, 1));
+    expect_vec(l.point, Vec2(-5, 0));
+  }
+  // Full responsibility (a disc obstacle): twice the step of the same case.
+  {
+    const sf::Line l = sf::velocity_obstacle_line(Vec2(0, 0), Vec2(1, 0), Vec2(0, 0), 2, 0.5, 0.1, 1.0);
+    expect_vec(l.point, Vec2(-10, 0));
+  }
+}
+
+TEST(SafetyOrca, ObstacleLinesOnHandCases) {
+  // The square [-1, 1]^2, counter-clockwise: every vertex convex.
+  std::vector<sf::Vertex> square;
+  sf::add_polygon({Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)}, square);
+  for (const sf::Vertex& v : square) EXPECT_TRUE(v.convex);
+  // An L: its inner corner (1, 1) is concave.
+  std::vector<sf::Vertex> ell;
+  sf::add_polygon({Vec2(0, 0), Vec2(2, 0), Vec2(2, 1), Vec2(1, 1), Vec2(1, 2), Vec2(0, 2)}, ell);
+  EXPECT_FALSE(ell[3].convex);
+  EXPECT_TRUE(ell[2].convex);
+  // A robot of radius 0.5 at (0, -3) moving up at 1 m/s toward the bottom edge (vertex 0
+  // to 1), tau 1 s: the cutoff line of the edge, parallel to it (direction -x) and
+  // (3 - 1 - 0.5) / tau = 1.5 m/s below the robot's velocity space origin... at y = -1.5.
+  {
+    std::vector<sf::Line> lines;
+    sf::obstacle_line(square, 0, Vec2(0, -3), Vec2(0, 1), 0.5, 1.0, lines);
+    ASSERT_EQ(lines.size(), 1u);
+    expect_vec(lines[0].direction, Vec2(-1, 0));
+    EXPECT_NEAR(lines[0].point.y(), (-1.0 - -3.0) - 0.5, 1e-12);  // (edge - robot) / tau - radius / tau
+    // A velocity of 2 up would reach the edge within tau: outside the line.
+    EXPECT_GT(sf::violation(lines[0], Vec2(0, 2)), 0);
+    EXPECT_LT(sf::violation(lines[0], Vec2(0, 1)), 0);
+  }
+  // Overlapping the convex vertex (1, -1) from below right: the bottom edge leaves it to
+  // its neighbour (RVO2: "taken care of by neighboring obstacle"), and the right edge,
+  // whose left vertex it is, makes a line through the origin perpendicular to the
+  // direction to the vertex.
+  {
+    std::vector<sf::Line> lines;
+    const Vec2 p(1.3, -1.3);
+    sf::obstacle_line(square, 0, p, Vec2(0, 0), 0.5, 1.0, lines);
+    EXPECT_TRUE(lines.empty());
+    sf::obstacle_line(square, 1, p, Vec2(0, 0), 0.5, 1.0, lines);
+    ASSERT_EQ(lines.size(), 1u);
+    expect_vec(lines[0].point, Vec2(0, 0));
+    const Vec2 rel = Vec2(1, -1) - p;
+    expect_vec(lines[0].direction, Vec2(Vec2(-rel.y(), rel.x()).normalized()));
+  }
+  // Overlapping the concave corner (1, 1) of the L, before the start of the edge up from
+  // it (s < 0): RVO2 adds no line for a non-convex vertex; the same place against the
+  // convex vertex (2, 1) of edge 2 does get one (the negative control).
+  {
+    std::vector<sf::Line> lines;
+    sf::obstacle_line(ell, 3, Vec2(1.1, 0.9), Vec2(0, 0), 0.5, 1.0, lines);
+    EXPECT_TRUE(lines.empty());
+    sf::obstacle_line(ell, 2, Vec2(2.1, 1.1), Vec2(0, 0), 0.5, 1.0, lines);
+    EXPECT_EQ(lines.size(), 1u);
+  }
+  // Already covered: the same edge twice adds one line.
+  {
+    std::vector<sf::Line> lines;
+    sf::obstacle_line(square, 0, Vec2(0, -3), Vec2(0, 1), 0.5, 1.0, lines);
+    sf::obstacle_line(square, 0, Vec2(0, -3), Vec2(0, 1), 0.5, 1.0, lines);
+    EXPECT_EQ(lines.size(), 1u);
+  }
+}
+
+TEST(SafetyCbf, TheRowIsTheDerivativeOfH) {
+  // Two robots under constant accelerations; along the trajectory, h(t) by its
+  // definition and its derivative by central differences. The row states
+  // -n . (u_i - u_j) <= b with h_dot = n . (u_i - u_j) + b - gamma h^3, so
+  // h_dot + gamma h^3 - n . du must equal b (the two halves of the row summed).
+  const double alpha = 2, gamma = 0.7, Ds = 1.1, A = 2 * alpha;
+  Vec2 pi(0, 0), vi(1.0, 0.3), pj(6, 0.5), vj(-0.8, 0.1);
+  const Vec2 ui(0.2, -0.1), uj(-0.3, 0.25);
+  auto at = [&](double t, Vec2& p_i, Vec2& v_i, Vec2& p_j, Vec2& v_j) {
+    p_i = pi + vi * t + 0.5 * ui * t * t;
+    v_i = vi + ui * t;
+    p_j = pj + vj * t + 0.5 * uj * t * t;
+    v_j = vj + uj * t;
+  };
+  auto h_of = [&](double t) {
+    Vec2 a, b, c, d;
+    at(t, a, b, c, d);
+    const Vec2 dp = a - c;
+    const double D = dp.norm();
+    return std::sqrt(2 * A * (D - Ds)) + (dp / D).dot(b - d);
+  };
+  double worst = 0, worst_line = 0;
+  for (double t = 0; t < 2.0; t += 0.25) {
+    Vec2 a, b, c, d;
+    at(t, a, b, c, d);
+    const Vec2 dp = a - c;
+    const double D = dp.norm();
+    const Vec2 n = dp / D;
+    const sf::BarrierRow half = sf::barrier_row(n, D, Ds, Vec2(b - d), A, 0.5, true, gamma, alpha);
+    const double eps = 1e-5;
+    const double hdot = (h_of(t + eps) - h_of(t - eps)) / (2 * eps);
+    EXPECT_NEAR(half.h, h_of(t), 1e-12);
+    const double b_full = 2 * half.bound;
+    worst = std::max(worst, std::abs(hdot + gamma * half.h * half.h * half.h - n.dot(ui - uj) - b_full));
+    // The negative control: without the curvature term (a line's row) the derivative is off.
+    const sf::BarrierRow flat = sf::barrier_row(n, D, Ds, Vec2(b - d), A, 0.5, false, gamma, alpha);
+    worst_line = std::max(worst_line, std::abs(hdot + gamma * flat.h * flat.h * flat.h - n.dot(ui - uj) - 2 * flat.bound));
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(worst_line, 1e-3);
+  // Inside Ds: push apart at full braking.
+  const sf::BarrierRow in = sf::barrier_row(Vec2(1, 0), 1.0, 1.1, Vec2(0, 0), A, 0.5, true, gamma, alpha);
+  EXPECT_TRUE(std::isnan(in.h));
+  EXPECT_EQ(in.bound, -alpha);
+}
+
+namespace {
+
+World crowd(const std::string& safety, std::uint64_t seed, int n) {
+  // n robots on random spots of a 6 m square, apf without repulsion toward a goal beyond.
+  std::mt19937 rng(static_cast<std::uint32_t>(seed));
+  std::uniform_real_distribution<double> u(0, 6), vel(-1, 1);
+  std::string robots = "robots:\n";
+  std::vector<Vec2> placed;
+  while (static_cast<int>(placed.size()) < n) {
+    const Vec2 p(u(rng), u(rng));
+    bool ok = true;
+    for (const Vec2& q : placed) ok = ok && (p - q).norm() > 1.4;
+    if (!ok) continue;
+    placed.push_back(p);
+    const std::size_t k = placed.size() - 1;
+    robots += "  - {name: r" + std::to_string(k) + ", position: [" + std::to_string(p.x()) + ", " + std::to_string(p.y()) +
+              "], velocity: [" + std::to_string(vel(rng)) + ", " + std::to_string(vel(rng)) + "]" +
+              (k == 0 ? ", leader: true" : "") + "}\n";
+  }
+  return formation::load_world_string("time: {dt: 0.02, duration: 1}\ngoal: {position: [20, 3]}\n"
+                                      "controller: {type: apf, beta: 0, alpha: 0.2, max_accel: 2, max_speed: 1.5}\n"
+                                      "robot_defaults: {radius: 0.4}\n" + robots +
+                                          "obstacles:\n  - {name: post, position: [3, 8], radius: 1}\n"
+                                          "  - {name: crate, position: [8, 3], box: [1.5, 3]}\n" + safety,
+                                      "crowd.yaml");
+}
+
+}  // namespace
+
+TEST(SafetyCbf, FilteredCommandIsTheNearestThatMeetsEveryRow) {
+  // Random states (positions, velocities): the filter's command meets every row (by
+  // barrier_row, recomputed here for every pair within range) and lies within |u| <=
+  // alpha; and no point of a brute-force grid over the disc that meets every row is
+  // nearer u_hat.
+  int compared = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const World w = crowd("safety: {type: cbf, gain: 1, margin: 0.05, range: 2}\n", seed, 6);
+    const State s = State::initial(w);
+    std::mt19937 rng(static_cast<std::uint32_t>(seed));
+    std::uniform_real_distribution<double> uu(-2, 2);
+    std::vector<Vec2> u_hat(w.robots.size());
+    for (Vec2& x : u_hat) x = Vec2(uu(rng), uu(rng));
+    for (Vec2& x : u_hat)
+      if (x.norm() > 2) x *= 2 / x.norm();
+    std::vector<Vec2> u = u_hat;
+    formation::SafetyFilter filter(w);
+    ASSERT_TRUE(filter.active());
+    const formation::SafetyStep step = filter.filter(s, u);
+    const double alpha = w.controller.max_accel;
+    for (std::size_t i = 0; i < w.robots.size(); ++i) {
+      std::vector<sf::Line> lines;
+      for (std::size_t j = 0; j < w.robots.size(); ++j) {
+        if (j == i) continue;
+        const Vec2 dp = s.position[i] - s.position[j];
+        const double D = dp.norm();
+        if (D - 0.8 > 2) continue;
+        const sf::BarrierRow r =
+            sf::barrier_row(dp / D, D, 0.85, Vec2(s.velocity[i] - s.velocity[j]), 2 * alpha, 0.5, true, 1.0, alpha);
+        lines.push_back(sf::half_plane(Vec2(-r.n), r.bound));
+      }
+      EXPECT_LE(u[i].norm(), alpha + 1e-12);
+      if (step.infeasible > 0) continue;  // only rows the robots can all meet are compared
+      for (const sf::Line& l : lines) EXPECT_LE(sf::violation(l, u[i]), 1e-9) << "seed " << seed << " robot " << i;
+      double best = INFINITY;
+      for (double x = -alpha; x <= alpha; x += 0.02)
+        for (double y = -alpha; y <= alpha; y += 0.02) {
+          const Vec2 q(x, y);
+          if (q.norm() > alpha) continue;
+          bool in = true;
+          for (const sf::Line& l : lines) in = in && sf::violation(l, q) <= 0;
+          if (in) best = std::min(best, (q - u_hat[i]).norm());
+        }
+      if (!std::isfinite(best)) continue;
+      EXPECT_LE((u[i] - u_hat[i]).norm(), best + 1e-9) << "seed " << seed << " robot " << i;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 30);
+}
+
+namespace {
+
+// Crossing traffic in a test: each robot drives for the point opposite its start about
+// the centre of its group, nobody avoiding anybody.
+class Crossing final : public formation::CustomController {
+ public:
+  explicit Crossing(const World& w) {
+    Vec2 c = Vec2::Zero();
+    for (const formation::Robot& r : w.robots) c += r.position;
+    c /= static_cast<double>(w.robots.size());
+    for (const formation::Robot& r : w.robots) target_.push_back(2 * c - r.position);
+  }
+  void compute(const formation::ControlView& view, std::vector<Vec2>& u) override {
+    for (std::size_t i = 0; i < u.size(); ++i)
+      u[i] = 0.8 * (target_[i] - view.state().position[i]) - 1.0 * view.state().velocity[i];
+  }
+
+ private:
+  std::vector<Vec2> target_;
+};
+
+// An encounter: 3 to 6 robots spaced on a ring of 4 to 7 m (each angle jittered) driving
+// for the opposite side, past a post at the centre.
+World encounter(std::uint64_t seed, const std::string& type) {
+  std::mt19937 rng(static_cast<std::uint32_t>(seed * 7919));
+  const int n = 3 + static_cast<int>(seed % 4);
+  std::uniform_real_distribution<double> jitter(-0.25, 0.25), ring(4, 7);
+  const double R = ring(rng);
+  std::string robots = "robots:\n";
+  for (int k = 0; k < n; ++k) {
+    const double a = 6.283185307179586 * k / n + jitter(rng);
+    robots += "  - {name: r" + std::to_string(k) + ", position: [" + std::to_string(R * std::cos(a)) + ", " +
+              std::to_string(R * std::sin(a)) + "]" + (k == 0 ? ", leader: true" : "") + "}\n";
+  }
+  const std::string post = seed % 2 ? "obstacles:\n  - {name: post, position: [0.3, -0.2], radius: 0.6}\n"
+                                    : "obstacles:\n  - {name: block, position: [-0.2, 0.3], box: [1.2, 0.8], angle: 30}\n";
+  return formation::load_world_string("time: {dt: 0.02, duration: 30}\ngoal: {position: [50, 50]}\n"
+                                      "controller: {type: apf, max_accel: 3, max_speed: 0.8}\n"
+                                      "robot_defaults: {radius: 0.35}\n" + robots + post +
+                                          "safety: {type: " + type + "}\n",
+                                      "encounter.yaml");
+}
+
+}  // namespace
+
+TEST(Safety, FiftyRandomEncountersAreCollisionFreeUnderEachFilter) {
+  int collided_unfiltered = 0;
+  for (const char* type : {"none", "cbf", "orca"}) {
+    int with_contact = 0;
+    for (std::uint64_t seed = 0; seed < 50; ++seed) {
+      const World w = encounter(seed, type);
+      formation::RunOptions o;
+      o.controller = [](const World& cw) {
+        return formation::make_custom_controller(cw, std::make_unique<Crossing>(cw), "crossing");
+      };
+      const formation::Summary s = formation::run_world(w, o);
+      if (s.contacts_robot_robot + s.contacts_robot_obstacle > 0) ++with_contact;
+    }
+    if (std::string(type) == "none") collided_unfiltered = with_contact;
+    else EXPECT_EQ(with_contact, 0) << type << ": encounters with a contact";
+  }
+  // The negative control: the bare law collides in most of them.
+  EXPECT_GE(collided_unfiltered, 40);
+}
+
+TEST(Safety, LoaderChecksTheSafetyBlock) {
+  const std::string head = "goal: {position: [10, 0]}\nrobots:\n  - {name: a, position: [0, 0], leader: true}\n";
+  EXPECT_THAT(error_of(head + "safety: {type: rvo}\n"), HasSubstr("w.yaml:4:16: error: safety.type must be none, cbf or orca"));
+  EXPECT_THAT(error_of(head + "safety: {type: orca, gain: 2}\n"), HasSubstr("safety.gain is for type cbf, not orca"));
+  EXPECT_THAT(error_of(head + "safety: {type: cbf, time_horizon: 2}\n"), HasSubstr("safety.time_horizon is for type orca"));
+  EXPECT_THAT(error_of(head + "safety: {type: cbf, gain: 0}\n"), HasSubstr("safety.gain must be > 0"));
+  EXPECT_THAT(error_of(head + "safety: {type: orca, max_neighbors: -1}\n"), HasSubstr("safety.max_neighbors must be from 0"));
+  EXPECT_THAT(error_of(head + "expect: {safety_infeasible_below: 3}\n"), HasSubstr("needs a safety filter"));
+  EXPECT_THAT(error_of(head + "safety: {typo: cbf}\n"), HasSubstr("unknown key 'typo' in safety"));
+}
+
+TEST(Safety, TheFilterDoesNotDependOnTheThreadCount) {
+  // 3,000 robots (the filter splits its loop from 2,048): the same commands on one thread and two.
+  std::string robots = "robots:\n  - {generate: grid, name: r, origin: [0, 0], rows: 50, cols: 60, spacing: 1.1}\n";
+  const World w = formation::load_world_string(
+      "time: {dt: 0.02, duration: 1}\ngoal: {position: [100, 30]}\ncontroller: {type: apf, beta: 0}\n"
+      "robot_defaults: {radius: 0.4}\nrobots:\n  - {name: lead, position: [-3, 0], leader: true}\n"
+      "  - {generate: grid, name: r, origin: [0, 0], rows: 50, cols: 60, spacing: 1.1}\nsafety: {type: orca}\n",
+      "grid.yaml");
+  const State s = State::initial(w);
+  std::vector<Vec2> u_hat(w.robots.size());
+  // Preferred velocities of about 1 m/s (v = 0, h = 0.02), each its own way: many meet a neighbour's cone.
+  for (std::size_t i = 0; i < u_hat.size(); ++i) u_hat[i] = 50.0 * Vec2(std::sin(i * 0.7), std::cos(i * 1.3));
+  auto run = [&](int threads) {
+    const int before = formation::detail::threads();
+    formation::detail::set_threads(threads);
+    formation::SafetyFilter f(w);
+    std::vector<Vec2> u = u_hat;
+    f.filter(s, u);
+    formation::detail::set_threads(before);
+    return u;
+  };
+  const auto one = run(1), two = run(2);
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    ASSERT_EQ(one[i], two[i]) << i;
+    changed += one[i] != u_hat[i];
+  }
+  EXPECT_GT(changed, 100u);
+}
