@@ -29,3 +29,8 @@ add_executable(formation_rooms_bench rooms_bench.cpp)
 target_link_libraries(formation_rooms_bench PRIVATE formation_core)
 target_compile_definitions(formation_rooms_bench PRIVATE FORMATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FORMATION_BINARY="$<TARGET_FILE:formation>")
+
+# The safety filters against the bare Box2D step (docs/performance.md "Safety filters").
+add_executable(formation_safety_bench safety_bench.cpp ${PROJECT_SOURCE_DIR}/src/box2d_bodies.cpp)
+target_include_directories(formation_safety_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(formation_safety_bench PRIVATE formation_core box2d::box2d)

@@ -64,7 +64,10 @@ class Cbf final : public Filter {
       Vec2 a;
       double b;
     };
-    std::vector<Row> obstacle_rows, robot_rows;
+    // Scratch kept per thread: a robot's rows are built afresh each call, without allocating.
+    thread_local std::vector<Row> obstacle_rows, robot_rows;
+    obstacle_rows.clear();
+    robot_rows.clear();
     // One body's row: -n . u <= share * b when D > Ds, else n . u >= alpha (push apart at full braking).
     auto row = [&](const Vec2& n, double D, double Ds, const Vec2& dv, double A, double share, bool curved,
                    std::vector<Row>& rows, std::size_t index) {
@@ -98,8 +101,8 @@ class Cbf final : public Filter {
     auto by_distance = [](const Row& x, const Row& y) { return std::tie(x.distance, x.index) < std::tie(y.distance, y.index); };
     std::sort(obstacle_rows.begin(), obstacle_rows.end(), by_distance);
     std::sort(robot_rows.begin(), robot_rows.end(), by_distance);
-    std::vector<Line> lines;
-    lines.reserve(obstacle_rows.size() + robot_rows.size());
+    thread_local std::vector<Line> lines;
+    lines.clear();
     for (const Row& r : obstacle_rows) lines.push_back(half_plane(r.a, r.b));
     for (const Row& r : robot_rows) lines.push_back(half_plane(r.a, r.b));
     if (lines.empty()) {

@@ -68,7 +68,8 @@ void program3(const std::vector<Line>& lines, std::size_t hard, std::size_t begi
     if (violation(lines[i], result) <= worst) continue;
     // Minimise the largest violation among lines [hard, i] as a 2-D program over the
     // bisectors of line i with each earlier soft line, the hard lines kept as they are.
-    std::vector<Line> projected(lines.begin(), lines.begin() + static_cast<std::ptrdiff_t>(hard));
+    thread_local std::vector<Line> projected;  // scratch, without allocating each time
+    projected.assign(lines.begin(), lines.begin() + static_cast<std::ptrdiff_t>(hard));
     for (std::size_t j = hard; j < i; ++j) {
       Line p;
       const double d = det(lines[i].direction, lines[j].direction);

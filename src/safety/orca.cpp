@@ -145,7 +145,9 @@ class Orca final : public Filter {
     const Vec2 p = s.position[i], v = s.velocity[i];
     const double radius = radius_[i] + k.margin;
     const Vec2 preferred = v + h * u_hat;
-    std::vector<Line> lines;
+    // Scratch kept per thread: built afresh each call, without allocating.
+    thread_local std::vector<Line> lines;
+    lines.clear();
 
     // Polygon obstacles: the edges within RVO2's range (tau_obstacle max_speed + radius)
     // whose outside faces the robot, nearest first.
@@ -155,7 +157,8 @@ class Orca final : public Filter {
       int set;  // 0 static, 1 dynamic
       std::size_t vertex;
     };
-    std::vector<Near> near;
+    thread_local std::vector<Near> near;
+    near.clear();
     auto consider = [&](const std::vector<Vertex>& vs, int set, std::size_t e) {
       const Vertex& a = vs[e];
       const Vertex& b = vs[a.next];
@@ -181,7 +184,8 @@ class Orca final : public Filter {
       double dist;
       std::size_t k;
     };
-    std::vector<DiscNear> discs;
+    thread_local std::vector<DiscNear> discs;
+    discs.clear();
     auto disc = [&](std::size_t kk, const Vec2& c) {
       const double d = (c - p).norm() - w_.obstacles[kk].radius;
       if (d < range) discs.push_back({d, kk});
@@ -203,16 +207,19 @@ class Orca final : public Filter {
       double dist2;
       std::size_t j;
     };
-    std::vector<Agent> agents;
+    thread_local std::vector<Agent> agents;
+    agents.clear();
     const double nd2 = k.neighbor_dist * k.neighbor_dist;
     if (k.max_neighbors > 0)
       robots_.for_each_slot_near(robots_.slot_of(i), [&](std::size_t sj) {
         const double d2 = (robots_.position(sj) - p).squaredNorm();
         if (d2 < nd2) agents.push_back({d2, robots_.id(sj)});
       });
-    std::sort(agents.begin(), agents.end(),
-              [](const Agent& x, const Agent& y) { return std::tie(x.dist2, x.j) < std::tie(y.dist2, y.j); });
-    if (agents.size() > static_cast<std::size_t>(k.max_neighbors)) agents.resize(static_cast<std::size_t>(k.max_neighbors));
+    // The nearest max_neighbors, in order (a partial sort: the rest need no order).
+    const std::size_t keep = std::min(agents.size(), static_cast<std::size_t>(k.max_neighbors));
+    std::partial_sort(agents.begin(), agents.begin() + static_cast<std::ptrdiff_t>(keep), agents.end(),
+                      [](const Agent& x, const Agent& y) { return std::tie(x.dist2, x.j) < std::tie(y.dist2, y.j); });
+    agents.resize(keep);
     const double inv_tau = 1.0 / k.time_horizon;
     for (const Agent& a : agents) {
       const std::size_t j = a.j;
