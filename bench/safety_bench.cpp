@@ -1,5 +1,6 @@
 // The safety filters' cost (docs/safety.md, docs/performance.md), run on purpose:
-// N robots (1,000 and 10,000) on a jittered lattice 1.2 m apart, 0.4 m radius, random
+// N robots (1,000 and 10,000) on a jittered lattice 2 m apart (the crowd scene's density,
+// one robot per 4 m^2), 0.4 m radius, random
 // velocities and commands, among discs (one per 100 robots); per step, in each of
 // --rounds rounds: the bare Box2D step of the same bodies (b2World::Step, as
 // Simulation takes it), then cbf, then orca, on the same state. Reported: each one's
@@ -44,14 +45,14 @@ World scene(int n, const std::string& type) {
        "controller: {type: apf, max_speed: 1.5, max_accel: 2}\nrobot_defaults: {radius: 0.4}\n"
        "safety: {type: " << type << "}\nrobots:\n";
   for (int k = 0; k < n; ++k) {
-    const double x = 1.2 * (k % side) + jitter(rng), yy = 1.2 * (k / side) + jitter(rng);
+    const double x = 2.0 * (k % side) + jitter(rng), yy = 2.0 * (k / side) + jitter(rng);
     y << "  - {name: r" << k << ", position: [" << x << ", " << yy << "], velocity: [" << vel(rng) << ", " << vel(rng)
       << "]" << (k == 0 ? ", leader: true" : "") << "}\n";
   }
   y << "obstacles:\n";
   for (int k = 0; k < std::max(1, n / 100); ++k)
-    y << "  - {name: o" << k << ", position: [" << 1.2 * ((k % 10) * side / 10 + 0.5) << ", "
-      << 1.2 * ((k / 10 % 10) * side / 10 + (k / 100) % 7 + 0.5) << "], radius: 0.1}\n";
+    y << "  - {name: o" << k << ", position: [" << 2.0 * ((k % 10) * side / 10 + 0.5) << ", "
+      << 2.0 * ((k / 10 % 10) * side / 10 + (k / 100) % 7 + 0.5) << "], radius: 0.1}\n";
   return formation::load_world_string(y.str(), "safety_bench.yaml");
 }
 
