@@ -5,6 +5,7 @@
 #include <formation/geometry.hpp>
 #include <formation/plugin.hpp>
 #include <formation/run.hpp>
+#include <formation/safety.hpp>
 #include <formation/simulation.hpp>
 #include <formation/sweep.hpp>
 #include <formation/version.hpp>
@@ -264,7 +265,8 @@ py::dict run(std::shared_ptr<World> world, const std::string& out, bool force, p
 // copy what they return under it.
 class PySimulation {
  public:
-  explicit PySimulation(std::shared_ptr<World> w) : world_(std::move(w)), sim_(*world_), meter_(*world_) {}
+  explicit PySimulation(std::shared_ptr<World> w)
+      : world_(std::move(w)), sim_(*world_), meter_(*world_), safety_(*world_) {}
   State state() const {
     py::gil_scoped_release release;
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -277,6 +279,8 @@ class PySimulation {
     py::gil_scoped_release release;
     const std::lock_guard<std::mutex> lock(mutex_);
     if (own) c = compute_locked(sim_.state());  // the command of the state it steps
+    // The world's safety filter (docs/safety.md) under any command, given or computed.
+    if (safety_.active()) safety_.filter(sim_.state(), c);
     sim_.step(c);
   }
   py::array_t<double> compute(const std::optional<State>& state) {
@@ -324,6 +328,7 @@ class PySimulation {
   std::shared_ptr<World> world_;
   Simulation sim_;
   ClearanceMeter meter_;
+  SafetyFilter safety_;
   std::unique_ptr<Controller> controller_;
   mutable std::mutex mutex_;
 };

@@ -498,3 +498,10 @@ foreach(world circle crossing)
 endforeach()
 cli_test(safety_deadlock_none 1 "expected collision_free, but 1 contact.*'leader' and 'pillar'"
          check ${PROJECT_SOURCE_DIR}/worlds/safety/deadlock_cbf.yaml --set safety.type=none)
+# The six strategies under cbf: every compare world still meets its expect block, and the
+# table shows the filter's columns.
+cli_test(compare_cbf 0 "safety_interventions +safety_infeasible +expect_passed.*leader_follower +leader_follower +true.*[0-9]+ +0 +true"
+         compare ${PROJECT_SOURCE_DIR}/worlds/compare/apf.yaml ${PROJECT_SOURCE_DIR}/worlds/compare/leader_follower.yaml
+         ${PROJECT_SOURCE_DIR}/worlds/compare/virtual_structure.yaml ${PROJECT_SOURCE_DIR}/worlds/compare/consensus.yaml
+         ${PROJECT_SOURCE_DIR}/worlds/compare/distance.yaml ${PROJECT_SOURCE_DIR}/worlds/compare/behavior.yaml
+         --set safety.type=cbf)

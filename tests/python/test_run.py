@@ -133,3 +133,25 @@ def test_heading_columns_equal_the_csv(worlds, tmp_path):
     assert np.array_equal(r.headings.ravel(), traj["theta"])
     plain = formation.run(worlds / "paper.yaml", set={"time.duration": 1})
     assert plain.headings is None and "theta" not in plain.trajectory
+
+
+def test_simulation_step_applies_the_worlds_safety_filter():
+    """docs/safety.md: Simulation.step filters any command under a safety: block. Two
+    robots driven head-on at each other touch without it and not with it."""
+    def run(safety):
+        w = formation.load({"time": {"dt": 0.02, "duration": 10}, "goal": {"position": [20, 0]},
+                            "controller": {"max_accel": 2, "max_speed": 1},
+                            "robots": [{"name": "a", "position": [0, 0], "leader": True}, {"name": "b", "position": [6, 0.1]}],
+                            "safety": {"type": safety}})
+        sim = formation.Simulation(w)
+        for _ in range(400):
+            p, v = sim.state.positions, sim.state.velocities
+            # Each drives at the other up to 1 m/s (the filter's range, 2 m of clearance,
+            # covers the braking of a 2 m/s closing speed).
+            u = np.array([[2.0, 0.0], [-2.0, 0.0]]) if p[0][0] < p[1][0] else np.zeros((2, 2))
+            u[np.abs(v[:, 0]) >= 1.0] = 0.0
+            sim.step(u)
+        return len(sim.contacts["step"])
+    assert run("none") > 0
+    assert run("cbf") == 0
+    assert run("orca") == 0
