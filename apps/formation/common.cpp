@@ -210,6 +210,9 @@ void add_picture_options(CLI::App* cmd, PictureArgs& a) {
   cmd->add_flag("--no-trails", a.no_trails, "Leave out the paths behind the robots");
   cmd->add_flag("--no-links", a.no_links, "Leave out the leader-follower lines");
   cmd->add_flag("--no-legend", a.no_legend, "Leave out the legend");
+  cmd->add_flag("--corrections", a.corrections,
+                "Draw each safety filter's correction u - u_hat as an arrow from the robot, 0.5 m per m/s^2 "
+                "(worlds with safety:)");
   cmd->add_option("--view", a.view, "Part of the plane to show, m: X0,Y0,X1,Y1 (default: arena, bodies, goal)")
       ->delimiter(',')
       ->expected(4);

@@ -63,7 +63,7 @@ struct PictureArgs {
   std::string heatmap, title, sensing_ring;
   std::vector<double> view;
   std::string size = "1280x720";
-  bool names = false, no_trails = false, no_links = false, no_legend = false;
+  bool names = false, no_trails = false, no_links = false, no_legend = false, corrections = false;
 };
 
 #ifdef FORMATION_HAVE_RENDERER

@@ -19,6 +19,10 @@ render::RenderOptions picture_options(const World& w, const PictureArgs& a) {
   o.trails = !a.no_trails;
   o.links = !a.no_links;
   o.legend = !a.no_legend;
+  o.corrections = a.corrections;
+  if (a.corrections && w.safety.type == SafetyType::None)
+    throw CLI::ValidationError("--corrections", w.source + " has no safety filter (give it safety: {type: cbf} or orca, "
+                                                           "or --set safety.type=cbf)");
   o.title = a.title;
   if (!a.view.empty()) o.view = std::array<double, 4>{a.view[0], a.view[1], a.view[2], a.view[3]};
   if (!a.heatmap.empty()) {

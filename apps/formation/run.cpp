@@ -72,7 +72,7 @@ void setup_run(CLI::App& app, int& code) {
 #ifdef FORMATION_HAVE_RENDERER
     if (!args->drawing())
       for (const char* o : {"--frame-every", "--fps", "--size", "--names", "--heatmap", "--no-trails", "--no-links",
-                            "--no-legend", "--view", "--title"})
+                            "--no-legend", "--view", "--title", "--corrections"})
         if (cmd->count(o) > 0)
           throw CLI::ValidationError(o, std::string("draws nothing without --frames DIR or --video FILE"));
 #else

@@ -30,7 +30,11 @@ Recording run_recorded(const World& world, const RunOptions& run, const FrameOut
     const State& s = v.state;
     renderer.trace(s);
     if (s.step % every != 0 && !v.last) return;
-    Image frame = renderer.frame(s, {&v.reference, &v.virtual_obstacles, &v.team, nullptr, &v.events, &v.goal});
+    std::vector<Vec2> corr;
+    if (v.unfiltered)
+      for (std::size_t i = 0; i < v.commands.size(); ++i) corr.push_back(v.commands[i] - (*v.unfiltered)[i]);
+    Image frame = renderer.frame(s, {&v.reference, &v.virtual_obstacles, &v.team, nullptr, &v.events, &v.goal,
+                                     v.unfiltered ? &corr : nullptr});
     // t as trajectory.csv prints it: the shortest text that reads back as the same double.
     char t[64];
     const auto end = std::to_chars(t, t + sizeof t, s.time).ptr;
@@ -91,6 +95,7 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
   Renderer renderer(world, options);
   std::vector<State> snapshots;
   std::vector<Team> teams;  // each snapshot's
+  std::vector<std::vector<Vec2>> corrections;  // each snapshot's safety corrections (with a filter)
   Reference last_reference;
   std::vector<Obstacle> last_virtual;
   Team last_team;
@@ -107,10 +112,17 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
       events = v.events;
       last_goal = v.goal;
     }
+    auto correction = [&] {
+      std::vector<Vec2> c;
+      if (v.unfiltered)
+        for (std::size_t i = 0; i < v.commands.size(); ++i) c.push_back(v.commands[i] - (*v.unfiltered)[i]);
+      return c;
+    };
     if (times.empty()) {
       if (s.step % stride == 0 || last) {
         snapshots.push_back(s);
         teams.push_back(v.team);
+        corrections.push_back(correction());
       }
       return;
     }
@@ -120,6 +132,7 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
     if (asked || stands_in) {
       snapshots.push_back(s);
       teams.push_back(v.team);
+      corrections.push_back(correction());
     }
   });
   RunOptions o = run;
@@ -130,6 +143,7 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
     const double end = s.time_to_goal ? *s.time_to_goal : snapshots.back().time;
     std::vector<State> picked;
     std::vector<Team> picked_teams;
+    std::vector<std::vector<Vec2>> picked_corrections;
     for (int k = 0; k <= 4; ++k) {
       const double t = end * k / 4;
       const auto nearest = std::min_element(snapshots.begin(), snapshots.end(), [t](const State& a, const State& b) {
@@ -138,16 +152,19 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
       if (picked.empty() || picked.back().step != nearest->step) {
         picked.push_back(*nearest);
         picked_teams.push_back(teams[static_cast<std::size_t>(nearest - snapshots.begin())]);
+        picked_corrections.push_back(corrections[static_cast<std::size_t>(nearest - snapshots.begin())]);
       }
     }
     snapshots = std::move(picked);
     teams = std::move(picked_teams);
+    corrections = std::move(picked_corrections);
   }
   if (drawn) {
     drawn->clear();
     for (const State& snap : snapshots) drawn->push_back(snap.time);
   }
-  return renderer.figure(snapshots, {&last_reference, &last_virtual, &last_team, &teams, &events, &last_goal});
+  return renderer.figure(snapshots, {&last_reference, &last_virtual, &last_team, &teams, &events, &last_goal, nullptr,
+                                     &corrections});
 }
 
 }  // namespace formation::render

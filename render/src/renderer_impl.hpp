@@ -43,7 +43,7 @@ struct GlyphInstance {
 enum class Align { Left, Center, Right };
 
 // What a legend entry shows.
-enum class Mark { Controller, Leader, Follower, Obstacle, Range, Goal, Trail, Link, Slot, Body, Virtual, Heat, Failed, Cut, Sensing };
+enum class Mark { Controller, Leader, Follower, Obstacle, Range, Goal, Trail, Link, Slot, Body, Virtual, Heat, Failed, Cut, Sensing, Correction };
 
 inline std::string format_time(double t) {
   char b[32];
@@ -209,6 +209,8 @@ struct Renderer::Impl {
   // two wheels of a differential drive, and the control point as a dot when it lies
   // beyond half the radius.
   void headings(const State& s, double alpha);
+  // The safety corrections u - u_hat of state s as arrows (Overlay::corrections).
+  void corrections(const State& s, const std::vector<Vec2>& c, double alpha);
   // A dashed segment.
   void dashed(double x0, double y0, double x1, double y1, double w, Rgba c);
   // Cut links, the sensing ring and a moved goal, over state s.

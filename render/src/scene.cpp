@@ -24,6 +24,7 @@ void Renderer::Impl::build_legend() {
   if (world.formation) legend_rows.push_back({Mark::Slot, "slot (" + world.formation->shape + ")"});
   if (world.controller.type == ControllerType::VirtualStructure) legend_rows.push_back({Mark::Body, "virtual body"});
   if (world.stall.escape == Escape::VirtualObstacle) legend_rows.push_back({Mark::Virtual, "virtual obstacle"});
+  if (opt.corrections && world.safety.type != SafetyType::None) legend_rows.push_back({Mark::Correction, "safety correction"});
   if (opt.heatmap_robot) legend_rows.push_back({Mark::Heat, "U of " + world.robots[*opt.heatmap_robot].name});
   bool fails = false, cuts = false;
   for (const Event& e : world.events) {
@@ -132,6 +133,11 @@ void Renderer::Impl::draw_legend() {
       case Mark::Leader: add_disc(sx, y, r, kLeader, kLeaderStroke, stroke_w()); break;
       case Mark::Follower: add_disc(sx, y, r, kFollower, kFollowerStroke, stroke_w()); break;
       case Mark::Obstacle: add_disc(sx, y, r, kObstacleFill, kObstacleStroke, obstacle_stroke_w()); break;
+      case Mark::Correction:
+        add_segment(sx - r, y, sx + r, y, stroke_w(), kCorrection);
+        add_segment(sx + r, y, sx + 0.4 * r, y + 0.5 * r, stroke_w(), kCorrection);
+        add_segment(sx + r, y, sx + 0.4 * r, y - 0.5 * r, stroke_w(), kCorrection);
+        break;
       case Mark::Range: add_disc(sx, y, r, kRangeFill, kRangeStroke, stroke_w()); break;
       case Mark::Goal: goal_marker(sx, y, r, r * 0.8); break;
       case Mark::Trail:
@@ -263,6 +269,26 @@ void Renderer::Impl::dynamic_obstacles(const State& s, double alpha) {
   flush_all();
   for (std::size_t k : world.dynamic_obstacles)
     if (s.has_obstacle(k)) draw_shape(world.obstacles[k], s.obstacle_position[k], alpha);
+}
+
+void Renderer::Impl::corrections(const State& s, const std::vector<Vec2>& c, double alpha) {
+  const Rgba col = faded(kCorrection, alpha);
+  const double w = std::max(0.75, stroke_w() * 0.75);
+  for (std::size_t i = 0; i < c.size() && i < s.position.size(); ++i) {
+    if (!s.is_present(i) || c[i].squaredNorm() == 0) continue;
+    // 0.5 m of arrow per m/s^2 of correction, at least 6 px so that a small one shows.
+    const Vec2 from(px_x(s.position[i].x()), px_y(s.position[i].y()));
+    Vec2 d = 0.5 * c[i] * L.scale;
+    if (d.norm() < 6) d *= 6 / d.norm();
+    const Vec2 to = from + d, u = d.normalized(), n(-u.y(), u.x());
+    const double head = std::min(8.0, 0.35 * d.norm());
+    add_segment(from.x(), from.y(), to.x(), to.y(), w, col);
+    for (double side : {1.0, -1.0}) {
+      const Vec2 tip = to - head * u + side * 0.5 * head * n;
+      add_segment(to.x(), to.y(), tip.x(), tip.y(), w, col);
+    }
+  }
+  flush_all();
 }
 
 void Renderer::Impl::draw_shape(const Obstacle& o, const Vec2& at, double alpha) {
@@ -426,6 +452,7 @@ Image Renderer::Impl::frame(const State& s, const Overlay& o) {
   overlay(o);
   faults(s, o);
   formation(s, 1.0, o.team);
+  if (opt.corrections && o.corrections) corrections(s, *o.corrections, 1.0);
   if (o.events) event_labels(*o.events, s.time, 4);
   char stamp[64];
   std::snprintf(stamp, sizeof stamp, "t = %.2f s", s.time);
@@ -451,6 +478,8 @@ Image Renderer::Impl::figure(const std::vector<State>& snapshots, const Overlay&
     const double alpha = n == 1 ? 1.0 : 0.25 + 0.75 * static_cast<double>(k) / static_cast<double>(n - 1);
     const Team* team = o.snapshot_teams && o.snapshot_teams->size() == n ? &(*o.snapshot_teams)[k] : o.team;
     formation(snapshots[k], alpha, team);
+    if (opt.corrections && o.snapshot_corrections && o.snapshot_corrections->size() == n)
+      corrections(snapshots[k], (*o.snapshot_corrections)[k], alpha);
     times += (k ? ", " : "") + format_time(snapshots[k].time);
     // Each snapshot's time beside its leader: above, below, right or left, wherever it
     // does not cover an earlier label; left out where all four would.

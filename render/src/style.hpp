@@ -17,6 +17,7 @@ inline constexpr Rgba kObstacleFill{150, 150, 150};
 inline constexpr Rgba kObstacleStroke{70, 70, 70};
 inline constexpr Rgba kRangeFill{120, 120, 120, 24};
 inline constexpr Rgba kRangeStroke{120, 120, 120, 110};
+inline constexpr Rgba kCorrection{230, 120, 0};  // a safety filter's correction arrows
 inline constexpr Rgba kGoal{44, 160, 44};
 inline constexpr Rgba kGoalFill{44, 160, 44, 45};
 inline constexpr Rgba kLeader{214, 39, 40};

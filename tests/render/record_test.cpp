@@ -245,3 +245,36 @@ TEST(RunFigure, DefaultTimesSpanTheRunUpToTheGoal) {
   formation::render::run_figure(w, {0, 0.5}, o, {}, nullptr, &asked);
   EXPECT_THAT(asked, testing::ElementsAre(0, 0.5));
 }
+
+TEST(RunFigure, SafetyCorrectionsAreDrawnAsArrows) {
+  // Two robots driven head-on (apf, no repulsion) under cbf: at t = 2.5 s the filter
+  // brakes both, and --corrections draws the arrows in their orange. Without the option
+  // (and without a filter: the negative controls) no pixel is that orange.
+  const std::string text =
+      "time: {dt: 0.02, duration: 4}\ngoal: {position: [8, 0]}\n"
+      "controller: {type: apf, alpha: 0.3, beta: 0, goal_gain: 0.5, max_accel: 2, max_speed: 1.5}\n"
+      "robots:\n  - {name: a, position: [0, 0], leader: true}\n  - {name: b, position: [6, 0.05]}\n";
+  auto orange = [](const Image& img) {
+    int n = 0;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) {
+        const auto p = img.at(x, y);
+        n += p[0] > 200 && p[1] > 90 && p[1] < 150 && p[2] < 40;
+      }
+    return n;
+  };
+  RenderOptions o;
+  o.width = 640;
+  o.height = 400;
+  o.corrections = true;
+  formation::Summary s;
+  const World filtered = formation::load_world_string(text + "safety: {type: cbf}\n", "c.yaml");
+  const Image with = formation::render::run_figure(filtered, {0, 2.5}, o, {}, &s);
+  ASSERT_TRUE(s.safety);
+  EXPECT_GT(s.safety->interventions, 0);
+  EXPECT_GT(orange(with), 20);
+  o.corrections = false;
+  EXPECT_EQ(orange(formation::render::run_figure(filtered, {0, 2.5}, o)), 0);
+  o.corrections = true;
+  EXPECT_EQ(orange(formation::render::run_figure(formation::load_world_string(text, "n.yaml"), {0, 2.5}, o)), 0);
+}

@@ -28,6 +28,9 @@ struct RenderOptions {
   bool trails = true;   ///< each robot's path so far
   bool links = true;    ///< thin lines from the leader to each follower
   bool legend = true;   ///< what each mark means: right of or below the plot, inside it only without room
+  /// Each safety filter's correction u - u_hat as an arrow from the robot, 0.5 m per
+  /// m/s^2 (docs/safety.md); worlds with a `safety:` filter only.
+  bool corrections = false;
   /// Background heat map of the potential U that this robot (an index into
   /// World::robots) would feel at each point, with contour lines; none if empty.
   std::optional<std::size_t> heatmap_robot;
@@ -57,6 +60,10 @@ struct Overlay {
   const std::vector<EventRecord>* events = nullptr;
   /// The goal now, when an event has moved it from the world's.
   const Vec2* goal = nullptr;
+  /// With RenderOptions::corrections: each robot's safety correction u - u_hat (m/s^2,
+  /// docs/safety.md), drawn as an arrow from the robot; a figure's, one vector per snapshot.
+  const std::vector<Vec2>* corrections = nullptr;
+  const std::vector<std::vector<Vec2>>* snapshot_corrections = nullptr;
 };
 
 /// The heat map's values: log(1 + max(0, U)) at the centre of each cell, U the potential
