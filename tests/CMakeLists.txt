@@ -505,3 +505,6 @@ cli_test(compare_cbf 0 "safety_interventions +safety_infeasible +expect_passed.*
          ${PROJECT_SOURCE_DIR}/worlds/compare/virtual_structure.yaml ${PROJECT_SOURCE_DIR}/worlds/compare/consensus.yaml
          ${PROJECT_SOURCE_DIR}/worlds/compare/distance.yaml ${PROJECT_SOURCE_DIR}/worlds/compare/behavior.yaml
          --set safety.type=cbf)
+# A safety filter on robot models: GRITSbots (differential drive), filtered at their control points.
+cli_test(safety_on_differential_drive 0 "PASS .*leader_follower, 9000 steps, no contact"
+         check ${PROJECT_SOURCE_DIR}/worlds/compare/robots/leader_follower.yaml --set safety.type=cbf)

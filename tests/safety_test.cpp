@@ -16,6 +16,7 @@
 #include "test_files.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <random>
 
 using formation::State;
@@ -433,4 +434,33 @@ TEST(Safety, TheFilterDoesNotDependOnTheThreadCount) {
     changed += one[i] != u_hat[i];
   }
   EXPECT_GT(changed, 100u);
+}
+
+TEST(Safety, EveryShapeHoldsUnderEachFilter) {
+  // The leader driven straight at a wall, a box's corner, a polygon, a map cell and a
+  // disc, with no repulsion: it touches each bare (the negative control), and under cbf
+  // or orca touches none.
+  const formation::test::TempDir tmp;
+  std::string cells(25, '\xff');
+  cells[12] = '\0';
+  std::ofstream(tmp.path() / "m.pgm", std::ios::binary) << "P5\n5 5\n255\n" << cells;
+  const std::vector<std::pair<std::string, Vec2>> scenes = {
+      {"obstacles:\n  - {name: w, wall: [[3, -5], [3, 5]], thickness: 0.1}\n", Vec2(6, 0)},
+      {"obstacles:\n  - {name: b, position: [4, 4], box: [2, 2], angle: 45}\n", Vec2(8, 8)},
+      {"obstacles:\n  - {name: p, polygon: [[3, -2], [5, -1], [3.5, 0.5], [5, 2], [3, 2.5]]}\n", Vec2(8, 0.2)},
+      {"map: {image: m.pgm, resolution: 1, origin: [0.5, 0.5, 0]}\n", Vec2(5, 5)},
+      {"obstacles:\n  - {name: d, position: [3, 0.1], radius: 1}\n", Vec2(6, 0)},
+  };
+  for (const auto& [shape, goal] : scenes)
+    for (const char* type : {"none", "cbf", "orca"}) {
+      const World w = formation::load_world_string(
+          "time: {dt: 0.01, duration: 15}\ngoal: {position: [" + std::to_string(goal.x()) + ", " +
+              std::to_string(goal.y()) + "]}\ncontroller: {type: apf, obstacle_repulsion: 0, max_speed: 1}\n"
+              "robot_defaults: {radius: 0.2}\nrobots:\n  - {name: a, position: [0, 0], leader: true}\n" + shape +
+              "safety: {type: " + type + "}\n",
+          (tmp.path() / "w.yaml").string());
+      const formation::Summary s = formation::run_world(w, {});
+      if (std::string(type) == "none") EXPECT_GE(s.contacts_robot_obstacle, 1) << shape;
+      else EXPECT_EQ(s.contacts_robot_obstacle, 0) << type << " " << shape;
+    }
 }
