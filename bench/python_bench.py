@@ -37,7 +37,7 @@ def world(n, steps):
 
 
 def law(view):
-    """leader_follower (STRATEGIES.md section 2, k_f = 0, k_p = 1, k_v = 2) in NumPy."""
+    """leader_follower (docs/strategies.md section 2, k_f = 0, k_p = 1, k_v = 2) in NumPy."""
     p, v = view.positions, view.velocities
     u = 1.0 * (view.slots - p) + 2.0 * (view.leader_velocity - v)
     k = view.leader

@@ -468,7 +468,7 @@ PYBIND11_MODULE(_core, m) {
         for (std::size_t i = 0; i < a.size(); ++i)
           if (v.member(i)) a[i] = v.avoidance(i);
         return vec2s(a);
-      }, "The built-in avoidance (robot and obstacle repulsion, MODEL.md items 2-3) of every member, (N, 2)")
+      }, "The built-in avoidance (robot and obstacle repulsion, docs/model.md items 2-3) of every member, (N, 2)")
       .def("neighbours", [](const PyView& p, std::size_t i, double within) {
         std::vector<std::size_t> out;
         p.v().neighbours(i, within, out);

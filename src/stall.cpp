@@ -136,7 +136,7 @@ void StallMonitor::walk(const State& s, const Reference& ref) {
     best_gap_ = (p - plan_[leg_]).norm();
     leg_until_ = s.time + w_.stall.walk_time;
   }
-  // The goal term pulls in proportion to the distance (MODEL.md), so a near waypoint
+  // The goal term pulls in proportion to the distance (docs/model.md), so a near waypoint
   // would pull weakly: the goal is set toward it, walk_distance away at least.
   const Vec2 to = plan_[leg_] - p;
   const double d = to.norm();

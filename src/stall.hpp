@@ -1,5 +1,5 @@
 #pragma once
-// Stall detection (STRATEGIES.md "Metrics") and the two escapes (world key `stall`;
+// Stall detection (docs/strategies.md "Metrics") and the two escapes (world key `stall`;
 // docs/escapes.md says what each does and cannot do).
 
 #include <formation/controller.hpp>

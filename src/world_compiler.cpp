@@ -465,7 +465,7 @@ class Compiler {
     return it->second;
   }
 
-  // The shape's slots d_i (STRATEGIES.md "The shape"), followers in world order.
+  // The shape's slots d_i (docs/strategies.md "The shape"), followers in world order.
   void compile_formation(World& w) {
     const FormationBlock& b = s_.formation;
     if (!b.set) {

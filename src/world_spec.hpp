@@ -196,7 +196,7 @@ struct WorldSpec {
   Field<std::string> controller_type, obstacle_force;
   Field<double> alpha, beta, rho0, sigma, damping, max_accel, max_speed, goal_gain,
       robot_attraction, robot_repulsion, robot_range, obstacle_repulsion, obstacle_range;
-  // The other strategies' keys (STRATEGIES.md); which are allowed depends on the type.
+  // The other strategies' keys (docs/strategies.md); which are allowed depends on the type.
   Field<double> formation_gain, velocity_gain, leader_feedback, structure_speed, comm_range, goal_weight,
       formation_weight, obstacle_weight, robot_weight, noise_weight, goal_slow_radius, dead_zone, control_zone,
       obstacle_sphere, obstacle_margin, robot_sphere, robot_margin;

@@ -508,3 +508,8 @@ cli_test(compare_cbf 0 "safety_interventions +safety_infeasible +expect_passed.*
 # A safety filter on robot models: GRITSbots (differential drive), filtered at their control points.
 cli_test(safety_on_differential_drive 0 "PASS .*leader_follower, 9000 steps, no contact"
          check ${PROJECT_SOURCE_DIR}/worlds/compare/robots/leader_follower.yaml --set safety.type=cbf)
+# The repository explains itself: no tracked file names a path outside it (the
+# specifications a session worked from are not shipped; docs/ says it in its own words).
+add_test(NAME repo.no_path_outside
+         COMMAND sh -c "cd '${PROJECT_SOURCE_DIR}' && if git ls-files -z | xargs -0 grep -lE '[.][.]/sha''red/' 2>/dev/null; then echo 'FAIL: these files name a path outside the repository'; exit 1; else echo 'PASS: no path outside the repository'; fi")
+set_tests_properties(repo.no_path_outside PROPERTIES PASS_REGULAR_EXPRESSION "PASS:")

@@ -214,7 +214,7 @@ TEST(Geometry, ClearancesExactWhenNothingIsInRange) {
 }
 
 TEST(Controller, AttractionUsesEveryRobot) {
-  // Three robots on a line, no repulsion: u_i = alpha_r * sum_j (p_j - p_i) (MODEL.md item 1).
+  // Three robots on a line, no repulsion: u_i = alpha_r * sum_j (p_j - p_i) (docs/model.md item 1).
   const formation::World w = formation::load_world_string(
       "goal: {position: [0, 50]}\ncontroller: {alpha: 0.1, goal_gain: 0, beta: 0, damping: 0, max_accel: 100}\n"
       "robots:\n  - {position: [0, 0], leader: true}\n  - {position: [4, 0]}\n  - {position: [10, 0]}\n");

@@ -41,7 +41,7 @@ class Pursuit final : public CustomController {
   std::string mode_;
 };
 
-// leader_follower (STRATEGIES.md section 2, k_f = 0) through the plug-in API alone.
+// leader_follower (docs/strategies.md section 2, k_f = 0) through the plug-in API alone.
 class OffsetKeeping final : public CustomController {
  public:
   explicit OffsetKeeping(const World&) {}

@@ -1,4 +1,4 @@
-// The strategies of STRATEGIES.md (src/control/*.cpp): each law on hand-computed
+// The strategies of docs/strategies.md (src/control/*.cpp): each law on hand-computed
 // states, a contact-free run against an independent re-computation of the page, open-
 // field convergence, thread-count independence, and a golden hash per strategy.
 #include <formation/controller.hpp>
@@ -177,7 +177,7 @@ TEST(Behavior, UnitCenterSlotsAboutTheCentroid) {
 
 namespace {
 
-// STRATEGIES.md written out again, directly and naively, from the page.
+// docs/strategies.md written out again, directly and naively, from the page.
 class Reference {
  public:
   explicit Reference(const World& w) : w_(w) {

@@ -257,7 +257,7 @@ TEST(WorldLoader, ShippedWorldsLoad) {
   EXPECT_EQ(paper.expect.collision_free, true);
 }
 
-// ---- strategies, the shape, the stall (STRATEGIES.md) ----
+// ---- strategies, the shape, the stall (docs/strategies.md) ----
 
 TEST(WorldLoader, ControllerTypesAndTheirKeys) {
   EXPECT_THAT(error_of(kMinimal + "controller: {type: pid}\n"),

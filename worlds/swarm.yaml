@@ -2,7 +2,7 @@
 # obstacles. The renderer's benchmark scene (1280x720, 100 robots with trails) and
 # a sample for frames and videos:
 #   formation run worlds/swarm.yaml --frames out/swarm --frame-every 20
-# Every robot attracts every other (MODEL.md), so the leader is one pull among a
+# Every robot attracts every other (docs/model.md), so the leader is one pull among a
 # hundred: the swarm stretches out behind it and follows slowly, collision-free.
 name: swarm
 seed: 11

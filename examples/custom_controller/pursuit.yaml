@@ -20,7 +20,7 @@ controller:
   type: pursuit
   pursuit_gain: 0.8   # 1/s^2, the plug-in's own key
   slot_damping: 1.5   # 1/s
-  goal_gain: 0.05     # shared keys (MODEL.md) still apply
+  goal_gain: 0.05     # shared keys (docs/model.md) still apply
   damping: 0.5
   obstacle_repulsion: 1.0  # at 0.6 follower3 grazes the upper disc
   obstacle_range: 1.5

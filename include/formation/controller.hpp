@@ -1,7 +1,7 @@
 #pragma once
 /// @file controller.hpp
 /// The control laws: the controller interface and its factory, and the single terms of
-/// the paper's APF law (MODEL.md), which the other strategies share for avoidance.
+/// the paper's APF law (docs/model.md), which the other strategies share for avoidance.
 /// No Box2D: a controller sees a state snapshot only.
 
 #include <formation/geometry.hpp>
@@ -23,7 +23,7 @@ class Network;
 class Sensing;
 }
 
-/// Single terms of MODEL.md, per unit mass (accelerations, m/s^2), and their potentials
+/// Single terms of docs/model.md, per unit mass (accelerations, m/s^2), and their potentials
 /// (m^2/s^2). Exposed so each can be tested against its potential and reused.
 namespace apf {
 

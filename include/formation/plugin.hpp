@@ -70,7 +70,7 @@ class ControlView {
   /// Who is in the formation after the faults so far, who leads, each member's slot d_i.
   virtual const Team& team() const = 0;
   /// The slots r_i = p_L + R(theta) d_i placed around the leader (or virtual leader), with
-  /// the heading filter of STRATEGIES.md "Orientation"; slots are empty without a
+  /// the heading filter of docs/strategies.md "Orientation"; slots are empty without a
   /// `formation` block. This is what the shape error and the figures measure against.
   virtual const Reference& reference() const = 0;
   /// The point the goal term aims at now (the world's goal, as events and escapes moved it), m.
@@ -83,7 +83,7 @@ class ControlView {
   /// Robot i is the formation's leader (false for everyone while a virtual leader leads).
   virtual bool leads(std::size_t i) const = 0;
   /// The avoidance the built-in strategies add, m/s^2: repulsion of member i from the
-  /// robots and obstacles it senses (MODEL.md items 2 and 3, with the world's
+  /// robots and obstacles it senses (docs/model.md items 2 and 3, with the world's
   /// robot_repulsion, robot_range, obstacle_repulsion, obstacle_range and sensing), and
   /// from the stall escape's virtual obstacles.
   virtual Vec2 avoidance(std::size_t i) const = 0;
@@ -99,7 +99,7 @@ class CustomController {
   virtual ~CustomController();
   /// Fills u[i], m/s^2, for the member robots (u has one zero entry per robot). Every
   /// member's command is then saturated to max_accel and limited so |v + dt u| <=
-  /// max_speed (MODEL.md steps 2-3); failed robots get what Controller::compute says.
+  /// max_speed (docs/model.md steps 2-3); failed robots get what Controller::compute says.
   /// A non-finite command, or an exception, ends the run with an error and no outputs.
   virtual void compute(const ControlView& view, std::vector<Vec2>& u) = 0;
 };
@@ -108,7 +108,7 @@ class CustomController {
 struct ControllerPlugin {
   std::string name;          ///< its `controller.type`: [a-z][a-z0-9_]*, not a built-in's or another plug-in's
   std::string help;          ///< one line, shown by `formation validate --controllers`
-  /// It also reads the shared keys of MODEL.md (max_accel, max_speed, damping, goal_gain,
+  /// It also reads the shared keys of docs/model.md (max_accel, max_speed, damping, goal_gain,
   /// robot_repulsion, robot_range, obstacle_repulsion, obstacle_range, ...), which the
   /// limits and avoidance() use; false: they keep their defaults and a world may not set them.
   bool shared_keys = true;

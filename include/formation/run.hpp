@@ -21,7 +21,7 @@
 
 namespace formation {
 
-/// The formation metrics of a run (STRATEGIES.md "Metrics"), for worlds with a shape.
+/// The formation metrics of a run (docs/strategies.md "Metrics"), for worlds with a shape.
 struct FormationSummary {
   std::string shape;                  ///< formation.shape
   std::optional<double> formed_at;    ///< first time the shape error was within formed_tolerance, s
@@ -34,7 +34,7 @@ struct FormationSummary {
   std::vector<std::pair<double, double>> reformed;
 };
 
-/// The first stall of the reference body (STRATEGIES.md "Metrics").
+/// The first stall of the reference body (docs/strategies.md "Metrics").
 struct StallReport {
   double at = 0;                   ///< time it was detected (t_stall after it slowed), s
   Vec2 position = Vec2::Zero();    ///< where the reference body was then, m

@@ -1,6 +1,6 @@
 #pragma once
 /// @file shape.hpp
-/// The desired shape's geometry (STRATEGIES.md "The shape" and "Metrics"): a
+/// The desired shape's geometry (docs/strategies.md "The shape" and "Metrics"): a
 /// strategy's reference and slots, rotating slots into the world, the heading filter,
 /// and the shape error.
 
@@ -14,7 +14,7 @@
 namespace formation {
 
 /// The formation's reference at one step: where the strategy puts its reference body
-/// and each robot's slot (STRATEGIES.md "Orientation").
+/// and each robot's slot (docs/strategies.md "Orientation").
 struct Reference {
   Vec2 position = Vec2::Zero();  ///< p_ref: the leader, the virtual body or the centroid, m
   Vec2 velocity = Vec2::Zero();  ///< v_ref, m/s
@@ -48,7 +48,7 @@ struct Team {
 };
 
 /// The slots of a generated shape ("column", "line", "wedge" or "circle") for n robots
-/// with spacing s, m (STRATEGIES.md "The shape"): element 0 is the leader's (0, 0),
+/// with spacing s, m (docs/strategies.md "The shape"): element 0 is the leader's (0, 0),
 /// element k the k-th follower's.
 std::vector<Vec2> generated_slots(const std::string& shape, std::size_t n, double spacing);
 
@@ -57,10 +57,10 @@ Vec2 rotate(double theta, const Vec2& d);
 
 /// The shape error E, m: the RMS distance between the points `p` and the slots `d`
 /// placed as well as a rotation and a translation can place them, in closed form
-/// (STRATEGIES.md "Metrics"). `p` and `d` have the same size; 0 for fewer than two points.
+/// (docs/strategies.md "Metrics"). `p` and `d` have the same size; 0 for fewer than two points.
 double shape_error(const std::vector<Vec2>& p, const std::vector<Vec2>& d);
 
-/// The formation's unit heading e and angle theta (STRATEGIES.md "Orientation").
+/// The formation's unit heading e and angle theta (docs/strategies.md "Orientation").
 class HeadingFilter {
  public:
   /// `spec` must outlive the filter.

@@ -19,15 +19,15 @@ namespace formation {
 /// 2-D vector in metres, metres per second, or metres per second squared.
 using Vec2 = Eigen::Vector2d;
 
-/// Which obstacle repulsion MODEL.md section "Accelerations", item 3 uses.
+/// Which obstacle repulsion docs/model.md section "Accelerations", item 3 uses.
 enum class ObstacleForce {
   Paper,    ///< eq 0.14 as printed: radial term scaled by rho_g^sigma.
   Gradient  ///< full negative gradient of eq 0.13: eq 0.14 plus a pull toward the goal.
 };
 
-/// The control law, `controller.type` (STRATEGIES.md sections 1-6).
+/// The control law, `controller.type` (docs/strategies.md sections 1-6).
 enum class ControllerType {
-  Apf,               ///< the paper's artificial potential fields (MODEL.md)
+  Apf,               ///< the paper's artificial potential fields (docs/model.md)
   LeaderFollower,    ///< offset keeping behind the leader
   VirtualStructure,  ///< a rigid virtual body that the robots track
   Consensus,         ///< displacement-based consensus with a leader
@@ -66,7 +66,7 @@ enum class BehaviorReference {
   UnitCenter  ///< r_i = p_bar + R(theta)(d_i - d_bar); every robot moves to the goal
 };
 
-/// Gains of the strategies other than `apf` (STRATEGIES.md). Each type reads only its own.
+/// Gains of the strategies other than `apf` (docs/strategies.md). Each type reads only its own.
 struct StrategyParams {
   double formation_gain = 1.0;   ///< k_p: 1/s^2 (1/(m^2 s^2) for `distance`), >= 0
   double velocity_gain = 2.0;    ///< k_v, 1/s, >= 0
@@ -93,7 +93,7 @@ struct StrategyParams {
   double robot_margin = 0.1;      ///< M_r, m, >= 0
 };
 
-/// Gains and limits shared by every strategy (MODEL.md). All values finite.
+/// Gains and limits shared by every strategy (docs/model.md). All values finite.
 struct ControllerParams {
   ControllerType type = ControllerType::Apf;
   double alpha = 0.05;   ///< base attraction gain, 1/s^2, >= 0 (default of goal_gain, robot_attraction)
@@ -118,7 +118,7 @@ struct ControllerParams {
 /// The `controller.type` a world gives: the built-in's name, or the plug-in's.
 std::string controller_name(const ControllerParams& c);
 
-/// The desired shape (STRATEGIES.md "The shape"): one slot per robot in the formation
+/// The desired shape (docs/strategies.md "The shape"): one slot per robot in the formation
 /// frame (x forward, y left), and how the frame turns.
 struct FormationSpec {
   std::string shape;          ///< column, line, wedge, circle or offsets
@@ -153,7 +153,7 @@ struct StallSpec {
 
 /// How a robot turns its command into motion (`model.type`; docs/robots.md).
 enum class ModelType {
-  DoubleIntegrator,  ///< MODEL.md: the force m u on a disc that does not turn
+  DoubleIntegrator,  ///< docs/model.md: the force m u on a disc that does not turn
   Unicycle,          ///< drives along its heading and turns; u is its control point's acceleration
   DifferentialDrive  ///< a unicycle through two wheels, each with its speed and acceleration limits
 };

@@ -272,7 +272,7 @@ def render(world, state=None, size=(1280, 720), title=""):
 
 def heat_map(world, robot=None, state=None, size=(1280, 720), goal=None, members=None, leader=None,
              virtual_leader=None, escapes=()):
-    """The potential U (MODEL.md) that ``robot`` (a name or an index; the leader by
+    """The potential U (docs/model.md) that ``robot`` (a name or an index; the leader by
     default) would feel, as ``--heatmap`` draws it: ``(values, extent)``, ``values`` an
     (H, W) float32 array of log(1 + U) at the centre of each 4 px cell of a picture of
     ``size``, row 0 at the bottom, and ``extent`` (x0, x1, y0, y1) in metres, so that

@@ -1,4 +1,4 @@
-// The heat map: the potential U (MODEL.md) a robot would feel, under the scene. Its
+// The heat map: the potential U (docs/model.md) a robot would feel, under the scene. Its
 // values are computed on the GPU from the controller's own terms (potential_terms.glsl).
 #include "renderer_impl.hpp"
 

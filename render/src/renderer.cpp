@@ -17,7 +17,7 @@ Renderer::Impl::Impl(const World& w, const RenderOptions& o)
   if (opt.heatmap_robot && *opt.heatmap_robot >= world.robots.size())
     throw RenderOptionError("heat map robot index " + std::to_string(*opt.heatmap_robot) + " is out of range");
   if (opt.heatmap_robot && world.controller.type != ControllerType::Apf)
-    throw RenderOptionError(std::string("--heatmap draws the apf potential U (MODEL.md); controller '") +
+    throw RenderOptionError(std::string("--heatmap draws the apf potential U (docs/model.md); controller '") +
                             controller_name(world.controller) +
                             "' has no potential to draw, so the heat map is unavailable for it");
   Box view;

@@ -131,7 +131,7 @@ void main() {
 
 
 // The heat map's values, one fragment per cell of the heat texture: log(1 + U), U the
-// potential (MODEL.md) robot i would feel at the cell's centre, every other body where
+// potential (docs/model.md) robot i would feel at the cell's centre, every other body where
 // it is, from potential_terms.glsl (kPotentialTerms, placed before this), the formulas
 // the controller evaluates in double. Positions are metres from an origin near the
 // view, and distances are taken in double.

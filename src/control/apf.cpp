@@ -1,4 +1,4 @@
-// 1. apf: the paper's artificial potential fields (MODEL.md), unchanged by the
+// 1. apf: the paper's artificial potential fields (docs/model.md), unchanged by the
 // strategies; with a shape, its slots are the leader-referenced ones, for the metrics.
 #include "avoidance.hpp"
 #include "registry.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// a_avoid (MODEL.md items 2 and 3) through uniform grids, shared by the strategies,
+// a_avoid (docs/model.md items 2 and 3) through uniform grids, shared by the strategies,
 // and the reference tracking every strategy does the same way.
 
 #include <formation/controller.hpp>
@@ -163,7 +163,7 @@ class Avoidance {
   int rings_ = 1;
 };
 
-// The heading and the slots r_i, as every strategy keeps them (STRATEGIES.md "Orientation").
+// The heading and the slots r_i, as every strategy keeps them (docs/strategies.md "Orientation").
 class Tracker {
  public:
   explicit Tracker(const World& w) : w_(w), heading_(w.formation ? *w.formation : none_) {}

@@ -1,4 +1,4 @@
-// 6. behavior: motor schemas (Balch and Arkin 1998; STRATEGIES.md section 6).
+// 6. behavior: motor schemas (Balch and Arkin 1998; docs/strategies.md section 6).
 #include "../random.hpp"
 #include "avoidance.hpp"
 #include "network.hpp"

@@ -1,4 +1,4 @@
-// 4. consensus: displacement-based consensus with a leader (STRATEGIES.md section 4).
+// 4. consensus: displacement-based consensus with a leader (docs/strategies.md section 4).
 #include "avoidance.hpp"
 #include "neighbors.hpp"
 #include "network.hpp"

@@ -1,4 +1,4 @@
-// 5. distance: distance-based gradient control (STRATEGIES.md section 5). The shape is
+// 5. distance: distance-based gradient control (docs/strategies.md section 5). The shape is
 // kept up to rotation and reflection, so the heading only serves the metrics.
 #include "avoidance.hpp"
 #include "neighbors.hpp"

@@ -1,4 +1,4 @@
-// 2. leader_follower: offset keeping (STRATEGIES.md section 2).
+// 2. leader_follower: offset keeping (docs/strategies.md section 2).
 #include "avoidance.hpp"
 #include "network.hpp"
 #include "registry.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// The neighbours N_i of consensus and distance control (STRATEGIES.md section 4): every
+// The neighbours N_i of consensus and distance control (docs/strategies.md section 4): every
 // other robot within comm_range (centre distance), the fixed edges, or every robot.
 // Neighbours within comm_range come from the avoidance grid, in its own pass
 // (Avoidance::add with `within`); this class lists the other two kinds.

@@ -1,4 +1,4 @@
-// MODEL.md's scalar terms, written once in the subset that C++ and GLSL 4.50 share, so
+// docs/model.md's scalar terms, written once in the subset that C++ and GLSL 4.50 share, so
 // the controller and the renderer's heat-map shader evaluate the same formulas.
 // Compiled as C++ by terms.hpp (real = double) and as GLSL by the renderer (real =
 // float). The includer defines `real`, `FORMATION_FN` (`inline` in C++, empty in GLSL)

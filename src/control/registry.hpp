@@ -15,7 +15,7 @@ using Factory = std::unique_ptr<Controller> (*)(const World&);
 struct Strategy {
   ControllerType type;
   const char* name;                // controller.type
-  bool shared_keys;                // reads MODEL.md's shared keys (goal_gain, damping, repulsion ...)
+  bool shared_keys;                // reads docs/model.md's shared keys (goal_gain, damping, repulsion ...)
   std::vector<std::string> keys;   // its own keys, beyond the shared ones
   Factory make;
 };

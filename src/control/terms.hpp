@@ -1,5 +1,5 @@
 #pragma once
-// MODEL.md's single terms as inline helpers, shared by every strategy's avoidance.
+// docs/model.md's single terms as inline helpers, shared by every strategy's avoidance.
 
 #include <formation/geometry.hpp>
 #include <formation/world.hpp>

@@ -1,4 +1,4 @@
-// 3. virtual_structure: a rigid virtual body that every robot tracks (STRATEGIES.md section 3).
+// 3. virtual_structure: a rigid virtual body that every robot tracks (docs/strategies.md section 3).
 #include "avoidance.hpp"
 #include "registry.hpp"
 

@@ -106,7 +106,7 @@ RobotModel compile_model(const std::string& file, const ModelBlock& defaults, co
     for (const Field<double>* f : {&b.control_point, &b.max_speed, &b.max_angular_speed, &b.max_linear_accel,
                                    &b.max_angular_accel, &b.wheel_radius, &b.wheel_base, &b.max_wheel_speed,
                                    &b.max_wheel_accel})
-      if (f->set) fail(file, f->at, where + ".model: double_integrator takes no heading-model limits (MODEL.md's force law)");
+      if (f->set) fail(file, f->at, where + ".model: double_integrator takes no heading-model limits (docs/model.md's force law)");
     if (preset) fail(file, preset_name.at, where + ".model: a preset is a differential-drive or unicycle robot, not a double_integrator");
     return m;
   }

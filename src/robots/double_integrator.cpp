@@ -1,4 +1,4 @@
-// double_integrator: MODEL.md's disc, the force m u (the default; golden hashes stay).
+// double_integrator: docs/model.md's disc, the force m u (the default; golden hashes stay).
 #include "model.hpp"
 
 #include <cmath>

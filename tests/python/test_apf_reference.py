@@ -1,4 +1,4 @@
-# MODEL.md's APF law written again in NumPy, driving Simulation.step, gives the built-in
+# docs/model.md's APF law written again in NumPy, driving Simulation.step, gives the built-in
 # apf's trajectory: the Python side sees the same state and moves the same physics.
 import formation
 import numpy as np

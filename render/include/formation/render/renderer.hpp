@@ -67,7 +67,7 @@ struct Overlay {
 };
 
 /// The heat map's values: log(1 + max(0, U)) at the centre of each cell, U the potential
-/// (MODEL.md, m^2/s^2) that RenderOptions::heatmap_robot would feel there, every other
+/// (docs/model.md, m^2/s^2) that RenderOptions::heatmap_robot would feel there, every other
 /// body where the state has it, with the team and goal that faults and events have left
 /// (Overlay::team, Overlay::goal). Computed on the GPU in single precision, from the same
 /// terms as formation::potential; frames colour these values on a fixed scale.
