@@ -1,5 +1,6 @@
 // Controller and step costs on worlds/crowd.yaml rescaled to N robots at the same
 // density. Build with -DFORMATION_BUILD_BENCHMARKS=ON; see docs/performance.md.
+#include "median.hpp"
 #include <formation/controller.hpp>
 #include <formation/run.hpp>
 #include <formation/simulation.hpp>
@@ -278,11 +279,7 @@ void BM_RunStepsSensedLossy(benchmark::State& st) {
   run_steps(st, scene(static_cast<int>(st.range(0)), "consensus", kImperfect));
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
+using formation::bench::median;
 
 // A controller that replays the commands another run recorded (by step), computing
 // nothing, and one that records what the world's own controller commands.

@@ -9,6 +9,7 @@
 //     `formation validate`, each a fresh process. Targets: under 1 s and under 200 MB.
 //
 //     build/bench/formation_rooms_bench [--rounds 5] [--steps 200]
+#include "median.hpp"
 #include <formation/controller.hpp>
 #include <formation/geometry.hpp>
 #include <formation/simulation.hpp>
@@ -37,11 +38,7 @@ using formation::World;
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using formation::bench::median;
 
 std::string fmt(double v) {
   std::ostringstream o;

@@ -8,6 +8,7 @@
 // Targets at N = 10,000: cbf at most 30% of the bare step, orca at most 40%.
 //
 //     build-bench/bench/formation_safety_bench [--rounds 5] [--steps 20]
+#include "median.hpp"
 #include <formation/safety.hpp>
 #include <formation/world_loader.hpp>
 
@@ -29,11 +30,7 @@ using formation::World;
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using formation::bench::median;
 
 World scene(int n, const std::string& type) {
   const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
