@@ -111,7 +111,9 @@ class Cbf final : public Filter {
     }
     Vec2 u = u_hat;
     out.feasible = solve(lines, obstacle_rows.size(), alpha, u_hat, u);
-    // Untouched when u_hat met every row: keep its bits.
+    // Untouched when u_hat met every row and the disc: keep its bits. (program2 keeps an
+    // inside target too, but a command the law saturated to max_accel can sit an ulp
+    // outside |u| <= alpha, and its projection would count as an intervention.)
     bool met = u_hat.norm() <= alpha;
     for (const Line& l : lines) met = met && violation(l, u_hat) <= 0;
     out.u = met ? u_hat : u;

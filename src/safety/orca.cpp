@@ -152,12 +152,12 @@ class Orca final : public Filter {
     // Polygon obstacles: the edges within RVO2's range (tau_obstacle max_speed + radius)
     // whose outside faces the robot, nearest first.
     const double range = k.time_horizon_obstacle * vmax + radius, range2 = range * range;
-    struct Near {
+    struct EdgeNear {
       double dist2;
       int set;  // 0 static, 1 dynamic
       std::size_t vertex;
     };
-    thread_local std::vector<Near> near;
+    thread_local std::vector<EdgeNear> near;
     near.clear();
     auto consider = [&](const std::vector<Vertex>& vs, int set, std::size_t e) {
       const Vertex& a = vs[e];
@@ -173,9 +173,9 @@ class Orca final : public Filter {
     for_each_static_edge(p, [&](std::size_t e) { consider(static_vertices_, 0, e); });
     for (std::size_t e = 0; e < dynamic_vertices_.size(); ++e) consider(dynamic_vertices_, 1, e);
     std::sort(near.begin(), near.end(),
-              [](const Near& x, const Near& y) { return std::tie(x.dist2, x.set, x.vertex) < std::tie(y.dist2, y.set, y.vertex); });
+              [](const EdgeNear& x, const EdgeNear& y) { return std::tie(x.dist2, x.set, x.vertex) < std::tie(y.dist2, y.set, y.vertex); });
     const double inv_tau_o = 1.0 / k.time_horizon_obstacle;
-    for (const Near& nb : near) {
+    for (const EdgeNear& nb : near) {
       const std::vector<Vertex>& vs = nb.set == 0 ? static_vertices_ : dynamic_vertices_;
       obstacle_line(vs, nb.vertex, p, v, radius, inv_tau_o, lines);
     }
