@@ -119,16 +119,16 @@ class Sensing {
       return sp.position_noise > 0 ? Vec2(sp.position_noise * gauss(w_.robots.size() + k, 0)) : Vec2(Vec2::Zero());
     };
     obstacles_.for_each_span(p_now, [&](std::size_t k, const PlacedCapsule* first, const PlacedCapsule* last) {
-      const Obstacle& ob = w_.obstacles[k];
-      if (ob.disc()) {
-        // A disc as the first model sensed it, to the bit.
-        const double lim = gate + ri + ob.radius;
-        if ((ob.position - pi).squaredNorm() > lim * lim) return;
-        Vec2 at = ob.position;
+      if (first->disc) {
+        // A disc as the first model sensed it, to the bit, from its cell entry alone.
+        const double lim = gate + ri + first->c;
+        if ((first->a - pi).squaredNorm() > lim * lim) return;
+        Vec2 at = first->a;
         if (sp.position_noise > 0) at += sp.position_noise * gauss(w_.robots.size() + k, 0);
-        f(k, disc_near(at, ob.radius, p_now, r_now));
+        f(k, disc_near(at, first->c, p_now, r_now));
         return;
       }
+      const Obstacle& ob = w_.obstacles[k];
       // The shape's span in this cell holds its capsules within reach of p_now, and so
       // its nearest point to pi when that is within the gate.
       if (nearest(w_, ob, ob.position, pi, ri).s > gate) return;

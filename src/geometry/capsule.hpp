@@ -17,6 +17,7 @@ struct PlacedCapsule {
   Vec2 a, b;
   double c;            // radius, m
   std::uint32_t id;    // obstacle index
+  bool disc = false;   // the obstacle is a disc (a = b, c = R): its term needs nothing more
 };
 
 // What a term needs of one obstacle for one robot disc (p, r): the clearance s (m,

@@ -153,10 +153,10 @@ class ObstacleGrid {
       const Obstacle& o = obstacles[k];
       if (left_out(o)) continue;
       if (o.disc()) {
-        all.push_back({o.position, o.position, o.radius, static_cast<std::uint32_t>(k)});
+        all.push_back({o.position, o.position, o.radius, static_cast<std::uint32_t>(k), true});
       } else {
         for (const Capsule& c : o.capsules)
-          all.push_back({Vec2(o.position + c.a), Vec2(o.position + c.b), c.radius, static_cast<std::uint32_t>(k)});
+          all.push_back({Vec2(o.position + c.a), Vec2(o.position + c.b), c.radius, static_cast<std::uint32_t>(k), false});
       }
     }
     double lo_x = 1e300, lo_y = 1e300, hi_x = -1e300, hi_y = -1e300, biggest = 0;
@@ -233,8 +233,9 @@ class ObstacleGrid {
   // the robot disc (p, r).
   Near near_span(std::size_t k, const PlacedCapsule* first, const PlacedCapsule* last, const Vec2& shift, const Vec2& p,
                  double r) const {
+    // A disc's term reads its cell entry alone, not World::obstacles at a scattered index.
+    if (first->disc) return disc_near(first->a + shift, first->c, p, r);
     const Obstacle& o = w_->obstacles[k];
-    if (o.disc()) return disc_near(first->a + shift, first->c, p, r);
     return nearest_of(map_of(*w_), o, Vec2(o.position + shift), first, last,
                       [&](const PlacedCapsule& c, Vec2& a, Vec2& b, double& radius) {
                         a = c.a + shift;
