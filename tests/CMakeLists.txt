@@ -322,13 +322,15 @@ add_test(NAME cli.interrupted
 add_test(NAME cli.interrupted_loading
          COMMAND ${CMAKE_COMMAND} -DEXPECTED=130 "-DREGEX=interrupted" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${EXPECT_EXIT} -- sh -c "rm -f fifo.yaml && mkfifo fifo.yaml && timeout -k 5 --preserve-status -s INT 1 $<TARGET_FILE:formation> validate fifo.yaml")
-# ... and while generating and checking a million robots (about 2.6 s uninterrupted).
+# ... and while generating and checking a million robots. That takes about 1.1 s
+# uninterrupted in a Release build on this machine (the loader got faster), so the signal
+# comes at 0.3 s: a signal at 1 s raced the end of the load and the test failed in CI.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/slow_generator.yaml
      "goal: {position: [10, 0]}\nrobots:\n  - {name: a, position: [-50, 0], leader: true}\n"
      "  - {generate: grid, origin: [0, 0], rows: 999, cols: 1000, spacing: 1.5}\n")
 add_test(NAME cli.interrupted_generating
-         COMMAND ${CMAKE_COMMAND} -DEXPECTED=130 "-DREGEX=interrupted" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
-                 -P ${EXPECT_EXIT} -- timeout -k 5 --preserve-status -s INT 1 $<TARGET_FILE:formation> validate slow_generator.yaml)
+         COMMAND ${CMAKE_COMMAND} -DEXPECTED=130 "-DREGEX=interrupted: stopped while loading slow_generator.yaml" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
+                 -P ${EXPECT_EXIT} -- timeout -k 5 --preserve-status -s INT 0.3 $<TARGET_FILE:formation> validate slow_generator.yaml)
 # ... and while yaml-cpp parses a long file: 140,000 list entries, 980,009 nodes, just under
 # kMaxYamlNodes, so both the node count and the parse proper run (about 7 s uninterrupted).
 add_test(NAME cli.interrupted_parsing
