@@ -41,6 +41,7 @@ add_library(formation_core SHARED
   src/loader/shape_block.cpp
   src/loader/map_block.cpp
   src/loader/safety_block.cpp
+  src/loader/schema.cpp
   src/world_compiler.cpp
   src/geometry/clearances.cpp
   src/geometry/shape.cpp
@@ -136,7 +137,7 @@ if(FORMATION_BUILD_RENDERER)
   target_compile_definitions(formation_draw PRIVATE FORMATION_HAVE_RENDERER=1)
   target_compile_options(formation_draw PRIVATE -Wall -Wextra)
   set_target_properties(formation_draw PROPERTIES UNITY_BUILD ON)  # both files include CLI11
-  target_sources(formation PRIVATE apps/formation/figure.cpp apps/formation/draw_loader.cpp)
+  target_sources(formation PRIVATE apps/formation/figure.cpp apps/formation/plot.cpp apps/formation/draw_loader.cpp)
   file(RELATIVE_PATH _formation_draw_rel "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}/formation")
   target_compile_definitions(formation PRIVATE FORMATION_HAVE_RENDERER=1 FORMATION_DRAW_RELATIVE="${_formation_draw_rel}")
   add_dependencies(formation formation_draw)

@@ -95,10 +95,7 @@ class Parser : public Reader {
         if (kv.first.IsScalar() && kv.first.Scalar() == "base")
           error(kv.first, "this is a sweep file (it has 'base' and '" + std::string(root["vary"] ? "vary" : "trials") +
                               "'), not a world: run it with `formation sweep " + file_ + "`");
-    for (auto& [key, v] : keys(root, "the world", {"name", "seed", "time", "arena", "controller", "goal",
-                                                   "robot_defaults", "robots", "obstacles", "record", "expect", "formation",
-                                                   "stall", "events", "leadership", "communication", "sensing", "map",
-                                                   "safety"})) {
+    for (auto& [key, v] : keys(root, "the world", schema_keys("world"))) {
       if (key == "name") set(w.name, v, [&](auto& n) { return string(n, "name"); });
       else if (key == "seed") set(w.seed, v, [&](auto& n) { return integer(n, "seed"); });
       else if (key == "time") parse_time(v, w);
@@ -111,7 +108,7 @@ class Parser : public Reader {
       else if (key == "communication") parse_communication(v, w);
       else if (key == "sensing") parse_sensing(v, "sensing", w.sensing, true);
       else if (key == "leadership") {
-        for (auto& [k, x] : keys(v, "leadership", {"succession"}))
+        for (auto& [k, x] : keys(v, "leadership", schema_keys("leadership")))
           if (k == "succession") set(w.succession, x, [&](auto& n) { return string(n, "leadership.succession"); });
       }
       else if (key == "robot_defaults") parse_defaults(v, w);
@@ -125,7 +122,7 @@ class Parser : public Reader {
         w.obstacles_at = loc(v);
         parse_entries(v, "obstacles", false, w.obstacles);
       } else if (key == "record") {
-        for (auto& [k, x] : keys(v, "record", {"every"}))
+        for (auto& [k, x] : keys(v, "record", schema_keys("record")))
           if (k == "every") set(w.record_every, x, [&](auto& n) { return integer(n, "record.every"); });
       } else if (key == "expect") {
         parse_expect(*this, v, w);
@@ -136,7 +133,7 @@ class Parser : public Reader {
  private:
   void parse_time(const YAML::Node& v, WorldSpec& w) const {
     w.time_at = loc(v);
-    for (auto& [k, x] : keys(v, "time", {"dt", "duration", "stop_at_goal"})) {
+    for (auto& [k, x] : keys(v, "time", schema_keys("time"))) {
       if (k == "dt") set(w.dt, x, [&](auto& n) { return number(n, "time.dt"); });
       else if (k == "duration") set(w.duration, x, [&](auto& n) { return number(n, "time.duration"); });
       else set(w.stop_at_goal, x, [&](auto& n) { return boolean(n, "time.stop_at_goal"); });
@@ -146,7 +143,7 @@ class Parser : public Reader {
   void parse_arena(const YAML::Node& v, WorldSpec& w) const {
     w.has_arena = true;
     w.arena_at = loc(v);
-    for (auto& [k, x] : keys(v, "arena", {"min", "max", "walls", "wall_thickness"})) {
+    for (auto& [k, x] : keys(v, "arena", schema_keys("arena"))) {
       if (k == "min") set(w.arena_min, x, [&](auto& n) { return vec2(n, "arena.min"); });
       else if (k == "max") set(w.arena_max, x, [&](auto& n) { return vec2(n, "arena.max"); });
       else if (k == "walls") set(w.arena_walls, x, [&](auto& n) { return boolean(n, "arena.walls"); });
@@ -192,14 +189,7 @@ class Parser : public Reader {
                         {"robot_sphere", &w.robot_sphere},
                         {"robot_margin", &w.robot_margin}};
     const auto places = key_places(v);
-    std::vector<const char*> allowed = {
-        "type", "alpha", "beta", "rho0", "sigma", "damping", "max_accel", "max_speed",
-        "obstacle_force", "goal_gain", "robot_attraction", "robot_repulsion",
-        "robot_range", "obstacle_repulsion", "obstacle_range", "formation_gain",
-        "velocity_gain", "leader_feedback", "structure_speed", "comm_range", "edges",
-        "reference", "goal_weight", "formation_weight", "obstacle_weight", "robot_weight",
-        "noise_weight", "noise_every", "goal_slow_radius", "dead_zone", "control_zone",
-        "obstacle_sphere", "obstacle_margin", "robot_sphere", "robot_margin"};
+    std::vector<const char*> allowed = schema_keys("controller");
     // A plug-in's type brings its own keys, parsed by the kind its schema gives them.
     const ControllerPlugin* plugin = nullptr;
     if (v.IsMap() && v["type"] && v["type"].IsScalar()) {
@@ -264,14 +254,14 @@ class Parser : public Reader {
     b.set = true;
     b.at = loc(v);
     if (v.IsNull() && !robot) return;
-    const auto ks = with_delay ? keys(v, where, {"range", "noise", "delay"}) : keys(v, where, {"robot", "range", "noise"});
+    const auto ks = with_delay ? keys(v, where, schema_keys("sensing")) : keys(v, where, schema_keys("sensor"));
     for (auto& [k, x] : ks) {
       const std::string key = where + "." + k;
       if (k == "robot") set(*robot, x, [&](auto& n) { return string(n, key); });
       else if (k == "range") set(b.range, x, [&](auto& n) { return number(n, key); });
       else if (k == "delay") set(b.delay, x, [&](auto& n) { return integer(n, key); });
       else {
-        for (auto& [nk, nx] : keys(x, key, {"position", "velocity"})) {
+        for (auto& [nk, nx] : keys(x, key, schema_keys("noise"))) {
           const std::string nkey = key + "." + nk;
           set(nk == "position" ? b.position_noise : b.velocity_noise, nx, [&](auto& n) { return number(n, nkey); });
         }
@@ -283,7 +273,7 @@ class Parser : public Reader {
     w.has_communication = true;
     w.communication_at = loc(v);
     if (v.IsNull()) return;
-    for (auto& [k, x] : keys(v, "communication", {"range", "edges", "delay", "loss", "burst", "forget"})) {
+    for (auto& [k, x] : keys(v, "communication", schema_keys("communication"))) {
       const std::string key = "communication." + k;
       if (k == "range") set(w.comm_block_range, x, [&](auto& n) { return number(n, key); });
       else if (k == "delay") set(w.comm_delay, x, [&](auto& n) { return integer(n, key); });
@@ -296,7 +286,7 @@ class Parser : public Reader {
       } else {
         w.has_burst = true;
         w.burst_at = loc(x);
-        for (auto& [bk, bx] : keys(x, key, {"p_good_bad", "p_bad_good", "loss_bad"})) {
+        for (auto& [bk, bx] : keys(x, key, schema_keys("burst"))) {
           const std::string bkey = key + "." + bk;
           Field<double>& f = bk == "p_good_bad" ? w.p_good_bad : bk == "p_bad_good" ? w.p_bad_good : w.loss_bad;
           set(f, bx, [&](auto& n) { return number(n, bkey); });
@@ -309,8 +299,7 @@ class Parser : public Reader {
     FormationBlock& f = w.formation;
     f.set = true;
     f.at = loc(v);
-    for (auto& [k, x] : keys(v, "formation", {"shape", "spacing", "offsets", "orientation", "heading_filter",
-                                             "heading_min_speed", "formed_tolerance"})) {
+    for (auto& [k, x] : keys(v, "formation", schema_keys("formation"))) {
       const std::string key = "formation." + k;
       if (k == "shape") set(f.shape, x, [&](auto& n) { return string(n, key); });
       else if (k == "spacing") set(f.spacing, x, [&](auto& n) { return number(n, key); });
@@ -335,8 +324,7 @@ class Parser : public Reader {
     StallBlock& st = w.stall;
     st.at = loc(v);
     const auto places = key_places(v);
-    for (auto& [k, x] : keys(v, "stall", {"speed", "time", "escape", "walk_distance", "walk_time", "obstacle_radius",
-                                         "obstacle_range", "obstacle_repulsion", "obstacle_angle", "max_escapes"})) {
+    for (auto& [k, x] : keys(v, "stall", schema_keys("stall"))) {
       const std::string key = "stall." + k;
       st.keys.emplace_back(k, places.at(k));
       if (k == "escape") set(st.escape, x, [&](auto& n) { return string(n, key); });
@@ -365,8 +353,7 @@ class Parser : public Reader {
       const std::string where = "events[" + std::to_string(i) + "]";
       EventSpec ev;
       ev.at = loc(e);
-      for (auto& [k, x] : keys(e, where, {"at", "fail", "mode", "goal", "push", "link_down", "link_up", "sensor",
-                                                 "add_obstacle", "remove_obstacle"})) {
+      for (auto& [k, x] : keys(e, where, schema_keys("events[]"))) {
         const std::string key = where + "." + k;
         if (k == "at") {
           set(ev.time, x, [&](auto& n) { return number(n, key); });
@@ -396,7 +383,7 @@ class Parser : public Reader {
           if (!ev.sensing.range.set && !ev.sensing.position_noise.set && !ev.sensing.velocity_noise.set)
             error(x, key + " changes nothing: give 'range' or 'noise'");
         } else {
-          for (auto& [pk, px] : keys(x, key, {"robot", "impulse"})) {
+          for (auto& [pk, px] : keys(x, key, schema_keys("push"))) {
             if (pk == "robot") set(ev.robot, px, [&](auto& n) { return string(n, key + ".robot"); });
             else set(ev.value, px, [&](auto& n) { return vec2(n, key + ".impulse"); });
           }
@@ -428,14 +415,14 @@ class Parser : public Reader {
   void parse_goal(const YAML::Node& v, WorldSpec& w) const {
     w.has_goal = true;
     w.goal_at = loc(v);
-    for (auto& [k, x] : keys(v, "goal", {"position", "tolerance"})) {
+    for (auto& [k, x] : keys(v, "goal", schema_keys("goal"))) {
       if (k == "position") set(w.goal_position, x, [&](auto& n) { return vec2(n, "goal.position"); });
       else set(w.goal_tolerance, x, [&](auto& n) { return number(n, "goal.tolerance"); });
     }
   }
 
   void parse_defaults(const YAML::Node& v, WorldSpec& w) const {
-    for (auto& [k, x] : keys(v, "robot_defaults", {"radius", "mass", "model"})) {
+    for (auto& [k, x] : keys(v, "robot_defaults", schema_keys("robot_defaults"))) {
       if (k == "radius") set(w.default_radius, x, [&](auto& n) { return number(n, "robot_defaults.radius"); });
       else if (k == "model") parse_model(*this, x, "robot_defaults.model", w.default_model);
       else set(w.default_mass, x, [&](auto& n) { return number(n, "robot_defaults.mass"); });
@@ -459,10 +446,8 @@ class Parser : public Reader {
 
   void parse_body(const YAML::Node& e, const std::string& where, bool robot, BodySpec& b) const {
     b.at = loc(e);
-    const auto ks = robot ? keys(e, where, {"name", "position", "velocity", "radius", "mass", "leader", "sensing",
-                                            "model", "heading"})
-                          : keys(e, where, {"name", "position", "velocity", "radius", "box", "angle", "polygon",
-                                            "wall", "thickness"});
+    const auto ks = robot ? keys(e, where, schema_keys("robots[]"))
+                          : keys(e, where, schema_keys("obstacles[]"));
     for (auto& [k, x] : ks) {
       const std::string key = where + "." + k;
       if (k == "name") set(b.name, x, [&](auto& n) { return string(n, key); });
@@ -484,12 +469,9 @@ class Parser : public Reader {
     g.at = loc(e);
     std::vector<std::pair<std::string, YAML::Node>> ks;
     if (robot)
-      ks = keys(e, where, {"generate", "name", "origin", "rows", "cols", "spacing", "center", "ring_radius",
-                           "start_angle", "count", "region", "min_separation", "max_attempts", "radius", "mass",
-                           "velocity", "sensing", "model", "heading"});
+      ks = keys(e, where, schema_keys("robots[] generate"));
     else
-      ks = keys(e, where, {"generate", "name", "origin", "rows", "cols", "spacing", "center", "ring_radius",
-                           "start_angle", "count", "region", "min_separation", "max_attempts", "radius", "velocity"});
+      ks = keys(e, where, schema_keys("obstacles[] generate"));
     for (auto& [k, x] : ks) {
       const std::string key = where + "." + k;
       if (k == "generate") set(g.kind, x, [&](auto& n) { return string(n, key); });
@@ -511,7 +493,7 @@ class Parser : public Reader {
       else if (k == "model") parse_model(*this, x, key, g.model);
       else if (k == "heading") set(g.heading, x, [&](auto& n) { return number(n, key); });
       else if (k == "region") {
-        for (auto& [rk, rx] : keys(x, key, {"min", "max"})) {
+        for (auto& [rk, rx] : keys(x, key, schema_keys("region"))) {
           if (rk == "min") set(g.region_min, rx, [&](auto& n) { return vec2(n, key + ".min"); });
           else set(g.region_max, rx, [&](auto& n) { return vec2(n, key + ".max"); });
         }

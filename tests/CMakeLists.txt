@@ -26,6 +26,7 @@ add_executable(formation_tests
   robots_test.cpp
   rooms_test.cpp
   safety_test.cpp
+  docs_test.cpp
   temp_name_spy.cpp
 )
 target_link_libraries(formation_tests PRIVATE formation_core GTest::gmock GTest::gtest_main)
@@ -35,6 +36,7 @@ target_link_libraries(test_throwing_plugin PRIVATE formation_core)
 add_dependencies(formation_tests test_throwing_plugin)
 target_compile_definitions(formation_tests PRIVATE
   FORMATION_THROWING_PLUGIN="$<TARGET_FILE:test_throwing_plugin>"
+  FORMATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FORMATION_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
   FORMATION_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_compile_options(formation_tests PRIVATE -Wall -Wextra)

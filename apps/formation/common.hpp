@@ -80,6 +80,16 @@ void setup_validate(CLI::App& app, int& code);
 void setup_compare(CLI::App& app, int& code);
 void setup_sweep(CLI::App& app, int& code);
 
+// One chart of time series: a line per entry, drawn by the renderer's draw_chart.
+struct ChartLine {
+  std::string label;  // legend text; empty: none
+  std::vector<double> x, y;
+};
+struct ChartPanel {
+  std::string title, x_label, y_label;
+  std::vector<ChartLine> lines;
+};
+
 // formation sweep --figure (sweep_figure.cpp, in the drawing module).
 struct SweepFigureArgs {
   std::string runs, x, y = "success", by, output, title, size = "1280x800";
@@ -91,6 +101,7 @@ void sweep_figure(const SweepFigureArgs& args);
 #endif
 #ifdef FORMATION_HAVE_RENDERER
 void setup_figure(CLI::App& app, int& code);
+void setup_plot(CLI::App& app, int& code);
 #endif
 
 }  // namespace formation::cli

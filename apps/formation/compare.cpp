@@ -129,7 +129,8 @@ void setup_compare(CLI::App& app, int& code) {
       "interventions and infeasible robot-steps (\"-\" without one), expect_passed.\n"
       "With --out DIR it writes the same as compare.csv and compare.md"
 #ifdef FORMATION_HAVE_RENDERER
-      ", and compare.png: one panel per\nworld with its trajectories and, at the end, the formation and its slots"
+      ", and compare.png: one panel per\nworld with its trajectories and, at the end, the formation and its slots, and under them\n"
+      "the shape error and the smallest clearance against time, a line per world"
 #endif
       ".\nExit 1 if any world's expectations failed. Example:\n"
       "  formation compare worlds/compare/*.yaml --out out/compare\n");
@@ -154,6 +155,11 @@ void setup_compare(CLI::App& app, int& code) {
     picture.size = args->size;
     std::vector<Picture> panels;
 #endif
+#ifdef FORMATION_HAVE_RENDERER
+    // compare.png's bottom row: shape error and smallest clearance against time, a line
+    // per world, from its recorded states.
+    ChartPanel shape_chart{"", "t (s)", "shape error (m)", {}}, clearance_chart{"", "t (s)", "smallest clearance (m)", {}};
+#endif
     for (const World& w : worlds) {
       Progress progress(!args->quiet);
       RunOptions opt = cancellable_run();
@@ -161,7 +167,19 @@ void setup_compare(CLI::App& app, int& code) {
 #ifdef FORMATION_HAVE_RENDERER
       if (out) {
         Summary s;
+        ChartLine shape{w.name, {}, {}}, clearance{w.name, {}, {}};
+        FunctionRecorder series([&](const StepView& v) {
+          if (v.state.step % w.record_every != 0 && !v.last) return;
+          if (v.shape_error) shape.x.push_back(v.state.time), shape.y.push_back(*v.shape_error);
+          clearance.x.push_back(v.state.time);
+          clearance.y.push_back(std::min(v.clearances.robot_robot, v.clearances.robot_obstacle));
+        });
+        opt.recorders.push_back(&series);
+        // One legend for the sheet: the first panel's; the others leave it out.
+        picture.no_legend = !panels.empty();
         panels.push_back(draw().panel(w, opt, picture, s));
+        shape_chart.lines.push_back(std::move(shape));
+        clearance_chart.lines.push_back(std::move(clearance));
         rows.push_back(Row{w.name, std::move(s)});
       } else {
         rows.push_back(Row{w.name, run_world(w, opt)});
@@ -180,16 +198,25 @@ void setup_compare(CLI::App& app, int& code) {
       const int pw = panels.front().width, ph = panels.front().height;
       const int cols = std::min<int>(3, static_cast<int>(panels.size()));
       const int grid_rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
+      // Under them, the two time-series charts side by side, as wide as the grid.
+      std::vector<ChartPanel> charts;
+      if (std::any_of(shape_chart.lines.begin(), shape_chart.lines.end(), [](const ChartLine& l) { return !l.x.empty(); }))
+        charts.push_back(std::move(shape_chart));
+      charts.push_back(std::move(clearance_chart));
+      const int chart_w = cols * pw / static_cast<int>(charts.size());
+      const Picture row = draw().charts(charts, chart_w, ph, static_cast<int>(charts.size()));
       Picture sheet;
       sheet.width = cols * pw;
-      sheet.height = grid_rows * ph;
+      sheet.height = grid_rows * ph + row.height;
       sheet.rgba.assign(static_cast<std::size_t>(sheet.width) * sheet.height * 4, 255);
-      for (std::size_t k = 0; k < panels.size(); ++k) {
-        const int x0 = static_cast<int>(k) % cols * pw, y0 = static_cast<int>(k) / cols * ph;
-        for (int y = 0; y < ph; ++y)
-          std::copy_n(&panels[k].rgba[static_cast<std::size_t>(y) * pw * 4], static_cast<std::size_t>(pw) * 4,
+      auto paste = [&sheet](const Picture& p, int x0, int y0) {
+        for (int y = 0; y < p.height; ++y)
+          std::copy_n(&p.rgba[static_cast<std::size_t>(y) * p.width * 4], static_cast<std::size_t>(p.width) * 4,
                       &sheet.rgba[(static_cast<std::size_t>(y0 + y) * sheet.width + x0) * 4]);
-      }
+      };
+      for (std::size_t k = 0; k < panels.size(); ++k)
+        paste(panels[k], static_cast<int>(k) % cols * pw, static_cast<int>(k) / cols * ph);
+      paste(row, 0, grid_rows * ph);
       out->add("compare.png", draw().png(sheet, 9, 0));
 #endif
       out->commit();

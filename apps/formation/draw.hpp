@@ -37,7 +37,7 @@ struct FrameArgs {
 };
 
 // Changes with any change to DrawApi, so a stale module is refused instead of called.
-constexpr int kDrawAbi = 1;
+constexpr int kDrawAbi = 2;
 
 struct DrawApi {
   int abi;
@@ -53,6 +53,9 @@ struct DrawApi {
   std::string (*png)(const Picture& p, int compression, double dpi);
   // formation sweep --figure.
   void (*sweep_figure)(const SweepFigureArgs& args);
+  // Time-series charts (formation plot, compare.png's bottom row): each panel a chart of
+  // width x height px, `columns` side by side, filling rows from the top.
+  Picture (*charts)(const std::vector<ChartPanel>& panels, int width, int height, int columns);
 };
 
 // The drawing module, loaded on the first call: beside the executable, or in

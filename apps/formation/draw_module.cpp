@@ -1,10 +1,12 @@
 // formation_draw.so: everything the command draws, behind the DrawApi of draw.hpp.
 #include "draw.hpp"
 
+#include <formation/render/chart.hpp>
 #include <formation/render/image.hpp>
 #include <formation/render/record.hpp>
 #include <formation/render/renderer.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -123,7 +125,40 @@ void chart(const SweepFigureArgs& args) {
   guarded([&] { sweep_figure(args); });
 }
 
-const DrawApi kApi = {kDrawAbi, run_recorded, figure, panel, png, chart};
+Picture charts(const std::vector<ChartPanel>& panels, int width, int height, int columns) {
+  return guarded([&] {
+    const int cols = std::max(1, std::min<int>(columns, static_cast<int>(panels.size())));
+    const int rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
+    Picture sheet;
+    sheet.width = cols * width;
+    sheet.height = rows * height;
+    sheet.rgba.assign(static_cast<std::size_t>(sheet.width) * sheet.height * 4, 255);
+    for (std::size_t k = 0; k < panels.size(); ++k) {
+      std::vector<render::ChartSeries> series;
+      for (const ChartLine& l : panels[k].lines) {
+        render::ChartSeries s;
+        s.label = l.label;
+        s.x = l.x;
+        s.y = l.y;
+        series.push_back(std::move(s));
+      }
+      render::ChartOptions o;
+      o.width = width;
+      o.height = height;
+      o.title = panels[k].title;
+      o.x_label = panels[k].x_label;
+      o.y_label = panels[k].y_label;
+      const render::Image img = render::draw_chart(series, o);
+      const int x0 = static_cast<int>(k) % cols * width, y0 = static_cast<int>(k) / cols * height;
+      for (int y = 0; y < height; ++y)
+        std::copy_n(&img.rgba[static_cast<std::size_t>(y) * width * 4], static_cast<std::size_t>(width) * 4,
+                    &sheet.rgba[(static_cast<std::size_t>(y0 + y) * sheet.width + x0) * 4]);
+    }
+    return sheet;
+  });
+}
+
+const DrawApi kApi = {kDrawAbi, run_recorded, figure, panel, png, chart, charts};
 
 }  // namespace
 }  // namespace formation::cli

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
 #ifdef FORMATION_HAVE_RENDERER
                          "  formation run worlds/paper.yaml --frames out/frames --frame-every 50\n"
                          "  formation figure worlds/paper.yaml -o paper.png --at 0,40,60,95\n"
+                         "  formation plot out/paper --y shape_error,clearance -o series.png\n"
 #endif
                          "\n") +
              kExitCodes + "\nErrors in world files are reported as FILE:LINE:COL: error: MESSAGE.\n"
@@ -55,6 +56,7 @@ int main(int argc, char** argv) {
   setup_sweep(app, code);
 #ifdef FORMATION_HAVE_RENDERER
   setup_figure(app, code);
+  setup_plot(app, code);
 #endif
   bool known = argc < 2 || argv[1][0] == '-';
   std::string names;

@@ -27,11 +27,7 @@ double non_negative_value(const std::string& file, const Field<double>& f, const
 }  // namespace
 
 void parse_expect(const Reader& p, const YAML::Node& v, WorldSpec& w) {
-  for (auto& [k, x] : p.keys(v, "expect",
-                             {"collision_free", "reach_goal_within", "formed_within", "shape_error_below", "stalled",
-                              "recovered_within", "connected", "leader_after", "connected_at_end", "formed_at_end",
-                              "goal_distance_below", "follower_distance_below", "formed_after", "contacts_at_most",
-                              "safety_infeasible_below"})) {
+  for (auto& [k, x] : p.keys(v, "expect", schema_keys("expect"))) {
     const std::string key = "expect." + k;
     const YAML::Node& node = x;  // clang 14 cannot capture a structured binding
     auto boolean = [&](Field<bool>& f) { p.set(f, node, [&](auto& n) { return p.boolean(n, key); }); };

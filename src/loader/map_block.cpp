@@ -24,8 +24,7 @@ const Marks kNoMarks;
 
 // The keys of a map, from the world file (inline) or the map's own YAML file.
 void read_keys(const Reader& p, const YAML::Node& v, const std::string& where, MapBlock& m) {
-  for (auto& [k, x] : p.keys(v, where, {"image", "resolution", "origin", "occupied_thresh", "free_thresh", "negate",
-                                        "unknown", "mode"})) {
+  for (auto& [k, x] : p.keys(v, where, schema_keys("map"))) {
     const std::string key = where + "." + k;
     if (k == "image") p.set(m.image, x, [&](auto& n) { return p.string(n, key); });
     else if (k == "resolution") p.set(m.resolution, x, [&](auto& n) { return p.number(n, key); });

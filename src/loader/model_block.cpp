@@ -48,10 +48,7 @@ const char* wheel_saturation_name(WheelSaturation s) { return s == WheelSaturati
 void parse_model(const Reader& p, const YAML::Node& v, const std::string& where, ModelBlock& m) {
   m.set = true;
   m.at = p.loc(v);
-  for (auto& [k, x] : p.keys(v, where,
-                             {"type", "preset", "control_point", "max_speed", "max_angular_speed", "max_linear_accel",
-                              "max_angular_accel", "reverse", "wheel_radius", "wheel_base", "max_wheel_speed",
-                              "max_wheel_accel", "wheel_saturation"})) {
+  for (auto& [k, x] : p.keys(v, where, schema_keys("model"))) {
     const std::string key = where + "." + k;
     const YAML::Node& node = x;  // clang 14 cannot capture a structured binding
     auto number = [&](Field<double>& f) { p.set(f, node, [&](auto& n) { return p.number(n, key); }); };

@@ -4,6 +4,7 @@
 // (src/loader/) parse with these, as world_loader.cpp does.
 
 #include "../world_spec.hpp"
+#include "schema.hpp"
 
 #include <yaml-cpp/yaml.h>
 

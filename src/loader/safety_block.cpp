@@ -8,8 +8,7 @@ namespace formation::detail {
 void parse_safety(const Reader& p, const YAML::Node& v, SafetyBlock& b) {
   b.set = true;
   b.at = p.loc(v);
-  for (auto& [k, x] : p.keys(v, "safety", {"type", "gain", "margin", "range", "time_horizon", "time_horizon_obstacle",
-                                          "neighbor_dist", "max_neighbors"})) {
+  for (auto& [k, x] : p.keys(v, "safety", schema_keys("safety"))) {
     const std::string key = "safety." + k;
     const YAML::Node& node = x;
     auto number = [&](Field<double>& f) { p.set(f, node, [&](auto& n) { return p.number(n, key); }); };

@@ -1,0 +1,235 @@
+// formation plot: time series from the CSV files a run left in its --out folder, one
+// chart per quantity, drawn by the renderer's draw_chart in the figures' style.
+#include "common.hpp"
+
+#include "draw.hpp"
+
+#include <formation/output_dir.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+namespace formation::cli {
+namespace {
+
+// A CSV file of a run: its header and numeric columns (a field that is not a number,
+// such as a robot's name, is kept as text in `text`).
+struct Table {
+  std::vector<std::string> head;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t column(const std::string& name, const std::string& file) const {
+    for (std::size_t k = 0; k < head.size(); ++k)
+      if (head[k] == name) return k;
+    throw OutputError(file + ": no column '" + name + "'; not a file formation run wrote");
+  }
+};
+
+std::vector<std::string> fields(const std::string& line) {
+  std::vector<std::string> out(1);
+  for (char c : line) {
+    if (c == ',') out.emplace_back();
+    else if (c != '\r') out.back() += c;
+  }
+  return out;
+}
+
+Table read_table(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw OutputError(path.string() + ": cannot read it (is this a folder that formation run --out wrote?)");
+  Table t;
+  std::string line;
+  if (!std::getline(in, line)) throw OutputError(path.string() + ": empty");
+  t.head = fields(line);
+  std::size_t row = 1;
+  while (std::getline(in, line)) {
+    ++row;
+    if (line.empty()) continue;
+    t.rows.push_back(fields(line));
+    if (t.rows.back().size() != t.head.size())
+      throw OutputError(path.string() + ":" + std::to_string(row) + ": " + std::to_string(t.rows.back().size()) +
+                        " fields, the header has " + std::to_string(t.head.size()));
+  }
+  return t;
+}
+
+double number(const std::string& s, const std::filesystem::path& file) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || *end != '\0') throw OutputError(file.string() + ": '" + s + "' is not a number");
+  return v;  // inf (an unbounded clearance) is kept; the chart leaves non-finite points out
+}
+
+// Columns of one file as lines against t.
+std::vector<ChartLine> columns(const std::filesystem::path& file, const std::vector<std::pair<std::string, std::string>>& cols) {
+  const Table t = read_table(file);
+  const std::size_t tc = t.column("t", file.string());
+  std::vector<ChartLine> lines;
+  for (const auto& [name, label] : cols) {
+    const std::size_t c = t.column(name, file.string());
+    ChartLine l;
+    l.label = label;
+    for (const auto& r : t.rows) {
+      l.x.push_back(number(r[tc], file));
+      l.y.push_back(number(r[c], file));
+    }
+    lines.push_back(std::move(l));
+  }
+  return lines;
+}
+
+// Each robot's speed |v| from trajectory.csv: a line per robot up to eight robots, else
+// the mean and the largest over the robots.
+std::vector<ChartLine> speeds(const std::filesystem::path& file) {
+  const Table t = read_table(file);
+  const std::size_t tc = t.column("t", file.string()), rc = t.column("robot", file.string()),
+                    vx = t.column("vx", file.string()), vy = t.column("vy", file.string());
+  std::vector<std::string> order;
+  std::map<std::string, ChartLine> by_robot;
+  std::map<double, std::vector<double>> by_time;
+  for (const auto& r : t.rows) {
+    const double time = number(r[tc], file), v = std::hypot(number(r[vx], file), number(r[vy], file));
+    if (!by_robot.count(r[rc])) order.push_back(r[rc]);
+    ChartLine& l = by_robot[r[rc]];
+    l.label = r[rc];
+    l.x.push_back(time);
+    l.y.push_back(v);
+    by_time[time].push_back(v);
+  }
+  std::vector<ChartLine> lines;
+  if (order.size() <= 8) {
+    for (const std::string& name : order) lines.push_back(by_robot[name]);
+    return lines;
+  }
+  ChartLine mean{"mean over " + std::to_string(order.size()) + " robots", {}, {}}, most{"largest", {}, {}};
+  for (const auto& [time, v] : by_time) {
+    double sum = 0, top = 0;
+    for (double x : v) sum += x, top = std::max(top, x);
+    mean.x.push_back(time), mean.y.push_back(sum / static_cast<double>(v.size()));
+    most.x.push_back(time), most.y.push_back(top);
+  }
+  return {mean, most};
+}
+
+struct Quantity {
+  const char* name;
+  const char* help;
+};
+const Quantity kQuantities[] = {
+    {"shape_error", "the shape error E, m (formation.csv)"},
+    {"tracking_error", "RMS distance of the robots from their slots, m (formation.csv)"},
+    {"clearance", "the smallest robot-robot and robot-obstacle gaps, m (clearances.csv)"},
+    {"speed", "each robot's speed, m/s, or the mean and largest above 8 robots (trajectory.csv)"},
+    {"heading", "the formation frame's heading theta, rad (formation.csv)"},
+    {"connectivity", "the communication graph's algebraic connectivity lambda_2 (network.csv)"},
+    {"interventions", "robots whose command the safety filter changed (safety.csv)"},
+    {"correction", "the safety filter's largest correction |u - u_hat|, m/s^2 (safety.csv)"},
+};
+
+ChartPanel panel(const std::filesystem::path& dir, const std::string& q) {
+  ChartPanel p;
+  p.x_label = "t (s)";
+  if (q == "shape_error") {
+    p.y_label = "shape error (m)";
+    p.lines = columns(dir / "formation.csv", {{"shape_error", ""}});
+  } else if (q == "tracking_error") {
+    p.y_label = "tracking error (m)";
+    p.lines = columns(dir / "formation.csv", {{"tracking_error", ""}});
+  } else if (q == "clearance") {
+    p.y_label = "smallest clearance (m)";
+    p.lines = columns(dir / "clearances.csv", {{"robot_robot", "robot-robot"}, {"robot_obstacle", "robot-obstacle"}});
+  } else if (q == "speed") {
+    p.y_label = "speed (m/s)";
+    p.lines = speeds(dir / "trajectory.csv");
+  } else if (q == "heading") {
+    p.y_label = "heading theta (rad)";
+    p.lines = columns(dir / "formation.csv", {{"theta", ""}});
+  } else if (q == "connectivity") {
+    p.y_label = "algebraic connectivity";
+    p.lines = columns(dir / "network.csv", {{"lambda2", ""}});
+  } else if (q == "interventions") {
+    p.y_label = "robots corrected";
+    p.lines = columns(dir / "safety.csv", {{"interventions", ""}});
+  } else {
+    p.y_label = "largest correction (m/s^2)";
+    p.lines = columns(dir / "safety.csv", {{"max_correction", ""}});
+  }
+  return p;
+}
+
+}  // namespace
+
+void setup_plot(CLI::App& app, int& code) {
+  struct Args {
+    std::string dir, output, title, size = "1280x400";
+    std::vector<std::string> y = {"shape_error", "clearance"};
+    double dpi = 150;
+    bool force = false, quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+  std::string quantities;
+  for (const Quantity& q : kQuantities) quantities += std::string("  ") + q.name + ": " + q.help + "\n";
+  auto* cmd = app.add_subcommand("plot", "Draw time series from a run's --out folder, one chart per quantity");
+  cmd->footer("Quantities for --y (a chart each, stacked top to bottom):\n" + quantities +
+              "Examples:\n"
+              "  formation run worlds/paper.yaml --out out/paper && formation plot out/paper -o paper_series.png\n"
+              "  formation plot out/paper --y shape_error,clearance,speed -o series.png --size 1600x500\n");
+  cmd->add_option("run", args->dir, "Folder a run wrote with --out")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("-o,--output", args->output, "PNG file to write")->required();
+  cmd->add_option("--y", args->y, "Quantities to plot, comma-separated (see below)")->delimiter(',')->capture_default_str();
+  cmd->add_option("--size", args->size, "Size of one chart in pixels")->capture_default_str()->check(size_validator());
+  cmd->add_option("--title", args->title, "Title above the first chart (default: the folder's name)");
+  cmd->add_option("--dpi", args->dpi, "Resolution stored in the PNG, for page layout (0: none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10000.0));
+  cmd->add_flag("-f,--force", args->force, "Replace an existing output file");
+  cmd->add_flag("-q,--quiet", args->quiet, "No message");
+  cmd->callback([args, &code] {
+    std::string ext = std::filesystem::path(args->output).extension().string();
+    for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (ext != ".png") throw CLI::ValidationError("--output", "plot writes PNG; name the file *.png, not '" + args->output + "'");
+    for (const std::string& q : args->y) {
+      bool known = false;
+      std::string names;
+      for (const Quantity& k : kQuantities) known = known || q == k.name, names += (names.empty() ? "" : ", ") + std::string(k.name);
+      if (!known) throw CLI::ValidationError("--y", "no quantity '" + q + "' (known: " + names + ")");
+    }
+    if (!args->force && std::ifstream(args->output).good())
+      throw OutputError(args->output + ": exists; pass --force to replace it");
+    const std::filesystem::path dir(args->dir);
+    std::vector<ChartPanel> panels;
+    for (const std::string& q : args->y) panels.push_back(panel(dir, q));
+    panels.front().title = args->title.empty() ? std::filesystem::absolute(dir).lexically_normal().filename().string()
+                                               : args->title;
+    if (panels.front().title.empty()) panels.front().title = dir.parent_path().filename().string();
+    int w = 0, h = 0;
+    char x = 0;
+    std::sscanf(args->size.c_str(), "%d%c%d", &w, &x, &h);
+    const DrawApi& d = draw();
+    const Picture sheet = d.charts(panels, w, h, 1);
+    const std::string png = d.png(sheet, 9, args->dpi);
+    const std::filesystem::path parent = std::filesystem::path(args->output).parent_path();
+    std::error_code ec;
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+    if (ec) throw OutputError(args->output + ": cannot create its folder: " + ec.message());
+    write_file_atomically(args->output, png);
+    if (!args->quiet) {
+      std::cout << "wrote " << args->output << " (" << sheet.width << "x" << sheet.height << "):";
+      for (std::size_t k = 0; k < panels.size(); ++k) {
+        std::size_t points = 0;
+        for (const ChartLine& l : panels[k].lines) points += l.x.size();
+        std::cout << (k ? ";" : "") << " " << args->y[k] << " (" << panels[k].lines.size() << " line"
+                  << (panels[k].lines.size() == 1 ? "" : "s") << ", " << points << " points)";
+      }
+      std::cout << "\n";
+    }
+    code = kOk;
+  });
+}
+
+}  // namespace formation::cli
