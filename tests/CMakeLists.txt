@@ -475,6 +475,7 @@ if(FORMATION_BUILD_RENDERER)
     render/frame_sequence_test.cpp
     render/record_test.cpp
     render/chart_test.cpp
+    render/framing_test.cpp
     temp_name_spy.cpp
   )
   target_link_libraries(formation_render_tests PRIVATE formation_render GTest::gmock GTest::gtest_main)
@@ -482,7 +483,8 @@ if(FORMATION_BUILD_RENDERER)
   target_include_directories(formation_render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
   target_link_libraries(formation_render_tests PRIVATE PkgConfig::OSMESA)
   target_compile_definitions(formation_render_tests PRIVATE
-    FORMATION_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/render/golden")
+    FORMATION_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/render/golden"
+    FORMATION_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
   target_compile_options(formation_render_tests PRIVATE -Wall -Wextra)
   gtest_discover_tests(formation_render_tests DISCOVERY_TIMEOUT 60)
 endif()

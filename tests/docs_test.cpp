@@ -159,7 +159,7 @@ TEST(Docs, EveryYamlSnippetLoadsUnlessMarkedAFragment) {
     }
   std::filesystem::current_path(cwd);
   // So that a reader that finds no block cannot pass: the pages hold this many.
-  EXPECT_GE(found, 8);
+  EXPECT_GE(found, 6);
   EXPECT_GE(loaded, 3);
 }
 

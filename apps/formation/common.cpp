@@ -202,6 +202,17 @@ CLI::Validator size_validator() {
       "WxH");
 }
 
+void add_view_option(CLI::App* cmd, std::string& view) {
+  cmd->add_option("--view", view,
+                  "Part of the plane to show: X0,Y0,X1,Y1 in m, or 'arena' for the whole arena and every body "
+                  "(default: figure and compare frame the action, the paths, the goal and the obstacles passed; "
+                  "frames show the arena)")
+      ->check([](const std::string& v) -> std::string {
+        std::array<double, 4> xs{};
+        return v == "arena" || parse_view(v, xs) ? "" : "must be 'arena' or X0,Y0,X1,Y1 in metres, got '" + v + "'";
+      });
+}
+
 void add_picture_options(CLI::App* cmd, PictureArgs& a) {
   cmd->add_flag("--names", a.names, "Write each robot's name beside it");
   cmd->add_option("--heatmap", a.heatmap,
@@ -213,9 +224,7 @@ void add_picture_options(CLI::App* cmd, PictureArgs& a) {
   cmd->add_flag("--corrections", a.corrections,
                 "Draw each safety filter's correction u - u_hat as an arrow from the robot, 0.5 m per m/s^2 "
                 "(worlds with safety:)");
-  cmd->add_option("--view", a.view, "Part of the plane to show, m: X0,Y0,X1,Y1 (default: arena, bodies, goal)")
-      ->delimiter(',')
-      ->expected(4);
+  add_view_option(cmd, a.view);
   cmd->add_option("--title", a.title, "Title above the plot (default: the world's name)");
   cmd->add_option("--sensing-ring", a.sensing_ring,
                   "Draw this robot's (by name) sensing range as a ring around it (worlds with a sensing range)");

@@ -8,7 +8,10 @@
 #include <CLI/CLI.hpp>
 
 
+#include <array>
 #include <chrono>
+#include <cstdlib>
+#include <sstream>
 #include <csignal>
 #include <cstdint>
 #include <exception>
@@ -61,7 +64,7 @@ RunOptions cancellable_run();
 
 struct PictureArgs {
   std::string heatmap, title, sensing_ring;
-  std::vector<double> view;
+  std::string view;  // "", "arena", or X0,Y0,X1,Y1
   std::string size = "1280x720";
   bool names = false, no_trails = false, no_links = false, no_legend = false, corrections = false;
 };
@@ -71,6 +74,24 @@ struct PictureArgs {
 CLI::Validator size_validator();
 // The options that say what a picture shows, shared by run, figure and compare.
 void add_picture_options(CLI::App* cmd, PictureArgs& a);
+// --view X0,Y0,X1,Y1 | arena (figure, compare, run's frames).
+void add_view_option(CLI::App* cmd, std::string& view);
+#endif
+// Four comma-separated numbers (the drawing module parses --view with it too).
+inline bool parse_view(const std::string& text, std::array<double, 4>& out) {
+  std::stringstream in(text);
+  std::string part;
+  int k = 0;
+  while (std::getline(in, part, ',')) {
+    if (k == 4) return false;
+    char* end = nullptr;
+    out[k] = std::strtod(part.c_str(), &end);
+    if (part.empty() || *end != '\0') return false;
+    ++k;
+  }
+  return k == 4;
+}
+#ifdef FORMATION_HAVE_RENDERER
 #endif
 
 // The subcommands, one file each.

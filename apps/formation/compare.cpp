@@ -119,7 +119,7 @@ void setup_compare(CLI::App& app, int& code) {
     std::vector<std::string> worlds, sets;
     std::string out;
     bool force = false, quiet = false;
-    std::string size = "640x400";
+    std::string size = "640x400", view;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("compare", "Run several worlds and compare what each measured, one row per world");
@@ -142,6 +142,7 @@ void setup_compare(CLI::App& app, int& code) {
   cmd->add_flag("-q,--quiet", args->quiet, "No table and no progress bar");
 #ifdef FORMATION_HAVE_RENDERER
   cmd->add_option("--size", args->size, "Size of one panel of compare.png, pixels")->capture_default_str()->check(size_validator());
+  add_view_option(cmd, args->view);
 #endif
   cmd->callback([args, &code] {
     // Every world is loaded first, so a bad file fails before anything runs.
@@ -153,6 +154,7 @@ void setup_compare(CLI::App& app, int& code) {
 #ifdef FORMATION_HAVE_RENDERER
     PictureArgs picture;
     picture.size = args->size;
+    picture.view = args->view;
     std::vector<Picture> panels;
 #endif
 #ifdef FORMATION_HAVE_RENDERER
@@ -175,8 +177,8 @@ void setup_compare(CLI::App& app, int& code) {
           clearance.y.push_back(std::min(v.clearances.robot_robot, v.clearances.robot_obstacle));
         });
         opt.recorders.push_back(&series);
-        // One legend for the sheet: the first panel's; the others leave it out.
-        picture.no_legend = !panels.empty();
+        // One legend for the whole sheet, under the panels; none in each.
+        picture.no_legend = true;
         panels.push_back(draw().panel(w, opt, picture, s));
         shape_chart.lines.push_back(std::move(shape));
         clearance_chart.lines.push_back(std::move(clearance));
@@ -205,9 +207,12 @@ void setup_compare(CLI::App& app, int& code) {
       charts.push_back(std::move(clearance_chart));
       const int chart_w = cols * pw / static_cast<int>(charts.size());
       const Picture row = draw().charts(charts, chart_w, ph, static_cast<int>(charts.size()));
+      std::vector<const World*> all;
+      for (const World& w : worlds) all.push_back(&w);
+      const Picture key = draw().legend(all, picture, cols * pw, ph);
       Picture sheet;
       sheet.width = cols * pw;
-      sheet.height = grid_rows * ph + row.height;
+      sheet.height = grid_rows * ph + key.height + row.height;
       sheet.rgba.assign(static_cast<std::size_t>(sheet.width) * sheet.height * 4, 255);
       auto paste = [&sheet](const Picture& p, int x0, int y0) {
         for (int y = 0; y < p.height; ++y)
@@ -216,7 +221,8 @@ void setup_compare(CLI::App& app, int& code) {
       };
       for (std::size_t k = 0; k < panels.size(); ++k)
         paste(panels[k], static_cast<int>(k) % cols * pw, static_cast<int>(k) / cols * ph);
-      paste(row, 0, grid_rows * ph);
+      paste(key, 0, grid_rows * ph);
+      paste(row, 0, grid_rows * ph + key.height);
       out->add("compare.png", draw().png(sheet, 9, 0));
 #endif
       out->commit();

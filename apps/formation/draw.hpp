@@ -56,6 +56,9 @@ struct DrawApi {
   // Time-series charts (formation plot, compare.png's bottom row): each panel a chart of
   // width x height px, `columns` side by side, filling rows from the top.
   Picture (*charts)(const std::vector<ChartPanel>& panels, int width, int height, int columns);
+  // compare.png's one legend: the entries of every world, in a strip `width` px wide,
+  // with the text size of a panel `height` px high, cut to the rows it fills.
+  Picture (*legend)(const std::vector<const World*>& worlds, const PictureArgs& picture, int width, int height);
 };
 
 // The drawing module, loaded on the first call: beside the executable, or in

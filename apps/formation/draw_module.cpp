@@ -26,7 +26,13 @@ render::RenderOptions picture_options(const World& w, const PictureArgs& a) {
     throw CLI::ValidationError("--corrections", w.source + " has no safety filter (give it safety: {type: cbf} or orca, "
                                                            "or --set safety.type=cbf)");
   o.title = a.title;
-  if (!a.view.empty()) o.view = std::array<double, 4>{a.view[0], a.view[1], a.view[2], a.view[3]};
+  if (a.view == "arena") {
+    o.frame_action = false;
+  } else if (!a.view.empty()) {
+    std::array<double, 4> v{};
+    if (!parse_view(a.view, v)) throw CLI::ValidationError("--view", "must be 'arena' or X0,Y0,X1,Y1 in metres");
+    o.view = v;
+  }
   if (!a.heatmap.empty()) {
     for (std::size_t i = 0; i < w.robots.size(); ++i)
       if (w.robots[i].name == a.heatmap) o.heatmap_robot = i;
@@ -88,23 +94,7 @@ Picture figure(const World& w, const std::vector<double>& times, const PictureAr
 }
 
 Picture panel(const World& w, const RunOptions& run, const PictureArgs& a, Summary& summary) {
-  return guarded([&] {
-    render::Renderer renderer(w, picture_options(w, a));
-    State last;
-    Reference reference;
-    std::vector<Obstacle> virtual_obstacles;
-    FunctionRecorder draw([&](const StepView& v) {
-      renderer.trace(v.state);
-      if (!v.last) return;
-      last = v.state;
-      reference = v.reference;
-      virtual_obstacles = v.virtual_obstacles;
-    });
-    RunOptions o = run;
-    o.recorders.push_back(&draw);
-    summary = run_world(w, o);
-    return picture(renderer.figure({last}, {&reference, &virtual_obstacles}));
-  });
+  return guarded([&] { return picture(render::run_panel(w, picture_options(w, a), run, &summary)); });
 }
 
 std::string png(const Picture& p, int compression, double dpi) {
@@ -148,6 +138,7 @@ Picture charts(const std::vector<ChartPanel>& panels, int width, int height, int
       o.title = panels[k].title;
       o.x_label = panels[k].x_label;
       o.y_label = panels[k].y_label;
+      o.markers = false;
       const render::Image img = render::draw_chart(series, o);
       const int x0 = static_cast<int>(k) % cols * width, y0 = static_cast<int>(k) / cols * height;
       for (int y = 0; y < height; ++y)
@@ -158,7 +149,36 @@ Picture charts(const std::vector<ChartPanel>& panels, int width, int height, int
   });
 }
 
-const DrawApi kApi = {kDrawAbi, run_recorded, figure, panel, png, chart, charts};
+Picture legend(const std::vector<const World*>& worlds, const PictureArgs& a, int width, int height) {
+  return guarded([&] {
+    PictureArgs strip = a;
+    strip.size = std::to_string(width) + "x" + std::to_string(height);
+    strip.no_legend = false;
+    render::Renderer r(*worlds.front(), picture_options(*worlds.front(), strip));
+    Picture p = picture(r.legend(std::vector<const World*>(worlds.begin() + 1, worlds.end())));
+    // Cut to the rows the legend fills, with a margin.
+    auto blank = [&p](int y) {
+      for (int x = 0; x < p.width; ++x)
+        for (int c = 0; c < 3; ++c)
+          if (p.rgba[(static_cast<std::size_t>(y) * p.width + x) * 4 + c] != 255) return false;
+      return true;
+    };
+    int top = 0, bottom = p.height - 1;
+    while (top < bottom && blank(top)) ++top;
+    while (bottom > top && blank(bottom)) --bottom;
+    const int margin = std::max(4, height / 60);
+    top = std::max(0, top - margin);
+    bottom = std::min(p.height - 1, bottom + margin);
+    Picture cut;
+    cut.width = p.width;
+    cut.height = bottom - top + 1;
+    cut.rgba.assign(p.rgba.begin() + static_cast<std::ptrdiff_t>(top) * p.width * 4,
+                    p.rgba.begin() + static_cast<std::ptrdiff_t>(bottom + 1) * p.width * 4);
+    return cut;
+  });
+}
+
+const DrawApi kApi = {kDrawAbi, run_recorded, figure, panel, png, chart, charts, legend};
 
 }  // namespace
 }  // namespace formation::cli

@@ -114,7 +114,9 @@ Image draw_chart(const std::vector<ChartSeries>& series, const ChartOptions& co)
     const ChartSeries& s = series[k];
     const Rgba col = series_colour(k);
     // Lines side by side by a few pixels, so that bars at the same x do not hide each other.
-    const double dodge = series.size() > 1 ? (static_cast<double>(k) - (series.size() - 1) / 2.0) * tick_px * 0.45 : 0.0;
+    const double dodge = series.size() > 1 && co.markers
+                             ? (static_cast<double>(k) - (series.size() - 1) / 2.0) * tick_px * 0.45
+                             : 0.0;
     auto px = [&](double x) { return P.x0 + (x - x0) / (x1 - x0) * P.w() + dodge; };
     std::vector<std::size_t> order;
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
@@ -129,7 +131,7 @@ Image draw_chart(const std::vector<ChartSeries>& series, const ChartOptions& co)
         c.add_segment(x - cap, py(s.low[i]), x + cap, py(s.low[i]), bar, col);
         c.add_segment(x - cap, py(s.high[i]), x + cap, py(s.high[i]), bar, col);
       }
-      c.add_disc(px(s.x[i]), py(s.y[i]), mark, col, Rgba{255, 255, 255}, 1.0);
+      if (co.markers) c.add_disc(px(s.x[i]), py(s.y[i]), mark, col, Rgba{255, 255, 255}, 1.0);
     }
   }
   c.flush_all();

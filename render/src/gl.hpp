@@ -16,6 +16,9 @@ namespace formation::render::detail {
 
 // Throws RenderOptionError unless 16 <= width, height <= 8192.
 void check_size(int width, int height);
+// Every check of RenderOptions that needs no GL context (the Renderer makes them too),
+// so a figure can refuse its options before it runs the world. Throws RenderOptionError.
+void check_options(const World& world, const RenderOptions& options);
 
 // Throws RenderError when GALLIUM_DRIVER names a driver OSMesa cannot use. An unknown
 // value can crash inside context creation, so this runs before it.

@@ -47,6 +47,77 @@ Box world_extent(const World& w) {
   return b;
 }
 
+Box action_extent(const World& w, const Box& paths, const Vec2& goal) {
+  Box b = paths;
+  auto add = [&b](double x0, double y0, double x1, double y1) {
+    b.x0 = std::min(b.x0, x0);
+    b.y0 = std::min(b.y0, y0);
+    b.x1 = std::max(b.x1, x1);
+    b.y1 = std::max(b.y1, y1);
+  };
+  for (const Vec2& g : {goal, w.goal.position})
+    add(g.x() - w.goal.tolerance, g.y() - w.goal.tolerance, g.x() + w.goal.tolerance, g.y() + w.goal.tolerance);
+  const double range = w.controller.obstacle_range;
+  const Box near{paths.x0 - range, paths.y0 - range, paths.x1 + range, paths.y1 + range};
+  const double size = std::max(near.w(), near.h());
+  for (const Obstacle& o : w.obstacles) {
+    // The obstacle's extent: its capsules, each grown by its radius, or its disc.
+    Box e{o.position.x() - o.radius, o.position.y() - o.radius, o.position.x() + o.radius, o.position.y() + o.radius};
+    if (!o.disc() && !o.capsules.empty()) {
+      e = {INFINITY, INFINITY, -INFINITY, -INFINITY};
+      for (const Capsule& c : o.capsules)
+        for (const Vec2& p : {c.a, c.b}) {
+          e.x0 = std::min(e.x0, o.position.x() + p.x() - c.radius);
+          e.y0 = std::min(e.y0, o.position.y() + p.y() - c.radius);
+          e.x1 = std::max(e.x1, o.position.x() + p.x() + c.radius);
+          e.y1 = std::max(e.y1, o.position.y() + p.y() + c.radius);
+        }
+    }
+    if (!boxes_meet(e, near)) continue;
+    if (std::max(e.w(), e.h()) <= size) add(e.x0, e.y0, e.x1, e.y1);
+    else add(std::max(e.x0, near.x0), std::max(e.y0, near.y0), std::min(e.x1, near.x1), std::min(e.y1, near.y1));
+  }
+  auto widen = [](double& lo, double& hi) {
+    if (hi - lo < 1) {
+      const double c = (lo + hi) / 2;
+      lo = c - 0.5;
+      hi = c + 0.5;
+    }
+  };
+  widen(b.x0, b.x1);
+  widen(b.y0, b.y1);
+  const double pad = 0.06 * std::max(b.w(), b.h());
+  return {b.x0 - pad, b.y0 - pad, b.x1 + pad, b.y1 + pad};
+}
+
+std::vector<std::optional<Box>> place_labels(const std::vector<LabelRequest>& labels, const std::vector<Box>& avoid,
+                                             const Box& within) {
+  std::vector<std::optional<Box>> out;
+  std::vector<Box> placed;
+  for (const LabelRequest& q : labels) {
+    std::optional<Box> got;
+    for (double reach : {1.0, 2.5}) {
+      const double x = q.anchor.x(), y = q.anchor.y(), r = q.r * reach, w = q.w, h = q.h;
+      const double d = r * 0.7071067811865476;  // the corners at the same distance
+      const Box tries[] = {{x - w / 2, y + r, x + w / 2, y + r + h}, {x - w / 2, y - r - h, x + w / 2, y - r},
+                           {x + r, y - h / 2, x + r + w, y + h / 2}, {x - r - w, y - h / 2, x - r, y + h / 2},
+                           {x + d, y + d, x + d + w, y + d + h},     {x - d - w, y + d, x - d, y + d + h},
+                           {x + d, y - d - h, x + d + w, y - d},     {x - d - w, y - d - h, x - d, y - d}};
+      for (const Box& b : tries) {
+        if (b.x0 < within.x0 || b.y0 < within.y0 || b.x1 > within.x1 || b.y1 > within.y1) continue;
+        if (std::any_of(avoid.begin(), avoid.end(), [&b](const Box& a) { return boxes_meet(a, b); })) continue;
+        if (std::any_of(placed.begin(), placed.end(), [&b](const Box& a) { return boxes_meet(a, b, 2); })) continue;
+        got = b;
+        break;
+      }
+      if (got) break;
+    }
+    if (got) placed.push_back(*got);
+    out.push_back(got);
+  }
+  return out;
+}
+
 std::vector<double> ticks(double lo, double hi, int count, double* step_out) {
   const double raw = (hi - lo) / std::max(1, count);
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));

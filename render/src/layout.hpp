@@ -4,6 +4,7 @@
 #include <formation/world.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,34 @@ struct Box {
 // The part of the plane a picture of `world` shows: the arena (if any), every body,
 // the goal and its tolerance, and each obstacle's influence range, padded by 4%.
 Box world_extent(const World& world);
+
+// The part of the plane a figure of a run shows by default, the action: `paths` (the
+// extent the robots swept, each point grown by its radius), the goal and its tolerance
+// (`goal`: where it ended; the world's as well), and the obstacles the paths pass: an
+// obstacle whose extent (grown by its influence range) meets the paths' box grown by the
+// range is taken whole when it is no larger than that box, else only where it meets it
+// (so an arena's walls or a map's outer wall do not zoom the figure out to everything).
+// Never thinner than a metre, then a margin of 6% of the larger side.
+Box action_extent(const World& world, const Box& paths, const Vec2& goal);
+
+// One label to place beside an anchor (a robot or a point), px: the anchor's centre,
+// the radius to keep clear around it, the label's width and height.
+struct LabelRequest {
+  Vec2 anchor;
+  double r = 0, w = 0, h = 0;
+};
+
+// Places labels in order: each at the first of sixteen places around its anchor
+// (above, below, right, left, then the four corners; at 1 and then 2.5 radii) whose box
+// lies inside `within`, meets no box of `avoid`, and meets no label placed before (with
+// a 2 px gap). None for a label that fits nowhere; callers list those in a caption.
+std::vector<std::optional<Box>> place_labels(const std::vector<LabelRequest>& labels, const std::vector<Box>& avoid,
+                                             const Box& within);
+
+// Whether two boxes overlap, with `gap` px kept between them.
+inline bool boxes_meet(const Box& a, const Box& b, double gap = 0) {
+  return a.x0 < b.x1 + gap && b.x0 < a.x1 + gap && a.y0 < b.y1 + gap && b.y0 < a.y1 + gap;
+}
 
 // Tick positions: multiples of a 1-2-5 step in [lo, hi], about `count` of them.
 std::vector<double> ticks(double lo, double hi, int count, double* step = nullptr);

@@ -2,6 +2,8 @@
 #include <formation/render/record.hpp>
 
 #include "files.hpp"
+#include "gl.hpp"
+#include "layout.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -77,8 +79,52 @@ Recording run_recorded(const World& world, const RunOptions& run, const FrameOut
   return rec;
 }
 
+namespace {
+
+// Every robot's path in metres, taped while a run goes, so that its figure can be framed
+// once the run is over: a point is kept when its robot has moved an eighth of its radius
+// (about a pixel at the figure's scale) since the last one kept, and the run's last state.
+struct Tape {
+  std::vector<std::vector<Vec2>> points;
+  std::vector<double> tol;
+  detail::Box box{INFINITY, INFINITY, -INFINITY, -INFINITY};
+
+  explicit Tape(const World& w) : points(w.robots.size()) {
+    for (const Robot& r : w.robots) tol.push_back(r.radius / 8);
+  }
+  void add(const World& w, const State& s, bool last) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Vec2& p = s.position[i];
+      const double r = w.robots[i].radius;
+      box.x0 = std::min(box.x0, p.x() - r);
+      box.y0 = std::min(box.y0, p.y() - r);
+      box.x1 = std::max(box.x1, p.x() + r);
+      box.y1 = std::max(box.y1, p.y() + r);
+      auto& path = points[i];
+      if (path.empty() || last || (p - path.back()).squaredNorm() >= tol[i] * tol[i]) path.push_back(p);
+    }
+  }
+  // The options to draw with: `options`, with the action as the view unless it has one.
+  RenderOptions framed(const World& w, const RenderOptions& options, const Vec2& goal) const {
+    RenderOptions o = options;
+    if (!o.view && o.frame_action) {
+      const detail::Box b = detail::action_extent(w, box, goal);
+      o.view = std::array<double, 4>{b.x0, b.y0, b.x1, b.y1};
+    }
+    return o;
+  }
+  void replay(Renderer& r) const {
+    for (std::size_t i = 0; i < points.size(); ++i)
+      for (const Vec2& p : points[i]) r.trace(i, p);
+  }
+};
+
+}  // namespace
+
 Image run_figure(const World& world, const std::vector<double>& times, const RenderOptions& options,
-                 const RunOptions& run, Summary* summary, std::vector<double>* drawn) {
+                 const RunOptions& run, Summary* summary, std::vector<double>* drawn, std::array<double, 4>* shown,
+                 std::vector<std::array<double, 4>>* labels) {
+  detail::check_options(world, options);
   std::vector<std::int64_t> steps;
   for (double t : times) {
     if (!std::isfinite(t) || t < 0 || t > world.time.duration + 0.5 * world.time.dt)
@@ -92,7 +138,7 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
   // Without times, candidates every `stride` steps (about 200 of them, to bound memory)
   // are kept, and five are picked once the run has said when the leader arrived.
   const std::int64_t stride = std::max<std::int64_t>(1, (world.time.steps + 199) / 200);
-  Renderer renderer(world, options);
+  Tape tape(world);
   std::vector<State> snapshots;
   std::vector<Team> teams;  // each snapshot's
   std::vector<std::vector<Vec2>> corrections;  // each snapshot's safety corrections (with a filter)
@@ -104,7 +150,7 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
   FunctionRecorder keep([&](const StepView& v) {
     const State& s = v.state;
     const bool last = v.last;
-    renderer.trace(s);
+    tape.add(world, s, last);
     if (last) {
       last_reference = v.reference;
       last_virtual = v.virtual_obstacles;
@@ -163,8 +209,40 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
     drawn->clear();
     for (const State& snap : snapshots) drawn->push_back(snap.time);
   }
-  return renderer.figure(snapshots, {&last_reference, &last_virtual, &last_team, &teams, &events, &last_goal, nullptr,
-                                     &corrections});
+  Renderer renderer(world, tape.framed(world, options, last_goal));
+  tape.replay(renderer);
+  Image image = renderer.figure(snapshots, {&last_reference, &last_virtual, &last_team, &teams, &events, &last_goal,
+                                            nullptr, &corrections});
+  if (shown) *shown = renderer.shown();
+  if (labels) *labels = renderer.figure_labels();
+  return image;
+}
+
+Image run_panel(const World& world, const RenderOptions& options, const RunOptions& run, Summary* summary,
+                std::array<double, 4>* shown) {
+  detail::check_options(world, options);
+  Tape tape(world);
+  State last;
+  Reference reference;
+  std::vector<Obstacle> virtual_obstacles;
+  Vec2 goal = world.goal.position;
+  FunctionRecorder keep([&](const StepView& v) {
+    tape.add(world, v.state, v.last);
+    if (!v.last) return;
+    last = v.state;
+    reference = v.reference;
+    virtual_obstacles = v.virtual_obstacles;
+    goal = v.goal;
+  });
+  RunOptions o = run;
+  o.recorders.push_back(&keep);
+  const Summary s = run_world(world, o);
+  if (summary) *summary = s;
+  Renderer renderer(world, tape.framed(world, options, goal));
+  tape.replay(renderer);
+  Image image = renderer.figure({last}, {&reference, &virtual_obstacles});
+  if (shown) *shown = renderer.shown();
+  return image;
 }
 
 }  // namespace formation::render

@@ -103,6 +103,7 @@ struct Renderer::Impl {
   std::vector<float> heat_values;
 
   std::vector<Vec2> trail_last;  // px, GL convention; NaN until the first trace
+  std::vector<Box> label_boxes;  // px, GL convention: where the last figure put its time labels
   std::vector<SegmentInstance> trail_pending, leader_trail_pending;  // the leader's drawn last, on top
 
   std::vector<DiscInstance> discs;
@@ -188,6 +189,9 @@ struct Renderer::Impl {
   HeatMap heat_map(const State& s, const Overlay& o);
 
   void trace(const State& s);
+  Image legend_strip(const std::vector<const World*>& others);
+  static std::vector<std::pair<Mark, std::string>> legend_rows_for(const World& world, const RenderOptions& opt);
+  void trace(std::size_t robot, const Vec2& position);
 
   // The parts every picture shares: background, heat map, static layer, trails.
   void begin(const State& heat_state, const Overlay& o);

@@ -9,7 +9,8 @@
 namespace formation::render {
 
 // ---- setup ---------------------------------------------------------------------------
-void Renderer::Impl::build_legend() {
+std::vector<std::pair<Mark, std::string>> Renderer::Impl::legend_rows_for(const World& world, const RenderOptions& opt) {
+  std::vector<std::pair<Mark, std::string>> legend_rows;
   const bool followers = world.robots.size() > 1;
   legend_rows.push_back({Mark::Controller, std::string("controller: ") + controller_name(world.controller)});
   legend_rows.push_back({Mark::Leader, "leader"});
@@ -36,7 +37,10 @@ void Renderer::Impl::build_legend() {
     legend_rows.push_back({Mark::Body, "virtual leader"});
   if (cuts) legend_rows.push_back({Mark::Cut, "cut link"});
   if (opt.sensing_ring) legend_rows.push_back({Mark::Sensing, "sensing range of " + world.robots[*opt.sensing_ring].name});
+  return legend_rows;
 }
+
+void Renderer::Impl::build_legend() { legend_rows = legend_rows_for(world, opt); }
 
 detail::LegendSize Renderer::Impl::legend_size() {
   const int px = legend_px();
@@ -165,17 +169,20 @@ void Renderer::Impl::draw_legend() {
 
 void Renderer::Impl::trace(const State& s) {
   if (!opt.trails) return;
-  const double hw = trail_w();
-  for (std::size_t i = 0; i < world.robots.size(); ++i) {
-    const Vec2 p(px_x(s.position[i].x()), px_y(s.position[i].y()));
-    Vec2& last = trail_last[i];
-    if (std::isnan(last.x())) {
-      last = p;
-    } else if ((p - last).squaredNorm() >= 1.0) {
-      if (i == world.leader) add_segment(last.x(), last.y(), p.x(), p.y(), hw, kLeaderTrail, &leader_trail_pending);
-      else add_segment(last.x(), last.y(), p.x(), p.y(), hw, kFollowerTrail, &trail_pending);
-      last = p;
-    }
+  for (std::size_t i = 0; i < world.robots.size(); ++i) trace(i, s.position[i]);
+}
+
+void Renderer::Impl::trace(std::size_t i, const Vec2& at) {
+  if (!opt.trails) return;
+  const Vec2 p(px_x(at.x()), px_y(at.y()));
+  Vec2& last = trail_last[i];
+  if (std::isnan(last.x())) {
+    last = p;
+  } else if ((p - last).squaredNorm() >= 1.0) {
+    const double hw = trail_w();
+    if (i == world.leader) add_segment(last.x(), last.y(), p.x(), p.y(), hw, kLeaderTrail, &leader_trail_pending);
+    else add_segment(last.x(), last.y(), p.x(), p.y(), hw, kFollowerTrail, &trail_pending);
+    last = p;
   }
 }
 
@@ -473,7 +480,30 @@ Image Renderer::Impl::figure(const std::vector<State>& snapshots, const Overlay&
   if (o.events) event_labels(*o.events, snapshots.back().time, 8);
   const std::size_t n = snapshots.size();
   std::string times;
-  std::vector<Box> placed;
+  // Each snapshot's time beside its leader, where it covers no robot of any snapshot, no
+  // trail's end and no other label (detail::place_labels); the caption names the times
+  // left unlabelled.
+  std::vector<detail::LabelRequest> requests;
+  std::vector<Box> avoid;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Team* team = o.snapshot_teams && o.snapshot_teams->size() == n ? &(*o.snapshot_teams)[k] : o.team;
+    const Vec2 p = !team ? snapshots[k].position[world.leader]
+                         : team->virtual_leader ? team->virtual_position : snapshots[k].position[team->leader];
+    const std::string label = "t = " + format_time(snapshots[k].time) + " s";
+    requests.push_back({Vec2(px_x(p.x()), px_y(p.y())), robot_px(world.robots[world.leader]) + 3,
+                        font.width(label, L.small_px), font.cap_height(L.small_px)});
+    for (std::size_t i = 0; i < world.robots.size(); ++i) {
+      const double x = px_x(snapshots[k].position[i].x()), y = px_y(snapshots[k].position[i].y()),
+                   r = robot_px(world.robots[i]) + 1;
+      avoid.push_back({x - r, y - r, x + r, y + r});
+    }
+  }
+  if (opt.trails)
+    for (const Vec2& e : trail_last)
+      if (!std::isnan(e.x())) avoid.push_back({e.x() - 3, e.y() - 3, e.x() + 3, e.y() + 3});
+  const std::vector<std::optional<Box>> spots = detail::place_labels(requests, avoid, L.plot);
+  label_boxes.clear();
+  std::string unlabelled;
   for (std::size_t k = 0; k < n; ++k) {
     const double alpha = n == 1 ? 1.0 : 0.25 + 0.75 * static_cast<double>(k) / static_cast<double>(n - 1);
     const Team* team = o.snapshot_teams && o.snapshot_teams->size() == n ? &(*o.snapshot_teams)[k] : o.team;
@@ -481,29 +511,68 @@ Image Renderer::Impl::figure(const std::vector<State>& snapshots, const Overlay&
     if (opt.corrections && o.snapshot_corrections && o.snapshot_corrections->size() == n)
       corrections(snapshots[k], (*o.snapshot_corrections)[k], alpha);
     times += (k ? ", " : "") + format_time(snapshots[k].time);
-    // Each snapshot's time beside its leader: above, below, right or left, wherever it
-    // does not cover an earlier label; left out where all four would.
-    const std::string label = "t = " + format_time(snapshots[k].time) + " s";
-    const Vec2 p = !team ? snapshots[k].position[world.leader]
-                         : team->virtual_leader ? team->virtual_position : snapshots[k].position[team->leader];
-    const double x = px_x(p.x()), y = px_y(p.y()), r = robot_px(world.robots[world.leader]) + 3;
-    const double w = font.width(label, L.small_px), h = font.cap_height(L.small_px);
-    const Box tries[] = {{x - w / 2, y + r, x + w / 2, y + r + h},
-                         {x - w / 2, y - r - h, x + w / 2, y - r},
-                         {x + r, y - h / 2, x + r + w, y + h / 2},
-                         {x - r - w, y - h / 2, x - r, y + h / 2}};
-    for (const Box& b : tries) {
-      const bool clear = std::none_of(placed.begin(), placed.end(), [&b](const Box& o) {
-        return b.x0 < o.x1 + 2 && o.x0 < b.x1 + 2 && b.y0 < o.y1 + 2 && o.y0 < b.y1 + 2;
-      });
-      if (!clear) continue;
-      add_text(label, b.x0, b.y0, L.small_px, faded(kText, std::max(alpha, 0.6)));
-      placed.push_back(b);
-      break;
+    if (spots[k]) {
+      add_text("t = " + format_time(snapshots[k].time) + " s", spots[k]->x0, spots[k]->y0, L.small_px,
+               faded(kText, std::max(alpha, 0.6)));
+      label_boxes.push_back(*spots[k]);
+    } else {
+      unlabelled += (unlabelled.empty() ? "" : ", ") + format_time(snapshots[k].time);
     }
   }
   Image out;
-  finish(controller_name(world.controller) + ": formation at t = " + times + " s", out);
+  finish(controller_name(world.controller) + ": formation at t = " + times + " s" +
+             (unlabelled.empty() ? "" : " (unlabelled: " + unlabelled + " s)"),
+         out);
+  return out;
+}
+
+// The legend alone, its entries flowed into rows across the picture and centred in it:
+// this world's and then those of `others` it lacks, without the controller's line.
+Image Renderer::Impl::legend_strip(const std::vector<const World*>& others) {
+  gl.make_current();
+  if (!opt.legend) throw RenderOptionError("there is no legend to draw (legend off)");
+  std::vector<std::pair<Mark, std::string>> entries;
+  auto take = [&entries](const std::vector<std::pair<Mark, std::string>>& from) {
+    for (const auto& r : from)
+      if (r.first != Mark::Controller && std::find(entries.begin(), entries.end(), r) == entries.end())
+        entries.push_back(r);
+  };
+  take(legend_rows);
+  for (const World* w : others) take(legend_rows_for(*w, opt));
+  legend_rows = entries;
+  const detail::LegendSize g = legend_size();
+  if (g.entry_w.empty()) throw RenderOptionError("there is no legend to draw (legend off)");
+  const double avail = opt.width - 4 * g.pad;
+  std::vector<int> row_of;
+  std::vector<double> x_of;
+  double x = 0, widest = 0;
+  int rows = 1;
+  for (double w : g.entry_w) {
+    if (x > 0 && x + w > avail) ++rows, x = 0;
+    row_of.push_back(rows - 1);
+    x_of.push_back(x);
+    x += w + g.spacing;
+    widest = std::max(widest, x - g.spacing);
+  }
+  const double bw = widest + 2 * g.pad, bh = rows * g.line + 2 * g.pad;
+  if (bh > opt.height)
+    throw RenderOptionError("the legend needs " + std::to_string(static_cast<int>(std::ceil(bh))) + " px of height, not " +
+                            std::to_string(opt.height));
+  const double x0 = std::floor((opt.width - bw) / 2) + 0.5, y1 = std::floor((opt.height + bh) / 2) + 0.5;
+  L.legend = {x0, y1 - bh, x0 + bw, y1};
+  L.legend_entry.clear();
+  for (std::size_t k = 0; k < g.entry_w.size(); ++k)
+    L.legend_entry.push_back(Vec2(x0 + g.pad + x_of[k], y1 - g.pad - g.line * (row_of[k] + 0.5)));
+  glBindFramebuffer(GL_FRAMEBUFFER, out_fbo);
+  glViewport(0, 0, opt.width, opt.height);
+  clip(false);
+  glClearColor(1, 1, 1, 1);
+  glClear(GL_COLOR_BUFFER_BIT);
+  draw_legend();
+  flush_all();
+  Image out;
+  detail::read_pixels(opt.width, opt.height, scratch, out);
+  detail::check_gl("drawing a legend");
   return out;
 }
 

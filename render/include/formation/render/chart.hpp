@@ -20,6 +20,10 @@ struct ChartOptions {
   int width = 1280, height = 800;  ///< px, 16..16384 a side
   std::string title, x_label, y_label;
   std::string font;  ///< TrueType file; empty: DejaVu Sans
+  /// A marker at every point, and lines moved apart by a few pixels so that interval bars
+  /// at one x do not hide each other (sweep charts). false: plain lines at their exact x,
+  /// for time series of many points (formation plot, compare.png).
+  bool markers = true;
 };
 
 /// Draws the chart. Throws RenderOptionError for a size out of range or a chart with no

@@ -5,6 +5,7 @@
 #include <formation/render/renderer.hpp>
 #include <formation/run.hpp>
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -41,8 +42,18 @@ Recording run_recorded(const World& world, const RunOptions& run, const FrameOut
 /// `times`: five times evenly spread from 0 to when the leader reached the goal (to
 /// the end of the run if it never did), each the nearest of about 200 states kept.
 /// Throws RenderOptionError for a time outside 0..duration, and what run_world throws.
-/// `drawn`, if given, receives the times of the states drawn, s.
+/// `drawn`, if given, receives the times of the states drawn, s. Without
+/// RenderOptions::view the figure frames the action (RenderOptions::frame_action).
+/// `shown`, if given, receives the part of the plane drawn, m: {x0, y0, x1, y1};
+/// `labels` where the time labels went (Renderer::figure_labels).
 Image run_figure(const World& world, const std::vector<double>& times, const RenderOptions& options,
-                 const RunOptions& run = {}, Summary* summary = nullptr, std::vector<double>* drawn = nullptr);
+                 const RunOptions& run = {}, Summary* summary = nullptr, std::vector<double>* drawn = nullptr,
+                 std::array<double, 4>* shown = nullptr, std::vector<std::array<double, 4>>* labels = nullptr);
+
+/// Runs `world` and draws one panel of a comparison (formation compare): every trail,
+/// and at the end the formation, its slots and the virtual body, framed as run_figure
+/// frames. Throws what run_figure throws.
+Image run_panel(const World& world, const RenderOptions& options, const RunOptions& run = {},
+                Summary* summary = nullptr, std::array<double, 4>* shown = nullptr);
 
 }  // namespace formation::render

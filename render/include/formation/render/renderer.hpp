@@ -35,8 +35,14 @@ struct RenderOptions {
   /// World::robots) would feel at each point, with contour lines; none if empty.
   std::optional<std::size_t> heatmap_robot;
   /// The part of the plane shown, m: {x0, y0, x1, y1} with x0 < x1, y0 < y1. By
-  /// default the arena, every body, the goal and the obstacles' influence ranges.
+  /// default the arena, every body, the goal and the obstacles' influence ranges
+  /// (frames and videos, whose run is not known in advance), or for run_figure and
+  /// run_panel, with `frame_action`, the action.
   std::optional<std::array<double, 4>> view;
+  /// run_figure and run_panel without a `view`: show the action (true: the extent of the
+  /// robots' paths, the goal and the obstacles the paths pass, with a 6% margin) or the
+  /// whole arena with every body (false, `--view arena`). Frames ignore it.
+  bool frame_action = true;
   /// A ring at this robot's sensing range (surface to surface, its `sensing.range` at
   /// the start) around it; none if empty or the range is unlimited.
   std::optional<std::size_t> sensing_ring;
@@ -94,6 +100,9 @@ class Renderer {
   /// Adds a state to the trails; call it with every state, in order, for smooth
   /// trails (points closer than a pixel to the last one are skipped).
   void trace(const State& state);
+  /// Adds one point (m) to one robot's trail, as trace(state) does for each robot: for
+  /// trails replayed from a recording (run_figure frames the action that way).
+  void trace(std::size_t robot, const Vec2& position);
   /// One frame: the trails traced so far and the formation in `state`, with its time,
   /// and the controller's slots and virtual body if `overlay` has them.
   Image frame(const State& state, const Overlay& overlay = {});
@@ -103,6 +112,13 @@ class Renderer {
   /// with the last snapshot.
   Image figure(const std::vector<State>& snapshots, const Overlay& overlay = {});
 
+  /// The legend alone, as wide as the picture and centred in it, for a sheet of panels
+  /// drawn without their own (formation compare): this world's entries and those of
+  /// `others` that it lacks, without the controller's line (each panel names its own).
+  /// Throws RenderOptionError when the legend is off or does not fit the picture's
+  /// height. Use a Renderer for this alone: it replaces the layout's legend.
+  Image legend(const std::vector<const World*>& others = {});
+
   /// The heat map's values for `state` (see HeatMap), with `overlay`'s team and goal when
   /// it has them (as formation::potential's second form; frames do the same). Throws
   /// RenderOptionError without RenderOptions::heatmap_robot.
@@ -110,6 +126,11 @@ class Renderer {
 
   /// World point (m) to pixel (column from the left, row from the top, px).
   Vec2 to_pixel(const Vec2& world_point) const;
+  /// The part of the plane shown, m: {x0, y0, x1, y1} (the view, widened to the plot's shape).
+  std::array<double, 4> shown() const;
+  /// Where the last figure() put its time labels, px: {left, top, right, bottom} from the
+  /// picture's top-left corner, one per label drawn (a label that fit nowhere has none).
+  std::vector<std::array<double, 4>> figure_labels() const;
   /// Name of the OpenGL renderer (such as "llvmpipe (LLVM 15.0.6, 256 bits)").
   std::string gl_renderer() const;
 
