@@ -519,3 +519,44 @@ cli_test(safety_on_differential_drive 0 "PASS .*leader_follower, 9000 steps, no 
 add_test(NAME repo.no_path_outside
          COMMAND sh -c "cd '${PROJECT_SOURCE_DIR}' && if git ls-files -z | xargs -0 grep -lE '[.][.]/sha''red/' 2>/dev/null; then echo 'FAIL: these files name a path outside the repository'; exit 1; else echo 'PASS: no path outside the repository'; fi")
 set_tests_properties(repo.no_path_outside PROPERTIES PASS_REGULAR_EXPRESSION "PASS:")
+
+# The docs cannot rot (docs_test.cpp checks docs/worlds.md and the YAML blocks):
+# docs/cli.md against every subcommand's --help, both ways, and every block of README.md
+# and docs/ marked <!-- runnable --> run in a temporary folder. Each has a negative
+# control: a page with one option dropped and one invented, and a runnable block that fails.
+if(FORMATION_BUILD_RENDERER)
+  add_test(NAME docs.cli_options
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_docs.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/docs/cli.md)
+  set_tests_properties(docs.cli_options PROPERTIES PASS_REGULAR_EXPRESSION "PASS: 7 subcommands")
+  add_test(NAME docs.cli_options_negative
+           COMMAND ${CMAKE_COMMAND} -DEXPECTED=1
+                   "-DREGEX=--titel is in the page.s table for plot but not in formation plot --help.*--no-space-check is in formation run --help but not in"
+                   -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${EXPECT_EXIT} -- sh -c
+                   "sed -e '/no-space-check/d' -e 's/`--title TEXT` | title above the first/`--titel TEXT` | title above the first/' '${PROJECT_SOURCE_DIR}/docs/cli.md' > cli_mutated.md && '${CMAKE_CURRENT_SOURCE_DIR}/cli_docs.sh' '$<TARGET_FILE:formation>' cli_mutated.md")
+  file(GLOB _doc_pages ${PROJECT_SOURCE_DIR}/docs/*.md)
+  add_test(NAME docs.commands
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/doc_commands.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:formation>
+                   ${PROJECT_SOURCE_DIR}/README.md ${_doc_pages})
+  add_test(NAME docs.commands_negative
+           COMMAND ${CMAKE_COMMAND} -DEXPECTED=1 "-DREGEX=failing_runnable.md:4: error: a runnable block failed.*no_such_world"
+                   -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${EXPECT_EXIT} --
+                   ${CMAKE_CURRENT_SOURCE_DIR}/doc_commands.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:formation>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/docs/failing_runnable.md)
+endif()
+
+# formation plot: the charts hold what the run's CSV files hold (a line per series, every
+# recorded state a point), and a quantity a run did not measure is refused by name.
+if(FORMATION_BUILD_RENDERER)
+  cli_test_path(plot 0 "wrote .*series.png \\(1280x800\\): shape_error \\(1 line, 1501 points\\); clearance \\(2 lines, 3002 points\\)"
+           PRESENT ${CMAKE_CURRENT_BINARY_DIR}/plot_run/series.png sh -c "rm -rf plot_run && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/compare/consensus.yaml --out plot_run --quiet && $<TARGET_FILE:formation> plot plot_run -o plot_run/series.png")
+  cli_test_path(plot_speed_per_robot 0 "speed \\(4 lines, 6004 points\\)" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/plot_speed/speed.png
+           sh -c "rm -rf plot_speed && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/compare/consensus.yaml --out plot_speed --quiet && $<TARGET_FILE:formation> plot plot_speed --y speed -o plot_speed/speed.png")
+  cli_test_path(plot_no_shape 2 "formation.csv: not there: the world has no formation block"
+           ABSENT ${CMAKE_CURRENT_BINARY_DIR}/plot_paper/x.png sh -c "rm -rf plot_paper && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --out plot_paper --quiet --set time.duration=1 --set expect=null && $<TARGET_FILE:formation> plot plot_paper -o plot_paper/x.png")
+  cli_test(plot_unknown 2 "no quantity 'bogus' \\(known: shape_error, tracking_error, clearance, speed" plot . --y bogus -o x.png)
+  cli_test(plot_not_a_run 2 "trajectory.csv: cannot read it|formation.csv: cannot read it" plot ${PROJECT_SOURCE_DIR}/docs -o x.png)
+  cli_test_path(figure_view_arena 0 "wrote .*arena.png" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/cli_out/arena.png
+                $<TARGET_FILE:formation> figure ${PROJECT_SOURCE_DIR}/worlds/paper.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/arena.png --view arena --size 320x200)
+  cli_test(figure_view_bad_word 2 "--view: must be 'arena' or X0,Y0,X1,Y1 in metres, got 'whole'"
+           figure ${PROJECT_SOURCE_DIR}/worlds/paper.yaml -o v.png --view whole)
+endif()

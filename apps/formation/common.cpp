@@ -204,9 +204,8 @@ CLI::Validator size_validator() {
 
 void add_view_option(CLI::App* cmd, std::string& view) {
   cmd->add_option("--view", view,
-                  "Part of the plane to show: X0,Y0,X1,Y1 in m, or 'arena' for the whole arena and every body "
-                  "(default: figure and compare frame the action, the paths, the goal and the obstacles passed; "
-                  "frames show the arena)")
+                  "Part of the plane to show: X0,Y0,X1,Y1 in m, or 'arena' (default: figure and compare show the "
+                  "paths, the goal and the obstacles passed; frames the arena)")
       ->check([](const std::string& v) -> std::string {
         std::array<double, 4> xs{};
         return v == "arena" || parse_view(v, xs) ? "" : "must be 'arena' or X0,Y0,X1,Y1 in metres, got '" + v + "'";

@@ -41,6 +41,12 @@ std::vector<std::string> fields(const std::string& line) {
 
 Table read_table(const std::filesystem::path& path) {
   std::ifstream in(path);
+  if (!in && path.filename() == "formation.csv" && std::filesystem::exists(path.parent_path() / "trajectory.csv"))
+    throw OutputError(path.string() + ": not there: the world has no formation block, so the run measured no shape");
+  if (!in && path.filename() == "safety.csv" && std::filesystem::exists(path.parent_path() / "trajectory.csv"))
+    throw OutputError(path.string() + ": not there: the world has no safety filter");
+  if (!in && path.filename() == "network.csv" && std::filesystem::exists(path.parent_path() / "trajectory.csv"))
+    throw OutputError(path.string() + ": not there: the world has no communication graph");
   if (!in) throw OutputError(path.string() + ": cannot read it (is this a folder that formation run --out wrote?)");
   Table t;
   std::string line;

@@ -51,7 +51,7 @@ void setup_run(CLI::App& app, int& code) {
       "  formation run worlds/paper.yaml --frames out/heat --frame-every 100 --heatmap leader --size 960x600\n"
 #endif
   );
-  cmd->add_option("world", args->world, "World file (YAML); see README for its keys")->required();
+  cmd->add_option("world", args->world, "World file (YAML); docs/worlds.md lists its keys")->required();
   add_set_option(cmd, args->sets);
   add_plugin_option(cmd);
   cmd->add_option("-o,--out", args->out, "Folder for the output files (created if missing)");

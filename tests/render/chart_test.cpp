@@ -69,3 +69,21 @@ TEST(Chart, UnlabelledSeriesHaveNoLegendAndEmptyChartsAreRefused) {
   o.height = 30;
   EXPECT_THROW(draw_chart({ChartSeries{"a", {0, 1}, {0, 1}, {}, {}}}, o), formation::render::RenderOptionError);
 }
+
+TEST(Chart, TimeSeriesLinesStayAtTheirExactTimes) {
+  // Two unlabelled series with the same points: as time series (no markers, no dodge)
+  // the second lies exactly over the first, so no pixel of the first's colour is left.
+  std::vector<double> t, y;
+  for (int k = 0; k <= 200; ++k) t.push_back(0.1 * k), y.push_back(k < 100 ? 0.0 : 1.0);
+  const ChartSeries a{"", t, y, {}, {}}, b{"", t, y, {}, {}};
+  ChartOptions o;
+  o.width = 640;
+  o.height = 400;
+  o.markers = false;
+  const Image lines = draw_chart({a, b}, o);
+  EXPECT_GT(count(lines, 213, 94, 0), 300);
+  EXPECT_EQ(count(lines, 0, 114, 178, 20), 0);
+  // Negative control: with markers, the lines are moved apart and the first shows.
+  o.markers = true;
+  EXPECT_GT(count(draw_chart({a, b}, o), 0, 114, 178, 20), 100);
+}
