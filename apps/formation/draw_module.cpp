@@ -139,6 +139,12 @@ Picture charts(const std::vector<ChartPanel>& panels, int width, int height, int
       o.x_label = panels[k].x_label;
       o.y_label = panels[k].y_label;
       o.markers = false;
+      // Stacked or side by side, the charts keep their plots in line.
+      o.legend_room = std::any_of(panels.begin(), panels.end(), [](const ChartPanel& p) {
+                        return std::any_of(p.lines.begin(), p.lines.end(), [](const ChartLine& l) { return !l.label.empty(); });
+                      })
+                          ? 0.14
+                          : 0;
       const render::Image img = render::draw_chart(series, o);
       const int x0 = static_cast<int>(k) % cols * width, y0 = static_cast<int>(k) / cols * height;
       for (int y = 0; y < height; ++y)

@@ -5,6 +5,7 @@
 
 #include "renderer_impl.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -70,10 +71,13 @@ Image draw_chart(const std::vector<ChartSeries>& series, const ChartOptions& co)
       legend_w = std::max(legend_w, static_cast<double>(c.font.width(series[k].label, tick_px)));
     }
   const double symbol = tick_px * 2.2;
-  const double legend_box = shown.empty() ? 0 : legend_w + symbol + 3 * gap;
+  const double legend_box = std::max(shown.empty() ? 0 : legend_w + symbol + 3 * gap,
+                                     std::clamp(co.legend_room, 0.0, 0.5) * co.width - gap);
   Box P;
   P.x0 = label_w + tick_len + 2 * gap;
   P.x1 = co.width - gap - (legend_box > 0 ? legend_box + gap : tick_px);
+  // The y tick labels' column too, when charts are stacked: the widest of a few digits.
+  if (co.legend_room > 0) P.x0 = std::max(P.x0, 4.5 * tick_px + tick_len + 2 * gap);
   P.y0 = 2.6 * tick_px + tick_len + 2 * gap;
   P.y1 = co.height - (co.title.empty() ? 0 : 1.6 * title_px) - (co.y_label.empty() ? gap : 1.6 * tick_px) - gap;
   if (P.w() < 40 || P.h() < 40) throw RenderOptionError("the chart does not fit in " + std::to_string(co.width) + "x" +

@@ -501,6 +501,11 @@ Image Renderer::Impl::figure(const std::vector<State>& snapshots, const Overlay&
   if (opt.trails)
     for (const Vec2& e : trail_last)
       if (!std::isnan(e.x())) avoid.push_back({e.x() - 3, e.y() - 3, e.x() + 3, e.y() + 3});
+  // And the goal's marker, where the world put it and where an event moved it.
+  for (const Vec2& g : {world.goal.position, o.goal ? *o.goal : world.goal.position}) {
+    const double r = std::max({2.0, world.goal.tolerance * L.scale, L.tick_px * 0.4});
+    avoid.push_back({px_x(g.x()) - r, px_y(g.y()) - r, px_x(g.x()) + r, px_y(g.y()) + r});
+  }
   const std::vector<std::optional<Box>> spots = detail::place_labels(requests, avoid, L.plot);
   label_boxes.clear();
   std::string unlabelled;

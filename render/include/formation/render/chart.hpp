@@ -24,6 +24,10 @@ struct ChartOptions {
   /// at one x do not hide each other (sweep charts). false: plain lines at their exact x,
   /// for time series of many points (formation plot, compare.png).
   bool markers = true;
+  /// The share of the width kept right of the plot for the legend, 0..0.5, whether or
+  /// not this chart has one (at least what its legend needs): charts stacked with the
+  /// same value share their x axis's place.
+  double legend_room = 0;
 };
 
 /// Draws the chart. Throws RenderOptionError for a size out of range or a chart with no
