@@ -830,7 +830,7 @@ class Compiler {
     return ok(g.count) ? *g.count : 0;
   }
 
-  // The limits on work (README "What is checked"), before any body is generated: a
+  // The limits on work (docs/worlds.md, "What else the loader refuses"), before any body is generated: a
   // short file must not ask for hours of generation or simulation.
   void check_work(const World& w) const {
     std::int64_t bodies = 0, robots = 0;

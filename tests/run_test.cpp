@@ -221,7 +221,7 @@ TEST(Run, ObservingBesideTheStepWritesTheBytesOfObservingInLine) {
 }
 
 TEST(Run, PaperWorldMatchesGoldenHash) {
-  // Update only on purpose (a model change), with the value this prints; see README.
+  // Update only on purpose (a model change), with the value this prints; see docs/outputs.md.
   TempDir tmp;
   run_into(shipped("paper"), tmp / "o");
   const std::uint64_t h = fnv1a(read(tmp / "o" / "trajectory.csv"));

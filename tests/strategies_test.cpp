@@ -516,7 +516,7 @@ std::pair<std::uint64_t, std::uint64_t> hashes(const std::string& name) {
 
 }  // namespace
 
-// Update only on purpose (a change of a law), with the values these print; see README.
+// Update only on purpose (a change of a law), with the values these print; see docs/outputs.md.
 const std::pair<const char*, std::pair<std::uint64_t, std::uint64_t>> kGolden[] = {
     {"compare/leader_follower", {0xe47f86bcbf9024bdull, 0x79880495e3677e8full}},
     {"compare/virtual_structure", {0x8bd0b2cb69b0e420ull, 0xe79557ed2a1a111bull}},
