@@ -143,6 +143,60 @@ void FormationWriter::step(const StepView& v) {
   write_checked(f_, buf_);
 }
 
+ReferenceWriter::ReferenceWriter(std::FILE* f) : f_(f) { std::fputs("step,t,x,y,theta,virtual\n", f_); }
+
+void ReferenceWriter::step(const StepView& v) {
+  if (!v.recorded) return;
+  buf_.clear();
+  append_step_time(buf_, v.state.step, v.state.time);
+  for (double x : {v.reference.position.x(), v.reference.position.y(), v.reference.theta}) {
+    append_number(buf_, x);
+    buf_ += ',';
+  }
+  buf_ += v.reference.virtual_body ? "1\n" : "0\n";
+  write_checked(f_, buf_);
+}
+
+SlotWriter::SlotWriter(std::FILE* f, const World& w) : f_(f) {
+  for (const Robot& r : w.robots) names_.push_back(csv_field(r.name));
+  std::fputs("step,t,robot,x,y\n", f_);
+}
+
+void SlotWriter::step(const StepView& v) {
+  if (!v.recorded) return;
+  buf_.clear();
+  std::string prefix;
+  append_step_time(prefix, v.state.step, v.state.time);
+  for (std::size_t i = 0; i < v.reference.slots.size() && i < names_.size(); ++i) {
+    if (!v.team.member.empty() && !v.team.member[i]) continue;
+    buf_ += prefix;
+    buf_ += names_[i];
+    buf_ += ',';
+    append_number(buf_, v.reference.slots[i].x());
+    buf_ += ',';
+    append_number(buf_, v.reference.slots[i].y());
+    buf_ += '\n';
+  }
+  write_checked(f_, buf_);
+}
+
+EscapeWriter::EscapeWriter(std::FILE* f) : f_(f) { std::fputs("step,t,x,y,radius\n", f_); }
+
+void EscapeWriter::step(const StepView& v) {
+  buf_.clear();
+  for (; written_ < v.virtual_obstacles.size(); ++written_) {
+    const Obstacle& o = v.virtual_obstacles[written_];
+    append_step_time(buf_, v.state.step, v.state.time);
+    for (double x : {o.position.x(), o.position.y()}) {
+      append_number(buf_, x);
+      buf_ += ',';
+    }
+    append_number(buf_, o.radius);
+    buf_ += '\n';
+  }
+  write_checked(f_, buf_);
+}
+
 ObstacleWriter::ObstacleWriter(std::FILE* f, const World& w) : f_(f) {
   for (const Obstacle& o : w.obstacles) names_.push_back(csv_field(o.name));
   buf_ = "step,t,obstacle,x,y,present\n";

@@ -71,6 +71,45 @@ class FormationWriter : public Recorder {
   std::string buf_;
 };
 
+// reference.csv: step,t,x,y,theta,virtual on the recorded states: the strategy's
+// reference body (the leader, the virtual body or the centroid) and the formation's
+// angle; virtual is 1 for a virtual body or leader. With a formation block only.
+class ReferenceWriter : public Recorder {
+ public:
+  explicit ReferenceWriter(std::FILE* f);
+  void step(const StepView& v) override;
+
+ private:
+  std::FILE* f_;
+  std::string buf_;
+};
+
+// slots.csv: step,t,robot,x,y on the recorded states, each member's slot r_i in the
+// world. With a formation block only.
+class SlotWriter : public Recorder {
+ public:
+  SlotWriter(std::FILE* f, const World& w);
+  void step(const StepView& v) override;
+
+ private:
+  std::FILE* f_;
+  std::vector<std::string> names_;
+  std::string buf_;
+};
+
+// escapes.csv: step,t,x,y,radius, a row for each escape disc when a stall places it
+// (stall.escape: virtual_obstacle only).
+class EscapeWriter : public Recorder {
+ public:
+  explicit EscapeWriter(std::FILE* f);
+  void step(const StepView& v) override;
+
+ private:
+  std::FILE* f_;
+  std::size_t written_ = 0;
+  std::string buf_;
+};
+
 // events.csv: step,t,event,subject,detail, one row per record.
 std::string events_csv(const std::vector<EventRecord>& events);
 

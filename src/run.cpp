@@ -181,7 +181,13 @@ Summary run_world(const World& world, const RunOptions& options) {
     contacts_file = out->open("contacts.csv");
     events_file = out->open("events.csv");
     writers.push_back(std::make_unique<detail::ClearanceWriter>(out->open("clearances.csv")));
-    if (world.formation) writers.push_back(std::make_unique<detail::FormationWriter>(out->open("formation.csv")));
+    if (world.formation) {
+      writers.push_back(std::make_unique<detail::FormationWriter>(out->open("formation.csv")));
+      writers.push_back(std::make_unique<detail::ReferenceWriter>(out->open("reference.csv")));
+      writers.push_back(std::make_unique<detail::SlotWriter>(out->open("slots.csv"), world));
+    }
+    if (world.stall.escape == Escape::VirtualObstacle)
+      writers.push_back(std::make_unique<detail::EscapeWriter>(out->open("escapes.csv")));
     writers.push_back(std::make_unique<detail::NetworkWriter>(out->open("network.csv")));
     writers.push_back(std::make_unique<detail::ObstacleWriter>(out->open("obstacles.csv"), world));
     if (world.safety.type != SafetyType::None)
