@@ -122,8 +122,21 @@ add_executable(formation
   apps/formation/check.cpp
   apps/formation/validate.cpp
   apps/formation/compare.cpp
+  apps/formation/view.cpp
+  apps/formation/view_page.cpp
 )
-target_link_libraries(formation PRIVATE formation_core CLI11::CLI11 ${CMAKE_DL_LIBS})
+# formation view's page carries its script and style (apps/formation/view/), embedded here.
+set(_view_assets ${CMAKE_CURRENT_BINARY_DIR}/generated/view_assets.hpp)
+add_custom_command(
+  OUTPUT ${_view_assets}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${_view_assets} -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/apps/formation/view/viewer.js
+          -DSTYLE=${CMAKE_CURRENT_SOURCE_DIR}/apps/formation/view/viewer.css -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_view.cmake
+  DEPENDS apps/formation/view/viewer.js apps/formation/view/viewer.css cmake/embed_view.cmake
+  COMMENT "Embedding the view page's script and style")
+target_sources(formation PRIVATE ${_view_assets})
+target_include_directories(formation PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set_source_files_properties(apps/formation/view_page.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+target_link_libraries(formation PRIVATE formation_core CLI11::CLI11 nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_options(formation PRIVATE -Wall -Wextra)
 # CLI11 (2.1, header-only) costs about 5 s of compiling in every file that includes it:
 # two unity batches compile it twice instead of ten times, one batch per core.

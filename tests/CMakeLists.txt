@@ -560,3 +560,30 @@ if(FORMATION_BUILD_RENDERER)
   cli_test(figure_view_bad_word 2 "--view: must be 'arena' or X0,Y0,X1,Y1 in metres, got 'whole'"
            figure ${PROJECT_SOURCE_DIR}/worlds/paper.yaml -o v.png --view whole)
 endif()
+
+# formation view's page in a real browser (tests/view/view_test.mjs): Debian's Chromium,
+# headless, driven by playwright-core, which scripts/setup-browser-tests.sh installs with
+# Chromium. Without them the test reports itself skipped (exit 77); .ci/run sets
+# FORMATION_REQUIRE_BROWSER=1, which makes their absence a failure.
+find_program(FORMATION_NODE NAMES node nodejs)
+if(FORMATION_NODE)
+  add_test(NAME view.browser
+           COMMAND ${FORMATION_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/view/view_test.mjs $<TARGET_FILE:formation>
+                   ${PROJECT_SOURCE_DIR}/worlds ${CMAKE_CURRENT_BINARY_DIR}/view_test)
+else()
+  add_test(NAME view.browser
+           COMMAND sh -c "if [ \"$FORMATION_REQUIRE_BROWSER\" = 1 ]; then echo 'FAIL: no node'; exit 1; fi; echo 'SKIP: no node'; exit 77")
+endif()
+set_tests_properties(view.browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
+
+# formation view from the command line: the page's size and what it says, bad input.
+cli_test_path(view 0 "wrote .*paper.html \\(0.[0-9]+ MB\\): 1 run, 1501 of 1501 states" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/view_cli/paper.html
+              sh -c "rm -rf view_cli && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --out view_cli/paper --quiet && $<TARGET_FILE:formation> view view_cli/paper -o view_cli/paper.html")
+cli_test_path(view_decimated 0 "1 run, [0-9]+ of 1501 states \\(1 in [0-9]+ kept to fit --max-size 0.12 MB\\)" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/view_cli2/small.html
+              sh -c "rm -rf view_cli2 && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --out view_cli2/paper --quiet && $<TARGET_FILE:formation> view view_cli2/paper -o view_cli2/small.html --max-size 0.12 && test $(stat -c %s view_cli2/small.html) -le 120000")
+cli_test_path(run_view 0 "view +.*run_view.html" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/run_view.html
+              $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/faults/moving_obstacle.yaml --view ${CMAKE_CURRENT_BINARY_DIR}/run_view.html --force)
+cli_test(view_not_a_run 2 "trajectory.csv: cannot read it|world.json: cannot read it" view ${PROJECT_SOURCE_DIR}/docs -o x.html)
+cli_test(view_not_html 2 "view writes HTML; name the file [*].html, not 'x.png'" view . -o x.png)
+cli_test(run_view_bad 2 "--view: must be FILE.html, 'arena' or X0,Y0,X1,Y1 in metres, got 'page.htm1'"
+         run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --view page.htm1)

@@ -223,7 +223,6 @@ void add_picture_options(CLI::App* cmd, PictureArgs& a) {
   cmd->add_flag("--corrections", a.corrections,
                 "Draw each safety filter's correction u - u_hat as an arrow from the robot, 0.5 m per m/s^2 "
                 "(worlds with safety:)");
-  add_view_option(cmd, a.view);
   cmd->add_option("--title", a.title, "Title above the plot (default: the world's name)");
   cmd->add_option("--sensing-ring", a.sensing_ring,
                   "Draw this robot's (by name) sensing range as a ring around it (worlds with a sensing range)");

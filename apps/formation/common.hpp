@@ -100,6 +100,11 @@ void setup_check(CLI::App& app, int& code);
 void setup_validate(CLI::App& app, int& code);
 void setup_compare(CLI::App& app, int& code);
 void setup_sweep(CLI::App& app, int& code);
+void setup_view(CLI::App& app, int& code);
+// formation view's page (view.cpp): a path that names an HTML file, and writing the page.
+struct ViewOptions;
+bool is_html_path(const std::string& path);
+void write_view_page(const ViewOptions& options, const std::string& output, bool quiet);
 
 // One chart of time series: a line per entry, drawn by the renderer's draw_chart.
 struct ChartLine {

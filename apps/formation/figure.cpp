@@ -46,6 +46,7 @@ void setup_figure(CLI::App& app, int& code) {
   cmd->add_flag("-f,--force", args->force, "Replace an existing output file");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar and no message");
   add_picture_options(cmd, args->picture);
+  add_view_option(cmd, args->picture.view);
   cmd->callback([args, &code] {
     std::string ext = std::filesystem::path(args->output).extension().string();
     for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));

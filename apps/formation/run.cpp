@@ -4,15 +4,47 @@
 #include <formation/world_loader.hpp>
 
 #include "draw.hpp"
+#include "view_page.hpp"
 
+#include <formation/output_dir.hpp>
+
+#include <fstream>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
 namespace formation::cli {
 namespace {
 
+// A hidden folder beside `near`, removed with everything in it when this goes.
+class TemporaryFolder {
+ public:
+  explicit TemporaryFolder(const std::string& near) {
+    std::filesystem::path parent = std::filesystem::path(near).parent_path();
+    if (parent.empty()) parent = ".";
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);
+    std::string pattern = (parent / ".formation-view-XXXXXX").string();
+    if (!::mkdtemp(pattern.data())) throw OutputError(near + ": cannot make a folder beside it for the run: " + std::strerror(errno));
+    path_ = pattern;
+  }
+  ~TemporaryFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 struct RunArgs {
-  std::string world, out, frames, video;
+  std::string world, out, frames, video, view;
   std::vector<std::string> sets;
   bool force = false, quiet = false, no_space_check = false;
   std::int64_t every = 0;
@@ -38,6 +70,10 @@ void setup_run(CLI::App& app, int& code) {
       "  obstacles.csv   step,t,obstacle,x,y,present: moving, added or removed obstacles, same states\n"
       "  formation.csv   step,t,shape_error,tracking_error,theta, same states (worlds with a formation block)\n"
       "  safety.csv      step,t,interventions,infeasible,max_correction,min_barrier, same states (worlds with safety:)\n"
+      "  reference.csv   step,t,x,y,theta,virtual: the reference body, same states (worlds with a formation block)\n"
+      "  slots.csv       step,t,robot,x,y: each member's slot, same states (worlds with a formation block)\n"
+      "  escapes.csv     step,t,x,y,radius: each escape disc when placed (stall.escape: virtual_obstacle)\n"
+      "With --view FILE.html it writes formation view's page of the run (docs/view.md).\n"
 #ifdef FORMATION_HAVE_RENDERER
       "With --frames DIR it draws states 0, K, 2K, ... and the last (K = --frame-every) into\n"
       "DIR/frame_000000.png, frame_000001.png, ... and DIR/frames.csv (frame,step,t); with\n"
@@ -46,6 +82,7 @@ void setup_run(CLI::App& app, int& code) {
       "Files appear only when the run completes. Examples:\n"
       "  formation run worlds/paper.yaml --out out/paper\n"
       "  formation run worlds/strategies/leader_follower.yaml --out out/lf\n"
+      "  formation run worlds/paper.yaml --view paper.html\n"
 #ifdef FORMATION_HAVE_RENDERER
       "  formation run worlds/paper.yaml --frames out/frames --frame-every 50 --video out/paper.mp4\n"
       "  formation run worlds/paper.yaml --frames out/heat --frame-every 100 --heatmap leader --size 960x600\n"
@@ -68,20 +105,41 @@ void setup_run(CLI::App& app, int& code) {
   cmd->add_option("--size", args->picture.size, "Frame size in pixels")->capture_default_str()->check(size_validator());
   add_picture_options(cmd, args->picture);
 #endif
+  cmd->add_option("--view", args->view,
+                  "FILE.html: also write formation view's page of this run; or the part of the plane the frames show, "
+                  "X0,Y0,X1,Y1 in m or 'arena'")
+      ->check([](const std::string& v) -> std::string {
+        std::array<double, 4> xs{};
+        return is_html_path(v) || v == "arena" || parse_view(v, xs)
+                   ? ""
+                   : "must be FILE.html, 'arena' or X0,Y0,X1,Y1 in metres, got '" + v + "'";
+      });
   cmd->callback([args, cmd, &code] {
+    const std::string page = is_html_path(args->view) ? args->view : "";
 #ifdef FORMATION_HAVE_RENDERER
+    if (page.empty()) args->picture.view = args->view;
     if (!args->drawing())
       for (const char* o : {"--frame-every", "--fps", "--size", "--names", "--heatmap", "--no-trails", "--no-links",
                             "--no-legend", "--view", "--title", "--corrections"})
-        if (cmd->count(o) > 0)
+        if (cmd->count(o) > 0 && !(page.size() && std::string(o) == "--view"))
           throw CLI::ValidationError(o, std::string("draws nothing without --frames DIR or --video FILE"));
 #else
     (void)cmd;
+    if (page.empty() && !args->view.empty())
+      throw CLI::ValidationError("--view", "draws frames, and this build has no renderer; give --view FILE.html for a page");
 #endif
+    if (!page.empty() && !args->force && std::ifstream(page).good())
+      throw OutputError(page + ": exists; pass --force to replace it");
     const World w = load_world_file(args->world, stop_requested, overrides(args->sets));
     Progress progress(!args->quiet);
     RunOptions opt = cancellable_run();
     opt.out_dir = args->out;
+    // A page without --out reads the run from a hidden folder beside it, removed after.
+    std::unique_ptr<TemporaryFolder> scratch;
+    if (!page.empty() && args->out.empty()) {
+      scratch = std::make_unique<TemporaryFolder>(page);
+      opt.out_dir = scratch->path() + "/run";
+    }
     opt.force = args->force;
     opt.space_check = !args->no_space_check;
     opt.progress = [&progress](std::int64_t d, std::int64_t t) { progress(d, t); };
@@ -103,8 +161,14 @@ void setup_run(CLI::App& app, int& code) {
     s = run_world(w, opt);
 #endif
     progress.clear();
+    if (!page.empty()) {
+      ViewOptions vo;
+      vo.runs = {opt.out_dir};
+      write_view_page(vo, page, true);
+    }
     if (!args->quiet) {
       print_summary(w, s, args->out);
+      if (!page.empty()) std::cout << "  view        " << page << "\n";
       if (!args->frames.empty())
         std::cout << "  frames      " << frames << " in " << args->frames << "/frame_000000.png ...\n";
       if (!args->video.empty()) std::cout << "  video       " << args->video << "\n";

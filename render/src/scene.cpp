@@ -491,7 +491,8 @@ Image Renderer::Impl::figure(const std::vector<State>& snapshots, const Overlay&
                          : team->virtual_leader ? team->virtual_position : snapshots[k].position[team->leader];
     const std::string label = "t = " + format_time(snapshots[k].time) + " s";
     requests.push_back({Vec2(px_x(p.x()), px_y(p.y())), robot_px(world.robots[world.leader]) + 3,
-                        font.width(label, L.small_px), font.cap_height(L.small_px)});
+                        static_cast<double>(font.width(label, L.small_px)),
+                        static_cast<double>(font.cap_height(L.small_px))});
     for (std::size_t i = 0; i < world.robots.size(); ++i) {
       const double x = px_x(snapshots[k].position[i].x()), y = px_y(snapshots[k].position[i].y()),
                    r = robot_px(world.robots[i]) + 1;
