@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Regenerates every figure in README.md and docs/ from the worlds in the repository:
+# Regenerates every figure in README.md and docs/, and the sample page docs/paper_view.html,
+# from the worlds in the repository:
 #   scripts/make_figures.sh [BUILD_DIR]     (default: build)
 # Each figure is drawn in a temporary folder and moved into docs/ once it is whole. The
 # runs are deterministic, so the same build gives the same pictures. Look at each one
@@ -39,7 +40,13 @@ say "docs/plot_consensus.png: time series of one run"
 "$f" plot "$tmp/consensus" --y shape_error,clearance,speed -o "$tmp/plot_consensus.png" --size 960x300 \
   --title "consensus on the paper's scene" --quiet
 
+say "docs/paper_view.html: the paper's run, to replay in a browser"
+"$f" run worlds/paper.yaml --out "$tmp/paper" --quiet
+"$f" view "$tmp/paper" -o "$tmp/paper_view.html" --title "The paper's scene (worlds/paper.yaml)" --quiet
+
 for png in paper_figure compare fault_figure sweep_beta rooms_corridor plot_consensus; do
   mv "$tmp/$png.png" "docs/$png.png"
   echo "wrote docs/$png.png"
 done
+mv "$tmp/paper_view.html" docs/paper_view.html
+echo "wrote docs/paper_view.html"

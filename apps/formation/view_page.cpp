@@ -386,7 +386,7 @@ std::string build_view_page(const ViewOptions& o, ViewReport* report) {
       kept_states += static_cast<std::int64_t>(idx.size());
       json j;
       j["name"] = r.world.value("name", r.dir.filename().string());
-      j["dir"] = r.dir.string();
+      j["dir"] = r.dir.filename().string();
       j["world"] = r.world;
       j["summary"] = r.summary;
       j["states"] = st;

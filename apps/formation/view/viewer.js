@@ -655,7 +655,9 @@
     ctx.fillStyle = '#333'; ctx.font = '12px sans-serif'; ctx.fillText(c.label, box.x0, 12);
     ctx.strokeStyle = '#999'; ctx.lineWidth = 1; ctx.strokeRect(box.x0, box.y0, box.x1 - box.x0, box.y1 - box.y0);
     if (!sc) {
-      ctx.fillStyle = '#888'; ctx.fillText('no data in these runs', box.x0 + 8, (box.y0 + box.y1) / 2);
+      const why = c.key === 'shape_error' || c.key === 'tracking_error' ? 'no formation block in these worlds, so no shape to measure'
+        : 'no such pair in these worlds';
+      ctx.fillStyle = '#888'; ctx.fillText(why, box.x0 + 8, (box.y0 + box.y1) / 2);
       c.image = img;
       return;
     }
@@ -667,7 +669,12 @@
       ctx.fillText(+v.toPrecision(3) + '', 2, y + 3);
       ctx.strokeStyle = '#f0f0f0'; ctx.beginPath(); ctx.moveTo(box.x0, y); ctx.lineTo(box.x1, y); ctx.stroke();
     }
-    for (let q = 0; q <= 5; q++) { const t = (q / 5) * sc.x1; ctx.fillText(+t.toPrecision(3) + ' s', X(t) - 8, c.h - 8); }
+    for (let q = 0; q <= 5; q++) {
+      const t = (q / 5) * sc.x1, text = +t.toPrecision(3) + ' s';
+      ctx.textAlign = q === 0 ? 'left' : q === 5 ? 'right' : 'center';
+      ctx.fillText(text, X(t), c.h - 8);
+    }
+    ctx.textAlign = 'left';
     for (const run of runs) {
       const tt = run.series.t, vv = run.series[c.key];
       ctx.beginPath();
