@@ -587,3 +587,8 @@ cli_test(view_not_a_run 2 "trajectory.csv: cannot read it|world.json: cannot rea
 cli_test(view_not_html 2 "view writes HTML; name the file [*].html, not 'x.png'" view . -o x.png)
 cli_test(run_view_bad 2 "--view: must be FILE.html, 'arena' or X0,Y0,X1,Y1 in metres, got 'page.htm1'"
          run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --view page.htm1)
+if(FORMATION_BUILD_RENDERER)
+  # A world without obstacles has no robot-obstacle gap (empty fields): one line, not an error.
+  cli_test_path(plot_no_obstacles 0 "clearance \\(1 line, 1201 points\\)" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/plot_open/c.png
+                sh -c "rm -rf plot_open && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/open_field.yaml --out plot_open --quiet && $<TARGET_FILE:formation> plot plot_open --y clearance -o plot_open/c.png")
+endif()

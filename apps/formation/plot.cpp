@@ -2,10 +2,12 @@
 // chart per quantity, drawn by the renderer's draw_chart in the figures' style.
 #include "common.hpp"
 
+#include "csv.hpp"
 #include "draw.hpp"
 
 #include <formation/output_dir.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -18,71 +20,39 @@
 namespace formation::cli {
 namespace {
 
-// A CSV file of a run: its header and numeric columns (a field that is not a number,
-// such as a robot's name, is kept as text in `text`).
-struct Table {
-  std::vector<std::string> head;
-  std::vector<std::vector<std::string>> rows;
-  std::size_t column(const std::string& name, const std::string& file) const {
-    for (std::size_t k = 0; k < head.size(); ++k)
-      if (head[k] == name) return k;
-    throw OutputError(file + ": no column '" + name + "'; not a file formation run wrote");
+// A run's file, with a reason when a quantity's file is missing for a reason the run
+// knows (no formation block, no filter, no graph).
+CsvTable read_table(const std::filesystem::path& path) {
+  const bool run = std::filesystem::exists(path.parent_path() / "trajectory.csv");
+  if (run && !std::filesystem::exists(path)) {
+    if (path.filename() == "formation.csv")
+      throw OutputError(path.string() + ": not there: the world has no formation block, so the run measured no shape");
+    if (path.filename() == "safety.csv") throw OutputError(path.string() + ": not there: the world has no safety filter");
+    if (path.filename() == "network.csv")
+      throw OutputError(path.string() + ": not there: the world has no communication graph");
   }
-};
-
-std::vector<std::string> fields(const std::string& line) {
-  std::vector<std::string> out(1);
-  for (char c : line) {
-    if (c == ',') out.emplace_back();
-    else if (c != '\r') out.back() += c;
-  }
-  return out;
+  return read_csv_table(path, true);
 }
 
-Table read_table(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in && path.filename() == "formation.csv" && std::filesystem::exists(path.parent_path() / "trajectory.csv"))
-    throw OutputError(path.string() + ": not there: the world has no formation block, so the run measured no shape");
-  if (!in && path.filename() == "safety.csv" && std::filesystem::exists(path.parent_path() / "trajectory.csv"))
-    throw OutputError(path.string() + ": not there: the world has no safety filter");
-  if (!in && path.filename() == "network.csv" && std::filesystem::exists(path.parent_path() / "trajectory.csv"))
-    throw OutputError(path.string() + ": not there: the world has no communication graph");
-  if (!in) throw OutputError(path.string() + ": cannot read it (is this a folder that formation run --out wrote?)");
-  Table t;
-  std::string line;
-  if (!std::getline(in, line)) throw OutputError(path.string() + ": empty");
-  t.head = fields(line);
-  std::size_t row = 1;
-  while (std::getline(in, line)) {
-    ++row;
-    if (line.empty()) continue;
-    t.rows.push_back(fields(line));
-    if (t.rows.back().size() != t.head.size())
-      throw OutputError(path.string() + ":" + std::to_string(row) + ": " + std::to_string(t.rows.back().size()) +
-                        " fields, the header has " + std::to_string(t.head.size()));
-  }
-  return t;
-}
-
-double number(const std::string& s, const std::filesystem::path& file) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0') throw OutputError(file.string() + ": '" + s + "' is not a number");
-  return v;  // inf (an unbounded clearance) is kept; the chart leaves non-finite points out
+// The index of a column the file must have.
+std::size_t column(const CsvTable& t, const std::string& name, const std::filesystem::path& file) {
+  const long k = t.column(name);
+  if (k < 0) throw OutputError(file.string() + ": no column '" + name + "'; not a file formation run wrote");
+  return static_cast<std::size_t>(k);
 }
 
 // Columns of one file as lines against t.
 std::vector<ChartLine> columns(const std::filesystem::path& file, const std::vector<std::pair<std::string, std::string>>& cols) {
-  const Table t = read_table(file);
-  const std::size_t tc = t.column("t", file.string());
+  const CsvTable t = read_table(file);
+  const std::size_t tc = column(t, "t", file);
   std::vector<ChartLine> lines;
   for (const auto& [name, label] : cols) {
-    const std::size_t c = t.column(name, file.string());
+    const std::size_t c = column(t, name, file);
     ChartLine l;
     l.label = label;
     for (const auto& r : t.rows) {
-      l.x.push_back(number(r[tc], file));
-      l.y.push_back(number(r[c], file));
+      l.x.push_back(csv_number(r[tc], file));
+      l.y.push_back(csv_number(r[c], file));
     }
     lines.push_back(std::move(l));
   }
@@ -92,14 +62,14 @@ std::vector<ChartLine> columns(const std::filesystem::path& file, const std::vec
 // Each robot's speed |v| from trajectory.csv: a line per robot up to eight robots, else
 // the mean and the largest over the robots.
 std::vector<ChartLine> speeds(const std::filesystem::path& file) {
-  const Table t = read_table(file);
-  const std::size_t tc = t.column("t", file.string()), rc = t.column("robot", file.string()),
-                    vx = t.column("vx", file.string()), vy = t.column("vy", file.string());
+  const CsvTable t = read_table(file);
+  const std::size_t tc = column(t, "t", file), rc = column(t, "robot", file),
+                    vx = column(t, "vx", file), vy = column(t, "vy", file);
   std::vector<std::string> order;
   std::map<std::string, ChartLine> by_robot;
   std::map<double, std::vector<double>> by_time;
   for (const auto& r : t.rows) {
-    const double time = number(r[tc], file), v = std::hypot(number(r[vx], file), number(r[vy], file));
+    const double time = csv_number(r[tc], file), v = std::hypot(csv_number(r[vx], file), csv_number(r[vy], file));
     if (!by_robot.count(r[rc])) order.push_back(r[rc]);
     ChartLine& l = by_robot[r[rc]];
     l.label = r[rc];
@@ -209,7 +179,18 @@ void setup_plot(CLI::App& app, int& code) {
       throw OutputError(args->output + ": exists; pass --force to replace it");
     const std::filesystem::path dir(args->dir);
     std::vector<ChartPanel> panels;
-    for (const std::string& q : args->y) panels.push_back(panel(dir, q));
+    for (const std::string& q : args->y) {
+      ChartPanel p = panel(dir, q);
+      // A series with no finite value (the robot-obstacle gap of a world without
+      // obstacles) has no line to draw, nor a place in the legend.
+      const auto empty = [](const ChartLine& l) {
+        return std::none_of(l.y.begin(), l.y.end(), [](double v) { return std::isfinite(v); });
+      };
+      p.lines.erase(std::remove_if(p.lines.begin(), p.lines.end(), empty), p.lines.end());
+      if (p.lines.empty())
+        throw OutputError(args->dir + ": " + q + " has no finite value in this run (no such pair of bodies?)");
+      panels.push_back(std::move(p));
+    }
     panels.front().title = args->title.empty() ? std::filesystem::absolute(dir).lexically_normal().filename().string()
                                                : args->title;
     if (panels.front().title.empty()) panels.front().title = dir.parent_path().filename().string();

@@ -1,6 +1,7 @@
 // formation sweep --figure: one metric of runs.csv against one varied key, a line per
 // value of another, with 95 % interval bars, drawn by the renderer.
 #include "common.hpp"
+#include "csv.hpp"
 
 #include <formation/output_dir.hpp>
 #include <formation/render/chart.hpp>
@@ -15,27 +16,6 @@
 
 namespace formation::cli {
 namespace {
-
-// One CSV record (RFC 4180 quoting, as runs.csv writes it).
-std::vector<std::string> csv_fields(const std::string& line) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
-      else if (c == '"') quoted = false;
-      else out.back() += c;
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.emplace_back();
-    } else {
-      out.back() += c;
-    }
-  }
-  return out;
-}
 
 bool number(const std::string& s, double& v) {
   if (s.empty()) return false;

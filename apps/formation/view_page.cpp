@@ -3,6 +3,7 @@
 // page decodes in a few milliseconds; everything else is JSON.
 #include "view_page.hpp"
 
+#include "csv.hpp"
 #include "view_assets.hpp"
 
 #include <formation/output_dir.hpp>
@@ -25,61 +26,6 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-struct Csv {
-  std::vector<std::string> head;
-  std::vector<std::vector<std::string>> rows;
-  bool present = false;
-  long column(const std::string& name) const {
-    for (std::size_t k = 0; k < head.size(); ++k)
-      if (head[k] == name) return static_cast<long>(k);
-    return -1;
-  }
-};
-
-// One CSV record: fields split at commas, a quoted field ("a,b", "a""b") kept whole.
-std::vector<std::string> fields(const std::string& line) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
-      else if (c == '"') quoted = false;
-      else out.back() += c;
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.emplace_back();
-    } else if (c != '\r') {
-      out.back() += c;
-    }
-  }
-  return out;
-}
-
-Csv read_csv(const fs::path& path, bool required) {
-  Csv t;
-  std::ifstream in(path);
-  if (!in) {
-    if (required) throw OutputError(path.string() + ": cannot read it (is this a folder formation run --out wrote?)");
-    return t;
-  }
-  t.present = true;
-  std::string line;
-  if (!std::getline(in, line)) throw OutputError(path.string() + ": empty");
-  t.head = fields(line);
-  std::size_t row = 1;
-  while (std::getline(in, line)) {
-    ++row;
-    if (line.empty()) continue;
-    t.rows.push_back(fields(line));
-    if (t.rows.back().size() != t.head.size())
-      throw OutputError(path.string() + ":" + std::to_string(row) + ": " + std::to_string(t.rows.back().size()) +
-                        " fields, the header has " + std::to_string(t.head.size()));
-  }
-  return t;
-}
-
 json read_json(const fs::path& path, bool required) {
   std::ifstream in(path);
   if (!in) {
@@ -91,15 +37,6 @@ json read_json(const fs::path& path, bool required) {
   } catch (const json::exception& e) {
     throw OutputError(path.string() + ": not JSON: " + e.what());
   }
-}
-
-// A field as a number: empty (an unbounded clearance) is NaN.
-double number(const std::string& s, const fs::path& file) {
-  if (s.empty()) return std::numeric_limits<double>::quiet_NaN();
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (*end != '\0') throw OutputError(file.string() + ": '" + s + "' is not a number");
-  return v;
 }
 
 std::string base64(const std::vector<float>& v) {
@@ -195,7 +132,7 @@ Run read_run(const fs::path& dir) {
   const std::size_t n = r.names.size();
 
   const fs::path tf = dir / "trajectory.csv";
-  const Csv traj = read_csv(tf, true);
+  const CsvTable traj = read_csv_table(tf, true);
   const long cs = traj.column("step"), ct = traj.column("t"), cx = traj.column("x"), cy = traj.column("y"),
              cvx = traj.column("vx"), cvy = traj.column("vy"), cux = traj.column("ux"), cuy = traj.column("uy"),
              cth = traj.column("theta");
@@ -209,16 +146,16 @@ Run read_run(const fs::path& dir) {
     const auto& row = traj.rows[k];
     if (k % n == 0) {
       r.steps.push_back(std::atoll(row[cs].c_str()));
-      r.times.push_back(number(row[ct], tf));
+      r.times.push_back(csv_number(row[ct], tf));
     }
-    r.pos.insert(r.pos.end(), {number(row[cx], tf), number(row[cy], tf)});
-    r.vel.insert(r.vel.end(), {number(row[cvx], tf), number(row[cvy], tf)});
-    r.cmd.insert(r.cmd.end(), {number(row[cux], tf), number(row[cuy], tf)});
-    if (r.headings) r.theta.push_back(number(row[cth], tf));
+    r.pos.insert(r.pos.end(), {csv_number(row[cx], tf), csv_number(row[cy], tf)});
+    r.vel.insert(r.vel.end(), {csv_number(row[cvx], tf), csv_number(row[cvy], tf)});
+    r.cmd.insert(r.cmd.end(), {csv_number(row[cux], tf), csv_number(row[cuy], tf)});
+    if (r.headings) r.theta.push_back(csv_number(row[cth], tf));
   }
   const std::size_t states = r.steps.size();
   const auto at = index_of(r);
-  auto per_state = [&](const Csv& c, const fs::path& file, const std::vector<std::string>& cols,
+  auto per_state = [&](const CsvTable& c, const fs::path& file, const std::vector<std::string>& cols,
                        std::vector<std::vector<double>*> into) {
     for (auto* v : into) v->assign(states, std::numeric_limits<double>::quiet_NaN());
     if (!c.present) return;
@@ -229,21 +166,21 @@ Run read_run(const fs::path& dir) {
       const auto it = at.find(std::atoll(row[step].c_str()));
       if (it == at.end()) continue;
       for (std::size_t j = 0; j < cols.size(); ++j)
-        if (idx[j] >= 0) (*into[j])[it->second] = number(row[idx[j]], file);
+        if (idx[j] >= 0) (*into[j])[it->second] = csv_number(row[idx[j]], file);
     }
   };
-  per_state(read_csv(dir / "formation.csv", false), dir / "formation.csv", {"shape_error", "tracking_error"},
+  per_state(read_csv_table(dir / "formation.csv", false), dir / "formation.csv", {"shape_error", "tracking_error"},
             {&r.shape_error, &r.tracking_error});
-  per_state(read_csv(dir / "clearances.csv", false), dir / "clearances.csv", {"robot_robot", "robot_obstacle"},
+  per_state(read_csv_table(dir / "clearances.csv", false), dir / "clearances.csv", {"robot_robot", "robot_obstacle"},
             {&r.robot_robot, &r.robot_obstacle});
 
-  const Csv ref = read_csv(dir / "reference.csv", false);
+  const CsvTable ref = read_csv_table(dir / "reference.csv", false);
   if (ref.present) {
     std::vector<double> x, y, virt;
     per_state(ref, dir / "reference.csv", {"x", "y", "virtual"}, {&x, &y, &virt});
     for (std::size_t k = 0; k < states; ++k) r.ref.insert(r.ref.end(), {x[k], y[k], virt[k]});
   }
-  const Csv slots = read_csv(dir / "slots.csv", false);
+  const CsvTable slots = read_csv_table(dir / "slots.csv", false);
   if (slots.present) {
     std::map<std::string, std::size_t> robot;
     for (std::size_t i = 0; i < n; ++i) robot[r.names[i]] = i;
@@ -253,11 +190,11 @@ Run read_run(const fs::path& dir) {
       const auto it = at.find(std::atoll(row[s].c_str()));
       const auto who = robot.find(row[rc]);
       if (it == at.end() || who == robot.end()) continue;
-      r.slots[(it->second * n + who->second) * 2] = number(row[x], dir / "slots.csv");
-      r.slots[(it->second * n + who->second) * 2 + 1] = number(row[y], dir / "slots.csv");
+      r.slots[(it->second * n + who->second) * 2] = csv_number(row[x], dir / "slots.csv");
+      r.slots[(it->second * n + who->second) * 2 + 1] = csv_number(row[y], dir / "slots.csv");
     }
   }
-  const Csv obst = read_csv(dir / "obstacles.csv", false);
+  const CsvTable obst = read_csv_table(dir / "obstacles.csv", false);
   if (obst.present && !obst.rows.empty()) {
     const long s = obst.column("step"), oc = obst.column("obstacle"), x = obst.column("x"), y = obst.column("y"),
                p = obst.column("present");
@@ -270,29 +207,29 @@ Run read_run(const fs::path& dir) {
       const auto it = at.find(std::atoll(row[s].c_str()));
       if (it == at.end()) continue;
       const std::size_t base = (it->second * d + which[row[oc]]) * 3;
-      r.dyn[base] = number(row[x], dir / "obstacles.csv");
-      r.dyn[base + 1] = number(row[y], dir / "obstacles.csv");
-      r.dyn[base + 2] = number(row[p], dir / "obstacles.csv");
+      r.dyn[base] = csv_number(row[x], dir / "obstacles.csv");
+      r.dyn[base + 1] = csv_number(row[y], dir / "obstacles.csv");
+      r.dyn[base + 2] = csv_number(row[p], dir / "obstacles.csv");
     }
   }
-  const Csv contacts = read_csv(dir / "contacts.csv", false);
+  const CsvTable contacts = read_csv_table(dir / "contacts.csv", false);
   for (const auto& row : contacts.rows) {
     json c;
     for (std::size_t k = 0; k < contacts.head.size(); ++k)
-      c[contacts.head[k]] = contacts.head[k] == "t" ? json(number(row[k], dir / "contacts.csv")) : json(row[k]);
+      c[contacts.head[k]] = contacts.head[k] == "t" ? json(csv_number(row[k], dir / "contacts.csv")) : json(row[k]);
     r.contacts.push_back(c);
   }
-  const Csv events = read_csv(dir / "events.csv", false);
+  const CsvTable events = read_csv_table(dir / "events.csv", false);
   for (const auto& row : events.rows) {
     json e;
     for (std::size_t k = 0; k < events.head.size(); ++k)
-      e[events.head[k]] = events.head[k] == "t" ? json(number(row[k], dir / "events.csv")) : json(row[k]);
+      e[events.head[k]] = events.head[k] == "t" ? json(csv_number(row[k], dir / "events.csv")) : json(row[k]);
     r.events.push_back(e);
   }
-  const Csv escapes = read_csv(dir / "escapes.csv", false);
+  const CsvTable escapes = read_csv_table(dir / "escapes.csv", false);
   for (const auto& row : escapes.rows) {
     json e;
-    for (std::size_t k = 0; k < escapes.head.size(); ++k) e[escapes.head[k]] = number(row[k], dir / "escapes.csv");
+    for (std::size_t k = 0; k < escapes.head.size(); ++k) e[escapes.head[k]] = csv_number(row[k], dir / "escapes.csv");
     r.escapes.push_back(e);
   }
   if (r.world.contains("map")) r.map_rects = map_rectangles(r.world["map"], dir);
