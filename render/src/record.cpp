@@ -124,7 +124,9 @@ struct Tape {
 Image run_figure(const World& world, const std::vector<double>& times, const RenderOptions& options,
                  const RunOptions& run, Summary* summary, std::vector<double>* drawn, std::array<double, 4>* shown,
                  std::vector<std::array<double, 4>>* labels) {
+  // What can be refused without a GL context is, before the run: the Renderer comes after it.
   detail::check_options(world, options);
+  detail::check_gallium_driver();
   std::vector<std::int64_t> steps;
   for (double t : times) {
     if (!std::isfinite(t) || t < 0 || t > world.time.duration + 0.5 * world.time.dt)
@@ -221,6 +223,7 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
 Image run_panel(const World& world, const RenderOptions& options, const RunOptions& run, Summary* summary,
                 std::array<double, 4>* shown) {
   detail::check_options(world, options);
+  detail::check_gallium_driver();
   Tape tape(world);
   State last;
   Reference reference;
