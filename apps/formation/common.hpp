@@ -10,11 +10,11 @@
 
 #include <array>
 #include <chrono>
-#include <cstdlib>
-#include <sstream>
 #include <csignal>
 #include <cstdint>
+#include <cstdlib>
 #include <exception>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -91,8 +91,6 @@ inline bool parse_view(const std::string& text, std::array<double, 4>& out) {
   }
   return k == 4;
 }
-#ifdef FORMATION_HAVE_RENDERER
-#endif
 
 // The subcommands, one file each.
 void setup_run(CLI::App& app, int& code);

@@ -156,8 +156,6 @@ void setup_compare(CLI::App& app, int& code) {
     picture.size = args->size;
     picture.view = args->view;
     std::vector<Picture> panels;
-#endif
-#ifdef FORMATION_HAVE_RENDERER
     // compare.png's bottom row: shape error and smallest clearance against time, a line
     // per world, from its recorded states.
     ChartPanel shape_chart{"", "t (s)", "shape error (m)", {}}, clearance_chart{"", "t (s)", "smallest clearance (m)", {}};
