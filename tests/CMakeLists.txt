@@ -592,3 +592,10 @@ if(FORMATION_BUILD_RENDERER)
   cli_test_path(plot_no_obstacles 0 "clearance \\(1 line, 1201 points\\)" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/plot_open/c.png
                 sh -c "rm -rf plot_open && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/open_field.yaml --out plot_open --quiet && $<TARGET_FILE:formation> plot plot_open --y clearance -o plot_open/c.png")
 endif()
+if(FORMATION_BUILD_RENDERER)
+  # compare.png for worlds with no shape and no pair of bodies: no chart row, not an error.
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/lone.yaml
+       "time: {duration: 2}\ngoal: {position: [5, 0]}\nrobots:\n  - {name: a, position: [0, 0], leader: true}\n")
+  cli_test_path(compare_no_pairs 0 "wrote .*compare.csv, compare.md, compare.png" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/lone_out/compare.png
+                $<TARGET_FILE:formation> compare ${CMAKE_CURRENT_BINARY_DIR}/lone.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/lone_out --force --size 320x200)
+endif()

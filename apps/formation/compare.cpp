@@ -199,12 +199,16 @@ void setup_compare(CLI::App& app, int& code) {
       const int cols = std::min<int>(3, static_cast<int>(panels.size()));
       const int grid_rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
       // Under them, the two time-series charts side by side, as wide as the grid.
+      // A chart only where some world has a finite value for it (a shape; a pair of bodies).
       std::vector<ChartPanel> charts;
-      if (std::any_of(shape_chart.lines.begin(), shape_chart.lines.end(), [](const ChartLine& l) { return !l.x.empty(); }))
-        charts.push_back(std::move(shape_chart));
-      charts.push_back(std::move(clearance_chart));
-      const int chart_w = cols * pw / static_cast<int>(charts.size());
-      const Picture row = draw().charts(charts, chart_w, ph, static_cast<int>(charts.size()));
+      for (ChartPanel* c : {&shape_chart, &clearance_chart})
+        if (std::any_of(c->lines.begin(), c->lines.end(), [](const ChartLine& l) {
+              return std::any_of(l.y.begin(), l.y.end(), [](double v) { return std::isfinite(v); });
+            }))
+          charts.push_back(std::move(*c));
+      const Picture row = charts.empty() ? Picture{}
+                                         : draw().charts(charts, cols * pw / static_cast<int>(charts.size()), ph,
+                                                         static_cast<int>(charts.size()));
       std::vector<const World*> all;
       for (const World& w : worlds) all.push_back(&w);
       const Picture key = draw().legend(all, picture, cols * pw, ph);
