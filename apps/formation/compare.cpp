@@ -216,15 +216,10 @@ void setup_compare(CLI::App& app, int& code) {
       sheet.width = cols * pw;
       sheet.height = grid_rows * ph + key.height + row.height;
       sheet.rgba.assign(static_cast<std::size_t>(sheet.width) * sheet.height * 4, 255);
-      auto paste = [&sheet](const Picture& p, int x0, int y0) {
-        for (int y = 0; y < p.height; ++y)
-          std::copy_n(&p.rgba[static_cast<std::size_t>(y) * p.width * 4], static_cast<std::size_t>(p.width) * 4,
-                      &sheet.rgba[(static_cast<std::size_t>(y0 + y) * sheet.width + x0) * 4]);
-      };
       for (std::size_t k = 0; k < panels.size(); ++k)
-        paste(panels[k], static_cast<int>(k) % cols * pw, static_cast<int>(k) / cols * ph);
-      paste(key, 0, grid_rows * ph);
-      paste(row, 0, grid_rows * ph + key.height);
+        paste(sheet, panels[k], static_cast<int>(k) % cols * pw, static_cast<int>(k) / cols * ph);
+      paste(sheet, key, 0, grid_rows * ph);
+      paste(sheet, row, 0, grid_rows * ph + key.height);
       out->add("compare.png", draw().png(sheet, 9, 0));
 #endif
       out->commit();

@@ -8,6 +8,7 @@
 #include <formation/run.hpp>
 #include <formation/world.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -28,6 +29,13 @@ struct Picture {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgba;
 };
+
+// Copies `p` into `sheet` with its top-left corner at (x0, y0), px; it must fit.
+inline void paste(Picture& sheet, const Picture& p, int x0, int y0) {
+  for (int y = 0; y < p.height; ++y)
+    std::copy_n(&p.rgba[static_cast<std::size_t>(y) * p.width * 4], static_cast<std::size_t>(p.width) * 4,
+                &sheet.rgba[(static_cast<std::size_t>(y0 + y) * sheet.width + x0) * 4]);
+}
 
 struct FrameArgs {
   std::string frames_dir, video;

@@ -123,6 +123,11 @@ Picture charts(const std::vector<ChartPanel>& panels, int width, int height, int
     sheet.width = cols * width;
     sheet.height = rows * height;
     sheet.rgba.assign(static_cast<std::size_t>(sheet.width) * sheet.height * 4, 255);
+    // Stacked or side by side, the charts keep their plots in line when any has a legend.
+    const bool labelled = std::any_of(panels.begin(), panels.end(), [](const ChartPanel& p) {
+      return std::any_of(p.lines.begin(), p.lines.end(), [](const ChartLine& l) { return !l.label.empty(); });
+    });
+    const double legend_room = labelled ? 0.14 : 0;
     for (std::size_t k = 0; k < panels.size(); ++k) {
       std::vector<render::ChartSeries> series;
       for (const ChartLine& l : panels[k].lines) {
@@ -139,17 +144,9 @@ Picture charts(const std::vector<ChartPanel>& panels, int width, int height, int
       o.x_label = panels[k].x_label;
       o.y_label = panels[k].y_label;
       o.markers = false;
-      // Stacked or side by side, the charts keep their plots in line.
-      o.legend_room = std::any_of(panels.begin(), panels.end(), [](const ChartPanel& p) {
-                        return std::any_of(p.lines.begin(), p.lines.end(), [](const ChartLine& l) { return !l.label.empty(); });
-                      })
-                          ? 0.14
-                          : 0;
-      const render::Image img = render::draw_chart(series, o);
-      const int x0 = static_cast<int>(k) % cols * width, y0 = static_cast<int>(k) / cols * height;
-      for (int y = 0; y < height; ++y)
-        std::copy_n(&img.rgba[static_cast<std::size_t>(y) * width * 4], static_cast<std::size_t>(width) * 4,
-                    &sheet.rgba[(static_cast<std::size_t>(y0 + y) * sheet.width + x0) * 4]);
+      o.legend_room = legend_room;
+      paste(sheet, picture(render::draw_chart(series, o)), static_cast<int>(k) % cols * width,
+            static_cast<int>(k) / cols * height);
     }
     return sheet;
   });

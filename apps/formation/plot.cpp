@@ -92,49 +92,42 @@ std::vector<ChartLine> speeds(const std::filesystem::path& file) {
   return {mean, most};
 }
 
+// What --y can name: the file and columns each comes from (speed is computed from
+// trajectory.csv), the axis label, and the help line.
 struct Quantity {
   const char* name;
   const char* help;
+  const char* y_label;
+  const char* file;
+  std::vector<std::pair<std::string, std::string>> columns;  // column, line label
 };
-const Quantity kQuantities[] = {
-    {"shape_error", "the shape error E, m (formation.csv)"},
-    {"tracking_error", "RMS distance of the robots from their slots, m (formation.csv)"},
-    {"clearance", "the smallest robot-robot and robot-obstacle gaps, m (clearances.csv)"},
-    {"speed", "each robot's speed, m/s, or the mean and largest above 8 robots (trajectory.csv)"},
-    {"heading", "the formation frame's heading theta, rad (formation.csv)"},
-    {"connectivity", "the communication graph's algebraic connectivity lambda_2 (network.csv)"},
-    {"interventions", "robots whose command the safety filter changed (safety.csv)"},
-    {"correction", "the safety filter's largest correction |u - u_hat|, m/s^2 (safety.csv)"},
+const std::vector<Quantity> kQuantities = {
+    {"shape_error", "the shape error E, m", "shape error (m)", "formation.csv", {{"shape_error", ""}}},
+    {"tracking_error", "RMS distance of the robots from their slots, m", "tracking error (m)", "formation.csv",
+     {{"tracking_error", ""}}},
+    {"clearance", "the smallest robot-robot and robot-obstacle gaps, m", "smallest clearance (m)", "clearances.csv",
+     {{"robot_robot", "robot-robot"}, {"robot_obstacle", "robot-obstacle"}}},
+    {"speed", "each robot's speed, m/s, or the mean and largest above 8 robots", "speed (m/s)", "trajectory.csv", {}},
+    {"heading", "the formation frame's heading theta, rad", "heading theta (rad)", "formation.csv", {{"theta", ""}}},
+    {"connectivity", "the communication graph's algebraic connectivity lambda_2", "algebraic connectivity",
+     "network.csv", {{"lambda2", ""}}},
+    {"interventions", "robots whose command the safety filter changed", "robots corrected", "safety.csv",
+     {{"interventions", ""}}},
+    {"correction", "the safety filter's largest correction |u - u_hat|, m/s^2", "largest correction (m/s^2)",
+     "safety.csv", {{"max_correction", ""}}},
 };
 
-ChartPanel panel(const std::filesystem::path& dir, const std::string& q) {
+const Quantity* find_quantity(const std::string& name) {
+  for (const Quantity& q : kQuantities)
+    if (name == q.name) return &q;
+  return nullptr;
+}
+
+ChartPanel panel(const std::filesystem::path& dir, const Quantity& q) {
   ChartPanel p;
   p.x_label = "t (s)";
-  if (q == "shape_error") {
-    p.y_label = "shape error (m)";
-    p.lines = columns(dir / "formation.csv", {{"shape_error", ""}});
-  } else if (q == "tracking_error") {
-    p.y_label = "tracking error (m)";
-    p.lines = columns(dir / "formation.csv", {{"tracking_error", ""}});
-  } else if (q == "clearance") {
-    p.y_label = "smallest clearance (m)";
-    p.lines = columns(dir / "clearances.csv", {{"robot_robot", "robot-robot"}, {"robot_obstacle", "robot-obstacle"}});
-  } else if (q == "speed") {
-    p.y_label = "speed (m/s)";
-    p.lines = speeds(dir / "trajectory.csv");
-  } else if (q == "heading") {
-    p.y_label = "heading theta (rad)";
-    p.lines = columns(dir / "formation.csv", {{"theta", ""}});
-  } else if (q == "connectivity") {
-    p.y_label = "algebraic connectivity";
-    p.lines = columns(dir / "network.csv", {{"lambda2", ""}});
-  } else if (q == "interventions") {
-    p.y_label = "robots corrected";
-    p.lines = columns(dir / "safety.csv", {{"interventions", ""}});
-  } else {
-    p.y_label = "largest correction (m/s^2)";
-    p.lines = columns(dir / "safety.csv", {{"max_correction", ""}});
-  }
+  p.y_label = q.y_label;
+  p.lines = q.columns.empty() ? speeds(dir / q.file) : columns(dir / q.file, q.columns);
   return p;
 }
 
@@ -149,7 +142,7 @@ void setup_plot(CLI::App& app, int& code) {
   };
   auto args = std::make_shared<Args>();
   std::string quantities;
-  for (const Quantity& q : kQuantities) quantities += std::string("  ") + q.name + ": " + q.help + "\n";
+  for (const Quantity& q : kQuantities) quantities += std::string("  ") + q.name + ": " + q.help + " (" + q.file + ")\n";
   auto* cmd = app.add_subcommand("plot", "Draw time series from a run's --out folder, one chart per quantity");
   cmd->footer("Quantities for --y (a chart each, stacked top to bottom):\n" + quantities +
               "Examples:\n"
@@ -169,18 +162,18 @@ void setup_plot(CLI::App& app, int& code) {
     std::string ext = std::filesystem::path(args->output).extension().string();
     for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
     if (ext != ".png") throw CLI::ValidationError("--output", "plot writes PNG; name the file *.png, not '" + args->output + "'");
-    for (const std::string& q : args->y) {
-      bool known = false;
-      std::string names;
-      for (const Quantity& k : kQuantities) known = known || q == k.name, names += (names.empty() ? "" : ", ") + std::string(k.name);
-      if (!known) throw CLI::ValidationError("--y", "no quantity '" + q + "' (known: " + names + ")");
-    }
+    for (const std::string& q : args->y)
+      if (!find_quantity(q)) {
+        std::string names;
+        for (const Quantity& k : kQuantities) names += (names.empty() ? "" : ", ") + std::string(k.name);
+        throw CLI::ValidationError("--y", "no quantity '" + q + "' (known: " + names + ")");
+      }
     if (!args->force && std::ifstream(args->output).good())
       throw OutputError(args->output + ": exists; pass --force to replace it");
     const std::filesystem::path dir(args->dir);
     std::vector<ChartPanel> panels;
     for (const std::string& q : args->y) {
-      ChartPanel p = panel(dir, q);
+      ChartPanel p = panel(dir, *find_quantity(q));
       // A series with no finite value (the robot-obstacle gap of a world without
       // obstacles) has no line to draw, nor a place in the legend.
       const auto empty = [](const ChartLine& l) {

@@ -59,6 +59,20 @@ std::string base64(const std::vector<float>& v) {
 // A number for JSON: null where it is not finite (JSON has no infinity).
 json finite(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+// A file's rows as JSON objects keyed by its header: `t` (or, with all_numbers, every
+// field) a number, the rest text. An empty array without the file.
+json rows_json(const fs::path& file, bool all_numbers) {
+  const CsvTable t = read_csv_table(file, false);
+  json out = json::array();
+  for (const auto& row : t.rows) {
+    json o;
+    for (std::size_t k = 0; k < t.head.size(); ++k)
+      o[t.head[k]] = all_numbers || t.head[k] == "t" ? json(csv_number(row[k], file)) : json(row[k]);
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
 // One run folder, read whole.
 struct Run {
   fs::path dir;
@@ -212,26 +226,9 @@ Run read_run(const fs::path& dir) {
       r.dyn[base + 2] = csv_number(row[p], dir / "obstacles.csv");
     }
   }
-  const CsvTable contacts = read_csv_table(dir / "contacts.csv", false);
-  for (const auto& row : contacts.rows) {
-    json c;
-    for (std::size_t k = 0; k < contacts.head.size(); ++k)
-      c[contacts.head[k]] = contacts.head[k] == "t" ? json(csv_number(row[k], dir / "contacts.csv")) : json(row[k]);
-    r.contacts.push_back(c);
-  }
-  const CsvTable events = read_csv_table(dir / "events.csv", false);
-  for (const auto& row : events.rows) {
-    json e;
-    for (std::size_t k = 0; k < events.head.size(); ++k)
-      e[events.head[k]] = events.head[k] == "t" ? json(csv_number(row[k], dir / "events.csv")) : json(row[k]);
-    r.events.push_back(e);
-  }
-  const CsvTable escapes = read_csv_table(dir / "escapes.csv", false);
-  for (const auto& row : escapes.rows) {
-    json e;
-    for (std::size_t k = 0; k < escapes.head.size(); ++k) e[escapes.head[k]] = csv_number(row[k], dir / "escapes.csv");
-    r.escapes.push_back(e);
-  }
+  r.contacts = rows_json(dir / "contacts.csv", false);
+  r.events = rows_json(dir / "events.csv", false);
+  r.escapes = rows_json(dir / "escapes.csv", true);
   if (r.world.contains("map")) r.map_rects = map_rectangles(r.world["map"], dir);
   return r;
 }

@@ -145,10 +145,7 @@ int text_px(int width, int height) {
   return std::clamp(static_cast<int>(std::lround(std::min(width, height) / 48.0)), 8, 64);
 }
 
-namespace {
-
-// Entries flowed into rows no wider than `width`; returns the rows' count.
-int flow_rows(const LegendSize& g, double width, std::vector<Vec2>* at = nullptr, double x0 = 0, double y_top = 0) {
+int flow_rows(const LegendSize& g, double width, std::vector<Vec2>* at, double x0, double y_top) {
   int rows = 1;
   double x = 0;
   for (double w : g.entry_w) {
@@ -161,8 +158,6 @@ int flow_rows(const LegendSize& g, double width, std::vector<Vec2>* at = nullptr
   }
   return rows;
 }
-
-}  // namespace
 
 Layout make_layout(const World& world, int width, int height,
                    const std::function<double(const std::string&, int)>& text_width, const LegendSize& g,

@@ -66,6 +66,11 @@ struct LegendSize {
 
 enum class LegendPlace { None, Right, Below, Inside };
 
+// The legend's entries flowed into rows no wider than `width` px; returns the rows'
+// count. With `at`, each entry's position (left end of its middle line) is appended, for
+// a box whose left edge is x0 and top y_top.
+int flow_rows(const LegendSize& g, double width, std::vector<Vec2>* at = nullptr, double x0 = 0, double y_top = 0);
+
 struct Layout {
   int width = 0, height = 0;  // px
   int tick_px = 0, title_px = 0, small_px = 0;  // font sizes

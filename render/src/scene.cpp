@@ -548,18 +548,12 @@ Image Renderer::Impl::legend_strip(const std::vector<const World*>& others) {
   legend_rows = entries;
   const detail::LegendSize g = legend_size();
   if (g.entry_w.empty()) throw RenderOptionError("there is no legend to draw (legend off)");
+  // Flowed as the layout flows a legend below a plot: once to size the box, once placed.
   const double avail = opt.width - 4 * g.pad;
-  std::vector<int> row_of;
-  std::vector<double> x_of;
-  double x = 0, widest = 0;
-  int rows = 1;
-  for (double w : g.entry_w) {
-    if (x > 0 && x + w > avail) ++rows, x = 0;
-    row_of.push_back(rows - 1);
-    x_of.push_back(x);
-    x += w + g.spacing;
-    widest = std::max(widest, x - g.spacing);
-  }
+  std::vector<Vec2> at;
+  const int rows = detail::flow_rows(g, avail, &at);
+  double widest = 0;
+  for (std::size_t k = 0; k < at.size(); ++k) widest = std::max(widest, at[k].x() - g.pad + g.entry_w[k]);
   const double bw = widest + 2 * g.pad, bh = rows * g.line + 2 * g.pad;
   if (bh > opt.height)
     throw RenderOptionError("the legend needs " + std::to_string(static_cast<int>(std::ceil(bh))) + " px of height, not " +
@@ -567,8 +561,7 @@ Image Renderer::Impl::legend_strip(const std::vector<const World*>& others) {
   const double x0 = std::floor((opt.width - bw) / 2) + 0.5, y1 = std::floor((opt.height + bh) / 2) + 0.5;
   L.legend = {x0, y1 - bh, x0 + bw, y1};
   L.legend_entry.clear();
-  for (std::size_t k = 0; k < g.entry_w.size(); ++k)
-    L.legend_entry.push_back(Vec2(x0 + g.pad + x_of[k], y1 - g.pad - g.line * (row_of[k] + 0.5)));
+  detail::flow_rows(g, avail, &L.legend_entry, x0, y1);
   glBindFramebuffer(GL_FRAMEBUFFER, out_fbo);
   glViewport(0, 0, opt.width, opt.height);
   clip(false);
