@@ -599,3 +599,6 @@ if(FORMATION_BUILD_RENDERER)
   cli_test_path(compare_no_pairs 0 "wrote .*compare.csv, compare.md, compare.png" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/lone_out/compare.png
                 $<TARGET_FILE:formation> compare ${CMAKE_CURRENT_BINARY_DIR}/lone.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/lone_out --force --size 320x200)
 endif()
+# The same run gives the same page, byte for byte (summary.json's wall-clock figures stay out).
+cli_test_path(view_deterministic 0 "same page" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/view_same/b.html
+              sh -c "rm -rf view_same && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --out view_same/a/run --quiet && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --out view_same/b/run --quiet && $<TARGET_FILE:formation> view view_same/a/run -o view_same/a.html --quiet && $<TARGET_FILE:formation> view view_same/b/run -o view_same/b.html --quiet && cmp view_same/a.html view_same/b.html && echo same page")

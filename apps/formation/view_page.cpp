@@ -140,6 +140,10 @@ Run read_run(const fs::path& dir) {
   r.dir = dir;
   r.world = read_json(dir / "world.json", true);
   r.summary = read_json(dir / "summary.json", false);
+  // The wall-clock figures differ from run to run; the page keeps only what the run measured,
+  // so that the same runs give the same page.
+  if (r.summary.is_object())
+    for (const char* k : {"wall_seconds", "steps_per_second"}) r.summary.erase(k);
   if (!r.world.contains("robots") || !r.world["robots"].is_array())
     throw OutputError((dir / "world.json").string() + ": no robots; not a world.json formation run wrote");
   for (const auto& rb : r.world["robots"]) r.names.push_back(rb.value("name", std::string()));
