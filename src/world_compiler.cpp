@@ -982,7 +982,7 @@ class Compiler {
     detail::ObstacleGrid grid;
     const bool any_static_shape = std::any_of(w.obstacles.begin(), w.obstacles.end(),
                                               [](const Obstacle& o) { return !o.disc() && !o.dynamic; });
-    if (any_static_shape) grid.build(w, rmax, true);  // the hash has the discs
+    if (any_static_shape) grid.build(w, rmax, detail::ObstacleGrid::NotDiscs);  // the hash has the discs
     auto overlap = [&](std::size_t i, std::size_t k, double gap) {
       const Robot& a = w.robots[i];
       fail(f_, robot_at_[i], "robot '" + a.name + "' at " + pt(a.position) + " overlaps obstacle '" + w.obstacles[k].name +

@@ -10,6 +10,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "geometry/neighbor_grid.hpp"
 #include "parallel.hpp"
 #include "safety/lp.hpp"
 #include "safety/rows.hpp"
@@ -463,4 +464,86 @@ TEST(Safety, EveryShapeHoldsUnderEachFilter) {
       if (std::string(type) == "none") EXPECT_GE(s.contacts_robot_obstacle, 1) << shape;
       else EXPECT_EQ(s.contacts_robot_obstacle, 0) << type << " " << shape;
     }
+}
+
+// The filters' neighbour search (PointGrid::for_each_slot_within): rows of cells walked
+// outward, each row the run the reach crosses, the reach shrinking in a k-nearest search.
+// Against brute force on random and lattice scenes (a lattice puts points on cell edges
+// and gives exact ties in distance): every point within a fixed reach is visited, and the
+// k nearest (by squared distance, ties by index) are exactly brute force's. The control
+// looks half as far and must miss.
+TEST(SafetyNeighbours, TheRowWalkFindsWhatBruteForceFinds) {
+  using formation::detail::PointGrid;
+  std::mt19937 rng(5);
+  struct Found {
+    double d2;
+    std::size_t j;
+    bool operator==(const Found& o) const { return d2 == o.d2 && j == o.j; }
+  };
+  auto nearest = [](const PointGrid& g, std::size_t i, const std::vector<Vec2>& pts, double nd2, std::size_t most,
+                    double look) {
+    std::vector<Found> kept;
+    g.for_each_slot_within(g.slot_of(i), [&] { return (kept.size() < most ? nd2 : kept.back().d2) * look; },
+                           [&](std::size_t s) {
+                             const std::size_t j = g.id(s);
+                             const Found f{(pts[j] - pts[i]).squaredNorm(), j};
+                             if (!(f.d2 < nd2)) return;
+                             auto before = [](const Found& a, const Found& b) { return a.d2 < b.d2 || (a.d2 == b.d2 && a.j < b.j); };
+                             if (kept.size() == most) {
+                               if (!before(f, kept.back())) return;
+                               kept.pop_back();
+                             }
+                             kept.insert(std::upper_bound(kept.begin(), kept.end(), f, before), f);
+                           });
+    return kept;
+  };
+  auto brute = [](std::size_t i, const std::vector<Vec2>& pts, double nd2, std::size_t most) {
+    std::vector<Found> all;
+    for (std::size_t j = 0; j < pts.size(); ++j) {
+      const double d2 = (pts[j] - pts[i]).squaredNorm();
+      if (j != i && d2 < nd2) all.push_back({d2, j});
+    }
+    std::sort(all.begin(), all.end(), [](const Found& a, const Found& b) { return a.d2 < b.d2 || (a.d2 == b.d2 && a.j < b.j); });
+    if (all.size() > most) all.resize(most);
+    return all;
+  };
+  int scenes = 0, mismatched_control = 0;
+  for (int scene = 0; scene < 12; ++scene) {
+    std::vector<Vec2> pts;
+    const double cell = 0.5 + scene * 0.25;
+    if (scene % 2 == 0) {
+      std::uniform_real_distribution<double> u(-10, 10);
+      for (int k = 0; k < 400; ++k) pts.emplace_back(u(rng), u(rng));
+    } else {
+      for (int k = 0; k < 400; ++k) pts.emplace_back(cell * (k % 20), cell * (k / 20));  // on cell edges, ties
+    }
+    std::vector<double> radius(pts.size(), 0.1);
+    PointGrid g;
+    g.build(pts, radius, cell);
+    const std::size_t most = 3 + scene % 8;
+    std::uniform_int_distribution<std::size_t> pick(0, pts.size() - 1);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      // The reach puts a point exactly on its edge: a whole number of lattice cells, or
+      // the distance to another random point.
+      double reach2 = std::pow(cell * (1 + scene % 3), 2);
+      if (scene % 2 == 0) {
+        std::vector<std::size_t> close;
+        for (std::size_t j = 0; j < pts.size(); ++j)
+          if (j != i && (pts[j] - pts[i]).squaredNorm() <= std::pow(3 * cell, 2)) close.push_back(j);
+        if (!close.empty()) reach2 = (pts[close[pick(rng) % close.size()]] - pts[i]).squaredNorm();
+      }
+      std::vector<char> seen(pts.size(), 0);
+      g.for_each_slot_within(g.slot_of(i), [&] { return reach2; }, [&](std::size_t s) { seen[g.id(s)] = 1; });
+      for (std::size_t j = 0; j < pts.size(); ++j) {
+        if (j != i && (pts[j] - pts[i]).squaredNorm() <= reach2) {
+          ASSERT_TRUE(seen[j]) << "scene " << scene << ": " << i << " misses " << j;
+        }
+      }
+      ASSERT_EQ(nearest(g, i, pts, reach2, most, 1.0), brute(i, pts, reach2, most)) << "scene " << scene << ", point " << i;
+      if (!(nearest(g, i, pts, reach2, most, 0.25) == brute(i, pts, reach2, most))) ++mismatched_control;
+    }
+    ++scenes;
+  }
+  EXPECT_EQ(scenes, 12);
+  EXPECT_GT(mismatched_control, 1000) << "looking half as far should miss neighbours";
 }

@@ -111,6 +111,43 @@ class PointGrid {
     }
   }
 
+  // How far beyond the reach (in cells) for_each_slot_within looks, against rounding.
+  static constexpr double kCellSlack = 1e-9;
+  // Calls f(slot_j) for every point other than the one in `slot` that may lie within
+  // sqrt(reach2()) of it: rows of cells from the point's own outward (0, -1, +1, -2, ...),
+  // each row the run of cells that the disc of that radius crosses, so a row is one run
+  // of memory. reach2() is asked again before each row, so a k-nearest search can shrink
+  // it as f keeps points. Rows and runs are measured from the point itself, a little wide
+  // (kCellSlack cells) against rounding in the binning, so no point within reach is missed.
+  template <class R, class F>
+  void for_each_slot_within(std::size_t slot, R&& reach2, F&& f) const {
+    const double gx = (x_[slot] - ox_) * inv_cell_, gy = (y_[slot] - oy_) * inv_cell_;
+    const int c = static_cast<int>(cell_index(x_[slot], y_[slot]));
+    const int cy = c / nx_;
+    const double fy = std::clamp(gy - cy, 0.0, 1.0), inv_cell2 = inv_cell_ * inv_cell_;
+    bool down = true, up = true;  // rows below and above the point still within reach
+    for (int k = 0; down || up; ++k) {
+      // Row offsets 0, -1, +1, -2, +2, ...
+      const int dy = (k & 1) ? -(k + 1) / 2 : k / 2;
+      if ((dy < 0 && !down) || (dy > 0 && !up)) continue;
+      const int y = cy + dy;
+      const double r2 = reach2() * inv_cell2;  // in cells^2
+      const double gap = std::max((dy > 0 ? dy - fy : dy < 0 ? fy - dy - 1 : 0.0) - kCellSlack, 0.0);
+      if (y < 0 || y >= ny_ || gap * gap > r2) {
+        // This row and every one beyond it on this side are out.
+        if (dy <= 0) down = false;
+        if (dy >= 0) up = false;
+        continue;
+      }
+      const double half = std::sqrt(r2 - gap * gap) + kCellSlack;
+      const int x0 = std::clamp(static_cast<int>(std::floor(gx - half)), 0, nx_ - 1);
+      const int x1 = std::clamp(static_cast<int>(std::floor(gx + half)), 0, nx_ - 1);
+      const std::uint32_t b = start_[y * nx_ + x0], e = start_[y * nx_ + x1 + 1];
+      for (std::uint32_t s = b; s < e; ++s)
+        if (s != slot) f(static_cast<std::size_t>(s));
+    }
+  }
+
   // Calls f(j, xj, yj, rj) for every point j other than the one in `slot`, in that
   // point's cell and the eight around it, in a fixed order.
   template <class F>
@@ -140,11 +177,14 @@ class PointGrid {
 // coming and going) are left out: their users scan World::dynamic_obstacles.
 class ObstacleGrid {
  public:
-  // With `skip_discs`, the static shapes but discs.
-  void build(const World& w, double reach, bool skip_discs = false) {
+  // Which static obstacles a grid holds.
+  enum Kinds { All, NotDiscs, Discs };
+  void build(const World& w, double reach, Kinds kinds = All) {
     w_ = &w;
     const std::vector<Obstacle>& obstacles = w.obstacles;
-    auto left_out = [&](const Obstacle& o) { return o.dynamic || (skip_discs && o.disc()); };
+    auto left_out = [&](const Obstacle& o) {
+      return o.dynamic || (kinds == NotDiscs && o.disc()) || (kinds == Discs && !o.disc());
+    };
     empty_ = std::all_of(obstacles.begin(), obstacles.end(), left_out);
     if (empty_) return;
     // Every static capsule in world coordinates, in obstacle order.

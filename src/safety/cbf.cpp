@@ -36,6 +36,18 @@ BarrierRow barrier_row(const Vec2& n, double D, double Ds, const Vec2& dv, doubl
 
 namespace {
 
+// A row a . u <= b against the body at `distance` (index `index` among its kind).
+struct CbfRow {
+  double distance;
+  std::size_t index;
+  Vec2 a;
+  double b;
+};
+struct CbfScratch {
+  std::vector<CbfRow> obstacle_rows, robot_rows;
+  std::vector<Line> lines;
+};
+
 class Cbf final : public Filter {
  public:
   explicit Cbf(const World& w) : w_(w) {
@@ -48,7 +60,10 @@ class Cbf final : public Filter {
 
   void prepare(const State& s) override {
     state_ = &s;
-    robots_.build(s.position, radius_, w_.safety.range + 2 * rmax_, s.present);
+    // Cells half the widest reach: the cells a robot's reach covers are found by their
+    // distance from it, fewer than the 3 x 3 block of reach-sized cells.
+    const double reach = w_.safety.range + 2 * rmax_;
+    robots_.build(s.position, radius_, reach / 2, s.present);
   }
 
   RobotResult robot(const State& s, std::size_t i, const Vec2& u_hat) const override {
@@ -57,20 +72,16 @@ class Cbf final : public Filter {
     const Vec2 p = s.position[i], v = s.velocity[i];
     const double rho = radius_[i];
     RobotResult out;
-    // (distance, index, row a, row b, is obstacle)
-    struct Row {
-      double distance;
-      std::size_t index;
-      Vec2 a;
-      double b;
-    };
-    // Scratch kept per thread: a robot's rows are built afresh each call, without allocating.
-    thread_local std::vector<Row> obstacle_rows, robot_rows;
+    // CbfScratch kept per thread: a robot's rows are built afresh each call, without allocating.
+    thread_local CbfScratch scratch;
+    std::vector<CbfRow>&obstacle_rows = scratch.obstacle_rows, &robot_rows = scratch.robot_rows;
+    std::vector<Line>& lines = scratch.lines;
     obstacle_rows.clear();
     robot_rows.clear();
+    lines.clear();
     // One body's row: -n . u <= share * b when D > Ds, else n . u >= alpha (push apart at full braking).
     auto row = [&](const Vec2& n, double D, double Ds, const Vec2& dv, double A, double share, bool curved,
-                   std::vector<Row>& rows, std::size_t index) {
+                   std::vector<CbfRow>& rows, std::size_t index) {
       const BarrierRow r = barrier_row(n, D, Ds, dv, A, share, curved, gamma, alpha);
       if (!std::isnan(r.h)) out.min_barrier = std::min(out.min_barrier, r.h);
       rows.push_back({D, index, Vec2(-n), r.bound});
@@ -88,23 +99,35 @@ class Cbf final : public Filter {
       const Obstacle& o = w_.obstacles[kd];
       obstacle(kd, nearest(w_, o, state_->obstacle_position[kd], p, rho), o.velocity);
     }
-    const std::size_t slot = robots_.slot_of(i);
-    const int rings = std::max(1, static_cast<int>(std::ceil((k.range + 2 * rmax_) / robots_.cell())));
-    robots_.for_each_slot_near(slot, [&](std::size_t sj) {
-      const std::size_t j = robots_.id(sj);
+    // Every robot j with D - rho - rho_j <= range lies within range + rho + rmax.
+    const double within = k.range + rho + rmax_, within2 = within * within;
+    robots_.for_each_slot_within(robots_.slot_of(i), [&] { return within2; }, [&](std::size_t sj) {
       const Vec2 dp = p - robots_.position(sj);
+      const double rj = robots_.radius(sj), far = k.range + rho + rj;
+      // Far beyond range on the squares already (the exact test below decides the rest).
+      if (dp.squaredNorm() > far * far * (1 + 1e-9)) return;
       const double D = dp.norm();
-      if (D - rho - robots_.radius(sj) > k.range) return;
+      if (D - rho - rj > k.range) return;
+      const std::size_t j = robots_.id(sj);
       const Vec2 n = D > 0 ? Vec2(dp / D) : Vec2(i < j ? 1.0 : -1.0, 0.0);
       row(n, D, rho + robots_.radius(sj) + k.margin, Vec2(v - s.velocity[j]), 2 * alpha, 0.5, true, robot_rows, j);
-    }, rings);
-    auto by_distance = [](const Row& x, const Row& y) { return std::tie(x.distance, x.index) < std::tie(y.distance, y.index); };
+    });
+    // u_hat inside the disc and clear of every row by more than rounding: the solve below
+    // would return u_hat itself, so the rows need no order and no program.
+    const double u_norm = u_hat.norm();
+    if (u_norm <= alpha) {
+      auto clear = [&](const CbfRow& r) { return r.a.dot(u_hat) - r.b < -1e-12 * (std::abs(r.b) + u_norm + 1); };
+      if (std::all_of(obstacle_rows.begin(), obstacle_rows.end(), clear) &&
+          std::all_of(robot_rows.begin(), robot_rows.end(), clear)) {
+        out.u = u_hat;
+        return out;
+      }
+    }
+    auto by_distance = [](const CbfRow& x, const CbfRow& y) { return std::tie(x.distance, x.index) < std::tie(y.distance, y.index); };
     std::sort(obstacle_rows.begin(), obstacle_rows.end(), by_distance);
     std::sort(robot_rows.begin(), robot_rows.end(), by_distance);
-    thread_local std::vector<Line> lines;
-    lines.clear();
-    for (const Row& r : obstacle_rows) lines.push_back(half_plane(r.a, r.b));
-    for (const Row& r : robot_rows) lines.push_back(half_plane(r.a, r.b));
+    for (const CbfRow& r : obstacle_rows) lines.push_back(half_plane(r.a, r.b));
+    for (const CbfRow& r : robot_rows) lines.push_back(half_plane(r.a, r.b));
     if (lines.empty()) {
       out.u = u_hat;
       return out;
@@ -114,7 +137,7 @@ class Cbf final : public Filter {
     // Untouched when u_hat met every row and the disc: keep its bits. (program2 keeps an
     // inside target too, but a command the law saturated to max_accel can sit an ulp
     // outside |u| <= alpha, and its projection would count as an intervention.)
-    bool met = u_hat.norm() <= alpha;
+    bool met = u_norm <= alpha;
     for (const Line& l : lines) met = met && violation(l, u_hat) <= 0;
     out.u = met ? u_hat : u;
     return out;

@@ -111,6 +111,27 @@ void polygons_of(const Obstacle& o, const Vec2& at, std::vector<std::vector<Vec2
   }
 }
 
+// A polygon edge within the obstacle range, a disc within it, a robot within neighbor_dist.
+struct EdgeNear {
+  double dist2;
+  int set;  // 0 static, 1 dynamic
+  std::size_t vertex;
+};
+struct DiscNear {
+  double dist;
+  std::size_t k;
+};
+struct Agent {
+  double dist2;
+  std::size_t j;
+};
+struct OrcaScratch {
+  std::vector<Line> lines;
+  std::vector<EdgeNear> near;
+  std::vector<DiscNear> discs;
+  std::vector<Agent> agents;
+};
+
 class Orca final : public Filter {
  public:
   explicit Orca(const World& w) : w_(w) {
@@ -124,14 +145,16 @@ class Orca final : public Filter {
     for (const Obstacle& o : w.obstacles)
       if (!o.dynamic) polygons_of(o, o.position, polys);
     for (const auto& p : polys) add_polygon(p, static_vertices_);
-    for (std::size_t k = 0; k < w.obstacles.size(); ++k)
-      if (w.obstacles[k].disc() && !w.obstacles[k].dynamic) static_discs_.push_back(k);
+    discs_.build(w, obstacle_range_, ObstacleGrid::Discs);
     build_edge_grid();
   }
 
   void prepare(const State& s) override {
     state_ = &s;
-    robots_.build(s.position, radius_, std::max(w_.safety.neighbor_dist, 1e-3), s.present);
+    // Cells half neighbor_dist: a robot's nearest max_neighbors are found in the
+    // few cells round it, not in all that neighbor_dist reaches.
+    const double nd = std::max(w_.safety.neighbor_dist, 1e-3);
+    robots_.build(s.position, radius_, nd / 2, s.present);
     dynamic_vertices_.clear();
     std::vector<std::vector<Vec2>> polys;
     for (std::size_t k : w_.dynamic_obstacles)
@@ -145,19 +168,15 @@ class Orca final : public Filter {
     const Vec2 p = s.position[i], v = s.velocity[i];
     const double radius = radius_[i] + k.margin;
     const Vec2 preferred = v + h * u_hat;
-    // Scratch kept per thread: built afresh each call, without allocating.
-    thread_local std::vector<Line> lines;
+    // OrcaScratch kept per thread: built afresh each call, without allocating.
+    thread_local OrcaScratch scratch;
+    std::vector<Line>& lines = scratch.lines;
     lines.clear();
 
     // Polygon obstacles: the edges within RVO2's range (tau_obstacle max_speed + radius)
     // whose outside faces the robot, nearest first.
     const double range = k.time_horizon_obstacle * vmax + radius, range2 = range * range;
-    struct EdgeNear {
-      double dist2;
-      int set;  // 0 static, 1 dynamic
-      std::size_t vertex;
-    };
-    thread_local std::vector<EdgeNear> near;
+    std::vector<EdgeNear>& near = scratch.near;
     near.clear();
     auto consider = [&](const std::vector<Vertex>& vs, int set, std::size_t e) {
       const Vertex& a = vs[e];
@@ -180,17 +199,15 @@ class Orca final : public Filter {
       obstacle_line(vs, nb.vertex, p, v, radius, inv_tau_o, lines);
     }
     // Discs: velocity obstacles of bodies at their own velocity, all this robot's to avoid.
-    struct DiscNear {
-      double dist;
-      std::size_t k;
-    };
-    thread_local std::vector<DiscNear> discs;
+    std::vector<DiscNear>& discs = scratch.discs;
     discs.clear();
     auto disc = [&](std::size_t kk, const Vec2& c) {
       const double d = (c - p).norm() - w_.obstacles[kk].radius;
       if (d < range) discs.push_back({d, kk});
     };
-    for (std::size_t kk : static_discs_) disc(kk, w_.obstacles[kk].position);
+    discs_.for_each_span(p, [&](std::size_t kk, const PlacedCapsule* first, const PlacedCapsule*) {
+      if (first->disc) disc(kk, first->a);
+    });
     for (std::size_t kk : w_.dynamic_obstacles)
       if (state_->has_obstacle(kk) && w_.obstacles[kk].disc()) disc(kk, state_->obstacle_position[kk]);
     std::sort(discs.begin(), discs.end(),
@@ -202,24 +219,32 @@ class Orca final : public Filter {
     }
     const std::size_t hard = lines.size();
 
-    // Robots: the nearest max_neighbors within neighbor_dist (by squared distance, ties by index).
-    struct Agent {
-      double dist2;
-      std::size_t j;
-    };
-    thread_local std::vector<Agent> agents;
+    // Robots: the nearest max_neighbors within neighbor_dist (by squared distance, ties by
+    // index), kept in order as RVO2 keeps them: each found one inserted, the range
+    // shrinking to the farthest kept once there are max_neighbors, the cells visited
+    // nearest first so the walk stops as soon as no cell can hold a nearer one.
+    std::vector<Agent>& agents = scratch.agents;
     agents.clear();
     const double nd2 = k.neighbor_dist * k.neighbor_dist;
-    if (k.max_neighbors > 0)
-      robots_.for_each_slot_near(robots_.slot_of(i), [&](std::size_t sj) {
-        const double d2 = (robots_.position(sj) - p).squaredNorm();
-        if (d2 < nd2) agents.push_back({d2, robots_.id(sj)});
-      });
-    // The nearest max_neighbors, in order (a partial sort: the rest need no order).
-    const std::size_t keep = std::min(agents.size(), static_cast<std::size_t>(k.max_neighbors));
-    std::partial_sort(agents.begin(), agents.begin() + static_cast<std::ptrdiff_t>(keep), agents.end(),
-                      [](const Agent& x, const Agent& y) { return std::tie(x.dist2, x.j) < std::tie(y.dist2, y.j); });
-    agents.resize(keep);
+    const std::size_t most = static_cast<std::size_t>(k.max_neighbors);
+    if (most > 0)
+      robots_.for_each_slot_within(
+          robots_.slot_of(i), [&] { return agents.size() < most ? nd2 : agents.back().dist2; },
+          [&](std::size_t sj) {
+            const double dx = robots_.x(sj) - p.x(), dy = robots_.y(sj) - p.y(), d2 = dx * dx + dy * dy;
+            if (!(d2 < nd2)) return;
+            const std::size_t j = robots_.id(sj);
+            auto after = [&](const Agent& y) { return d2 < y.dist2 || (d2 == y.dist2 && j < y.j); };
+            std::size_t at = agents.size();
+            if (at == most) {
+              if (!after(agents[at - 1])) return;
+              --at;  // the farthest kept makes room
+            } else {
+              agents.emplace_back();
+            }
+            for (; at > 0 && after(agents[at - 1]); --at) agents[at] = agents[at - 1];
+            agents[at] = {d2, j};
+          });
     const double inv_tau = 1.0 / k.time_horizon;
     for (const Agent& a : agents) {
       const std::size_t j = a.j;
@@ -292,7 +317,7 @@ class Orca final : public Filter {
   double rmax_ = 0, obstacle_range_ = 0;
   PointGrid robots_;
   std::vector<Vertex> static_vertices_, dynamic_vertices_;
-  std::vector<std::size_t> static_discs_;
+  ObstacleGrid discs_;  // the static discs, by the obstacle range
   double ox_ = 0, oy_ = 0, cell_ = 1;
   int nx_ = 1, ny_ = 1;
   std::vector<std::size_t> start_;
