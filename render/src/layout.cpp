@@ -159,6 +159,23 @@ int flow_rows(const LegendSize& g, double width, std::vector<Vec2>* at, double x
   return rows;
 }
 
+TitleLine fit_title_line(std::string title, const std::string& caption, double room, int title_px, int caption_px,
+                         int small_px, const std::function<double(const std::string&, int)>& text_width) {
+  if (text_width(title, title_px) + text_width(caption, caption_px) > room) caption_px = small_px;
+  const double title_room = room - text_width(caption, caption_px);
+  if (text_width(title, title_px) > title_room) {
+    const std::string dots = "\u2026";
+    while (!title.empty() && text_width(title + dots, title_px) > title_room) {
+      std::size_t cut = title.size() - 1;  // back to the first byte of the last UTF-8 character
+      while (cut > 0 && (static_cast<unsigned char>(title[cut]) & 0xC0) == 0x80) --cut;
+      title.erase(cut);
+    }
+    while (!title.empty() && title.back() == ' ') title.pop_back();
+    if (!title.empty()) title += dots;
+  }
+  return {title, caption_px};
+}
+
 Layout make_layout(const World& world, int width, int height,
                    const std::function<double(const std::string&, int)>& text_width, const LegendSize& g,
                    const Box* view) {

@@ -71,6 +71,17 @@ enum class LegendPlace { None, Right, Below, Inside };
 // a box whose left edge is x0 and top y_top.
 int flow_rows(const LegendSize& g, double width, std::vector<Vec2>* at = nullptr, double x0 = 0, double y_top = 0);
 
+// The line above the plot: the title on the left, the caption on the right, within
+// `room` px. Where both do not fit, the caption takes the small font; where they still do
+// not, the title loses whole characters from its end and gains an ellipsis (or goes,
+// when not even that fits), so text never runs over text.
+struct TitleLine {
+  std::string title;
+  int caption_px = 0;
+};
+TitleLine fit_title_line(std::string title, const std::string& caption, double room, int title_px, int caption_px,
+                         int small_px, const std::function<double(const std::string&, int)>& text_width);
+
 struct Layout {
   int width = 0, height = 0;  // px
   int tick_px = 0, title_px = 0, small_px = 0;  // font sizes

@@ -111,7 +111,6 @@ void Renderer::Impl::draw_static_layer() {
   // Above the column of y tick labels, clear of one at the very top.
   add_text("y (m)", P.x0 - tick_len - gap * 0.5, P.y1 + font.cap_height(L.tick_px) / 2.0 + gap * 0.6, L.tick_px,
            kText, Align::Right);
-  add_text(opt.title.empty() ? world.name : opt.title, P.x0, P.y1 + gap * 0.6, L.title_px, kText);
   flush_all();
 }
 
@@ -446,7 +445,16 @@ void Renderer::Impl::event_labels(const std::vector<EventRecord>& events, double
 void Renderer::Impl::finish(const std::string& caption, Image& out) {
   flush_all();
   clip(false);
-  add_text(caption, L.plot.x1, L.plot.y1 + L.gap * 0.6, L.tick_px, kText, Align::Right);
+  // The title on the left of the line above the plot, the caption on its right, never
+  // running over each other (detail::fit_title_line).
+  const double y = L.plot.y1 + L.gap * 0.6;
+  const detail::TitleLine line = detail::fit_title_line(
+      opt.title.empty() ? world.name : opt.title, caption, L.plot.x1 - L.plot.x0 - 2 * L.gap, L.title_px, L.tick_px,
+      L.small_px, [&](const std::string& text, int px) { return static_cast<double>(font.width(text, px)); });
+  const std::string& title = line.title;
+  const int caption_px = line.caption_px;
+  if (!title.empty()) add_text(title, L.plot.x0, y, L.title_px, kText);
+  add_text(caption, L.plot.x1, y, caption_px, kText, Align::Right);
   if (L.legend_place != detail::LegendPlace::None) draw_legend();
   flush_all();
   detail::read_pixels(opt.width, opt.height, scratch, out);

@@ -224,3 +224,37 @@ TEST(Legend, TheSharedLegendDrawsEveryWorldsEntriesOnce) {
 }
 
 }  // namespace
+
+// The line above the plot: a title and a caption that do not fit together give the
+// caption the small font, then shorten the title to whole characters and an ellipsis,
+// so the two never overlap. Widths here are 10 px a character at 10 px (a UTF-8
+// character counts once). The control draws both as given: they overlap.
+TEST(TitleLine, TitleAndCaptionNeverOverlap) {
+  using formation::render::detail::fit_title_line;
+  auto width = [](const std::string& s, int px) {
+    double n = 0;
+    for (unsigned char c : s) n += (c & 0xC0) != 0x80;
+    return n * px;
+  };
+  // Both fit: unchanged.
+  auto fits = fit_title_line("paper", "t = 1 s", 500, 10, 10, 5, width);
+  EXPECT_EQ(fits.title, "paper");
+  EXPECT_EQ(fits.caption_px, 10);
+  // The small caption makes room: the title stays whole.
+  auto small = fit_title_line("a title of 24 characters", "caption of 20 chars.", 400, 10, 10, 5, width);
+  EXPECT_EQ(small.title, "a title of 24 characters");
+  EXPECT_EQ(small.caption_px, 5);
+  // Still too long: the title is cut to whole characters and fits.
+  const std::string caption = "traffic: formation at t = 0, 10, 20, 30, 45 s";
+  const std::string title = "RVO2's circle of 20 under safety: orca, été";
+  EXPECT_GT(width(title, 16) + width(caption, 13), 800.0) << "the control: as given they overlap";
+  auto cut = fit_title_line(title, caption, 800, 16, 13, 10, width);
+  EXPECT_EQ(cut.caption_px, 10);
+  EXPECT_LE(width(cut.title, 16) + width(caption, cut.caption_px), 800.0);
+  EXPECT_EQ(cut.title, "RVO2's circle of 20\u2026") << "cut, and the space before the ellipsis dropped";
+  // No room at all: no title rather than a bare ellipsis over the caption.
+  EXPECT_EQ(fit_title_line(title, caption, 400, 16, 13, 10, width).title, "");
+  // A cut that lands inside a multi-byte character drops the whole character.
+  auto utf = fit_title_line("ééééé", "", 35, 10, 10, 5, width);
+  EXPECT_EQ(utf.title, "éé\u2026");
+}
