@@ -35,6 +35,10 @@ say "docs/sweep_beta.png: success against beta over random obstacle fields"
 say "docs/rooms_corridor.png: a wedge narrows to pass a corridor"
 "$f" figure worlds/rooms/corridor.yaml -o "$tmp/rooms_corridor.png" --size 960x600 --quiet
 
+say "docs/safety_circle.png: RVO2's circle of 20 under orca (a shipped plug-in drives each for the point opposite)"
+"$f" figure --plugin "$build/examples/safety/libtraffic.so" examples/safety/circle.yaml --set safety.type=orca \
+  -o "$tmp/safety_circle.png" --at 0,30,64 --no-links --size 960x600 --title "RVO2's circle of 20 under orca" --quiet
+
 say "docs/plot_consensus.png: time series of one run"
 "$f" run worlds/compare/consensus.yaml --out "$tmp/consensus" --quiet
 "$f" plot "$tmp/consensus" --y shape_error,clearance,speed -o "$tmp/plot_consensus.png" --size 960x300 \
@@ -44,7 +48,7 @@ say "docs/paper_view.html: the paper's run, to replay in a browser"
 "$f" run worlds/paper.yaml --out "$tmp/paper" --quiet
 "$f" view "$tmp/paper" -o "$tmp/paper_view.html" --title "The paper's scene (worlds/paper.yaml)" --quiet
 
-for png in paper_figure compare fault_figure sweep_beta rooms_corridor plot_consensus; do
+for png in paper_figure compare fault_figure sweep_beta rooms_corridor safety_circle plot_consensus; do
   mv "$tmp/$png.png" "docs/$png.png"
   echo "wrote docs/$png.png"
 done
