@@ -34,3 +34,20 @@ target_compile_definitions(formation_rooms_bench PRIVATE FORMATION_SOURCE_DIR="$
 add_executable(formation_safety_bench safety_bench.cpp ${PROJECT_SOURCE_DIR}/src/box2d_bodies.cpp)
 target_include_directories(formation_safety_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(formation_safety_bench PRIVATE formation_core box2d::box2d)
+
+# Our orca against RVO2 2.0's own doStep (docs/performance.md "Safety filters"), only with
+# -DFORMATION_RVO2_SOURCE=DIR, a checkout of RVO2 2.0 the user brings; no test uses it.
+set(FORMATION_RVO2_SOURCE "" CACHE PATH "A checkout of RVO2 2.0, for bench/rvo2_bench.cpp (optional)")
+if(FORMATION_RVO2_SOURCE)
+  file(GLOB _rvo2_sources ${FORMATION_RVO2_SOURCE}/src/*.cc)
+  if(NOT _rvo2_sources)
+    message(FATAL_ERROR "FORMATION_RVO2_SOURCE=${FORMATION_RVO2_SOURCE} has no src/*.cc: give a checkout of RVO2 2.0")
+  endif()
+  find_package(OpenMP)
+  add_executable(formation_rvo2_bench rvo2_bench.cpp ${_rvo2_sources} ${PROJECT_SOURCE_DIR}/src/box2d_bodies.cpp)
+  target_include_directories(formation_rvo2_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${FORMATION_RVO2_SOURCE}/src)
+  target_link_libraries(formation_rvo2_bench PRIVATE formation_core box2d::box2d)
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(formation_rvo2_bench PRIVATE OpenMP::OpenMP_CXX)  # RVO2's doStep is an OpenMP loop
+  endif()
+endif()

@@ -9,18 +9,15 @@
 //
 //     build-bench/bench/formation_safety_bench [--rounds 5] [--steps 20]
 #include "median.hpp"
+#include "safety_scene.hpp"
 #include <formation/safety.hpp>
-#include <formation/world_loader.hpp>
 
 #include "box2d_bodies.hpp"
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -28,32 +25,8 @@ using formation::State;
 using formation::Vec2;
 using formation::World;
 
-namespace {
-
 using formation::bench::median;
-
-World scene(int n, const std::string& type) {
-  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> jitter(-0.15, 0.15), vel(-0.8, 0.8);
-  std::ostringstream y;
-  y.precision(10);
-  y << "time: {dt: 0.02, duration: 1}\ngoal: {position: [-20, -20]}\n"
-       "controller: {type: apf, max_speed: 1.5, max_accel: 2}\nrobot_defaults: {radius: 0.4}\n"
-       "safety: {type: " << type << "}\nrobots:\n";
-  for (int k = 0; k < n; ++k) {
-    const double x = 2.0 * (k % side) + jitter(rng), yy = 2.0 * (k / side) + jitter(rng);
-    y << "  - {name: r" << k << ", position: [" << x << ", " << yy << "], velocity: [" << vel(rng) << ", " << vel(rng)
-      << "]" << (k == 0 ? ", leader: true" : "") << "}\n";
-  }
-  y << "obstacles:\n";
-  for (int k = 0; k < std::max(1, n / 100); ++k)
-    y << "  - {name: o" << k << ", position: [" << 2.0 * ((k % 10) * side / 10 + 0.5) << ", "
-      << 2.0 * ((k / 10 % 10) * side / 10 + (k / 100) % 7 + 0.5) << "], radius: 0.1}\n";
-  return formation::load_world_string(y.str(), "safety_bench.yaml");
-}
-
-}  // namespace
+using formation::bench::scene;
 
 int main(int argc, char** argv) {
   int rounds = 5, steps = 20;
@@ -65,13 +38,7 @@ int main(int argc, char** argv) {
     // The discs sit at the centres of lattice squares, between four robots.
     const World cbf = scene(n, "cbf"), orca = scene(n, "orca");
     const State s = State::initial(cbf);
-    std::mt19937 rng(11);
-    std::uniform_real_distribution<double> a(-2, 2);
-    std::vector<Vec2> u_hat(s.position.size());
-    for (Vec2& u : u_hat) {
-      u = Vec2(a(rng), a(rng));
-      if (u.norm() > 2) u *= 2 / u.norm();
-    }
+    const std::vector<Vec2> u_hat = formation::bench::commands(s.position.size());
     std::vector<double> tb, tc, to, rc, ro;
     std::int64_t changed_c = 0, changed_o = 0, infeasible_c = 0, infeasible_o = 0;
     for (int r = 0; r < rounds; ++r) {
