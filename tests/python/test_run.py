@@ -155,3 +155,28 @@ def test_simulation_step_applies_the_worlds_safety_filter():
     assert run("none") > 0
     assert run("cbf") == 0
     assert run("orca") == 0
+
+
+def test_a_python_controller_runs_under_the_worlds_safety_filter():
+    """docs/safety.md: the filter sits under every controller, a Python one too. Two robots
+    that a Python law drives head-on touch without a filter and not with either."""
+    def rush(view):
+        p = view.positions
+        u = np.zeros_like(p)
+        if p[0][0] < p[1][0]:
+            u[0], u[1] = [2.0, 0.0], [-2.0, 0.0]
+        u[np.abs(view.velocities[:, 0]) >= 1.0] = 0.0
+        return u
+
+    def contacts(safety):
+        w = formation.load({"time": {"dt": 0.02, "duration": 8}, "goal": {"position": [20, 0]},
+                            "controller": {"max_accel": 2, "max_speed": 1},
+                            "robots": [{"name": "a", "position": [0, 0], "leader": True},
+                                       {"name": "b", "position": [6, 0.1]}],
+                            "safety": {"type": safety}})
+        r = formation.run(w, controller=rush)
+        assert (r.summary["safety"] is None) == (safety == "none")
+        return r.summary["contacts"]["robot_robot"]
+    assert contacts("none") > 0
+    assert contacts("cbf") == 0
+    assert contacts("orca") == 0
