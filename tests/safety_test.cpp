@@ -547,3 +547,25 @@ TEST(SafetyNeighbours, TheRowWalkFindsWhatBruteForceFinds) {
   EXPECT_EQ(scenes, 12);
   EXPECT_GT(mismatched_control, 1000) << "looking half as far should miss neighbours";
 }
+
+// |u| <= max_accel holds with no row too: a lone robot whose law (a plug-in, Python) asks
+// for three times max_accel gets the nearest point of the disc, as with rows; within it,
+// and an ulp over (a saturated law's rounding), u_hat is kept bit for bit.
+TEST(SafetyCbf, ALoneRobotsCommandIsCutToTheDisc) {
+  const World w = formation::load_world_string(
+      "time: {dt: 0.02, duration: 1}\ngoal: {position: [50, 0]}\ncontroller: {type: apf, max_accel: 2}\n"
+      "safety: {type: cbf}\nrobots:\n  - {name: a, position: [0, 0], leader: true}\n  - {name: b, position: [30, 0]}\n",
+      "lone.yaml");
+  const State s = State::initial(w);
+  formation::SafetyFilter filter(w);
+  std::vector<Vec2> u = {Vec2(6, -0.5), Vec2(1.2, 1.6)};
+  const std::vector<Vec2> u_hat = u;
+  const formation::SafetyStep step = filter.filter(s, u);
+  EXPECT_NEAR(u[0].norm(), 2.0, 1e-12);
+  EXPECT_NEAR(u[0].normalized().dot(u_hat[0].normalized()), 1.0, 1e-12);
+  EXPECT_EQ(u[1], u_hat[1]);
+  EXPECT_EQ(step.interventions, 1);
+  std::vector<Vec2> ulp = {Vec2(std::nextafter(2.0, 3.0), 0), Vec2(0, 0)};
+  filter.filter(s, ulp);
+  EXPECT_EQ(ulp[0], Vec2(std::nextafter(2.0, 3.0), 0));
+}

@@ -129,7 +129,9 @@ class Cbf final : public Filter {
     for (const CbfRow& r : obstacle_rows) lines.push_back(half_plane(r.a, r.b));
     for (const CbfRow& r : robot_rows) lines.push_back(half_plane(r.a, r.b));
     if (lines.empty()) {
-      out.u = u_hat;
+      // No row: the nearest point of the disc |u| <= alpha, which is u_hat unless a law
+      // (a plug-in, Python) asked for more than max_accel; an ulp over is rounding, kept.
+      out.u = u_norm > alpha * (1 + 1e-12) ? Vec2(u_hat * (alpha / u_norm)) : u_hat;
       return out;
     }
     Vec2 u = u_hat;
