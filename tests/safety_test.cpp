@@ -569,3 +569,30 @@ TEST(SafetyCbf, ALoneRobotsCommandIsCutToTheDisc) {
   filter.filter(s, ulp);
   EXPECT_EQ(ulp[0], Vec2(std::nextafter(2.0, 3.0), 0));
 }
+
+// A law saturated to max_accel can land an ulp outside |u| <= max_accel. With a row it
+// meets, that command is kept and is no intervention (projecting it moved it by 1e-16
+// and counted a quarter of the paper world's interventions under cbf as corrections).
+// The control: the same robot closing on its neighbour at 2.5 m/s, accelerating toward
+// it, is cut and counted.
+TEST(SafetyCbf, ASaturatedCommandAnUlpOverIsNoIntervention) {
+  auto pair = [](const char* velocity) {
+    return formation::load_world_string(
+        std::string("time: {dt: 0.02, duration: 1}\ngoal: {position: [50, 0]}\n"
+                    "controller: {type: apf, max_accel: 2, max_speed: 3}\nsafety: {type: cbf}\nrobots:\n"
+                    "  - {name: a, position: [0, 0], leader: true, velocity: ") +
+            velocity + "}\n  - {name: b, position: [2.5, 0]}\n",
+        "pair.yaml");
+  };
+  const World rest = pair("[0, 0]"), closing = pair("[2.5, 0]");
+  const Vec2 away(-std::nextafter(2.0, 3.0), 0), toward(2.0, 0);
+  ASSERT_GT(away.norm(), 2.0);
+  std::vector<Vec2> u = {away, Vec2(0, 0)};
+  formation::SafetyFilter at_rest(rest);
+  EXPECT_EQ(at_rest.filter(State::initial(rest), u).interventions, 0);
+  EXPECT_EQ(u[0], away);
+  std::vector<Vec2> v = {toward, Vec2(0, 0)};
+  formation::SafetyFilter approaching(closing);
+  EXPECT_GE(approaching.filter(State::initial(closing), v).interventions, 1);
+  EXPECT_LT(v[0].x(), toward.x());
+}

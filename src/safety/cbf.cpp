@@ -115,7 +115,9 @@ class Cbf final : public Filter {
     // u_hat inside the disc and clear of every row by more than rounding: the solve below
     // would return u_hat itself, so the rows need no order and no program.
     const double u_norm = u_hat.norm();
-    if (u_norm <= alpha) {
+    // Within the disc, or over it by rounding alone (a law saturated to max_accel).
+    const bool in_disc = u_norm <= alpha * (1 + 1e-12);
+    if (in_disc) {
       auto clear = [&](const CbfRow& r) { return r.a.dot(u_hat) - r.b < -1e-12 * (std::abs(r.b) + u_norm + 1); };
       if (std::all_of(obstacle_rows.begin(), obstacle_rows.end(), clear) &&
           std::all_of(robot_rows.begin(), robot_rows.end(), clear)) {
@@ -130,8 +132,8 @@ class Cbf final : public Filter {
     for (const CbfRow& r : robot_rows) lines.push_back(half_plane(r.a, r.b));
     if (lines.empty()) {
       // No row: the nearest point of the disc |u| <= alpha, which is u_hat unless a law
-      // (a plug-in, Python) asked for more than max_accel; an ulp over is rounding, kept.
-      out.u = u_norm > alpha * (1 + 1e-12) ? Vec2(u_hat * (alpha / u_norm)) : u_hat;
+      // (a plug-in, Python) asked for more than max_accel.
+      out.u = in_disc ? u_hat : Vec2(u_hat * (alpha / u_norm));
       return out;
     }
     Vec2 u = u_hat;
@@ -139,7 +141,7 @@ class Cbf final : public Filter {
     // Untouched when u_hat met every row and the disc: keep its bits. (program2 keeps an
     // inside target too, but a command the law saturated to max_accel can sit an ulp
     // outside |u| <= alpha, and its projection would count as an intervention.)
-    bool met = u_norm <= alpha;
+    bool met = in_disc;
     for (const Line& l : lines) met = met && violation(l, u_hat) <= 0;
     out.u = met ? u_hat : u;
     return out;
