@@ -88,7 +88,6 @@
       this.n = this.robots.length;
       this.radius = j.world.robots.map(r => r.radius);
       this.t = Float64Array.from(j.t);
-      this.steps = j.step;
       this.T = this.t.length;
       this.pos = floats(j.pos);
       this.vel = floats(j.vel);
@@ -277,7 +276,7 @@
     const cb = el('input', { type: 'checkbox', id: 'layer-' + key }, lab);
     cb.checked = on;
     lab.appendChild(document.createTextNode(' ' + text));
-    cb.addEventListener('change', () => { layers[key] = cb.checked; invalidate(true); });
+    cb.addEventListener('change', () => { layers[key] = cb.checked; invalidate(); });
   }
 
   const chartBox = el('div', { id: 'charts' }, document.body);
@@ -329,7 +328,7 @@
     const p = panels[0];
     const s = Math.min(p.w / Math.max(1e-9, x1 - x0), p.h / Math.max(1e-9, y1 - y0));
     state.view = { cx: (x0 + x1) / 2, cy: (y0 + y1) / 2, s };
-    invalidate(true);
+    invalidate();
   }
   const toPx = (p, x, y) => [p.w / 2 + (x - state.view.cx) * state.view.s, p.h / 2 - (y - state.view.cy) * state.view.s];
   const toWorld = (p, X, Y) => [state.view.cx + (X - p.w / 2) / state.view.s, state.view.cy - (Y - p.h / 2) / state.view.s];
