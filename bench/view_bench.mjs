@@ -1,6 +1,7 @@
 // Speed of formation view's page in headless Chromium (docs/performance.md, "The viewer"):
 //  1. a frame at 1,000 robots with trails, while the run plays (the trails grow by one
-//     state a frame) and after a zoom (every trail drawn again);
+//     state a frame), while zooming (the trails moved) and after a zoom rests (every
+//     trail drawn again);
 //  2. the first frame of a page at the 25 MB cap, from navigation start.
 // Medians over repeated runs, in one process. Needs scripts/setup-browser-tests.sh.
 //   node bench/view_bench.mjs [BUILD_DIR]        (default: build)
@@ -46,7 +47,19 @@ try {
     }
     return out;
   });
-  // After a zoom: the static layer and every trail drawn again.
+  // During a zoom (the wheel, +/-): the trails drawn before it, moved and scaled.
+  const zooming = await page.evaluate(() => {
+    const v = window.formationView, out = [];
+    const probe = document.querySelector('.panel canvas').getContext('2d');
+    for (let k = 0; k < 20; k++) {
+      const t0 = performance.now();
+      v.zoom(k % 2 ? 1 / 1.05 : 1.05);
+      probe.getImageData(0, 0, 1, 1);
+      out.push(performance.now() - t0);
+    }
+    return out;
+  });
+  // Once the view rests (and after setView): the static layer and every trail drawn again.
   const redrawn = await page.evaluate(() => {
     const v = window.formationView, out = [];
     const probe = document.querySelector('.panel canvas').getContext('2d');
@@ -72,6 +85,7 @@ try {
   console.log(JSON.stringify({
     chromium: version,
     frame_playing_ms: { median: median(playing), p90: [...playing].sort((a, b) => a - b)[Math.floor(playing.length * 0.9)], frames: playing.length },
+    frame_while_zooming_ms: { median: median(zooming), frames: zooming.length },
     frame_after_zoom_ms: { median: median(redrawn), frames: redrawn.length },
     first_frame_ms: { median: median(loads), all: loads, page_mb: size / 1e6 }
   }, null, 2));

@@ -165,6 +165,29 @@ try {
   const s1 = (await page.evaluate(() => window.formationView.view())).scale;
   check('+ zooms in', Math.abs(s1 / s0 - 1.25) < 1e-9, s0 + ' -> ' + s1);
 
+  // A zoom shows the trails drawn before it, moved and scaled, at once, and draws them
+  // afresh once the view rests. A point of the leader's path at t = 20 s lies on a trail
+  // pixel in both frames; the control, a point 3 m beside the path, does not.
+  await page.evaluate(b => { window.formationView.setView(...b); window.formationView.seek(40); }, box);
+  const lead20 = traj.find(r => +r.step === 2000 && r.robot === 'leader');
+  const trailAt = await page.evaluate(lead => {
+    const v = window.formationView, c = document.querySelector('.panel canvas'), g = c.getContext('2d');
+    const dpr = c.width / v.view().width;
+    // The leader's trail is red.
+    const red = (x, y) => { const [X, Y] = v.toPixel(x, y); const d = g.getImageData(Math.round(X * dpr), Math.round(Y * dpr), 1, 1).data; return d[0] - d[2] > 25; };
+    const layers0 = v.stats().trail_layers;
+    v.zoom(1.25);
+    const moved = { on: red(lead[0], lead[1]), off: red(lead[0], lead[1] + 3), layers: v.stats().trail_layers - layers0 };
+    return new Promise(done => setTimeout(() => {
+      v.redraw();
+      done({ moved, rested: { on: red(lead[0], lead[1]), off: red(lead[0], lead[1] + 3), layers: v.stats().trail_layers - layers0 } });
+    }, 400));
+  }, [+lead20.x, +lead20.y]);
+  check('a zoom moves the trails already drawn instead of drawing them again', trailAt.moved.layers === 0 && trailAt.moved.on && !trailAt.moved.off,
+    JSON.stringify(trailAt.moved));
+  check('once the view rests the trails are drawn afresh', trailAt.rested.layers >= 1 && trailAt.rested.on && !trailAt.rested.off,
+    JSON.stringify(trailAt.rested));
+
   // Hover shows the right robot's numbers; a click follows it.
   await page.evaluate(b => { window.formationView.setView(...b); window.formationView.seek(40); }, box);
   const drawn40 = await page.evaluate(() => window.formationView.robots(0));

@@ -245,7 +245,7 @@
     if (s.collision_free !== undefined) facts.push(s.collision_free ? 'no contact' : (s.contacts && s.contacts.count !== undefined ? s.contacts.count : 'some') + ' contacts');
     el('span', { text: facts.join(', ') }, cap);
     const canvas = el('canvas', {}, p);
-    return { run, el: p, canvas, ctx: canvas.getContext('2d'), w: 0, h: 0, staticLayer: null, staticKey: '', trail: null, trailKey: '', trailUpTo: -1, drawn: [] };
+    return { run, el: p, canvas, ctx: canvas.getContext('2d'), w: 0, h: 0, staticLayer: null, staticKey: '', trail: null, trailKey: '', trailView: null, trailUpTo: -1, drawn: [] };
   });
 
   const controls = el('div', { id: 'controls' }, document.body);
@@ -343,7 +343,7 @@
       p.canvas.style.width = each + 'px'; p.canvas.style.height = h + 'px';
       p.canvas.width = Math.round(each * dpr); p.canvas.height = Math.round(h * dpr);
       p.dpr = dpr;
-      p.staticKey = ''; p.trailKey = '';
+      p.staticKey = ''; p.trailKey = ''; p.trail = null;  // a new size: no old layer to move
     }
     const cw = Math.max(200, Math.floor((chartBox.clientWidth - 12) / 2));
     for (const c of charts) {
@@ -440,16 +440,9 @@
     p.staticKey = viewKey() + JSON.stringify([layers.obstacles, layers.ranges]);
   }
 
-  // Trails up to state k, drawn into their own layer; only the new part when time runs on.
-  function drawTrails(p, k) {
-    const run = p.run, key = viewKey();
-    if (!p.trail || p.trailKey !== key || k < p.trailUpTo) {
-      p.trail = layerCanvas(p);
-      p.trailKey = key;
-      p.trailUpTo = 0;
-    }
-    if (k <= p.trailUpTo) return;
-    const ctx = p.trail.ctx, from = p.trailUpTo;
+  // Trails of states [from, k] as lines into ctx, in the current view.
+  function strokeTrails(p, ctx, from, k) {
+    const run = p.run;
     ctx.lineWidth = 1.3; ctx.lineJoin = 'round';
     for (const leaderPass of [false, true]) {
       ctx.beginPath();
@@ -465,7 +458,31 @@
       ctx.strokeStyle = leaderPass ? C.leaderTrail : C.trail;
       ctx.stroke();
     }
-    p.trailUpTo = k;
+  }
+
+  // Trails up to state k, drawn into their own layer; only the new part when time runs on.
+  // While a zoom or pan goes on (SETTLE_MS since the last move), the layer drawn before
+  // it is shown moved and scaled to the new view instead of being drawn again; the layer
+  // is drawn afresh once the view rests. Returns how to place the layer on the panel.
+  function drawTrails(p, k) {
+    const key = viewKey();
+    if (p.trail && p.trailKey !== key && k >= p.trailUpTo && !state.follow &&
+        performance.now() - lastViewMove < SETTLE_MS) {
+      const a = p.trailView, v = state.view, r = v.s / a.s;
+      return { r, ox: p.w / 2 * (1 - r) + (a.cx - v.cx) * v.s, oy: p.h / 2 * (1 - r) - (a.cy - v.cy) * v.s };
+    }
+    if (!p.trail || p.trailKey !== key || k < p.trailUpTo) {
+      trailLayers++;
+      p.trail = layerCanvas(p);
+      p.trailKey = key;
+      p.trailView = { ...state.view };
+      p.trailUpTo = 0;
+    }
+    if (k > p.trailUpTo) {
+      strokeTrails(p, p.trail.ctx, p.trailUpTo, k);
+      p.trailUpTo = k;
+    }
+    return null;
   }
 
   function drawPanel(p) {
@@ -473,7 +490,19 @@
     ctx.setTransform(p.dpr, 0, 0, p.dpr, 0, 0);
     if (p.staticKey !== viewKey() + JSON.stringify([layers.obstacles, layers.ranges])) drawStatic(p);
     ctx.drawImage(p.staticLayer, 0, 0, p.w, p.h);
-    if (layers.trails) { drawTrails(p, k); ctx.drawImage(p.trail.c, 0, 0, p.w, p.h); }
+    if (layers.trails) {
+      const moved = drawTrails(p, k);
+      if (!moved) {
+        ctx.drawImage(p.trail.c, 0, 0, p.w, p.h);
+      } else {
+        ctx.save();
+        ctx.translate(moved.ox, moved.oy);
+        ctx.scale(moved.r, moved.r);
+        ctx.drawImage(p.trail.c, 0, 0, p.w, p.h);
+        ctx.restore();
+        if (k > p.trailUpTo) strokeTrails(p, ctx, p.trailUpTo, k);  // what time added since, in the new view
+      }
+    }
     // Moving, added and removed obstacles where this state has them.
     for (const ob of run.obstacles) {
       if (ob.dynamic < 0) continue;
@@ -701,6 +730,15 @@
   // ---- the loop -------------------------------------------------------------------------
   let dirty = true;
   function invalidate() { dirty = true; }
+  // A zoom or pan: redraw now with the trails moved, and again once the view has rested.
+  const SETTLE_MS = 150;
+  let lastViewMove = -Infinity, settleTimer = null, trailLayers = 0;
+  function viewMoved() {
+    lastViewMove = performance.now();
+    invalidate();
+    clearTimeout(settleTimer);
+    settleTimer = setTimeout(invalidate, SETTLE_MS + 10);
+  }
   function draw() {
     const start = performance.now();
     if (state.follow) {
@@ -749,7 +787,7 @@
     state.view.cx = wx - (X - p.w / 2) / state.view.s;
     state.view.cy = wy + (Y - p.h / 2) / state.view.s;
     state.follow = null;
-    invalidate();
+    viewMoved();
   }
 
   bPlay.addEventListener('click', () => (state.playing ? pause() : play()));
@@ -811,7 +849,7 @@
         state.view.cx = drag.cx - (ev.clientX - drag.x) / state.view.s;
         state.view.cy = drag.cy + (ev.clientY - drag.y) / state.view.s;
         tip.style.display = 'none';
-        invalidate();
+        viewMoved();
         return;
       }
       const d = robotUnder(p, ev.clientX - r.left, ev.clientY - r.top);
@@ -886,7 +924,8 @@
     setLayer: (name, on) => { const cb = document.getElementById('layer-' + name); cb.checked = on; layers[name] = on; draw(); },
     following: () => (state.follow ? state.follow.name : null),
     redraw: () => draw(),
-    stats: () => ({ draws: drawCount, last_ms: lastDrawMs, first_frame_ms: firstFrameMs, times: drawTimes.slice() }),
+    stats: () => ({ draws: drawCount, last_ms: lastDrawMs, first_frame_ms: firstFrameMs, times: drawTimes.slice(), trail_layers: trailLayers }),
+    zoom: factor => { zoomAt(panels[0], panels[0].w / 2, panels[0].h / 2, factor); draw(); },
     stride: DATA.stride
   };
 })();
