@@ -72,9 +72,10 @@ class Cbf final : public Filter {
     const Vec2 p = s.position[i], v = s.velocity[i];
     const double rho = radius_[i];
     RobotResult out;
-    // CbfScratch kept per thread: a robot's rows are built afresh each call, without allocating.
+    // Scratch kept per thread: a robot's rows are built afresh each call, without allocating.
     thread_local CbfScratch scratch;
-    std::vector<CbfRow>&obstacle_rows = scratch.obstacle_rows, &robot_rows = scratch.robot_rows;
+    std::vector<CbfRow>& obstacle_rows = scratch.obstacle_rows;
+    std::vector<CbfRow>& robot_rows = scratch.robot_rows;
     std::vector<Line>& lines = scratch.lines;
     obstacle_rows.clear();
     robot_rows.clear();

@@ -168,7 +168,7 @@ class Orca final : public Filter {
     const Vec2 p = s.position[i], v = s.velocity[i];
     const double radius = radius_[i] + k.margin;
     const Vec2 preferred = v + h * u_hat;
-    // OrcaScratch kept per thread: built afresh each call, without allocating.
+    // Scratch kept per thread: built afresh each call, without allocating.
     thread_local OrcaScratch scratch;
     std::vector<Line>& lines = scratch.lines;
     lines.clear();
@@ -221,8 +221,8 @@ class Orca final : public Filter {
 
     // Robots: the nearest max_neighbors within neighbor_dist (by squared distance, ties by
     // index), kept in order as RVO2 keeps them: each found one inserted, the range
-    // shrinking to the farthest kept once there are max_neighbors, the cells visited
-    // nearest first so the walk stops as soon as no cell can hold a nearer one.
+    // shrinking to the farthest kept once there are max_neighbors, and the rows of cells
+    // walked outward only as wide as that range (PointGrid::for_each_slot_within).
     std::vector<Agent>& agents = scratch.agents;
     agents.clear();
     const double nd2 = k.neighbor_dist * k.neighbor_dist;
