@@ -31,46 +31,28 @@ try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 1000 }, deviceScaleFactor: 1 });
   await page.goto('file://' + path.join(work, 'crowd.html'));
   await page.waitForFunction(() => window.formationView && window.formationView.ready);
-  // Playing: every kept state in turn, each frame timed inside the page.
-  // A frame is timed from the draw call until one of its pixels can be read back, so the
-  // canvas's deferred raster work counts too.
-  const playing = await page.evaluate(() => {
+  // Each frame is timed inside the page, from the draw call until one of its pixels can be
+  // read back, so the canvas's deferred raster work counts too.
+  //  - play: every kept state in turn, as the run plays (300 frames);
+  //  - zoom: a zoom as the wheel or +/- makes it: the trails drawn before it, moved and scaled;
+  //  - view: once the view rests (and after setView): the static layer and every trail drawn again.
+  const timed = (kind, frames) => page.evaluate(([kind, frames]) => {
     const v = window.formationView, out = [];
     const probe = document.querySelector('.panel canvas').getContext('2d');
-    v.seek(0);
-    const frames = 300, end = v.end;
+    if (kind === 'play') v.seek(0);
     for (let k = 1; k <= frames; k++) {
-      const t0 = performance.now();
-      v.seek((k / frames) * end);
-      probe.getImageData(0, 0, 1, 1);
-      out.push(performance.now() - t0);
-    }
-    return out;
-  });
-  // During a zoom (the wheel, +/-): the trails drawn before it, moved and scaled.
-  const zooming = await page.evaluate(() => {
-    const v = window.formationView, out = [];
-    const probe = document.querySelector('.panel canvas').getContext('2d');
-    for (let k = 0; k < 20; k++) {
-      const t0 = performance.now();
-      v.zoom(k % 2 ? 1 / 1.05 : 1.05);
-      probe.getImageData(0, 0, 1, 1);
-      out.push(performance.now() - t0);
-    }
-    return out;
-  });
-  // Once the view rests (and after setView): the static layer and every trail drawn again.
-  const redrawn = await page.evaluate(() => {
-    const v = window.formationView, out = [];
-    const probe = document.querySelector('.panel canvas').getContext('2d');
-    for (let k = 0; k < 20; k++) {
       const w = v.view(), t0 = performance.now();
-      v.setView(w.cx - 30 - k * 0.1, w.cy - 20, w.cx + 30, w.cy + 20);
+      if (kind === 'play') v.seek((k / frames) * v.end);
+      else if (kind === 'zoom') v.zoom(k % 2 ? 1.05 : 1 / 1.05);
+      else v.setView(w.cx - 30 - k * 0.1, w.cy - 20, w.cx + 30, w.cy + 20);
       probe.getImageData(0, 0, 1, 1);
       out.push(performance.now() - t0);
     }
     return out;
-  });
+  }, [kind, frames]);
+  const playing = await timed('play', 300);
+  const zooming = await timed('zoom', 20);
+  const redrawn = await timed('view', 20);
   await page.close();
   const size = fs.statSync(path.join(work, 'cap.html')).size;
   const loads = [];
