@@ -583,6 +583,12 @@ cli_test_path(view_decimated 0 "1 run, [0-9]+ of 1501 states \\(1 in [0-9]+ kept
               sh -c "rm -rf view_cli2 && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --out view_cli2/paper --quiet && $<TARGET_FILE:formation> view view_cli2/paper -o view_cli2/small.html --max-size 0.12 && test $(stat -c %s view_cli2/small.html) -le 120000")
 cli_test_path(run_view 0 "view +.*run_view.html" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/run_view.html
               $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/faults/moving_obstacle.yaml --view ${CMAKE_CURRENT_BINARY_DIR}/run_view.html --force)
+# Names holding </script> or <!-- stay inside the page's JSON (no browser needed).
+add_test(NAME cli.view_hostile_names
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/view_hostile_names.sh $<TARGET_FILE:formation>
+                 ${CMAKE_CURRENT_BINARY_DIR}/view_hostile_names)
+set_tests_properties(cli.view_hostile_names PROPERTIES PASS_REGULAR_EXPRESSION "PASS: hostile names"
+                     FAIL_REGULAR_EXPRESSION "FAIL:")
 cli_test(view_not_a_run 2 "trajectory.csv: cannot read it|world.json: cannot read it" view ${PROJECT_SOURCE_DIR}/docs -o x.html)
 cli_test(view_not_html 2 "view writes HTML; name the file [*].html, not 'x.png'" view . -o x.png)
 cli_test(run_view_bad 2 "--view: must be FILE.html, 'arena' or X0,Y0,X1,Y1 in metres, got 'page.htm1'"

@@ -327,3 +327,41 @@ TEST(Network, RangeLinksAreExactlyThePairsWithinRangeAsRobotsMove) {
   }
   EXPECT_GT(links, 100000u);  // the graph is not trivially empty
 }
+
+// The leader's state relayed hop by hop (docs/sensing.md): a message sent at step tau
+// carries the sender's state then and what the sender knew of the leader before that
+// step's messages. So on the chain L - a - b - c with delay d, a robot h hops from the
+// leader holds, at step t, the leader's state of step t - (h d + h - 1): a t - d, b
+// t - 1 - 2d, c t - 2 - 3d. The control is the chain itself: each hop adds d + 1 steps,
+// so a relay that passed on the sender's knowledge one step late or early, or a delay
+// counted once per path instead of per hop, gives another age at some hop.
+TEST(Network, ARelayedLeaderStateAgesByDelayPlusOneStepPerHop) {
+  for (int d : {0, 1, 3}) {
+    const World w = world(
+        "time: {dt: 0.01, duration: 10}\ncontroller: {type: leader_follower}\n"
+        "formation: {shape: column, spacing: 2}\ngoal: {position: [20, 0]}\n"
+        "robots:\n  - {name: L, position: [0, 0], leader: true}\n  - {name: a, position: [-2, 0]}\n"
+        "  - {name: b, position: [-4, 0]}\n  - {name: c, position: [-6, 0]}\n"
+        "communication: {edges: [[L, a], [a, b], [b, c]], delay: " + std::to_string(d) + "}\n");
+    formation::detail::Network net(w, true);
+    const formation::Team team = formation::Team::whole(4, 0);
+    State s = State::initial(w);
+    for (std::int64_t t = 0; t < 40; ++t) {
+      s.step = t;
+      s.position[0] = Vec2(0.01 * static_cast<double>(t), 0);  // the leader's state tells its step
+      net.exchange(s, team, 0.0);
+      for (std::size_t hop = 1; hop <= 3; ++hop) {
+        const auto& info = net.leader_info(hop);
+        const std::int64_t age = static_cast<std::int64_t>(hop) * (d + 1) - 1;
+        if (t < age) {
+          // Before any message could come this far: the leader's initial state, from before step 0.
+          EXPECT_LT(info.stamp, 0) << "d " << d << " hop " << hop << " step " << t;
+          EXPECT_EQ(info.p, Vec2(0, 0));
+          continue;
+        }
+        EXPECT_EQ(info.stamp, t - age) << "d " << d << " hop " << hop << " step " << t;
+        EXPECT_EQ(info.p, Vec2(0.01 * static_cast<double>(t - age), 0)) << "d " << d << " hop " << hop << " step " << t;
+      }
+    }
+  }
+}

@@ -10,6 +10,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "robots/control_point.hpp"
 #include "test_files.hpp"
 
 #include <algorithm>
@@ -349,4 +350,34 @@ robots:
   EXPECT_EQ(w.robots[0].model.type, formation::ModelType::DifferentialDrive);
   EXPECT_EQ(w.robots[1].model.type, formation::ModelType::DoubleIntegrator);
   EXPECT_TRUE(w.robots[1].model.preset.empty());
+}
+
+// What the laws read of a heading robot (src/robots/control_point.cpp): its control point
+// xi = p + d e and xi_dot = v e + d omega e_perp, checked against the derivative of xi
+// along the robot's own motion (p moving at v e, theta turning at omega), by central
+// differences. The control: the other sign of the turning term, v e - d omega e_perp, is
+// 2 d omega = 0.48 m/s away, far outside the tolerance.
+TEST(Robots, TheControlPointMovesAtVEPlusDOmegaEPerpWhileTurning) {
+  const double d = 0.16, v = 0.7, omega = 1.5, theta = 0.6;
+  const World w = world("{type: unicycle, control_point: 0.16}");
+  State s = State::initial(w);
+  s.position[0] = Vec2(1.0, -2.0);
+  s.heading[0] = theta;
+  s.speed[0] = v;
+  s.angular_velocity[0] = omega;
+  const Vec2 e(std::cos(theta), std::sin(theta)), ep(-std::sin(theta), std::cos(theta));
+  State out;
+  formation::detail::to_control(w, s, {e}, out);
+  // xi(t) for the robot moving on: p(t) on its circle of radius v / omega, theta + omega t.
+  auto xi = [&](double t) {
+    const double th = theta + omega * t, R = v / omega;
+    const Vec2 p = s.position[0] + R * Vec2(std::sin(th) - std::sin(theta), std::cos(theta) - std::cos(th));
+    return Vec2(p + d * Vec2(std::cos(th), std::sin(th)));
+  };
+  const double h = 1e-5;
+  const Vec2 numeric = (xi(h) - xi(-h)) / (2 * h);
+  EXPECT_NEAR((out.position[0] - xi(0)).norm(), 0, 1e-12);
+  EXPECT_NEAR((out.velocity[0] - numeric).norm(), 0, 1e-8) << out.velocity[0].transpose() << " vs " << numeric.transpose();
+  EXPECT_NEAR((out.velocity[0] - (v * e + d * omega * ep)).norm(), 0, 1e-15);
+  EXPECT_GT((numeric - (v * e - d * omega * ep)).norm(), 0.4);  // the other sign would be caught
 }

@@ -9,6 +9,7 @@
 #include "parallel.hpp"
 #include "test_files.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -126,6 +127,65 @@ TEST(Run, TrajectoryNumbersRoundTripToTheSimulatedState) {
     }
     if (k < w.time.steps) sim.step(u);
   }
+}
+
+// trajectory.csv's columns by their header names, for differential-drive robots that
+// turn, against the states the run hands its recorders: every column holds its own
+// quantity. The control is the data: in the rows compared, x differs from y, vx from vy,
+// ux from uy and the left wheel from the right, so a swapped pair of columns fails.
+TEST(Run, TrajectoryColumnsHoldWhatTheirNamesSay) {
+  TempDir tmp;
+  const formation::World w = formation::load_world_string(
+      "time: {dt: 0.02, duration: 4}\ngoal: {position: [2, 3]}\nformation: {shape: wedge, spacing: 0.3}\n"
+      "controller: {type: leader_follower}\nrobot_defaults: {model: {preset: gritsbot}}\n"
+      "robots:\n  - {name: lead, position: [0, 0], leader: true}\n  - {name: f1, position: [-0.4, 0.3], heading: 90}\n"
+      "  - {name: f2, position: [-0.3, -0.4], heading: -45}\n");
+  std::vector<formation::State> states;
+  std::vector<std::vector<Vec2>> commands;
+  formation::FunctionRecorder rec([&](const formation::StepView& v) {
+    if (!v.recorded) return;
+    states.push_back(v.state);
+    commands.push_back(v.commands);
+  });
+  formation::RunOptions o;
+  o.out_dir = (tmp.path() / "o").string();
+  o.recorders = {&rec};
+  formation::run_world(w, o);
+  const auto rows = lines(read(tmp / "o" / "trajectory.csv"));
+  const auto header = split(rows.at(0));
+  auto col = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(it, header.end()) << name;
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t n = w.robots.size();
+  ASSERT_EQ(rows.size(), 1 + states.size() * n);
+  int wheels_apart = 0, axes_apart = 0;
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    const formation::State& s = states[k];
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto f = split(rows[1 + k * n + i]);
+      auto num = [&](const std::string& name) { return std::strtod(f.at(col(name)).c_str(), nullptr); };
+      ASSERT_EQ(std::stoll(f.at(col("step"))), s.step);
+      ASSERT_EQ(num("t"), s.time);
+      ASSERT_EQ(f.at(col("robot")), w.robots[i].name);
+      EXPECT_EQ(num("x"), s.position[i].x());
+      EXPECT_EQ(num("y"), s.position[i].y());
+      EXPECT_EQ(num("vx"), s.velocity[i].x());
+      EXPECT_EQ(num("vy"), s.velocity[i].y());
+      EXPECT_EQ(num("ux"), commands[k][i].x());
+      EXPECT_EQ(num("uy"), commands[k][i].y());
+      EXPECT_EQ(num("theta"), std::atan2(std::sin(s.heading[i]), std::cos(s.heading[i])));
+      EXPECT_EQ(num("omega"), s.angular_velocity[i]);
+      EXPECT_EQ(num("wheel_left"), s.wheel_left[i]);
+      EXPECT_EQ(num("wheel_right"), s.wheel_right[i]);
+      wheels_apart += std::abs(s.wheel_left[i] - s.wheel_right[i]) > 1e-3;
+      axes_apart += s.position[i].x() != s.position[i].y() && s.velocity[i].x() != s.velocity[i].y() &&
+                    commands[k][i].x() != commands[k][i].y();
+    }
+  }
+  EXPECT_GT(wheels_apart, 10);
+  EXPECT_GT(axes_apart, 10);
 }
 
 TEST(Run, SummaryAgreesWithTheTrajectory) {

@@ -596,3 +596,75 @@ TEST(SafetyCbf, ASaturatedCommandAnUlpOverIsNoIntervention) {
   EXPECT_GE(approaching.filter(State::initial(closing), v).interventions, 1);
   EXPECT_LT(v[0].x(), toward.x());
 }
+
+// ORCA's reciprocity, by the filter itself (the share is not an argument here): two
+// robots nearly head-on, one step. By hand from the geometry (docs/safety.md, RVO2's
+// agent line): the relative velocity's nearest way out of the velocity obstacle is the
+// right leg, the tangent from the origin to the disc of radius r about the relative
+// position, and u is the step from the relative velocity to that leg. Each robot takes
+// exactly half of it: v_a' = v_a + u / 2 and v_b' = v_b - u / 2, so the pair's relative
+// velocity lands on the leg and their summed momentum is kept. The control: a share of
+// 0.6 moves each by 0.06 |u| = 0.05 m/s more, far outside the tolerance.
+TEST(SafetyOrca, TwoRobotsHeadOnEachTakeExactlyHalfTheCorrection) {
+  const World w = formation::load_world_string(
+      "time: {dt: 0.02, duration: 1}\ngoal: {position: [50, 0]}\n"
+      "controller: {type: apf, max_accel: 100, max_speed: 3}\n"
+      "safety: {type: orca, margin: 0, time_horizon: 2, neighbor_dist: 10}\nrobot_defaults: {radius: 0.4}\n"
+      "robots:\n  - {name: a, position: [-1, -0.0625], velocity: [1, 0], leader: true}\n"
+      "  - {name: b, position: [1, 0.0625], velocity: [-1, 0]}\n",
+      "head_on.yaml");
+  const State s = State::initial(w);
+  const double h = 0.02, r = 0.8, inv_tau = 0.5;
+  const Vec2 rel = s.position[1] - s.position[0], rel_v = s.velocity[0] - s.velocity[1];
+  // Beyond the cutoff circle (w . rel > 0) and right of the centre line (det(rel, w) < 0):
+  // the right leg, rel turned clockwise by asin(r / |rel|).
+  const Vec2 wv = rel_v - inv_tau * rel;
+  ASSERT_GT(wv.dot(rel), 0);
+  ASSERT_LT(rel.x() * wv.y() - rel.y() * wv.x(), 0);
+  const double turn = -std::asin(r / rel.norm());
+  const Vec2 unit = rel.normalized();
+  const Vec2 leg(std::cos(turn) * unit.x() - std::sin(turn) * unit.y(), std::sin(turn) * unit.x() + std::cos(turn) * unit.y());
+  const Vec2 u = rel_v.dot(leg) * leg - rel_v;
+  ASSERT_GT(u.norm(), 0.5);  // a real correction
+  std::vector<Vec2> cmd = {Vec2(0, 0), Vec2(0, 0)};  // the law asks to hold the velocities
+  formation::SafetyFilter filter(w);
+  filter.filter(s, cmd);
+  const Vec2 va = s.velocity[0] + h * cmd[0], vb = s.velocity[1] + h * cmd[1];
+  expect_vec(va, Vec2(s.velocity[0] + 0.5 * u), 1e-12);
+  expect_vec(vb, Vec2(s.velocity[1] - 0.5 * u), 1e-12);
+  // The relative velocity on the leg, and a turn to the right for a (it passes below b).
+  EXPECT_NEAR((va - vb).x() * leg.y() - (va - vb).y() * leg.x(), 0, 1e-12);
+  EXPECT_LT(va.y(), 0);
+  EXPECT_GT((0.6 - 0.5) * u.norm(), 0.05);
+}
+
+// cbf's row against a straight wall (docs/safety.md): on a segment's interior the row
+// has no curvature term, b = gamma h^3 + A (n . dv) / sqrt(2 A (D - Ds)), with h =
+// sqrt(2 A (D - Ds)) + n . dv, written out here from the formula (not through
+// barrier_row). A robot 1 m above a wall, sliding along it at 1 m/s and closing at
+// 0.3 m/s, whose law drives it into the wall at 2 m/s^2: the filter lets it brake only
+// to u_y = -b. The control: with the curvature term (|dv|^2 - (n . dv)^2) / D = 1 m/s^2
+// added, the law's own command would pass unchanged, 0.56 m/s^2 from this one.
+TEST(SafetyCbf, AStraightWallsRowHasNoCurvatureTerm) {
+  const World w = formation::load_world_string(
+      "time: {dt: 0.02, duration: 1}\ngoal: {position: [50, 5]}\ncontroller: {type: apf, max_accel: 2}\n"
+      "safety: {type: cbf, gain: 0.8, margin: 0.05, range: 2}\nrobot_defaults: {radius: 0.2}\n"
+      "robots:\n  - {name: a, position: [0, 1], velocity: [1, -0.3], leader: true}\n"
+      "obstacles:\n  - {name: floor, wall: [[-10, 0], [10, 0]], thickness: 0.2}\n",
+      "wall.yaml");
+  const State s = State::initial(w);
+  const double A = 2, gamma = 0.8, D = s.position[0].y(), Ds = 0.2 + 0.1 + 0.05;
+  const Vec2 n(0, 1), dv = s.velocity[0];
+  const double root = std::sqrt(2 * A * (D - Ds)), along = n.dot(dv);
+  const double hb = root + along;
+  const double b = gamma * hb * hb * hb + A * along / root;
+  const double curvature = (dv.squaredNorm() - along * along) / D;
+  ASSERT_GT(b, 0);
+  ASSERT_LT(b, 2 - 0.1);               // the row binds the law's -2
+  ASSERT_GT(b + curvature, 2 + 0.1);   // and with the curvature term it would not
+  std::vector<Vec2> u = {Vec2(0, -2)};
+  formation::SafetyFilter filter(w);
+  const formation::SafetyStep step = filter.filter(s, u);
+  EXPECT_EQ(step.interventions, 1);
+  expect_vec(u[0], Vec2(0, -b), 1e-12);
+}

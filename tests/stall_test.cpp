@@ -9,10 +9,12 @@
 
 #include "control/terms.hpp"
 #include "escape.hpp"
+#include "stall.hpp"
 #include "test_files.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 namespace {
 
@@ -182,4 +184,74 @@ TEST(Escape, VirtualDiscsKeepOffTheGoalAndGoOnceTheTrapIsLeft) {
   ASSERT_TRUE(s.stall);
   EXPECT_EQ(s.stall->stalls, 1);
   EXPECT_GE(s.stall->escapes, 1);
+}
+
+namespace {
+
+// A lone leader, far from its goal, fed to a StallMonitor state by state: at rest from
+// step `from`, moving before it.
+struct Feed {
+  formation::World w;
+  std::unique_ptr<formation::Controller> c;
+  formation::detail::StallMonitor m;
+  explicit Feed(const std::string& stall)
+      : w(formation::load_world_string("time: {dt: 0.01, duration: 100}\ngoal: {position: [40, 0]}\n"
+                                       "robots:\n  - {name: lead, position: [0, 0], leader: true, radius: 0.3}\n"
+                                       "stall: " + stall + "\n")),
+        c(formation::make_controller(w)),
+        m(w, *c) {}
+  void run(std::int64_t from, std::int64_t to) {
+    formation::State s = formation::State::initial(w);
+    formation::Reference ref;
+    ref.position = s.position[0];
+    for (std::int64_t k = 0; k <= to; ++k) {
+      s.step = k;
+      s.time = static_cast<double>(k) * w.time.dt;  // as Simulation keeps it
+      ref.velocity = k < from ? formation::Vec2(0.5, 0) : formation::Vec2(0, 0);
+      m.observe(s, ref);
+    }
+  }
+};
+
+}  // namespace
+
+// The stall time counts from the first slow state, in steps: a leader at rest from step
+// k0 stalls at exactly (k0 + 250) dt for t_stall = 2.5 s, dt = 0.01. The test takes a k0
+// whose times round (k0 + 250) dt - k0 dt below 2.5 (the first is 160), where a
+// comparison of the two times without the half-step slack would wait one step more.
+// The control is that rounding itself, asserted for the chosen k0.
+TEST(Stall, AStallThatBeginsAtARoundedStepTimeStillTakesExactlyTheStallTime) {
+  const double dt = 0.01;
+  std::int64_t k0 = 0;
+  for (std::int64_t k = 1; k < 1000 && k0 == 0; ++k)
+    if (static_cast<double>(k + 250) * dt - static_cast<double>(k) * dt < 2.5) k0 = k;
+  ASSERT_GT(k0, 0);
+  Feed f("{speed: 0.02, time: 2.5}");
+  f.run(k0, k0 + 300);
+  ASSERT_TRUE(f.m.report());
+  EXPECT_EQ(f.m.report()->at, static_cast<double>(k0 + 250) * dt) << "slow from step " << k0;
+  // And one that begins at step 0, where nothing rounds, at 2.5 s too.
+  Feed g("{speed: 0.02, time: 2.5}");
+  g.run(0, 300);
+  ASSERT_TRUE(g.m.report());
+  EXPECT_EQ(g.m.report()->at, 2.5);
+}
+
+// A stall in the open (no trap to fill) under virtual_obstacle: one virtual disc of
+// obstacle_radius where the leader stalled, touching the leader's disc on the side
+// obstacle_angle to the right of the goal direction, and not overlapping it. The control
+// is the touch itself: a disc at radius * dir (or any nearer) overlaps the leader by
+// r_leader = 0.3 m, a disc farther out leaves a gap; both fail the 1e-12 tolerance.
+TEST(Escape, AStallInTheOpenPutsAVirtualDiscTouchingTheLeader) {
+  Feed f("{speed: 0.02, time: 1, escape: virtual_obstacle, obstacle_radius: 2, obstacle_angle: 30}");
+  f.run(0, 100);
+  ASSERT_TRUE(f.m.report());
+  const auto& discs = f.c->virtual_obstacles();
+  ASSERT_EQ(discs.size(), 1u);
+  const formation::Obstacle& o = discs[0];
+  EXPECT_EQ(o.radius, 2.0);
+  const formation::Vec2 p = f.w.robots[0].position, to = o.position - p;
+  EXPECT_NEAR(to.norm(), o.radius + 0.3, 1e-12);  // touching, not overlapping
+  const double angle = std::atan2(to.y(), to.x());  // the goal lies along +x
+  EXPECT_NEAR(angle, -30 * 3.14159265358979323846 / 180, 1e-12);
 }

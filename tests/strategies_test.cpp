@@ -103,6 +103,40 @@ TEST(Consensus, LawOverFixedEdges) {
   expect_vec(u[2], -2 * Vec2(-1, -2) - 0.5 * Vec2(1, 0));
 }
 
+// The same law over a communication block with delay 1 (docs/sensing.md): at step 1 a
+// follower's neighbours are as they were at step 0, its own q and v as they are now:
+// a_i = -k_p sum_j (q_i(1) - q_j(0)) - k_v sum_j (v_i(1) - v_j(0)). The control is the
+// step itself: every state differs between steps 0 and 1, so a law reading the
+// neighbours now, or its own state then, or either difference the other way round
+// (v_j - v_i), misses by more than 0.1 m/s^2.
+TEST(Consensus, LawOverACommunicationBlockReadsTheNeighboursOneDelayLate) {
+  const World w = world(std::string("goal: {position: [10, 0]}\nrobots:\n  - {name: L, position: [0, 0], leader: true}\n"
+                                    "  - {name: a, position: [-1, 1]}\n  - {name: b, position: [-3, -1]}\n"
+                                    "formation: {shape: column, spacing: 1, orientation: 0}\n"
+                                    "communication: {edges: [[L, a], [a, b]], delay: 1}\n"
+                                    "controller:\n  type: consensus\n  goal_gain: 0.2\n  damping: 0.5\n"
+                                    "  formation_gain: 2\n  velocity_gain: 0.5\n") + kFree);
+  const std::vector<Vec2> p0 = {{0, 0}, {-1, 1}, {-3, -1}}, v0 = {{1, 0}, {0, 1}, {1, 1}};
+  const std::vector<Vec2> p1 = {{0.25, -0.5}, {-0.75, 1.25}, {-3.5, -0.5}}, v1 = {{0.5, 0.25}, {-1, 0.5}, {2, -1}};
+  State s0 = state_of(w, p0, v0), s1 = state_of(w, p1, v1);
+  s1.step = 1;
+  s1.time = w.time.dt;
+  const auto c = formation::make_controller(w);
+  std::vector<Vec2> u;
+  c->compute(s0, u);
+  c->compute(s1, u);
+  const std::vector<Vec2> d = {{0, 0}, {-1, 0}, {-2, 0}};  // the column's slots
+  auto q = [&](const std::vector<Vec2>& p, std::size_t i) { return Vec2(p[i] - d[i]); };
+  const Vec2 want_a = -2 * (Vec2(q(p1, 1) - q(p0, 0)) + Vec2(q(p1, 1) - q(p0, 2))) -
+                      0.5 * (Vec2(v1[1] - v0[0]) + Vec2(v1[1] - v0[2]));
+  const Vec2 want_b = -2 * Vec2(q(p1, 2) - q(p0, 1)) - 0.5 * Vec2(v1[2] - v0[1]);
+  expect_vec(u[0], Vec2(0.2 * (Vec2(10, 0) - p1[0]) - 0.5 * v1[0]));  // the leader obeys no neighbour
+  expect_vec(u[1], want_a);
+  expect_vec(u[2], want_b);
+  // The velocity term the other way round would be this far off.
+  EXPECT_GT((want_a - (want_a + 2 * 0.5 * (Vec2(v1[1] - v0[0]) + Vec2(v1[1] - v0[2])))).norm(), 0.1);
+}
+
 TEST(Consensus, CommRangeAndTheLoneFollower) {
   // comm_range 2.5: a hears L (2 m); c is 10 m from everyone and brakes.
   const World w = world(std::string("goal: {position: [10, 0]}\nrobots:\n  - {name: L, position: [0, 0], leader: true}\n"

@@ -262,13 +262,24 @@ double state_bytes(const Run& r) {
   return floats * 4 * 4 / 3 + 60;  // and its time, step and the charts' share
 }
 
-// "</" would end the script element the data sits in.
-std::string script_safe(const std::string& s) {
+// JSON safe inside a <script> element: "</script" would end it and "<!--" would turn the
+// rest of the page into script data, so every <, > and & becomes its \u escape (they
+// stand only inside JSON strings, where JSON.parse reads the escape back as the
+// character), and so do U+2028 and U+2029, which older parsers take for line ends.
+std::string script_safe(const std::string& json) {
   std::string out;
-  out.reserve(s.size());
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '<' && i + 1 < s.size() && s[i + 1] == '/') out += "<\\";
-    else out += s[i];
+  out.reserve(json.size());
+  for (std::size_t i = 0; i < json.size(); ++i) {
+    const char c = json[i];
+    if (c == '<') out += "\\u003c";
+    else if (c == '>') out += "\\u003e";
+    else if (c == '&') out += "\\u0026";
+    else if (c == '\xE2' && i + 2 < json.size() && json[i + 1] == '\x80' && (json[i + 2] == '\xA8' || json[i + 2] == '\xA9')) {
+      out += json[i + 2] == '\xA8' ? "\\u2028" : "\\u2029";
+      i += 2;
+    } else {
+      out += c;
+    }
   }
   return out;
 }
