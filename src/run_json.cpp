@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -212,7 +213,11 @@ std::string world_json(const World& w) {
   j["obstacles"] = obstacles;
   if (w.map) {
     const OccupancyMap& m = *w.map;
-    j["map"] = {{"image", m.image},
+    // The image's absolute path: a run folder's page (formation view) finds it from any
+    // working folder, as the path the world gave, relative to where the run started, did not.
+    std::error_code ec;
+    const std::filesystem::path image = std::filesystem::absolute(m.image, ec);
+    j["map"] = {{"image", ec ? m.image : image.lexically_normal().string()},
                 {"resolution", m.resolution},
                 {"origin", vec(m.origin)},
                 {"width", m.width},

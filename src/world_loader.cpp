@@ -22,6 +22,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <filesystem>
 #include <unistd.h>
 #include <initializer_list>
@@ -96,7 +97,7 @@ class Parser : public Reader {
           error(kv.first, "this is a sweep file (it has 'base' and '" + std::string(root["vary"] ? "vary" : "trials") +
                               "'), not a world: run it with `formation sweep " + file_ + "`");
     for (auto& [key, v] : keys(root, "the world", schema_keys("world"))) {
-      if (key == "name") set(w.name, v, [&](auto& n) { return string(n, "name"); });
+      if (key == "name") set(w.name, v, [&](auto& n) { return name(n, "name"); });
       else if (key == "seed") set(w.seed, v, [&](auto& n) { return integer(n, "seed"); });
       else if (key == "time") parse_time(v, w);
       else if (key == "arena") parse_arena(v, w);
@@ -310,7 +311,7 @@ class Parser : public Reader {
         if (x.IsScalar() && x.Scalar() == "heading") set(f.orientation_text, x, [&](auto& n) { return n.Scalar(); });
         else if (x.IsScalar() && !x.Scalar().empty() && (std::isdigit(static_cast<unsigned char>(x.Scalar()[0])) ||
                                                         x.Scalar()[0] == '-' || x.Scalar()[0] == '+' || x.Scalar()[0] == '.'))
-          set(f.orientation_deg, x, [&](auto& n) { return number(n, key); });
+          set(f.orientation_deg, x, [&](auto& n) { return degrees(n, key); });
         else error(x, key + " must be 'heading' or a fixed angle in degrees, got " + kind_of(x));
       } else {
         f.has_offsets = true;
@@ -450,14 +451,14 @@ class Parser : public Reader {
                           : keys(e, where, schema_keys("obstacles[]"));
     for (auto& [k, x] : ks) {
       const std::string key = where + "." + k;
-      if (k == "name") set(b.name, x, [&](auto& n) { return string(n, key); });
+      if (k == "name") set(b.name, x, [&](auto& n) { return name(n, key); });
       else if (k == "position") set(b.position, x, [&](auto& n) { return vec2(n, key); });
       else if (k == "velocity") set(b.velocity, x, [&](auto& n) { return vec2(n, key); });
       else if (k == "radius") set(b.radius, x, [&](auto& n) { return number(n, key); });
       else if (k == "mass") set(b.mass, x, [&](auto& n) { return number(n, key); });
       else if (k == "sensing") parse_sensing(x, key, b.sensing, true);
       else if (k == "model") parse_model(*this, x, key, b.model);
-      else if (k == "heading") set(b.heading, x, [&](auto& n) { return number(n, key); });
+      else if (k == "heading") set(b.heading, x, [&](auto& n) { return degrees(n, key); });
       else if (k == "leader") set(b.leader, x, [&](auto& n) { return boolean(n, key); });
       else parse_shape_key(*this, k, x, where, b.shape);
     }
@@ -475,7 +476,7 @@ class Parser : public Reader {
     for (auto& [k, x] : ks) {
       const std::string key = where + "." + k;
       if (k == "generate") set(g.kind, x, [&](auto& n) { return string(n, key); });
-      else if (k == "name") set(g.name, x, [&](auto& n) { return string(n, key); });
+      else if (k == "name") set(g.name, x, [&](auto& n) { return name(n, key); });
       else if (k == "origin") set(g.origin, x, [&](auto& n) { return vec2(n, key); });
       else if (k == "center") set(g.center, x, [&](auto& n) { return vec2(n, key); });
       else if (k == "velocity") set(g.velocity, x, [&](auto& n) { return vec2(n, key); });
@@ -485,13 +486,13 @@ class Parser : public Reader {
       else if (k == "count") set(g.count, x, [&](auto& n) { return integer(n, key); });
       else if (k == "max_attempts") set(g.max_attempts, x, [&](auto& n) { return integer(n, key); });
       else if (k == "ring_radius") set(g.ring_radius, x, [&](auto& n) { return number(n, key); });
-      else if (k == "start_angle") set(g.start_angle, x, [&](auto& n) { return number(n, key); });
+      else if (k == "start_angle") set(g.start_angle, x, [&](auto& n) { return degrees(n, key); });
       else if (k == "min_separation") set(g.min_separation, x, [&](auto& n) { return number(n, key); });
       else if (k == "radius") set(g.radius, x, [&](auto& n) { return number(n, key); });
       else if (k == "mass") set(g.mass, x, [&](auto& n) { return number(n, key); });
       else if (k == "sensing") parse_sensing(x, key, g.sensing, true);
       else if (k == "model") parse_model(*this, x, key, g.model);
-      else if (k == "heading") set(g.heading, x, [&](auto& n) { return number(n, key); });
+      else if (k == "heading") set(g.heading, x, [&](auto& n) { return degrees(n, key); });
       else if (k == "region") {
         for (auto& [rk, rx] : keys(x, key, schema_keys("region"))) {
           if (rk == "min") set(g.region_min, rx, [&](auto& n) { return vec2(n, key + ".min"); });
@@ -861,6 +862,33 @@ std::string read_file(const std::string& path, const std::string& what, const Ca
       throw LoadError(path, 1, 1, "the " + what + " is larger than " + std::to_string(limit >> 20) + " MiB" + hint);
     stop_if_asked();
   }
+  return text;
+}
+
+std::string read_regular_file(const std::string& path, const std::string& what, std::size_t limit) {
+  // O_NONBLOCK: opening a FIFO returns at once instead of waiting for a writer.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) throw LoadError(path, 1, 1, "cannot read the " + what + ": " + std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw LoadError(path, 1, 1, "cannot read the " + what + ": " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode))
+    throw LoadError(path, 1, 1, "cannot read the " + what + ": it is not a regular file (a folder, a FIFO or a device)");
+  if (static_cast<std::uint64_t>(st.st_size) > limit)
+    throw LoadError(path, 1, 1, "the " + what + " is larger than " + std::to_string(limit >> 20) + " MiB");
+  std::string text(static_cast<std::size_t>(st.st_size), '\0');
+  std::size_t got = 0;
+  while (got < text.size()) {
+    const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw LoadError(path, 1, 1, "cannot read the " + what + ": " + std::strerror(errno));
+    if (n == 0) break;  // it shrank while read
+    got += static_cast<std::size_t>(n);
+  }
+  text.resize(got);
   return text;
 }
 

@@ -264,6 +264,10 @@ std::string unknown_controller_type(const std::string& name);
 // `cancelled` (Cancelled). Every file the project reads goes through it.
 std::string read_file(const std::string& path, const std::string& what, const CancelCheck& cancelled,
                       std::size_t limit, const std::string& hint = "");
+// The same for a file that must be a regular file (or a link to one): a map, its image.
+// A FIFO, a device (/dev/zero) or a folder is refused at once, without waiting on it, and
+// so is a file over `limit` bytes, by its size before any byte is read.
+std::string read_regular_file(const std::string& path, const std::string& what, std::size_t limit);
 
 // Raises LoadError at the first node of `text` past `limit` nodes (kMaxYamlNodes for a
 // world), each alias counted as the nodes it repeats, and at an alias inside its own

@@ -583,6 +583,12 @@ cli_test_path(view_decimated 0 "1 run, [0-9]+ of 1501 states \\(1 in [0-9]+ kept
               sh -c "rm -rf view_cli2 && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --out view_cli2/paper --quiet && $<TARGET_FILE:formation> view view_cli2/paper -o view_cli2/small.html --max-size 0.12 && test $(stat -c %s view_cli2/small.html) -le 120000")
 cli_test_path(run_view 0 "view +.*run_view.html" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/run_view.html
               $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/faults/moving_obstacle.yaml --view ${CMAKE_CURRENT_BINARY_DIR}/run_view.html --force)
+# The audit's hostile inputs: each refused at its place, quickly, writing nothing.
+add_test(NAME cli.hostile_inputs
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/worlds
+                 ${CMAKE_CURRENT_BINARY_DIR}/hostile_inputs)
+set_tests_properties(cli.hostile_inputs PROPERTIES PASS_REGULAR_EXPRESSION "PASS: every hostile input"
+                     FAIL_REGULAR_EXPRESSION "FAIL:" TIMEOUT 300)
 # Names holding </script> or <!-- stay inside the page's JSON (no browser needed).
 add_test(NAME cli.view_hostile_names
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/view_hostile_names.sh $<TARGET_FILE:formation>

@@ -287,7 +287,7 @@ robots:
 TEST(Robots, LoaderRefusesWhatTheModelCannotDo) {
   const std::string base = "goal: {position: [5, 5]}\nrobots:\n  - {name: a, position: [0, 0], leader: true, ";
   EXPECT_THAT(error_of(base + "model: {type: unicycle, control_point: 0}}\n"),
-              HasSubstr("w.yaml:3:86: error: robots[0].model.control_point must be > 0, got 0"));
+              HasSubstr("w.yaml:3:86: error: robots[0].model.control_point must be from 0.0001 to 10 m, got 0"));
   EXPECT_THAT(error_of(base + "model: {type: unicycle, max_speed: 300}}\n"),
               HasSubstr("m per step must be below the robot's radius"));
   EXPECT_THAT(error_of(base + "model: {type: unicycle, max_angular_speed: 200}}\n"),

@@ -1,6 +1,7 @@
 #pragma once
 // What the subcommands share: exit codes, the one mapping from errors to them, the
 // progress bar, the printed summary, and the picture options.
+#include <formation/output_dir.hpp>
 #include <formation/run.hpp>
 #include <formation/world.hpp>
 #include <formation/world_loader.hpp>
@@ -14,6 +15,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -28,6 +30,19 @@ extern const char* const kExitCodes;
 // Set by SIGINT and SIGTERM.
 extern volatile std::sig_atomic_t g_stop;
 inline bool stop_requested() { return g_stop != 0; }
+
+// Whether anything stands at `path` (a file, a FIFO, a folder, a link, a dangling one
+// too), looked at without opening it: opening a FIFO would block.
+// (Inline: the drawing module, which links none of common.cpp, uses them too.)
+inline bool path_taken(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::file_type t = std::filesystem::symlink_status(path, ec).type();
+  return t != std::filesystem::file_type::not_found && t != std::filesystem::file_type::none;
+}
+// An OutputError unless `force` or nothing stands at `path`.
+inline void refuse_existing(const std::string& path, bool force) {
+  if (!force && path_taken(path)) throw OutputError(path + ": exists; pass --force to replace it");
+}
 
 // The exit code of an error, and the line to print for it on stderr.
 int exit_code(const std::exception_ptr& error, std::string& message);

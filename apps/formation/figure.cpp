@@ -53,8 +53,7 @@ void setup_figure(CLI::App& app, int& code) {
     if (ext != ".png")
       throw CLI::ValidationError("--output", "figure writes PNG; name the file *.png, not '" + args->output + "'");
     const World w = load_world_file(args->world, stop_requested, overrides(args->sets));
-    if (!args->force && std::ifstream(args->output).good())
-      throw OutputError(args->output + ": exists; pass --force to replace it");
+    refuse_existing(args->output, args->force);
     Progress progress(!args->quiet);
     RunOptions opt = cancellable_run();
     opt.progress = [&progress](std::int64_t d, std::int64_t t) { progress(d, t); };

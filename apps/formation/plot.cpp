@@ -36,9 +36,7 @@ CsvTable read_table(const std::filesystem::path& path) {
 
 // The index of a column the file must have.
 std::size_t column(const CsvTable& t, const std::string& name, const std::filesystem::path& file) {
-  const long k = t.column(name);
-  if (k < 0) throw OutputError(file.string() + ": no column '" + name + "'; not a file formation run wrote");
-  return static_cast<std::size_t>(k);
+  return required_column(t, name, file);
 }
 
 // Columns of one file as lines against t.
@@ -168,8 +166,7 @@ void setup_plot(CLI::App& app, int& code) {
         for (const Quantity& k : kQuantities) names += (names.empty() ? "" : ", ") + std::string(k.name);
         throw CLI::ValidationError("--y", "no quantity '" + q + "' (known: " + names + ")");
       }
-    if (!args->force && std::ifstream(args->output).good())
-      throw OutputError(args->output + ": exists; pass --force to replace it");
+    refuse_existing(args->output, args->force);
     const std::filesystem::path dir(args->dir);
     std::vector<ChartPanel> panels;
     for (const std::string& q : args->y) {

@@ -128,8 +128,7 @@ void setup_run(CLI::App& app, int& code) {
     if (page.empty() && !args->view.empty())
       throw CLI::ValidationError("--view", "draws frames, and this build has no renderer; give --view FILE.html for a page");
 #endif
-    if (!page.empty() && !args->force && std::ifstream(page).good())
-      throw OutputError(page + ": exists; pass --force to replace it");
+    if (!page.empty()) refuse_existing(page, args->force);
     const World w = load_world_file(args->world, stop_requested, overrides(args->sets));
     Progress progress(!args->quiet);
     RunOptions opt = cancellable_run();
@@ -164,6 +163,7 @@ void setup_run(CLI::App& app, int& code) {
     if (!page.empty()) {
       ViewOptions vo;
       vo.runs = {opt.out_dir};
+      vo.cancelled = stop_requested;
       write_view_page(vo, page, true);
     }
     if (!args->quiet) {

@@ -99,7 +99,7 @@ void sweep_figure(const SweepFigureArgs& a) {
   o.x_label = a.x;
   o.y_label = success ? "success rate (expect held), 95 % Wilson interval" : a.y + ", mean and 95 % interval of the mean";
   const render::Image img = render::draw_chart(series, o);
-  if (!a.force && std::ifstream(a.output).good()) throw OutputError(a.output + ": exists; pass --force to replace it");
+  refuse_existing(a.output, a.force);
   render::PngOptions png;
   png.compression = 9;
   png.dpi = a.dpi;

@@ -68,12 +68,12 @@ void setup_view(CLI::App& app, int& code) {
   cmd->callback([args, &code] {
     if (!is_html_path(args->output))
       throw CLI::ValidationError("--output", "view writes HTML; name the file *.html, not '" + args->output + "'");
-    if (!args->force && std::ifstream(args->output).good())
-      throw OutputError(args->output + ": exists; pass --force to replace it");
+    refuse_existing(args->output, args->force);
     ViewOptions o;
     o.runs = args->runs;
     o.title = args->title;
     o.max_bytes = args->max_mb * 1e6;
+    o.cancelled = stop_requested;
     write_view_page(o, args->output, args->quiet);
     code = kOk;
   });

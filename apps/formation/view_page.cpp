@@ -27,8 +27,9 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 json read_json(const fs::path& path, bool required) {
-  std::ifstream in(path);
-  if (!in) {
+  std::ifstream in;
+  if (regular_file_there(path)) in.open(path);
+  if (!in.is_open() || !in) {
     if (required) throw OutputError(path.string() + ": cannot read it (is this a folder formation run --out wrote?)");
     return nullptr;
   }
@@ -61,8 +62,8 @@ json finite(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 // A file's rows as JSON objects keyed by its header: `t` (or, with all_numbers, every
 // field) a number, the rest text. An empty array without the file.
-json rows_json(const fs::path& file, bool all_numbers) {
-  const CsvTable t = read_csv_table(file, false);
+json rows_json(const fs::path& file, bool all_numbers, const CancelCheck& cancelled) {
+  const CsvTable t = read_csv_table(file, false, cancelled);
   json out = json::array();
   for (const auto& row : t.rows) {
     json o;
@@ -135,7 +136,34 @@ std::vector<double> map_rectangles(const json& map, const fs::path& dir) {
   return out;
 }
 
-Run read_run(const fs::path& dir) {
+// world.json as the page reads it here: each key it uses of the kind it needs, or an
+// OutputError naming the file and the key (a hand-edited file, not a crash or an
+// "internal error").
+void check_world(const json& w, const fs::path& file) {
+  auto bad = [&](const std::string& key, const std::string& want) {
+    throw OutputError(file.string() + ": '" + key + "' must be " + want + "; not a world.json formation run wrote");
+  };
+  if (!w.is_object()) bad("the file", "a mapping of keys");
+  if (w.contains("name") && !w["name"].is_string()) bad("name", "a text");
+  if (!w.contains("robots") || !w["robots"].is_array() || w["robots"].empty()) bad("robots", "a list of robots");
+  for (std::size_t i = 0; i < w["robots"].size(); ++i) {
+    const json& rb = w["robots"][i];
+    if (!rb.is_object() || !rb.contains("name") || !rb["name"].is_string())
+      bad("robots[" + std::to_string(i) + "].name", "a text");
+  }
+  if (!w.contains("map")) return;
+  const json& m = w["map"];
+  if (!m.is_object()) bad("map", "a mapping of keys");
+  if (!m.contains("image") || !m["image"].is_string()) bad("map.image", "the image's file name");
+  if (!m.contains("origin") || !m["origin"].is_array() || m["origin"].size() < 2 || !m["origin"][0].is_number() ||
+      !m["origin"][1].is_number())
+    bad("map.origin", "[x, y] in metres");
+  for (const char* k : {"resolution", "occupied_thresh", "free_thresh", "negate"})
+    if (m.contains(k) && !m[k].is_number()) bad(std::string("map.") + k, "a number");
+  if (m.contains("unknown") && !m["unknown"].is_string()) bad("map.unknown", "'occupied' or 'free'");
+}
+
+Run read_run(const fs::path& dir, const CancelCheck& cancelled) {
   Run r;
   r.dir = dir;
   r.world = read_json(dir / "world.json", true);
@@ -144,13 +172,12 @@ Run read_run(const fs::path& dir) {
   // so that the same runs give the same page.
   if (r.summary.is_object())
     for (const char* k : {"wall_seconds", "steps_per_second"}) r.summary.erase(k);
-  if (!r.world.contains("robots") || !r.world["robots"].is_array())
-    throw OutputError((dir / "world.json").string() + ": no robots; not a world.json formation run wrote");
+  check_world(r.world, dir / "world.json");
   for (const auto& rb : r.world["robots"]) r.names.push_back(rb.value("name", std::string()));
   const std::size_t n = r.names.size();
 
   const fs::path tf = dir / "trajectory.csv";
-  const CsvTable traj = read_csv_table(tf, true);
+  const CsvTable traj = read_csv_table(tf, true, cancelled);
   const long cs = traj.column("step"), ct = traj.column("t"), cx = traj.column("x"), cy = traj.column("y"),
              cvx = traj.column("vx"), cvy = traj.column("vy"), cux = traj.column("ux"), cuy = traj.column("uy"),
              cth = traj.column("theta");
@@ -177,33 +204,34 @@ Run read_run(const fs::path& dir) {
                        std::vector<std::vector<double>*> into) {
     for (auto* v : into) v->assign(states, std::numeric_limits<double>::quiet_NaN());
     if (!c.present) return;
-    std::vector<long> idx;
-    for (const std::string& name : cols) idx.push_back(c.column(name));
-    const long step = c.column("step");
+    std::vector<std::size_t> idx;
+    for (const std::string& name : cols) idx.push_back(required_column(c, name, file));
+    const std::size_t step = required_column(c, "step", file);
     for (const auto& row : c.rows) {
       const auto it = at.find(std::atoll(row[step].c_str()));
       if (it == at.end()) continue;
-      for (std::size_t j = 0; j < cols.size(); ++j)
-        if (idx[j] >= 0) (*into[j])[it->second] = csv_number(row[idx[j]], file);
+      for (std::size_t j = 0; j < cols.size(); ++j) (*into[j])[it->second] = csv_number(row[idx[j]], file);
     }
   };
-  per_state(read_csv_table(dir / "formation.csv", false), dir / "formation.csv", {"shape_error", "tracking_error"},
+  per_state(read_csv_table(dir / "formation.csv", false, cancelled), dir / "formation.csv", {"shape_error", "tracking_error"},
             {&r.shape_error, &r.tracking_error});
-  per_state(read_csv_table(dir / "clearances.csv", false), dir / "clearances.csv", {"robot_robot", "robot_obstacle"},
+  per_state(read_csv_table(dir / "clearances.csv", false, cancelled), dir / "clearances.csv", {"robot_robot", "robot_obstacle"},
             {&r.robot_robot, &r.robot_obstacle});
 
-  const CsvTable ref = read_csv_table(dir / "reference.csv", false);
+  const CsvTable ref = read_csv_table(dir / "reference.csv", false, cancelled);
   if (ref.present) {
     std::vector<double> x, y, virt;
     per_state(ref, dir / "reference.csv", {"x", "y", "virtual"}, {&x, &y, &virt});
     for (std::size_t k = 0; k < states; ++k) r.ref.insert(r.ref.end(), {x[k], y[k], virt[k]});
   }
-  const CsvTable slots = read_csv_table(dir / "slots.csv", false);
+  const CsvTable slots = read_csv_table(dir / "slots.csv", false, cancelled);
   if (slots.present) {
     std::map<std::string, std::size_t> robot;
     for (std::size_t i = 0; i < n; ++i) robot[r.names[i]] = i;
     r.slots.assign(states * n * 2, std::numeric_limits<double>::quiet_NaN());
-    const long s = slots.column("step"), rc = slots.column("robot"), x = slots.column("x"), y = slots.column("y");
+    const fs::path sf = dir / "slots.csv";
+    const std::size_t s = required_column(slots, "step", sf), rc = required_column(slots, "robot", sf),
+                      x = required_column(slots, "x", sf), y = required_column(slots, "y", sf);
     for (const auto& row : slots.rows) {
       const auto it = at.find(std::atoll(row[s].c_str()));
       const auto who = robot.find(row[rc]);
@@ -212,10 +240,12 @@ Run read_run(const fs::path& dir) {
       r.slots[(it->second * n + who->second) * 2 + 1] = csv_number(row[y], dir / "slots.csv");
     }
   }
-  const CsvTable obst = read_csv_table(dir / "obstacles.csv", false);
+  const CsvTable obst = read_csv_table(dir / "obstacles.csv", false, cancelled);
   if (obst.present && !obst.rows.empty()) {
-    const long s = obst.column("step"), oc = obst.column("obstacle"), x = obst.column("x"), y = obst.column("y"),
-               p = obst.column("present");
+    const fs::path of = dir / "obstacles.csv";
+    const std::size_t s = required_column(obst, "step", of), oc = required_column(obst, "obstacle", of),
+                      x = required_column(obst, "x", of), y = required_column(obst, "y", of),
+                      p = required_column(obst, "present", of);
     std::map<std::string, std::size_t> which;
     for (const auto& row : obst.rows)
       if (!which.count(row[oc])) which[row[oc]] = r.dynamic.size(), r.dynamic.push_back(row[oc]);
@@ -230,9 +260,9 @@ Run read_run(const fs::path& dir) {
       r.dyn[base + 2] = csv_number(row[p], dir / "obstacles.csv");
     }
   }
-  r.contacts = rows_json(dir / "contacts.csv", false);
-  r.events = rows_json(dir / "events.csv", false);
-  r.escapes = rows_json(dir / "escapes.csv", true);
+  r.contacts = rows_json(dir / "contacts.csv", false, cancelled);
+  r.events = rows_json(dir / "events.csv", false, cancelled);
+  r.escapes = rows_json(dir / "escapes.csv", true, cancelled);
   if (r.world.contains("map")) r.map_rects = map_rectangles(r.world["map"], dir);
   return r;
 }
@@ -301,7 +331,7 @@ std::string html_escape(const std::string& s) {
 std::string build_view_page(const ViewOptions& o, ViewReport* report) {
   if (o.runs.empty()) throw OutputError("formation view needs at least one run folder");
   std::vector<Run> runs;
-  for (const std::string& d : o.runs) runs.push_back(read_run(d));
+  for (const std::string& d : o.runs) runs.push_back(read_run(d, o.cancelled));
 
   // One stride for every run, the smallest that fits the cap (at least two states a run).
   const double fixed = static_cast<double>(view_assets::kScript.size() + view_assets::kStyle.size()) + 20000;

@@ -2,6 +2,8 @@
 // formation view: one self-contained HTML page that replays runs from the folders
 // `formation run --out` left (docs/view.md). The page holds its data, script and style;
 // it asks for nothing over the network and opens from file://.
+#include <formation/cancel.hpp>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -12,6 +14,7 @@ struct ViewOptions {
   std::vector<std::string> runs;  // run folders, shown side by side in this order
   std::string title;              // empty: the runs' names
   double max_bytes = 25e6;        // the page's size cap: states are decimated to fit
+  CancelCheck cancelled;          // asked while the runs' files are read (Cancelled)
 };
 
 // What build_view_page did, for the message the command prints.

@@ -74,22 +74,26 @@ Image read_pgm(const std::string& bytes, Fail&& bad) {
       return;
     }
   };
+  // A header number read whole, however many digits, and shown as written; above 1e15
+  // it is only "too large" (every cap is far below).
   auto number = [&](const char* what) {
     skip();
-    long v = 0;
-    std::size_t digits = 0;
-    while (i < bytes.size() && std::isdigit(static_cast<unsigned char>(bytes[i])) && digits < 9) {
-      v = v * 10 + (bytes[i++] - '0');
-      ++digits;
+    long long v = 0;
+    const std::size_t first = i;
+    while (i < bytes.size() && std::isdigit(static_cast<unsigned char>(bytes[i]))) {
+      if (v <= 1000000000000000LL) v = v * 10 + (bytes[i] - '0');
+      ++i;
     }
-    if (digits == 0) bad(std::string("is not a valid PGM: its header has no ") + what);
-    return v;
+    if (i == first) bad(std::string("is not a valid PGM: its header has no ") + what);
+    return std::make_pair(v, bytes.substr(first, std::min<std::size_t>(i - first, 40)));
   };
   Image img;
-  const long w = number("width"), h = number("height"), maxval = number("maximum value");
-  if (w < 1 || h < 1) bad("is an empty image (" + std::to_string(w) + " x " + std::to_string(h) + ")");
+  const auto [w, w_text] = number("width");
+  const auto [h, h_text] = number("height");
+  const long long maxval = number("maximum value").first;
+  if (w < 1 || h < 1) bad("is an empty image (" + w_text + " x " + h_text + ")");
   if (w > kMostMapSide || h > kMostMapSide || static_cast<std::size_t>(w) * static_cast<std::size_t>(h) > kMostMapCells)
-    bad("is " + std::to_string(w) + " x " + std::to_string(h) + " cells; a map may have at most " +
+    bad("is " + w_text + " x " + h_text + " cells; a map may have at most " +
         std::to_string(kMostMapSide) + " per side and " + std::to_string(kMostMapCells) + " in all");
   if (maxval < 1 || maxval > 255) bad("is a " + std::to_string(maxval) + "-level PGM; only 8-bit PGM (maximum value up to 255) is read");
   if (i >= bytes.size() || !std::isspace(static_cast<unsigned char>(bytes[i]))) bad("is not a valid PGM: its header does not end in a space");
@@ -105,7 +109,7 @@ Image read_pgm(const std::string& bytes, Fail&& bad) {
   if (maxval == 255) std::memcpy(img.grey.data(), src, n);
   else
     for (std::size_t k = 0; k < n; ++k)
-      img.grey[k] = static_cast<std::uint8_t>(std::lround(std::min<long>(src[k], maxval) * 255.0 / maxval));
+      img.grey[k] = static_cast<std::uint8_t>(std::lround(std::min<long long>(src[k], maxval) * 255.0 / maxval));
   return img;
 }
 
@@ -150,7 +154,7 @@ void parse_map(const Reader& p, const YAML::Node& v, const std::string& world_fi
     m.dir = path.parent_path().string();
     std::string text;
     try {
-      text = read_file(m.file, "map file", CancelCheck{}, std::size_t{1} << 20);
+      text = read_regular_file(m.file, "map file", std::size_t{1} << 20);
     } catch (const LoadError& e) {
       p.error(v, std::string("map: ") + e.what());
     }
@@ -203,7 +207,7 @@ void compile_map(const std::string& world_file, const MapBlock& m, World& w) {
   if (!fs::exists(image, ec)) bad("does not exist");
   std::string bytes;
   try {
-    bytes = read_file(map.image, "map image", CancelCheck{}, kMostMapFileBytes);
+    bytes = read_regular_file(map.image, "map image", kMostMapFileBytes);
   } catch (const LoadError& e) {
     bad(std::string("cannot be read: ") + e.what());
   }

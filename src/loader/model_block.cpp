@@ -128,16 +128,21 @@ RobotModel compile_model(const std::string& file, const ModelBlock& defaults, co
                               ? preset->max_angular_speed
                               : 2 * preset->wheel_radius * preset->max_wheel_speed / preset->wheel_base;
   }
-  auto value = [&](const Field<double>& f, double& into, const char* key, bool positive) {
+  // Each limit within a sane range (docs/worlds.md): far outside it a robot never moves
+  // (max_wheel_speed 1e-300) or its control point leaves the room (1e300 m).
+  auto value = [&](const Field<double>& f, double& into, const char* key, double lo, double hi, const char* unit) {
     if (!f.set) return;
-    if (positive ? !(*f > 0) : !(*f >= 0)) fail(file, f.at, where + ".model." + key + " must be > 0, got " + shown(*f));
+    if (!(*f >= lo && *f <= hi))
+      fail(file, f.at, where + ".model." + key + " must be from " + shown(lo) + " to " + shown(hi) + " " + unit +
+                           ", got " + shown(*f));
     into = *f;
   };
-  value(pick(own.control_point, defaults.control_point), m.control_point, "control_point", true);
-  value(pick(own.max_speed, defaults.max_speed), m.max_speed, "max_speed", true);
-  value(pick(own.max_angular_speed, defaults.max_angular_speed), m.max_angular_speed, "max_angular_speed", true);
-  value(pick(own.max_linear_accel, defaults.max_linear_accel), m.max_linear_accel, "max_linear_accel", true);
-  value(pick(own.max_angular_accel, defaults.max_angular_accel), m.max_angular_accel, "max_angular_accel", true);
+  value(pick(own.control_point, defaults.control_point), m.control_point, "control_point", 1e-4, 10, "m");
+  value(pick(own.max_speed, defaults.max_speed), m.max_speed, "max_speed", 1e-3, 1e3, "m/s");
+  value(pick(own.max_angular_speed, defaults.max_angular_speed), m.max_angular_speed, "max_angular_speed", 1e-3, 1e3, "rad/s");
+  value(pick(own.max_linear_accel, defaults.max_linear_accel), m.max_linear_accel, "max_linear_accel", 1e-3, 1e4, "m/s^2");
+  value(pick(own.max_angular_accel, defaults.max_angular_accel), m.max_angular_accel, "max_angular_accel", 1e-3, 1e5,
+        "rad/s^2");
   const Field<bool>& reverse = pick(own.reverse, defaults.reverse);
   if (reverse.set) m.reverse = *reverse;
   const bool wheels = m.type == ModelType::DifferentialDrive;
@@ -147,13 +152,13 @@ RobotModel compile_model(const std::string& file, const ModelBlock& defaults, co
       if (f->set) fail(file, f->at, where + ".model: unicycle has no wheels (wheel keys are differential_drive's)");
     if (b.wheel_saturation.set) fail(file, b.wheel_saturation.at, where + ".model: unicycle has no wheels to saturate");
   } else {
-    value(pick(own.wheel_radius, defaults.wheel_radius), m.wheel_radius, "wheel_radius", true);
-    value(pick(own.wheel_base, defaults.wheel_base), m.wheel_base, "wheel_base", true);
+    value(pick(own.wheel_radius, defaults.wheel_radius), m.wheel_radius, "wheel_radius", 1e-4, 10, "m");
+    value(pick(own.wheel_base, defaults.wheel_base), m.wheel_base, "wheel_base", 1e-4, 10, "m");
     // Wheels that allow max_speed straight ahead and max_linear_accel, unless given.
     m.max_wheel_speed = preset ? preset->max_wheel_speed : m.max_speed / m.wheel_radius;
     m.max_wheel_accel = m.max_linear_accel / m.wheel_radius;
-    value(pick(own.max_wheel_speed, defaults.max_wheel_speed), m.max_wheel_speed, "max_wheel_speed", true);
-    value(pick(own.max_wheel_accel, defaults.max_wheel_accel), m.max_wheel_accel, "max_wheel_accel", true);
+    value(pick(own.max_wheel_speed, defaults.max_wheel_speed), m.max_wheel_speed, "max_wheel_speed", 1e-3, 1e5, "rad/s");
+    value(pick(own.max_wheel_accel, defaults.max_wheel_accel), m.max_wheel_accel, "max_wheel_accel", 1e-3, 1e6, "rad/s^2");
     const Field<std::string>& sat = pick(own.wheel_saturation, defaults.wheel_saturation);
     if (sat.set) {
       if (*sat == "scale") m.wheel_saturation = WheelSaturation::Scale;

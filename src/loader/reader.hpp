@@ -122,6 +122,14 @@ class Reader {
     return v;
   }
 
+  // An angle in degrees, within one turn either way: far beyond, its radians overflow the
+  // single precision Box2D keeps a body's angle in (1e41 degrees aborted inside Box2D).
+  double degrees(const YAML::Node& n, const std::string& key) const {
+    const double v = number(n, key);
+    if (!(std::abs(v) <= 360)) error(n, key + " must be within -360 to 360 degrees, got " + n.Scalar());
+    return v;
+  }
+
   std::int64_t integer(const YAML::Node& n, const std::string& key) const {
     if (!n.IsScalar()) error(n, key + " must be a whole number, got " + kind_of(n));
     const std::string& s = n.Scalar();
@@ -145,6 +153,17 @@ class Reader {
   std::string string(const YAML::Node& n, const std::string& key) const {
     if (!n.IsScalar() || n.Scalar().empty()) error(n, key + " must be a non-empty text, got " + kind_of(n));
     return n.Scalar();
+  }
+
+  // A name (of the world, a robot, an obstacle): text without control characters, which
+  // would split a CSV record over two lines or a printed summary's line.
+  std::string name(const YAML::Node& n, const std::string& key) const {
+    const std::string s = string(n, key);
+    for (char c : s)
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+        error(n, key + " must not hold a control character (a line break, a tab, ...), got byte " +
+                     std::to_string(static_cast<unsigned char>(c)));
+    return s;
   }
 
   Vec2 vec2(const YAML::Node& n, const std::string& key) const {

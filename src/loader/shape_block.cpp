@@ -50,7 +50,7 @@ void parse_shape_key(const Reader& p, const std::string& k, const YAML::Node& x,
   if (k == "box") {
     p.set(s.box, x, [&](auto& n) { return p.vec2(n, key); });
   } else if (k == "angle") {
-    p.set(s.angle, x, [&](auto& n) { return p.number(n, key); });
+    p.set(s.angle, x, [&](auto& n) { return p.degrees(n, key); });
   } else if (k == "thickness") {
     p.set(s.thickness, x, [&](auto& n) { return p.number(n, key); });
   } else {

@@ -291,6 +291,75 @@ try {
     await p2.close();
   }
 
+  // ---- hostile strings from a run folder stay text ----------------------------------------------
+  // Names and an event's detail that would run script if the page took them as HTML; every
+  // robot hovered and clicked, the page played to its end: no handler and no script ran, no
+  // dialog opened, and the tip shows the strings as text. The control: the same page with
+  // its data's escapes undone (one unescaped field) runs the planted script.
+  {
+    const dir = path.join(work, 'hostile');
+    const yaml = [
+      'name: "</script><script>window.__pwned = (window.__pwned || 0) + 1</script>"',
+      'time: {dt: 0.05, duration: 4}', 'goal: {position: [6, 0]}', 'formation: {shape: wedge, spacing: 1.5}',
+      'controller: {type: leader_follower}',
+      'robots:',
+      '  - {name: "<img src=x onerror=\\"window.__pwned = 1\\">", position: [0, 0], leader: true}',
+      '  - {name: "<!--<script>", position: [-1.2, 1]}',
+      '  - {name: "a&amp;<b onmouseover=window.__pwned=1>b</b>", position: [-1.2, -1]}',
+      'obstacles:', '  - {name: "<svg onload=window.__pwned=1>", position: [3, 3], radius: 0.4}',
+      'events:', '  - {at: 1, fail: "<!--<script>", mode: stop}',
+      ''].join('\n');
+    fs.writeFileSync(path.join(work, 'hostile.yaml'), yaml);
+    sh('run', path.join(work, 'hostile.yaml'), '--out', dir, '--quiet', '--force');
+    // The event's detail as the audit planted it.
+    const ev = path.join(dir, 'events.csv');
+    fs.writeFileSync(ev, fs.readFileSync(ev, 'utf8').replace(/mode=stop/, '"mode=<img src=x onerror=window.__pwned=1>"'));
+    const file = path.join(work, 'hostile.html');
+    sh('view', dir, '-o', file, '--force', '--quiet', '--title', '<!--<script>alert(1)</script>');
+    const { page, errors } = await open(file);
+    let dialogs = 0;
+    page.on('dialog', d => { dialogs++; d.dismiss(); });
+    const panel = await page.evaluate(() => window.formationView.panel(0));
+    const tips = [];
+    for (const t of [0.5, 3.5]) {
+      await page.evaluate(t => window.formationView.seek(t), t);
+      const drawn = await page.evaluate(() => window.formationView.robots(0));
+      for (const d of drawn) {
+        await page.mouse.move(panel.left + d.px, panel.top + d.py);
+        tips.push(await page.$eval('#tip', e => e.textContent));
+      }
+      // A click follows a robot and moves the view: each robot where it is drawn then.
+      for (let k = 0; k < drawn.length; k++) {
+        const d = (await page.evaluate(() => window.formationView.robots(0)))[k];
+        await page.mouse.click(panel.left + d.px, panel.top + d.py);
+      }
+    }
+    await page.mouse.move(5, 5);
+    await page.evaluate(() => { window.formationView.seek(0); window.formationView.play(); });
+    await page.waitForTimeout(600);
+    const ran = await page.evaluate(() => window.__pwned);
+    const caption = await page.$eval('.caption', e => e.textContent);
+    check('hostile names and event details stay text: no script ran', ran === undefined && dialogs === 0 && errors.length === 0,
+      'pwned ' + ran + ', dialogs ' + dialogs + ', ' + errors.join('; '));
+    check('the tip shows a hostile name and fail mode as text',
+      tips.some(t => t.startsWith('<!--<script>') && t.includes('<img src=x onerror=window.__pwned=1>')), JSON.stringify(tips));
+    check('the caption shows the world\'s hostile name as text', caption.includes('</script><script>'), caption);
+    await page.close();
+    // The control: the page with one field, the world's name (the first in its data),
+    // unescaped.
+    const raw = path.join(work, 'hostile_raw.html');
+    const escaped = '\\u003c/script\\u003e\\u003cscript\\u003ewindow.__pwned = (window.__pwned || 0) + 1\\u003c/script\\u003e';
+    const html = fs.readFileSync(file, 'utf8');
+    check('the world\'s name stands escaped in the data', html.includes(escaped));
+    fs.writeFileSync(raw, html.replace(escaped, '</script><script>window.__pwned = (window.__pwned || 0) + 1</script>'));
+    const p3 = await browser.newPage();
+    p3.on('dialog', d => d.dismiss());
+    await p3.goto('file://' + path.resolve(raw));
+    await p3.waitForTimeout(300);
+    check('negative control: one unescaped field runs the planted script', (await p3.evaluate(() => window.__pwned)) !== undefined);
+    await p3.close();
+  }
+
   // ---- the request check can fail: a page that asks the network is caught --------------------
   {
     const leaky = path.join(work, 'leaky.html');

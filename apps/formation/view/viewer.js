@@ -220,10 +220,19 @@
   const el = (tag, attrs, parent) => {
     const e = document.createElement(tag);
     for (const [k, v] of Object.entries(attrs || {})) {
-      if (k === 'text') e.textContent = v; else if (k === 'html') e.innerHTML = v; else e.setAttribute(k, v);
+      if (k === 'text') e.textContent = v; else e.setAttribute(k, v);
     }
     if (parent) parent.appendChild(e);
     return e;
+  };
+  // The one rule for strings: whatever the page shows (names, event details, captions) goes
+  // in as text, never as HTML. `parts`: strings (text) and [tag, text, attrs] (an element).
+  const rich = (parent, parts) => {
+    for (const q of parts) {
+      if (typeof q === 'string') parent.appendChild(document.createTextNode(q));
+      else el(q[0], Object.assign({ text: q[1] }, q[2] || {}), parent);
+    }
+    return parent;
   };
   const title = DATA.title || runs.map(r => r.name).join(' | ');
   el('h1', { text: title + ' - formation view' }, document.body);
@@ -239,7 +248,7 @@
     const cap = el('div', { class: 'caption' }, p);
     const s = run.summary;
     const ctrl = (run.world.controller && run.world.controller.type) || '';
-    el('span', { html: '<b style="color:' + run.colour + '">' + escapeHtml(run.name) + '</b> ' + escapeHtml(ctrl) }, cap);
+    rich(el('span', {}, cap), [['b', run.name, { style: 'color:' + run.colour }], ' ' + ctrl]);
     const facts = [];
     if (s.reached_goal !== undefined) facts.push(s.reached_goal ? 'goal at ' + fmt(s.time_to_goal) + ' s' : 'goal not reached');
     if (s.collision_free !== undefined) facts.push(s.collision_free ? 'no contact' : (s.contacts && s.contacts.count !== undefined ? s.contacts.count : 'some') + ' contacts');
@@ -286,15 +295,14 @@
   ];
   const charts = CHARTS.map(([key, label]) => ({ key, label, canvas: el('canvas', { id: 'chart-' + key }, chartBox), image: null, box: null }));
   const keyBox = el('div', { id: 'key' }, document.body);
-  if (runs.length > 1) for (const r of runs) el('span', { html: '<i style="background:' + r.colour + '"></i>' + escapeHtml(r.name) }, keyBox);
-  el('div', {
-    id: 'help', html: '<kbd>Space</kbd> play or pause, <kbd>\u2190</kbd> <kbd>\u2192</kbd> step, <kbd>\u2191</kbd> <kbd>\u2193</kbd> speed, ' +
-      '<kbd>+</kbd> <kbd>-</kbd> zoom, <kbd>0</kbd> fit, <kbd>F</kbd> stop following. Wheel: zoom at the cursor; drag: pan; ' +
-      'click a robot: follow it; click a chart: go to that time. Made by formation view.'
-  }, document.body);
+  if (runs.length > 1) for (const r of runs) rich(el('span', {}, keyBox), [['i', '', { style: 'background:' + r.colour }], r.name]);
+  const kbd = k => ['kbd', k];
+  rich(el('div', { id: 'help' }, document.body), [
+    kbd('Space'), ' play or pause, ', kbd('\u2190'), ' ', kbd('\u2192'), ' step, ', kbd('\u2191'), ' ', kbd('\u2193'), ' speed, ',
+    kbd('+'), ' ', kbd('-'), ' zoom, ', kbd('0'), ' fit, ', kbd('F'), ' stop following. Wheel: zoom at the cursor; drag: pan; ' +
+      'click a robot: follow it; click a chart: go to that time. Made by formation view.']);
   const tip = el('div', { id: 'tip' }, document.body);
 
-  function escapeHtml(s) { return String(s).replace(/[&<>"]/g, c => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' }[c])); }
   function fmt(v, d) {
     if (v === null || v === undefined || !isFinite(v)) return '-';
     return Number(v).toFixed(d === undefined ? 2 : d);
@@ -818,12 +826,14 @@
     const vx = run.vel[(k * run.n + i) * 2], vy = run.vel[(k * run.n + i) * 2 + 1];
     const ux = run.cmd[(k * run.n + i) * 2], uy = run.cmd[(k * run.n + i) * 2 + 1];
     const cl = run.clearance(k, i, state.t);
-    tip.innerHTML = '<b>' + escapeHtml(d.name) + '</b> (' + d.role + (run.failMode[i] && run.failAt[i] <= state.t ? ', ' + run.failMode[i] : '') + '), ' + escapeHtml(run.name) +
-      '<br>t = <span data-k="t">' + fmt(run.t[k]) + '</span> s' +
-      '<br>position <span data-k="x">' + fmt(d.x, 3) + '</span>, <span data-k="y">' + fmt(d.y, 3) + '</span> m' +
-      '<br>velocity <span data-k="vx">' + fmt(vx, 3) + '</span>, <span data-k="vy">' + fmt(vy, 3) + '</span> m/s (|v| ' + fmt(Math.hypot(vx, vy), 3) + ')' +
-      '<br>command <span data-k="ux">' + fmt(ux, 3) + '</span>, <span data-k="uy">' + fmt(uy, 3) + '</span> m/s\u00b2 (|u| ' + fmt(Math.hypot(ux, uy), 3) + ')' +
-      '<br>clearance <span data-k="clearance_robot">' + fmt(cl.robot, 3) + '</span> m to robots, <span data-k="clearance_obstacle">' + fmt(cl.obstacle, 3) + '</span> m to obstacles';
+    const num = (key, v, d) => ['span', fmt(v, d), { 'data-k': key }];
+    tip.textContent = '';
+    rich(tip, [['b', d.name], ' (' + d.role + (run.failMode[i] && run.failAt[i] <= state.t ? ', ' + run.failMode[i] : '') + '), ' + run.name,
+      ['br', ''], 't = ', num('t', run.t[k]), ' s',
+      ['br', ''], 'position ', num('x', d.x, 3), ', ', num('y', d.y, 3), ' m',
+      ['br', ''], 'velocity ', num('vx', vx, 3), ', ', num('vy', vy, 3), ' m/s (|v| ' + fmt(Math.hypot(vx, vy), 3) + ')',
+      ['br', ''], 'command ', num('ux', ux, 3), ', ', num('uy', uy, 3), ' m/s\u00b2 (|u| ' + fmt(Math.hypot(ux, uy), 3) + ')',
+      ['br', ''], 'clearance ', num('clearance_robot', cl.robot, 3), ' m to robots, ', num('clearance_obstacle', cl.obstacle, 3), ' m to obstacles']);
     tip.style.display = 'block';
     tip.style.left = (clientX + 14) + 'px';
     tip.style.top = (clientY + 12) + 'px';

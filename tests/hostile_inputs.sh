@@ -1,0 +1,105 @@
+#!/bin/sh
+# Hostile inputs from an audit, each as written there, each ending in a clear error (exit 2
+# naming the place) within a few seconds, with no signal and nothing written:
+#   a heading that overflows Box2D's float angle; run folders whose CSV lost a column or
+#   whose world.json holds the wrong kinds; a FIFO, /dev/zero or a folder where a map,
+#   its image or a run folder's file is read; view -o at a FIFO or a dangling link; a
+#   PGM header of ten digits; model limits of 1e300 and 1e-300; names with control
+#   characters. And the warehouse's page drawn from a run started in another folder.
+# The controls: the unbroken world and folder run and view cleanly (exit 0) first, so
+# each failure below is the broken input's; a timeout (10 s) stands for a hang.
+# Usage: hostile_inputs.sh FORMATION WORLDS_DIR WORK_DIR
+set -u
+formation=$1 worlds=$2 work=$3
+fail() { echo "FAIL: $*"; exit 1; }
+rm -rf "$work" && mkdir -p "$work" || exit 1
+cd "$work" || exit 1
+
+base='time: {dt: 0.01, duration: 2}
+goal: {position: [3, 0], tolerance: 0.2}
+controller: {type: apf}'
+robot='{name: leader, position: [0, 0], leader: true'
+world() { printf '%s\nrobots:\n  - %s%s}\n%s' "$base" "$robot" "$1" "${2:-}" > "$3"; }
+
+# expect CODE REGEX CMD...: the exit code and a line of the output, within 10 s.
+expect() {
+  want=$1 regex=$2
+  shift 2
+  out=$(timeout -s KILL 10 "$@" 2>&1)
+  got=$?
+  [ "$got" = "$want" ] || fail "'$*' exited $got, not $want: $out"
+  printf '%s\n' "$out" | grep -Eq -- "$regex" || fail "'$*' did not say /$regex/: $out"
+}
+
+# The controls.
+world "" "" good.yaml
+expect 0 "" "$formation" run good.yaml --out good --quiet
+expect 0 "wrote" "$formation" view good -o good.html
+
+# 1. A heading of 1e41 degrees, and a model's limits out of all sense, at their lines.
+world ', heading: 1e41, model: {type: unicycle}' "" heading.yaml
+expect 2 "heading.yaml:5:.*heading must be within -360 to 360 degrees" "$formation" run heading.yaml --out h
+expect 2 "heading must be within -360 to 360 degrees" "$formation" validate heading.yaml
+world ', model: {type: unicycle, control_point: 1e300}' "" cp.yaml
+expect 2 "cp.yaml:5:.*control_point must be from 0.0001 to 10 m, got 1e\\+300" "$formation" validate cp.yaml
+world ', model: {type: differential_drive, wheel_base: 1e300}' "" wb.yaml
+expect 2 "wheel_base must be from 0.0001 to 10 m" "$formation" validate wb.yaml
+world ', model: {type: differential_drive, max_wheel_speed: 1e-300}' "" ws.yaml
+expect 2 "max_wheel_speed must be from 0.001 to 100000 rad/s" "$formation" validate ws.yaml
+[ ! -e h ] || fail "a refused run left its folder"
+
+# 2. A run folder whose CSV lost a column, or whose world.json holds the wrong kinds.
+broken() { rm -rf "$1" && cp -r good "$1"; }
+broken nostep && sed -i '1s/^step,/stp,/' nostep/clearances.csv
+expect 2 "clearances.csv: no column 'step'" "$formation" view nostep -o nostep.html
+broken noform && sed -i '1s/^step,/stp,/' noform/formation.csv 2> /dev/null
+[ -f noform/formation.csv ] || printf 'stp,t,shape_error,tracking_error,theta\n' > noform/formation.csv
+expect 2 "formation.csv: no column 'step'" "$formation" view noform -o noform.html
+broken numrobots && python3 -c "
+import json, sys; p = 'numrobots/world.json'; w = json.load(open(p)); w['robots'] = [1, 2]; json.dump(w, open(p, 'w'))"
+expect 2 "world.json: 'robots\\[0\\].name' must be a text" "$formation" view numrobots -o x.html
+broken mapkinds && python3 -c "
+import json; p = 'mapkinds/world.json'; w = json.load(open(p)); w['map'] = {'image': 'x.pgm', 'origin': []}; json.dump(w, open(p, 'w'))"
+expect 2 "world.json: 'map.origin' must be \\[x, y\\]" "$formation" view mapkinds -o x.html
+broken mapimage && python3 -c "
+import json; p = 'mapimage/world.json'; w = json.load(open(p)); w['map'] = {'image': 7, 'origin': [0, 0]}; json.dump(w, open(p, 'w'))"
+expect 2 "world.json: 'map.image' must be" "$formation" view mapimage -o x.html
+[ ! -e x.html ] || fail "a refused view wrote its page"
+
+# 4. FIFOs, /dev/zero and a folder where a regular file must be.
+mkfifo fifo.pgm fifo_map.yaml
+world "" "map: {image: fifo.pgm, resolution: 0.1, origin: [10, 10, 0]}" fifo_image.yaml
+expect 2 "fifo.pgm.*not a regular file" "$formation" validate fifo_image.yaml
+world "" "map: {image: /dev/zero, resolution: 0.1, origin: [10, 10, 0]}" zero_image.yaml
+expect 2 "/dev/zero.*not a regular file" "$formation" validate zero_image.yaml
+mkdir dir.pgm
+world "" "map: {image: dir.pgm, resolution: 0.1, origin: [10, 10, 0]}" dir_image.yaml
+expect 2 "dir.pgm.*not a regular file" "$formation" validate dir_image.yaml
+world "" "map: fifo_map.yaml" fifo_mapfile.yaml
+expect 2 "fifo_map.yaml.*not a regular file" "$formation" validate fifo_mapfile.yaml
+broken fifojson && rm fifojson/world.json && mkfifo fifojson/world.json
+expect 2 "world.json: not a regular file" "$formation" view fifojson -o x.html
+broken zerocsv && rm zerocsv/trajectory.csv && ln -s /dev/zero zerocsv/trajectory.csv
+expect 2 "trajectory.csv: not a regular file" "$formation" view zerocsv -o x.html
+
+# 14. view -o at a FIFO or a dangling link: refused without --force, without blocking.
+mkfifo out_fifo.html
+ln -s nowhere/at/all.html dangling.html
+expect 2 "out_fifo.html: exists; pass --force" "$formation" view good -o out_fifo.html
+expect 2 "dangling.html: exists; pass --force" "$formation" view good -o dangling.html
+[ -p out_fifo.html ] && [ -L dangling.html ] || fail "a refused view replaced what stood at -o"
+
+# 16a. A PGM header of ten digits is shown as written.
+printf 'P5\n4294967296 4294967296\n255\n' > huge.pgm
+world "" "map: {image: huge.pgm, resolution: 0.1, origin: [10, 10, 0]}" huge.yaml
+expect 2 "is 4294967296 x 4294967296 cells" "$formation" validate huge.yaml
+
+# 10. Control characters in a name, at its line.
+printf '%s\nrobots:\n  - {name: "lead\\ner", position: [0, 0], leader: true}\n' "$base" > newline.yaml
+expect 2 "newline.yaml:5:12: error: robots\[0\].name must not hold a control character" "$formation" validate newline.yaml
+
+# 9. The warehouse's page, its run started in the project's folder, drawn from here.
+(cd "$worlds/.." && timeout 60 "$formation" run worlds/rooms/warehouse.yaml --set time.duration=1 --set expect=null \
+   --out "$work/wh" --quiet) || fail "the warehouse run failed"
+expect 0 "wrote" "$formation" view wh -o wh.html
+echo "PASS: every hostile input refused at its place"
