@@ -17,6 +17,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <mutex>
@@ -265,8 +266,10 @@ py::dict run(std::shared_ptr<World> world, const std::string& out, bool force, p
 // copy what they return under it.
 class PySimulation {
  public:
+  // The law and the filter see the world and its states as run_world's do: robots with a
+  // heading model at their control points (law_world, law_state).
   explicit PySimulation(std::shared_ptr<World> w)
-      : world_(std::move(w)), sim_(*world_), meter_(*world_), safety_(*world_) {}
+      : world_(std::move(w)), law_world_(law_world(*world_)), sim_(*world_), meter_(*world_), safety_(law_world_) {}
   State state() const {
     py::gil_scoped_release release;
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -278,9 +281,14 @@ class PySimulation {
     if (!own) c = commands_of(u, world_->robots.size(), "u");
     py::gil_scoped_release release;
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (own) c = compute_locked(sim_.state());  // the command of the state it steps
+    if (own) c = compute_locked(sim_.state(), sim_.heading_directions());  // the command of the state it steps
+    // A command that is not finite is refused before any filter could make it finite.
+    for (std::size_t i = 0; i < c.size(); ++i)
+      if (!std::isfinite(c[i].x()) || !std::isfinite(c[i].y()))
+        throw SimulationError("non-finite command for robot '" + world_->robots[i].name + "' at step " +
+                              std::to_string(sim_.state().step));
     // The world's safety filter (docs/safety.md) under any command, given or computed.
-    if (safety_.active()) safety_.filter(sim_.state(), c);
+    if (safety_.active()) safety_.filter(law_state(*world_, sim_.state(), sim_.heading_directions()), c);
     sim_.step(c);
   }
   py::array_t<double> compute(const std::optional<State>& state) {
@@ -288,7 +296,7 @@ class PySimulation {
     {
       py::gil_scoped_release release;
       const std::lock_guard<std::mutex> lock(mutex_);
-      u = compute_locked(state ? *state : sim_.state());
+      u = state ? compute_locked(*state, directions(*state)) : compute_locked(sim_.state(), sim_.heading_directions());
     }
     return vec2s(u);
   }
@@ -316,16 +324,28 @@ class PySimulation {
   std::shared_ptr<World> world() const { return world_; }
 
  private:
-  // The world's controller's u at `s`; mutex_ held, the GIL not.
-  std::vector<Vec2> compute_locked(const State& s) {
-    if (!controller_) controller_ = make_controller(*world_);
+  // The world's controller's u at `s` (heading directions `dirs`); mutex_ held, the GIL not.
+  std::vector<Vec2> compute_locked(const State& s, const std::vector<Vec2>& dirs) {
+    if (!controller_) controller_ = make_controller(law_world_);
     if (s.position.size() != world_->robots.size() || s.velocity.size() != world_->robots.size())
       throw py::value_error("the state is of another world");
+    if (world_->has_heading_models() && (s.heading.size() != world_->robots.size() || s.speed.size() != world_->robots.size() ||
+                                         s.angular_velocity.size() != world_->robots.size()))
+      throw py::value_error("the state lacks the headings, speeds or turn rates of the world's heading robots");
     std::vector<Vec2> u;
-    controller_->compute(s, u);
+    controller_->compute(law_state(*world_, s, dirs), u);
     return u;
   }
+  // A given state's heading directions (Simulation keeps its own state's).
+  std::vector<Vec2> directions(const State& s) const {
+    std::vector<Vec2> d;
+    if (!world_->has_heading_models()) return d;
+    for (std::size_t i = 0; i < world_->robots.size() && i < s.heading.size(); ++i)
+      d.emplace_back(std::cos(s.heading[i]), std::sin(s.heading[i]));
+    return d;
+  }
   std::shared_ptr<World> world_;
+  World law_world_;
   Simulation sim_;
   ClearanceMeter meter_;
   SafetyFilter safety_;

@@ -12,6 +12,7 @@
 #include <pybind11/stl.h>
 
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <optional>
@@ -51,6 +52,12 @@ PYBIND11_MODULE(_render, m) {
                         std::optional<std::array<double, 2>> goal, std::optional<std::vector<std::size_t>> members,
                         std::optional<std::size_t> leader, std::optional<std::array<double, 2>> virtual_leader,
                         const std::vector<std::array<double, 3>>& escapes) {
+    // Every number the picture is drawn from is finite (a NaN disc crashed the renderer).
+    for (const auto& e : escapes)
+      if (!std::isfinite(e[0]) || !std::isfinite(e[1]) || !std::isfinite(e[2]) || !(e[2] > 0))
+        throw py::value_error("an escape disc must be finite (x, y, radius) with radius > 0");
+    for (const auto& p : {goal, virtual_leader})
+      if (p && (!std::isfinite((*p)[0]) || !std::isfinite((*p)[1]))) throw py::value_error("goal and virtual_leader must be finite");
     render::HeatMap h;
     {
       py::gil_scoped_release release;

@@ -1,6 +1,7 @@
 #include <formation/simulation.hpp>
 
 #include "box2d_bodies.hpp"
+#include "robots/control_point.hpp"
 #include "robots/model.hpp"
 
 #include <array>
@@ -240,6 +241,15 @@ void Simulation::detect_contacts() {
   Impl& m = *impl_;
   m.listener.step = m.state.step;
   m.b2.Step(0.0f, 8, 3);
+}
+
+World law_world(const World& world) { return world.has_heading_models() ? detail::control_world(world) : world; }
+
+State law_state(const World& world, const State& s, const std::vector<Vec2>& directions) {
+  if (!world.has_heading_models()) return s;
+  State out;
+  detail::to_control(world, s, directions, out);
+  return out;
 }
 
 }  // namespace formation

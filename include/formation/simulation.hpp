@@ -1,8 +1,8 @@
 #pragma once
 /// @file simulation.hpp
-/// The Box2D adapter: robots as dynamic discs, obstacles as static discs, one
-/// fixed-dt Box2D step per call, and Box2D's contact detection as the collision check.
-/// No Box2D type appears here.
+/// The Box2D adapter: robots as dynamic discs, obstacles as static bodies of their shapes
+/// (discs, boxes, polygons, walls, map cells), one fixed-dt Box2D step per call, and
+/// Box2D's contact detection as the collision check. No Box2D type appears here.
 
 #include <formation/state.hpp>
 #include <formation/world.hpp>
@@ -100,5 +100,17 @@ class Simulation {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The world as a law sees it (docs/robots.md, "The control point"): each robot with a
+/// heading model at its control point p + d e, with radius r + d and the velocity along
+/// its heading; the world unchanged when no robot has a heading model. run_world builds
+/// its controller and safety filter on it; so should a loop of your own over Simulation.
+World law_world(const World& world);
+
+/// The state `s` of `world` as a law sees it: heading robots at their control points xi =
+/// p + d e, moving at v e + d omega e_perp (the rest as in `s`). `directions`: each robot's
+/// (cos theta, sin theta) in `s`, as Simulation::heading_directions() gives them for its
+/// own state. Simulation::step takes the control points' accelerations such a law returns.
+State law_state(const World& world, const State& s, const std::vector<Vec2>& directions);
 
 }  // namespace formation

@@ -21,6 +21,7 @@ work runs with the GIL released.
 
 import csv
 import json
+import math
 import os
 import tempfile
 
@@ -308,8 +309,14 @@ def heat_map(world, robot=None, state=None, size=(1280, 720), goal=None, members
     robot = w.leader if robot is None else index(robot, "robot")
     if state is None:
         state = Simulation(w).state
+    def finite(values, what):
+        values = [float(v) for v in values]
+        if not all(math.isfinite(v) for v in values):
+            raise ValueError("%s must be finite numbers, not %r" % (what, values))
+        return values
+
     if goal is not None:
-        goal = [float(goal[0]), float(goal[1])]
+        goal = finite(goal[:2], "goal")
     if members is not None:
         members = sorted({index(m, "member") for m in members})
     if leader is not None:
@@ -322,10 +329,10 @@ def heat_map(world, robot=None, state=None, size=(1280, 720), goal=None, members
         raise ValueError("the world's leader %r is not among the members: name the leader now, or give a "
                          "virtual_leader" % w.robots[w.leader])
     if virtual_leader is not None:
-        virtual_leader = [float(virtual_leader[0]), float(virtual_leader[1])]
+        virtual_leader = finite(virtual_leader[:2], "virtual_leader")
     discs = []
     for e in escapes:
-        x, y, radius = (float(v) for v in e)
+        x, y, radius = finite(e, "an escape disc (x, y, radius)")
         if not radius > 0:
             raise ValueError("an escape disc's radius must be > 0, not %r" % radius)
         discs.append([x, y, radius])

@@ -119,3 +119,16 @@ def test_import_maps_no_gl_until_something_is_drawn(worlds):
             "print(before, after)\n" % str(worlds / "paper.yaml"))
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
     assert out == ["False", "True"]  # the second shows the check sees OSMesa when it is there
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf")])
+def test_heat_map_refuses_numbers_that_are_not_finite(worlds, bad):
+    """A NaN escape disc crashed the renderer (a segfault in evaluate_heat); now every
+    number the picture is drawn from is checked. The control: the same call with finite
+    numbers draws."""
+    w = formation.load(worlds / "paper.yaml")
+    for kw in ({"escapes": [(bad, 0, 1)]}, {"escapes": [(0, 0, bad)]}, {"goal": (bad, 0)}, {"virtual_leader": (0, bad)}):
+        with pytest.raises(ValueError, match="finite"):
+            formation.heat_map(w, "leader", size=(64, 48), **kw)
+    values, _ = formation.heat_map(w, "leader", size=(64, 48), escapes=[(30, 20, 1)], goal=(70, 25))
+    assert np.isfinite(values).any()

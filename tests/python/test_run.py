@@ -1,6 +1,7 @@
 import json
 import threading
 import time
+from pathlib import Path
 
 import formation
 import numpy as np
@@ -180,3 +181,50 @@ def test_a_python_controller_runs_under_the_worlds_safety_filter():
     assert contacts("none") > 0
     assert contacts("cbf") == 0
     assert contacts("orca") == 0
+
+
+WORLDS = Path(__file__).resolve().parents[2] / "worlds"
+ROBOT_WORLDS = sorted(p.relative_to(WORLDS).as_posix()
+                      for p in [*(WORLDS / "robots").glob("*.yaml"), *(WORLDS / "compare" / "robots").glob("*.yaml")])
+
+
+@pytest.mark.parametrize("name", ROBOT_WORLDS)
+def test_simulation_stepped_by_its_own_law_equals_the_run_to_the_bit(worlds, name):
+    """Simulation.step() with the world's own law drives heading robots through their
+    control points, as formation run does: every shipped robot world's last state equals
+    the run's, bit for bit. (Before, Simulation built its law on the bodies' centres: the
+    leader of compare/robots/apf.yaml ended 0.87 m from the run's.) The control: the
+    trajectory moved, so a law that did nothing would not pass."""
+    r = formation.run(worlds / name)
+    n = len(r.robots)
+    steps = int(r.step[-1])
+    sim = formation.Simulation(worlds / name)
+    start = sim.state.positions.copy()
+    for _ in range(steps):
+        sim.step()
+    t = r.trajectory
+    end = np.stack([t["x"][-n:], t["y"][-n:]], axis=1)
+    vel = np.stack([t["vx"][-n:], t["vy"][-n:]], axis=1)
+    assert sim.state.step == steps
+    assert np.array_equal(sim.state.positions, end), np.abs(sim.state.positions - end).max()
+    assert np.array_equal(sim.state.velocities, vel)
+    assert np.abs(end - start).max() > 0.1
+
+
+@pytest.mark.parametrize("safety", ["none", "cbf", "orca"])
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_a_command_that_is_not_finite_is_refused_under_every_filter(safety, bad):
+    """NaN and inf commands raise SimulationError before any filter sees them (a filter
+    would have made them finite, and the robots moved), and the state is unchanged."""
+    w = formation.load({"time": {"dt": 0.02, "duration": 1}, "goal": {"position": [20, 0]},
+                        "robots": [{"name": "a", "position": [0, 0], "leader": True}, {"name": "b", "position": [2, 0]}],
+                        "safety": {"type": safety}})
+    sim = formation.Simulation(w)
+    before = sim.state.positions.copy()
+    u = np.zeros((2, 2))
+    u[1, 0] = bad
+    with pytest.raises(formation.SimulationError, match="non-finite command for robot 'b'"):
+        sim.step(u)
+    assert sim.state.step == 0 and np.array_equal(sim.state.positions, before)
+    sim.step(np.zeros((2, 2)))  # the control: a finite command steps
+    assert sim.state.step == 1
