@@ -111,7 +111,7 @@ PY
   behaviour=$(for t in $failed; do kind "$t"; done | grep -vc "golden hash" || true)
   if [ "$behaviour" -gt 0 ]; then
     killed=$((killed + 1))
-    first=$(for t in $failed; do [ "$(kind "$t")" = "golden hash" ] || echo "$t"; done | head -3 | paste -sd, -)
+    first=$(for t in $failed; do [ "$(kind "$t")" = "golden hash" ] || echo "$t"; done | awk 'NR <= 3' | paste -sd, -)
     rows+=("$name|killed by $kinds ($first)|$breaks")
   elif [ -n "$failed" ]; then
     rows+=("$name|survived (golden hash only)|$breaks")
