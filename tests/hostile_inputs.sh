@@ -94,6 +94,20 @@ printf 'P5\n4294967296 4294967296\n255\n' > huge.pgm
 world "" "map: {image: huge.pgm, resolution: 0.1, origin: [10, 10, 0]}" huge.yaml
 expect 2 "is 4294967296 x 4294967296 cells" "$formation" validate huge.yaml
 
+# 5. A polygon of 4,096 vertices (a circle of radius 100) and a comb of 4,095, as the docs
+# allow: they validate (the split into convex pieces took 47 s here, cubic in the count).
+python3 -c "
+import math
+n = 4096
+c = [[round(100 * math.cos(2 * math.pi * k / n), 6), round(100 * math.sin(2 * math.pi * k / n), 6)] for k in range(n)]
+comb = [p for k in range(1023) for p in ([k, 1], [k, 5], [k + 0.5, 5], [k + 0.5, 1])] + [[1023, 1], [1023, 0], [0, 0]]
+for name, pts in (('circle', c), ('comb', comb)):
+    open(name + '.yaml', 'w').write('goal: {position: [300, -50]}\\nrobots:\\n  - {name: a, position: [200, -50], leader: true}\\n'
+                                    'obstacles:\\n  - {name: big, polygon: ' + str(pts) + '}\\n')
+" || fail "could not write the polygons"
+expect 0 "OK circle.yaml: apf, 1 robots, 1 obstacles" "$formation" validate circle.yaml
+expect 0 "OK comb.yaml: apf, 1 robots, 1 obstacles" "$formation" validate comb.yaml
+
 # 10. Control characters in a name, at its line.
 printf '%s\nrobots:\n  - {name: "lead\\ner", position: [0, 0], leader: true}\n' "$base" > newline.yaml
 expect 2 "newline.yaml:5:12: error: robots\[0\].name must not hold a control character" "$formation" validate newline.yaml

@@ -355,6 +355,71 @@ TEST(Rooms, ConvexPiecesTileThePolygon) {
     EXPECT_NEAR(area, formation::detail::twice_area(ccw), 1e-9);
     EXPECT_GT(pieces.size(), 1u);
   }
+  // Large ones, as the docs allow (4,096 vertices): a circle of radius 100 and a comb of
+  // 1,023 teeth, and random star polygons, each tiled exactly once: random points inside
+  // the polygon (by crossing number) lie in exactly one piece, points outside in none. The
+  // control is the sampling itself: the points fall both inside and outside.
+  std::vector<std::vector<Vec2>> large;
+  std::vector<Vec2> circle;
+  for (int k = 0; k < 4096; ++k) circle.emplace_back(100 * std::cos(k * 2 * M_PI / 4096), 100 * std::sin(k * 2 * M_PI / 4096));
+  large.push_back(circle);
+  std::vector<Vec2> comb;
+  for (int k = 0; k < 1023; ++k)
+    for (const Vec2& d : {Vec2(0, 1), Vec2(0, 5), Vec2(0.5, 5), Vec2(0.5, 1)}) comb.push_back(Vec2(k, 0) + d);
+  for (const Vec2& d : {Vec2(1023, 1), Vec2(1023, 0), Vec2(0, 0)}) comb.push_back(d);
+  large.push_back(comb);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> radius(2, 10);
+  for (int star = 0; star < 20; ++star) {
+    std::vector<Vec2> p;
+    const int n = 12 + 37 * star;
+    for (int k = 0; k < n; ++k) {
+      const double r = radius(rng), a = k * 2 * M_PI / n;
+      p.emplace_back(r * std::cos(a), r * std::sin(a));
+    }
+    large.push_back(p);
+  }
+  for (const auto& shape : large) {
+    ASSERT_FALSE(formation::detail::check_simple(shape, 0.001));
+    const auto ccw = formation::detail::counter_clockwise(shape);
+    const auto pieces = formation::detail::convex_pieces(ccw);
+    double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+    for (const Vec2& v : ccw) x0 = std::min(x0, v.x()), y0 = std::min(y0, v.y()), x1 = std::max(x1, v.x()), y1 = std::max(y1, v.y());
+    auto inside_polygon = [&](const Vec2& q) {
+      bool in = false;
+      for (std::size_t i = 0, j = ccw.size() - 1; i < ccw.size(); j = i++)
+        if ((ccw[i].y() > q.y()) != (ccw[j].y() > q.y()) &&
+            q.x() < (ccw[j].x() - ccw[i].x()) * (q.y() - ccw[i].y()) / (ccw[j].y() - ccw[i].y()) + ccw[i].x())
+          in = !in;
+      return in;
+    };
+    auto in_piece = [](const std::vector<Vec2>& piece, const Vec2& q) {
+      for (std::size_t i = 0; i < piece.size(); ++i) {
+        const Vec2 &a = piece[i], &b = piece[(i + 1) % piece.size()];
+        if ((b - a).x() * (q - a).y() - (b - a).y() * (q - a).x() <= 0) return false;
+      }
+      return true;
+    };
+    std::uniform_real_distribution<double> ux(x0, x1), uy(y0, y1);
+    int in = 0, out = 0;
+    for (int k = 0; k < 3000; ++k) {
+      const Vec2 q(ux(rng), uy(rng));
+      int holding = 0;
+      for (const auto& piece : pieces) {
+        EXPECT_LE(piece.size(), 8u);
+        holding += in_piece(piece, q);
+      }
+      if (inside_polygon(q)) {
+        ++in;
+        EXPECT_EQ(holding, 1) << "a point inside the polygon lies in " << holding << " pieces";
+      } else {
+        ++out;
+        EXPECT_EQ(holding, 0);
+      }
+    }
+    EXPECT_GT(in, 100);
+    EXPECT_GT(out, 10);
+  }
   // A convex octagon stays one piece.
   std::vector<Vec2> octagon;
   for (int i = 0; i < 8; ++i) octagon.emplace_back(std::cos(i * 0.785398), std::sin(i * 0.785398));

@@ -1,7 +1,10 @@
 #include "polygon.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
 
 namespace formation::detail {
 
@@ -104,65 +107,96 @@ std::vector<Vec2> counter_clockwise(std::vector<Vec2> p) {
 
 std::vector<std::vector<Vec2>> convex_pieces(const std::vector<Vec2>& ccw, std::size_t most) {
   if (ccw.size() <= most && convex(ccw)) return {ccw};
-  // Ear clipping: the first ear in vertex order each time, so the split is deterministic.
-  std::vector<std::size_t> left(ccw.size());
-  for (std::size_t i = 0; i < left.size(); ++i) left[i] = i;
-  std::vector<std::vector<std::size_t>> tris;
-  while (left.size() > 3) {
-    const std::size_t n = left.size();
-    bool clipped = false;
-    for (std::size_t k = 0; k < n && !clipped; ++k) {
-      const std::size_t ia = left[(k + n - 1) % n], ib = left[k], ic = left[(k + 1) % n];
-      const Vec2 &a = ccw[ia], &b = ccw[ib], &c = ccw[ic];
-      if (cross3(a, b, c) <= 0) continue;  // reflex: not an ear
-      bool empty = true;
-      for (std::size_t m = 0; m < n && empty; ++m) {
-        const std::size_t iv = left[m];
-        if (iv == ia || iv == ib || iv == ic) continue;
-        if (in_triangle(ccw[iv], a, b, c)) empty = false;
-      }
-      if (!empty) continue;
-      tris.push_back({ia, ib, ic});
-      left.erase(left.begin() + static_cast<std::ptrdiff_t>(k));
-      clipped = true;
-    }
-    if (!clipped) break;  // cannot happen for a simple polygon; keep what was found
+  const std::size_t n = ccw.size();
+  // Ear clipping in O(n^2): the remaining vertices as a ring, a cursor walking it, and
+  // each ear tested against the vertices that are not strictly convex alone (a convex
+  // vertex inside a candidate ear means a reflex one is inside it too).
+  std::vector<std::size_t> next(n), prev(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    next[i] = (i + 1) % n;
+    prev[i] = (i + n - 1) % n;
   }
-  if (left.size() == 3) tris.push_back(left);
-  // Merge neighbours across a shared diagonal while convex and at most `most` vertices.
-  std::vector<std::vector<std::size_t>> pieces = tris;
-  auto as_points = [&](const std::vector<std::size_t>& idx) {
-    std::vector<Vec2> out;
-    for (std::size_t i : idx) out.push_back(ccw[i]);
-    return out;
+  auto corner = [&](std::size_t i) { return cross3(ccw[prev[i]], ccw[i], ccw[next[i]]); };
+  std::vector<char> alive(n, 1);
+  std::vector<std::size_t> reflex;  // vertices with corner <= 0 when last looked at (pruned as they go)
+  for (std::size_t i = 0; i < n; ++i)
+    if (corner(i) <= 0) reflex.push_back(i);
+  auto ear = [&](std::size_t b) {
+    const std::size_t a = prev[b], c = next[b];
+    if (cross3(ccw[a], ccw[b], ccw[c]) <= 0) return false;
+    for (std::size_t r : reflex) {
+      if (!alive[r] || r == a || r == b || r == c) continue;
+      if (in_triangle(ccw[r], ccw[a], ccw[b], ccw[c])) return false;
+    }
+    return true;
   };
-  bool merged = true;
-  while (merged) {
-    merged = false;
-    for (std::size_t x = 0; x < pieces.size() && !merged; ++x)
-      for (std::size_t y = x + 1; y < pieces.size() && !merged; ++y) {
-        const auto& A = pieces[x];
-        const auto& B = pieces[y];
-        // A has the edge u->v, B the edge v->u.
-        for (std::size_t i = 0; i < A.size() && !merged; ++i) {
-          const std::size_t u = A[i], v = A[(i + 1) % A.size()];
-          for (std::size_t j = 0; j < B.size() && !merged; ++j) {
-            if (B[j] != v || B[(j + 1) % B.size()] != u) continue;
-            if (A.size() + B.size() - 2 > most) continue;
-            std::vector<std::size_t> U;
-            for (std::size_t k = 0; k <= i; ++k) U.push_back(A[k]);  // ... u
-            for (std::size_t k = 2; k < B.size(); ++k) U.push_back(B[(j + k) % B.size()]);  // B after u, before v
-            for (std::size_t k = i + 1; k < A.size(); ++k) U.push_back(A[k]);  // v ...
-            if (!convex(as_points(U))) continue;
-            pieces[x] = U;
-            pieces.erase(pieces.begin() + static_cast<std::ptrdiff_t>(y));
-            merged = true;
-          }
-        }
-      }
+  std::vector<std::array<std::size_t, 3>> tris;
+  tris.reserve(n - 2);
+  std::size_t left = n, at = 0, misses = 0;
+  while (left > 3 && misses < left) {
+    if (!ear(at)) {
+      at = next[at];
+      ++misses;
+      continue;
+    }
+    const std::size_t a = prev[at], c = next[at];
+    tris.push_back({a, at, c});
+    alive[at] = 0;
+    next[a] = c;
+    prev[c] = a;
+    --left;
+    misses = 0;
+    // A neighbour that turned convex leaves the reflex list; dead ones are pruned now and then.
+    if (reflex.size() > 2 * left)
+      reflex.erase(std::remove_if(reflex.begin(), reflex.end(), [&](std::size_t r) { return !alive[r] || corner(r) > 0; }),
+                   reflex.end());
+    at = a;
+  }
+  if (left == 3) tris.push_back({prev[at], at, next[at]});
+  // Hertel-Mehlhorn: each diagonal, in the order the clipping made it, removed where the
+  // two pieces it separates merge into one convex piece of at most `most` vertices.
+  std::vector<std::vector<std::size_t>> pieces;
+  pieces.reserve(tris.size());
+  std::unordered_map<std::uint64_t, std::size_t> edge;  // directed edge u -> v: the piece holding it
+  auto key = [n](std::size_t u, std::size_t v) { return static_cast<std::uint64_t>(u) * n + v; };
+  for (const auto& t : tris) {
+    for (int k = 0; k < 3; ++k) edge[key(t[k], t[(k + 1) % 3])] = pieces.size();
+    pieces.push_back({t[0], t[1], t[2]});
+  }
+  std::vector<char> gone(pieces.size(), 0);
+  std::vector<Vec2> points;
+  for (const auto& t : tris) {
+    const std::size_t u = t[2], v = t[0];  // the diagonal this triangle's clip made: c -> a
+    const auto ia = edge.find(key(u, v)), ib = edge.find(key(v, u));
+    if (ia == edge.end() || ib == edge.end()) continue;  // a polygon edge, not a diagonal
+    const std::size_t x = ia->second, y = ib->second;
+    if (x == y) continue;
+    const auto& A = pieces[x];
+    const auto& B = pieces[y];
+    if (A.size() + B.size() - 2 > most) continue;
+    const std::size_t i = static_cast<std::size_t>(std::find(A.begin(), A.end(), u) - A.begin());
+    const std::size_t j = static_cast<std::size_t>(std::find(B.begin(), B.end(), v) - B.begin());
+    std::vector<std::size_t> U;
+    for (std::size_t k = 0; k <= i; ++k) U.push_back(A[k]);                          // ... u
+    for (std::size_t k = 2; k < B.size(); ++k) U.push_back(B[(j + k) % B.size()]);  // B after u, before v
+    for (std::size_t k = i + 1; k < A.size(); ++k) U.push_back(A[k]);                // v ...
+    points.clear();
+    for (std::size_t q : U) points.push_back(ccw[q]);
+    if (!convex(points)) continue;
+    edge.erase(ia);
+    edge.erase(ib);
+    for (std::size_t k = 0; k < U.size(); ++k) edge[key(U[k], U[(k + 1) % U.size()])] = x;
+    pieces[x] = std::move(U);
+    pieces[y].clear();
+    gone[y] = 1;
   }
   std::vector<std::vector<Vec2>> out;
-  for (const auto& piece : pieces) out.push_back(as_points(piece));
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    if (gone[k]) continue;
+    std::vector<Vec2> piece;
+    for (std::size_t q : pieces[k]) piece.push_back(ccw[q]);
+    out.push_back(std::move(piece));
+  }
   return out;
 }
 
