@@ -988,6 +988,28 @@ class Compiler {
       fail(f_, robot_at_[i], "robot '" + a.name + "' at " + pt(a.position) + " overlaps obstacle '" + w.obstacles[k].name +
                                  "' at the start (surface gap " + num(gap) + " m)");
     };
+    // A robot deep inside a solid shape is near none of its edges: its centre is tested
+    // against each static box and polygon whose bounds hold it, and against the map's cells.
+    struct Solid {
+      std::size_t k;
+      double x0, y0, x1, y1;
+    };
+    std::vector<Solid> solids;
+    for (std::size_t k = 0; k < w.obstacles.size(); ++k) {
+      const Obstacle& o = w.obstacles[k];
+      if (o.dynamic || (o.shape != ShapeKind::Box && o.shape != ShapeKind::Polygon)) continue;
+      Solid b{k, INFINITY, INFINITY, -INFINITY, -INFINITY};
+      for (const Vec2& v : o.outline) {
+        b.x0 = std::min(b.x0, o.position.x() + v.x());
+        b.y0 = std::min(b.y0, o.position.y() + v.y());
+        b.x1 = std::max(b.x1, o.position.x() + v.x());
+        b.y1 = std::max(b.y1, o.position.y() + v.y());
+      }
+      solids.push_back(b);
+    }
+    auto inside_overlap = [&](std::size_t i, std::size_t k) {
+      overlap(i, k, nearest(w, w.obstacles[k], w.obstacles[k].position, w.robots[i].position, w.robots[i].radius).s);
+    };
     for (std::size_t i = 0; i < w.robots.size(); ++i) {
       tick();
       const Robot& a = w.robots[i];
@@ -996,6 +1018,13 @@ class Compiler {
         grid.for_each_near(a.position, a.radius, [&](std::size_t k, const detail::Near& nr) {
           if (nr.s <= 0) overlap(i, k, nr.s);
         });
+      const Vec2& p = a.position;
+      for (const Solid& b : solids)
+        if (p.x() >= b.x0 && p.x() <= b.x1 && p.y() >= b.y0 && p.y() <= b.y1 &&
+            detail::inside_solid(nullptr, w.obstacles[b.k], w.obstacles[b.k].position, p))
+          inside_overlap(i, b.k);
+      if (w.map)
+        if (const std::uint32_t label = w.map->label_at(p); label > 0) inside_overlap(i, w.map->first_obstacle + label - 1);
       for (std::size_t k : shapes) {
         const double gap = nearest(w, w.obstacles[k], w.obstacles[k].position, a.position, a.radius).s;
         if (gap <= 0) overlap(i, k, gap);

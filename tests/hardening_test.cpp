@@ -223,3 +223,30 @@ TEST(Hardening, AWorldOfTooManyNodesIsRefusedBeforeItsTreeIsBuilt) {
   // 20,000 are fine.
   EXPECT_EQ(load_world_string(robot_list(20000), "list.yaml").robots.size(), 20000u);
 }
+
+// Audit of c6905cd, finding 8: a robot wholly inside a solid shape was accepted (the
+// start check saw only the edges within the grid's reach), and step 0 threw it out
+// through the shape. Now refused at the robot's line, naming the shape, at any depth. The
+// control: the same robot just outside each shape is accepted.
+TEST(Hardening, ARobotWhollyInsideASolidShapeIsRefusedAtAnyDepth) {
+  const std::string base = "time: {dt: 0.01, duration: 2}\ngoal: {position: [100, 0], tolerance: 0.2}\n"
+                           "robots:\n  - {name: leader, position: [";
+  const std::vector<std::pair<std::string, std::string>> shapes = {
+      {"{name: tile, polygon: [[-1, -1], [1, -1], [1, 1], [-1, 1]]}", "60"},
+      {"{name: hall, position: [0, 0], box: [100, 100]}", "60"},
+      {"{name: crate, position: [0, 0], box: [8, 8], angle: 30}", "60"},
+  };
+  for (const auto& [shape, outside] : shapes) {
+    const std::string name = shape.substr(7, shape.find(',') - 7);
+    EXPECT_THAT(error_of(base + "0, 0], leader: true}\nobstacles:\n  - " + shape + "\n"),
+                HasSubstr("w.yaml:4:30: error: robot 'leader' at (0, 0) overlaps obstacle '" + name + "' at the start"))
+        << shape;
+    EXPECT_EQ(error_of(base + outside + ", 0], leader: true}\nobstacles:\n  - " + shape + "\n"), "(no error)") << shape;
+  }
+  // A 20 m x 20 m solid block of a map (40 x 40 cells of 0.5 m), the robot at its centre.
+  formation::test::TempDir tmp;
+  std::ofstream(tmp.path() / "block.pgm", std::ios::binary) << "P5\n40 40\n255\n" << std::string(1600, '\0');
+  const std::string map = "map: {image: " + (tmp.path() / "block.pgm").string() + ", resolution: 0.5, origin: [-10, -10, 0]}\n";
+  EXPECT_THAT(error_of(base + "0, 0], leader: true}\n" + map), HasSubstr("overlaps obstacle 'map#1' at the start"));
+  EXPECT_EQ(error_of(base + "12, 0], leader: true}\n" + map), "(no error)");
+}

@@ -108,6 +108,17 @@ for name, pts in (('circle', c), ('comb', comb)):
 expect 0 "OK circle.yaml: apf, 1 robots, 1 obstacles" "$formation" validate circle.yaml
 expect 0 "OK comb.yaml: apf, 1 robots, 1 obstacles" "$formation" validate comb.yaml
 
+# 11. 2,000 x 2,000 cells with a million isolated occupied ones (within the cell cap): the
+# components are counted and refused before any is built (it took 11.8 s and 2.5 GB).
+python3 -c "
+import sys
+w = h = 2000
+rows = [bytes(0 if (r % 2 == 0 and c % 2 == 0) else 255 for c in range(w)) for r in range(h)]
+open('specks.pgm', 'wb').write(b'P5\\n%d %d\\n255\\n' % (w, h) + b''.join(rows))
+" || fail "could not write the speckled map"
+world "" "map: {image: specks.pgm, resolution: 0.05, origin: [10, 10, 0]}" specks.yaml
+expect 2 "specks.pgm' holds 1000000 separate groups of occupied cells; at most 50000" "$formation" validate specks.yaml
+
 # 10. Control characters in a name, at its line.
 printf '%s\nrobots:\n  - {name: "lead\\ner", position: [0, 0], leader: true}\n' "$base" > newline.yaml
 expect 2 "newline.yaml:5:12: error: robots\[0\].name must not hold a control character" "$formation" validate newline.yaml

@@ -231,6 +231,11 @@ void compile_map(const std::string& world_file, const MapBlock& m, World& w) {
   label_components(map, occupied);
   occupied.clear();
   occupied.shrink_to_fit();
+  if (map.components > kMostMapComponents)
+    fail(file, m.image.at, "map image '" + map.image + "' holds " + std::to_string(map.components) +
+                               " separate groups of occupied cells; at most " + std::to_string(kMostMapComponents) +
+                               " are allowed (each is an obstacle): clear the scan's specks (an opening of the image) "
+                               "or raise occupied_thresh");
   const std::vector<CellRect> rects = merge_rectangles(map);
   if (rects.size() > kMostMapRectangles)
     fail(file, m.image.at, "map image '" + map.image + "' merges into " + std::to_string(rects.size()) +

@@ -17,6 +17,9 @@ namespace formation::detail {
 inline constexpr int kMostMapSide = 16384;                 ///< cells per side
 inline constexpr std::size_t kMostMapCells = 25000000;     ///< cells in all
 inline constexpr std::size_t kMostMapRectangles = 1000000; ///< merged rectangles (Box2D fixtures)
+/// 8-connected components of occupied cells: each is an obstacle with its own edges and
+/// Box2D body (about 2 KB apiece), so a scan's specks are refused before that work.
+inline constexpr std::size_t kMostMapComponents = 50000;
 inline constexpr std::size_t kMostMapFileBytes = std::size_t{256} << 20;
 
 /// Reads `map:` at v, a file name (relative to the world file `world_file`) or a mapping.
