@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with ASan and UBSan (clang) and runs each for SECONDS
 # (default 60) from its seed corpus (tests/fuzz/corpus and every world in worlds/: world
-# files for the loader and the run; tests/fuzz/sweep_corpus: a --set line and a sweep file), on a copy, so the repository
-# is not written to. Exits non-zero on any crash or sanitizer report; libFuzzer leaves
+# files for the loader and the run; tests/fuzz/sweep_corpus: a --set line and a sweep file;
+# tests/fuzz/numbers_corpus: mutations of the numbers of the shipped robot, room and
+# safety worlds), on a copy, so the repository is not written to. Exits non-zero on any crash or sanitizer report; libFuzzer leaves
 # the input that caused it as crash-* / leak-* / timeout-* in the build folder.
 #   scripts/fuzz.sh [SECONDS]
 set -euo pipefail
@@ -12,11 +13,14 @@ build=build-fuzz
 CXX=${CXX:-clang++} cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFORMATION_BUILD_FUZZERS=ON \
   -DFORMATION_BUILD_TESTS=OFF -DFORMATION_BUILD_RENDERER=OFF \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined" > /dev/null
-cmake --build "$build" -j2 --target formation_fuzz_loader formation_fuzz_run formation_fuzz_sweep
-for target in loader run sweep; do
+cmake --build "$build" -j2 --target formation_fuzz_loader formation_fuzz_run formation_fuzz_sweep formation_fuzz_numbers
+# The worlds whose numbers the numbers target mutates.
+export FORMATION_FUZZ_WORLDS="$PWD/worlds/robots:$PWD/worlds/rooms:$PWD/worlds/safety"
+for target in loader run sweep numbers; do
   corpus=$(mktemp -d)
   # World files for the loader and the run; sweep files after a --set line for the sweep.
-  if [ "$target" = sweep ]; then cp tests/fuzz/sweep_corpus/* "$corpus"/; else
+  if [ "$target" = sweep ]; then cp tests/fuzz/sweep_corpus/* "$corpus"/;
+  elif [ "$target" = numbers ]; then cp tests/fuzz/numbers_corpus/* "$corpus"/; else
     cp tests/fuzz/corpus/* "$corpus"/
     # Every shipped world too, named by its path (worlds/faults/x.yaml: worlds_faults_x.yaml).
     find worlds -name '*.yaml' | while read -r w; do cp "$w" "$corpus/$(echo "$w" | tr / _)"; done

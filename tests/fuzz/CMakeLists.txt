@@ -4,7 +4,7 @@
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "FORMATION_BUILD_FUZZERS needs clang (libFuzzer): CXX=clang++")
 endif()
-foreach(target loader run sweep)
+foreach(target loader run sweep numbers)
   add_executable(formation_fuzz_${target} ${target}_fuzz.cpp)
   target_link_libraries(formation_fuzz_${target} PRIVATE formation_core)
   target_compile_options(formation_fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -7,6 +7,8 @@
 #include <formation/run.hpp>
 #include <formation/world_loader.hpp>
 
+#include "summary_check.hpp"
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -15,54 +17,8 @@
 #include <sstream>
 #include <string>
 
-namespace {
+using formation::fuzz::check;
 
-void finite(double v) {
-  if (!std::isfinite(v)) std::abort();
-}
-void finite(const std::optional<double>& v) {
-  if (v) finite(*v);
-}
-
-// Every number summary.json holds (wall_seconds and steps_per_second aside: not the run's).
-void check(const formation::Summary& s) {
-  finite(s.sim_time);
-  finite(s.time_to_goal);
-  finite(s.final_goal_distance);
-  finite(s.min_clearance_robot_robot);
-  finite(s.min_clearance_robot_obstacle);
-  for (const auto& [name, metres] : s.path_length) finite(metres);
-  finite(s.max_follower_distance);
-  finite(s.control_effort);
-  finite(s.path_length_total);
-  if (s.formation) {
-    const formation::FormationSummary& f = *s.formation;
-    finite(f.formed_at);
-    finite(f.shape_error_final);
-    finite(f.shape_error_max_after_formed);
-    finite(f.shape_error_mean);
-    finite(f.tracking_error_final);
-    for (const auto& [at, duration] : f.reformed) {
-      finite(at);
-      finite(duration);
-    }
-  }
-  if (s.stall) {
-    finite(s.stall->at);
-    finite(s.stall->position.x());
-    finite(s.stall->position.y());
-  }
-  for (const formation::EventSummary& e : s.events) {
-    finite(e.at);
-    finite(e.recovered_at);
-    finite(e.worst_shape_error);
-  }
-  finite(s.network.lambda2_min);
-  finite(s.network.longest_disconnected);
-  finite(s.network.first_disconnected_at);
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
