@@ -77,10 +77,21 @@ world "" "map: {image: dir.pgm, resolution: 0.1, origin: [10, 10, 0]}" dir_image
 expect 2 "dir.pgm.*not a regular file" "$formation" validate dir_image.yaml
 world "" "map: fifo_map.yaml" fifo_mapfile.yaml
 expect 2 "fifo_map.yaml.*not a regular file" "$formation" validate fifo_mapfile.yaml
+world "" "map: /dev/zero" zero_mapfile.yaml
+expect 2 "/dev/zero.*not a regular file" "$formation" validate zero_mapfile.yaml
+mkdir dir_map.yaml
+world "" "map: dir_map.yaml" dir_mapfile.yaml
+expect 2 "dir_map.yaml.*(not a regular file|directory)" "$formation" validate dir_mapfile.yaml
 broken fifojson && rm fifojson/world.json && mkfifo fifojson/world.json
 expect 2 "world.json: not a regular file" "$formation" view fifojson -o x.html
 broken zerocsv && rm zerocsv/trajectory.csv && ln -s /dev/zero zerocsv/trajectory.csv
 expect 2 "trajectory.csv: not a regular file" "$formation" view zerocsv -o x.html
+broken fifocsv && rm fifocsv/clearances.csv && mkfifo fifocsv/clearances.csv
+expect 2 "clearances.csv: not a regular file" "$formation" view fifocsv -o x.html
+broken dircsv && rm dircsv/events.csv && mkdir dircsv/events.csv
+expect 2 "events.csv: not a regular file" "$formation" view dircsv -o x.html
+broken dirplot && rm dirplot/trajectory.csv && mkdir dirplot/trajectory.csv
+expect 2 "trajectory.csv: not a regular file" "$formation" plot dirplot --y speed -o x.png
 
 # 14. view -o at a FIFO or a dangling link: refused without --force, without blocking.
 mkfifo out_fifo.html
