@@ -172,6 +172,12 @@ Summary Metrics::finish(const State& last, const std::vector<Contact>& contacts)
 
 void evaluate_expectations(const World& w, const std::vector<Contact>& contacts, const Metrics& m, Summary& s) {
   s.expect_failures.clear();
+  s.expect_failed.clear();
+  // One message per failure; each failing key named once, in the block's order.
+  auto failed = [&s](const char* key, const std::string& message) {
+    s.expect_failures.push_back(message);
+    if (s.expect_failed.empty() || s.expect_failed.back() != key) s.expect_failed.push_back(key);
+  };
   auto fmt = [](double v) {
     std::ostringstream o;
     o.precision(6);
@@ -183,103 +189,103 @@ void evaluate_expectations(const World& w, const std::vector<Contact>& contacts,
     const std::int64_t n = s.contacts_robot_robot + s.contacts_robot_obstacle;
     if (*x.collision_free && n > 0) {
       const Contact& c = contacts.front();
-      s.expect_failures.push_back("expected collision_free, but " + std::to_string(n) +
+      failed("collision_free", "expected collision_free, but " + std::to_string(n) +
                                   " contact(s) began; the first: '" + w.robots[c.a].name + "' and '" + name_of_b(w, c) +
                                   "' at t=" + fmt(static_cast<double>(c.step) * w.time.dt) + " s");
     } else if (!*x.collision_free && n == 0) {
-      s.expect_failures.push_back("expected a collision (collision_free: false), but no contact began");
+      failed("collision_free", "expected a collision (collision_free: false), but no contact began");
     }
   }
   if (x.reach_goal_within) {
     const double limit = *x.reach_goal_within;
     if (!s.time_to_goal)
-      s.expect_failures.push_back("expected the leader within " + fmt(w.goal.tolerance) + " m of the goal by t=" +
+      failed("reach_goal_within", "expected the leader within " + fmt(w.goal.tolerance) + " m of the goal by t=" +
                                   fmt(limit) + " s, but it never got there (" + fmt(s.final_goal_distance) +
                                   " m away at the end)");
     else if (*s.time_to_goal > limit)
-      s.expect_failures.push_back("expected the leader at the goal by t=" + fmt(limit) + " s, but it arrived at t=" +
+      failed("reach_goal_within", "expected the leader at the goal by t=" + fmt(limit) + " s, but it arrived at t=" +
                                   fmt(*s.time_to_goal) + " s");
   }
   if (x.formed_within) {
     const FormationSummary& f = *s.formation;
     if (!f.formed_at)
-      s.expect_failures.push_back("expected the shape formed (error <= " + fmt(w.formation->formed_tolerance) +
+      failed("formed_within", "expected the shape formed (error <= " + fmt(w.formation->formed_tolerance) +
                                   " m) by t=" + fmt(*x.formed_within) + " s, but it never formed (error " +
                                   fmt(f.shape_error_final) + " m at the end)");
     else if (*f.formed_at > *x.formed_within)
-      s.expect_failures.push_back("expected the shape formed by t=" + fmt(*x.formed_within) + " s, but it formed at t=" +
+      failed("formed_within", "expected the shape formed by t=" + fmt(*x.formed_within) + " s, but it formed at t=" +
                                   fmt(*f.formed_at) + " s");
   }
   if (x.shape_error_below) {
     const auto worst = m.recorded_max_after_formed();
     if (!worst)
-      s.expect_failures.push_back("expected the shape error below " + fmt(*x.shape_error_below) +
+      failed("shape_error_below", "expected the shape error below " + fmt(*x.shape_error_below) +
                                   " m after forming, but the shape never formed");
     else if (!(*worst < *x.shape_error_below))
-      s.expect_failures.push_back("expected the shape error below " + fmt(*x.shape_error_below) +
+      failed("shape_error_below", "expected the shape error below " + fmt(*x.shape_error_below) +
                                   " m after forming, but it reached " + fmt(*worst) + " m");
   }
   if (x.recovered_within)
     for (const EventSummary& e : s.events) {
       if (e.event != "fail") continue;
       if (!e.recovered_at)
-        s.expect_failures.push_back("expected the shape back within " + fmt(w.formation->formed_tolerance) + " m by " +
+        failed("recovered_within", "expected the shape back within " + fmt(w.formation->formed_tolerance) + " m by " +
                                     fmt(*x.recovered_within) + " s after '" + e.subject + "' failed at t=" + fmt(e.at) +
                                     " s, but it never recovered (worst error " + fmt(e.worst_shape_error.value_or(0)) + " m)");
       else if (*e.recovered_at - e.at > *x.recovered_within + 1e-9)
-        s.expect_failures.push_back("expected the shape back within " + fmt(*x.recovered_within) + " s after '" +
+        failed("recovered_within", "expected the shape back within " + fmt(*x.recovered_within) + " s after '" +
                                     e.subject + "' failed at t=" + fmt(e.at) + " s, but it took " +
                                     fmt(*e.recovered_at - e.at) + " s");
     }
   if (x.connected) {
     const NetworkSummary& n = s.network;
     if (*x.connected && n.first_disconnected_at)
-      s.expect_failures.push_back("expected the communication graph connected, but it split into " +
+      failed("connected", "expected the communication graph connected, but it split into " +
                                   std::to_string(n.components_max) + " components at t=" + fmt(*n.first_disconnected_at) +
                                   " s (for " + fmt(n.longest_disconnected) + " s at the longest)");
     else if (!*x.connected && !n.first_disconnected_at)
-      s.expect_failures.push_back("expected the communication graph to split (connected: false), but it stayed connected");
+      failed("connected", "expected the communication graph to split (connected: false), but it stayed connected");
   }
   if (x.stalled) {
     if (*x.stalled && !s.stall)
-      s.expect_failures.push_back("expected a stall (stalled: true), but the reference body never stalled");
+      failed("stalled", "expected a stall (stalled: true), but the reference body never stalled");
     else if (!*x.stalled && s.stall)
-      s.expect_failures.push_back("expected no stall, but the reference body stalled at t=" + fmt(s.stall->at) +
+      failed("stalled", "expected no stall, but the reference body stalled at t=" + fmt(s.stall->at) +
                                   " s at (" + fmt(s.stall->position.x()) + ", " + fmt(s.stall->position.y()) + ")");
   }
   if (x.leader_after) {
     const std::string& who = s.leader_at_end;
     if (who != *x.leader_after)
-      s.expect_failures.push_back("expected '" + *x.leader_after + "' to lead at the end, but '" + who + "' did");
+      failed("leader_after", "expected '" + *x.leader_after + "' to lead at the end, but '" + who + "' did");
   }
   if (x.connected_at_end && *x.connected_at_end != s.network.connected_at_end)
-    s.expect_failures.push_back(*x.connected_at_end
+    failed("connected_at_end", *x.connected_at_end
                                     ? "expected the communication graph connected at the end, but it was split into components"
                                     : "expected the communication graph split at the end, but it was connected");
   if (x.formed_at_end) {
     const double e = s.formation->shape_error_final;
     const bool formed = e <= w.formation->formed_tolerance;
     if (formed != *x.formed_at_end)
-      s.expect_failures.push_back(std::string(*x.formed_at_end ? "expected the shape formed" : "expected the shape not formed") +
+      failed("formed_at_end", std::string(*x.formed_at_end ? "expected the shape formed" : "expected the shape not formed") +
                                   " at the end (error <= " + fmt(w.formation->formed_tolerance) + " m), but the error was " +
                                   fmt(e) + " m");
   }
   if (x.formed_after) {
     const FormationSummary& f = *s.formation;
     if (f.formed_at && *f.formed_at < *x.formed_after)
-      s.expect_failures.push_back("expected the shape to form no earlier than t=" + fmt(*x.formed_after) +
+      failed("formed_after", "expected the shape to form no earlier than t=" + fmt(*x.formed_after) +
                                   " s, but it formed at t=" + fmt(*f.formed_at) + " s");
   }
   if (x.goal_distance_below && !(s.final_goal_distance < *x.goal_distance_below))
-    s.expect_failures.push_back("expected the leader to end within " + fmt(*x.goal_distance_below) +
+    failed("goal_distance_below", "expected the leader to end within " + fmt(*x.goal_distance_below) +
                                 " m of the goal, but it ended " + fmt(s.final_goal_distance) + " m away");
   if (x.follower_distance_below && !(s.max_follower_distance.value_or(0) < *x.follower_distance_below))
-    s.expect_failures.push_back("expected every follower to end within " + fmt(*x.follower_distance_below) +
+    failed("follower_distance_below", "expected every follower to end within " + fmt(*x.follower_distance_below) +
                                 " m of the leader, but one ended " + fmt(s.max_follower_distance.value_or(0)) + " m away");
   if (x.contacts_at_most) {
     const std::int64_t n = s.contacts_robot_robot + s.contacts_robot_obstacle;
     if (n > *x.contacts_at_most)
-      s.expect_failures.push_back("expected at most " + std::to_string(*x.contacts_at_most) + " contact(s), but " +
+      failed("contacts_at_most", "expected at most " + std::to_string(*x.contacts_at_most) + " contact(s), but " +
                                   std::to_string(n) + " began");
   }
   s.expect_passed = s.expect_failures.empty();

@@ -327,17 +327,19 @@ Summary run_world(const World& world, const RunOptions& options) {
     safety_total.type = world.safety.type == SafetyType::Cbf ? "cbf" : "orca";
     if (std::isfinite(min_barrier)) safety_total.min_barrier = min_barrier;
     summary.safety = safety_total;
-    const Expect& x = world.expect;
-    if (x.safety_infeasible_below && safety_total.infeasible >= *x.safety_infeasible_below) {
-      summary.expect_failures.push_back("expected fewer than " + std::to_string(*x.safety_infeasible_below) +
-                                        " infeasible robot-steps of the safety filter, but there were " +
-                                        std::to_string(safety_total.infeasible));
-      summary.expect_passed = false;
-    }
   }
   summary.leader_at_end =
       controller->team().virtual_leader ? std::string("virtual") : world.robots[controller->team().leader].name;
   detail::evaluate_expectations(world, sim.contacts(), metrics, summary);
+  // After the others, which start from a clean list (before, this failure was dropped there).
+  if (const Expect& x = world.expect; safety.active() && x.safety_infeasible_below &&
+                                      safety_total.infeasible >= *x.safety_infeasible_below) {
+    summary.expect_failures.push_back("expected fewer than " + std::to_string(*x.safety_infeasible_below) +
+                                      " infeasible robot-steps of the safety filter, but there were " +
+                                      std::to_string(safety_total.infeasible));
+    summary.expect_failed.push_back("safety_infeasible_below");
+    summary.expect_passed = false;
+  }
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.steps_per_second = summary.wall_seconds > 0 ? static_cast<double>(summary.steps) / summary.wall_seconds : 0;
   for (Recorder* r : recorders) r->finish(summary);

@@ -668,3 +668,29 @@ TEST(SafetyCbf, AStraightWallsRowHasNoCurvatureTerm) {
   EXPECT_EQ(step.interventions, 1);
   expect_vec(u[0], Vec2(0, -b), 1e-12);
 }
+
+// expect.safety_infeasible_below fails a run with that many infeasible robot-steps or more
+// (before, its failure was pushed before the other expectations were evaluated, which
+// cleared it, so it never failed). A robot squeezed between two pillars closer than the
+// margin: both rows push it apart at full braking, in opposite directions, every step.
+// The control: a bound above the count passes.
+TEST(Safety, AnInfeasibleBoundFailsTheRunThatCrossesIt) {
+  auto run = [](const std::string& bound) {
+    return formation::run_world(formation::load_world_string(
+        "time: {dt: 0.02, duration: 0.4}\ngoal: {position: [0, 20]}\nsafety: {type: cbf, margin: 0.2}\n"
+        "robots:\n  - {name: a, position: [0, 0], leader: true, radius: 0.2}\n"
+        "obstacles:\n  - {name: west, position: [-0.8, 0], radius: 0.5}\n  - {name: east, position: [0.8, 0], radius: 0.5}\n"
+        "expect: {safety_infeasible_below: " + bound + "}\n",
+        "squeeze.yaml"));
+  };
+  const formation::Summary tight = run("1");
+  ASSERT_TRUE(tight.safety);
+  ASSERT_GT(tight.safety->infeasible, 0);
+  EXPECT_FALSE(tight.expect_passed);
+  EXPECT_THAT(tight.expect_failed, testing::ElementsAre("safety_infeasible_below"));
+  ASSERT_EQ(tight.expect_failures.size(), 1u);
+  EXPECT_THAT(tight.expect_failures[0], HasSubstr("infeasible robot-steps of the safety filter, but there were"));
+  const formation::Summary loose = run("1000000");
+  EXPECT_TRUE(loose.expect_passed) << (loose.expect_failures.empty() ? "" : loose.expect_failures[0]);
+  EXPECT_TRUE(loose.expect_failed.empty());
+}

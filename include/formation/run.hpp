@@ -112,6 +112,7 @@ struct Summary {
   double steps_per_second = 0;      ///< not deterministic
   bool expect_passed = true;
   std::vector<std::string> expect_failures;
+  std::vector<std::string> expect_failed;  ///< the expect keys that failed (collision_free, ...), each once, in order
 };
 
 /// How to run.
