@@ -32,6 +32,8 @@ find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(spectra 1.0 CONFIG REQUIRED)
 find_package(PNG REQUIRED)
+# Student's t quantile for sweep statistics (header-only Boost.Math: libboost-math-dev).
+find_package(Boost 1.74 REQUIRED)
 
 # The core library: world loading, controller, Box2D adapter, recorders.
 add_library(formation_core SHARED
@@ -78,6 +80,8 @@ add_library(formation_core SHARED
   src/safety/cbf.cpp
   src/safety/orca.cpp
   src/safety/filter.cpp
+  src/stats/describe.cpp
+  src/sweep_report.cpp
   src/sweep.cpp
   src/version.cpp
   src/parallel.cpp
@@ -98,7 +102,8 @@ target_include_directories(formation_core
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(formation_core
   PUBLIC  Eigen3::Eigen
-  PRIVATE box2d::box2d yaml-cpp nlohmann_json::nlohmann_json Threads::Threads Spectra::Spectra PNG::PNG ${CMAKE_DL_LIBS})
+  PRIVATE box2d::box2d yaml-cpp nlohmann_json::nlohmann_json Threads::Threads Spectra::Spectra PNG::PNG Boost::headers
+          ${CMAKE_DL_LIBS})
 target_compile_definitions(formation_core PRIVATE FORMATION_VERSION="${PROJECT_VERSION}"
   FORMATION_BOX2D_VERSION="${box2d_VERSION}" FORMATION_YAML_CPP_VERSION="${yaml-cpp_VERSION}")
 # Same arithmetic in every build type, so golden hashes hold for Debug and Release alike.

@@ -9,6 +9,7 @@
 #include "random.hpp"
 
 #include "parallel.hpp"
+#include "stats/describe.hpp"
 #include "world_spec.hpp"
 
 #include <nlohmann/json.hpp>
@@ -202,10 +203,12 @@ void parse_sample(const std::string& path, const YAML::Node& v, Sweep& s, SweepM
 }
 
 // The metrics of one run, in sweep_metrics() order (null where there is none).
-std::vector<std::optional<double>> metrics_of(const Summary& s) {
+std::vector<std::optional<double>> metrics_of(const World& w, const Summary& s) {
   auto b = [](bool v) { return std::optional<double>(v ? 1.0 : 0.0); };
   auto i = [](std::int64_t v) { return std::optional<double>(static_cast<double>(v)); };
   const std::optional<FormationSummary>& f = s.formation;
+  const std::optional<SafetySummary>& k = s.safety;
+  const std::optional<double> none;
   return {b(s.expect_passed),
           b(s.reached_goal),
           s.time_to_goal,
@@ -217,26 +220,74 @@ std::vector<std::optional<double>> metrics_of(const Summary& s) {
           s.min_clearance_robot_obstacle,
           s.path_length_total,
           s.control_effort,
-          f ? f->formed_at : std::nullopt,
-          f ? std::optional<double>(f->shape_error_final) : std::nullopt,
-          f ? std::optional<double>(f->shape_error_mean) : std::nullopt,
-          f ? std::optional<double>(f->tracking_error_final) : std::nullopt,
+          f ? f->formed_at : none,
+          f ? std::optional<double>(f->shape_error_final) : none,
+          f ? std::optional<double>(f->shape_error_mean) : none,
+          f ? std::optional<double>(f->tracking_error_final) : none,
           b(s.stall.has_value()),
           s.network.lambda2_min,
-          i(s.steps)};
+          i(s.steps),
+          // Since the statistics issue: the rest of summary.json's numbers.
+          i(s.contacts_robot_robot + s.contacts_robot_obstacle),
+          f && w.formation ? b(f->shape_error_final <= w.formation->formed_tolerance) : none,
+          f ? f->shape_error_max_after_formed : none,
+          f ? i(static_cast<std::int64_t>(f->reformed.size())) : none,
+          s.max_follower_distance,
+          s.stall ? i(s.stall->stalls) : i(0),
+          s.stall ? i(s.stall->escapes) : i(0),
+          i(s.network.components_max),
+          s.network.longest_disconnected,
+          s.network.first_disconnected_at,
+          b(s.network.connected_at_end),
+          k ? i(k->interventions) : none,
+          k ? i(k->infeasible) : none,
+          k ? i(k->over_max_accel) : none,
+          k ? std::optional<double>(k->max_correction) : none,
+          k ? k->min_barrier : none};
 }
 
-// The metrics stats.csv summarises per point.
-const std::vector<std::string> kStatMetrics = {"time_to_goal", "min_clearance_robot_robot",
-                                               "min_clearance_robot_obstacle", "shape_error_final",
-                                               "path_length_total"};
+// The expect keys a world states, in the block's order (expect_keys_order() has them all).
+std::vector<std::string> expect_keys(const Expect& x) {
+  std::vector<std::string> out;
+  auto add = [&](bool set, const char* key) {
+    if (set) out.push_back(key);
+  };
+  add(x.collision_free.has_value(), "collision_free");
+  add(x.reach_goal_within.has_value(), "reach_goal_within");
+  add(x.formed_within.has_value(), "formed_within");
+  add(x.shape_error_below.has_value(), "shape_error_below");
+  add(x.stalled.has_value(), "stalled");
+  add(x.recovered_within.has_value(), "recovered_within");
+  add(x.connected.has_value(), "connected");
+  add(x.leader_after.has_value(), "leader_after");
+  add(x.connected_at_end.has_value(), "connected_at_end");
+  add(x.formed_at_end.has_value(), "formed_at_end");
+  add(x.formed_after.has_value(), "formed_after");
+  add(x.goal_distance_below.has_value(), "goal_distance_below");
+  add(x.follower_distance_below.has_value(), "follower_distance_below");
+  add(x.contacts_at_most.has_value(), "contacts_at_most");
+  add(x.safety_infeasible_below.has_value(), "safety_infeasible_below");
+  return out;
+}
 
-// Linear interpolation between order statistics (numpy's default, R's type 7).
-double quantile(const std::vector<double>& sorted, double q) {
-  const double h = q * static_cast<double>(sorted.size() - 1);
-  const std::size_t lo = static_cast<std::size_t>(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
-  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+// The metrics that are rates (1 or 0 per run): stats.csv gives each a Wilson interval.
+const std::vector<std::string> kRates = {"collision_free", "reached_goal", "formed_at_end", "stalled", "connected_at_end"};
+bool is_rate(const std::string& m) {
+  return m == "expect_passed" || std::find(kRates.begin(), kRates.end(), m) != kRates.end();
+}
+
+// Every expect key, in the block's order.
+const std::vector<std::string>& expect_keys_order() {
+  static const std::vector<std::string> all = [] {
+    Expect x;
+    x.collision_free = x.stalled = x.connected = x.connected_at_end = x.formed_at_end = true;
+    x.reach_goal_within = x.formed_within = x.shape_error_below = x.recovered_within = x.formed_after =
+        x.goal_distance_below = x.follower_distance_below = 1.0;
+    x.leader_after = "";
+    x.contacts_at_most = x.safety_infeasible_below = 1;
+    return expect_keys(x);
+  }();
+  return all;
 }
 
 struct Layout {
@@ -303,6 +354,11 @@ std::string record_problem(const json& r, std::int64_t id, const Layout& l) {
     if (status == "ok") {
       for (const std::string& name : sweep_metrics())
         if (!m.contains(name) || !(m.at(name).is_null() || m.at(name).is_number())) return "it lacks the metric " + name;
+      for (const char* list : {"expect", "expect_failed"}) {
+        const json& e = r.at(list);
+        if (!e.is_array()) return std::string("its ") + list + " is not a list";
+        for (const auto& x : e) x.get<std::string>();
+      }
     } else if (status != "failed") {
       return "its status is '" + status + "'";
     }
@@ -347,7 +403,7 @@ void write_tables(const fs::path& dir, const Layout& l, const std::map<std::int6
   for (const std::string& k : l.keys) runs += "," + detail::csv_field(k);
   runs += ",seed,status";
   for (const std::string& m : metrics) runs += "," + m;
-  runs += ",reason\n";
+  runs += ",expect_failed,reason\n";
   auto cell = [](const json& v) { return v.is_null() ? std::string() : number_text(v.get<double>()); };
   for (const auto& [id, r] : records) {
     runs += std::to_string(id) + "," + std::to_string(r.at("point").get<std::int64_t>()) + "," +
@@ -356,19 +412,49 @@ void write_tables(const fs::path& dir, const Layout& l, const std::map<std::int6
     runs += "," + std::to_string(r.at("seed").get<std::int64_t>()) + "," + r.at("status").get<std::string>();
     const json& m = r.at("metrics");
     for (const std::string& name : metrics) runs += "," + (m.contains(name) ? cell(m.at(name)) : std::string());
-    runs += "," + detail::csv_field(r.at("reason").get<std::string>()) + "\n";
+    std::string failed;
+    if (r.contains("expect_failed"))
+      for (const auto& k : r.at("expect_failed")) failed += (failed.empty() ? "" : " ") + k.get<std::string>();
+    runs += "," + detail::csv_field(failed) + "," + detail::csv_field(r.at("reason").get<std::string>()) + "\n";
   }
+
+  // The expect keys of any run, in the block's order: a rate each.
+  std::set<std::string> stated;
+  for (const auto& [id, r] : records)
+    if (r.contains("expect"))
+      for (const auto& k : r.at("expect")) stated.insert(k.get<std::string>());
+  std::vector<std::string> expects;
+  for (const std::string& k : expect_keys_order())
+    if (stated.count(k)) expects.push_back(k);
+  std::vector<std::string> described;
+  for (const std::string& m : metrics)
+    if (!is_rate(m)) described.push_back(m);
 
   std::string stats = "point";
   for (const std::string& k : l.keys) stats += "," + detail::csv_field(k);
   stats += ",runs,failed,successes,success_rate,success_low,success_high";
-  for (const std::string& m : kStatMetrics)
-    for (const char* part : {"_n", "_mean", "_median", "_low", "_high"}) stats += "," + m + part;
+  auto rate_columns = [&](const std::string& name) {
+    for (const char* part : {"_n", "_count", "_rate", "_low", "_high"}) stats += "," + name + part;
+  };
+  for (const std::string& r : kRates) rate_columns(r);
+  for (const std::string& k : expects) rate_columns("expect_" + k);
+  for (const std::string& m : described)
+    for (const char* part : {"_n", "_mean", "_sd", "_median", "_mean_low", "_mean_high", "_median_low", "_median_high",
+                             "_range_low", "_range_high"})
+      stats += "," + m + part;
   stats += "\n";
+  auto rate = [&](std::int64_t k, std::int64_t n) {
+    const auto [lo, hi] = detail::stats::wilson(k, n);
+    stats += "," + std::to_string(n) + "," + std::to_string(k) + "," +
+             (n > 0 ? number_text(static_cast<double>(k) / static_cast<double>(n)) : std::string()) + "," +
+             number_text(lo) + "," + number_text(hi);
+  };
+  auto num = [](double v) { return std::isfinite(v) ? number_text(v) : std::string(); };
   const std::int64_t points = l.trials > 0 ? l.runs / l.trials : 0;
   for (std::int64_t p = 0; p < points; ++p) {
     std::int64_t n = 0, failed = 0, ok = 0;
     std::map<std::string, std::vector<double>> values;
+    std::map<std::string, std::pair<std::int64_t, std::int64_t>> held;  // expect key: (passed, stated)
     std::vector<std::string> varied;
     for (std::int64_t t = 0; t < l.trials; ++t) {
       const auto it = records.find(p * l.trials + t);
@@ -383,27 +469,35 @@ void write_tables(const fs::path& dir, const Layout& l, const std::map<std::int6
       }
       const json& m = r.at("metrics");
       if (m.at("expect_passed").get<double>() != 0) ++ok;
-      for (const std::string& name : kStatMetrics)
+      for (const std::string& name : metrics)
         if (!m.at(name).is_null()) values[name].push_back(m.at(name).get<double>());
+      std::set<std::string> failed_keys;
+      for (const auto& k : r.at("expect_failed")) failed_keys.insert(k.get<std::string>());
+      for (const auto& k : r.at("expect")) {
+        auto& [pass, of] = held[k.get<std::string>()];
+        ++of;
+        pass += failed_keys.count(k.get<std::string>()) ? 0 : 1;
+      }
     }
     stats += std::to_string(p);
     for (const std::string& v : varied) stats += "," + detail::csv_field(v);
-    const auto [lo, hi] = wilson_interval(ok, n);
-    stats += "," + std::to_string(n) + "," + std::to_string(failed) + "," + std::to_string(ok) + "," +
-             (n > 0 ? number_text(static_cast<double>(ok) / static_cast<double>(n)) : std::string()) + "," +
-             number_text(lo) + "," + number_text(hi);
-    for (const std::string& name : kStatMetrics) {
-      std::vector<double>& v = values[name];
-      std::sort(v.begin(), v.end());
-      stats += "," + std::to_string(v.size());
-      if (v.empty()) {
-        stats += ",,,,";
-        continue;
-      }
-      double sum = 0;
-      for (double x : v) sum += x;
-      stats += "," + number_text(sum / static_cast<double>(v.size())) + "," + number_text(quantile(v, 0.5)) + "," +
-               number_text(quantile(v, 0.025)) + "," + number_text(quantile(v, 0.975));
+    stats += "," + std::to_string(n) + "," + std::to_string(failed) + "," + std::to_string(ok) + ",";
+    stats += n > 0 ? number_text(static_cast<double>(ok) / static_cast<double>(n)) : std::string();
+    const auto [lo, hi] = detail::stats::wilson(ok, n);
+    stats += "," + number_text(lo) + "," + number_text(hi);
+    for (const std::string& r : kRates) {
+      std::int64_t k = 0;
+      for (double x : values[r]) k += x != 0;
+      rate(k, static_cast<std::int64_t>(values[r].size()));
+    }
+    for (const std::string& k : expects) rate(held[k].first, held[k].second);
+    for (std::size_t mi = 0; mi < described.size(); ++mi) {
+      const detail::stats::Description d =
+          detail::stats::describe(values[described[mi]], static_cast<std::uint64_t>(p) * described.size() + mi);
+      stats += "," + std::to_string(d.n);
+      for (double x : {d.mean, d.sd, d.median, d.mean_low, d.mean_high, d.median_low, d.median_high, d.range_low,
+                       d.range_high})
+        stats += "," + num(x);
     }
     stats += "\n";
   }
@@ -478,17 +572,20 @@ const std::vector<std::string>& sweep_metrics() {
       "collision_free",    "contacts_robot_robot", "contacts_robot_obstacle", "min_clearance_robot_robot",
       "min_clearance_robot_obstacle", "path_length_total", "control_effort", "formed_at",
       "shape_error_final", "shape_error_mean", "tracking_error_final", "stalled",
-      "lambda2_min",       "steps"};
+      "lambda2_min",       "steps",
+      "contacts",          "formed_at_end",    "shape_error_max_after_formed", "reformed",
+      "max_follower_distance", "stalls",       "escapes",       "components_max",
+      "longest_disconnected", "first_disconnected_at", "connected_at_end",
+      "safety_interventions", "safety_infeasible", "safety_over_max_accel", "safety_max_correction",
+      "safety_min_barrier"};
   return m;
 }
 
-std::pair<double, double> wilson_interval(std::int64_t k, std::int64_t n) {
-  if (n <= 0) return {0.0, 1.0};
-  const double z = 1.959963984540054, nn = static_cast<double>(n), p = static_cast<double>(k) / nn;
-  const double d = 1 + z * z / nn;
-  const double centre = (p + z * z / (2 * nn)) / d;
-  const double half = z * std::sqrt(p * (1 - p) / nn + z * z / (4 * nn * nn)) / d;
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+std::pair<double, double> wilson_interval(std::int64_t k, std::int64_t n) { return detail::stats::wilson(k, n); }
+
+std::pair<double, double> mean_interval(const std::vector<double>& values) {
+  const detail::stats::Description d = detail::stats::describe(values, 0, false);
+  return {d.mean_low, d.mean_high};
 }
 
 Sweep load_sweep_file(const std::string& path, const CancelCheck& cancelled, bool check_worlds) {
@@ -730,13 +827,15 @@ SweepResult run_sweep(const Sweep& s, const SweepOptions& o) {
           ro.force = true;
         }
         const Summary sum = run_world(w, ro);
-        const std::vector<std::optional<double>> m = metrics_of(sum);
+        const std::vector<std::optional<double>> m = metrics_of(w, sum);
         ordered_json mj;
         for (std::size_t i = 0; i < m.size(); ++i)
           mj[sweep_metrics()[i]] = m[i] ? ordered_json(*m[i]) : ordered_json(nullptr);
         r["status"] = "ok";
         r["reason"] = "";
         r["metrics"] = mj;
+        r["expect"] = expect_keys(w.expect);
+        r["expect_failed"] = sum.expect_failed;
       } catch (const Cancelled&) {
         stop = true;
         return;

@@ -132,6 +132,7 @@ struct ChartPanel {
 // formation sweep --figure (sweep_figure.cpp, in the drawing module).
 struct SweepFigureArgs {
   std::string runs, x, y = "success", by, output, title, size = "1280x800";
+  std::string kind;  // "", lines, bars or box: "" is lines for a numeric x, bars for a categorical one
   double dpi = 150;
   bool force = false, quiet = false;
 };

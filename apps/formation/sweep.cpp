@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 namespace formation::cli {
@@ -28,6 +29,7 @@ struct SweepArgs {
   int cpus = 1;
   std::string partition, time;
   SweepFigureArgs figure;
+  std::string table, compare, metrics;  // --table md|latex, --compare KEY=A,B, --metrics a,b
 };
 
 std::string shell_quote(const std::string& s) {
@@ -158,9 +160,10 @@ void setup_sweep(CLI::App& app, int& code) {
       "them are loaded and checked before the first runs. It writes into DIR:\n"
       "  sweep.json      the sweep, the hashes of its file and base world, the version, timing\n"
       "  runs/ID.json    one record per finished run, written whole; --resume keeps them\n"
-      "  runs.csv        run,point,trial,<varied keys>,seed,status,<metrics>,reason: one row per run\n"
-      "  stats.csv       per point: success rate (expect held) with its 95% Wilson interval; n, mean,\n"
-      "                  median and 2.5-97.5% range of time to goal, clearances, shape error, path length\n"
+      "  runs.csv        run,point,trial,<varied keys>,seed,status,<metrics>,expect_failed,reason: a row per run\n"
+      "  stats.csv       per point: each rate (success: expect held; collision_free, reached_goal, ...,\n"
+      "                  each expect key) with its 95% Wilson interval; per metric n, mean, sd, the 95%\n"
+      "                  Student t interval of the mean, median with its bootstrap interval, 2.5-97.5% range\n"
       "runs.csv and stats.csv are byte-identical at any -j and for any split into shards.\n"
       "On a cluster: --shard I/K in each task of a job array, then --merge DIR.\n"
       "Examples:\n"
@@ -169,6 +172,8 @@ void setup_sweep(CLI::App& app, int& code) {
       "  formation sweep worlds/sweeps/paper_beta.yaml --out out/beta --shard 3/8\n"
       "  formation sweep --merge out/beta\n"
       "  formation sweep --figure out/beta/runs.csv --x controller.beta --y success -o beta.png\n"
+      "  formation sweep --table md out/beta\n"
+      "  formation sweep --compare safety.type=none,cbf out/filters > paired.csv\n"
       "  formation sweep worlds/sweeps/paper_beta.yaml --out /shared/beta --slurm --array-size 8 --submit\n");
   cmd->add_option("sweep", args->sweep, "Sweep file (YAML)");
   add_plugin_option(cmd);
@@ -189,12 +194,18 @@ void setup_sweep(CLI::App& app, int& code) {
   cmd->add_option("--time", args->time, "Slurm time limit of each task, e.g. 00:30:00");
   cmd->add_option("--cpus-per-task", args->cpus, "CPUs each task asks for, and its -j")->check(CLI::Range(1, 1024));
   cmd->add_flag("--submit", args->submit, "With --slurm: submit both with sbatch, the merge after the whole array");
+  cmd->add_option("--table", args->table, "Print the statistics of the finished sweep folder (the positional) as a table: md or latex")
+      ->check(CLI::IsMember({"md", "latex"}));
+  cmd->add_option("--metrics", args->metrics, "With --table: the metrics, comma-separated (default: time to goal, clearances, path length, effort)");
+  cmd->add_option("--compare", args->compare, "Paired comparison in the finished sweep folder (the positional): KEY=A,B (B - A, same seeds), as CSV");
 #ifdef FORMATION_HAVE_RENDERER
   cmd->add_option("--figure", args->figure.runs, "Draw a runs.csv: --y against --x, a line per value of --by, into -o FILE.png");
-  cmd->add_option("--x", args->figure.x, "With --figure: the varied key on the x axis (numbers)");
+  cmd->add_option("--x", args->figure.x, "With --figure: the varied key on the x axis (numbers, or names such as safety.type)");
   cmd->add_option("--y", args->figure.y, "With --figure: 'success' (expect held; Wilson interval) or a metric column (mean, 95% CI)")
       ->capture_default_str();
-  cmd->add_option("--by", args->figure.by, "With --figure: one line per value of this column");
+  cmd->add_option("--by", args->figure.by, "With --figure: one line (or set of bars) per value of this column");
+  cmd->add_option("--kind", args->figure.kind, "With --figure: lines (a numeric --x), bars (names: the default) or box")
+      ->check(CLI::IsMember({"lines", "bars", "box"}));
   cmd->add_option("--output", args->figure.output, "With --figure: the PNG to write (also -o with --figure)");
   cmd->add_option("--title", args->figure.title, "With --figure: a title above the chart");
   cmd->add_option("--size", args->figure.size, "With --figure: picture size")->capture_default_str()->check(size_validator());
@@ -215,6 +226,25 @@ void setup_sweep(CLI::App& app, int& code) {
       return;
     }
 #endif
+    if (!args->table.empty() || !args->compare.empty()) {
+      const std::string dir = !args->sweep.empty() ? args->sweep : args->out;
+      if (dir.empty()) throw CLI::ValidationError(args->table.empty() ? "--compare" : "--table", "name the sweep folder: formation sweep --table md DIR");
+      if (!args->table.empty()) {
+        std::vector<std::string> metrics;
+        std::stringstream list(args->metrics);
+        for (std::string m; std::getline(list, m, ',');)
+          if (!m.empty()) metrics.push_back(m);
+        std::cout << sweep_table(dir, args->table, metrics);
+      } else {
+        const std::size_t eq = args->compare.find('='), comma = args->compare.find(',', eq == std::string::npos ? 0 : eq);
+        if (eq == std::string::npos || eq == 0 || comma == std::string::npos || comma == eq + 1 || comma + 1 == args->compare.size())
+          throw CLI::ValidationError("--compare", "must be KEY=A,B (two values of one varied key), got '" + args->compare + "'");
+        std::cout << compare_sweep(dir, args->compare.substr(0, eq), args->compare.substr(eq + 1, comma - eq - 1),
+                                   args->compare.substr(comma + 1));
+      }
+      code = kOk;
+      return;
+    }
     if (!args->merge.empty()) {
       if (!args->sweep.empty() || !args->out.empty())
         throw CLI::ValidationError("--merge", "takes the sweep folder alone: formation sweep --merge DIR");

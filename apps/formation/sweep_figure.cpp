@@ -7,6 +7,7 @@
 #include <formation/render/chart.hpp>
 #include <formation/sweep.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -45,9 +46,11 @@ void sweep_figure(const SweepFigureArgs& a) {
   const std::size_t yc = success ? column("expect_passed", "--y") : column(a.y, "--y");
   const std::size_t sc = column("status", "--y");
   const std::size_t bc = a.by.empty() ? SIZE_MAX : column(a.by, "--by");
-  // (group, x) -> the runs' values (success: 1 or 0, a failed run counting 0).
-  std::vector<std::string> groups;
-  std::map<std::string, std::map<double, std::vector<double>>> data;
+  // (group, x) -> the runs' values (success: 1 or 0, a failed run counting 0), x as text
+  // in the order the runs have it.
+  std::vector<std::string> groups, xs;
+  std::map<std::string, std::map<std::string, std::vector<double>>> data;
+  bool numeric = true;
   std::size_t row = 1;
   while (std::getline(in, line)) {
     ++row;
@@ -55,39 +58,66 @@ void sweep_figure(const SweepFigureArgs& a) {
     if (f.size() != head.size()) throw OutputError(a.runs + ":" + std::to_string(row) + ": " + std::to_string(f.size()) +
                                                    " fields, the header has " + std::to_string(head.size()));
     double x = 0, y = 0;
-    if (!number(f[xc], x))
-      throw CLI::ValidationError("--x", a.x + " must be a number in every run to go on the x axis; row " +
-                                            std::to_string(row) + " has '" + f[xc] + "'");
+    numeric = numeric && number(f[xc], x);
+    if (std::find(xs.begin(), xs.end(), f[xc]) == xs.end()) xs.push_back(f[xc]);
     const std::string g = bc == SIZE_MAX ? "" : f[bc];
     if (!data.count(g)) groups.push_back(g);
-    auto& at = data[g][x];
+    auto& at = data[g][f[xc]];
     if (success) at.push_back(f[sc] == "ok" && number(f[yc], y) && y != 0 ? 1.0 : 0.0);
     else if (f[sc] == "ok" && number(f[yc], y)) at.push_back(y);
   }
+  // Lines for numbers on x; bars (or boxes) for categories (safety.type: none, cbf, orca).
+  const std::string kind = !a.kind.empty() ? a.kind : numeric ? "lines" : "bars";
+  if (kind == "lines" && !numeric)
+    throw CLI::ValidationError("--kind", "lines need numbers on the x axis, and " + a.x +
+                                             " has names: --kind bars or --kind box");
+  if (kind == "box" && success)
+    throw CLI::ValidationError("--kind", "a box plot shows a metric's spread; success is a rate (draw it as bars)");
+  if (numeric && kind == "lines")
+    std::stable_sort(xs.begin(), xs.end(), [](const std::string& p, const std::string& q) {
+      return std::strtod(p.c_str(), nullptr) < std::strtod(q.c_str(), nullptr);
+    });
   std::vector<render::ChartSeries> series;
   for (const std::string& g : groups) {
     render::ChartSeries s;
     s.label = a.by.empty() ? "" : a.by + " = " + g;
-    for (const auto& [x, v] : data[g]) {
-      if (v.empty()) continue;
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      const auto it = data[g].find(xs[k]);
+      if (it == data[g].end() || it->second.empty()) continue;
+      std::vector<double> v = it->second;
       const auto n = static_cast<double>(v.size());
       double sum = 0;
       for (double y : v) sum += y;
       const double mean = sum / n;
-      double lo = mean, hi = mean;
-      if (success) {
+      double lo = mean, hi = mean, mid = mean, q1 = NAN, q3 = NAN;
+      if (kind == "box") {
+        // Tukey's box: quartiles (type 7), the median, whiskers to the furthest values
+        // within 1.5 IQR of the box.
+        std::sort(v.begin(), v.end());
+        auto q = [&](double p) {
+          const double h = p * (n - 1);
+          const std::size_t i = static_cast<std::size_t>(std::floor(h)), j = std::min(i + 1, v.size() - 1);
+          return v[i] + (h - static_cast<double>(i)) * (v[j] - v[i]);
+        };
+        q1 = q(0.25);
+        q3 = q(0.75);
+        mid = q(0.5);
+        const double reach = 1.5 * (q3 - q1);
+        lo = *std::find_if(v.begin(), v.end(), [&](double y) { return y >= q1 - reach; });
+        hi = *std::find_if(v.rbegin(), v.rend(), [&](double y) { return y <= q3 + reach; });
+      } else if (success) {
         std::tie(lo, hi) = wilson_interval(static_cast<std::int64_t>(sum), static_cast<std::int64_t>(v.size()));
       } else if (v.size() > 1) {
-        double ss = 0;
-        for (double y : v) ss += (y - mean) * (y - mean);
-        const double half = 1.959963984540054 * std::sqrt(ss / (n - 1) / n);
-        lo = mean - half;
-        hi = mean + half;
+        std::tie(lo, hi) = mean_interval(v);
       }
-      s.x.push_back(x);
-      s.y.push_back(mean);
+      s.x.push_back(kind == "lines" ? std::strtod(xs[k].c_str(), nullptr) : static_cast<double>(k));
+      s.y.push_back(mid);
       s.low.push_back(lo);
       s.high.push_back(hi);
+      if (kind == "box") {
+        s.q1.push_back(q1);
+        s.q3.push_back(q3);
+      }
     }
     series.push_back(std::move(s));
   }
@@ -97,7 +127,14 @@ void sweep_figure(const SweepFigureArgs& a) {
   o.height = std::atoi(a.size.substr(cross + 1).c_str());
   o.title = a.title;
   o.x_label = a.x;
-  o.y_label = success ? "success rate (expect held), 95 % Wilson interval" : a.y + ", mean and 95 % interval of the mean";
+  o.y_label = success           ? "success rate (expect held), 95 % Wilson interval"
+              : kind == "box"   ? a.y + ": median, quartiles, whiskers to 1.5 IQR"
+                                : a.y + ", mean and 95 % Student t interval of the mean";
+  if (kind != "lines") {
+    o.x_categories = xs;
+    o.kind = kind == "box" ? render::ChartKind::Boxes : render::ChartKind::Bars;
+    o.markers = false;
+  }
   const render::Image img = render::draw_chart(series, o);
   refuse_existing(a.output, a.force);
   render::PngOptions png;
@@ -105,7 +142,9 @@ void sweep_figure(const SweepFigureArgs& a) {
   png.dpi = a.dpi;
   const std::vector<std::uint8_t> bytes = render::encode_png(img, png);
   write_file_atomically(a.output, std::string(bytes.begin(), bytes.end()));
-  if (!a.quiet) std::cout << "wrote " << a.output << " (" << series.size() << " line" << (series.size() == 1 ? "" : "s") << ")\n";
+  const char* what = kind == "lines" ? " line" : kind == "box" ? " set of boxes" : " set of bars";
+  if (!a.quiet)
+    std::cout << "wrote " << a.output << " (" << series.size() << what << (series.size() == 1 || kind != "lines" ? "" : "s") << ")\n";
 }
 
 }  // namespace formation::cli

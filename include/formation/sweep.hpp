@@ -100,6 +100,24 @@ SweepResult run_sweep(const Sweep& sweep, const SweepOptions& options);
 /// cluster run have all finished). Throws OutputError naming the missing runs.
 SweepResult merge_sweep(const std::string& out_dir);
 
+/// Paired comparisons in a finished sweep folder `dir` (docs/sweeps.md "Paired
+/// comparisons"): every run with `key` = a paired with the run of `key` = b that shares its
+/// other values and its seed. Returns CSV: per rate (success, collision_free, ..., each
+/// expect key) the two rates and McNemar's exact p; per metric the mean of each side and
+/// the paired difference b - a with its sd and 95 % Student t interval. OutputError when
+/// the folder, the key or a value is not there, or no run has a partner.
+std::string compare_sweep(const std::string& dir, const std::string& key, const std::string& a, const std::string& b);
+
+/// The statistics of a finished sweep folder as a table to paste: `format` "md" or
+/// "latex"; a row per point with its varied values, n, the success rate with its Wilson
+/// interval, and for each of `metrics` (default: time_to_goal, the clearances, path length
+/// and effort) mean +- the half-width of its t interval (or, for a rate, rate [low, high]).
+std::string sweep_table(const std::string& dir, const std::string& format, const std::vector<std::string>& metrics = {});
+
+/// The 95 % Student t interval of the mean of `values`: mean -+ t(0.975, n - 1) sd / sqrt(n),
+/// sd the sample standard deviation (NaN, NaN) for fewer than two values.
+std::pair<double, double> mean_interval(const std::vector<double>& values);
+
 /// A 95 % Wilson score interval for k successes in n trials: (low, high); (0, 1) for n = 0.
 std::pair<double, double> wilson_interval(std::int64_t k, std::int64_t n);
 

@@ -48,13 +48,23 @@ Image draw_chart(const std::vector<ChartSeries>& series, const ChartOptions& co)
       y1 = std::max(y1, bar ? std::max(s.high[k], s.y[k]) : s.y[k]);
     }
   if (!(x0 <= x1)) throw RenderOptionError("the chart has no point to draw");
+  const bool categorical = !co.x_categories.empty();
+  if (categorical) {
+    x0 = -0.5;
+    x1 = static_cast<double>(co.x_categories.size()) - 0.5;
+  }
+  if (co.kind == ChartKind::Bars) {  // bars stand on 0
+    y0 = std::min(y0, 0.0);
+    y1 = std::max(y1, 0.0);
+  }
   auto pad = [](double& lo, double& hi) {
     const double span = hi - lo > 0 ? hi - lo : std::max(1.0, std::fabs(lo));
     lo -= 0.05 * span;
     hi += 0.05 * span;
   };
-  pad(x0, x1);
+  if (!categorical) pad(x0, x1);
   pad(y0, y1);
+  if (co.kind == ChartKind::Bars && y0 < 0 && y1 > 0 && y0 > -0.05 * (y1 - y0) * 1.2) y0 = 0;  // bars of >= 0 on the axis
 
   // Margins from the text they hold.
   const int tick_px = detail::text_px(co.width, co.height), title_px = static_cast<int>(tick_px * 1.3);
@@ -82,7 +92,11 @@ Image draw_chart(const std::vector<ChartSeries>& series, const ChartOptions& co)
   P.y1 = co.height - (co.title.empty() ? 0 : 1.6 * title_px) - (co.y_label.empty() ? gap : 1.6 * tick_px) - gap;
   if (P.w() < 40 || P.h() < 40) throw RenderOptionError("the chart does not fit in " + std::to_string(co.width) + "x" +
                                                         std::to_string(co.height) + " px with its labels");
-  std::vector<double> xt = detail::ticks(x0, x1, std::max(2, static_cast<int>(P.w() / (tick_px * 6))), &xstep);
+  std::vector<double> xt;
+  if (categorical)
+    for (std::size_t k = 0; k < co.x_categories.size(); ++k) xt.push_back(static_cast<double>(k));
+  else
+    xt = detail::ticks(x0, x1, std::max(2, static_cast<int>(P.w() / (tick_px * 6))), &xstep);
   auto px = [&](double x) { return P.x0 + (x - x0) / (x1 - x0) * P.w(); };
   auto py = [&](double y) { return P.y0 + (y - y0) / (y1 - y0) * P.h(); };
 
@@ -91,7 +105,8 @@ Image draw_chart(const std::vector<ChartSeries>& series, const ChartOptions& co)
   glClearColor(1, 1, 1, 1);
   glClear(GL_COLOR_BUFFER_BIT);
   const double lw = c.line_w();
-  for (double t : xt) c.add_segment(px(t), P.y0, px(t), P.y1, lw, kGrid);
+  if (!categorical)
+    for (double t : xt) c.add_segment(px(t), P.y0, px(t), P.y1, lw, kGrid);
   for (double t : yt) c.add_segment(P.x0, py(t), P.x1, py(t), lw, kGrid);
   const double aw = 1.5 * lw;
   c.add_segment(P.x0, P.y0, P.x1, P.y0, aw, kAxis);
@@ -100,7 +115,8 @@ Image draw_chart(const std::vector<ChartSeries>& series, const ChartOptions& co)
   c.add_segment(P.x1, P.y0, P.x1, P.y1, aw, kAxis);
   for (double t : xt) {
     c.add_segment(px(t), P.y0, px(t), P.y0 - tick_len, aw, kAxis);
-    c.add_text(detail::tick_label(t, xstep), px(t), P.y0 - tick_len - gap - tick_px * 0.8, tick_px, kText, Align::Center);
+    const std::string label = categorical ? co.x_categories[static_cast<std::size_t>(t)] : detail::tick_label(t, xstep);
+    c.add_text(label, px(t), P.y0 - tick_len - gap - tick_px * 0.8, tick_px, kText, Align::Center);
   }
   for (double t : yt) {
     c.add_segment(P.x0, py(t), P.x0 - tick_len, py(t), aw, kAxis);
@@ -114,7 +130,46 @@ Image draw_chart(const std::vector<ChartSeries>& series, const ChartOptions& co)
   // The lines, their bars (with caps) and markers; then the legend.
   const double line = std::max(1.0, co.height / 500.0), bar = std::max(1.0, 0.6 * line);
   const double cap = tick_px * 0.35, mark = std::max(2.5, tick_px * 0.3);
-  for (std::size_t k = 0; k < series.size(); ++k) {
+  // Bars and boxes: the series side by side within 70 % of a category's width.
+  const double slot = (px(1.0) - px(0.0)) * 0.7 / static_cast<double>(std::max<std::size_t>(1, series.size()));
+  for (std::size_t k = 0; k < series.size() && co.kind != ChartKind::Lines; ++k) {
+    const ChartSeries& s = series[k];
+    const Rgba col = series_colour(k);
+    const Rgba light{static_cast<std::uint8_t>((col.r + 2 * 255) / 3), static_cast<std::uint8_t>((col.g + 2 * 255) / 3),
+                     static_cast<std::uint8_t>((col.b + 2 * 255) / 3)};
+    const double off = (static_cast<double>(k) - (series.size() - 1) / 2.0) * slot, half = slot * 0.42;
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      const double x = px(s.x[i]) + off;
+      const bool whiskers = i < s.low.size() && i < s.high.size() && std::isfinite(s.low[i]) && std::isfinite(s.high[i]);
+      if (co.kind == ChartKind::Bars) {
+        c.add_rect(Box{x - half, std::min(py(0), py(s.y[i])), x + half, std::max(py(0), py(s.y[i]))}, col);
+      } else if (i < s.q1.size() && i < s.q3.size() && std::isfinite(s.q1[i]) && std::isfinite(s.q3[i])) {
+        c.add_rect(Box{x - half, py(s.q1[i]), x + half, py(s.q3[i])}, light);
+        c.flush_all();
+        for (const auto& [a, b] : {std::pair{py(s.q1[i]), py(s.q1[i])}, std::pair{py(s.q3[i]), py(s.q3[i])}})
+          c.add_segment(x - half, a, x + half, b, bar, col);
+        c.add_segment(x - half, py(s.q1[i]), x - half, py(s.q3[i]), bar, col);
+        c.add_segment(x + half, py(s.q1[i]), x + half, py(s.q3[i]), bar, col);
+        c.add_segment(x - half, py(s.y[i]), x + half, py(s.y[i]), 2 * bar, col);  // the median
+      }
+      if (whiskers) {
+        const double lo = co.kind == ChartKind::Boxes && i < s.q1.size() ? s.q1[i] : s.low[i];
+        const double hi = co.kind == ChartKind::Boxes && i < s.q3.size() ? s.q3[i] : s.high[i];
+        c.flush_all();
+        const Rgba ink = co.kind == ChartKind::Bars ? Rgba{40, 40, 40} : col;
+        if (co.kind == ChartKind::Boxes) {
+          c.add_segment(x, py(s.low[i]), x, py(lo), bar, ink);
+          c.add_segment(x, py(hi), x, py(s.high[i]), bar, ink);
+        } else {
+          c.add_segment(x, py(s.low[i]), x, py(s.high[i]), bar, ink);
+        }
+        c.add_segment(x - cap, py(s.low[i]), x + cap, py(s.low[i]), bar, ink);
+        c.add_segment(x - cap, py(s.high[i]), x + cap, py(s.high[i]), bar, ink);
+      }
+    }
+  }
+  for (std::size_t k = 0; k < series.size() && co.kind == ChartKind::Lines; ++k) {
     const ChartSeries& s = series[k];
     const Rgba col = series_colour(k);
     // Lines side by side by a few pixels, so that bars at the same x do not hide each other.

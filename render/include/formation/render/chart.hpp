@@ -14,6 +14,16 @@ namespace formation::render {
 struct ChartSeries {
   std::string label;  ///< legend text; empty: no legend entry
   std::vector<double> x, y, low, high;
+  /// With ChartKind::Boxes: each box from q1[k] to q3[k] (y[k] its median line, low[k] and
+  /// high[k] its whiskers).
+  std::vector<double> q1 = {}, q3 = {};
+};
+
+/// How a chart draws its series.
+enum class ChartKind {
+  Lines,  ///< points joined in order of x, with interval bars
+  Bars,   ///< a bar from 0 to y at each x, the series side by side, with interval bars on top
+  Boxes,  ///< box plots: q1 to q3, the median, whiskers from low to high; side by side
 };
 
 struct ChartOptions {
@@ -28,6 +38,10 @@ struct ChartOptions {
   /// not this chart has one (at least what its legend needs): charts stacked with the
   /// same value share their x axis's place.
   double legend_room = 0;
+  ChartKind kind = ChartKind::Lines;
+  /// A categorical x axis: x = 0, 1, ... stand for these names, one tick each (and no
+  /// numeric ticks). Empty: x is a number.
+  std::vector<std::string> x_categories;
 };
 
 /// Draws the chart. Throws RenderOptionError for a size out of range or a chart with no
