@@ -519,6 +519,10 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("contacts", &PySimulation::contacts)
       .def_property_readonly("clearances", &PySimulation::clearances);
 
+  m.def("compare_sweep", &compare_sweep, py::arg("dir"), py::arg("key"), py::arg("a"), py::arg("b"),
+        py::call_guard<py::gil_scoped_release>());
+  m.def("sweep_table", &sweep_table, py::arg("dir"), py::arg("format"), py::arg("metrics"),
+        py::call_guard<py::gil_scoped_release>());
   m.def("sweep", [](const std::string& path, const std::string& out, int jobs, bool resume, bool force) {
     // Ctrl-C, as in run(): only Python's main thread sees signals, while the sweep asks
     // from each of its workers; the calling thread (which runs runs too) asks Python every

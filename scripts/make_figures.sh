@@ -32,6 +32,13 @@ say "docs/sweep_beta.png: success against beta over random obstacle fields"
 "$f" sweep --figure "$tmp/beta/runs.csv" --x controller.beta --y success -o "$tmp/sweep_beta.png" --size 1280x720 \
   --title "apf (the paper's controller): success over 20 random obstacle fields per beta" --quiet
 
+say "docs/sweep_filters.png, docs/sweep_filters_effort.png: three safety filters over ten random starts"
+"$f" sweep worlds/sweeps/safety_filters.yaml --out "$tmp/filters" --quiet
+"$f" sweep --figure "$tmp/filters/runs.csv" --x safety.type --y success -o "$tmp/sweep_filters.png" --size 960x540 \
+  --title "A wedge from random starts, the law's repulsion off: success per safety filter" --quiet
+"$f" sweep --figure "$tmp/filters/runs.csv" --x safety.type --y control_effort --kind box \
+  -o "$tmp/sweep_filters_effort.png" --size 960x540 --title "Control effort per safety filter (ten seeds each)" --quiet
+
 say "docs/rooms_corridor.png: a wedge narrows to pass a corridor"
 "$f" figure worlds/rooms/corridor.yaml -o "$tmp/rooms_corridor.png" --size 960x600 --quiet
 
@@ -48,7 +55,7 @@ say "docs/paper_view.html: the paper's run, to replay in a browser"
 "$f" run worlds/paper.yaml --out "$tmp/paper" --quiet
 "$f" view "$tmp/paper" -o "$tmp/paper_view.html" --title "The paper's scene (worlds/paper.yaml)" --quiet
 
-for png in paper_figure compare fault_figure sweep_beta rooms_corridor safety_circle plot_consensus; do
+for png in paper_figure compare fault_figure sweep_beta sweep_filters sweep_filters_effort rooms_corridor safety_circle plot_consensus; do
   mv "$tmp/$png.png" "docs/$png.png"
   echo "wrote docs/$png.png"
 done

@@ -285,6 +285,43 @@ if(FORMATION_BUILD_RENDERER)
                 --y succes -o ${CMAKE_CURRENT_BINARY_DIR}/sweep_nofig.png)
   set_tests_properties(cli.sweep_figure cli.sweep_figure_bad_column PROPERTIES FIXTURES_REQUIRED sweep_out)
 endif()
+# The safety filters' sweep: its table, paired comparison and categorical figures, and their errors.
+set(_filters ${CMAKE_CURRENT_BINARY_DIR}/sweep_filters)
+cli_test(sweep_filters 0 "30 runs" sweep ${PROJECT_SOURCE_DIR}/worlds/sweeps/safety_filters.yaml --out ${_filters} --force)
+set_tests_properties(cli.sweep_filters PROPERTIES FIXTURES_SETUP sweep_filters)
+cli_test(sweep_table_md 0 "[|] safety.type [|] n [|] success \\[95% CI\\] [|] collision_free [|].*[|] none [|] 10 [|] 0[.][0-9][0-9] \\[0[.][0-9][0-9], 0[.][0-9][0-9]\\] [|].*[|] orca [|] 10 [|] 1[.]00 \\[0[.]72, 1[.]00\\]"
+         sweep --table md ${_filters} --metrics collision_free,control_effort)
+cli_test(sweep_table_latex 0 "begin[{]tabular[}].*control[\\]_effort.*pm.*end[{]tabular[}]"
+         sweep --table latex ${_filters} --metrics control_effort)
+cli_test(sweep_table_bad_metric 2 "stats.csv: no statistics of 'effort'" sweep --table md ${_filters} --metrics effort)
+cli_test(sweep_compare 0 "kind,metric,pairs,.*rate,collision_free,10,0[.][0-9]+,1,,,,,0,[0-9]+,0[.]0[0-9]+.*metric,control_effort,10,"
+         sweep --compare safety.type=none,orca ${_filters})
+cli_test(sweep_compare_bad_key 2 "'controller.beta' is not a varied key of this sweep \\(it varies: safety.type\\)"
+         sweep --compare controller.beta=1,2 ${_filters})
+cli_test(sweep_compare_bad_value 2 "no run has safety.type = rvo \\(its values: cbf, none, orca\\)"
+         sweep --compare safety.type=none,rvo ${_filters})
+cli_test(sweep_compare_bad_form 2 "--compare: must be KEY=A,B" sweep --compare safety.type ${_filters})
+# docs/sweeps.md's table of the filters' sweep is the command's output, line for line.
+add_test(NAME docs.sweep_filters_table
+         COMMAND sh -c "$<TARGET_FILE:formation> sweep --table md ${_filters} --metrics collision_free,contacts,time_to_goal,control_effort,safety_interventions | head -5 > ${_filters}_table.md && grep -A4 '^| safety.type | n |' ${PROJECT_SOURCE_DIR}/docs/sweeps.md | diff ${_filters}_table.md - && echo 'PASS: the docs table is the output'")
+set_tests_properties(docs.sweep_filters_table PROPERTIES PASS_REGULAR_EXPRESSION "PASS: the docs table" FIXTURES_REQUIRED sweep_filters)
+set_tests_properties(cli.sweep_table_md cli.sweep_table_latex cli.sweep_table_bad_metric cli.sweep_compare
+                     cli.sweep_compare_bad_key cli.sweep_compare_bad_value cli.sweep_compare_bad_form
+                     PROPERTIES FIXTURES_REQUIRED sweep_filters)
+if(FORMATION_BUILD_RENDERER)
+  cli_test_path(sweep_figure_bars 0 "wrote .*filters_bars.png \\(1 set of bars\\)" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/filters_bars.png
+                $<TARGET_FILE:formation> sweep --figure ${_filters}/runs.csv --x safety.type --y success
+                -o ${CMAKE_CURRENT_BINARY_DIR}/filters_bars.png --force --size 320x200)
+  cli_test_path(sweep_figure_box 0 "wrote .*filters_box.png \\(1 set of boxes\\)" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/filters_box.png
+                $<TARGET_FILE:formation> sweep --figure ${_filters}/runs.csv --x safety.type --y control_effort --kind box
+                -o ${CMAKE_CURRENT_BINARY_DIR}/filters_box.png --force --size 320x200)
+  cli_test(sweep_figure_lines_of_names 2 "--kind: lines need numbers on the x axis, and safety.type has names"
+           sweep --figure ${_filters}/runs.csv --x safety.type --kind lines -o x.png)
+  cli_test(sweep_figure_box_of_a_rate 2 "--kind: a box plot shows a metric's spread; success is a rate"
+           sweep --figure ${_filters}/runs.csv --x safety.type --kind box -o x.png)
+  set_tests_properties(cli.sweep_figure_bars cli.sweep_figure_box cli.sweep_figure_lines_of_names
+                       cli.sweep_figure_box_of_a_rate PROPERTIES FIXTURES_REQUIRED sweep_filters)
+endif()
 cli_test(sweep_bad_value 2 "sweep_bad.yaml:3:24: error: controller.beta must be .* \\(vary.controller.beta\\)"
          sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad_out)
 cli_test(sweep_bad_shard 2 "--shard: expected I/K with 0 <= I < K"

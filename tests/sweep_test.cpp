@@ -8,8 +8,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "stats/describe.hpp"
 #include "test_files.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -246,4 +248,87 @@ TEST(Sweep, SampleErrorsPointAtTheSweepFile) {
   // A sampled value the world refuses is reported at its range.
   EXPECT_THAT(sweep_error("base: base.yaml\nsample: {n: 4, ranges: {controller.rho0: [-3, -1]}}\n"),
               HasSubstr("s.yaml:2:42: error: controller.rho0 must be > 0"));
+}
+
+// ---- the statistics of stats.csv (src/stats/describe.cpp), against independent values --
+
+// Student's t quantiles from printed tables (to the digits given), the t interval and the
+// standard deviation by hand on a small sample, the range quantiles by type 7, Wilson
+// against its closed form written out here, and McNemar against the binomial sum in
+// exact integers. The controls: a z quantile (1.96) in place of t, or n in place of n - 1
+// in the standard deviation, would miss each check by far more than its tolerance.
+TEST(SweepStats, EachFigureAgainstAnIndependentComputation) {
+  namespace st = formation::detail::stats;
+  EXPECT_NEAR(st::t975(1), 12.706204736, 1e-8);
+  EXPECT_NEAR(st::t975(4), 2.776445105, 1e-8);
+  EXPECT_NEAR(st::t975(9), 2.262157163, 1e-8);
+  EXPECT_NEAR(st::t975(29), 2.045229642, 1e-8);
+  EXPECT_GT(st::t975(9) - 1.959963985, 0.3);
+  const std::vector<double> v = {4, 8, 6, 5, 7};  // mean 6, squares about it 10, sd sqrt(10 / 4)
+  const st::Description d = st::describe(v, 3);
+  EXPECT_EQ(d.n, 5u);
+  EXPECT_DOUBLE_EQ(d.mean, 6);
+  EXPECT_NEAR(d.sd, std::sqrt(2.5), 1e-15);
+  EXPECT_GT(std::abs(d.sd - std::sqrt(2.0)), 0.1);  // dividing by n would be this far off
+  const double half = 2.776445105 * std::sqrt(2.5) / std::sqrt(5.0);
+  EXPECT_NEAR(d.mean_low, 6 - half, 1e-8);
+  EXPECT_NEAR(d.mean_high, 6 + half, 1e-8);
+  EXPECT_DOUBLE_EQ(d.median, 6);
+  EXPECT_DOUBLE_EQ(d.range_low, 4 + 0.025 * 4 * 1);  // type 7: h = 0.025 (n - 1) = 0.1 between 4 and 5
+  EXPECT_DOUBLE_EQ(d.range_high, 7 + 0.9 * 1);       // h = 3.9: between 7 and 8
+  // The bootstrap's interval holds the median and lies within the values.
+  EXPECT_LE(d.median_low, d.median);
+  EXPECT_GE(d.median_high, d.median);
+  EXPECT_GE(d.median_low, 4);
+  EXPECT_LE(d.median_high, 8);
+  // One value: no sd and no interval; none: nothing.
+  const st::Description one = st::describe({2.5}, 0);
+  EXPECT_DOUBLE_EQ(one.mean, 2.5);
+  EXPECT_TRUE(std::isnan(one.sd) && std::isnan(one.mean_low));
+  EXPECT_TRUE(std::isnan(st::describe({}, 0).mean));
+  // Wilson: (p + z^2/2n -+ z sqrt(p(1-p)/n + z^2/4n^2)) / (1 + z^2/n).
+  for (const auto& [k, n] : std::vector<std::pair<int, int>>{{0, 10}, {3, 10}, {7, 20}, {20, 20}, {1, 3}}) {
+    const double z = 1.959963984540054, p = static_cast<double>(k) / n;
+    const double c = (p + z * z / (2.0 * n)) / (1 + z * z / n);
+    const double h = z * std::sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / (1 + z * z / n);
+    const auto [lo, hi] = st::wilson(k, n);
+    EXPECT_NEAR(lo, std::max(0.0, c - h), 1e-15) << k << "/" << n;
+    EXPECT_NEAR(hi, std::min(1.0, c + h), 1e-15) << k << "/" << n;
+  }
+  // McNemar: 2 sum_{k <= min(b, c)} C(b + c, k) / 2^(b + c), the binomial coefficients exact.
+  for (const auto& [b, c] : std::vector<std::pair<int, int>>{{0, 8}, {3, 9}, {10, 10}, {1, 20}, {12, 30}}) {
+    const int n = b + c;
+    unsigned long long coef = 1, sum = 0;  // C(n, k) for k = 0, 1, ... (n <= 42: fits)
+    for (int k = 0; k <= std::min(b, c); ++k) {
+      sum += coef;
+      coef = coef * static_cast<unsigned long long>(n - k) / static_cast<unsigned long long>(k + 1);
+    }
+    const double want = std::min(1.0, 2 * static_cast<double>(sum) / std::pow(2.0, n));
+    EXPECT_NEAR(st::mcnemar_exact(b, c), want, 1e-12 * want) << b << ", " << c;
+  }
+  EXPECT_DOUBLE_EQ(st::mcnemar_exact(0, 8), 2.0 / 256);
+  EXPECT_DOUBLE_EQ(st::mcnemar_exact(0, 0), 1.0);
+}
+
+// The bootstrap draws from its documented seed alone: the same values and group give the
+// same interval, bit for bit, in any order; another group draws other resamples (the
+// control: a bootstrap that ignored its seed would give the same interval there too).
+TEST(SweepStats, TheBootstrapIsDeterministicAndKeyedByItsGroup) {
+  namespace st = formation::detail::stats;
+  std::vector<double> v;
+  for (int k = 0; k < 40; ++k) v.push_back(std::sin(k * 1.7) * 10 + k * 0.1);
+  const st::Description a = st::describe(v, 7);
+  std::reverse(v.begin(), v.end());
+  const st::Description b = st::describe(v, 7);
+  EXPECT_EQ(a.median_low, b.median_low);
+  EXPECT_EQ(a.median_high, b.median_high);
+  EXPECT_LT(a.median_low, a.median);
+  EXPECT_GT(a.median_high, a.median);
+  std::sort(v.begin(), v.end());
+  const std::vector<double> m7 = st::bootstrap_medians(v, 7), again = st::bootstrap_medians(v, 7), m8 = st::bootstrap_medians(v, 8);
+  ASSERT_EQ(m7.size(), 10000u);
+  EXPECT_EQ(m7, again);
+  EXPECT_NE(m7, m8);
+  // Each resample's median is a median of values drawn from the sample: within its range.
+  for (double m : m7) ASSERT_TRUE(m >= v.front() && m <= v.back());
 }

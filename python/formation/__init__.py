@@ -40,7 +40,8 @@ from ._core import (  # noqa: F401  (part of the API)
 
 __version__ = _core.__version__
 __all__ = [
-    "load", "run", "Result", "Simulation", "render", "figure", "frames", "sweep", "load_plugin",
+    "load", "run", "Result", "Simulation", "render", "figure", "frames", "sweep", "compare_sweep", "sweep_table",
+    "load_plugin",
     "controller_types", "World", "State", "View", "LoadError", "ControllerError", "OutputError",
     "SimulationError",
 ]
@@ -373,10 +374,46 @@ def _columns(path):
     return out
 
 
+def _csv_text_columns(text):
+    rows = list(csv.reader(text.splitlines()))
+    header, body = rows[0], rows[1:]
+    out = {}
+    for k, name in enumerate(header):
+        values = [r[k] for r in body]
+        try:
+            out[name] = np.array([float(v) if v != "" else np.nan for v in values])
+        except ValueError:
+            out[name] = np.array(values, dtype=object)
+    return out
+
+
+def compare_sweep(folder, key, a, b):
+    """The paired comparison of ``key = b`` against ``key = a`` in a finished sweep folder, as
+    ``formation sweep --compare KEY=A,B DIR`` prints it: a dict of columns (NumPy arrays),
+    one row per rate (the two rates, the pairs where only one side succeeded, McNemar's
+    exact ``p_mcnemar``) and per metric (each side's mean, the mean difference b - a, its
+    sd and 95 % Student t interval ``difference_low``/``difference_high``). Runs pair up by
+    their other values and seed (docs/sweeps.md)."""
+    return _csv_text_columns(_core.compare_sweep(os.fspath(folder), str(key), str(a), str(b)))
+
+
+def sweep_table(folder, format="md", metrics=()):
+    """The statistics of a finished sweep folder as a table to paste (``md`` or ``latex``),
+    as ``formation sweep --table`` prints it: means with the half-width of their t
+    interval, rates with their Wilson interval."""
+    return _core.sweep_table(os.fspath(folder), str(format), [str(m) for m in metrics])
+
+
 def sweep(path, out=None, jobs=0, resume=False, force=False):
     """Runs a sweep file as ``formation sweep`` does (into ``out``, or a temporary folder)
     and returns runs.csv as a dict of columns (numbers as float arrays, texts as object
-    arrays); ``stats`` of the result's ``"stats"`` key holds stats.csv the same way."""
+    arrays); its ``"stats"`` key holds stats.csv the same way: for each group of runs,
+    each rate's ``_n``, ``_count``, ``_rate``, ``_low`` and ``_high`` (a 95 % Wilson
+    interval) and each metric's ``_n``, ``_mean``, ``_sd``, ``_median``, ``_mean_low`` and
+    ``_mean_high`` (the 95 % Student t interval of the mean), ``_median_low`` and
+    ``_median_high`` (a seeded percentile bootstrap of the median) and ``_range_low`` and
+    ``_range_high`` (the 2.5 and 97.5 % quantiles of the runs). docs/sweeps.md gives the
+    formulas. No pandas needed: every column is a NumPy array."""
     def go(folder):
         ran, complete = _core.sweep(os.fspath(path), folder, int(jobs), bool(resume), bool(force))
         if not complete:

@@ -70,23 +70,30 @@ Description describe(std::vector<double> v, std::uint64_t group, bool bootstrap)
     d.mean_high = d.mean + half;
   }
   if (!bootstrap) return d;
-  // The percentile bootstrap of the median: each resample as counts per sorted value
-  // (its median found in one pass, no sort), index k drawn as floor(u n) from splitmix64.
+  // The percentile bootstrap of the median.
+  std::vector<double> medians = bootstrap_medians(v, group);
+  std::sort(medians.begin(), medians.end());
+  d.median_low = quantile(medians, 0.025);
+  d.median_high = quantile(medians, 0.975);
+  return d;
+}
+
+std::vector<double> bootstrap_medians(const std::vector<double>& sorted, std::uint64_t group, int resamples) {
+  // Each resample as counts per sorted value: its median found in one pass, no sort.
+  const std::size_t n = sorted.size();
+  std::vector<double> medians(static_cast<std::size_t>(std::max(resamples, 0)));
+  if (n == 0) return medians;
   std::uint64_t state = kBootstrapSeed + group;
   std::vector<std::uint32_t> count(n);
-  std::vector<double> medians(kBootstrapResamples);
   for (double& m : medians) {
     std::fill(count.begin(), count.end(), 0);
     for (std::size_t k = 0; k < n; ++k) {
       const double u = static_cast<double>(splitmix64(state) >> 11) * 0x1.0p-53;
       ++count[std::min(n - 1, static_cast<std::size_t>(u * static_cast<double>(n)))];
     }
-    m = median_of_counts(v, count);
+    m = median_of_counts(sorted, count);
   }
-  std::sort(medians.begin(), medians.end());
-  d.median_low = quantile(medians, 0.025);
-  d.median_high = quantile(medians, 0.975);
-  return d;
+  return medians;
 }
 
 std::pair<double, double> wilson(std::int64_t k, std::int64_t n) {

@@ -38,6 +38,11 @@ struct Description {
 /// median_low and median_high stay NaN).
 Description describe(std::vector<double> values, std::uint64_t group, bool bootstrap = true);
 
+/// The medians of `resamples` bootstrap resamples of `sorted` (ascending), in draw order:
+/// each resample's n indices floor(u n), u from splitmix64 seeded with kBootstrapSeed + group.
+std::vector<double> bootstrap_medians(const std::vector<double>& sorted, std::uint64_t group,
+                                      int resamples = kBootstrapResamples);
+
 /// The Wilson score interval of k successes in n trials at 95 % (z = 1.959963984540054);
 /// (0, 1) when n is 0.
 std::pair<double, double> wilson(std::int64_t k, std::int64_t n);
