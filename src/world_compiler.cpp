@@ -145,8 +145,9 @@ class Compiler {
       if (s_.arena_walls.get_or(false)) {
         a.walls = true;
         a.wall_thickness = positive(s_.arena_wall_thickness, 0.2, "arena.wall_thickness", "m");
-        if (a.wall_thickness < kMinEdge)
-          fail(f_, s_.arena_wall_thickness.at, "arena.wall_thickness must be at least " + num(kMinEdge) + " m");
+        if (a.wall_thickness < kMinEdge || a.wall_thickness > 1000)
+          fail(f_, s_.arena_wall_thickness.at, "arena.wall_thickness must be from " + num(kMinEdge) + " to 1000 m, got " +
+                                                   num(a.wall_thickness));
       } else if (s_.arena_wall_thickness.set) {
         fail(f_, s_.arena_wall_thickness.at, "arena.wall_thickness is for 'walls: true'");
       }

@@ -46,6 +46,10 @@ world ', model: {type: differential_drive, wheel_base: 1e300}' "" wb.yaml
 expect 2 "wheel_base must be from 0.0001 to 10 m" "$formation" validate wb.yaml
 world ', model: {type: differential_drive, max_wheel_speed: 1e-300}' "" ws.yaml
 expect 2 "max_wheel_speed must be from 0.001 to 100000 rad/s" "$formation" validate ws.yaml
+world "" "arena: {min: [-10, -10], max: [10, 10], walls: true, wall_thickness: 1e300}" arena.yaml
+expect 2 "arena.yaml:6:70: error: arena.wall_thickness must be from 0.01 to 1000 m" "$formation" run arena.yaml --out h
+world "" "obstacles: [{name: w, wall: [[50, 5], [60, 5]], thickness: 1e30}]" thick.yaml
+expect 2 "thick.yaml:6:.*thickness must be from 0.01 to 1000 m" "$formation" run thick.yaml --out h
 [ ! -e h ] || fail "a refused run left its folder"
 
 # 2. A run folder whose CSV lost a column, or whose world.json holds the wrong kinds.

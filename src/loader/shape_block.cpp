@@ -118,8 +118,8 @@ Obstacle compile_obstacle(const std::string& file, const BodySpec& b, const std:
   } else if (s.wall) {
     if (s.points.size() < 2) fail(file, s.points_at, where + ".wall needs at least 2 points, got " + std::to_string(s.points.size()));
     const double t = s.thickness.get_or(0.1);
-    if (!(t >= kMinEdge))
-      fail(file, s.thickness.at, where + ".thickness must be at least " + shown(kMinEdge) + " m, got " + shown(t));
+    if (!(t >= kMinEdge && t <= 1000))
+      fail(file, s.thickness.at, where + ".thickness must be from " + shown(kMinEdge) + " to 1000 m, got " + shown(t));
     for (std::size_t i = 1; i < s.points.size(); ++i)
       if ((s.points[i] - s.points[i - 1]).norm() < kMinEdge)
         fail(file, s.point_at[i], where + ".wall: the segment from point " + std::to_string(i - 1) + " to point " +
