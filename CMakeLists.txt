@@ -34,6 +34,10 @@ find_package(spectra 1.0 CONFIG REQUIRED)
 find_package(PNG REQUIRED)
 # Student's t quantile for sweep statistics (header-only Boost.Math: libboost-math-dev).
 find_package(Boost 1.74 REQUIRED)
+# MCAP logs: zstd chunks (libzstd-dev) and CRC-32 (zlib).
+find_package(ZLIB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 
 # The core library: world loading, controller, Box2D adapter, recorders.
 add_library(formation_core SHARED
@@ -82,6 +86,9 @@ add_library(formation_core SHARED
   src/safety/filter.cpp
   src/stats/describe.cpp
   src/sweep_report.cpp
+  src/mcap/writer.cpp
+  src/mcap/schemas.cpp
+  src/mcap/export.cpp
   src/sweep.cpp
   src/version.cpp
   src/parallel.cpp
@@ -102,7 +109,7 @@ target_include_directories(formation_core
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(formation_core
   PUBLIC  Eigen3::Eigen
-  PRIVATE box2d::box2d yaml-cpp nlohmann_json::nlohmann_json Threads::Threads Spectra::Spectra PNG::PNG Boost::headers
+  PRIVATE box2d::box2d yaml-cpp nlohmann_json::nlohmann_json Threads::Threads Spectra::Spectra PNG::PNG Boost::headers ZLIB::ZLIB PkgConfig::ZSTD
           ${CMAKE_DL_LIBS})
 target_compile_definitions(formation_core PRIVATE FORMATION_VERSION="${PROJECT_VERSION}"
   FORMATION_BOX2D_VERSION="${box2d_VERSION}" FORMATION_YAML_CPP_VERSION="${yaml-cpp_VERSION}")
@@ -129,6 +136,7 @@ add_executable(formation
   apps/formation/compare.cpp
   apps/formation/view.cpp
   apps/formation/view_page.cpp
+  apps/formation/export.cpp
 )
 # formation view's page carries its script and style (apps/formation/view/), embedded here.
 set(_view_assets ${CMAKE_CURRENT_BINARY_DIR}/generated/view_assets.hpp)

@@ -5,6 +5,7 @@
 #include <formation/output_dir.hpp>
 #include <formation/sweep.hpp>
 
+#include "csv_file.hpp"
 #include "output.hpp"
 #include "stats/describe.hpp"
 
@@ -22,56 +23,8 @@ namespace formation {
 namespace sweep_report {
 namespace {
 
-struct Table {
-  std::vector<std::string> head;
-  std::vector<std::vector<std::string>> rows;
-  std::size_t column(const std::string& name, const std::string& file) const {
-    for (std::size_t k = 0; k < head.size(); ++k)
-      if (head[k] == name) return k;
-    throw OutputError(file + ": no column '" + name + "'");
-  }
-  bool has(const std::string& name) const { return std::find(head.begin(), head.end(), name) != head.end(); }
-};
-
-// A CSV file the sweep wrote, RFC 4180 quoting (a quoted field may hold commas, quotes
-// and line breaks).
-Table read_table(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw OutputError(file + ": cannot read it (is this a finished sweep folder?)");
-  std::stringstream b;
-  b << in.rdbuf();
-  const std::string text = b.str();
-  std::vector<std::vector<std::string>> records(1, std::vector<std::string>(1));
-  bool quoted = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    auto& field = records.back().back();
-    if (quoted) {
-      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') field += '"', ++i;
-      else if (c == '"') quoted = false;
-      else field += c;
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      records.back().emplace_back();
-    } else if (c == '\n') {
-      records.emplace_back(1);
-    } else if (c != '\r') {
-      field += c;
-    }
-  }
-  if (records.back().size() == 1 && records.back()[0].empty()) records.pop_back();
-  if (records.empty()) throw OutputError(file + ": empty");
-  Table t;
-  t.head = records.front();
-  for (std::size_t k = 1; k < records.size(); ++k) {
-    if (records[k].size() != t.head.size())
-      throw OutputError(file + ": row " + std::to_string(k + 1) + " has " + std::to_string(records[k].size()) +
-                        " fields, the header " + std::to_string(t.head.size()));
-    t.rows.push_back(std::move(records[k]));
-  }
-  return t;
-}
+using Table = detail::CsvFile;
+using detail::read_csv_file;
 
 bool number(const std::string& s, double& v) {
   if (s.empty()) return false;
@@ -100,7 +53,7 @@ const std::vector<std::string> kRates = {"expect_passed", "collision_free", "rea
 
 std::string compare(const std::string& dir, const std::string& key, const std::string& a, const std::string& b) {
   const std::string file = dir + "/runs.csv";
-  const Table runs = read_table(file);
+  const Table runs = read_csv_file(file);
   const std::vector<std::string> keys = varied_keys(runs, file);
   if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
     std::string list;
@@ -208,7 +161,7 @@ std::string compare(const std::string& dir, const std::string& key, const std::s
 std::string table(const std::string& dir, const std::string& format, const std::vector<std::string>& wanted) {
   if (format != "md" && format != "latex") throw OutputError("--table takes md or latex, not '" + format + "'");
   const std::string file = dir + "/stats.csv";
-  const Table st = read_table(file);
+  const Table st = read_csv_file(file);
   // The varied keys: the columns between point and runs.
   const std::size_t rc = st.column("runs", file);
   const std::vector<std::string> keys(st.head.begin() + 1, st.head.begin() + static_cast<std::ptrdiff_t>(rc));

@@ -612,6 +612,20 @@ else()
            COMMAND sh -c "if [ \"$FORMATION_REQUIRE_BROWSER\" = 1 ]; then echo 'FAIL: no node'; exit 1; fi; echo 'SKIP: no node'; exit 77")
 endif()
 set_tests_properties(view.browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
+# MCAP logs read by @mcap/core, validated against Foxglove's published schemas (tests/mcap/).
+if(FORMATION_NODE)
+  add_test(NAME mcap.reader
+           COMMAND ${FORMATION_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/mcap/mcap_test.mjs $<TARGET_FILE:formation>
+                   ${PROJECT_SOURCE_DIR}/worlds ${CMAKE_CURRENT_BINARY_DIR}/mcap_test)
+else()
+  add_test(NAME mcap.reader
+           COMMAND sh -c "if [ \"$FORMATION_REQUIRE_BROWSER\" = 1 ]; then echo 'FAIL: no node'; exit 1; fi; echo 'SKIP: no node'; exit 77")
+endif()
+set_tests_properties(mcap.reader PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 FAIL_REGULAR_EXPRESSION "FAIL")
+# export and run --mcap from the command line: their errors.
+cli_test(export_not_mcap 2 "export writes MCAP; name the file [*].mcap, not 'x.bag'" export ${PROJECT_SOURCE_DIR}/docs -o x.bag)
+cli_test(export_not_a_run 2 "trajectory.csv: cannot read it|world.json: cannot read it" export ${PROJECT_SOURCE_DIR}/docs -o x.mcap)
+cli_test(run_mcap_every_alone 2 "--mcap-every: goes with --mcap FILE.mcap" run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --mcap-every 2)
 
 # formation view from the command line: the page's size and what it says, bad input.
 cli_test_path(view 0 "wrote .*paper.html \\(0.[0-9]+ MB\\): 1 run, 1501 of 1501 states" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/view_cli/paper.html

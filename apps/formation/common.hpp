@@ -114,6 +114,7 @@ void setup_validate(CLI::App& app, int& code);
 void setup_compare(CLI::App& app, int& code);
 void setup_sweep(CLI::App& app, int& code);
 void setup_view(CLI::App& app, int& code);
+void setup_export(CLI::App& app, int& code);
 // formation view's page (view.cpp): a path that names an HTML file, and writing the page.
 struct ViewOptions;
 bool is_html_path(const std::string& path);

@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   setup_compare(app, code);
   setup_sweep(app, code);
   setup_view(app, code);
+  setup_export(app, code);
 #ifdef FORMATION_HAVE_RENDERER
   setup_figure(app, code);
   setup_plot(app, code);

@@ -1,6 +1,8 @@
 // formation run: one world, headless, with its outputs, frames and video.
 #include "common.hpp"
 
+#include <formation/mcap.hpp>
+
 #include <formation/world_loader.hpp>
 
 #include "draw.hpp"
@@ -44,7 +46,8 @@ class TemporaryFolder {
 };
 
 struct RunArgs {
-  std::string world, out, frames, video, view;
+  std::string world, out, frames, video, view, mcap;
+  int mcap_every = 1;
   std::vector<std::string> sets;
   bool force = false, quiet = false, no_space_check = false;
   std::int64_t every = 0;
@@ -105,6 +108,10 @@ void setup_run(CLI::App& app, int& code) {
   cmd->add_option("--size", args->picture.size, "Frame size in pixels")->capture_default_str()->check(size_validator());
   add_picture_options(cmd, args->picture);
 #endif
+  cmd->add_option("--mcap", args->mcap, "FILE.mcap: also write the run as an MCAP log for Foxglove (docs/mcap.md)");
+  cmd->add_option("--mcap-every", args->mcap_every, "With --mcap: keep every K-th recorded state (and the last)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1 << 30));
   cmd->add_option("--view", args->view,
                   "FILE.html: also write formation view's page of this run; or the part of the plane the frames show, "
                   "X0,Y0,X1,Y1 in m or 'arena'")
@@ -129,14 +136,17 @@ void setup_run(CLI::App& app, int& code) {
       throw CLI::ValidationError("--view", "draws frames, and this build has no renderer; give --view FILE.html for a page");
 #endif
     if (!page.empty()) refuse_existing(page, args->force);
+    if (!args->mcap.empty()) refuse_existing(args->mcap, args->force);
+    if (cmd->count("--mcap-every") > 0 && args->mcap.empty())
+      throw CLI::ValidationError("--mcap-every", "goes with --mcap FILE.mcap");
     const World w = load_world_file(args->world, stop_requested, overrides(args->sets));
     Progress progress(!args->quiet);
     RunOptions opt = cancellable_run();
     opt.out_dir = args->out;
     // A page without --out reads the run from a hidden folder beside it, removed after.
     std::unique_ptr<TemporaryFolder> scratch;
-    if (!page.empty() && args->out.empty()) {
-      scratch = std::make_unique<TemporaryFolder>(page);
+    if ((!page.empty() || !args->mcap.empty()) && args->out.empty()) {
+      scratch = std::make_unique<TemporaryFolder>(page.empty() ? args->mcap : page);
       opt.out_dir = scratch->path() + "/run";
     }
     opt.force = args->force;
@@ -166,9 +176,16 @@ void setup_run(CLI::App& app, int& code) {
       vo.cancelled = stop_requested;
       write_view_page(vo, page, true);
     }
+    // The MCAP log is made from the run's folder, as `formation export` makes it: the same bytes.
+    if (!args->mcap.empty()) {
+      McapOptions mo;
+      mo.every = args->mcap_every;
+      export_mcap(opt.out_dir, args->mcap, mo, true);
+    }
     if (!args->quiet) {
       print_summary(w, s, args->out);
       if (!page.empty()) std::cout << "  view        " << page << "\n";
+      if (!args->mcap.empty()) std::cout << "  mcap        " << args->mcap << "\n";
       if (!args->frames.empty())
         std::cout << "  frames      " << frames << " in " << args->frames << "/frame_000000.png ...\n";
       if (!args->video.empty()) std::cout << "  video       " << args->video << "\n";
