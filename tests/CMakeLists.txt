@@ -564,7 +564,7 @@ set_tests_properties(repo.no_path_outside PROPERTIES PASS_REGULAR_EXPRESSION "PA
 if(FORMATION_BUILD_RENDERER)
   add_test(NAME docs.cli_options
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_docs.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}/docs/cli.md)
-  set_tests_properties(docs.cli_options PROPERTIES PASS_REGULAR_EXPRESSION "PASS: 8 subcommands")
+  set_tests_properties(docs.cli_options PROPERTIES PASS_REGULAR_EXPRESSION "PASS: 9 subcommands")
   add_test(NAME docs.cli_options_negative
            COMMAND ${CMAKE_COMMAND} -DEXPECTED=1
                    "-DREGEX=--titel is in the page.s table for plot but not in formation plot --help.*--no-space-check is in formation run --help but not in"

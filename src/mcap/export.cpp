@@ -9,12 +9,14 @@
 
 #include "../csv_file.hpp"
 #include "../geometry/polygon.hpp"
+#include "../output.hpp"
 #include "schemas.hpp"
 #include "writer.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -58,6 +60,78 @@ ordered_json cylinder(double x, double y, double r, double h, const ordered_json
 }
 
 double number(const std::string& s) { return s.empty() ? NAN : std::strtod(s.c_str(), nullptr); }
+
+// JSON text written directly for what repeats every state (each robot's entity and
+// frame): a thousand robots' worth through nlohmann's tree cost twice the run.
+void num(std::string& o, double v) {
+  if (!std::isfinite(v)) v = 0;  // cannot happen for a run's state; JSON has no infinity
+  detail::append_number(o, v);
+}
+void time_text(std::string& o, std::uint64_t ns) {
+  o += "{\"sec\":" + std::to_string(ns / 1000000000u) + ",\"nsec\":" + std::to_string(ns % 1000000000u) + "}";
+}
+void vec_text(std::string& o, double x, double y, double z) {
+  o += "{\"x\":";
+  num(o, x);
+  o += ",\"y\":";
+  num(o, y);
+  o += ",\"z\":";
+  num(o, z);
+  o += '}';
+}
+void yaw_text(std::string& o, double theta) {
+  o += "{\"x\":0,\"y\":0,\"z\":";
+  num(o, std::sin(theta / 2));
+  o += ",\"w\":";
+  num(o, std::cos(theta / 2));
+  o += '}';
+}
+// An arrow's direction to six significant digits (the frame on /tf keeps every digit).
+void short_yaw_text(std::string& o, double theta) {
+  char b[96];
+  std::snprintf(b, sizeof b, "{\"x\":0,\"y\":0,\"z\":%.6g,\"w\":%.6g}", std::sin(theta / 2), std::cos(theta / 2));
+  o += b;
+}
+void pose_text(std::string& o, double x, double y, double z, const double* theta) {
+  o += "{\"position\":";
+  vec_text(o, x, y, z);
+  o += ",\"orientation\":";
+  if (theta) short_yaw_text(o, *theta);
+  else o += "{\"x\":0,\"y\":0,\"z\":0,\"w\":1}";
+  o += '}';
+}
+// A robot's entity: a cylinder of its radius in its role's colour, an arrow along its
+// heading (or velocity), and its role.
+void robot_text(std::string& o, const std::string& quoted_id, std::uint64_t ns, double x, double y, double radius,
+                double theta, const char* role) {
+  static const char* const kColour[] = {"{\"r\":0.588,\"g\":0.078,\"b\":0.098,\"a\":1}",   // leader
+                                        "{\"r\":0.122,\"g\":0.467,\"b\":0.706,\"a\":1}",   // follower
+                                        "{\"r\":0.549,\"g\":0.549,\"b\":0.549,\"a\":1}"};  // failed
+  const int c = role[0] == 'l' ? 0 : role[0] == 'f' && role[1] == 'o' ? 1 : 2;
+  o += "{\"timestamp\":";
+  time_text(o, ns);
+  o += ",\"frame_id\":\"world\",\"id\":";
+  o += quoted_id;
+  o += ",\"lifetime\":{\"sec\":0,\"nsec\":0},\"frame_locked\":false,\"metadata\":[{\"key\":\"role\",\"value\":\"";
+  o += role;
+  o += "\"}],\"arrows\":[{\"pose\":";
+  pose_text(o, x, y, 0.35, &theta);
+  o += ",\"shaft_length\":";
+  num(o, radius * 1.2);
+  o += ",\"shaft_diameter\":";
+  num(o, radius * 0.2);
+  o += ",\"head_length\":";
+  num(o, radius * 0.5);
+  o += ",\"head_diameter\":";
+  num(o, radius * 0.5);
+  o += ",\"color\":{\"r\":0.078,\"g\":0.078,\"b\":0.078,\"a\":1}}],\"cubes\":[],\"spheres\":[],\"cylinders\":[{\"pose\":";
+  pose_text(o, x, y, 0.15, nullptr);
+  o += ",\"size\":";
+  vec_text(o, 2 * radius, 2 * radius, 0.3);
+  o += ",\"bottom_scale\":1,\"top_scale\":1,\"color\":";
+  o += kColour[c];
+  o += "}],\"lines\":[],\"triangles\":[],\"texts\":[],\"models\":[]}";
+}
 
 // The obstacles of world.json as scene entities at their start (a moving one at `at`).
 ordered_json obstacle_entity(const ordered_json& o, std::uint64_t ns, double x, double y) {
@@ -162,6 +236,13 @@ std::string mcap_of_run(const std::string& run_dir, const McapOptions& options) 
     if (r.value("leader", false)) leader = names.back();
   }
   const std::size_t n = names.size();
+  std::vector<std::string> quoted, quoted_ids;
+  std::vector<double> radii;
+  for (std::size_t i = 0; i < n; ++i) {
+    quoted.push_back(ordered_json(names[i]).dump());
+    quoted_ids.push_back(ordered_json("robot/" + names[i]).dump());
+    radii.push_back(world["robots"][i].value("radius", 0.5));
+  }
   if (n == 0 || traj.rows.size() % n != 0) throw OutputError(tf_file + ": its rows do not fit the world's robots");
   const std::size_t cs = traj.column("step", tf_file), ct = traj.column("t", tf_file), cx = traj.column("x", tf_file),
                     cy = traj.column("y", tf_file), cvx = traj.column("vx", tf_file), cvy = traj.column("vy", tf_file);
@@ -180,6 +261,9 @@ std::string mcap_of_run(const std::string& run_dir, const McapOptions& options) 
       world.contains("formation") && world["formation"].is_object() ? world["formation"].value("formed_tolerance", 0.25) : NAN;
 
   Writer w(std::string("formation ") + version());
+  std::error_code size_ec;
+  const auto csv_bytes = fs::file_size(tf_file, size_ec);
+  if (!size_ec) w.reserve(static_cast<std::size_t>(csv_bytes / 2 / static_cast<std::uintmax_t>(options.every)) + (1 << 20));
   const std::uint16_t scene_s = w.schema("foxglove.SceneUpdate", "jsonschema", scene_update_schema());
   const std::uint16_t tf_s = w.schema("foxglove.FrameTransforms", "jsonschema", frame_transforms_schema());
   const std::uint16_t log_s = w.schema("foxglove.Log", "jsonschema", log_schema());
@@ -234,29 +318,30 @@ std::string mcap_of_run(const std::string& run_dir, const McapOptions& options) 
     for (std::size_t e = before; e < next_event; ++e)
       if (events.rows[e][events.column("event", ef)] == "fail") failed.insert(events.rows[e][events.column("subject", ef)]);
 
-    // /tf: world -> ROBOT for each robot.
-    ordered_json tf;
-    tf["transforms"] = ordered_json::array();
-    ordered_json scene;
-    scene["deletions"] = ordered_json::array();
-    scene["entities"] = ordered_json::array();
+    // /tf: world -> ROBOT for each robot; /scene: each robot's entity, then the rest.
+    std::string tf = "{\"transforms\":[";
+    std::string robots;
     for (std::size_t i = 0; i < n; ++i) {
       const auto& r = traj.rows[k * n + i];
       const double x = number(r[cx]), y = number(r[cy]), vx = number(r[cvx]), vy = number(r[cvy]);
       const double theta = headings ? number(r[cth]) : (std::hypot(vx, vy) > 1e-9 ? std::atan2(vy, vx) : 0.0);
-      tf["transforms"].push_back({{"timestamp", stamp(ns)}, {"parent_frame_id", "world"}, {"child_frame_id", names[i]},
-                                  {"translation", point(x, y)}, {"rotation", headings ? yaw(theta) : kIdentity}});
-      const double radius = world["robots"][i].value("radius", 0.5);
-      const bool leads = names[i] == leader && !failed.count(names[i]);
-      const ordered_json c = failed.count(names[i]) ? colour(140, 140, 140) : leads ? colour(150, 20, 25) : colour(31, 119, 180);
-      ordered_json e = entity("robot/" + names[i], ns);
-      e["cylinders"].push_back(cylinder(x, y, radius, 0.3, c));
-      e["arrows"].push_back({{"pose", pose(x, y, 0.35, yaw(theta))}, {"shaft_length", radius * 1.2},
-                             {"shaft_diameter", radius * 0.2}, {"head_length", radius * 0.5},
-                             {"head_diameter", radius * 0.5}, {"color", colour(20, 20, 20)}});
-      e["metadata"].push_back({{"key", "role"}, {"value", failed.count(names[i]) ? "failed" : leads ? "leader" : "follower"}});
-      scene["entities"].push_back(e);
+      if (i) tf += ',';
+      tf += "{\"timestamp\":";
+      time_text(tf, ns);
+      tf += ",\"parent_frame_id\":\"world\",\"child_frame_id\":" + quoted[i] + ",\"translation\":";
+      vec_text(tf, x, y, 0);
+      tf += ",\"rotation\":";
+      if (headings) yaw_text(tf, theta);
+      else tf += "{\"x\":0,\"y\":0,\"z\":0,\"w\":1}";
+      tf += '}';
+      const bool down = failed.count(names[i]) > 0, leads = names[i] == leader && !down;
+      if (i) robots += ',';
+      robot_text(robots, quoted_ids[i], ns, x, y, radii[i], theta, down ? "failed" : leads ? "leader" : "follower");
     }
+    tf += "]}";
+    ordered_json scene;
+    scene["deletions"] = ordered_json::array();
+    scene["entities"] = ordered_json::array();
     ordered_json goal = entity("goal", ns);
     const ordered_json& g = world["goal"];
     goal["cylinders"].push_back(cylinder(g["position"][0].get<double>(), g["position"][1].get<double>(),
@@ -304,8 +389,12 @@ std::string mcap_of_run(const std::string& run_dir, const McapOptions& options) 
             scene["entities"].push_back(obstacle_entity(o, ns, number((*r)[obstacles.column("x", of)]),
                                                         number((*r)[obstacles.column("y", of)])));
       }
-    w.message(scene_c, ns, scene.dump());
-    w.message(tf_c, ns, tf.dump());
+    // The robots' entities go first in the entity list, as text.
+    std::string text = scene.dump();
+    const std::string head = "{\"deletions\":" + scene["deletions"].dump() + ",\"entities\":[";
+    text = head + robots + (scene["entities"].empty() ? "" : ",") + text.substr(head.size());
+    w.message(scene_c, ns, text);
+    w.message(tf_c, ns, tf);
     // /metrics.
     ordered_json m;
     m["t"] = t;

@@ -23,7 +23,9 @@ enum Op : std::uint8_t {
 void u8(std::string& b, std::uint8_t v) { b.push_back(static_cast<char>(v)); }
 template <class T>
 void le(std::string& b, T v) {
-  for (std::size_t k = 0; k < sizeof(T); ++k) b.push_back(static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * k)) & 0xff));
+  char bytes[sizeof(T)];
+  for (std::size_t k = 0; k < sizeof(T); ++k) bytes[k] = static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * k)) & 0xff);
+  b.append(bytes, sizeof(T));
 }
 void str(std::string& b, const std::string& s) {
   le<std::uint32_t>(b, static_cast<std::uint32_t>(s.size()));
@@ -50,6 +52,8 @@ Writer::Writer(const std::string& library) {
   str(h, library);
   record(out_, kHeader, h);
 }
+
+Writer::~Writer() { ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(zstd_)); }
 
 std::uint16_t Writer::schema(const std::string& name, const std::string& encoding, const std::string& data) {
   const auto id = static_cast<std::uint16_t>(schemas_.size() + 1);
@@ -109,13 +113,15 @@ void Writer::message(std::uint16_t channel, std::uint64_t time, const std::strin
   chunk_start_ = std::min(chunk_start_, time);
   chunk_end_ = std::max(chunk_end_, time);
   chunk_index_[channel].emplace_back(time, chunk_.size());
-  std::string c;
-  le<std::uint16_t>(c, channel);
-  le<std::uint32_t>(c, sequence_[channel]++);
-  le<std::uint64_t>(c, time);
-  le<std::uint64_t>(c, time);
-  c += data;
-  record(chunk_, kMessage, c);
+  // The Message record written in place: opcode, length, channel, sequence, the two times, data.
+  if (chunk_.capacity() < kChunkBytes + data.size() + 64) chunk_.reserve(kChunkBytes + data.size() + (1 << 16));
+  u8(chunk_, kMessage);
+  le<std::uint64_t>(chunk_, 2 + 4 + 8 + 8 + data.size());
+  le<std::uint16_t>(chunk_, channel);
+  le<std::uint32_t>(chunk_, sequence_[channel]++);
+  le<std::uint64_t>(chunk_, time);
+  le<std::uint64_t>(chunk_, time);
+  chunk_ += data;
   if (messages_ == 0) first_ = time;
   first_ = std::min(first_, time);
   last_ = std::max(last_, time);
@@ -126,21 +132,32 @@ void Writer::message(std::uint16_t channel, std::uint64_t time, const std::strin
 
 void Writer::close_chunk() {
   if (chunk_index_.empty()) return;
-  std::string compressed(ZSTD_compressBound(chunk_.size()), '\0');
-  const std::size_t n = ZSTD_compress(compressed.data(), compressed.size(), chunk_.data(), chunk_.size(), kZstdLevel);
+  // The Chunk record in place: its fields, then the compressed records straight into the file.
+  const std::size_t bound = ZSTD_compressBound(chunk_.size());
+  const std::size_t at = out_.size();
+  u8(out_, kChunk);
+  le<std::uint64_t>(out_, 0);  // the length, filled in below
+  le<std::uint64_t>(out_, chunk_start_);
+  le<std::uint64_t>(out_, chunk_end_);
+  le<std::uint64_t>(out_, chunk_.size());
+  le<std::uint32_t>(out_, crc32(chunk_));
+  str(out_, "zstd");
+  const std::size_t size_at = out_.size();
+  le<std::uint64_t>(out_, 0);  // the compressed size, filled in below
+  const std::size_t data_at = out_.size();
+  if (!zstd_) zstd_ = ZSTD_createCCtx();
+  out_.resize(data_at + bound);
+  const std::size_t n = ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_), out_.data() + data_at, bound, chunk_.data(),
+                                          chunk_.size(), kZstdLevel);
   if (ZSTD_isError(n)) throw std::runtime_error(std::string("zstd: ") + ZSTD_getErrorName(n));
-  compressed.resize(n);
-  ChunkIndex ix{chunk_start_, chunk_end_, out_.size(), 0, 0, n, chunk_.size(), {}};
-  std::string c;
-  le<std::uint64_t>(c, chunk_start_);
-  le<std::uint64_t>(c, chunk_end_);
-  le<std::uint64_t>(c, chunk_.size());
-  le<std::uint32_t>(c, crc32(chunk_));
-  str(c, "zstd");
-  le<std::uint64_t>(c, compressed.size());
-  c += compressed;
-  record(out_, kChunk, c);
-  ix.length = out_.size() - ix.offset;
+  out_.resize(data_at + n);
+  auto put64 = [&](std::size_t pos, std::uint64_t v) {
+    for (int k = 0; k < 8; ++k) out_[pos + static_cast<std::size_t>(k)] = static_cast<char>((v >> (8 * k)) & 0xff);
+  };
+  put64(at + 1, out_.size() - at - 9);
+  put64(size_at, n);
+  ChunkIndex ix{chunk_start_, chunk_end_, at, 0, 0, n, chunk_.size(), {}};
+  ix.length = out_.size() - ix.offset;  // the Chunk record alone, as the specification counts it
   const std::size_t index_start = out_.size();
   for (const auto& [channel, entries] : chunk_index_) {  // by channel id
     ix.index_offsets[channel] = out_.size();

@@ -17,7 +17,12 @@ class Writer {
  public:
   /// `library`: the Header's library field ("formation 0.2.0").
   explicit Writer(const std::string& library);
+  ~Writer();
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
 
+  /// Room for a file of about `bytes` (it grows past it as needed).
+  void reserve(std::size_t bytes) { out_.reserve(bytes); }
   /// A schema (its id, from 1); `encoding` "jsonschema".
   std::uint16_t schema(const std::string& name, const std::string& encoding, const std::string& data);
   /// A channel on `topic` (its id, from 0) with messages in `encoding` ("json").
@@ -53,6 +58,7 @@ class Writer {
   std::map<std::uint16_t, std::uint32_t> sequence_;
   std::map<std::uint16_t, std::uint64_t> counts_;
   std::uint64_t messages_ = 0, first_ = 0, last_ = 0;
+  void* zstd_ = nullptr;  // a ZSTD_CCtx, kept from chunk to chunk
 };
 
 /// The CRC-32 (IEEE 802.3, as zlib and MCAP compute it) of `bytes`.
