@@ -56,6 +56,7 @@ kind() {
     python.*) echo Python ;;
     docs.*) echo docs ;;
     view.*) echo browser ;;
+    mcap.*) echo MCAP ;;
     package.*) echo package ;;
     *) echo unit ;;
   esac
