@@ -4,7 +4,7 @@
 # back, and prints a table: killed or survived, and by which kinds of test.
 #
 # A mutant counts as killed only when a test that checks behaviour fails (a unit test, a
-# world's expect block, a command-line, Python, docs or browser test). A golden hash
+# world's expect block, a command-line, Python, docs, browser or MCAP reader test). A golden hash
 # alone says that bytes changed, not what broke: a mutant only a golden hash catches is
 # "survived (golden hash only)".
 #

@@ -42,8 +42,8 @@ void setup_export(CLI::App& app, int& code) {
     o.every = args->every;
     export_mcap(args->run, args->output, o, true);
     if (!args->quiet)
-      std::cout << "wrote " << args->output << " (" << fmt(static_cast<double>(std::filesystem::file_size(args->output)) / 1e6, 3)
-                << " MB)\n";
+      std::cout << "wrote " << args->output << " ("
+                << fmt(static_cast<double>(std::filesystem::file_size(args->output)) / 1e6, 3) << " MB)\n";
     code = kOk;
   });
 }

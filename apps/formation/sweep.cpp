@@ -194,13 +194,17 @@ void setup_sweep(CLI::App& app, int& code) {
   cmd->add_option("--time", args->time, "Slurm time limit of each task, e.g. 00:30:00");
   cmd->add_option("--cpus-per-task", args->cpus, "CPUs each task asks for, and its -j")->check(CLI::Range(1, 1024));
   cmd->add_flag("--submit", args->submit, "With --slurm: submit both with sbatch, the merge after the whole array");
-  cmd->add_option("--table", args->table, "Print the statistics of the finished sweep folder (the positional) as a table: md or latex")
+  cmd->add_option("--table", args->table,
+                  "Print the statistics of the finished sweep folder (the positional) as a table: md or latex")
       ->check(CLI::IsMember({"md", "latex"}));
-  cmd->add_option("--metrics", args->metrics, "With --table: the metrics, comma-separated (default: time to goal, clearances, path length, effort)");
-  cmd->add_option("--compare", args->compare, "Paired comparison in the finished sweep folder (the positional): KEY=A,B (B - A, same seeds), as CSV");
+  cmd->add_option("--metrics", args->metrics,
+                  "With --table: the metrics, comma-separated (default: time to goal, clearances, path length, effort)");
+  cmd->add_option("--compare", args->compare,
+                  "Paired comparison in the finished sweep folder (the positional): KEY=A,B (B - A, same seeds), as CSV");
 #ifdef FORMATION_HAVE_RENDERER
   cmd->add_option("--figure", args->figure.runs, "Draw a runs.csv: --y against --x, a line per value of --by, into -o FILE.png");
-  cmd->add_option("--x", args->figure.x, "With --figure: the varied key on the x axis (numbers, or names such as safety.type)");
+  cmd->add_option("--x", args->figure.x,
+                  "With --figure: the varied key on the x axis (numbers, or names such as safety.type)");
   cmd->add_option("--y", args->figure.y, "With --figure: 'success' (expect held; Wilson interval) or a metric column (mean, 95% CI)")
       ->capture_default_str();
   cmd->add_option("--by", args->figure.by, "With --figure: one line (or set of bars) per value of this column");
@@ -228,7 +232,9 @@ void setup_sweep(CLI::App& app, int& code) {
 #endif
     if (!args->table.empty() || !args->compare.empty()) {
       const std::string dir = !args->sweep.empty() ? args->sweep : args->out;
-      if (dir.empty()) throw CLI::ValidationError(args->table.empty() ? "--compare" : "--table", "name the sweep folder: formation sweep --table md DIR");
+      if (dir.empty())
+        throw CLI::ValidationError(args->table.empty() ? "--compare" : "--table",
+                                   "name the sweep folder: formation sweep --table md DIR");
       if (!args->table.empty()) {
         std::vector<std::string> metrics;
         std::stringstream list(args->metrics);
@@ -236,9 +242,10 @@ void setup_sweep(CLI::App& app, int& code) {
           if (!m.empty()) metrics.push_back(m);
         std::cout << sweep_table(dir, args->table, metrics);
       } else {
-        const std::size_t eq = args->compare.find('='), comma = args->compare.find(',', eq == std::string::npos ? 0 : eq);
-        if (eq == std::string::npos || eq == 0 || comma == std::string::npos || comma == eq + 1 || comma + 1 == args->compare.size())
-          throw CLI::ValidationError("--compare", "must be KEY=A,B (two values of one varied key), got '" + args->compare + "'");
+        const std::string& c = args->compare;
+        const std::size_t eq = c.find('='), comma = c.find(',', eq == std::string::npos ? 0 : eq);
+        if (eq == std::string::npos || eq == 0 || comma == std::string::npos || comma == eq + 1 || comma + 1 == c.size())
+          throw CLI::ValidationError("--compare", "must be KEY=A,B (two values of one varied key), got '" + c + "'");
         std::cout << compare_sweep(dir, args->compare.substr(0, eq), args->compare.substr(eq + 1, comma - eq - 1),
                                    args->compare.substr(comma + 1));
       }

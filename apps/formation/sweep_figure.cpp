@@ -144,7 +144,8 @@ void sweep_figure(const SweepFigureArgs& a) {
   write_file_atomically(a.output, std::string(bytes.begin(), bytes.end()));
   const char* what = kind == "lines" ? " line" : kind == "box" ? " set of boxes" : " set of bars";
   if (!a.quiet)
-    std::cout << "wrote " << a.output << " (" << series.size() << what << (series.size() == 1 || kind != "lines" ? "" : "s") << ")\n";
+    std::cout << "wrote " << a.output << " (" << series.size() << what
+              << (series.size() == 1 || kind != "lines" ? "" : "s") << ")\n";
 }
 
 }  // namespace formation::cli
