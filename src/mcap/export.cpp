@@ -252,11 +252,12 @@ std::string mcap_of_run(const std::string& run_dir, const McapOptions& options) 
   const std::string ff = (dir / "formation.csv").string(), cf = (dir / "clearances.csv").string(),
                     ef = (dir / "events.csv").string(), sf = (dir / "slots.csv").string(),
                     of = (dir / "obstacles.csv").string(), xf = (dir / "escapes.csv").string(),
-                    nf = (dir / "network.csv").string();
+                    nf = (dir / "network.csv").string(), yf = (dir / "safety.csv").string();
   const CsvFile formation = optional_csv(ff), clear = optional_csv(cf), events = optional_csv(ef), slots = optional_csv(sf),
-                obstacles = optional_csv(of), escapes = optional_csv(xf), network = optional_csv(nf);
+                obstacles = optional_csv(of), escapes = optional_csv(xf), network = optional_csv(nf),
+                safety = optional_csv(yf);
   const auto formation_at = by_step(formation, ff), clear_at = by_step(clear, cf), slots_at = by_step(slots, sf),
-             obstacles_at = by_step(obstacles, of), network_at = by_step(network, nf);
+             obstacles_at = by_step(obstacles, of), network_at = by_step(network, nf), safety_at = by_step(safety, yf);
   const double tolerance =
       world.contains("formation") && world["formation"].is_object() ? world["formation"].value("formed_tolerance", 0.25) : NAN;
 
@@ -414,6 +415,8 @@ std::string mcap_of_run(const std::string& run_dir, const McapOptions& options) 
     put("robot_robot", clear_at, clear, cf, "robot_robot");
     put("robot_obstacle", clear_at, clear, cf, "robot_obstacle");
     put("lambda2", network_at, network, nf, "lambda2");
+    put("safety_interventions", safety_at, safety, yf, "interventions");
+    put("safety_max_correction", safety_at, safety, yf, "max_correction");
     w.message(metrics_c, ns, m.dump());
     first = false;
   }

@@ -89,11 +89,14 @@ const std::string& metrics_schema() {
   static const std::string s = [] {
     ordered_json o = object({{"t", number()}, {"step", integer()}, {"leader", text()}});
     const ordered_json maybe = {{"type", {"number", "null"}}};
-    for (const char* k : {"shape_error", "tracking_error", "robot_robot", "robot_obstacle", "lambda2"}) o["properties"][k] = maybe;
+    for (const char* k : {"shape_error", "tracking_error", "robot_robot", "robot_obstacle", "lambda2", "safety_interventions",
+                          "safety_max_correction"})
+      o["properties"][k] = maybe;
     o["properties"]["formed"] = {{"type", "boolean"}};
     o["description"] =
         "formation's metrics of a recorded state: the shape and tracking errors (m), whether the shape is formed, the "
-        "leader, the smallest robot-robot and robot-obstacle clearances (m, null: no pair), the graph's lambda2";
+        "leader, the smallest robot-robot and robot-obstacle clearances (m, null: no pair), the graph's lambda2, and with "
+        "a safety filter the robots it changed at this state and its largest correction (m/s^2)";
     return dump(o, "formation.Metrics");
   }();
   return s;

@@ -182,5 +182,16 @@ const published = {
   const world = JSON.parse(fs.readFileSync(path.join(work, 'warehouse', 'world.json')));
   check('the map is one entity of cubes, one per merged rectangle', map && map.cubes.length === world.map.rectangles, map ? map.cubes.length : 'none');
 }
+{
+  // A safety filter's interventions per state on /metrics, as safety.csv has them.
+  const { out, file } = run('safety/leader_follower_pure_cbf.yaml', 'safety');
+  const reader = await open(new Uint8Array(fs.readFileSync(file)));
+  const metrics = (await messages(reader)).filter(m => reader.channelsById.get(m.channelId).topic === '/metrics')
+    .map(m => JSON.parse(dec.decode(m.data)));
+  const rows = csv(path.join(out, 'safety.csv'));
+  check('/metrics carries the safety filter\'s interventions and largest correction per state',
+    metrics.length === rows.length && metrics.every((m, k) => m.safety_interventions === Number(rows[k].interventions) &&
+      m.safety_max_correction === Number(rows[k].max_correction)) && rows.some(r => Number(r.interventions) > 0));
+}
 console.log(failures ? failures + ' check(s) failed' : 'every check passed');
 process.exit(failures ? 1 : 0);
