@@ -96,6 +96,12 @@ class Parser : public Reader {
         if (kv.first.IsScalar() && kv.first.Scalar() == "base")
           error(kv.first, "this is a sweep file (it has 'base' and '" + std::string(root["vary"] ? "vary" : "trials") +
                               "'), not a world: run it with `formation sweep " + file_ + "`");
+    // A ROS map_server map file (image:, resolution:, origin:) given where a world belongs.
+    if (root.IsMap() && root["image"] && root["resolution"] && !root["robots"])
+      for (const auto& kv : root)
+        if (kv.first.IsScalar() && kv.first.Scalar() == "image")
+          error(kv.first, "this is a ROS map_server map file (image, resolution, origin), not a world: name it in a "
+                          "world's map key, `map: " + file_ + "` (docs/rooms.md)");
     for (auto& [key, v] : keys(root, "the world", schema_keys("world"))) {
       if (key == "name") set(w.name, v, [&](auto& n) { return name(n, "name"); });
       else if (key == "seed") set(w.seed, v, [&](auto& n) { return integer(n, "seed"); });

@@ -623,6 +623,18 @@ else()
 endif()
 set_tests_properties(mcap.reader PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 FAIL_REGULAR_EXPRESSION "FAIL")
 # export and run --mcap from the command line: their errors.
+if(FORMATION_BUILD_RENDERER)
+  add_test(NAME docs.readme_summary
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/readme_summary.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/readme_summary)
+  set_tests_properties(docs.readme_summary PROPERTIES PASS_REGULAR_EXPRESSION "PASS: README" FAIL_REGULAR_EXPRESSION "FAIL:"
+                       SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
+# A map_server map file given as a world says what it is and how to use it.
+cli_test(check_map_file 2 "warehouse.yaml:[0-9]+:1: error: this is a ROS map_server map file .image, resolution, origin., not a world: name it in a world's map key, .map: .*worlds/maps/warehouse.yaml."
+         check ${PROJECT_SOURCE_DIR}/worlds/maps/warehouse.yaml)
+cli_test(run_map_file 2 "this is a ROS map_server map file" run ${PROJECT_SOURCE_DIR}/worlds/maps/warehouse.yaml)
+cli_test(validate_map_file 2 "this is a ROS map_server map file" validate ${PROJECT_SOURCE_DIR}/worlds/maps/warehouse.yaml)
 cli_test(export_not_mcap 2 "export writes MCAP; name the file [*].mcap, not 'x.bag'" export ${PROJECT_SOURCE_DIR}/docs -o x.bag)
 cli_test(export_not_a_run 2 "trajectory.csv: cannot read it|world.json: cannot read it" export ${PROJECT_SOURCE_DIR}/docs -o x.mcap)
 cli_test(run_mcap_every_alone 2 "--mcap-every: goes with --mcap FILE.mcap" run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --mcap-every 2)
