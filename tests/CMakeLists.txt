@@ -630,6 +630,10 @@ if(FORMATION_BUILD_RENDERER)
   set_tests_properties(docs.readme_summary PROPERTIES PASS_REGULAR_EXPRESSION "PASS: README" FAIL_REGULAR_EXPRESSION "FAIL:"
                        SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+add_test(NAME docs.sensing_numbers
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/docs_sensing_numbers.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/docs_sensing_numbers)
+set_tests_properties(docs.sensing_numbers PROPERTIES PASS_REGULAR_EXPRESSION "PASS: docs/sensing.md" FAIL_REGULAR_EXPRESSION "FAIL:")
 # A map_server map file given as a world says what it is and how to use it.
 cli_test(check_map_file 2 "warehouse.yaml:[0-9]+:1: error: this is a ROS map_server map file .image, resolution, origin., not a world: name it in a world's map key, .map: .*worlds/maps/warehouse.yaml."
          check ${PROJECT_SOURCE_DIR}/worlds/maps/warehouse.yaml)
