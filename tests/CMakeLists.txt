@@ -589,9 +589,9 @@ if(FORMATION_BUILD_RENDERER)
   cli_test_path(plot_speed_per_robot 0 "speed \\(4 lines, 6004 points\\)" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/plot_speed/speed.png
            sh -c "rm -rf plot_speed && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/compare/consensus.yaml --out plot_speed --quiet && $<TARGET_FILE:formation> plot plot_speed --y speed -o plot_speed/speed.png")
   cli_test_path(plot_no_shape 2 "formation.csv: not there: the world has no formation block"
-           ABSENT ${CMAKE_CURRENT_BINARY_DIR}/plot_paper/x.png sh -c "rm -rf plot_paper && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --out plot_paper --quiet --set time.duration=1 --set expect=null && $<TARGET_FILE:formation> plot plot_paper -o plot_paper/x.png")
+           ABSENT ${CMAKE_CURRENT_BINARY_DIR}/plot_paper/x.png sh -c "rm -rf plot_paper && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --out plot_paper --quiet --set time.duration=1 --set expect=null && $<TARGET_FILE:formation> plot plot_paper --y shape_error -o plot_paper/x.png")
   cli_test(plot_unknown 2 "no quantity 'bogus' \\(known: shape_error, tracking_error, clearance, speed" plot . --y bogus -o x.png)
-  cli_test(plot_not_a_run 2 "trajectory.csv: cannot read it|formation.csv: cannot read it" plot ${PROJECT_SOURCE_DIR}/docs -o x.png)
+  cli_test(plot_not_a_run 2 "(trajectory|formation|clearances).csv: cannot read it" plot ${PROJECT_SOURCE_DIR}/docs -o x.png)
   cli_test_path(figure_view_arena 0 "wrote .*arena.png" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/cli_out/arena.png
                 $<TARGET_FILE:formation> figure ${PROJECT_SOURCE_DIR}/worlds/paper.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/arena.png --view arena --size 320x200)
   cli_test(figure_view_bad_word 2 "--view: must be 'arena' or X0,Y0,X1,Y1 in metres, got 'whole'"
@@ -634,6 +634,12 @@ add_test(NAME docs.sensing_numbers
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/docs_sensing_numbers.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/docs_sensing_numbers)
 set_tests_properties(docs.sensing_numbers PROPERTIES PASS_REGULAR_EXPRESSION "PASS: docs/sensing.md" FAIL_REGULAR_EXPRESSION "FAIL:")
+if(FORMATION_BUILD_RENDERER)
+  # plot's own help example: the paper's world has no formation block, so the default
+  # draws what it has (before, it failed on the missing formation.csv).
+  cli_test_path(plot_help_example 0 "wrote .*paper_series.png .*clearance \\(2 lines" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/plot_help/paper_series.png
+                sh -c "rm -rf plot_help && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --out plot_help/paper --quiet && $<TARGET_FILE:formation> plot plot_help/paper -o plot_help/paper_series.png")
+endif()
 # A map_server map file given as a world says what it is and how to use it.
 cli_test(check_map_file 2 "warehouse.yaml:[0-9]+:1: error: this is a ROS map_server map file .image, resolution, origin., not a world: name it in a world's map key, .map: .*worlds/maps/warehouse.yaml."
          check ${PROJECT_SOURCE_DIR}/worlds/maps/warehouse.yaml)

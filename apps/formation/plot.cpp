@@ -134,7 +134,7 @@ ChartPanel panel(const std::filesystem::path& dir, const Quantity& q) {
 void setup_plot(CLI::App& app, int& code) {
   struct Args {
     std::string dir, output, title, size = "1280x400";
-    std::vector<std::string> y = {"shape_error", "clearance"};
+    std::vector<std::string> y;  // empty: the quantities the run has
     double dpi = 150;
     bool force = false, quiet = false;
   };
@@ -148,7 +148,10 @@ void setup_plot(CLI::App& app, int& code) {
               "  formation plot out/paper --y shape_error,clearance,speed -o series.png --size 1600x500\n");
   cmd->add_option("run", args->dir, "Folder a run wrote with --out")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("-o,--output", args->output, "PNG file to write")->required();
-  cmd->add_option("--y", args->y, "Quantities to plot, comma-separated (see below)")->delimiter(',')->capture_default_str();
+  cmd->add_option("--y", args->y,
+                  "Quantities to plot, comma-separated (see below; default: shape_error with a formation, clearance, and "
+                  "interventions with a safety filter)")
+      ->delimiter(',');
   cmd->add_option("--size", args->size, "Size of one chart in pixels")->capture_default_str()->check(size_validator());
   cmd->add_option("--title", args->title, "Title above the first chart (default: the folder's name)");
   cmd->add_option("--dpi", args->dpi, "Resolution stored in the PNG, for page layout (0: none)")
@@ -168,7 +171,17 @@ void setup_plot(CLI::App& app, int& code) {
       }
     refuse_existing(args->output, args->force);
     const std::filesystem::path dir(args->dir);
+    // By default, what the run has: its shape error (a formation block), the clearances
+    // (when some pair had one), and the safety filter's interventions (a filter); the
+    // speeds when none of these is there.
+    const bool defaults = args->y.empty();
+    if (defaults) {
+      if (std::filesystem::exists(dir / "formation.csv")) args->y.push_back("shape_error");
+      args->y.push_back("clearance");
+      if (std::filesystem::exists(dir / "safety.csv")) args->y.push_back("interventions");
+    }
     std::vector<ChartPanel> panels;
+    std::vector<std::string> shown;  // the quantity of each panel
     for (const std::string& q : args->y) {
       ChartPanel p = panel(dir, *find_quantity(q));
       // A series with no finite value (the robot-obstacle gap of a world without
@@ -177,9 +190,15 @@ void setup_plot(CLI::App& app, int& code) {
         return std::none_of(l.y.begin(), l.y.end(), [](double v) { return std::isfinite(v); });
       };
       p.lines.erase(std::remove_if(p.lines.begin(), p.lines.end(), empty), p.lines.end());
+      if (p.lines.empty() && defaults) continue;  // a default the run has no value of
       if (p.lines.empty())
         throw OutputError(args->dir + ": " + q + " has no finite value in this run (no such pair of bodies?)");
       panels.push_back(std::move(p));
+      shown.push_back(q);
+    }
+    if (panels.empty()) {
+      panels.push_back(panel(dir, *find_quantity("speed")));
+      shown.push_back("speed");
     }
     panels.front().title = args->title.empty() ? std::filesystem::absolute(dir).lexically_normal().filename().string()
                                                : args->title;
@@ -200,7 +219,7 @@ void setup_plot(CLI::App& app, int& code) {
       for (std::size_t k = 0; k < panels.size(); ++k) {
         std::size_t points = 0;
         for (const ChartLine& l : panels[k].lines) points += l.x.size();
-        std::cout << (k ? ";" : "") << " " << args->y[k] << " (" << panels[k].lines.size() << " line"
+        std::cout << (k ? ";" : "") << " " << shown[k] << " (" << panels[k].lines.size() << " line"
                   << (panels[k].lines.size() == 1 ? "" : "s") << ", " << points << " points)";
       }
       std::cout << "\n";
