@@ -640,6 +640,12 @@ if(FORMATION_BUILD_RENDERER)
   cli_test_path(plot_help_example 0 "wrote .*paper_series.png .*clearance \\(2 lines" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/plot_help/paper_series.png
                 sh -c "rm -rf plot_help && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --out plot_help/paper --quiet && $<TARGET_FILE:formation> plot plot_help/paper -o plot_help/paper_series.png")
 endif()
+# compare --view FILE.html: one page of the compared runs (README promises one per comparison).
+cli_test_path(compare_view_page 0 "wrote .*compare_view.html \\(2 runs side by side\\)" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/compare_view.html
+              $<TARGET_FILE:formation> compare ${PROJECT_SOURCE_DIR}/worlds/compare/apf.yaml ${PROJECT_SOURCE_DIR}/worlds/compare/consensus.yaml
+              --view ${CMAKE_CURRENT_BINARY_DIR}/compare_view.html --force)
+cli_test(compare_view_bad 2 "--view: must be FILE.html, 'arena' or X0,Y0,X1,Y1 in metres, got 'page.htm1'"
+         compare ${PROJECT_SOURCE_DIR}/worlds/compare/apf.yaml --view page.htm1)
 # A map_server map file given as a world says what it is and how to use it.
 cli_test(check_map_file 2 "warehouse.yaml:[0-9]+:1: error: this is a ROS map_server map file .image, resolution, origin., not a world: name it in a world's map key, .map: .*worlds/maps/warehouse.yaml."
          check ${PROJECT_SOURCE_DIR}/worlds/maps/warehouse.yaml)

@@ -202,13 +202,19 @@ CLI::Validator size_validator() {
       "WxH");
 }
 
-void add_view_option(CLI::App* cmd, std::string& view) {
+void add_view_option(CLI::App* cmd, std::string& view, bool page) {
   cmd->add_option("--view", view,
-                  "Part of the plane to show: X0,Y0,X1,Y1 in m, or 'arena' (default: figure and compare show the "
-                  "paths, the goal and the obstacles passed; frames the arena)")
-      ->check([](const std::string& v) -> std::string {
+                  page ? "FILE.html: also write formation view's page of the runs side by side; or the part of the plane "
+                         "compare.png shows, X0,Y0,X1,Y1 in m or 'arena' (default: the paths, the goal and the obstacles "
+                         "passed)"
+                       : "Part of the plane to show: X0,Y0,X1,Y1 in m, or 'arena' (default: figure and compare show the "
+                         "paths, the goal and the obstacles passed; frames the arena)")
+      ->check([page](const std::string& v) -> std::string {
         std::array<double, 4> xs{};
-        return v == "arena" || parse_view(v, xs) ? "" : "must be 'arena' or X0,Y0,X1,Y1 in metres, got '" + v + "'";
+        if (page && is_html_path(v)) return "";
+        return v == "arena" || parse_view(v, xs) ? ""
+               : page ? "must be FILE.html, 'arena' or X0,Y0,X1,Y1 in metres, got '" + v + "'"
+                      : "must be 'arena' or X0,Y0,X1,Y1 in metres, got '" + v + "'";
       });
 }
 

@@ -10,10 +10,12 @@
 
 
 #include <array>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <sstream>
@@ -90,7 +92,8 @@ CLI::Validator size_validator();
 // The options that say what a picture shows, shared by run, figure and compare.
 void add_picture_options(CLI::App* cmd, PictureArgs& a);
 // --view X0,Y0,X1,Y1 | arena (figure, compare, run's frames).
-void add_view_option(CLI::App* cmd, std::string& view);
+// `page`: a FILE.html is taken too (compare: a page of its runs).
+void add_view_option(CLI::App* cmd, std::string& view, bool page = false);
 #endif
 // Four comma-separated numbers (the drawing module parses --view with it too).
 inline bool parse_view(const std::string& text, std::array<double, 4>& out) {
@@ -117,6 +120,30 @@ void setup_view(CLI::App& app, int& code);
 void setup_export(CLI::App& app, int& code);
 // formation view's page (view.cpp): a path that names an HTML file, and writing the page.
 struct ViewOptions;
+// A hidden folder beside `near`, removed with everything in it when this goes.
+class TemporaryFolder {
+ public:
+  explicit TemporaryFolder(const std::string& near) {
+    std::filesystem::path parent = std::filesystem::path(near).parent_path();
+    if (parent.empty()) parent = ".";
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);
+    std::string pattern = (parent / ".formation-view-XXXXXX").string();
+    if (!::mkdtemp(pattern.data())) throw OutputError(near + ": cannot make a folder beside it for the run: " + std::strerror(errno));
+    path_ = pattern;
+  }
+  ~TemporaryFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 bool is_html_path(const std::string& path);
 void write_view_page(const ViewOptions& options, const std::string& output, bool quiet);
 

@@ -1,6 +1,7 @@
 // formation compare: run several worlds (typically one scene under each strategy) and
 // tabulate what each measured; with --out, compare.csv, compare.md and compare.png.
 #include "common.hpp"
+#include "view_page.hpp"
 
 #include <formation/output_dir.hpp>
 #include <formation/world_loader.hpp>
@@ -142,19 +143,27 @@ void setup_compare(CLI::App& app, int& code) {
   cmd->add_flag("-q,--quiet", args->quiet, "No table and no progress bar");
 #ifdef FORMATION_HAVE_RENDERER
   cmd->add_option("--size", args->size, "Size of one panel of compare.png, pixels")->capture_default_str()->check(size_validator());
-  add_view_option(cmd, args->view);
+  add_view_option(cmd, args->view, true);
+#else
+  cmd->add_option("--view", args->view, "FILE.html: also write formation view's page of the runs side by side");
 #endif
   cmd->callback([args, &code] {
     // Every world is loaded first, so a bad file fails before anything runs.
     std::vector<World> worlds;
     for (const std::string& path : args->worlds) worlds.push_back(load_world_file(path, stop_requested, overrides(args->sets)));
+    // --view FILE.html: every run into a hidden folder beside the page, then one page of them all.
+    const std::string page = is_html_path(args->view) ? args->view : "";
+    if (!page.empty()) refuse_existing(page, args->force);
+    std::unique_ptr<TemporaryFolder> scratch;
+    if (!page.empty()) scratch = std::make_unique<TemporaryFolder>(page);
+    std::vector<std::string> run_dirs;
     std::unique_ptr<OutputDir> out;
     if (!args->out.empty()) out = std::make_unique<OutputDir>(args->out, args->force);
     std::vector<Row> rows;
 #ifdef FORMATION_HAVE_RENDERER
     PictureArgs picture;
     picture.size = args->size;
-    picture.view = args->view;
+    picture.view = page.empty() ? args->view : "";
     std::vector<Picture> panels;
     // compare.png's bottom row: shape error and smallest clearance against time, a line
     // per world, from its recorded states.
@@ -164,6 +173,10 @@ void setup_compare(CLI::App& app, int& code) {
       Progress progress(!args->quiet);
       RunOptions opt = cancellable_run();
       opt.progress = [&progress](std::int64_t d, std::int64_t t) { progress(d, t); };
+      if (scratch) {
+        opt.out_dir = scratch->path() + "/" + std::to_string(run_dirs.size());
+        run_dirs.push_back(opt.out_dir);
+      }
 #ifdef FORMATION_HAVE_RENDERER
       if (out) {
         Summary s;
@@ -229,6 +242,13 @@ void setup_compare(CLI::App& app, int& code) {
                   << ", compare.png"
 #endif
                   << "}\n";
+    }
+    if (!page.empty()) {
+      ViewOptions vo;
+      vo.runs = run_dirs;
+      vo.cancelled = stop_requested;
+      write_view_page(vo, page, true);
+      if (!args->quiet) std::cout << "wrote " << page << " (" << run_dirs.size() << " runs side by side)\n";
     }
     code = std::all_of(rows.begin(), rows.end(), [](const Row& r) { return r.summary.expect_passed; }) ? kOk
                                                                                                          : kExpectFailed;

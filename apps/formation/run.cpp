@@ -21,29 +21,6 @@
 namespace formation::cli {
 namespace {
 
-// A hidden folder beside `near`, removed with everything in it when this goes.
-class TemporaryFolder {
- public:
-  explicit TemporaryFolder(const std::string& near) {
-    std::filesystem::path parent = std::filesystem::path(near).parent_path();
-    if (parent.empty()) parent = ".";
-    std::error_code ec;
-    std::filesystem::create_directories(parent, ec);
-    std::string pattern = (parent / ".formation-view-XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw OutputError(near + ": cannot make a folder beside it for the run: " + std::strerror(errno));
-    path_ = pattern;
-  }
-  ~TemporaryFolder() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TemporaryFolder(const TemporaryFolder&) = delete;
-  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
 
 struct RunArgs {
   std::string world, out, frames, video, view, mcap;
