@@ -139,6 +139,7 @@ Summary Metrics::finish(const State& last, const std::vector<Contact>& contacts)
   s.reached_goal = time_to_goal_.has_value();
   s.time_to_goal = time_to_goal_;
   s.final_goal_distance = (leader_last_ - goal_last_).norm();
+  s.at_goal_at_end = s.final_goal_distance <= w_.goal.tolerance;
   for (const Contact& c : contacts) (c.kind == ContactKind::RobotRobot ? s.contacts_robot_robot : s.contacts_robot_obstacle)++;
   if (w_.robots.size() >= 2) s.min_clearance_robot_robot = min_rr_;
   if (!w_.obstacles.empty()) s.min_clearance_robot_obstacle = min_ro_;
@@ -204,6 +205,21 @@ void evaluate_expectations(const World& w, const std::vector<Contact>& contacts,
                                   " m away at the end)");
     else if (*s.time_to_goal > limit)
       failed("reach_goal_within", "expected the leader at the goal by t=" + fmt(limit) + " s, but it arrived at t=" +
+                                  fmt(*s.time_to_goal) + " s");
+    else if (!s.at_goal_at_end)
+      failed("reach_goal_within", "expected the leader at the goal by t=" + fmt(limit) + " s and there at the end, but "
+                                  "it reached it at t=" + fmt(*s.time_to_goal) + " s and left: " +
+                                  fmt(s.final_goal_distance) + " m away at the end (touch_goal_within asks only for "
+                                  "the touch)");
+  }
+  if (x.touch_goal_within) {
+    const double limit = *x.touch_goal_within;
+    if (!s.time_to_goal)
+      failed("touch_goal_within", "expected the leader within " + fmt(w.goal.tolerance) + " m of the goal by t=" +
+                                  fmt(limit) + " s, but it never got there (" + fmt(s.final_goal_distance) +
+                                  " m away at the end)");
+    else if (*s.time_to_goal > limit)
+      failed("touch_goal_within", "expected the leader at the goal by t=" + fmt(limit) + " s, but it arrived at t=" +
                                   fmt(*s.time_to_goal) + " s");
   }
   if (x.formed_within) {

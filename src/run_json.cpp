@@ -283,6 +283,7 @@ std::string summary_json(const Summary& s) {
   j["sim_time"] = s.sim_time;
   j["dt"] = s.dt;
   j["reached_goal"] = s.reached_goal;
+  j["at_goal_at_end"] = s.at_goal_at_end;
   j["time_to_goal"] = opt(s.time_to_goal);
   j["final_goal_distance"] = s.final_goal_distance;
   j["leader_at_end"] = s.leader_at_end;

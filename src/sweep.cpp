@@ -243,7 +243,8 @@ std::vector<std::optional<double>> metrics_of(const World& w, const Summary& s) 
           k ? i(k->infeasible) : none,
           k ? i(k->over_max_accel) : none,
           k ? std::optional<double>(k->max_correction) : none,
-          k ? k->min_barrier : none};
+          k ? k->min_barrier : none,
+          b(s.at_goal_at_end)};
 }
 
 // The expect keys a world states, in the block's order (expect_keys_order() has them all).
@@ -254,6 +255,7 @@ std::vector<std::string> expect_keys(const Expect& x) {
   };
   add(x.collision_free.has_value(), "collision_free");
   add(x.reach_goal_within.has_value(), "reach_goal_within");
+  add(x.touch_goal_within.has_value(), "touch_goal_within");
   add(x.formed_within.has_value(), "formed_within");
   add(x.shape_error_below.has_value(), "shape_error_below");
   add(x.stalled.has_value(), "stalled");
@@ -271,7 +273,8 @@ std::vector<std::string> expect_keys(const Expect& x) {
 }
 
 // The metrics that are rates (1 or 0 per run): stats.csv gives each a Wilson interval.
-const std::vector<std::string> kRates = {"collision_free", "reached_goal", "formed_at_end", "stalled", "connected_at_end"};
+const std::vector<std::string> kRates = {"collision_free", "reached_goal", "at_goal_at_end", "formed_at_end", "stalled",
+                                         "connected_at_end"};
 bool is_rate(const std::string& m) {
   return m == "expect_passed" || std::find(kRates.begin(), kRates.end(), m) != kRates.end();
 }
@@ -281,7 +284,7 @@ const std::vector<std::string>& expect_keys_order() {
   static const std::vector<std::string> all = [] {
     Expect x;
     x.collision_free = x.stalled = x.connected = x.connected_at_end = x.formed_at_end = true;
-    x.reach_goal_within = x.formed_within = x.shape_error_below = x.recovered_within = x.formed_after =
+    x.reach_goal_within = x.touch_goal_within = x.formed_within = x.shape_error_below = x.recovered_within = x.formed_after =
         x.goal_distance_below = x.follower_distance_below = 1.0;
     x.leader_after = "";
     x.contacts_at_most = x.safety_infeasible_below = 1;
@@ -577,7 +580,7 @@ const std::vector<std::string>& sweep_metrics() {
       "max_follower_distance", "stalls",       "escapes",       "components_max",
       "longest_disconnected", "first_disconnected_at", "connected_at_end",
       "safety_interventions", "safety_infeasible", "safety_over_max_accel", "safety_max_correction",
-      "safety_min_barrier"};
+      "safety_min_barrier", "at_goal_at_end"};
   return m;
 }
 

@@ -46,8 +46,8 @@ std::vector<std::string> varied_keys(const Table& runs, const std::string& file)
                                   runs.head.begin() + static_cast<std::ptrdiff_t>(seed));
 }
 
-const std::vector<std::string> kRates = {"expect_passed", "collision_free", "reached_goal", "formed_at_end", "stalled",
-                                         "connected_at_end"};
+const std::vector<std::string> kRates = {"expect_passed", "collision_free", "reached_goal", "at_goal_at_end",
+                                         "formed_at_end", "stalled", "connected_at_end"};
 
 }  // namespace
 

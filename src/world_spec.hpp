@@ -222,7 +222,7 @@ struct WorldSpec {
   std::vector<EntrySpec> obstacles;
   Field<std::int64_t> record_every;
   Field<bool> expect_collision_free;
-  Field<double> expect_reach_goal_within, expect_formed_within, expect_shape_error_below;
+  Field<double> expect_reach_goal_within, expect_touch_goal_within, expect_formed_within, expect_shape_error_below;
   Field<bool> expect_stalled;
   Field<double> expect_recovered_within;
   Field<bool> expect_connected;

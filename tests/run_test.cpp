@@ -461,3 +461,27 @@ TEST(Run, ClearanceFieldIsEmptyWhereThereIsNoPair) {
     ASSERT_NE(gaps[k][gaps[k].size() - 2], ',') << "robot-robot gap present: " << gaps[k];
   }
 }
+
+// reach_goal_within means "at the goal by then and still there at the end"; a leader that
+// touches the goal and coasts on fails it, and touch_goal_within asks only for the touch.
+// summary.json says which with at_goal_at_end. The control: the same leader, damped,
+// stops at the goal and passes both.
+TEST(Run, ReachingTheGoalMeansStayingThereAndTouchingItDoesNot) {
+  auto run = [](const char* damping, const char* key) {
+    return formation::run_world(formation::load_world_string(
+        std::string("time: {dt: 0.01, duration: 20}\ngoal: {position: [5, 0], tolerance: 0.3}\n"
+                    "controller: {goal_gain: 0.5, damping: ") + damping + ", max_speed: 3}\n"
+                    "robots:\n  - {name: a, position: [0, 0], leader: true, velocity: [2, 0]}\n"
+                    "expect: {" + key + ": 15}\n"));
+  };
+  const formation::Summary coast = run("0", "reach_goal_within"), touch = run("0", "touch_goal_within");
+  ASSERT_TRUE(coast.reached_goal);
+  EXPECT_FALSE(coast.at_goal_at_end);
+  EXPECT_FALSE(coast.expect_passed);
+  EXPECT_THAT(coast.expect_failed, testing::ElementsAre("reach_goal_within"));
+  EXPECT_THAT(coast.expect_failures.at(0), HasSubstr("and left:"));
+  EXPECT_TRUE(touch.expect_passed);
+  const formation::Summary stop = run("2", "reach_goal_within");
+  EXPECT_TRUE(stop.at_goal_at_end);
+  EXPECT_TRUE(stop.expect_passed) << (stop.expect_failures.empty() ? "" : stop.expect_failures[0]);
+}

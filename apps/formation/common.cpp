@@ -119,7 +119,7 @@ void print_summary(const World& w, const Summary& s, const std::string& out) {
   std::cout << w.name << ": " << s.controller << ", " << s.steps << " steps (" << fmt(s.sim_time) << " s simulated) in "
             << fmt(s.wall_seconds, 3) << " s wall, " << fmt(s.steps_per_second, 3) << " steps/s\n";
   std::cout << "  goal        ";
-  if (s.time_to_goal) std::cout << "reached at t = " << fmt(*s.time_to_goal) << " s";
+  if (s.time_to_goal) std::cout << "reached at t = " << fmt(*s.time_to_goal) << " s" << (s.at_goal_at_end ? "" : ", then left");
   else std::cout << "not reached";
   std::cout << "; leader " << fmt(s.final_goal_distance, 3) << " m from it at the end\n";
   if (s.models.size() > 1 || (s.models.size() == 1 && s.models[0].type != "double_integrator")) {

@@ -91,6 +91,7 @@ struct Summary {
   double sim_time = 0;              ///< s
   double dt = 0;                    ///< s
   bool reached_goal = false;        ///< the leader came within goal.tolerance in some state
+  bool at_goal_at_end = false;     ///< the leader is within goal.tolerance in the last state (reached it and stayed, or came back)
   std::optional<double> time_to_goal;  ///< first such time, s
   double final_goal_distance = 0;   ///< leader centre to goal in the last state, m
   std::string leader_at_end;        ///< the robot leading in the last state, or "virtual"

@@ -369,7 +369,8 @@ enum class Succession {
 /// What a run must show; checked by `formation run` and `formation check`.
 struct Expect {
   std::optional<bool> collision_free;       ///< true: no contact may begin; false: one must
-  std::optional<double> reach_goal_within;  ///< leader within tolerance by this time, s
+  std::optional<double> reach_goal_within;  ///< leader within tolerance by this time, s, and within it at the end
+  std::optional<double> touch_goal_within;  ///< leader within tolerance by this time, s (it may leave after)
   std::optional<double> formed_within;      ///< shape error within formed_tolerance by this time, s
   std::optional<double> shape_error_below;  ///< every recorded shape error after forming below this, m
   std::optional<bool> stalled;              ///< true: a stall must be detected; false: none may be
@@ -386,7 +387,8 @@ struct Expect {
 
   /// Whether the world states any expectation at all.
   bool any() const {
-    return collision_free.has_value() || reach_goal_within.has_value() || formed_within.has_value() ||
+    return collision_free.has_value() || reach_goal_within.has_value() || touch_goal_within.has_value() ||
+           formed_within.has_value() ||
            shape_error_below.has_value() || stalled.has_value() || recovered_within.has_value() ||
            connected.has_value() || leader_after.has_value() || connected_at_end.has_value() ||
            formed_at_end.has_value() || formed_after.has_value() || goal_distance_below.has_value() ||

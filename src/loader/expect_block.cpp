@@ -44,6 +44,7 @@ void parse_expect(const Reader& p, const YAML::Node& v, WorldSpec& w) {
     else if (k == "formed_after") number(w.expect_formed_after);
     else if (k == "recovered_within") number(w.expect_recovered_within);
     else if (k == "reach_goal_within") number(w.expect_reach_goal_within);
+    else if (k == "touch_goal_within") number(w.expect_touch_goal_within);
     else if (k == "leader_after") p.set(w.expect_leader_after, node, [&](auto& n) { return p.string(n, key); });
     else if (k == "safety_infeasible_below")
       p.set(w.expect_safety_infeasible_below, node, [&](auto& n) { return p.integer(n, key); });
@@ -66,6 +67,8 @@ void compile_expect(const std::string& file, const WorldSpec& s, World& w) {
   if (s.expect_collision_free.set) x.collision_free = *s.expect_collision_free;
   if (s.expect_reach_goal_within.set)
     x.reach_goal_within = positive_value(file, s.expect_reach_goal_within, "expect.reach_goal_within", "s");
+  if (s.expect_touch_goal_within.set)
+    x.touch_goal_within = positive_value(file, s.expect_touch_goal_within, "expect.touch_goal_within", "s");
   if (s.expect_formed_within.set) x.formed_within = non_negative_value(file, s.expect_formed_within, "expect.formed_within");
   if (s.expect_shape_error_below.set)
     x.shape_error_below = positive_value(file, s.expect_shape_error_below, "expect.shape_error_below", "m");

@@ -51,7 +51,7 @@ const std::vector<SchemaBlock>& world_schema() {
        {"type", "gain", "margin", "range", "time_horizon", "time_horizon_obstacle", "neighbor_dist", "max_neighbors"}},
       {"record", {"every"}},
       {"expect",
-       {"collision_free", "reach_goal_within", "formed_within", "shape_error_below", "stalled", "recovered_within",
+       {"collision_free", "reach_goal_within", "touch_goal_within", "formed_within", "shape_error_below", "stalled", "recovered_within",
         "connected", "leader_after", "connected_at_end", "formed_at_end", "goal_distance_below",
         "follower_distance_below", "formed_after", "contacts_at_most", "safety_infeasible_below"}},
   };

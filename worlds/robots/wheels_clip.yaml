@@ -13,4 +13,4 @@ robot_defaults:
   model: {preset: gritsbot, wheel_saturation: clip, max_linear_accel: 3, max_angular_accel: 40, max_wheel_accel: 500}
 robots:
   - {name: g, position: [0, 0], velocity: [0.2, 0], leader: true}
-expect: {collision_free: true, reach_goal_within: 5.6}
+expect: {collision_free: true, touch_goal_within: 5.6}   # the arrival time; it drives on past
