@@ -21,7 +21,6 @@
 namespace formation::cli {
 namespace {
 
-
 struct RunArgs {
   std::string world, out, frames, video, view, mcap;
   int mcap_every = 1;
