@@ -197,31 +197,26 @@ void evaluate_expectations(const World& w, const std::vector<Contact>& contacts,
       failed("collision_free", "expected a collision (collision_free: false), but no contact began");
     }
   }
-  if (x.reach_goal_within) {
-    const double limit = *x.reach_goal_within;
-    if (!s.time_to_goal)
-      failed("reach_goal_within", "expected the leader within " + fmt(w.goal.tolerance) + " m of the goal by t=" +
-                                  fmt(limit) + " s, but it never got there (" + fmt(s.final_goal_distance) +
-                                  " m away at the end)");
-    else if (*s.time_to_goal > limit)
-      failed("reach_goal_within", "expected the leader at the goal by t=" + fmt(limit) + " s, but it arrived at t=" +
-                                  fmt(*s.time_to_goal) + " s");
-    else if (!s.at_goal_at_end)
-      failed("reach_goal_within", "expected the leader at the goal by t=" + fmt(limit) + " s and there at the end, but "
-                                  "it reached it at t=" + fmt(*s.time_to_goal) + " s and left: " +
-                                  fmt(s.final_goal_distance) + " m away at the end (touch_goal_within asks only for "
-                                  "the touch)");
-  }
-  if (x.touch_goal_within) {
-    const double limit = *x.touch_goal_within;
-    if (!s.time_to_goal)
-      failed("touch_goal_within", "expected the leader within " + fmt(w.goal.tolerance) + " m of the goal by t=" +
-                                  fmt(limit) + " s, but it never got there (" + fmt(s.final_goal_distance) +
-                                  " m away at the end)");
-    else if (*s.time_to_goal > limit)
-      failed("touch_goal_within", "expected the leader at the goal by t=" + fmt(limit) + " s, but it arrived at t=" +
-                                  fmt(*s.time_to_goal) + " s");
-  }
+  // The leader's arrival by `limit`, s, for reach_goal_within and touch_goal_within.
+  auto arrived_by = [&](const char* key, double limit) {
+    if (!s.time_to_goal) {
+      failed(key, "expected the leader within " + fmt(w.goal.tolerance) + " m of the goal by t=" + fmt(limit) +
+                      " s, but it never got there (" + fmt(s.final_goal_distance) + " m away at the end)");
+      return false;
+    }
+    if (*s.time_to_goal > limit) {
+      failed(key, "expected the leader at the goal by t=" + fmt(limit) + " s, but it arrived at t=" +
+                      fmt(*s.time_to_goal) + " s");
+      return false;
+    }
+    return true;
+  };
+  if (x.reach_goal_within && arrived_by("reach_goal_within", *x.reach_goal_within) && !s.at_goal_at_end)
+    failed("reach_goal_within", "expected the leader at the goal by t=" + fmt(*x.reach_goal_within) +
+                                    " s and there at the end, but it reached it at t=" + fmt(*s.time_to_goal) +
+                                    " s and left: " + fmt(s.final_goal_distance) +
+                                    " m away at the end (touch_goal_within asks only for the touch)");
+  if (x.touch_goal_within) arrived_by("touch_goal_within", *x.touch_goal_within);
   if (x.formed_within) {
     const FormationSummary& f = *s.formation;
     if (!f.formed_at)

@@ -20,6 +20,7 @@ work runs with the GIL released.
 """
 
 import csv
+import io
 import json
 import math
 import os
@@ -362,20 +363,12 @@ def frames(world, frames_dir=None, video=None, every=0, force=False, size=(1280,
 
 def _columns(path):
     with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    header, body = rows[0], rows[1:]
-    out = {}
-    for k, name in enumerate(header):
-        values = [r[k] for r in body]
-        try:
-            out[name] = np.array([float(v) if v != "" else np.nan for v in values])
-        except ValueError:
-            out[name] = np.array(values, dtype=object)
-    return out
+        return _csv_text_columns(f.read())
 
 
 def _csv_text_columns(text):
-    rows = list(csv.reader(text.splitlines()))
+    """A CSV text as a dict of columns: numbers as float arrays (empty: NaN), texts as object arrays."""
+    rows = list(csv.reader(io.StringIO(text, newline="")))
     header, body = rows[0], rows[1:]
     out = {}
     for k, name in enumerate(header):
