@@ -68,7 +68,9 @@ expect 2 "world.json: 'map.origin' must be \\[x, y\\]" "$formation" view mapkind
 broken mapimage && python3 -c "
 import json; p = 'mapimage/world.json'; w = json.load(open(p)); w['map'] = {'image': 7, 'origin': [0, 0]}; json.dump(w, open(p, 'w'))"
 expect 2 "world.json: 'map.image' must be" "$formation" view mapimage -o x.html
-[ ! -e x.html ] || fail "a refused view wrote its page"
+expect 2 "world.json: 'robots\\[0\\].name' must be a text" "$formation" export numrobots -o x.mcap
+expect 2 "world.json: 'map.origin' must be \\[x, y\\]" "$formation" export mapkinds -o x.mcap
+[ ! -e x.html ] && [ ! -e x.mcap ] || fail "a refused view or export wrote its file"
 
 # 4. FIFOs, /dev/zero and a folder where a regular file must be.
 mkfifo fifo.pgm fifo_map.yaml

@@ -204,6 +204,52 @@ ordered_json read_json(const fs::path& p, bool required) {
   }
 }
 
+// world.json as the export reads it: every key it uses of the kind it needs, or an
+// OutputError naming the key (a hand-edited file, not a crash).
+void check_world(const ordered_json& w, const std::string& file) {
+  auto bad = [&](const std::string& key, const std::string& want) {
+    throw OutputError(file + ": '" + key + "' must be " + want + "; not a world.json formation run wrote");
+  };
+  auto pair = [](const ordered_json& v) { return v.is_array() && v.size() >= 2 && v[0].is_number() && v[1].is_number(); };
+  if (!w.is_object()) bad("the file", "a mapping of keys");
+  if (!w.contains("robots") || !w["robots"].is_array() || w["robots"].empty()) bad("robots", "a list of robots");
+  for (std::size_t i = 0; i < w["robots"].size(); ++i) {
+    const ordered_json& r = w["robots"][i];
+    if (!r.is_object() || !r.contains("name") || !r["name"].is_string()) bad("robots[" + std::to_string(i) + "].name", "a text");
+    if (r.contains("radius") && !r["radius"].is_number()) bad("robots[" + std::to_string(i) + "].radius", "a number");
+  }
+  if (!w.contains("goal") || !w["goal"].is_object() || !w["goal"].contains("position") || !pair(w["goal"]["position"]))
+    bad("goal.position", "[x, y]");
+  if (w.contains("obstacles")) {
+    if (!w["obstacles"].is_array()) bad("obstacles", "a list");
+    for (std::size_t k = 0; k < w["obstacles"].size(); ++k) {
+      const ordered_json& o = w["obstacles"][k];
+      const std::string at = "obstacles[" + std::to_string(k) + "]";
+      if (!o.is_object() || !o.contains("position") || !pair(o["position"])) bad(at + ".position", "[x, y]");
+      const std::string shape = o.contains("shape") && o["shape"].is_string() ? o["shape"].get<std::string>() : "disc";
+      auto points = [&](const char* key) {
+        if (!o.contains(key) || !o[key].is_array() || o[key].size() < 2) bad(at + "." + key, "a list of [x, y]");
+        for (const auto& p : o[key])
+          if (!pair(p)) bad(at + "." + key, "a list of [x, y]");
+      };
+      if (shape == "disc" && !(o.contains("radius") && o["radius"].is_number())) bad(at + ".radius", "a number");
+      if (shape == "box" && !(o.contains("size") && pair(o["size"]))) bad(at + ".size", "[width, height]");
+      if (shape == "wall") {
+        points("points");
+        if (!(o.contains("thickness") && o["thickness"].is_number())) bad(at + ".thickness", "a number");
+      }
+      if (shape == "polygon") points("vertices");
+    }
+  }
+  if (w.contains("map")) {
+    const ordered_json& m = w["map"];
+    if (!m.is_object() || !m.contains("image") || !m["image"].is_string()) bad("map.image", "the image's file name");
+    if (!m.contains("origin") || !pair(m["origin"])) bad("map.origin", "[x, y] in metres");
+    for (const char* k : {"resolution", "occupied_thresh", "free_thresh", "negate"})
+      if (m.contains(k) && !m[k].is_number()) bad(std::string("map.") + k, "a number");
+  }
+}
+
 CsvFile optional_csv(const fs::path& p) { return fs::exists(p) ? read_csv_file(p.string()) : CsvFile{}; }
 
 // Rows of a per-state file by step.
@@ -218,15 +264,29 @@ std::map<std::int64_t, std::vector<const std::vector<std::string>*>> by_step(con
 }  // namespace
 }  // namespace detail::mcap
 
+namespace detail::mcap {
+std::string mcap_of(const std::string& run_dir, const McapOptions& options);
+}  // namespace detail::mcap
+
 std::string mcap_of_run(const std::string& run_dir, const McapOptions& options) {
+  // A key of world.json of another kind than checked (a hand-edited file) is the file's
+  // error, named as such, never an internal one.
+  try {
+    return detail::mcap::mcap_of(run_dir, options);
+  } catch (const nlohmann::json::exception& e) {
+    throw OutputError((std::filesystem::path(run_dir) / "world.json").string() + ": not a world.json formation run wrote (" +
+                      e.what() + ")");
+  }
+}
+
+std::string detail::mcap::mcap_of(const std::string& run_dir, const McapOptions& options) {
   using namespace detail::mcap;
   using detail::CsvFile;
   namespace fs = std::filesystem;
   if (options.every < 1) throw OutputError("--mcap-every must be 1 or more");
   const fs::path dir(run_dir);
   const ordered_json world = read_json(dir / "world.json", true);
-  if (!world.is_object() || !world.contains("robots") || !world["robots"].is_array())
-    throw OutputError((dir / "world.json").string() + ": no robots; not a world.json formation run wrote");
+  check_world(world, (dir / "world.json").string());
   const std::string tf_file = (dir / "trajectory.csv").string();
   const CsvFile traj = detail::read_csv_file(tf_file);
   std::vector<std::string> names;
