@@ -343,27 +343,31 @@ std::string detail::mcap::mcap_of(const std::string& run_dir, const McapOptions&
   if (!kept.empty() && kept.back() != states - 1) kept.push_back(states - 1);
 
   // Events by time, each at the first kept state at or after it (written in time order).
-  const std::size_t es = events.head.empty() ? 0 : events.column("t", ef);
+  // Each one logged also changes who leads and who has failed, for the robots' roles.
+  const bool any_events = !events.head.empty();
+  const std::size_t es = any_events ? events.column("t", ef) : 0, ek = any_events ? events.column("event", ef) : 0,
+                    esub = any_events ? events.column("subject", ef) : 0, edet = any_events ? events.column("detail", ef) : 0;
+  std::set<std::string> failed;
   std::size_t next_event = 0;
   auto log_events_until = [&](double t, bool all) {
     for (; next_event < events.rows.size(); ++next_event) {
       const auto& e = events.rows[next_event];
       const double at = number(e[es]);
       if (!all && at > t + 1e-12) break;
-      const std::string kind = e[events.column("event", ef)];
+      const std::string& kind = e[ek];
       ordered_json m;
       m["timestamp"] = stamp(nanoseconds(at));
       m["level"] = kind == "fail" || kind == "stall" ? 3 : 2;  // WARNING, INFO
-      m["message"] = kind + " " + e[events.column("subject", ef)] + (e[events.column("detail", ef)].empty() ? "" : " " + e[events.column("detail", ef)]);
+      m["message"] = kind + " " + e[esub] + (e[edet].empty() ? "" : " " + e[edet]);
       m["name"] = "formation";
       m["file"] = "events.csv";
       m["line"] = static_cast<std::uint32_t>(next_event + 2);
       w.message(events_c, nanoseconds(at), m.dump());
-      if (kind == "leader") leader = e[events.column("subject", ef)];
+      if (kind == "leader") leader = e[esub];
+      if (kind == "fail") failed.insert(e[esub]);
     }
   };
 
-  std::set<std::string> failed;
   std::size_t next_escape = 0;
   const std::size_t xs = escapes.head.empty() ? 0 : escapes.column("t", xf);
   bool first = true;
@@ -373,11 +377,7 @@ std::string detail::mcap::mcap_of(const std::string& run_dir, const McapOptions&
     const std::int64_t step = std::atoll(row0[cs].c_str());
     const std::uint64_t ns = nanoseconds(t);
     if (first) w.message(world_c, ns, world.dump());
-    // Events up to this state (their kinds change the leader and the failed).
-    const std::size_t before = next_event;
-    log_events_until(t, false);
-    for (std::size_t e = before; e < next_event; ++e)
-      if (events.rows[e][events.column("event", ef)] == "fail") failed.insert(events.rows[e][events.column("subject", ef)]);
+    log_events_until(t, false);  // the events up to this state
 
     // /tf: world -> ROBOT for each robot; /scene: each robot's entity, then the rest.
     std::string tf = "{\"transforms\":[";
