@@ -453,50 +453,69 @@ void write_tables(const fs::path& dir, const Layout& l, const std::map<std::int6
              number_text(lo) + "," + number_text(hi);
   };
   auto num = [](double v) { return std::isfinite(v) ? number_text(v) : std::string(); };
-  const std::int64_t points = l.trials > 0 ? l.runs / l.trials : 0;
-  for (std::int64_t p = 0; p < points; ++p) {
+  // Per point, what its finished runs measured.
+  struct Point {
     std::int64_t n = 0, failed = 0, ok = 0;
     std::map<std::string, std::vector<double>> values;
     std::map<std::string, std::pair<std::int64_t, std::int64_t>> held;  // expect key: (passed, stated)
     std::vector<std::string> varied;
+  };
+  const std::int64_t points = l.trials > 0 ? l.runs / l.trials : 0;
+  std::vector<Point> at(static_cast<std::size_t>(points));
+  for (std::int64_t p = 0; p < points; ++p) {
+    Point& pt = at[static_cast<std::size_t>(p)];
     for (std::int64_t t = 0; t < l.trials; ++t) {
       const auto it = records.find(p * l.trials + t);
       if (it == records.end()) continue;
       const json& r = it->second;
-      if (varied.empty())
-        for (const auto& v : r.at("values")) varied.push_back(v.get<std::string>());
-      ++n;
+      if (pt.varied.empty())
+        for (const auto& v : r.at("values")) pt.varied.push_back(v.get<std::string>());
+      ++pt.n;
       if (r.at("status") != "ok") {
-        ++failed;
+        ++pt.failed;
         continue;
       }
       const json& m = r.at("metrics");
-      if (m.at("expect_passed").get<double>() != 0) ++ok;
+      if (m.at("expect_passed").get<double>() != 0) ++pt.ok;
       for (const std::string& name : metrics)
-        if (!m.at(name).is_null()) values[name].push_back(m.at(name).get<double>());
+        if (!m.at(name).is_null()) pt.values[name].push_back(m.at(name).get<double>());
       std::set<std::string> failed_keys;
       for (const auto& k : r.at("expect_failed")) failed_keys.insert(k.get<std::string>());
       for (const auto& k : r.at("expect")) {
-        auto& [pass, of] = held[k.get<std::string>()];
+        auto& [pass, of] = pt.held[k.get<std::string>()];
         ++of;
         pass += failed_keys.count(k.get<std::string>()) ? 0 : 1;
       }
     }
+  }
+  // The descriptions, (point, metric) each on its own draws, over the cores: the
+  // bootstrap is most of a table's time, and each result depends on its values alone.
+  const std::size_t dn = described.size();
+  std::vector<detail::stats::Description> desc(static_cast<std::size_t>(points) * dn);
+  static const std::vector<double> kNone;
+  detail::parallel_for(desc.size(), 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      const auto& values = at[k / dn].values;  // read only here: the threads share it
+      const auto it = values.find(described[k % dn]);
+      desc[k] = detail::stats::describe(it == values.end() ? kNone : it->second, k);
+    }
+  });
+  for (std::int64_t p = 0; p < points; ++p) {
+    Point& pt = at[static_cast<std::size_t>(p)];
     stats += std::to_string(p);
-    for (const std::string& v : varied) stats += "," + detail::csv_field(v);
-    stats += "," + std::to_string(n) + "," + std::to_string(failed) + "," + std::to_string(ok) + ",";
-    stats += n > 0 ? number_text(static_cast<double>(ok) / static_cast<double>(n)) : std::string();
-    const auto [lo, hi] = detail::stats::wilson(ok, n);
+    for (const std::string& v : pt.varied) stats += "," + detail::csv_field(v);
+    stats += "," + std::to_string(pt.n) + "," + std::to_string(pt.failed) + "," + std::to_string(pt.ok) + ",";
+    stats += pt.n > 0 ? number_text(static_cast<double>(pt.ok) / static_cast<double>(pt.n)) : std::string();
+    const auto [lo, hi] = detail::stats::wilson(pt.ok, pt.n);
     stats += "," + number_text(lo) + "," + number_text(hi);
     for (const std::string& r : kRates) {
       std::int64_t k = 0;
-      for (double x : values[r]) k += x != 0;
-      rate(k, static_cast<std::int64_t>(values[r].size()));
+      for (double x : pt.values[r]) k += x != 0;
+      rate(k, static_cast<std::int64_t>(pt.values[r].size()));
     }
-    for (const std::string& k : expects) rate(held[k].first, held[k].second);
-    for (std::size_t mi = 0; mi < described.size(); ++mi) {
-      const detail::stats::Description d =
-          detail::stats::describe(values[described[mi]], static_cast<std::uint64_t>(p) * described.size() + mi);
+    for (const std::string& k : expects) rate(pt.held[k].first, pt.held[k].second);
+    for (std::size_t mi = 0; mi < dn; ++mi) {
+      const detail::stats::Description& d = desc[static_cast<std::size_t>(p) * dn + mi];
       stats += "," + std::to_string(d.n);
       for (double x : {d.mean, d.sd, d.median, d.mean_low, d.mean_high, d.median_low, d.median_high, d.range_low,
                        d.range_high})

@@ -3,7 +3,7 @@
 # enough for the controller's and the clearances' loops to be split over the threads,
 # and (on two) for each state to be observed beside Box2D's step.
 # Then the same for a world with a formation shape (tests/data/threads_formation.yaml),
-# whose formation.csv must not change either.
+# whose formation.csv must not change either, and a sweep's runs.csv and stats.csv.
 # Usage: threads_same_bytes.sh FORMATION WORLDS_DIR SCRATCH [SHAPED_WORLD]
 set -u
 formation=$1 worlds=$2 out=$3 shaped=${4:-}
@@ -25,4 +25,12 @@ if [ -n "$shaped" ]; then
     cmp -s "$out/s1/$f" "$out/s2/$f" || { echo "FAIL: $f of the shaped world differs between 1 and 2 threads"; exit 1; }
   done
 fi
+# A sweep's tables, whose statistics (the bootstrap) are computed over the threads.
+for t in 1 2; do
+  FORMATION_THREADS=$t "$formation" sweep "$worlds/sweeps/safety_filters.yaml" --out "$out/w$t" -q > /dev/null ||
+    { echo "FAIL: the sweep on $t thread(s) failed"; exit 1; }
+done
+for f in runs.csv stats.csv; do
+  cmp -s "$out/w1/$f" "$out/w2/$f" || { echo "FAIL: the sweep's $f differs between 1 and 2 threads"; exit 1; }
+done
 echo "PASS: same bytes on 1 and 2 threads"

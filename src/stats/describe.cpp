@@ -35,6 +35,17 @@ double median_of_counts(const std::vector<double>& sorted, const std::vector<std
   return a;
 }
 
+// quantile() of `v` as if sorted, by selecting its two order statistics instead of
+// sorting all of them (the bootstrap's 10,000 medians); `v` is reordered.
+double selected_quantile(std::vector<double>& v, double q) {
+  const double h = q * static_cast<double>(v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(h));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(lo), v.end());
+  const double a = v[lo];
+  const double b = lo + 1 < v.size() ? *std::min_element(v.begin() + static_cast<std::ptrdiff_t>(lo + 1), v.end()) : a;
+  return a + (h - static_cast<double>(lo)) * (b - a);
+}
+
 }  // namespace
 
 double quantile(const std::vector<double>& sorted, double q) {
@@ -72,9 +83,8 @@ Description describe(std::vector<double> v, std::uint64_t group, bool bootstrap)
   if (!bootstrap) return d;
   // The percentile bootstrap of the median.
   std::vector<double> medians = bootstrap_medians(v, group);
-  std::sort(medians.begin(), medians.end());
-  d.median_low = quantile(medians, 0.025);
-  d.median_high = quantile(medians, 0.975);
+  d.median_low = selected_quantile(medians, 0.025);
+  d.median_high = selected_quantile(medians, 0.975);
   return d;
 }
 
