@@ -302,9 +302,11 @@ Summary run_world(const World& world, const RunOptions& options) {
       sim.step(u);
       observer.wait();
       stall.observe(seen, controller->reference());
+      stall.watch_members(seen, controller->reference(), controller->team(), records);
     } else {
       observe(s, sim.contacts(), recorded, done);
       stall.observe(s, controller->reference());
+      stall.watch_members(s, controller->reference(), controller->team(), records);
       if (done) break;
       sim.step(u);
     }
@@ -318,6 +320,7 @@ Summary run_world(const World& world, const RunOptions& options) {
   Summary summary = metrics.finish(sim.state(), sim.contacts());
   summary.controller = controller->name();
   summary.stall = stall.report();
+  summary.robot_stalls = stall.robot_stalls();
   for (ModelType t : {ModelType::DoubleIntegrator, ModelType::Unicycle, ModelType::DifferentialDrive}) {
     ModelSummary m{detail::model_type_name(t), 0, sim.saturation(t)};
     for (const Robot& r : world.robots) m.robots += r.model.type == t;

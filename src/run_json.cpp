@@ -317,6 +317,10 @@ std::string summary_json(const Summary& s) {
                   {"escapes", s.stall->escapes}};
   else
     j["stall"] = nullptr;
+  ordered_json held = ordered_json::array();
+  for (const RobotStall& r : s.robot_stalls)
+    held.push_back({{"robot", r.robot}, {"at", r.at}, {"position", ordered_json::array({r.position.x(), r.position.y()})}});
+  j["robot_stalls"] = held;
   ordered_json events = ordered_json::array();
   for (const EventSummary& e : s.events)
     events.push_back({{"at", e.at}, {"event", e.event}, {"subject", e.subject}, {"detail", e.detail},

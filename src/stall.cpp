@@ -2,6 +2,9 @@
 
 #include <formation/shape.hpp>
 
+#include "metrics.hpp"
+#include "output.hpp"
+
 #include <algorithm>
 #include <limits>
 #include <cmath>
@@ -72,12 +75,54 @@ void StallMonitor::observe(const State& s, const Reference& ref) {
   if (s.time - *slow_since_ + 0.5 * w_.time.dt < st.time) return;
   // A stall the escape's own discs cause is the same trap still: not counted again.
   const bool own = held_by_own_discs(ref);
-  if (!own) ++stalls_;
+  if (!own) {
+    ++stalls_;
+    unrecorded_.emplace(s.time, ref.position);
+  }
   if (!report_) report_ = StallReport{s.time, ref.position, 0, 0};
   slow_since_ = s.time;  // a further stall needs another t_stall from here
   if (st.escape != Escape::None && escapes_ < st.max_escapes && !reached_) escape(s, ref, own);
   report_->stalls = stalls_;
   report_->escapes = escapes_;
+}
+
+void StallMonitor::watch_members(const State& s, const Reference& ref, const Team& team,
+                                 std::vector<EventRecord>& records) {
+  auto record = [&](const std::string& who, const Vec2& at) {
+    std::string d = "position_x=";
+    append_number(d, at.x());
+    d += " position_y=";
+    append_number(d, at.y());
+    records.push_back(EventRecord{s.step, s.time, "stall", who, d});
+  };
+  if (unrecorded_) {
+    record(ref.virtual_body || team.virtual_leader ? std::string("reference") : w_.robots[team.leader].name,
+           unrecorded_->second);
+    unrecorded_.reset();
+  }
+  if (!w_.formation) return;
+  const std::size_t n = w_.robots.size();
+  if (member_slow_since_.size() != n) {
+    member_slow_since_.assign(n, std::nullopt);
+    member_stalled_.assign(n, 0);
+  }
+  const bool unformed = member_shape_error(s, team) > w_.formation->formed_tolerance;
+  const StallSpec& st = w_.stall;
+  for (std::size_t i = 0; i < n; ++i) {
+    // The reference body has its own test (observe); a failed robot is not watched.
+    const bool reference = !ref.virtual_body && team.leads(i);
+    const bool watched = team.member[i] && !reference && s.is_present(i);
+    if (!watched || !unformed || !(s.velocity[i].norm() < st.speed)) {
+      member_slow_since_[i].reset();
+      member_stalled_[i] = 0;
+      continue;
+    }
+    if (!member_slow_since_[i]) member_slow_since_[i] = s.time;
+    if (member_stalled_[i] || s.time - *member_slow_since_[i] + 0.5 * w_.time.dt < st.time) continue;
+    member_stalled_[i] = 1;
+    robot_stalls_.push_back(RobotStall{w_.robots[i].name, s.time, s.position[i]});
+    record(w_.robots[i].name, s.position[i]);
+  }
 }
 
 void StallMonitor::escape(const State& s, const Reference& ref, bool own) {

@@ -3,12 +3,16 @@
 // docs/escapes.md says what each does and cannot do).
 
 #include <formation/controller.hpp>
+#include <formation/recorder.hpp>
 #include <formation/run.hpp>
+#include <formation/shape.hpp>
 
 #include "escape.hpp"
 #include "random.hpp"
 
 #include <optional>
+#include <utility>
+#include <vector>
 
 namespace formation::detail {
 
@@ -23,6 +27,12 @@ class StallMonitor {
   // if an escape is set, starts one, which acts from the next step on.
   void observe(const State& s, const Reference& ref);
   const std::optional<StallReport>& report() const { return report_; }
+  // After the controller computed state s: each member but the reference body that is
+  // slower than stall.speed for stall.time while the shape error exceeds the formed
+  // tolerance stalls (once per episode); each stall of the reference body or a member is
+  // added to `records` as a "stall" event.
+  void watch_members(const State& s, const Reference& ref, const Team& team, std::vector<EventRecord>& records);
+  const std::vector<RobotStall>& robot_stalls() const { return robot_stalls_; }
 
  private:
   // own: the stall is within reach of the escape's own discs (the same trap still).
@@ -42,6 +52,13 @@ class StallMonitor {
   Rng rng_;
   Vec2 goal_;
   std::optional<double> slow_since_;
+  // A reference-body stall observe() saw and watch_members() has not yet recorded.
+  std::optional<std::pair<double, Vec2>> unrecorded_;
+  // Per robot: since when it has been slow with the shape unformed, and whether this
+  // episode's stall has been reported.
+  std::vector<std::optional<double>> member_slow_since_;
+  std::vector<char> member_stalled_;
+  std::vector<RobotStall> robot_stalls_;
   std::optional<StallReport> report_;
   std::int64_t stalls_ = 0, escapes_ = 0;
   bool reached_ = false;

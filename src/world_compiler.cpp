@@ -183,6 +183,14 @@ class Compiler {
     if (*f < 0) fail(f_, f.at, key + " must be >= 0, got " + num(*f));
     return *f;
   }
+  // A length, time or noise >= 0 and at most `most` (the ceiling keeps squares and sums of
+  // it finite: a NaN in an output is a bug).
+  double at_most(const Field<double>& f, double fallback, double most, const std::string& key,
+                 const std::string& unit) const {
+    const double v = non_negative(f, fallback, key);
+    if (f.set && v > most) fail(f_, f.at, key + " must be at most " + num(most) + " " + unit + ", got " + num(v));
+    return v;
+  }
   // A value > 0 within [lo, hi] (in single precision Box2D and the controller stay exact there).
   double bounded(const Field<double>& f, double fallback, double lo, double hi, const std::string& key,
                  const std::string& unit) const {
@@ -326,17 +334,17 @@ class Compiler {
       fail(f_, s_.noise_every.at, "controller.noise_every must be >= 1 step, got " + std::to_string(*s_.noise_every));
     p.noise_every = s_.noise_every.get_or(d.noise_every);
     p.goal_slow_radius = positive(s_.goal_slow_radius, d.goal_slow_radius, "controller.goal_slow_radius", "m");
-    p.dead_zone = non_negative(s_.dead_zone, d.dead_zone, "controller.dead_zone");
+    p.dead_zone = at_most(s_.dead_zone, d.dead_zone, 1e4, "controller.dead_zone", "m");
     p.control_zone = positive(s_.control_zone, d.control_zone, "controller.control_zone", "m");
     if (c.type == ControllerType::Behavior)
       above(p.control_zone, s_.control_zone, "control_zone", p.dead_zone, s_.dead_zone, "dead_zone");
     // behavior's zones are checked for behavior alone: another type takes none of these
     // keys, and the spheres' defaults (obstacle_range, robot_range) must not refuse it.
-    p.obstacle_margin = non_negative(s_.obstacle_margin, d.obstacle_margin, "controller.obstacle_margin");
+    p.obstacle_margin = at_most(s_.obstacle_margin, d.obstacle_margin, 1e4, "controller.obstacle_margin", "m");
     p.obstacle_sphere = positive(s_.obstacle_sphere, c.obstacle_range, "controller.obstacle_sphere", "m");
     if (c.type == ControllerType::Behavior)
       above(p.obstacle_sphere, s_.obstacle_sphere, "obstacle_sphere", p.obstacle_margin, s_.obstacle_margin, "obstacle_margin");
-    p.robot_margin = non_negative(s_.robot_margin, d.robot_margin, "controller.robot_margin");
+    p.robot_margin = at_most(s_.robot_margin, d.robot_margin, 1e4, "controller.robot_margin", "m");
     p.robot_sphere = positive(s_.robot_sphere, c.robot_range, "controller.robot_sphere", "m");
     if (c.type == ControllerType::Behavior)
       above(p.robot_sphere, s_.robot_sphere, "robot_sphere", p.robot_margin, s_.robot_margin, "robot_margin");
@@ -429,7 +437,7 @@ class Compiler {
     if (s_.comm_delay.set && (*s_.comm_delay < 0 || *s_.comm_delay > 10000))
       fail(f_, s_.comm_delay.at, "communication.delay must be from 0 to 10000 steps, got " + std::to_string(*s_.comm_delay));
     c.delay = s_.comm_delay.get_or(0);
-    c.forget = non_negative(s_.forget, c.forget, "communication.forget");
+    c.forget = at_most(s_.forget, c.forget, 1e9, "communication.forget", "s");
     if (static_cast<double>(c.delay + 1) * static_cast<double>(w.robots.size()) > 1e8)
       fail(f_, s_.comm_delay.at, "communication.delay of " + std::to_string(c.delay) + " steps over " +
                                      std::to_string(w.robots.size()) + " robots keeps more than 1e8 past states");
@@ -467,6 +475,53 @@ class Compiler {
   }
 
   // The shape's slots d_i (docs/strategies.md "The shape"), followers in world order.
+  // Slots closer than two robots' discs allow (control-point discs for heading models,
+  // which the law places on the slots): the robots can never all take them, and a warning
+  // at the formation's line says so. Pairs are found by a sweep along x.
+  void warn_tight_slots(World& w, const FormationSpec& f, Loc at) const {
+    const std::size_t n = w.robots.size();
+    auto reach = [&](std::size_t i) {
+      const Robot& r = w.robots[i];
+      return r.radius + (r.model.heading() ? r.model.control_point : 0.0);
+    };
+    double widest = 0;
+    for (std::size_t i = 0; i < n; ++i) widest = std::max(widest, reach(i));
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t c) {
+      return f.slots[a].x() < f.slots[c].x() || (f.slots[a].x() == f.slots[c].x() && a < c);
+    });
+    std::size_t pairs = 0, first = 0, second = 0;
+    double worst = 1;  // the smallest distance / need over the pairs that overlap
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t m = k + 1; m < n && f.slots[order[m]].x() - f.slots[order[k]].x() < 2 * widest; ++m) {
+        const std::size_t i = std::min(order[k], order[m]), j = std::max(order[k], order[m]);
+        const double d = (f.slots[i] - f.slots[j]).norm(), need = reach(i) + reach(j);
+        if (!(d < need)) continue;
+        ++pairs;
+        if (d / need < worst || pairs == 1) {
+          worst = d / need;
+          first = i;
+          second = j;
+        }
+      }
+    if (pairs == 0) return;
+    const Robot& a = w.robots[first];
+    const Robot& c = w.robots[second];
+    auto disc = [&](const Robot& r) {
+      return r.model.heading() ? num(r.radius) + " + control_point " + num(r.model.control_point) : num(r.radius);
+    };
+    std::string msg = "formation: the slots of '" + a.name + "' and '" + c.name + "' are " +
+                      num((f.slots[first] - f.slots[second]).norm()) + " m apart, closer than their discs allow (" +
+                      disc(a) + " and " + disc(c) + " m): they cannot both take their slots";
+    if (pairs > 1) msg += "; " + std::to_string(pairs) + " pairs of slots are that close";
+    if (f.shape != "offsets" && worst > 0) {
+      const double least = std::ceil(f.spacing / worst * 1000.0) / 1000.0;
+      msg += "; spacing " + num(least) + " m or more gives every robot room";
+    }
+    w.warnings.push_back(warning_text(f_, at, msg));
+  }
+
   void compile_formation(World& w) {
     const FormationBlock& b = s_.formation;
     if (!b.set) {
@@ -489,7 +544,7 @@ class Compiler {
       if (!b.has_offsets) fail(f_, b.at, "formation shape 'offsets' needs 'offsets: {NAME: [x, y], ...}' for every follower");
     } else {
       if (b.has_offsets) fail(f_, b.offsets_at, "formation.offsets is only for shape 'offsets', not '" + f.shape + "'");
-      f.spacing = positive(b.spacing, f.spacing, "formation.spacing", "m");
+      f.spacing = bounded(b.spacing, f.spacing, 1e-6, 1e4, "formation.spacing", "m");
     }
     const std::size_t n = w.robots.size();
     f.slots.assign(n, Vec2::Zero());
@@ -511,10 +566,11 @@ class Compiler {
       for (std::size_t i = 0; i < n; ++i)
         if (i != w.leader) f.slots[i] = d[++k];
     }
+    warn_tight_slots(w, f, b.at);
     if (b.orientation_deg.set) f.angle = *b.orientation_deg * kPi / 180.0;
-    f.heading_filter = positive(b.heading_filter, f.heading_filter, "formation.heading_filter", "s");
-    f.heading_min_speed = non_negative(b.heading_min_speed, f.heading_min_speed, "formation.heading_min_speed");
-    f.formed_tolerance = positive(b.formed_tolerance, f.formed_tolerance, "formation.formed_tolerance", "m");
+    f.heading_filter = bounded(b.heading_filter, f.heading_filter, 1e-6, 1e6, "formation.heading_filter", "s");
+    f.heading_min_speed = at_most(b.heading_min_speed, f.heading_min_speed, 1e4, "formation.heading_min_speed", "m/s");
+    f.formed_tolerance = bounded(b.formed_tolerance, f.formed_tolerance, 1e-6, 1e4, "formation.formed_tolerance", "m");
     w.formation = f;
   }
 
@@ -654,8 +710,8 @@ class Compiler {
     const StallBlock& b = s_.stall;
     StallSpec& st = w.stall;
     const StallSpec d;
-    st.speed = positive(b.speed, d.speed, "stall.speed", "m/s");
-    st.time = positive(b.time, d.time, "stall.time", "s");
+    st.speed = bounded(b.speed, d.speed, 1e-9, 1e4, "stall.speed", "m/s");
+    st.time = bounded(b.time, d.time, 1e-9, 1e9, "stall.time", "s");
     if (b.escape.set) {
       if (*b.escape == "none") st.escape = Escape::None;
       else if (*b.escape == "random_walk") st.escape = Escape::RandomWalk;
@@ -671,11 +727,11 @@ class Compiler {
           (key == "max_escapes" && st.escape == Escape::None))
         fail(f_, at, "stall." + key + " is not used by escape '" + (b.escape.set ? *b.escape : std::string("none")) + "'");
     }
-    st.walk_distance = positive(b.walk_distance, d.walk_distance, "stall.walk_distance", "m");
-    st.walk_time = positive(b.walk_time, d.walk_time, "stall.walk_time", "s");
-    st.obstacle_radius = positive(b.obstacle_radius, d.obstacle_radius, "stall.obstacle_radius", "m");
-    st.obstacle_range = positive(b.obstacle_range, d.obstacle_range, "stall.obstacle_range", "m");
-    st.obstacle_repulsion = positive(b.obstacle_repulsion, d.obstacle_repulsion, "stall.obstacle_repulsion", "m^3/s^2");
+    st.walk_distance = bounded(b.walk_distance, d.walk_distance, 1e-6, 1e4, "stall.walk_distance", "m");
+    st.walk_time = bounded(b.walk_time, d.walk_time, 1e-9, 1e9, "stall.walk_time", "s");
+    st.obstacle_radius = bounded(b.obstacle_radius, d.obstacle_radius, 1e-6, 1e4, "stall.obstacle_radius", "m");
+    st.obstacle_range = bounded(b.obstacle_range, d.obstacle_range, 1e-6, 1e4, "stall.obstacle_range", "m");
+    st.obstacle_repulsion = bounded(b.obstacle_repulsion, d.obstacle_repulsion, 1e-12, 1e12, "stall.obstacle_repulsion", "m^3/s^2");
     if (b.obstacle_angle.set && std::abs(*b.obstacle_angle) > 90)
       fail(f_, b.obstacle_angle.at, "stall.obstacle_angle must be from -90 to 90 degrees, got " + num(*b.obstacle_angle));
     st.obstacle_angle = b.obstacle_angle.set ? *b.obstacle_angle * kPi / 180.0 : d.obstacle_angle;

@@ -82,6 +82,11 @@ void fail(const std::string& file, Loc at, const std::string& message) {
   throw LoadError(file, at.line + 1, at.col + 1, message);
 }
 
+std::string warning_text(const std::string& file, Loc at, const std::string& message) {
+  return printable(at.origin ? "--set " + at.origin->argument : file, 200) + ":" + std::to_string(at.line + 1) + ":" +
+         std::to_string(at.col + 1) + ": warning: " + printable(message, 400);
+}
+
 namespace {
 
 class Parser : public Reader {

@@ -250,6 +250,8 @@ struct WorldSpec {
 
 // Raises LoadError at `at` in `file` (or in the --set argument it came from).
 [[noreturn]] void fail(const std::string& file, Loc at, const std::string& message);
+// "FILE:LINE:COL: warning: MESSAGE" (or "--set KEY=VALUE:1:COL: warning: ..."), 1-based.
+std::string warning_text(const std::string& file, Loc at, const std::string& message);
 
 // What went wrong in yaml-cpp's parse, as a message: "not valid YAML: ...", or that the
 // text nests deeper than yaml-cpp reads (which yaml-cpp itself calls "bad file").

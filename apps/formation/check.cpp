@@ -18,12 +18,15 @@ void setup_check(CLI::App& app, int& code) {
   auto sets = std::make_shared<std::vector<std::string>>();
   add_set_option(cmd, *sets);
   add_plugin_option(cmd);
-  cmd->callback([worlds, sets, &code] {
+  auto quiet = std::make_shared<bool>(false);
+  cmd->add_flag("-q,--quiet", *quiet, "No warnings (the PASS/FAIL lines and errors stay)");
+  cmd->callback([worlds, sets, quiet, &code] {
     const std::vector<Override> changes = overrides(*sets);
     int worst = kOk;
     for (const std::string& path : *worlds) {
       try {
         const World w = load_world_file(path, stop_requested, changes);
+        print_warnings(w, *quiet);
         const Summary s = run_world(w, cancellable_run());
         if (!w.expect.any()) {
           std::cout << "PASS " << path << " (no expectations; ran " << s.steps << " steps)\n";

@@ -5,6 +5,7 @@
 
 #include "draw.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -169,6 +170,21 @@ void print_summary(const World& w, const Summary& s, const std::string& out) {
     std::cout << "  stall       at t = " << fmt(s.stall->at) << " s at (" << fmt(s.stall->position.x()) << ", "
               << fmt(s.stall->position.y()) << "); " << s.stall->stalls << " stall(s), " << s.stall->escapes
               << " escape(s)\n";
+  if (!s.robot_stalls.empty()) {
+    // Each stalled follower once, at its first stall; a crowd's list is cut after five.
+    std::vector<std::string> named;
+    std::string line;
+    for (const RobotStall& r : s.robot_stalls) {
+      if (std::find(named.begin(), named.end(), r.robot) != named.end()) continue;
+      named.push_back(r.robot);
+      if (named.size() <= 5)
+        line += (named.size() > 1 ? "; " : "") + r.robot + " at t = " + fmt(r.at) + " s at (" + fmt(r.position.x()) +
+                ", " + fmt(r.position.y()) + ")";
+    }
+    if (named.size() > 5) line += "; and " + std::to_string(named.size() - 5) + " more";
+    std::cout << "  held        " << line << " (slower than stall.speed while unformed; " << s.robot_stalls.size()
+              << " stall(s))\n";
+  }
   if (s.safety) {
     const SafetySummary& k = *s.safety;
     std::cout << "  safety      " << k.type << ": changed " << k.interventions << " robot-step command(s), "
@@ -235,5 +251,10 @@ void add_picture_options(CLI::App* cmd, PictureArgs& a) {
 }
 
 #endif
+
+void print_warnings(const World& w, bool quiet) {
+  if (quiet) return;
+  for (const std::string& m : w.warnings) std::cerr << m << "\n";
+}
 
 }  // namespace formation::cli

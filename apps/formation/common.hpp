@@ -68,6 +68,9 @@ class Progress {
 };
 
 void print_summary(const World& w, const Summary& s, const std::string& out);
+/// The loader's warnings for `w` on stderr, one "FILE:LINE:COL: warning: ..." line each,
+/// unless `quiet` (-q).
+void print_warnings(const World& w, bool quiet);
 
 // --set KEY=VALUE, repeatable: changes to every world the subcommand loads.
 void add_set_option(CLI::App* cmd, std::vector<std::string>& sets);

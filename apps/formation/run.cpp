@@ -74,7 +74,7 @@ void setup_run(CLI::App& app, int& code) {
   cmd->add_flag("-f,--force", args->force, "Write into a non-empty --out or --frames folder, replace a --video file");
   cmd->add_flag("--no-space-check", args->no_space_check,
                 "Run even when the free space where --out goes looks too small for the outputs");
-  cmd->add_flag("-q,--quiet", args->quiet, "No summary and no progress bar (failed expectations still go to stderr)");
+  cmd->add_flag("-q,--quiet", args->quiet, "No summary, no progress bar and no warnings (failed expectations still go to stderr)");
 #ifdef FORMATION_HAVE_RENDERER
   cmd->add_option("--frames", args->frames, "Folder for PNG frames (created if missing)");
   cmd->add_option("--frame-every", args->every, "Draw every K-th state (default: the world's record.every)")
@@ -116,6 +116,7 @@ void setup_run(CLI::App& app, int& code) {
     if (cmd->count("--mcap-every") > 0 && args->mcap.empty())
       throw CLI::ValidationError("--mcap-every", "goes with --mcap FILE.mcap");
     const World w = load_world_file(args->world, stop_requested, overrides(args->sets));
+    print_warnings(w, args->quiet);
     Progress progress(!args->quiet);
     RunOptions opt = cancellable_run();
     opt.out_dir = args->out;

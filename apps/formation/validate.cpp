@@ -21,9 +21,11 @@ void setup_validate(CLI::App& app, int& code) {
   add_set_option(cmd, *sets);
   add_plugin_option(cmd);
   auto list = std::make_shared<bool>(false);
+  auto quiet = std::make_shared<bool>(false);
+  cmd->add_flag("-q,--quiet", *quiet, "No warnings (errors still go to stderr)");
   cmd->add_flag("--controllers", *list,
                 "List every controller.type known (the built-ins, then those of --plugin) with a plug-in's keys");
-  cmd->callback([worlds, sets, list, &code] {
+  cmd->callback([worlds, sets, list, quiet, &code] {
     if (*list) {
       for (const std::string& t : controller_types()) {
         const ControllerPlugin* p = find_controller_plugin(t);
@@ -51,6 +53,7 @@ void setup_validate(CLI::App& app, int& code) {
     for (const std::string& path : *worlds) {
       try {
         const World w = load_world_file(path, stop_requested, overrides(*sets));
+        print_warnings(w, *quiet);
         std::cout << "OK " << path << ": " << controller_name(w.controller) << ", " << w.robots.size()
                   << " robots, " << w.obstacles.size() << " obstacles, " << w.time.steps << " steps of "
                   << fmt(w.time.dt) << " s" << (w.formation ? ", shape " + w.formation->shape : std::string()) << "\n";

@@ -42,6 +42,15 @@ struct StallReport {
   std::int64_t escapes = 0;        ///< escapes started
 };
 
+/// A follower held still while its formation is not formed (docs/escapes.md "Every robot
+/// watched"): a member other than the reference body, slower than stall.speed for
+/// stall.time while the shape error E exceeds formation.formed_tolerance.
+struct RobotStall {
+  std::string robot;             ///< its name
+  double at = 0;                 ///< time it was detected (t_stall after it slowed), s
+  Vec2 position = Vec2::Zero();  ///< where it was then, m
+};
+
 /// The communication graph over the recorded states (network.csv).
 struct NetworkSummary {
   double lambda2_min = 0;           ///< smallest algebraic connectivity
@@ -105,6 +114,9 @@ struct Summary {
   double path_length_total = 0;     ///< sum of path_length, m
   std::optional<FormationSummary> formation;  ///< with a formation block only
   std::optional<StallReport> stall;           ///< none if the reference body never stalled
+  /// Every follower stall, in time order (one per robot and episode: it must move, or
+  /// the shape form, before it counts again); empty without a formation block.
+  std::vector<RobotStall> robot_stalls;
   std::vector<EventSummary> events;           ///< the world's events, in the order they applied
   NetworkSummary network;
   std::vector<ModelSummary> models;  ///< per model that ran, in the order double_integrator, unicycle, differential_drive

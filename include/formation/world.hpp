@@ -440,6 +440,9 @@ struct World {
   Succession succession = Succession::NextInOrder;
   SafetySpec safety;
   Expect expect;
+  /// What the loader warns about, each "FILE:LINE:COL: warning: MESSAGE" (slots closer
+  /// than the robots' discs allow, ...); the world runs as written. Not in world.json.
+  std::vector<std::string> warnings;
 
   /// Largest robot radius, m (0 with no robots).
   double max_robot_radius() const;
