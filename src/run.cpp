@@ -302,11 +302,11 @@ Summary run_world(const World& world, const RunOptions& options) {
       sim.step(u);
       observer.wait();
       stall.observe(seen, controller->reference());
-      stall.watch_members(seen, controller->reference(), controller->team(), records);
+      stall.watch_members(as_seen(seen), controller->reference(), controller->team(), records);
     } else {
       observe(s, sim.contacts(), recorded, done);
       stall.observe(s, controller->reference());
-      stall.watch_members(s, controller->reference(), controller->team(), records);
+      stall.watch_members(as_seen(s), controller->reference(), controller->team(), records);
       if (done) break;
       sim.step(u);
     }

@@ -112,7 +112,11 @@ void StallMonitor::watch_members(const State& s, const Reference& ref, const Tea
     // The reference body has its own test (observe); a failed robot is not watched.
     const bool reference = !ref.virtual_body && team.leads(i);
     const bool watched = team.member[i] && !reference && s.is_present(i);
-    if (!watched || !unformed || !(s.velocity[i].norm() < st.speed)) {
+    // A follower that waits at its slot for the others is not held: it must be away from
+    // it too (under `distance`, which forms up to a reflection, every robot may be away
+    // from its slot while unformed, and then E alone decides).
+    const bool away = i >= ref.slots.size() || (s.position[i] - ref.slots[i]).norm() > w_.formation->formed_tolerance;
+    if (!watched || !unformed || !away || !(s.velocity[i].norm() < st.speed)) {
       member_slow_since_[i].reset();
       member_stalled_[i] = 0;
       continue;

@@ -27,10 +27,11 @@ class StallMonitor {
   // if an escape is set, starts one, which acts from the next step on.
   void observe(const State& s, const Reference& ref);
   const std::optional<StallReport>& report() const { return report_; }
-  // After the controller computed state s: each member but the reference body that is
-  // slower than stall.speed for stall.time while the shape error exceeds the formed
-  // tolerance stalls (once per episode); each stall of the reference body or a member is
-  // added to `records` as a "stall" event.
+  // After the controller computed state s (as the law sees it: control points for heading
+  // models): each member but the reference body that is slower than stall.speed for
+  // stall.time, away from its slot, while the shape error exceeds the formed tolerance
+  // stalls (once per episode); each stall of the reference body or a member is added to
+  // `records` as a "stall" event.
   void watch_members(const State& s, const Reference& ref, const Team& team, std::vector<EventRecord>& records);
   const std::vector<RobotStall>& robot_stalls() const { return robot_stalls_; }
 

@@ -499,7 +499,7 @@ class Compiler {
         const double d = (f.slots[i] - f.slots[j]).norm(), need = reach(i) + reach(j);
         if (!(d < need)) continue;
         ++pairs;
-        if (d / need < worst || pairs == 1) {
+        if (pairs == 1 || d / need < worst || (d / need == worst && std::make_pair(i, j) < std::make_pair(first, second))) {
           worst = d / need;
           first = i;
           second = j;
@@ -511,8 +511,13 @@ class Compiler {
     auto disc = [&](const Robot& r) {
       return r.model.heading() ? num(r.radius) + " + control_point " + num(r.model.control_point) : num(r.radius);
     };
+    auto mm = [](double v) {  // to the millimetre
+      std::ostringstream o;
+      o << std::round(v * 1000.0) / 1000.0;
+      return o.str();
+    };
     std::string msg = "formation: the slots of '" + a.name + "' and '" + c.name + "' are " +
-                      num((f.slots[first] - f.slots[second]).norm()) + " m apart, closer than their discs allow (" +
+                      mm((f.slots[first] - f.slots[second]).norm()) + " m apart, closer than their discs allow (" +
                       disc(a) + " and " + disc(c) + " m): they cannot both take their slots";
     if (pairs > 1) msg += "; " + std::to_string(pairs) + " pairs of slots are that close";
     if (f.shape != "offsets" && worst > 0) {

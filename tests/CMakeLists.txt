@@ -693,3 +693,21 @@ endif()
 # The same run gives the same page, byte for byte (summary.json's wall-clock figures stay out).
 cli_test_path(view_deterministic 0 "same page" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/view_same/b.html
               sh -c "rm -rf view_same && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --out view_same/a/run --quiet && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --out view_same/b/run --quiet && $<TARGET_FILE:formation> view view_same/a/run -o view_same/a.html --quiet && $<TARGET_FILE:formation> view view_same/b/run -o view_same/b.html --quiet && cmp view_same/a.html view_same/b.html && echo same page")
+
+# The loader's warnings (docs/cli.md "Warnings"): slots closer than the robots' discs
+# allow are warned at the formation's line by validate, run and check; -q silences them,
+# and a wedge with room (0.15 m) is not warned.
+function(cli_test_forbid name code regex forbid)
+  add_test(NAME cli.${name}
+           COMMAND ${CMAKE_COMMAND} -DEXPECTED=${code} "-DREGEX=${regex}" "-DFORBID=${forbid}"
+                   -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${EXPECT_EXIT} -- $<TARGET_FILE:formation> ${ARGN})
+endfunction()
+set(tight ${PROJECT_SOURCE_DIR}/worlds/lab/tight_wedge.yaml)
+set(tight_warning "tight_wedge.yaml:16:12: warning: formation: the slots of 'leader' and 'g1' are 0.198 m apart, closer than their discs allow .* spacing 0.149 m or more")
+cli_test(warn_tight_validate 0 "${tight_warning}" validate ${tight})
+cli_test(warn_tight_run 0 "${tight_warning}" run ${tight})
+cli_test(warn_tight_check 0 "${tight_warning}" check ${tight})
+cli_test_forbid(warn_tight_run_quiet 0 ".*" "warning" run -q ${tight})
+cli_test_forbid(warn_tight_validate_quiet 0 "OK " "warning" validate -q ${tight})
+cli_test_forbid(warn_tight_check_quiet 0 "PASS " "warning" check -q ${tight})
+cli_test_forbid(warn_roomy_wedge 0 "OK " "warning" validate ${tight} --set formation.spacing=0.15)

@@ -15,6 +15,9 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -254,4 +257,47 @@ TEST(Escape, AStallInTheOpenPutsAVirtualDiscTouchingTheLeader) {
   EXPECT_NEAR(to.norm(), o.radius + 0.3, 1e-12);  // touching, not overlapping
   const double angle = std::atan2(to.y(), to.x());  // the goal lies along +x
   EXPECT_NEAR(angle, -30 * 3.14159265358979323846 / 180, 1e-12);
+}
+
+// Every follower watched (docs/escapes.md "Every robot watched"): the lab's 0.8 m door
+// holds the wedge's outer pair against the wall on either side, and the inner pair,
+// which stands at its slots behind the leader at the goal, is not named.
+TEST(Stall, FollowersTheWallHoldsAreNamedAndThoseAtTheirSlotsAreNot) {
+  const auto s = shipped("lab/door_held");
+  std::vector<std::string> named;
+  for (const formation::RobotStall& r : s.robot_stalls) named.push_back(r.robot);
+  EXPECT_EQ(named, (std::vector<std::string>{"g3", "g4"}));
+  ASSERT_EQ(s.robot_stalls.size(), 2u);
+  for (const formation::RobotStall& r : s.robot_stalls) {
+    EXPECT_LT(r.position.x(), 3.0);  // behind the east wall
+    EXPECT_GT(std::abs(r.position.y()), 0.4);  // beside the door
+  }
+  EXPECT_FALSE(s.stall);  // the leader reached the goal
+}
+
+// The control: the same lab with a door the wedge fits through (1.6 m): nobody is held.
+TEST(Stall, AWideDoorHoldsNoFollower) {
+  formation::World w = formation::load_world_file(std::string(FORMATION_WORLDS_DIR) + "/lab/door_held.yaml", {},
+                                                  {{"obstacles.lab.wall", "[[3, 0.8], [3, 2], [-3, 2], [-3, -2], [3, -2], [3, -0.8]]"}});
+  const auto s = formation::run_world(w);
+  EXPECT_TRUE(s.robot_stalls.empty()) << s.robot_stalls.front().robot;
+  ASSERT_TRUE(s.formation);
+  EXPECT_LT(s.formation->shape_error_final, 0.03);
+}
+
+// A follower is held only while slow for the whole stall time: a run cut just before
+// g3's stall time has passed names nobody.
+TEST(Stall, AFollowerIsNamedOnlyAfterTheWholeStallTime) {
+  const auto whole = shipped("lab/door_held");
+  ASSERT_FALSE(whole.robot_stalls.empty());
+  const double at = whole.robot_stalls.front().at;
+  std::ostringstream d;
+  d << at - 0.02;
+  formation::World w = formation::load_world_file(std::string(FORMATION_WORLDS_DIR) + "/lab/door_held.yaml", {},
+                                                  {{"time.duration", d.str()}});
+  EXPECT_TRUE(formation::run_world(w).robot_stalls.empty());
+  d.str("");
+  d << at;
+  w = formation::load_world_file(std::string(FORMATION_WORLDS_DIR) + "/lab/door_held.yaml", {}, {{"time.duration", d.str()}});
+  EXPECT_EQ(formation::run_world(w).robot_stalls.size(), 2u);
 }

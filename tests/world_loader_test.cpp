@@ -12,6 +12,7 @@ using formation::LoadError;
 using formation::load_world_string;
 using formation::test::error_of;
 using testing::HasSubstr;
+using testing::Not;
 
 namespace {
 
@@ -408,4 +409,25 @@ TEST(Overrides, NullRemovesAKeySoItTakesItsDefault) {
   EXPECT_DOUBLE_EQ(with({"controller.beta=~"}, yaml).controller.beta, load_world_string(kMinimal).controller.beta);
   EXPECT_NO_THROW(with({"controller.gamma=~"}, yaml));  // removing what is not there changes nothing
   EXPECT_THAT(override_error({"robots.1=~"}), HasSubstr("a list entry cannot be removed"));
+}
+
+// Slots closer than the robots' discs allow are warned, with the closest pair and the least
+// spacing; discs that just fit are not (docs/cli.md "Warnings").
+TEST(WorldLoader, SlotsCloserThanTheDiscsAreWarnedAtTheFormationsLine) {
+  const std::string base = "time: {dt: 0.01, duration: 1}\ngoal: {position: [5, 0]}\ncontroller: {type: leader_follower}\n"
+                           "robot_defaults: {radius: 0.5}\n"
+                           "robots:\n  - {name: a, position: [0, 0], leader: true}\n  - {name: b, position: [-3, 0]}\n"
+                           "  - {name: c, position: [-6, 0]}\n";
+  // column: b 0.9 m behind a, c 1.8 m: discs of 0.5 m need 1 m.
+  formation::World w = formation::load_world_string(base + "formation: {shape: column, spacing: 0.9}\n", "w.yaml");
+  ASSERT_EQ(w.warnings.size(), 1u);
+  EXPECT_THAT(w.warnings[0], HasSubstr("w.yaml:9:12: warning: formation: the slots of 'a' and 'b' are 0.9 m apart"));
+  EXPECT_THAT(w.warnings[0], HasSubstr("2 pairs of slots are that close; spacing 1 m or more"));
+  EXPECT_TRUE(formation::load_world_string(base + "formation: {shape: column, spacing: 1}\n", "w.yaml").warnings.empty());
+  // Offsets: only the pair that overlaps, and no spacing to suggest.
+  w = formation::load_world_string(base + "formation: {shape: offsets, offsets: {b: [-2, 0], c: [-2, 0.99]}}\n", "w.yaml");
+  ASSERT_EQ(w.warnings.size(), 1u);
+  EXPECT_THAT(w.warnings[0], HasSubstr("the slots of 'b' and 'c' are 0.99 m apart"));
+  EXPECT_THAT(w.warnings[0], Not(HasSubstr("pairs")));
+  EXPECT_THAT(w.warnings[0], Not(HasSubstr("spacing")));
 }

@@ -182,7 +182,7 @@ void print_summary(const World& w, const Summary& s, const std::string& out) {
                 ", " + fmt(r.position.y()) + ")";
     }
     if (named.size() > 5) line += "; and " + std::to_string(named.size() - 5) + " more";
-    std::cout << "  held        " << line << " (slower than stall.speed while unformed; " << s.robot_stalls.size()
+    std::cout << "  held        " << line << " (away from their slots, slower than stall.speed while unformed; " << s.robot_stalls.size()
               << " stall(s))\n";
   }
   if (s.safety) {
