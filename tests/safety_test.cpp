@@ -694,3 +694,35 @@ TEST(Safety, AnInfeasibleBoundFailsTheRunThatCrossesIt) {
   EXPECT_TRUE(loose.expect_passed) << (loose.expect_failures.empty() ? "" : loose.expect_failures[0]);
   EXPECT_TRUE(loose.expect_failed.empty());
 }
+
+// cbf's default gain scales with the robots (docs/safety.md "The gain"): 1 / sqrt(2 A
+// rho^3), A = 2 max_accel, rho the smallest robot's disc. The default robots (0.5 m, 2
+// m/s^2) keep 1 s/m^2; GRITSbots (control-point discs of 0.105 m) get about 10. A leader
+// braking at full max_accel with a follower 0.4 m behind it (centres; 0.14 m beyond the
+// safety distance), both at 0.2 m/s: with the default gain it brakes as the law asks;
+// with gain 1, the barrier of robots this small lets it brake at 0.59 m/s^2 only, which
+// is how a leader coasts past its goal.
+TEST(SafetyCbf, TheDefaultGainLetsSmallRobotsBrake) {
+  EXPECT_EQ(formation::load_world_string("goal: {position: [5, 0]}\nsafety: {type: cbf}\nrobots:\n"
+                                         "  - {position: [0, 0], leader: true}\n  - {position: [-2, 0]}\n")
+                .safety.gain,
+            1.0);
+  const World grits = formation::load_world_string(
+      "goal: {position: [5, 0]}\nsafety: {type: cbf}\nrobot_defaults: {model: {preset: gritsbot}}\n"
+      "robots:\n  - {position: [0, 0], leader: true}\n  - {position: [-2, 0]}\n");
+  EXPECT_NEAR(grits.safety.gain, 1 / std::sqrt(2 * 4.0 * std::pow(0.105, 3)), 1e-9);
+  auto braking = [](const char* gain) {
+    const World w = formation::load_world_string(
+        std::string("time: {dt: 0.01, duration: 1}\ngoal: {position: [5, 0]}\ncontroller: {max_accel: 2}\n"
+                    "safety: {type: cbf") + gain + "}\nrobot_defaults: {radius: 0.105}\nrobots:\n"
+                    "  - {name: leader, position: [0.4, 0], velocity: [0.2, 0], leader: true}\n"
+                    "  - {name: f, position: [0, 0], velocity: [0.2, 0]}\n");
+    formation::SafetyFilter filter(w);
+    std::vector<Vec2> u = {Vec2(-2, 0), Vec2(0, 0)};
+    filter.filter(State::initial(w), u);
+    return -u[0].x();
+  };
+  EXPECT_NEAR(braking(""), 2.0, 1e-12);
+  const double h = std::sqrt(2 * 4.0 * 0.14);
+  EXPECT_NEAR(braking(", gain: 1"), 0.5 * h * h * h, 1e-6);  // positions held in single precision
+}

@@ -1,6 +1,8 @@
 #include "safety_block.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 namespace formation::detail {
@@ -52,6 +54,18 @@ void compile_safety(const std::string& file, const SafetyBlock& b, World& w) {
     return *f;
   };
   s.gain = positive(b.gain, s.gain, "gain", "s/m^2");
+  if (s.type == SafetyType::Cbf && !b.gain.set && !w.robots.empty()) {
+    // The default scales with the robots (docs/safety.md "The gain"): gamma = 1 /
+    // sqrt(2 A rho^3), A = 2 max_accel, rho the smallest robot's radius (its control-point
+    // disc for a heading model). Then at h* = sqrt(2 A rho), the relative speed a pair
+    // can brake away from within one radius, gamma h*^3 = 2 A: the barrier lets a pair
+    // close at twice its joint braking there, whatever the robots' size. 1 s/m^2 for the
+    // default robots (0.5 m, 2 m/s^2).
+    double rho = std::numeric_limits<double>::infinity();
+    for (const Robot& r : w.robots) rho = std::min(rho, r.radius + (r.model.heading() ? r.model.control_point : 0.0));
+    const double A = 2 * w.controller.max_accel;
+    s.gain = std::clamp(1 / std::sqrt(2 * A * rho * rho * rho), 1e-6, 1e6);
+  }
   s.range = positive(b.range, s.range, "range", "m");
   s.time_horizon = positive(b.time_horizon, s.time_horizon, "time_horizon", "s");
   s.time_horizon_obstacle = positive(b.time_horizon_obstacle, s.time_horizon_obstacle, "time_horizon_obstacle", "s");
