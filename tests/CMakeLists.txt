@@ -431,7 +431,7 @@ if(FORMATION_BUILD_RENDERER)
                 timeout --preserve-status -s INT 1 $<TARGET_FILE:formation> run ${CMAKE_CURRENT_SOURCE_DIR}/data/long.yaml
                 --frames ${cli_out}/interrupted/frames --frame-every 10 --size 64x64)
   cli_test_path(figure_bad_view 2 "view must be x0,y0,x1,y1 in metres with x0 < x1" ABSENT ${cli_out}/view.png
-                $<TARGET_FILE:formation> figure ${paper} -o ${cli_out}/view.png --view 10,0,5,20)
+                $<TARGET_FILE:formation> figure ${paper} -o ${cli_out}/view.png --viewport 10,0,5,20)
   cli_test(figure_not_png 2 "figure writes PNG; name the file [*].png, not 'paper.pdf'" figure ${paper} -o paper.pdf)
   cli_test(heatmap_not_apf 2 "--heatmap draws the apf potential U.*controller 'consensus' has no potential"
            run ${PROJECT_SOURCE_DIR}/worlds/compare/consensus.yaml --frames ${cli_out}/heat_consensus --heatmap leader)
@@ -592,8 +592,17 @@ if(FORMATION_BUILD_RENDERER)
            ABSENT ${CMAKE_CURRENT_BINARY_DIR}/plot_paper/x.png sh -c "rm -rf plot_paper && $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --out plot_paper --quiet --set time.duration=1 --set expect=null && $<TARGET_FILE:formation> plot plot_paper --y shape_error -o plot_paper/x.png")
   cli_test(plot_unknown 2 "no quantity 'bogus' \\(known: shape_error, tracking_error, clearance, speed" plot . --y bogus -o x.png)
   cli_test(plot_not_a_run 2 "(trajectory|formation|clearances).csv: cannot read it" plot ${PROJECT_SOURCE_DIR}/docs -o x.png)
-  cli_test_path(figure_view_arena 0 "wrote .*arena.png" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/cli_out/arena.png
-                $<TARGET_FILE:formation> figure ${PROJECT_SOURCE_DIR}/worlds/paper.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/arena.png --view arena --size 320x200)
+  cli_test_path(figure_viewport_arena 0 "wrote .*arena.png" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/cli_out/arena.png
+                $<TARGET_FILE:formation> figure ${PROJECT_SOURCE_DIR}/worlds/paper.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/arena.png --viewport arena --size 320x200)
+  # The viewport's old name keeps working for one release, with a note naming --viewport.
+  cli_test_path(figure_view_arena 0 "wrote .*arena_old.png.*note: the viewport option is now --viewport; --view arena keeps working"
+                PRESENT ${CMAKE_CURRENT_BINARY_DIR}/cli_out/arena_old.png
+                $<TARGET_FILE:formation> figure ${PROJECT_SOURCE_DIR}/worlds/paper.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/arena_old.png --view arena --size 320x200)
+  cli_test(figure_view_and_viewport 2 "--view: give the viewport once, as --viewport"
+           figure ${PROJECT_SOURCE_DIR}/worlds/paper.yaml -o v.png --view arena --viewport arena)
+  cli_test_path(run_frames_viewport 0 "paper" PRESENT ${CMAKE_CURRENT_BINARY_DIR}/cli_out/viewport_frames/frame_000000.png
+                $<TARGET_FILE:formation> run ${PROJECT_SOURCE_DIR}/worlds/paper.yaml --set time.duration=0.1 --set expect=null
+                --frames ${CMAKE_CURRENT_BINARY_DIR}/cli_out/viewport_frames --viewport 0,0,40,40 --size 64x64 --force)
   cli_test(figure_view_bad_word 2 "--view: must be 'arena' or X0,Y0,X1,Y1 in metres, got 'whole'"
            figure ${PROJECT_SOURCE_DIR}/worlds/paper.yaml -o v.png --view whole)
 endif()

@@ -218,13 +218,33 @@ CLI::Validator size_validator() {
       "WxH");
 }
 
+namespace {
+std::string viewport_check(const std::string& v) {
+  std::array<double, 4> xs{};
+  return v == "arena" || parse_view(v, xs) ? "" : "must be 'arena' or X0,Y0,X1,Y1 in metres, got '" + v + "'";
+}
+}  // namespace
+
+void add_viewport_option(CLI::App* cmd, std::string& viewport) {
+  cmd->add_option("--viewport", viewport,
+                  "Part of the plane to show: X0,Y0,X1,Y1 in m, or 'arena' (default: figure and compare show the "
+                  "paths, the goal and the obstacles passed; frames the arena)")
+      ->check(viewport_check);
+}
+
+std::string viewport_of(const std::string& view, const std::string& viewport) {
+  if (view.empty() || is_html_path(view)) return viewport;
+  if (!viewport.empty()) throw CLI::ValidationError("--view", "give the viewport once, as --viewport");
+  std::cerr << "formation: note: the viewport option is now --viewport; --view " << view
+            << " keeps working for this release\n";
+  return view;
+}
+
 void add_view_option(CLI::App* cmd, std::string& view, bool page) {
   cmd->add_option("--view", view,
-                  page ? "FILE.html: also write formation view's page of the runs side by side; or the part of the plane "
-                         "compare.png shows, X0,Y0,X1,Y1 in m or 'arena' (default: the paths, the goal and the obstacles "
-                         "passed)"
-                       : "Part of the plane to show: X0,Y0,X1,Y1 in m, or 'arena' (default: figure and compare show the "
-                         "paths, the goal and the obstacles passed; frames the arena)")
+                  page ? "FILE.html: also write formation view's page of the runs side by side (a viewport here is "
+                         "--viewport's, kept for one release)"
+                       : "The viewport, as --viewport (kept for one release)")
       ->check([page](const std::string& v) -> std::string {
         std::array<double, 4> xs{};
         if (page && is_html_path(v)) return "";

@@ -97,6 +97,11 @@ void add_picture_options(CLI::App* cmd, PictureArgs& a);
 // --view X0,Y0,X1,Y1 | arena (figure, compare, run's frames).
 // `page`: a FILE.html is taken too (compare: a page of its runs).
 void add_view_option(CLI::App* cmd, std::string& view, bool page = false);
+/// `--viewport X0,Y0,X1,Y1|arena`: the part of the plane a picture shows.
+void add_viewport_option(CLI::App* cmd, std::string& viewport);
+/// The viewport asked for: --viewport, or a --view that names no page, which keeps working
+/// for one release with a note on stderr naming --viewport. Both at once is a usage error.
+std::string viewport_of(const std::string& view, const std::string& viewport);
 #endif
 // Four comma-separated numbers (the drawing module parses --view with it too).
 inline bool parse_view(const std::string& text, std::array<double, 4>& out) {

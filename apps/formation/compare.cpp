@@ -120,7 +120,7 @@ void setup_compare(CLI::App& app, int& code) {
     std::vector<std::string> worlds, sets;
     std::string out;
     bool force = false, quiet = false;
-    std::string size = "640x400", view;
+    std::string size = "640x400", view, viewport;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("compare", "Run several worlds and compare what each measured, one row per world");
@@ -144,6 +144,7 @@ void setup_compare(CLI::App& app, int& code) {
 #ifdef FORMATION_HAVE_RENDERER
   cmd->add_option("--size", args->size, "Size of one panel of compare.png, pixels")->capture_default_str()->check(size_validator());
   add_view_option(cmd, args->view, true);
+  add_viewport_option(cmd, args->viewport);
 #else
   cmd->add_option("--view", args->view, "FILE.html: also write formation view's page of the runs side by side");
 #endif
@@ -163,7 +164,7 @@ void setup_compare(CLI::App& app, int& code) {
 #ifdef FORMATION_HAVE_RENDERER
     PictureArgs picture;
     picture.size = args->size;
-    picture.view = page.empty() ? args->view : "";
+    picture.view = viewport_of(args->view, args->viewport);
     std::vector<Picture> panels;
     // compare.png's bottom row: shape error and smallest clearance against time, a line
     // per world, from its recorded states.

@@ -22,6 +22,7 @@ void setup_figure(CLI::App& app, int& code) {
     double dpi = 150;
     bool force = false, quiet = false;
     PictureArgs picture;
+    std::string view;  // --view, the viewport's old name
   };
   auto args = std::make_shared<Args>();
   args->picture.size = "1280x800";
@@ -33,7 +34,7 @@ void setup_figure(CLI::App& app, int& code) {
       "the run). Examples:\n"
       "  formation figure worlds/paper.yaml -o paper.png\n"
       "  formation figure worlds/paper.yaml -o paper.png --at 0,40,60,95 --size 1600x1000 --dpi 300\n"
-      "  formation figure worlds/paper.yaml -o zoom.png --at 0,40,60,95 --view 5,5,75,35 --title \"Fig. 3\"\n");
+      "  formation figure worlds/paper.yaml -o zoom.png --at 0,40,60,95 --viewport 5,5,75,35 --title \"Fig. 3\"\n");
   cmd->add_option("world", args->world, "World file (YAML)")->required();
   add_set_option(cmd, args->sets);
   add_plugin_option(cmd);
@@ -46,8 +47,10 @@ void setup_figure(CLI::App& app, int& code) {
   cmd->add_flag("-f,--force", args->force, "Replace an existing output file");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar and no message");
   add_picture_options(cmd, args->picture);
-  add_view_option(cmd, args->picture.view);
+  add_viewport_option(cmd, args->picture.view);
+  add_view_option(cmd, args->view);
   cmd->callback([args, &code] {
+    args->picture.view = viewport_of(args->view, args->picture.view);
     std::string ext = std::filesystem::path(args->output).extension().string();
     for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
     if (ext != ".png")

@@ -22,7 +22,7 @@ namespace formation::cli {
 namespace {
 
 struct RunArgs {
-  std::string world, out, frames, video, view, mcap;
+  std::string world, out, frames, video, view, viewport, mcap;
   int mcap_every = 1;
   std::vector<std::string> sets;
   bool force = false, quiet = false, no_space_check = false;
@@ -88,9 +88,12 @@ void setup_run(CLI::App& app, int& code) {
   cmd->add_option("--mcap-every", args->mcap_every, "With --mcap: keep every K-th recorded state (and the last)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1 << 30));
+#ifdef FORMATION_HAVE_RENDERER
+  add_viewport_option(cmd, args->viewport);
+#endif
   cmd->add_option("--view", args->view,
-                  "FILE.html: also write formation view's page of this run; or the part of the plane the frames show, "
-                  "X0,Y0,X1,Y1 in m or 'arena'")
+                  "FILE.html: also write formation view's page of this run (a viewport here is --viewport's, kept "
+                  "for one release)")
       ->check([](const std::string& v) -> std::string {
         std::array<double, 4> xs{};
         return is_html_path(v) || v == "arena" || parse_view(v, xs)
@@ -100,12 +103,12 @@ void setup_run(CLI::App& app, int& code) {
   cmd->callback([args, cmd, &code] {
     const std::string page = is_html_path(args->view) ? args->view : "";
 #ifdef FORMATION_HAVE_RENDERER
-    if (page.empty()) args->picture.view = args->view;
     if (!args->drawing())
       for (const char* o : {"--frame-every", "--fps", "--size", "--names", "--heatmap", "--no-trails", "--no-links",
-                            "--no-legend", "--view", "--title", "--corrections"})
+                            "--no-legend", "--view", "--viewport", "--title", "--corrections"})
         if (cmd->count(o) > 0 && !(page.size() && std::string(o) == "--view"))
           throw CLI::ValidationError(o, std::string("draws nothing without --frames DIR or --video FILE"));
+    args->picture.view = viewport_of(args->view, args->viewport);
 #else
     (void)cmd;
     if (page.empty() && !args->view.empty())
