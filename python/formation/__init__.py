@@ -265,7 +265,9 @@ def _renderer():
 
 
 def render(world, state=None, size=(1280, 720), title=""):
-    """The picture of ``state`` (the initial state by default) as an (H, W, 3) uint8 array."""
+    """The picture of ``state`` (a Simulation's ``state``; the initial state by default) as
+    a run's frames draw it, 1280x720 px by default (``--size`` of ``formation run``), as an
+    (H, W, 3) uint8 array; ``title`` empty: the world's name."""
     r = _renderer()
     w = load(world)
     if state is None:
@@ -341,19 +343,25 @@ def heat_map(world, robot=None, state=None, size=(1280, 720), goal=None, members
     return r.heat_map(w, state, robot, int(size[0]), int(size[1]), goal, members, leader, virtual_leader, discs)
 
 
-def figure(world, out=None, at=(), size=(1280, 720), title="", dpi=0):
+def figure(world, out=None, at=(), size=(1280, 800), title="", dpi=150):
     """Runs the world and draws its trails and the formation at the times ``at`` (s; empty:
-    five times up to the goal), as ``formation figure`` does; writes ``out`` (PNG) if given
-    and returns the (H, W, 3) uint8 array."""
+    five times up to the goal), as ``formation figure`` does, with its defaults: ``size``
+    (width, height) 1280x800 px, ``title`` the world's name when empty, ``dpi`` 150 stored
+    in the PNG (0: none). Writes ``out`` (PNG) if given, replacing it, and returns the
+    (H, W, 3) uint8 array."""
     r = _renderer()
     w = load(world)
+    if out and os.path.dirname(os.fspath(out)):
+        os.makedirs(os.path.dirname(os.fspath(out)), exist_ok=True)  # as the command does
     return r.figure(w, [float(x) for x in at], os.fspath(out) if out else "", int(size[0]), int(size[1]),
                         title, float(dpi))
 
 
 def frames(world, frames_dir=None, video=None, every=0, force=False, size=(1280, 720)):
     """Runs the world, drawing every ``every``-th state into PNG frames and/or a video, as
-    ``formation run --frames DIR --video FILE`` does; returns the number of frames."""
+    ``formation run --frames DIR --video FILE`` does, with its defaults: ``every`` 0 (the
+    world's ``record.every``), ``size`` 1280x720 px, 30 frames/s. ``force`` writes into a
+    non-empty ``frames_dir`` and replaces ``video``. Returns the number of frames."""
     r = _renderer()
     if not frames_dir and not video:
         raise ValueError("frames() needs frames_dir or video")
@@ -393,13 +401,15 @@ def compare_sweep(folder, key, a, b):
 def sweep_table(folder, format="md", metrics=()):
     """The statistics of a finished sweep folder as a table to paste (``md`` or ``latex``),
     as ``formation sweep --table`` prints it: means with the half-width of their t
-    interval, rates with their Wilson interval."""
+    interval, rates with their Wilson interval. ``metrics`` empty: the command's default
+    columns (time to goal, clearances, path length, effort)."""
     return _core.sweep_table(os.fspath(folder), str(format), [str(m) for m in metrics])
 
 
 def sweep(path, out=None, jobs=0, resume=False, force=False):
-    """Runs a sweep file as ``formation sweep`` does (into ``out``, or a temporary folder)
-    and returns runs.csv as a dict of columns (numbers as float arrays, texts as object
+    """Runs a sweep file as ``formation sweep`` does (into ``out``, or a temporary folder),
+    with its defaults: ``jobs`` 0 (one per CPU, ``-j``), ``resume`` and ``force`` off, and
+    returns runs.csv as a dict of columns (numbers as float arrays, texts as object
     arrays); its ``"stats"`` key holds stats.csv the same way: for each group of runs,
     each rate's ``_n``, ``_count``, ``_rate``, ``_low`` and ``_high`` (a 95 % Wilson
     interval) and each metric's ``_n``, ``_mean``, ``_sd``, ``_median``, ``_mean_low`` and
