@@ -15,7 +15,7 @@ CXX=${CXX:-clang++} cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DF
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined" > /dev/null
 cmake --build "$build" -j2 --target formation_fuzz_loader formation_fuzz_run formation_fuzz_sweep formation_fuzz_numbers
 # The worlds whose numbers the numbers target mutates.
-export FORMATION_FUZZ_WORLDS="$PWD/worlds/robots:$PWD/worlds/rooms:$PWD/worlds/safety"
+export FORMATION_FUZZ_WORLDS="$PWD/worlds/robots:$PWD/worlds/rooms:$PWD/worlds/safety:$PWD/worlds/lab"
 for target in loader run sweep numbers; do
   corpus=$(mktemp -d)
   # World files for the loader and the run; sweep files after a --set line for the sweep.

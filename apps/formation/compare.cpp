@@ -24,6 +24,7 @@ struct Column {
   const char* name;
   std::optional<double> (*number)(const Summary&);
   bool flag = false;
+  bool count = false;  // an integer count: printed whole (19420, never 1.942e+04)
 };
 
 std::optional<double> yes_no(bool b) { return b ? 1.0 : 0.0; }
@@ -44,9 +45,11 @@ const Column kColumns[] = {
     {"stalled", [](const Summary& s) { return yes_no(s.stall.has_value()); }, true},
     // With a safety filter (docs/safety.md): robot-steps it changed, and those it found infeasible.
     {"safety_interventions",
-     [](const Summary& s) { return s.safety ? std::optional<double>(static_cast<double>(s.safety->interventions)) : std::nullopt; }},
+     [](const Summary& s) { return s.safety ? std::optional<double>(static_cast<double>(s.safety->interventions)) : std::nullopt; },
+     false, true},
     {"safety_infeasible",
-     [](const Summary& s) { return s.safety ? std::optional<double>(static_cast<double>(s.safety->infeasible)) : std::nullopt; }},
+     [](const Summary& s) { return s.safety ? std::optional<double>(static_cast<double>(s.safety->infeasible)) : std::nullopt; },
+     false, true},
     {"expect_passed", [](const Summary& s) { return yes_no(s.expect_passed); }, true},
 };
 
@@ -60,6 +63,7 @@ std::string shown(const Column& c, const Summary& s) {
   const auto v = c.number(s);
   if (!v) return "-";
   if (c.flag) return *v != 0 ? "true" : "false";
+  if (c.count) return std::to_string(static_cast<long long>(*v));
   return fmt(*v, 4);
 }
 
@@ -166,9 +170,11 @@ void setup_compare(CLI::App& app, int& code) {
     picture.size = args->size;
     picture.view = viewport_of(args->view, args->viewport);
     std::vector<Picture> panels;
-    // compare.png's bottom row: shape error and smallest clearance against time, a line
-    // per world, from its recorded states.
-    ChartPanel shape_chart{"", "t (s)", "shape error (m)", {}}, clearance_chart{"", "t (s)", "smallest clearance (m)", {}};
+    // compare.png's bottom row: shape error and the smallest robot-robot and robot-obstacle
+    // clearances against time, a line per world, from its recorded states.
+    ChartPanel shape_chart{"", "t (s)", "shape error (m)", {}},
+        robots_chart{"", "t (s)", "robot-robot clearance (m)", {}},
+        obstacles_chart{"", "t (s)", "robot-obstacle clearance (m)", {}};
 #endif
     for (const World& w : worlds) {
       Progress progress(!args->quiet);
@@ -181,19 +187,22 @@ void setup_compare(CLI::App& app, int& code) {
 #ifdef FORMATION_HAVE_RENDERER
       if (out) {
         Summary s;
-        ChartLine shape{w.name, {}, {}}, clearance{w.name, {}, {}};
+        ChartLine shape{w.name, {}, {}}, robots{w.name, {}, {}}, obstacles{w.name, {}, {}};
         FunctionRecorder series([&](const StepView& v) {
           if (v.state.step % w.record_every != 0 && !v.last) return;
           if (v.shape_error) shape.x.push_back(v.state.time), shape.y.push_back(*v.shape_error);
-          clearance.x.push_back(v.state.time);
-          clearance.y.push_back(std::min(v.clearances.robot_robot, v.clearances.robot_obstacle));
+          robots.x.push_back(v.state.time);
+          robots.y.push_back(v.clearances.robot_robot);
+          obstacles.x.push_back(v.state.time);
+          obstacles.y.push_back(v.clearances.robot_obstacle);
         });
         opt.recorders.push_back(&series);
         // One legend for the whole sheet, under the panels; none in each.
         picture.no_legend = true;
         panels.push_back(draw().panel(w, opt, picture, s));
         shape_chart.lines.push_back(std::move(shape));
-        clearance_chart.lines.push_back(std::move(clearance));
+        robots_chart.lines.push_back(std::move(robots));
+        obstacles_chart.lines.push_back(std::move(obstacles));
         rows.push_back(Row{w.name, std::move(s)});
       } else {
         rows.push_back(Row{w.name, run_world(w, opt)});
@@ -212,10 +221,10 @@ void setup_compare(CLI::App& app, int& code) {
       const int pw = panels.front().width, ph = panels.front().height;
       const int cols = std::min<int>(3, static_cast<int>(panels.size()));
       const int grid_rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
-      // Under them, the two time-series charts side by side, as wide as the grid.
+      // Under them, the time-series charts side by side, as wide as the grid.
       // A chart only where some world has a finite value for it (a shape; a pair of bodies).
       std::vector<ChartPanel> charts;
-      for (ChartPanel* c : {&shape_chart, &clearance_chart})
+      for (ChartPanel* c : {&shape_chart, &robots_chart, &obstacles_chart})
         if (std::any_of(c->lines.begin(), c->lines.end(), [](const ChartLine& l) {
               return std::any_of(l.y.begin(), l.y.end(), [](double v) { return std::isfinite(v); });
             }))

@@ -30,8 +30,8 @@ void setup_figure(CLI::App& app, int& code) {
   cmd->footer(
       "Draws every robot's trajectory and the formation at the times given by --at, fading from\n"
       "early (faint) to late (solid), each labelled with its time, and the slots of the last one.\n"
-      "Without --at: five times evenly from 0 to when the leader reached the goal (or the end of\n"
-      "the run). Examples:\n"
+      "Without --at: five times evenly from 0 to when the leader reached the goal and, with a\n"
+      "formation block, the shape was formed again there (or the end of the run). Examples:\n"
       "  formation figure worlds/paper.yaml -o paper.png\n"
       "  formation figure worlds/paper.yaml -o paper.png --at 0,40,60,95 --size 1600x1000 --dpi 300\n"
       "  formation figure worlds/paper.yaml -o zoom.png --at 0,40,60,95 --viewport 5,5,75,35 --title \"Fig. 3\"\n");

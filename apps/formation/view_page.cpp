@@ -213,8 +213,9 @@ Run read_run(const fs::path& dir, const CancelCheck& cancelled) {
       for (std::size_t j = 0; j < cols.size(); ++j) (*into[j])[it->second] = csv_number(row[idx[j]], file);
     }
   };
-  per_state(read_csv_table(dir / "formation.csv", false, cancelled), dir / "formation.csv", {"shape_error", "tracking_error"},
-            {&r.shape_error, &r.tracking_error});
+  std::vector<double> formation_theta;
+  per_state(read_csv_table(dir / "formation.csv", false, cancelled), dir / "formation.csv",
+            {"shape_error", "tracking_error", "theta"}, {&r.shape_error, &r.tracking_error, &formation_theta});
   per_state(read_csv_table(dir / "clearances.csv", false, cancelled), dir / "clearances.csv", {"robot_robot", "robot_obstacle"},
             {&r.robot_robot, &r.robot_obstacle});
 
@@ -238,6 +239,19 @@ Run read_run(const fs::path& dir, const CancelCheck& cancelled) {
       if (it == at.end() || who == robot.end()) continue;
       r.slots[(it->second * n + who->second) * 2] = csv_number(row[x], dir / "slots.csv");
       r.slots[(it->second * n + who->second) * 2 + 1] = csv_number(row[y], dir / "slots.csv");
+    }
+    // A heading model's law puts its control point on the slot: the ring is drawn where the
+    // body then stands, control_point behind it along the formation's heading theta.
+    for (std::size_t i = 0; i < n; ++i) {
+      const json& m = r.world["robots"][i].contains("model") ? r.world["robots"][i]["model"] : json();
+      if (!m.is_object() || m.value("type", std::string("double_integrator")) == "double_integrator") continue;
+      const json cp = m.value("control_point", json(0.0));
+      const double d = cp.is_number() ? cp.get<double>() : 0.0;
+      for (std::size_t k = 0; k < states && k < formation_theta.size(); ++k) {
+        if (!std::isfinite(formation_theta[k])) continue;
+        r.slots[(k * n + i) * 2] -= d * std::cos(formation_theta[k]);
+        r.slots[(k * n + i) * 2 + 1] -= d * std::sin(formation_theta[k]);
+      }
     }
   }
   const CsvTable obst = read_csv_table(dir / "obstacles.csv", false, cancelled);

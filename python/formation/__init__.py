@@ -345,7 +345,7 @@ def heat_map(world, robot=None, state=None, size=(1280, 720), goal=None, members
 
 def figure(world, out=None, at=(), size=(1280, 800), title="", dpi=150):
     """Runs the world and draws its trails and the formation at the times ``at`` (s; empty:
-    five times up to the goal), as ``formation figure`` does, with its defaults: ``size``
+    five times up to the goal and the shape formed there again), as ``formation figure`` does, with its defaults: ``size``
     (width, height) 1280x800 px, ``title`` the world's name when empty, ``dpi`` 150 stored
     in the PNG (0: none). Writes ``out`` (PNG) if given, replacing it, and returns the
     (H, W, 3) uint8 array."""

@@ -142,7 +142,13 @@ std::string tick_label(double v, double step) {
 }
 
 int text_px(int width, int height) {
-  return std::clamp(static_cast<int>(std::lround(std::min(width, height) / 48.0)), 8, 64);
+  return std::clamp(static_cast<int>(std::lround(std::min(width, height) / 48.0)), least_text_px(width, height), 64);
+}
+
+int least_text_px(int width, int height) {
+  // 11 px from a 240 px side on (compare.png's 640x400 panels, every default size); below,
+  // a thumbnail, text as small as 8 px rather than a plot crowded out by it.
+  return std::min(width, height) >= 240 ? 11 : 8;
 }
 
 int flow_rows(const LegendSize& g, double width, std::vector<Vec2>* at, double x0, double y_top) {
@@ -184,7 +190,7 @@ Layout make_layout(const World& world, int width, int height,
   L.height = height;
   L.tick_px = text_px(width, height);
   L.title_px = static_cast<int>(std::lround(L.tick_px * 1.25));
-  L.small_px = std::max(7, static_cast<int>(std::lround(L.tick_px * 0.8)));
+  L.small_px = std::max(least_text_px(width, height) == 11 ? 11 : 7, static_cast<int>(std::lround(L.tick_px * 0.8)));
   L.world = view ? *view : world_extent(world);
 
   L.tick_len = std::max(3.0, L.tick_px * 0.35);

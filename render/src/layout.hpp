@@ -56,6 +56,8 @@ std::string tick_label(double v, double step);
 
 // The size of tick labels and legend text for a picture, px: 1/48 of its shorter side.
 int text_px(int width, int height);
+// The smallest text a picture of this size gets, px: 11 from a 240 px side on, else 8.
+int least_text_px(int width, int height);
 
 // The legend's entries as the layout needs them: each entry's width (symbol and text),
 // the height of a line, the padding inside the box.

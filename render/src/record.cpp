@@ -149,10 +149,13 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
   Team last_team;
   std::vector<EventRecord> events;
   Vec2 last_goal = world.goal.position;
+  // Each state's time and shape error, for the default times' end (the re-forming).
+  std::vector<std::pair<double, double>> shape_errors;
   FunctionRecorder keep([&](const StepView& v) {
     const State& s = v.state;
     const bool last = v.last;
     tape.add(world, s, last);
+    if (times.empty() && v.shape_error) shape_errors.emplace_back(s.time, *v.shape_error);
     if (last) {
       last_reference = v.reference;
       last_virtual = v.virtual_obstacles;
@@ -188,7 +191,17 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
   const Summary s = run_world(world, o);
   if (summary) *summary = s;
   if (times.empty()) {
-    const double end = s.time_to_goal ? *s.time_to_goal : snapshots.back().time;
+    // Up to the goal, and on to when the shape is formed again there (a team arrives
+    // stretched and re-forms at the goal); the end of the run if it never re-forms.
+    double end = s.time_to_goal ? *s.time_to_goal : snapshots.back().time;
+    if (s.time_to_goal && world.formation) {
+      end = snapshots.back().time;
+      for (const auto& [t, e] : shape_errors)
+        if (t >= *s.time_to_goal && e <= world.formation->formed_tolerance) {
+          end = t;
+          break;
+        }
+    }
     std::vector<State> picked;
     std::vector<Team> picked_teams;
     std::vector<std::vector<Vec2>> picked_corrections;

@@ -43,7 +43,7 @@ struct GlyphInstance {
 enum class Align { Left, Center, Right };
 
 // What a legend entry shows.
-enum class Mark { Controller, Leader, Follower, Obstacle, Range, Goal, Trail, Link, Slot, Body, Virtual, Heat, Failed, Cut, Sensing, Correction };
+enum class Mark { Controller, Leader, Follower, Obstacle, Range, Goal, Trail, Link, Slot, Body, Virtual, Heat, Failed, Cut, Sensing, Correction, Heading };
 
 inline std::string format_time(double t) {
   char b[32];

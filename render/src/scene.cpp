@@ -5,14 +5,34 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 namespace formation::render {
+
+namespace {
+// What drives the robots, as captions and the legend name it: the strategy, each robot
+// model but the double integrator (with its preset), and the safety filter.
+std::string law_label(const World& world) {
+  std::string out = controller_name(world.controller);
+  std::vector<std::string> models;
+  for (const Robot& r : world.robots) {
+    if (!r.model.heading()) continue;
+    std::string m = r.model.type == ModelType::Unicycle ? "unicycle" : "differential_drive";
+    if (!r.model.preset.empty()) m += " (" + r.model.preset + ")";
+    if (std::find(models.begin(), models.end(), m) == models.end()) models.push_back(m);
+  }
+  for (const std::string& m : models) out += ", " + m;
+  if (world.safety.type != SafetyType::None) out += world.safety.type == SafetyType::Cbf ? ", cbf" : ", orca";
+  return out;
+}
+}  // namespace
 
 // ---- setup ---------------------------------------------------------------------------
 std::vector<std::pair<Mark, std::string>> Renderer::Impl::legend_rows_for(const World& world, const RenderOptions& opt) {
   std::vector<std::pair<Mark, std::string>> legend_rows;
   const bool followers = world.robots.size() > 1;
-  legend_rows.push_back({Mark::Controller, std::string("controller: ") + controller_name(world.controller)});
+  legend_rows.push_back({Mark::Controller, "controller: " + law_label(world)});
   legend_rows.push_back({Mark::Leader, "leader"});
   if (followers) legend_rows.push_back({Mark::Follower, "follower"});
   if (!world.obstacles.empty()) {
@@ -22,6 +42,16 @@ std::vector<std::pair<Mark, std::string>> Renderer::Impl::legend_rows_for(const 
   legend_rows.push_back({Mark::Goal, "goal"});
   if (opt.trails) legend_rows.push_back({Mark::Trail, "trail"});
   if (opt.links && followers) legend_rows.push_back({Mark::Link, "leader link"});
+  bool heading = false, wheels = false, dot = false;
+  for (const Robot& r : world.robots) {
+    heading = heading || r.model.heading();
+    wheels = wheels || r.model.type == ModelType::DifferentialDrive;
+    dot = dot || (r.model.heading() && r.model.control_point > r.radius / 2);
+  }
+  // What a heading model draws (headings() below): the tick, the wheels, the dot.
+  if (heading)
+    legend_rows.push_back({Mark::Heading, std::string("heading") + (wheels ? ", wheels" : "") +
+                                              (dot ? ", control point (the law's dot)" : "")});
   if (world.formation) legend_rows.push_back({Mark::Slot, "slot (" + world.formation->shape + ")"});
   if (world.controller.type == ControllerType::VirtualStructure) legend_rows.push_back({Mark::Body, "virtual body"});
   if (world.stall.escape == Escape::VirtualObstacle) legend_rows.push_back({Mark::Virtual, "virtual obstacle"});
@@ -153,6 +183,22 @@ void Renderer::Impl::draw_legend() {
         break;
       case Mark::Cut: dashed(sx - legend_symbol * 0.4, y, sx + legend_symbol * 0.4, y, lw * 1.5, kCut); break;
       case Mark::Sensing: add_disc(sx, y, r, {0, 0, 0, 0}, kSensing, stroke_w()); break;
+      case Mark::Heading: {
+        // A follower facing right, drawn as headings() draws a robot.
+        add_disc(sx, y, r, kFollower, kFollowerStroke, stroke_w());
+        flush_all();
+        const double w = std::max(0.75, line_w() * 0.8);
+        add_segment(sx, y, sx + r, y, w, kText);
+        bool wheels = false, dot = false;
+        for (const Robot& rb : world.robots) {
+          wheels = wheels || rb.model.type == ModelType::DifferentialDrive;
+          dot = dot || (rb.model.heading() && rb.model.control_point > rb.radius / 2);
+        }
+        if (wheels)
+          for (double side : {-1.0, 1.0}) add_segment(sx - 0.35 * r, y + side * 0.8 * r, sx + 0.35 * r, y + side * 0.8 * r, w * 1.5, kText);
+        if (dot) add_disc(sx + 0.6 * r, y, std::max(1.5, 0.2 * r), kText, kText, 0.0);
+        break;
+      }
       case Mark::Heat:
         for (int i = 0; i < 5; ++i) {  // viridis, low to high
           static constexpr Rgba kRamp[5] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
@@ -214,10 +260,19 @@ void Renderer::Impl::overlay(const Overlay& o) {
                kVirtualStroke, stroke_w());
   if (!o.reference) return;
   const Reference& ref = *o.reference;
+  // A heading model's law puts its control point on the slot: the ring is drawn where
+  // the body then stands, d behind along the formation's heading, and the slot itself is
+  // the dot the control point takes (as headings() draws it on the robot).
+  const Vec2 back(-std::cos(ref.theta), -std::sin(ref.theta));
   for (std::size_t i = 0; i < ref.slots.size() && i < world.robots.size(); ++i)
-    if (!o.team || o.team->member[i])
-      add_disc(px_x(ref.slots[i].x()), px_y(ref.slots[i].y()), robot_px(world.robots[i]), {0, 0, 0, 0}, kSlot,
-               stroke_w());
+    if (!o.team || o.team->member[i]) {
+      const Robot& r = world.robots[i];
+      const Vec2 body = r.model.heading() ? Vec2(ref.slots[i] + r.model.control_point * back) : ref.slots[i];
+      add_disc(px_x(body.x()), px_y(body.y()), robot_px(r), {0, 0, 0, 0}, kSlot, stroke_w());
+      if (r.model.heading() && r.model.control_point > r.radius / 2)
+        add_disc(px_x(ref.slots[i].x()), px_y(ref.slots[i].y()), std::max(1.5, 0.12 * r.radius * L.scale), kSlot,
+                 kSlot, 0.0);
+    }
   if (ref.virtual_body)
     body_marker(px_x(ref.position.x()), px_y(ref.position.y()), std::max(4.0, robot_px(world.robots[world.leader])));
   flush_all();
@@ -534,7 +589,7 @@ Image Renderer::Impl::figure(const std::vector<State>& snapshots, const Overlay&
     }
   }
   Image out;
-  finish(controller_name(world.controller) + ": formation at t = " + times + " s" +
+  finish(law_label(world) + ": formation at t = " + times + " s" +
              (unlabelled.empty() ? "" : " (unlabelled: " + unlabelled + " s)"),
          out);
   return out;

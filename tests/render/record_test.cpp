@@ -1,6 +1,7 @@
 #include <formation/render/frame_sequence.hpp>
 #include <formation/render/record.hpp>
 #include <formation/render/renderer.hpp>
+#include <formation/world_loader.hpp>
 
 #include "test_worlds.hpp"
 
@@ -244,6 +245,26 @@ TEST(RunFigure, DefaultTimesSpanTheRunUpToTheGoal) {
   std::vector<double> asked;
   formation::render::run_figure(w, {0, 0.5}, o, {}, nullptr, &asked);
   EXPECT_THAT(asked, testing::ElementsAre(0, 0.5));
+}
+
+// A team that arrives stretched: consensus_comm_range's leader reaches the goal at
+// t = 53.1 s, and the shape is formed again only at t = 72 s. The default times run on to
+// the re-forming, so the last one shows the shape formed at the goal.
+TEST(RunFigure, DefaultTimesRunOnToTheReformingAtTheGoal) {
+  const World w = formation::load_world_file(std::string(FORMATION_WORLDS_DIR) + "/strategies/consensus_comm_range.yaml");
+  RenderOptions o;
+  o.width = 320;
+  o.height = 200;
+  o.legend = false;
+  formation::Summary s;
+  std::vector<double> drawn;
+  formation::render::run_figure(w, {}, o, {}, &s, &drawn);
+  ASSERT_TRUE(s.time_to_goal.has_value());
+  EXPECT_NEAR(*s.time_to_goal, 53.11, 0.01);
+  ASSERT_EQ(drawn.size(), 5u);
+  // The nearest of the states kept (about 200 over the run) to t = 72 s.
+  EXPECT_NEAR(drawn.back(), 72.0, w.time.duration / 200 + 1e-9);
+  EXPECT_GT(drawn.back(), *s.time_to_goal + 10);
 }
 
 TEST(RunFigure, SafetyCorrectionsAreDrawnAsArrows) {

@@ -309,9 +309,16 @@ TEST(Renderer, SlotsVirtualBodyAndVirtualObstaclesFromTheOverlay) {
   auto purple = [](const std::array<std::uint8_t, 4>& c) { return c[2] > c[1] + 25 && c[0] > c[1] + 10; };
   // On the ring of robot 0's slot, not at its centre (a ring, not a disc).
   EXPECT_TRUE(has_colour(pixel_at(bare, r, {8.45, 8}), 255, 255, 255));
-  // The faint ring's stroke lies just inside the slot's radius.
-  EXPECT_TRUE(purple(pixel_at(drawn, r, {8.45, 8}))) << "slot ring";
-  EXPECT_TRUE(purple(pixel_at(drawn, r, {8, 1.55}))) << "second slot ring";
+  // The faint ring's stroke lies just inside the slot's radius: some pixel of the last
+  // 0.15 m before it is purple, whatever the plot's scale.
+  auto ring = [&](const Image& img, const Vec2& centre, const Vec2& dir) {
+    for (double d = 0.35; d <= 0.5; d += 0.01)
+      if (purple(pixel_at(img, r, Vec2(centre + d * dir)))) return true;
+    return false;
+  };
+  EXPECT_TRUE(ring(drawn, {8, 8}, {1, 0})) << "slot ring";
+  EXPECT_TRUE(ring(drawn, {8, 2}, {0, -1})) << "second slot ring";
+  EXPECT_FALSE(ring(bare, {8, 8}, {1, 0})) << "no ring without the overlay";
   EXPECT_TRUE(has_colour(pixel_at(drawn, r, {8, 8}), 255, 255, 255)) << "inside the ring";
   // The virtual body's cross, solid.
   EXPECT_TRUE(has_colour(pixel_at(drawn, r, {16, 8}), 110, 60, 160)) << "virtual body";

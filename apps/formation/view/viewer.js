@@ -247,8 +247,17 @@
     const p = el('div', { class: 'panel' }, scenes);
     const cap = el('div', { class: 'caption' }, p);
     const s = run.summary;
-    const ctrl = (run.world.controller && run.world.controller.type) || '';
-    rich(el('span', {}, cap), [['b', run.name, { style: 'color:' + run.colour }], ' ' + ctrl]);
+    // What drives the robots: the strategy, each robot model but the double integrator
+    // (with its preset), the safety filter.
+    const law = [(run.world.controller && run.world.controller.type) || ''];
+    for (const r of run.world.robots || []) {
+      const m = r.model || {};
+      if (!m.type || m.type === 'double_integrator') continue;
+      const name = m.type + (m.preset ? ' (' + m.preset + ')' : '');
+      if (!law.includes(name)) law.push(name);
+    }
+    if (run.world.safety && run.world.safety.type) law.push(run.world.safety.type);
+    rich(el('span', {}, cap), [['b', run.name, { style: 'color:' + run.colour }], ' ' + law.filter(x => x).join(', ')]);
     const facts = [];
     if (s.reached_goal !== undefined) facts.push(s.reached_goal ? 'goal at ' + fmt(s.time_to_goal) + ' s' : 'goal not reached');
     if (s.collision_free !== undefined) facts.push(s.collision_free ? 'no contact' : (s.contacts && s.contacts.count !== undefined ? s.contacts.count : 'some') + ' contacts');
@@ -289,10 +298,13 @@
   }
 
   const chartBox = el('div', { id: 'charts' }, document.body);
+  // A chart only where some run can have it: a shape, two robots, an obstacle or a map.
+  const shaped = runs.some(r => r.world.formation), pairs = runs.some(r => r.n > 1),
+    bodies = runs.some(r => r.obstacles.length > 0 || r.mapRects.length > 0);
   const CHARTS = [
-    ['shape_error', 'shape error (m)'], ['tracking_error', 'tracking error (m)'],
-    ['robot_robot', 'smallest robot-robot clearance (m)'], ['robot_obstacle', 'smallest robot-obstacle clearance (m)']
-  ];
+    ['shape_error', 'shape error (m)', shaped], ['tracking_error', 'tracking error (m)', shaped],
+    ['robot_robot', 'smallest robot-robot clearance (m)', pairs], ['robot_obstacle', 'smallest robot-obstacle clearance (m)', bodies]
+  ].filter(c => c[2]);
   const charts = CHARTS.map(([key, label]) => ({ key, label, canvas: el('canvas', { id: 'chart-' + key }, chartBox), image: null, box: null }));
   const keyBox = el('div', { id: 'key' }, document.body);
   if (runs.length > 1) for (const r of runs) rich(el('span', {}, keyBox), [['i', '', { style: 'background:' + r.colour }], r.name]);
@@ -313,7 +325,8 @@
   let drawCount = 0, lastDrawMs = 0, firstFrameMs = null;
   const drawTimes = [];
 
-  // The action's extent: every robot's path, the goal and the static obstacles near them.
+  // The action's extent: every robot's path, the goal, the static discs near them, and
+  // the room they are in.
   function fitView() {
     let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
     const add = (x, y, r) => { x0 = Math.min(x0, x - r); y0 = Math.min(y0, y - r); x1 = Math.max(x1, x + r); y1 = Math.max(y1, y + r); };
@@ -328,6 +341,31 @@
         const r = ob.shape.radius + run.range;
         if (ob.x + r > x0 && ob.x - r < x1 && ob.y + r > y0 && ob.y - r < y1 && 2 * r < Math.max(x1 - x0, y1 - y0)) add(ob.x, ob.y, r);
       }
+    // The room round the action: every static wall, box or polygon, and the map's cells,
+    // whose extent meets the action's, whole (so a lab's walls are all in view).
+    const ax0 = x0, ay0 = y0, ax1 = x1, ay1 = y1;
+    const room = (bx0, by0, bx1, by1) => {
+      if (bx1 >= ax0 && bx0 <= ax1 && by1 >= ay0 && by0 <= ay1) { add(bx0, by0, 0); add(bx1, by1, 0); }
+    };
+    for (const run of runs) {
+      for (const ob of run.obstacles) {
+        if (ob.dynamic >= 0 || ob.shape.kind === 'disc') continue;
+        const pts = ob.shape.kind === 'wall' ? ob.shape.points : ob.shape.vertices || [];
+        const grow = ob.shape.kind === 'wall' ? ob.shape.thickness / 2 : 0;
+        let bx0 = Infinity, by0 = Infinity, bx1 = -Infinity, by1 = -Infinity;
+        for (const v of pts) {
+          bx0 = Math.min(bx0, ob.x + v[0] - grow); by0 = Math.min(by0, ob.y + v[1] - grow);
+          bx1 = Math.max(bx1, ob.x + v[0] + grow); by1 = Math.max(by1, ob.y + v[1] + grow);
+        }
+        if (isFinite(bx0)) room(bx0, by0, bx1, by1);
+      }
+      let mx0 = Infinity, my0 = Infinity, mx1 = -Infinity, my1 = -Infinity;
+      for (let q = 0; q + 3 < run.mapRects.length; q += 4) {
+        mx0 = Math.min(mx0, run.mapRects[q]); my0 = Math.min(my0, run.mapRects[q + 1]);
+        mx1 = Math.max(mx1, run.mapRects[q + 2]); my1 = Math.max(my1, run.mapRects[q + 3]);
+      }
+      if (isFinite(mx0)) room(mx0, my0, mx1, my1);
+    }
     if (!isFinite(x0)) { x0 = -1; y0 = -1; x1 = 1; y1 = 1; }
     const pad = 0.06 * Math.max(x1 - x0, y1 - y0, 1);
     setView(x0 - pad, y0 - pad, x1 + pad, y1 + pad);
@@ -413,9 +451,6 @@
     for (let x = Math.ceil(wx0 / step) * step; x <= wx1; x += step) { const [X] = toPx(p, x, 0); ctx.moveTo(X, 0); ctx.lineTo(X, p.h); }
     for (let y = Math.ceil(wy0 / step) * step; y <= wy1; y += step) { const [, Y] = toPx(p, 0, y); ctx.moveTo(0, Y); ctx.lineTo(p.w, Y); }
     ctx.stroke();
-    ctx.fillStyle = '#888'; ctx.font = '10px sans-serif';
-    for (let x = Math.ceil(wx0 / step) * step; x <= wx1; x += step) { const [X] = toPx(p, x, 0); ctx.fillText(+x.toFixed(6) + '', X + 2, p.h - 3); }
-    for (let y = Math.ceil(wy0 / step) * step; y <= wy1; y += step) { const [, Y] = toPx(p, 0, y); ctx.fillText(+y.toFixed(6) + '', 2, Y - 2); }
     const a = run.world.arena;
     if (a && a.min) {
       const [X0, Y0] = toPx(p, a.min[0], a.max[1]), [X1, Y1] = toPx(p, a.max[0], a.min[1]);
@@ -444,6 +479,17 @@
     const g = run.goal.position, [GX, GY] = toPx(p, g[0], g[1]), gr = Math.max(3, (run.goal.tolerance || 0) * state.view.s);
     ctx.strokeStyle = C.goal; ctx.lineWidth = 1.5; ctx.beginPath(); ctx.arc(GX, GY, gr, 0, 2 * Math.PI); ctx.stroke();
     ctx.beginPath(); ctx.moveTo(GX - 5, GY - 5); ctx.lineTo(GX + 5, GY + 5); ctx.moveTo(GX - 5, GY + 5); ctx.lineTo(GX + 5, GY - 5); ctx.stroke();
+    // The axis numbers last, on a white band along the bottom and the left edge, so that
+    // no wall or map cell hides them.
+    ctx.font = '11px sans-serif';
+    ctx.fillStyle = 'rgba(255, 255, 255, 0.85)';
+    ctx.fillRect(0, p.h - 15, p.w, 15);
+    let left = 0;
+    for (let y = Math.ceil(wy0 / step) * step; y <= wy1; y += step) left = Math.max(left, ctx.measureText(+y.toFixed(6) + '').width);
+    ctx.fillRect(0, 0, left + 5, p.h - 15);
+    ctx.fillStyle = '#666';
+    for (let x = Math.ceil(wx0 / step) * step; x <= wx1; x += step) { const [X] = toPx(p, x, 0); if (X > left + 5) ctx.fillText(+x.toFixed(6) + '', X + 2, p.h - 3); }
+    for (let y = Math.ceil(wy0 / step) * step; y <= wy1; y += step) { const [, Y] = toPx(p, 0, y); if (Y < p.h - 15) ctx.fillText(+y.toFixed(6) + '', 2, Y - 2); }
     p.staticLayer = c;
     p.staticKey = viewKey() + JSON.stringify([layers.obstacles, layers.ranges]);
   }
@@ -699,7 +745,7 @@
     }
     const X = t => box.x0 + ((t - sc.x0) / (sc.x1 - sc.x0)) * (box.x1 - box.x0);
     const Y = v => box.y1 - ((v - sc.y0) / (sc.y1 - sc.y0)) * (box.y1 - box.y0);
-    ctx.font = '10px sans-serif'; ctx.fillStyle = '#666';
+    ctx.font = '11px sans-serif'; ctx.fillStyle = '#666';
     for (let q = 0; q <= 4; q++) {
       const v = sc.y0 + (q / 4) * (sc.y1 - sc.y0), y = Y(v);
       ctx.fillText(+v.toPrecision(3) + '', 2, y + 3);
