@@ -720,3 +720,6 @@ cli_test_forbid(warn_tight_run_quiet 0 ".*" "warning" run -q ${tight})
 cli_test_forbid(warn_tight_validate_quiet 0 "OK " "warning" validate -q ${tight})
 cli_test_forbid(warn_tight_check_quiet 0 "PASS " "warning" check -q ${tight})
 cli_test_forbid(warn_roomy_wedge 0 "OK " "warning" validate ${tight} --set formation.spacing=0.15)
+
+# Counts print whole in compare's table (11509 robot-steps, never 1.151e+04).
+cli_test_forbid(compare_counts_whole 0 "safety_interventions.* 11509 " "e\\+0" compare ${PROJECT_SOURCE_DIR}/worlds/safety/deadlock_cbf.yaml --set time.duration=120)

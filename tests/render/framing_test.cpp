@@ -258,3 +258,13 @@ TEST(TitleLine, TitleAndCaptionNeverOverlap) {
   auto utf = fit_title_line("ééééé", "", 35, 10, 10, 5, width);
   EXPECT_EQ(utf.title, "éé\u2026");
 }
+
+// No text below 11 px at the default sizes: frames (1280x720), figures (1280x800), the
+// page's charts and compare.png's 640x400 panels, whose ticks were 8 px; a thumbnail
+// below 240 px a side may go to 8 px.
+TEST(Framing, TextIsAtLeastElevenPixelsAtTheDefaultSizes) {
+  for (const auto& [w, h] : {std::pair{1280, 720}, std::pair{1280, 800}, std::pair{640, 400}, std::pair{320, 240}})
+    EXPECT_GE(formation::render::detail::text_px(w, h), 11) << w << "x" << h;
+  EXPECT_EQ(formation::render::detail::text_px(200, 120), 8);
+  EXPECT_EQ(formation::render::detail::text_px(640, 400), 11);
+}
