@@ -41,12 +41,25 @@ bool StallMonitor::held_by_own_discs(const Reference& ref) const {
   });
 }
 
+bool StallMonitor::member_held_by_own_discs(const State& s) const {
+  const Team& team = c_.team();
+  const std::vector<Obstacle>& own = c_.virtual_obstacles();
+  for (std::size_t i = 0; i < w_.robots.size(); ++i) {
+    if (!team.member[i] || team.leads(i) || !s.is_present(i)) continue;
+    const double r = w_.robots[i].radius;
+    for (const Obstacle& o : own)
+      if (clearance(s.position[i], Disc{o.position, o.radius}) - r <= w_.stall.obstacle_range) return true;
+  }
+  return false;
+}
+
 void StallMonitor::observe(const State& s, const Reference& ref) {
   const StallSpec& st = w_.stall;
   const double to_goal = (ref.position - goal_).norm();
   // Once the reference body has reached the goal, no escape starts: a slow approach that
   // settles just outside the tolerance is the end of the task, not a trap.
   reached_ = reached_ || to_goal <= w_.goal.tolerance;
+  holding_ = false;
   if (leg_until_) walk(s, ref);
   // The virtual discs go once the reference body is out of every disc's reach and nearer
   // the goal, by a disc's radius, than where the trap held it (or at the goal).
@@ -59,13 +72,17 @@ void StallMonitor::observe(const State& s, const Reference& ref) {
       for (std::size_t k : trap_.members) nearest = std::min(nearest, clearance(goal_, trap_discs_[k]));
       past = to_goal < nearest;
     }
-    if (reached_ || past || (away && to_goal < *episode_goal_distance_ - st.obstacle_radius)) {
+    // Not while a member is still held: a follower within reach of a disc (the disc that
+    // fills the trap covers it) is being pushed out, and would fall back into the trap.
+    if ((reached_ || past || (away && to_goal < *episode_goal_distance_ - st.obstacle_radius)) &&
+        !member_held_by_own_discs(s)) {
       c_.clear_virtual_obstacles();
       episode_goal_distance_.reset();
       filling_ = false;
     }
   }
-  const bool slow = ref.velocity.norm() < st.speed && to_goal > w_.goal.tolerance;
+  // Holding at a waypoint for the followers is no stall.
+  const bool slow = ref.velocity.norm() < st.speed && to_goal > w_.goal.tolerance && !holding_;
   if (!slow) {
     slow_since_.reset();
     return;
@@ -149,6 +166,9 @@ void StallMonitor::escape(const State& s, const Reference& ref, bool own) {
     plan_ = {ref.position + st.walk_distance * Vec2(std::cos(a), std::sin(a))};
   }
   leg_ = 0;
+  // The last waypoint of the way out of the trap (those after it go round it).
+  exit_end_ = 0;
+  while (exit_end_ + 1 < plan_.size() && (plan_[exit_end_] - trap_.centre).norm() < trap_.radius + clear - 1e-9) ++exit_end_;
   best_gap_ = (ref.position - plan_[0]).norm();
   leg_until_ = s.time + st.walk_time;
   walk(s, ref);
@@ -169,6 +189,28 @@ void StallMonitor::walk(const State& s, const Reference& ref) {
   }
   const double clear = w_.max_robot_radius() + w_.controller.obstacle_range + 1.0;
   const double near = std::max(kNear, w_.goal.tolerance);
+  // Round the trap, the followers trail behind the reference body, each drawn straight
+  // at it: once the trap stands between a member and it, it holds where it is; held for
+  // walk_time, it walks back a waypoint, from where the member can see it and come
+  // round, and then on again (at most four times a waypoint, and 12 walk_time in all: a
+  // member that cannot come is then left behind).
+  holding_ = false;
+  if (leg_ > exit_end_ && held_for_ < 12 * w_.stall.walk_time && member_held(s, p, p, false)) {
+    held_for_ += w_.time.dt;
+    if (!blocked_since_) blocked_since_ = s.time;
+    if (s.time - *blocked_since_ >= w_.stall.walk_time && backs_ < 4 * plan_.size()) {
+      --leg_;
+      ++backs_;
+      blocked_since_ = s.time;
+      going_back_ = true;
+    }
+    holding_ = true;
+    leg_until_ = s.time + w_.stall.walk_time;
+    c_.set_goal(going_back_ ? plan_[leg_] : p);
+    return;
+  }
+  blocked_since_.reset();
+  going_back_ = false;
   // Steer to the next point as soon as this one is reached or the next can be seen past
   // the trap; past the last, back to the goal.
   for (;;) {
@@ -177,7 +219,31 @@ void StallMonitor::walk(const State& s, const Reference& ref) {
     const bool reached = (p - plan_[leg_]).norm() <= near;
     const bool sees = !trap_.members.empty() && segment_clear(trap_discs_, trap_, p, next, clear);
     if (!reached && !sees) break;
+    // Not on from the end of the way out while a member is still inside the trap's circle: the
+    // reference body holds at this waypoint, and the followers it attracts come out of the
+    // trap to it (for up to 3 walk_time; a member that cannot is then left behind).
+    if (leg_ == exit_end_ && member_held(s, p, p, true)) {
+      if (!waiting_since_) waiting_since_ = s.time;
+      if (s.time - *waiting_since_ < 3 * w_.stall.walk_time) {
+        leg_until_ = s.time + w_.stall.walk_time;
+        holding_ = true;
+        c_.set_goal(plan_[leg_]);
+        return;
+      }
+    }
+    waiting_since_.reset();
     if (last) {
+      // Not over while the trap stands between a member and the goal: a follower that
+      // trails round the trap would be drawn back into it once the reference body makes
+      // for the goal. It holds at the last waypoint, in sight of the goal, until they
+      // come (within the 12 walk_time of holding).
+      if (held_for_ < 12 * w_.stall.walk_time && member_held(s, p, goal_, false)) {
+        held_for_ += w_.time.dt;
+        holding_ = true;
+        leg_until_ = s.time + w_.stall.walk_time;
+        c_.set_goal(plan_[leg_]);
+        return;
+      }
       end_walk();
       return;
     }
@@ -196,6 +262,26 @@ void StallMonitor::end_walk() {
   c_.set_goal(goal_);  // the detour is over: back to the goal
   plan_.clear();
   leg_until_.reset();
+  waiting_since_.reset();
+  blocked_since_.reset();
+  holding_ = going_back_ = false;
+  backs_ = 0;
+  held_for_ = 0;
+}
+
+bool StallMonitor::member_held(const State& s, const Vec2& from, const Vec2& at, bool inside) const {
+  if (trap_.members.empty()) return false;
+  const Team& team = c_.team();
+  // A member this near the reference body goes where it goes.
+  const double with = 2 * (kNear + w_.max_robot_radius());
+  for (std::size_t i = 0; i < w_.robots.size(); ++i) {
+    if (!team.member[i] || team.leads(i) || !s.is_present(i)) continue;
+    if (inside ? (s.position[i] - trap_.centre).norm() < trap_.radius
+               : (s.position[i] - from).norm() > with &&
+                     !segment_clear(trap_discs_, trap_, s.position[i], at, w_.robots[i].radius))
+      return true;
+  }
+  return false;
 }
 
 void StallMonitor::find(const State& s, const Reference& ref) {

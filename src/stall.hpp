@@ -45,6 +45,12 @@ class StallMonitor {
   void find(const State& s, const Reference& ref);
   // Whether the reference body is within reach of one of the escape's virtual discs.
   bool held_by_own_discs(const Reference& ref) const;
+  // Whether a member other than the reference body is within reach of one of them.
+  bool member_held_by_own_discs(const State& s) const;
+  // Whether a member other than the reference body (at `from`) is held: `inside` the
+  // trap's circle, or else farther from `from` than a few metres with the trap between it
+  // and `at`.
+  bool member_held(const State& s, const Vec2& from, const Vec2& at, bool inside) const;
   // The obstacles where they are in s (absent ones far away), as discs.
   std::vector<Disc> discs(const State& s) const;
 
@@ -66,8 +72,15 @@ class StallMonitor {
   // random_walk: the detour's waypoints and the one steered to.
   std::vector<Vec2> plan_;
   std::size_t leg_ = 0;
+  std::size_t exit_end_ = 0;  // the last waypoint of the way out
   double best_gap_ = 0;  // the nearest it has come to that waypoint, m
   std::optional<double> leg_until_;  // when the detour gives up, unless it gets nearer first
+  std::optional<double> waiting_since_;  // holding at a waypoint for members in the trap, since
+  std::optional<double> blocked_since_;  // round the trap: since when the trap hides a member
+  bool holding_ = false;     // held this step for a member (no stall)
+  bool going_back_ = false;  // walking back a waypoint for a member the trap hides
+  std::size_t backs_ = 0;    // waypoints walked back in this detour
+  double held_for_ = 0;      // how long it has held round the trap in this detour, s
   Trap trap_;
   std::vector<Disc> trap_discs_;
   // virtual_obstacle: the reference body's goal distance at the episode's first stall;

@@ -301,3 +301,24 @@ TEST(Stall, AFollowerIsNamedOnlyAfterTheWholeStallTime) {
   w = formation::load_world_file(std::string(FORMATION_WORLDS_DIR) + "/lab/door_held.yaml", {}, {{"time.duration", d.str()}});
   EXPECT_EQ(formation::run_world(w).robot_stalls.size(), 2u);
 }
+
+// The escapes take the whole team out (docs/escapes.md, random_walk's "The whole team"
+// and virtual_obstacle's "Going"): on three traps that held followers back before (a weak
+// attraction, a team off the trap's axis, a goal just behind the back wall), each escape
+// brings every seed's team to the goal, every follower within 4 m of the leader at the
+// end, without a contact; with no escape, none does. Before this, random_walk reached 0,
+// 0 and 1 of the ten seeds and virtual_obstacle 0, 1 and 10.
+TEST(Escape, EscapesTakeTheWholeTeamOut) {
+  for (const char* name : {"weak_alpha", "off_axis", "goal_behind"})
+    for (const char* escape : {"none", "random_walk", "virtual_obstacle"}) {
+      int passed = 0;
+      for (int seed = 0; seed < 10; ++seed) {
+        const formation::World w =
+            formation::load_world_file(std::string(FORMATION_WORLDS_DIR) + "/traps/held/" + name + ".yaml", {},
+                                       {{"stall.escape", escape}, {"seed", std::to_string(seed)}});
+        const formation::Summary s = formation::run_world(w);
+        passed += s.expect_passed && s.at_goal_at_end && s.max_follower_distance && *s.max_follower_distance < 4;
+      }
+      EXPECT_EQ(passed, std::string(escape) == "none" ? 0 : 10) << name << " under " << escape;
+    }
+}

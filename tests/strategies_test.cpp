@@ -558,9 +558,11 @@ const std::pair<const char*, std::pair<std::uint64_t, std::uint64_t>> kGolden[] 
     {"compare/distance", {0x69461803f509f4b5ull, 0x297a1a07b2f46195ull}},
     {"compare/behavior", {0xb23db0901b4723ebull, 0xf6bca08bae6a174bull}},
     // The two escapes were rebuilt on purpose (issue 22: detours round the trap, one disc
-    // filling it), which moved these two; the laws' five did not move.
-    {"strategies/trap_random_walk", {0x4507e06e83083836ull, 0}},
-    {"strategies/trap_virtual_obstacle", {0x61d2642130beae0dull, 0}},
+    // filling it), which moved these two; the laws' five did not move. They moved again
+    // when the escapes learnt to bring the whole team out (random_walk holds for
+    // followers the trap hides, virtual_obstacle keeps its disc while it holds one).
+    {"strategies/trap_random_walk", {0x89efe4bc83ac4555ull, 0}},
+    {"strategies/trap_virtual_obstacle", {0xb7141adbcda89f23ull, 0}},
     // Differential-drive robots (docs/robots.md): a Robotarium team, TurtleBots through a
     // gap, and wheels that clip.
     {"compare/robots/leader_follower", {0xf960a6f4d124b1beull, 0xf3b81aeddd5ddcc5ull}},
