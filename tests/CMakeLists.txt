@@ -723,3 +723,7 @@ cli_test_forbid(warn_roomy_wedge 0 "OK " "warning" validate ${tight} --set forma
 
 # Counts print whole in compare's table (11509 robot-steps, never 1.151e+04).
 cli_test_forbid(compare_counts_whole 0 "safety_interventions.* 11509 " "e\\+0" compare ${PROJECT_SOURCE_DIR}/worlds/safety/deadlock_cbf.yaml --set time.duration=120)
+add_test(NAME docs.run_numbers
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/docs_run_numbers.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/docs_run_numbers)
+set_tests_properties(docs.run_numbers PROPERTIES PASS_REGULAR_EXPRESSION "PASS: the pages")
