@@ -726,3 +726,28 @@ TEST(SafetyCbf, TheDefaultGainLetsSmallRobotsBrake) {
   const double h = std::sqrt(2 * 4.0 * 0.14);
   EXPECT_NEAR(braking(", gain: 1"), 0.5 * h * h * h, 1e-6);  // positions held in single precision
 }
+
+// The same in a whole run (worlds/lab/cbf_brake.yaml): GRITSbots in a wedge whose diagonal
+// neighbours are 2.3 cm beyond the safety distance. Under gain 1 the leader coasts out of
+// the goal's tolerance (17 cm past it) before it comes back; under the default gain it
+// stays within it (6 cm past, as the law alone brakes) and the filter changes nothing.
+TEST(SafetyCbf, TheDefaultGainKeepsSmallRobotsAtTheirGoal) {
+  auto farthest = [](const char* gain) {
+    std::vector<formation::Override> o;
+    if (*gain) o.push_back({"safety.gain", gain});
+    const World w = formation::load_world_file(std::string(FORMATION_WORLDS_DIR) + "/lab/cbf_brake.yaml", {}, o);
+    double x = -1e9;
+    formation::FunctionRecorder track([&](const formation::StepView& v) { x = std::max(x, v.state.position[w.leader].x()); });
+    formation::RunOptions opt;
+    opt.recorders.push_back(&track);
+    const formation::Summary s = formation::run_world(w, opt);
+    EXPECT_TRUE(s.expect_passed) << gain;
+    return std::make_pair(x - w.goal.position.x(), s.safety->interventions);
+  };
+  const auto [past_default, changed_default] = farthest("");
+  const auto [past_one, changed_one] = farthest("1");
+  EXPECT_LT(past_default, 0.1);  // within the goal's tolerance
+  EXPECT_EQ(changed_default, 0);
+  EXPECT_GT(past_one, 0.15);     // out of it
+  EXPECT_GT(changed_one, 100);
+}
