@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(formation VERSION 0.2.0 LANGUAGES CXX
-        DESCRIPTION "Leader-follower APF formation control on Box2D")
+        DESCRIPTION "Multi-robot formation control on Box2D: six strategies, robot models, rooms, safety filters")
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -34,7 +34,9 @@ b2Vec2 to_b2(const Vec2& v, What&& what) {
   return b2Vec2(to_float(v.x(), what), to_float(v.y(), what));
 }
 
-// Static discs for the obstacles, then dynamic discs for the robots (awake, fixed
+// Static bodies for the obstacles, each of its shape (a disc, a box, a polygon's convex
+// pieces, a wall's capsules, a map's merged cells; kinematic for one that moves), then
+// dynamic discs for the robots (awake, fixed
 // rotation, no damping, no gravity, frictionless, the world's mass). Returns the
 // robots' bodies in World::robots order.
 // Moving obstacles are kinematic bodies at their velocity; those an event adds start

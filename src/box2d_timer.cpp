@@ -9,8 +9,9 @@
 // to the first definition in the process's lookup order. libformation comes before
 // libbox2d there in every program that links it (the command, a user's program against
 // the installed package, the Python module), so these definitions take their place.
-// tests/box2d_timer_test.cpp checks that they are in force in each, with a program that
-// does not load libformation as its negative control. A program that links libbox2d
+// tests/box2d_timers.sh (ctest cli.box2d_timers_are_no_ops, with box2d_timer_probe.cpp) checks
+// that they are in force in each, with a program that does not load libformation as its
+// negative control. A program that links libbox2d
 // ahead of libformation keeps Box2D's own timers: its steps are slower, not different.
 //
 // Nothing else changes: the timers never feed back into the solver, so every position

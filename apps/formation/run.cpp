@@ -60,7 +60,7 @@ void setup_run(CLI::App& app, int& code) {
 #endif
       "Files appear only when the run completes. Examples:\n"
       "  formation run worlds/paper.yaml --out out/paper\n"
-      "  formation run worlds/strategies/leader_follower.yaml --out out/lf\n"
+      "  formation run worlds/compare/leader_follower.yaml --out out/lf\n"
       "  formation run worlds/paper.yaml --view paper.html\n"
 #ifdef FORMATION_HAVE_RENDERER
       "  formation run worlds/paper.yaml --frames out/frames --frame-every 50 --video out/paper.mp4\n"

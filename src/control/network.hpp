@@ -1,5 +1,5 @@
 #pragma once
-// Communication (issue "sensing, communication, faults"): states travel as messages along
+// Communication (docs/sensing.md): states travel as messages along
 // the graph (a range, fixed edges, or every pair), `delay` steps late, each lost
 // (Bernoulli or Gilbert-Elliott) by a draw keyed on (seed, step, receiver, sender).
 // Every receiver keeps the last message from each robot it is linked to, and the

@@ -1,5 +1,5 @@
 #pragma once
-// Sensing (issue "sensing, communication, faults"): what robot i perceives of the other
+// Sensing (docs/sensing.md): what robot i perceives of the other
 // bodies. A body farther than i's range, surface to surface, is not sensed; a sensed one
 // is seen where it was `delay` steps ago (before step 0: where it started), displaced by
 // a Gaussian error per axis drawn from a key of (seed, step sensed, observer, body), so

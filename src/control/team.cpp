@@ -1,5 +1,5 @@
 // The parts every strategy shares: the controller base, faults, succession and the
-// re-formed shape (issue "reconfiguration").
+// re-formed shape (docs/faults.md).
 #include <formation/controller.hpp>
 
 #include "../geometry/assignment.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// The `expect:` block (what a run must show; README "World files"): its parse (stage
+// The `expect:` block (what a run must show; docs/worlds.md "expect"): its parse (stage
 // one) and its compile into World::expect, with its errors at the line (stage two).
 
 #include "reader.hpp"
