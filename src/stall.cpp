@@ -74,11 +74,15 @@ void StallMonitor::observe(const State& s, const Reference& ref) {
     }
     // Not while a member is still held: a follower within reach of a disc (the disc that
     // fills the trap covers it) is being pushed out, and would fall back into the trap.
-    if ((reached_ || past || (away && to_goal < *episode_goal_distance_ - st.obstacle_radius)) &&
-        !member_held_by_own_discs(s)) {
+    // For at most 12 stall.time: a follower that rests against a disc is not held.
+    const bool done = reached_ || past || (away && to_goal < *episode_goal_distance_ - st.obstacle_radius);
+    if (!done) discs_due_.reset();
+    else if (!discs_due_) discs_due_ = s.time;
+    if (done && (!member_held_by_own_discs(s) || s.time - *discs_due_ >= 12 * st.time)) {
       c_.clear_virtual_obstacles();
       episode_goal_distance_.reset();
       filling_ = false;
+      discs_due_.reset();
     }
   }
   // Holding at a waypoint for the followers is no stall.

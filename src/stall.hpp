@@ -88,6 +88,7 @@ class StallMonitor {
   // centre offset_ (m) along right_ from the trap's.
   std::optional<double> episode_goal_distance_;
   bool filling_ = false;
+  std::optional<double> discs_due_;  // since when the discs would go but for a held member
   Vec2 expel_ = Vec2::Zero(), right_ = Vec2::Zero(), goal_side_ = Vec2::Zero();
   double offset_ = 0;
 };
