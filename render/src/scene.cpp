@@ -26,6 +26,20 @@ std::string law_label(const World& world) {
   if (world.safety.type != SafetyType::None) out += world.safety.type == SafetyType::Cbf ? ", cbf" : ", orca";
   return out;
 }
+
+// What the world's heading models draw (headings() below), for the legend.
+struct HeadingMarks {
+  bool heading = false, wheels = false, dot = false;
+};
+HeadingMarks heading_marks(const World& world) {
+  HeadingMarks m;
+  for (const Robot& r : world.robots) {
+    m.heading = m.heading || r.model.heading();
+    m.wheels = m.wheels || r.model.type == ModelType::DifferentialDrive;
+    m.dot = m.dot || (r.model.heading() && r.model.control_point > r.radius / 2);
+  }
+  return m;
+}
 }  // namespace
 
 // ---- setup ---------------------------------------------------------------------------
@@ -42,16 +56,10 @@ std::vector<std::pair<Mark, std::string>> Renderer::Impl::legend_rows_for(const 
   legend_rows.push_back({Mark::Goal, "goal"});
   if (opt.trails) legend_rows.push_back({Mark::Trail, "trail"});
   if (opt.links && followers) legend_rows.push_back({Mark::Link, "leader link"});
-  bool heading = false, wheels = false, dot = false;
-  for (const Robot& r : world.robots) {
-    heading = heading || r.model.heading();
-    wheels = wheels || r.model.type == ModelType::DifferentialDrive;
-    dot = dot || (r.model.heading() && r.model.control_point > r.radius / 2);
-  }
-  // What a heading model draws (headings() below): the tick, the wheels, the dot.
-  if (heading)
-    legend_rows.push_back({Mark::Heading, std::string("heading") + (wheels ? ", wheels" : "") +
-                                              (dot ? ", control point (the law's dot)" : "")});
+  // What a heading model draws: the tick, the wheels, the dot.
+  if (const HeadingMarks m = heading_marks(world); m.heading)
+    legend_rows.push_back({Mark::Heading, std::string("heading") + (m.wheels ? ", wheels" : "") +
+                                              (m.dot ? ", control point (the law's dot)" : "")});
   if (world.formation) legend_rows.push_back({Mark::Slot, "slot (" + world.formation->shape + ")"});
   if (world.controller.type == ControllerType::VirtualStructure) legend_rows.push_back({Mark::Body, "virtual body"});
   if (world.stall.escape == Escape::VirtualObstacle) legend_rows.push_back({Mark::Virtual, "virtual obstacle"});
@@ -189,14 +197,11 @@ void Renderer::Impl::draw_legend() {
         flush_all();
         const double w = std::max(0.75, line_w() * 0.8);
         add_segment(sx, y, sx + r, y, w, kText);
-        bool wheels = false, dot = false;
-        for (const Robot& rb : world.robots) {
-          wheels = wheels || rb.model.type == ModelType::DifferentialDrive;
-          dot = dot || (rb.model.heading() && rb.model.control_point > rb.radius / 2);
-        }
-        if (wheels)
-          for (double side : {-1.0, 1.0}) add_segment(sx - 0.35 * r, y + side * 0.8 * r, sx + 0.35 * r, y + side * 0.8 * r, w * 1.5, kText);
-        if (dot) add_disc(sx + 0.6 * r, y, std::max(1.5, 0.2 * r), kText, kText, 0.0);
+        const HeadingMarks m = heading_marks(world);
+        if (m.wheels)
+          for (double side : {-1.0, 1.0})
+            add_segment(sx - 0.35 * r, y + side * 0.8 * r, sx + 0.35 * r, y + side * 0.8 * r, w * 1.5, kText);
+        if (m.dot) add_disc(sx + 0.6 * r, y, std::max(1.5, 0.2 * r), kText, kText, 0.0);
         break;
       }
       case Mark::Heat:
