@@ -380,6 +380,7 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("name", [](const World& w) { return w.name; })
       .def_property_readonly("source", [](const World& w) { return w.source; })
       .def_property_readonly("seed", [](const World& w) { return w.seed; })
+      .def_property_readonly("warnings", [](const World& w) { return w.warnings; })
       .def_property_readonly("dt", [](const World& w) { return w.time.dt; })
       .def_property_readonly("steps", [](const World& w) { return w.time.steps; })
       .def_property_readonly("duration", [](const World& w) { return w.time.duration; })

@@ -25,6 +25,7 @@ import json
 import math
 import os
 import tempfile
+import warnings as _warnings
 
 import numpy as np
 
@@ -119,7 +120,18 @@ def load(world, set=None, name=None):
     ``set``: ``{"controller.beta": 2, ...}`` or pairs, applied like ``--set KEY=VALUE``
     (values may be Python numbers, lists or None, or YAML text). ``name`` is the source
     named in messages for text and dicts. Raises LoadError with file, line and column; for
-    a dict, line and column are None and ``path`` names the key (``robots.b.radius``)."""
+    a dict, line and column are None and ``path`` names the key (``robots.b.radius``).
+    What the loader warns about (``FILE:LINE:COL: warning: ...``, as ``formation
+    validate`` prints it) is in the World's ``warnings`` and issued as a Python
+    ``UserWarning`` (``warnings.simplefilter("ignore")`` silences it, as ``-q`` does)."""
+    w = _load(world, set, name)
+    if not isinstance(world, World):  # a World given again was warned about when loaded
+        for message in w.warnings:
+            _warnings.warn(message, UserWarning, stacklevel=2)
+    return w
+
+
+def _load(world, set, name):
     if isinstance(world, World):
         if set:
             raise ValueError("set= applies while loading; load the world again from its file")

@@ -32,3 +32,4 @@ def test_example_runs(code, tmp_path, monkeypatch):
     os.symlink(ROOT / "worlds", tmp_path / "worlds")
     monkeypatch.chdir(tmp_path)
     exec(compile(code, "<docs example>", "exec"), {"__name__": "__doc_example__"})
+
