@@ -11,7 +11,7 @@
 //     build/bench/formation_rooms_bench [--rounds 5] [--steps 200]
 #include "median.hpp"
 #include <formation/controller.hpp>
-#include <formation/geometry.hpp>
+#include <formation/clearance.hpp>
 #include <formation/simulation.hpp>
 #include <formation/world_loader.hpp>
 

@@ -2,7 +2,7 @@
 // proper is formation/__init__.py; this file only moves data across and releases the GIL
 // while C++ works. Drawing is formation._render (render.cpp), imported on first use so
 // that `import formation` maps no GL library.
-#include <formation/geometry.hpp>
+#include <formation/clearance.hpp>
 #include <formation/plugin.hpp>
 #include <formation/run.hpp>
 #include <formation/safety.hpp>

@@ -2,7 +2,7 @@
 // Output files: each written aside under a temporary name and renamed into place only
 // when the run has completed, so a file is whole or absent.
 
-#include <formation/geometry.hpp>
+#include <formation/clearance.hpp>
 #include <formation/output_dir.hpp>
 #include <formation/recorder.hpp>
 #include <formation/simulation.hpp>

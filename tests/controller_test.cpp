@@ -119,10 +119,10 @@ TEST(Controller, SaturationCapsTheCommand) {
   ControllerParams c;
   c.max_accel = 2.0;
   c.max_speed = 100.0;
-  const Vec2 u = apf::limit(c, Vec2(30, 40), Vec2::Zero(), 0.01);
+  const Vec2 u = apf::saturate(c, Vec2(30, 40), Vec2::Zero(), 0.01);
   EXPECT_NEAR(u.norm(), 2.0, 1e-12);
   EXPECT_NEAR(u.x() / u.y(), 0.75, 1e-12);
-  EXPECT_EQ(apf::limit(c, Vec2(0.3, -0.4), Vec2::Zero(), 0.01), Vec2(0.3, -0.4));
+  EXPECT_EQ(apf::saturate(c, Vec2(0.3, -0.4), Vec2::Zero(), 0.01), Vec2(0.3, -0.4));
 }
 
 TEST(Controller, SpeedLimitLandsOnMaxSpeed) {
@@ -131,10 +131,10 @@ TEST(Controller, SpeedLimitLandsOnMaxSpeed) {
   c.max_speed = 2.0;
   const double h = 0.1;
   const Vec2 v(1.9, 0.3);
-  const Vec2 u = apf::limit(c, Vec2(3, 1), v, h);
+  const Vec2 u = apf::saturate(c, Vec2(3, 1), v, h);
   EXPECT_NEAR((v + h * u).norm(), 2.0, 1e-12);
   // Under the limit the command passes unchanged.
-  EXPECT_EQ(apf::limit(c, Vec2(0.1, 0), Vec2(0.5, 0), h), Vec2(0.1, 0));
+  EXPECT_EQ(apf::saturate(c, Vec2(0.1, 0), Vec2(0.5, 0), h), Vec2(0.1, 0));
 }
 
 TEST(Controller, ContactAndCoincidentCentresStayFinite) {

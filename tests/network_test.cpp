@@ -2,7 +2,7 @@
 // forms, loss rates against their laws, delay as an exact shift, link events, stale
 // leader states, and determinism of the draws.
 #include <formation/controller.hpp>
-#include <formation/network.hpp>
+#include <formation/graph.hpp>
 #include <formation/run.hpp>
 #include <formation/world_loader.hpp>
 

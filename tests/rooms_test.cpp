@@ -3,7 +3,7 @@
 // many segments, the map's pixels and cells, the rectangle merge, contacts with every
 // shape, and the loader's refusals at their line. Each check has a negative control.
 #include <formation/controller.hpp>
-#include <formation/geometry.hpp>
+#include <formation/clearance.hpp>
 #include <formation/run.hpp>
 #include <formation/world_loader.hpp>
 

@@ -335,7 +335,7 @@ class Reference {
         }
         default: break;
       }
-      u[i] = formation::apf::limit(cp, a, v, w_.time.dt);
+      u[i] = formation::apf::saturate(cp, a, v, w_.time.dt);
     }
     if (type == formation::ControllerType::VirtualStructure) {
       double e = 0;

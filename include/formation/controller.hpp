@@ -4,8 +4,8 @@
 /// the paper's APF law (docs/model.md), which the other strategies share for avoidance.
 /// No Box2D: a controller sees a state snapshot only.
 
-#include <formation/geometry.hpp>
-#include <formation/network.hpp>
+#include <formation/clearance.hpp>
+#include <formation/graph.hpp>
 #include <formation/shape.hpp>
 #include <formation/state.hpp>
 #include <formation/world.hpp>
@@ -55,9 +55,14 @@ Vec2 goal_attraction(const ControllerParams& c, const Vec2& p_leader, const Vec2
 /// U = alpha_g/2 |p_L - p_g|^2 (eq 0.15).
 double goal_potential(const ControllerParams& c, const Vec2& p_leader, const Vec2& goal);
 
-/// Steps 2-3 of the discrete step: saturation to max_accel, then the speed limit
-/// on v + h*a. Returns the commanded u.
-Vec2 limit(const ControllerParams& c, const Vec2& a, const Vec2& v, double h);
+/// Steps 2-3 of the discrete step, every law's saturation: |a| to max_accel, then the
+/// speed limit on v + h*a. Returns the commanded u, m/s^2 (a, u in m/s^2; v in m/s; h in s).
+Vec2 saturate(const ControllerParams& c, const Vec2& a, const Vec2& v, double h);
+/// Deprecated: saturate()'s old name, kept for one release.
+[[deprecated("formation::apf::limit is now formation::apf::saturate")]] inline Vec2 limit(
+    const ControllerParams& c, const Vec2& a, const Vec2& v, double h) {
+  return saturate(c, a, v, h);
+}
 
 }  // namespace apf
 

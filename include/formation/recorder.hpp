@@ -3,8 +3,8 @@
 /// What a run observes, step by step (ARGoS's loop functions): every output is a
 /// Recorder fed one StepView per state, from step 0 to the last.
 
-#include <formation/geometry.hpp>
-#include <formation/network.hpp>
+#include <formation/clearance.hpp>
+#include <formation/graph.hpp>
 #include <formation/shape.hpp>
 #include <formation/simulation.hpp>
 #include <formation/safety.hpp>

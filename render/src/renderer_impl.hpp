@@ -4,7 +4,8 @@
 // heatmap.cpp (the potential under the scene), renderer.cpp (set-up and the public API).
 #include <formation/render/renderer.hpp>
 
-#include <formation/controller.hpp>
+#include <formation/shape.hpp>
+#include <formation/team.hpp>
 
 #include "gl.hpp"
 #include "layout.hpp"

@@ -52,7 +52,7 @@ class Apf final : public Controller {
       avoid_.add(slot, a, virtual_obstacles_);
       if (team_.leads(i)) a += apf::goal_attraction(c, p, goal_);
       a -= c.damping * s.velocity[i];
-      u[i] = apf::limit(c, a, s.velocity[i], w.time.dt);
+      u[i] = apf::saturate(c, a, s.velocity[i], w.time.dt);
     });
   }
 

@@ -58,7 +58,7 @@ double goal_potential(const ControllerParams& c, const Vec2& p_leader, const Vec
   return detail::shared::attraction_potential(c.goal_gain, (p_leader - goal).squaredNorm());
 }
 
-Vec2 limit(const ControllerParams& c, const Vec2& a_in, const Vec2& v, double h) {
+Vec2 saturate(const ControllerParams& c, const Vec2& a_in, const Vec2& v, double h) {
   Vec2 a = a_in;
   const double na = a.norm();
   if (na > c.max_accel) a *= c.max_accel / na;
@@ -129,7 +129,7 @@ void compute_controls_naive(const World& world, const State& state, std::vector<
     for_each_obstacle_now(world, state, [&](const Obstacle& o) { a += apf::obstacle_repulsion(c, p, r, o, world.goal.position, detail::map_of(world)); });
     if (i == world.leader) a += apf::goal_attraction(c, p, world.goal.position);
     a -= c.damping * state.velocity[i];
-    u[i] = apf::limit(c, a, state.velocity[i], world.time.dt);
+    u[i] = apf::saturate(c, a, state.velocity[i], world.time.dt);
   }
 }
 

@@ -120,7 +120,7 @@ class Behavior final : public Controller {
       }
       V += k.noise_weight * noise_[i];
       const Vec2 v_des = c.max_speed * V / std::max(1.0, V.norm());
-      u[i] = apf::limit(c, k.velocity_gain * (v_des - v), v, w.time.dt);
+      u[i] = apf::saturate(c, k.velocity_gain * (v_des - v), v, w.time.dt);
     });
   }
 

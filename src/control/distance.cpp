@@ -65,7 +65,7 @@ class Distance final : public Controller {
       Vec2 a;
       if (leads) a = c.goal_gain * (goal_ - p) - c.damping * v;
       else a = any ? Vec2(-k.formation_gain * grad - k.velocity_gain * dv) : Vec2(-c.damping * v);
-      u[i] = apf::limit(c, a + rep, v, w.time.dt);
+      u[i] = apf::saturate(c, a + rep, v, w.time.dt);
     });
   }
 

@@ -55,7 +55,7 @@ class LeaderFollower final : public Controller {
         a = k.formation_gain * (r[i] - p) + k.velocity_gain * (v_L - v);
       }
       avoid_.add(slot, a, virtual_obstacles_);
-      u[i] = apf::limit(c, a, v, w.time.dt);
+      u[i] = apf::saturate(c, a, v, w.time.dt);
     });
   }
 

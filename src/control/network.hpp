@@ -5,7 +5,7 @@
 // Every receiver keeps the last message from each robot it is linked to, and the
 // freshest leader state it has heard of (relayed hop by hop).
 
-#include <formation/network.hpp>
+#include <formation/graph.hpp>
 #include <formation/shape.hpp>
 #include <formation/state.hpp>
 #include <formation/world.hpp>

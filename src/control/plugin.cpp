@@ -315,7 +315,7 @@ class PluginController final : public Controller, private ControlView {
           << u[i].y() << ") for robot '" << w.robots[i].name << "' at step " << s.step;
         throw PluginError(m.str());
       }
-      u[i] = apf::limit(w.controller, u[i], s.velocity[i], w.time.dt);
+      u[i] = apf::saturate(w.controller, u[i], s.velocity[i], w.time.dt);
     }
     state_ = nullptr;
   }

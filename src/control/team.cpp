@@ -73,13 +73,13 @@ void Controller::compute(const State& state, std::vector<Vec2>& u) {
     for (std::size_t i = 0; i < u.size(); ++i) {
       if (member(i)) continue;
       const Vec2& v = state.velocity[i];
-      u[i] = team_.mode[i] == FailMode::Stop && state.is_present(i) ? apf::limit(c, -v / h, v, h) : Vec2::Zero();
+      u[i] = team_.mode[i] == FailMode::Stop && state.is_present(i) ? apf::saturate(c, -v / h, v, h) : Vec2::Zero();
     }
   if (team_.virtual_leader) {
     // Semi-implicit Euler, as Box2D moves a robot under the same law.
     Vec2& p = team_.virtual_position;
     Vec2& v = team_.virtual_velocity;
-    v += h * apf::limit(c, virtual_leader_command(p, v), v, h);
+    v += h * apf::saturate(c, virtual_leader_command(p, v), v, h);
     p += h * v;
   }
 }

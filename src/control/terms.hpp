@@ -1,7 +1,7 @@
 #pragma once
 // docs/model.md's single terms as inline helpers, shared by every strategy's avoidance.
 
-#include <formation/geometry.hpp>
+#include <formation/clearance.hpp>
 #include <formation/world.hpp>
 
 #include <algorithm>

@@ -33,7 +33,7 @@ class VirtualStructure final : public Controller {
       const Vec2& v = s.velocity[i];
       Vec2 a = k.formation_gain * (r[i] - p) + k.velocity_gain * (c_dot_ - v);
       avoid_.add(slot, a, virtual_obstacles_);
-      u[i] = apf::limit(c, a, v, w.time.dt);
+      u[i] = apf::saturate(c, a, v, w.time.dt);
     });
     // 3. the mean error over this step's slots (the members').
     double e = 0;

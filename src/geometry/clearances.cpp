@@ -1,4 +1,4 @@
-#include <formation/geometry.hpp>
+#include <formation/clearance.hpp>
 
 #include "../parallel.hpp"
 #include "neighbor_grid.hpp"

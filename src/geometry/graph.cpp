@@ -1,4 +1,4 @@
-#include <formation/network.hpp>
+#include <formation/graph.hpp>
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>

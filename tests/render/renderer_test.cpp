@@ -1,5 +1,5 @@
 #include <formation/controller.hpp>
-#include <formation/geometry.hpp>
+#include <formation/clearance.hpp>
 #include <formation/render/renderer.hpp>
 
 #include "test_worlds.hpp"
