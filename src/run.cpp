@@ -260,8 +260,7 @@ Summary run_world(const World& world, const RunOptions& options) {
   // frames) see each state before its step, as Recorder promises, so with them the run
   // observes in line.
   // Threads only where they pay: a world below kThreadedRobots runs on this thread alone.
-  const char* forced = std::getenv("FORMATION_THREADED_ROBOTS");  // measuring only (bench)
-  const std::size_t threaded = forced ? std::strtoull(forced, nullptr, 10) : detail::kThreadedRobots;
+  const std::size_t threaded = options.threaded_robots ? options.threaded_robots : detail::kThreadedRobots;
   // A large world claims the CPUs no other run or sweep holds (unless the thread count was
   // given), and keeps to one thread if it finds one: runs started together share the CPUs.
   const bool small = world.robots.size() < threaded;

@@ -531,13 +531,14 @@ TEST(Behavior, NoiseComesFromTheSeed) {
 namespace {
 
 // fnv1a of trajectory.csv and formation.csv of a shipped world.
-std::pair<std::uint64_t, std::uint64_t> hashes(const std::string& name) {
+std::pair<std::uint64_t, std::uint64_t> hashes(const std::string& name, std::size_t threaded_robots = 0) {
   using formation::test::fnv1a;
   using formation::test::read;
   const formation::test::TempDir tmp;
   const fs::path& dir = tmp.path();
   formation::RunOptions o;
   o.out_dir = (dir / "o").string();
+  o.threaded_robots = threaded_robots;
   formation::run_world(formation::load_world_file(std::string(FORMATION_WORLDS_DIR) + "/" + name + ".yaml"), o);
   // 0 for formation.csv where the world has no shape (and so no such file).
   const bool shaped = fs::exists(dir / "o" / "formation.csv");
@@ -585,16 +586,15 @@ TEST(Strategies, GoldenHashes) {
 
 // The same bytes when the hashed worlds' loops are split over two threads: these small
 // worlds normally keep to one (below kThreadedRobots), so the threshold is lowered to one
-// robot for the test, as FORMATION_THREADED_ROBOTS does for the benchmarks.
+// robot for the test (RunOptions::threaded_robots, which FORMATION_THREADED_ROBOTS sets
+// for the benchmarks).
 TEST(Strategies, GoldenHashesOnTwoThreads) {
   const int before = formation::detail::threads();
-  ::setenv("FORMATION_THREADED_ROBOTS", "1", 1);
   formation::detail::set_threads(2);
   for (const auto& [name, want] : kGolden) {
-    const auto got = hashes(name);
+    const auto got = hashes(name, 1);
     EXPECT_EQ(got.first, want.first) << name << " trajectory.csv on two threads";
     EXPECT_EQ(got.second, want.second) << name << " formation.csv on two threads";
   }
   formation::detail::set_threads(before);
-  ::unsetenv("FORMATION_THREADED_ROBOTS");
 }

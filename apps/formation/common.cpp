@@ -6,6 +6,7 @@
 #include "draw.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -113,6 +114,10 @@ std::vector<Override> overrides(const std::vector<std::string>& sets) {
 RunOptions cancellable_run() {
   RunOptions o;
   o.cancelled = [] { return stop_requested(); };
+  // For measuring only (docs/performance.md): the team size from which runs use threads,
+  // 0 for every world. The library takes it as RunOptions::threaded_robots.
+  if (const char* forced = std::getenv("FORMATION_THREADED_ROBOTS"))
+    o.threaded_robots = std::max<unsigned long long>(1, std::strtoull(forced, nullptr, 10));
   return o;
 }
 

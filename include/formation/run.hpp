@@ -146,6 +146,10 @@ struct RunOptions {
   /// Fed every state of the run in order, after the built-in writers; not owned. For
   /// renderers and recorders of your own.
   std::vector<Recorder*> recorders;
+  /// The team size from which the run uses threads (the observer beside Box2D's step, the
+  /// loops split over the cores); 0: the library's own threshold, 64 robots. For
+  /// measuring the break-even; the bytes of a run do not depend on it.
+  std::size_t threaded_robots = 0;
   /// Makes the run's controller instead of world.controller.type (for a law written in
   /// a host language, see make_custom_controller); empty: make_controller(world).
   std::function<std::unique_ptr<Controller>(const World&)> controller;
