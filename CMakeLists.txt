@@ -41,6 +41,7 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 
 # The core library: world loading, controller, Box2D adapter, recorders.
 add_library(formation_core SHARED
+  src/names.cpp
   src/world_loader.cpp
   src/loader/model_block.cpp
   src/loader/expect_block.cpp

@@ -1,6 +1,5 @@
 #include "output.hpp"
 
-#include "loader/shape_block.hpp"
 #include "file_mode.hpp"
 
 #include <formation/run.hpp>

@@ -8,9 +8,7 @@
 #include "metrics.hpp"
 #include "output.hpp"
 #include "run_json.hpp"
-#include "loader/shape_block.hpp"
 #include "parallel.hpp"
-#include "loader/model_block.hpp"
 #include "robots/control_point.hpp"
 #include "stall.hpp"
 
@@ -65,13 +63,13 @@ void apply_event(const World& w, const Event& e, const State& s, Simulation& sim
     case EventKind::Fail: {
       r.event = "fail";
       r.subject = w.robots[e.robot].name;
-      r.detail = std::string("mode=") + detail::fail_mode_name(e.mode);
+      r.detail = std::string("mode=") + fail_mode_name(e.mode);
       const bool was_virtual = controller.team().virtual_leader;
       const std::size_t successor = controller.fail(e.robot, e.mode, s);
       if (e.mode == FailMode::Remove) sim.remove(e.robot);
       records.push_back(r);
       metrics.event(r);
-      const std::string rule = std::string("succession=") + detail::succession_name(w.succession);
+      const std::string rule = std::string("succession=") + succession_name(w.succession);
       if (successor != SIZE_MAX) records.push_back(EventRecord{s.step, s.time, "leader", w.robots[successor].name, rule});
       else if (!was_virtual && controller.team().virtual_leader)
         records.push_back(EventRecord{s.step, s.time, "leader", "virtual", rule});
@@ -116,7 +114,7 @@ void apply_event(const World& w, const Event& e, const State& s, Simulation& sim
           r.detail += " radius=";
           detail::append_number(r.detail, o.radius);
         } else {
-          r.detail += std::string(" shape=") + detail::shape_name(o.shape);  // docs/rooms.md
+          r.detail += std::string(" shape=") + shape_name(o.shape);  // docs/rooms.md
         }
       }
       sim.set_obstacle(e.obstacle, add);
@@ -321,12 +319,12 @@ Summary run_world(const World& world, const RunOptions& options) {
   summary.stall = stall.report();
   summary.robot_stalls = stall.robot_stalls();
   for (ModelType t : {ModelType::DoubleIntegrator, ModelType::Unicycle, ModelType::DifferentialDrive}) {
-    ModelSummary m{detail::model_type_name(t), 0, sim.saturation(t)};
+    ModelSummary m{model_type_name(t), 0, sim.saturation(t)};
     for (const Robot& r : world.robots) m.robots += r.model.type == t;
     if (m.robots > 0) summary.models.push_back(m);
   }
   if (safety.active()) {
-    safety_total.type = world.safety.type == SafetyType::Cbf ? "cbf" : "orca";
+    safety_total.type = safety_type_name(world.safety.type);
     if (std::isfinite(min_barrier)) safety_total.min_barrier = min_barrier;
     summary.safety = safety_total;
   }

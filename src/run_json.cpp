@@ -3,8 +3,6 @@
 // summary's metrics.
 #include <formation/run.hpp>
 
-#include "loader/model_block.hpp"
-#include "loader/shape_block.hpp"
 #include "output.hpp"
 #include "run_json.hpp"
 
@@ -16,20 +14,6 @@
 #include <vector>
 
 namespace formation {
-
-namespace detail {
-
-const char* fail_mode_name(FailMode m) {
-  static const char* names[] = {"stop", "drift", "remove"};
-  return names[static_cast<int>(m)];
-}
-
-const char* succession_name(Succession s) {
-  static const char* names[] = {"next_in_order", "nearest_to_goal", "virtual"};
-  return names[static_cast<int>(s)];
-}
-
-}  // namespace detail
 
 namespace {
 
@@ -148,7 +132,7 @@ std::string world_json(const World& w) {
                       {"velocity", vec(r.velocity)}, {"radius", r.radius}, {"mass", r.mass}});
     if (r.model.heading()) {
       const RobotModel& m = r.model;
-      ordered_json model = {{"type", detail::model_type_name(m.type)}};
+      ordered_json model = {{"type", model_type_name(m.type)}};
       if (!m.preset.empty()) model["preset"] = m.preset;
       model["control_point"] = m.control_point;
       model["max_speed"] = m.max_speed;
@@ -161,7 +145,7 @@ std::string world_json(const World& w) {
         model["wheel_base"] = m.wheel_base;
         model["max_wheel_speed"] = m.max_wheel_speed;
         model["max_wheel_accel"] = m.max_wheel_accel;
-        model["wheel_saturation"] = detail::wheel_saturation_name(m.wheel_saturation);
+        model["wheel_saturation"] = wheel_saturation_name(m.wheel_saturation);
       }
       robots.back()["model"] = model;
       robots.back()["heading"] = r.heading * 180.0 / 3.14159265358979323846;  // degrees, as written
@@ -178,7 +162,7 @@ std::string world_json(const World& w) {
       obstacles.push_back({{"name", o.name}, {"position", vec(o.position)}, {"radius", o.radius}});
     } else {
       // The shape resolved (docs/rooms.md): world coordinates at the start.
-      ordered_json x = {{"name", o.name}, {"shape", detail::shape_name(o.shape)}, {"position", vec(o.position)}};
+      ordered_json x = {{"name", o.name}, {"shape", shape_name(o.shape)}, {"position", vec(o.position)}};
       ordered_json pts = ordered_json::array();
       if (o.shape == ShapeKind::Wall) {
         pts.push_back(vec(o.position + o.capsules.front().a));
@@ -204,9 +188,9 @@ std::string world_json(const World& w) {
   if (w.safety.type != SafetyType::None) {
     const SafetySpec& k = w.safety;
     if (k.type == SafetyType::Cbf)
-      j["safety"] = {{"type", "cbf"}, {"gain", k.gain}, {"margin", k.margin}, {"range", k.range}};
+      j["safety"] = {{"type", safety_type_name(k.type)}, {"gain", k.gain}, {"margin", k.margin}, {"range", k.range}};
     else
-      j["safety"] = {{"type", "orca"},          {"time_horizon", k.time_horizon},
+      j["safety"] = {{"type", safety_type_name(k.type)},          {"time_horizon", k.time_horizon},
                      {"time_horizon_obstacle", k.time_horizon_obstacle}, {"neighbor_dist", k.neighbor_dist},
                      {"max_neighbors", k.max_neighbors}, {"margin", k.margin}};
   }
@@ -250,14 +234,14 @@ std::string world_json(const World& w) {
       k["burst"] = {{"p_good_bad", c.p_good_bad}, {"p_bad_good", c.p_bad_good}, {"loss_bad", c.loss_bad}};
     j["communication"] = k;
   }
-  j["leadership"] = {{"succession", detail::succession_name(w.succession)}};
+  j["leadership"] = {{"succession", succession_name(w.succession)}};
   ordered_json events = ordered_json::array();
   for (const Event& e : w.events) {
     ordered_json x = {{"at", e.at}, {"step", e.step}};
     switch (e.kind) {
       case EventKind::Fail:
         x["fail"] = w.robots[e.robot].name;
-        x["mode"] = detail::fail_mode_name(e.mode);
+        x["mode"] = fail_mode_name(e.mode);
         break;
       case EventKind::Goal: x["goal"] = vec(e.value); break;
       case EventKind::Push: x["push"] = {{"robot", w.robots[e.robot].name}, {"impulse", vec(e.value)}}; break;

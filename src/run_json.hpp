@@ -1,13 +1,5 @@
 #pragma once
-// The world-file spellings the run loop and the JSON writers (src/run_json.cpp) share.
+// The JSON writers of a run (src/run_json.cpp): summary.json and world.json are declared
+// in <formation/run.hpp>; the world's spellings they use are in <formation/world.hpp>.
 
-#include <formation/world.hpp>
-
-namespace formation::detail {
-
-/// "stop", "drift" or "remove".
-const char* fail_mode_name(FailMode m);
-/// "next_in_order", "nearest_to_goal" or "virtual".
-const char* succession_name(Succession s);
-
-}  // namespace formation::detail
+#include <formation/run.hpp>

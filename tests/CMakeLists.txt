@@ -727,3 +727,6 @@ add_test(NAME docs.run_numbers
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/docs_run_numbers.sh $<TARGET_FILE:formation> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/docs_run_numbers)
 set_tests_properties(docs.run_numbers PROPERTIES PASS_REGULAR_EXPRESSION "PASS: the pages")
+# The layer rules, read from the include lines, each shown to fail on a planted include.
+add_test(NAME layers.includes COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/layers.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/layers_work)
+set_tests_properties(layers.includes PROPERTIES PASS_REGULAR_EXPRESSION "PASS: every layer rule")

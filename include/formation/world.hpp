@@ -452,4 +452,14 @@ struct World {
   double max_obstacle_radius() const;
 };
 
+/// The spellings world files use and world.json, summary.json and the CSV files write,
+/// in one place: a robot model's type, its wheel saturation, an obstacle's shape, a
+/// safety filter, a fault's mode and a succession rule.
+const char* model_type_name(ModelType t);
+const char* wheel_saturation_name(WheelSaturation s);
+const char* shape_name(ShapeKind k);
+const char* safety_type_name(SafetyType t);  ///< "none", "cbf" or "orca"
+const char* fail_mode_name(FailMode m);
+const char* succession_name(Succession s);
+
 }  // namespace formation

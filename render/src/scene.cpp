@@ -18,12 +18,12 @@ std::string law_label(const World& world) {
   std::vector<std::string> models;
   for (const Robot& r : world.robots) {
     if (!r.model.heading()) continue;
-    std::string m = r.model.type == ModelType::Unicycle ? "unicycle" : "differential_drive";
+    std::string m = model_type_name(r.model.type);
     if (!r.model.preset.empty()) m += " (" + r.model.preset + ")";
     if (std::find(models.begin(), models.end(), m) == models.end()) models.push_back(m);
   }
   for (const std::string& m : models) out += ", " + m;
-  if (world.safety.type != SafetyType::None) out += world.safety.type == SafetyType::Cbf ? ", cbf" : ", orca";
+  if (world.safety.type != SafetyType::None) out += std::string(", ") + safety_type_name(world.safety.type);
   return out;
 }
 

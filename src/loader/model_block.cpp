@@ -35,16 +35,6 @@ const Field<T>& pick(const Field<T>& own, const Field<T>& defaults) {
 
 }  // namespace
 
-const char* model_type_name(ModelType t) {
-  switch (t) {
-    case ModelType::Unicycle: return "unicycle";
-    case ModelType::DifferentialDrive: return "differential_drive";
-    default: return "double_integrator";
-  }
-}
-
-const char* wheel_saturation_name(WheelSaturation s) { return s == WheelSaturation::Clip ? "clip" : "scale"; }
-
 void parse_model(const Reader& p, const YAML::Node& v, const std::string& where, ModelBlock& m) {
   m.set = true;
   m.at = p.loc(v);

@@ -20,8 +20,4 @@ void parse_model(const Reader& p, const YAML::Node& v, const std::string& where,
 RobotModel compile_model(const std::string& file, const ModelBlock& defaults, const ModelBlock& own, double& radius,
                          bool radius_explicit, double dt, const std::string& where);
 
-/// The heading models' defaults and presets, for the docs and world.json.
-const char* model_type_name(ModelType t);
-const char* wheel_saturation_name(WheelSaturation s);
-
 }  // namespace formation::detail

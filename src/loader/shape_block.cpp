@@ -33,17 +33,6 @@ void edges_of(Obstacle& o) {
 
 }  // namespace
 
-const char* shape_name(ShapeKind k) {
-  switch (k) {
-    case ShapeKind::Disc: return "disc";
-    case ShapeKind::Box: return "box";
-    case ShapeKind::Polygon: return "polygon";
-    case ShapeKind::Wall: return "wall";
-    case ShapeKind::Map: return "map";
-  }
-  return "disc";
-}
-
 void parse_shape_key(const Reader& p, const std::string& k, const YAML::Node& x, const std::string& where,
                      ShapeBlock& s) {
   const std::string key = where + "." + k;

@@ -34,7 +34,4 @@ inline constexpr double kMinEdge = 0.01;
 /// The most vertices a polygon or wall may have.
 inline constexpr std::size_t kMostVertices = 4096;
 
-/// The shape's name in outputs: disc, box, polygon, wall or map.
-const char* shape_name(ShapeKind k);
-
 }  // namespace formation::detail
