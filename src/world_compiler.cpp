@@ -474,7 +474,6 @@ class Compiler {
     return it->second;
   }
 
-  // The shape's slots d_i (docs/strategies.md "The shape"), followers in world order.
   // Slots closer than two robots' discs allow (control-point discs for heading models,
   // which the law places on the slots): the robots can never all take them, and a warning
   // at the formation's line says so. Pairs are found by a sweep along x.
@@ -527,6 +526,7 @@ class Compiler {
     w.warnings.push_back(warning_text(f_, at, msg));
   }
 
+  // The shape's slots d_i (docs/strategies.md "The shape"), followers in world order.
   void compile_formation(World& w) {
     const FormationBlock& b = s_.formation;
     if (!b.set) {
