@@ -243,10 +243,13 @@ Run read_run(const fs::path& dir, const CancelCheck& cancelled) {
     // A heading model's law puts its control point on the slot: the ring is drawn where the
     // body then stands, control_point behind it along the formation's heading theta.
     for (std::size_t i = 0; i < n; ++i) {
-      const json& m = r.world["robots"][i].contains("model") ? r.world["robots"][i]["model"] : json();
-      if (!m.is_object() || m.value("type", std::string("double_integrator")) == "double_integrator") continue;
-      const json cp = m.value("control_point", json(0.0));
-      const double d = cp.is_number() ? cp.get<double>() : 0.0;
+      // Read as leniently as the page reads world.json: a hand-edited model draws plain slots.
+      const json& robot = r.world["robots"][i];
+      if (!robot.is_object() || !robot.contains("model") || !robot["model"].is_object()) continue;
+      const json& m = robot["model"];
+      const bool heading = m.contains("type") && m["type"].is_string() && m["type"] != "double_integrator";
+      const double d = m.contains("control_point") && m["control_point"].is_number() ? m["control_point"].get<double>() : 0.0;
+      if (!heading || !std::isfinite(d)) continue;
       for (std::size_t k = 0; k < states && k < formation_theta.size(); ++k) {
         if (!std::isfinite(formation_theta[k])) continue;
         r.slots[(k * n + i) * 2] -= d * std::cos(formation_theta[k]);
