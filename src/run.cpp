@@ -224,6 +224,8 @@ Summary run_world(const World& world, const RunOptions& options) {
   std::size_t next_event = 0;
   Vec2 goal = world.goal.position;
 
+  // The shape error of the state last observed, for the stall monitor's members.
+  double last_shape_error = 0;
   // What a state's observers do: its clearances and errors, the metrics, the recorders.
   // `contacts` holds every contact begun before `at`'s step.
   auto observe = [&](const State& at, const std::vector<Contact>& contacts, bool recorded, bool done) {
@@ -232,7 +234,7 @@ Summary run_world(const World& world, const RunOptions& options) {
     const Team& team = controller->team();
     std::optional<double> shape, tracking;
     if (world.formation) {
-      shape = detail::member_shape_error(at, team);
+      shape = last_shape_error = detail::member_shape_error(at, team);
       tracking = detail::tracking_error(at, ref, team);
     }
     std::optional<NetworkStats> network;
@@ -298,12 +300,15 @@ Summary run_world(const World& world, const RunOptions& options) {
       observer.start([&observe, &seen, &seen_contacts, recorded] { observe(seen, seen_contacts, recorded, false); });
       sim.step(u);
       observer.wait();
-      stall.observe(seen, controller->reference());
-      stall.watch_members(as_seen(seen), controller->reference(), controller->team(), records);
+      stall.observe(seen, controller->reference(), records);
+      // The state as the law saw it: with heading models, control_state still holds it
+      // (nothing converts again before the next step); without, seen is its copy.
+      stall.watch_members(headings ? seen_now : seen, controller->reference(), controller->team(), last_shape_error,
+                          records);
     } else {
       observe(s, sim.contacts(), recorded, done);
-      stall.observe(s, controller->reference());
-      stall.watch_members(as_seen(s), controller->reference(), controller->team(), records);
+      stall.observe(s, controller->reference(), records);
+      stall.watch_members(seen_now, controller->reference(), controller->team(), last_shape_error, records);
       if (done) break;
       sim.step(u);
     }

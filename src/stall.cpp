@@ -2,7 +2,6 @@
 
 #include <formation/shape.hpp>
 
-#include "metrics.hpp"
 #include "output.hpp"
 
 #include <algorithm>
@@ -33,27 +32,34 @@ std::vector<Disc> StallMonitor::discs(const State& s) const {
   return out;
 }
 
-bool StallMonitor::held_by_own_discs(const Reference& ref) const {
-  const double r = w_.robots[w_.leader].radius;
+bool StallMonitor::within_own_discs(const Vec2& p, double r) const {
   const std::vector<Obstacle>& own = c_.virtual_obstacles();
   return std::any_of(own.begin(), own.end(), [&](const Obstacle& o) {
-    return clearance(ref.position, Disc{o.position, o.radius}) - r <= w_.stall.obstacle_range;
+    return clearance(p, Disc{o.position, o.radius}) - r <= w_.stall.obstacle_range;
   });
 }
 
-bool StallMonitor::member_held_by_own_discs(const State& s) const {
+bool StallMonitor::follower(const State& s, std::size_t i) const {
   const Team& team = c_.team();
-  const std::vector<Obstacle>& own = c_.virtual_obstacles();
-  for (std::size_t i = 0; i < w_.robots.size(); ++i) {
-    if (!team.member[i] || team.leads(i) || !s.is_present(i)) continue;
-    const double r = w_.robots[i].radius;
-    for (const Obstacle& o : own)
-      if (clearance(s.position[i], Disc{o.position, o.radius}) - r <= w_.stall.obstacle_range) return true;
-  }
+  return team.member[i] && !team.leads(i) && s.is_present(i);
+}
+
+bool StallMonitor::member_held_by_own_discs(const State& s) const {
+  for (std::size_t i = 0; i < w_.robots.size(); ++i)
+    if (follower(s, i) && within_own_discs(s.position[i], w_.robots[i].radius)) return true;
   return false;
 }
 
-void StallMonitor::observe(const State& s, const Reference& ref) {
+void StallMonitor::record_stall(const State& s, const std::string& who, const Vec2& at,
+                                std::vector<EventRecord>& records) {
+  std::string d = "position_x=";
+  append_number(d, at.x());
+  d += " position_y=";
+  append_number(d, at.y());
+  records.push_back(EventRecord{s.step, s.time, "stall", who, d});
+}
+
+void StallMonitor::observe(const State& s, const Reference& ref, std::vector<EventRecord>& records) {
   const StallSpec& st = w_.stall;
   const double to_goal = (ref.position - goal_).norm();
   // Once the reference body has reached the goal, no escape starts: a slow approach that
@@ -65,7 +71,7 @@ void StallMonitor::observe(const State& s, const Reference& ref) {
   // the goal, by a disc's radius, than where the trap held it (or at the goal).
   // So do they once it is nearer the goal than any part of the trap the disc fills.
   if (!c_.virtual_obstacles().empty() && episode_goal_distance_) {
-    const bool away = !held_by_own_discs(ref);
+    const bool away = !within_own_discs(ref.position, w_.robots[w_.leader].radius);
     bool past = false;
     if (filling_) {
       double nearest = std::numeric_limits<double>::infinity();
@@ -95,10 +101,12 @@ void StallMonitor::observe(const State& s, const Reference& ref) {
   // Half a step of slack: times are step * dt, so t - since may round below a whole t_stall.
   if (s.time - *slow_since_ + 0.5 * w_.time.dt < st.time) return;
   // A stall the escape's own discs cause is the same trap still: not counted again.
-  const bool own = held_by_own_discs(ref);
+  const bool own = within_own_discs(ref.position, w_.robots[w_.leader].radius);
   if (!own) {
     ++stalls_;
-    unrecorded_.emplace(s.time, ref.position);
+    const Team& team = c_.team();
+    record_stall(s, ref.virtual_body || team.virtual_leader ? std::string("reference") : w_.robots[team.leader].name,
+                 ref.position, records);
   }
   if (!report_) report_ = StallReport{s.time, ref.position, 0, 0};
   slow_since_ = s.time;  // a further stall needs another t_stall from here
@@ -107,27 +115,15 @@ void StallMonitor::observe(const State& s, const Reference& ref) {
   report_->escapes = escapes_;
 }
 
-void StallMonitor::watch_members(const State& s, const Reference& ref, const Team& team,
+void StallMonitor::watch_members(const State& s, const Reference& ref, const Team& team, double shape_error,
                                  std::vector<EventRecord>& records) {
-  auto record = [&](const std::string& who, const Vec2& at) {
-    std::string d = "position_x=";
-    append_number(d, at.x());
-    d += " position_y=";
-    append_number(d, at.y());
-    records.push_back(EventRecord{s.step, s.time, "stall", who, d});
-  };
-  if (unrecorded_) {
-    record(ref.virtual_body || team.virtual_leader ? std::string("reference") : w_.robots[team.leader].name,
-           unrecorded_->second);
-    unrecorded_.reset();
-  }
   if (!w_.formation) return;
   const std::size_t n = w_.robots.size();
   if (member_slow_since_.size() != n) {
     member_slow_since_.assign(n, std::nullopt);
     member_stalled_.assign(n, 0);
   }
-  const bool unformed = member_shape_error(s, team) > w_.formation->formed_tolerance;
+  const bool unformed = shape_error > w_.formation->formed_tolerance;
   const StallSpec& st = w_.stall;
   for (std::size_t i = 0; i < n; ++i) {
     // The reference body has its own test (observe); a failed robot is not watched.
@@ -146,7 +142,7 @@ void StallMonitor::watch_members(const State& s, const Reference& ref, const Tea
     if (member_stalled_[i] || s.time - *member_slow_since_[i] + 0.5 * w_.time.dt < st.time) continue;
     member_stalled_[i] = 1;
     robot_stalls_.push_back(RobotStall{w_.robots[i].name, s.time, s.position[i]});
-    record(w_.robots[i].name, s.position[i]);
+    record_stall(s, w_.robots[i].name, s.position[i], records);
   }
 }
 
@@ -198,7 +194,12 @@ void StallMonitor::walk(const State& s, const Reference& ref) {
   // walk_time, it walks back a waypoint, from where the member can see it and come
   // round, and then on again (at most four times a waypoint, and 12 walk_time in all: a
   // member that cannot come is then left behind).
-  holding_ = false;
+  // Holding: no stall (observe), the walk not given up, the goal set to `at`.
+  auto hold = [&](const Vec2& at) {
+    holding_ = true;
+    leg_until_ = s.time + w_.stall.walk_time;
+    c_.set_goal(at);
+  };
   if (leg_ > exit_end_ && held_for_ < 12 * w_.stall.walk_time && member_held(s, p, p, false)) {
     held_for_ += w_.time.dt;
     if (!blocked_since_) blocked_since_ = s.time;
@@ -208,9 +209,7 @@ void StallMonitor::walk(const State& s, const Reference& ref) {
       blocked_since_ = s.time;
       going_back_ = true;
     }
-    holding_ = true;
-    leg_until_ = s.time + w_.stall.walk_time;
-    c_.set_goal(going_back_ ? plan_[leg_] : p);
+    hold(going_back_ ? plan_[leg_] : p);
     return;
   }
   blocked_since_.reset();
@@ -223,15 +222,13 @@ void StallMonitor::walk(const State& s, const Reference& ref) {
     const bool reached = (p - plan_[leg_]).norm() <= near;
     const bool sees = !trap_.members.empty() && segment_clear(trap_discs_, trap_, p, next, clear);
     if (!reached && !sees) break;
-    // Not on from the end of the way out while a member is still inside the trap's circle: the
-    // reference body holds at this waypoint, and the followers it attracts come out of the
-    // trap to it (for up to 3 walk_time; a member that cannot is then left behind).
+    // Not on from the end of the way out while a member is still inside the trap's
+    // circle: the reference body holds at this waypoint, and the followers it attracts
+    // come out of the trap to it (for up to 3 walk_time; one that cannot is then left).
     if (leg_ == exit_end_ && member_held(s, p, p, true)) {
       if (!waiting_since_) waiting_since_ = s.time;
       if (s.time - *waiting_since_ < 3 * w_.stall.walk_time) {
-        leg_until_ = s.time + w_.stall.walk_time;
-        holding_ = true;
-        c_.set_goal(plan_[leg_]);
+        hold(plan_[leg_]);
         return;
       }
     }
@@ -243,9 +240,7 @@ void StallMonitor::walk(const State& s, const Reference& ref) {
       // come (within the 12 walk_time of holding).
       if (held_for_ < 12 * w_.stall.walk_time && member_held(s, p, goal_, false)) {
         held_for_ += w_.time.dt;
-        holding_ = true;
-        leg_until_ = s.time + w_.stall.walk_time;
-        c_.set_goal(plan_[leg_]);
+        hold(plan_[leg_]);
         return;
       }
       end_walk();
@@ -275,11 +270,10 @@ void StallMonitor::end_walk() {
 
 bool StallMonitor::member_held(const State& s, const Vec2& from, const Vec2& at, bool inside) const {
   if (trap_.members.empty()) return false;
-  const Team& team = c_.team();
   // A member this near the reference body goes where it goes.
   const double with = 2 * (kNear + w_.max_robot_radius());
   for (std::size_t i = 0; i < w_.robots.size(); ++i) {
-    if (!team.member[i] || team.leads(i) || !s.is_present(i)) continue;
+    if (!follower(s, i)) continue;
     if (inside ? (s.position[i] - trap_.centre).norm() < trap_.radius
                : (s.position[i] - from).norm() > with &&
                      !segment_clear(trap_discs_, trap_, s.position[i], at, w_.robots[i].radius))

@@ -23,16 +23,18 @@ class StallMonitor {
   // The goal moved (an event): escapes end there from now on.
   void set_goal(const Vec2& g) { goal_ = g; }
 
-  // After the controller computed state s: detects a stall of the reference body and,
-  // if an escape is set, starts one, which acts from the next step on.
-  void observe(const State& s, const Reference& ref);
+  // After the controller computed state s: detects a stall of the reference body (a
+  // "stall" event into `records`) and, if an escape is set, starts one, which acts from
+  // the next step on.
+  void observe(const State& s, const Reference& ref, std::vector<EventRecord>& records);
   const std::optional<StallReport>& report() const { return report_; }
   // After the controller computed state s (as the law sees it: control points for heading
-  // models): each member but the reference body that is slower than stall.speed for
-  // stall.time, away from its slot, while the shape error exceeds the formed tolerance
-  // stalls (once per episode); each stall of the reference body or a member is added to
-  // `records` as a "stall" event.
-  void watch_members(const State& s, const Reference& ref, const Team& team, std::vector<EventRecord>& records);
+  // models), whose shape error is `shape_error` (the metrics' E): each member but the
+  // reference body that is slower than stall.speed for stall.time, away from its slot,
+  // while E exceeds the formed tolerance stalls (once per episode), a "stall" event into
+  // `records`.
+  void watch_members(const State& s, const Reference& ref, const Team& team, double shape_error,
+                     std::vector<EventRecord>& records);
   const std::vector<RobotStall>& robot_stalls() const { return robot_stalls_; }
 
  private:
@@ -43,10 +45,14 @@ class StallMonitor {
   void place_disc(const State& s, const Reference& ref, bool own);
   // The trap the reference body stalled in, into trap_ and trap_discs_.
   void find(const State& s, const Reference& ref);
-  // Whether the reference body is within reach of one of the escape's virtual discs.
-  bool held_by_own_discs(const Reference& ref) const;
+  // Whether a body at p (radius r) is within reach of one of the escape's virtual discs.
+  bool within_own_discs(const Vec2& p, double r) const;
   // Whether a member other than the reference body is within reach of one of them.
   bool member_held_by_own_discs(const State& s) const;
+  // Robot i is a member other than the reference body, in the world: a follower.
+  bool follower(const State& s, std::size_t i) const;
+  // A "stall" event of robot `who` at `at` in state s.
+  static void record_stall(const State& s, const std::string& who, const Vec2& at, std::vector<EventRecord>& records);
   // Whether a member other than the reference body (at `from`) is held: `inside` the
   // trap's circle, or else farther from `from` than a few metres with the trap between it
   // and `at`.
@@ -59,8 +65,6 @@ class StallMonitor {
   Rng rng_;
   Vec2 goal_;
   std::optional<double> slow_since_;
-  // A reference-body stall observe() saw and watch_members() has not yet recorded.
-  std::optional<std::pair<double, Vec2>> unrecorded_;
   // Per robot: since when it has been slow with the shape unformed, and whether this
   // episode's stall has been reported.
   std::vector<std::optional<double>> member_slow_since_;

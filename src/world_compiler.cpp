@@ -479,10 +479,7 @@ class Compiler {
   // at the formation's line says so. Pairs are found by a sweep along x.
   void warn_tight_slots(World& w, const FormationSpec& f, Loc at) const {
     const std::size_t n = w.robots.size();
-    auto reach = [&](std::size_t i) {
-      const Robot& r = w.robots[i];
-      return r.radius + (r.model.heading() ? r.model.control_point : 0.0);
-    };
+    auto reach = [&](std::size_t i) { return w.robots[i].control_radius(); };
     double widest = 0;
     for (std::size_t i = 0; i < n; ++i) widest = std::max(widest, reach(i));
     std::vector<std::size_t> order(n);

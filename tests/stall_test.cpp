@@ -211,9 +211,10 @@ struct Feed {
       s.step = k;
       s.time = static_cast<double>(k) * w.time.dt;  // as Simulation keeps it
       ref.velocity = k < from ? formation::Vec2(0.5, 0) : formation::Vec2(0, 0);
-      m.observe(s, ref);
+      m.observe(s, ref, records);
     }
   }
+  std::vector<formation::EventRecord> records;  // the stalls, as events.csv has them
 };
 
 }  // namespace

@@ -192,6 +192,10 @@ struct Robot {
   double mass;        ///< kg, > 0
   RobotModel model;   ///< double_integrator unless `model:` says otherwise
   double heading = 0; ///< initial theta, rad (heading models; `heading:` in degrees)
+
+  /// The radius the law and the safety filter see, m: the body's, grown by the control
+  /// point's offset for a heading model (docs/robots.md), which the law drives.
+  double control_radius() const { return radius + (model.heading() ? model.control_point : 0.0); }
 };
 
 /// What an obstacle is (docs/rooms.md).

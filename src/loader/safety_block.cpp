@@ -62,7 +62,7 @@ void compile_safety(const std::string& file, const SafetyBlock& b, World& w) {
     // close at twice its joint braking there, whatever the robots' size. 1 s/m^2 for the
     // default robots (0.5 m, 2 m/s^2).
     double rho = std::numeric_limits<double>::infinity();
-    for (const Robot& r : w.robots) rho = std::min(rho, r.radius + (r.model.heading() ? r.model.control_point : 0.0));
+    for (const Robot& r : w.robots) rho = std::min(rho, r.control_radius());
     const double A = 2 * w.controller.max_accel;
     s.gain = std::clamp(1 / std::sqrt(2 * A * rho * rho * rho), 1e-6, 1e6);
   }

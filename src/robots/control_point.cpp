@@ -13,7 +13,7 @@ World control_world(const World& world) {
     const double v = r.velocity.dot(e);
     r.position = control_point(r.model, r.position, theta);
     r.velocity = v * e;  // omega starts at 0
-    r.radius += r.model.control_point;
+    r.radius = r.control_radius();
   }
   return w;
 }
