@@ -48,6 +48,7 @@ add_library(formation_core SHARED
   src/loader/shape_block.cpp
   src/loader/map_block.cpp
   src/loader/safety_block.cpp
+  src/loader/path_block.cpp
   src/loader/schema.cpp
   src/world_compiler.cpp
   src/geometry/clearances.cpp
@@ -56,6 +57,11 @@ add_library(formation_core SHARED
   src/geometry/graph.cpp
   src/geometry/polygon.cpp
   src/geometry/occupancy.cpp
+  src/plan/grid.cpp
+  src/plan/astar.cpp
+  src/plan/planner.cpp
+  src/plan/path.cpp
+  src/plan/run_path.cpp
   src/control/network.cpp
   src/control/sensing.cpp
   src/control/team.cpp

@@ -43,4 +43,6 @@ const char* succession_name(Succession s) {
   return names[static_cast<int>(s)];
 }
 
+const char* plan_type_name(PlanType) { return "grid_astar"; }
+
 }  // namespace formation

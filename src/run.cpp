@@ -10,6 +10,7 @@
 #include "run_json.hpp"
 #include "parallel.hpp"
 #include "robots/control_point.hpp"
+#include "plan/run_path.hpp"
 #include "stall.hpp"
 
 #include <nlohmann/json.hpp>
@@ -50,7 +51,8 @@ void check_commands(const World& w, const State& s, const std::vector<Vec2>& u) 
 // `s` is that state as the controller sees it (robots with a heading model at their
 // control points).
 void apply_event(const World& w, const Event& e, const State& s, Simulation& sim, Controller& controller,
-                 detail::StallMonitor& stall, detail::Metrics& metrics, Vec2& goal, std::vector<EventRecord>& records) {
+                 detail::StallMonitor& stall, detail::Metrics& metrics, detail::PathModule& paths, Vec2& goal,
+                 std::vector<EventRecord>& records) {
   auto pair = [](const char* key, const Vec2& v) {
     std::string out = std::string(key) + "_x=";
     detail::append_number(out, v.x());
@@ -81,7 +83,10 @@ void apply_event(const World& w, const Event& e, const State& s, Simulation& sim
       goal = e.value;
       controller.move_goal(goal);
       stall.set_goal(goal);
-      break;
+      records.push_back(r);
+      metrics.event(r);
+      paths.goal_moved(sim.state(), s, records);
+      return;
     case EventKind::Push:
       r.event = "push";
       r.subject = w.robots[e.robot].name;
@@ -169,6 +174,7 @@ Summary run_world(const World& world, const RunOptions& options) {
   std::FILE* summary_file = nullptr;
   std::FILE* contacts_file = nullptr;
   std::FILE* events_file = nullptr;
+  std::FILE* path_file = nullptr;
   if (!options.out_dir.empty()) {
     if (options.space_check) check_space(world, options.out_dir);
     out = std::make_unique<OutputDir>(options.out_dir, options.force);
@@ -190,6 +196,7 @@ Summary run_world(const World& world, const RunOptions& options) {
     writers.push_back(std::make_unique<detail::ObstacleWriter>(out->open("obstacles.csv"), world));
     if (world.safety.type != SafetyType::None)
       writers.push_back(std::make_unique<detail::SafetyWriter>(out->open("safety.csv")));
+    if (!world.goal.waypoints.empty() || world.plan) path_file = out->open("path.csv");
   }
   std::vector<Recorder*> recorders;
   for (const auto& w : writers) recorders.push_back(w.get());
@@ -213,6 +220,7 @@ Summary run_world(const World& world, const RunOptions& options) {
   ClearanceMeter meter(world);
   detail::Metrics metrics(world);
   detail::StallMonitor stall(cw, *controller);
+  detail::PathModule paths(world, *controller);
   // The safety filter (docs/safety.md) sees what the law sees: the control points.
   SafetyFilter safety(cw);
   SafetySummary safety_total;
@@ -242,7 +250,8 @@ Summary run_world(const World& world, const RunOptions& options) {
     const StepView view{world,    at,    u,    clearances, ref,     controller->virtual_obstacles(),
                         contacts, team,  goal, records,    shape,   tracking,
                         network,  recorded, done, safety.active() ? &u_hat : nullptr,
-                        safety.active() ? &safety_step : nullptr};
+                        safety.active() ? &safety_step : nullptr,
+                        paths.active() ? &controller->path() : nullptr, controller->carrot()};
     metrics.observe(view);
     for (std::size_t k : metrics.take_recovered()) {
       const EventSummary& e = metrics.events()[k];
@@ -274,10 +283,13 @@ Summary run_world(const World& world, const RunOptions& options) {
 
   for (;;) {
     for (; next_event < world.events.size() && world.events[next_event].step <= sim.state().step; ++next_event)
-      apply_event(world, world.events[next_event], as_seen(sim.state()), sim, *controller, stall, metrics, goal, records);
+      apply_event(world, world.events[next_event], as_seen(sim.state()), sim, *controller, stall, metrics, paths, goal,
+                  records);
     const State& s = sim.state();
     const State& seen_now = as_seen(s);
+    if (paths.active()) paths.pre_step(s, seen_now, records);
     controller->compute(seen_now, u);
+    paths.post_law();
     check_commands(world, s, u);
     if (safety.active()) {
       u_hat = u;
@@ -335,6 +347,7 @@ Summary run_world(const World& world, const RunOptions& options) {
   }
   summary.leader_at_end =
       controller->team().virtual_leader ? std::string("virtual") : world.robots[controller->team().leader].name;
+  paths.finish(summary);
   detail::evaluate_expectations(world, sim.contacts(), metrics, summary);
   // After the others, which start from a clean list (before, this failure was dropped there).
   if (const Expect& x = world.expect; safety.active() && x.safety_infeasible_below &&
@@ -356,6 +369,7 @@ Summary run_world(const World& world, const RunOptions& options) {
     detail::write_checked(contacts_file, contacts);
     const std::string events = detail::events_csv(records);
     detail::write_checked(events_file, events);
+    if (path_file) detail::write_checked(path_file, paths.csv());
     out->commit();
   }
   return summary;

@@ -125,6 +125,22 @@ std::string world_json(const World& w) {
     if (st.escape != Escape::None) j["stall"]["max_escapes"] = st.max_escapes;
   }
   j["goal"] = {{"position", vec(w.goal.position)}, {"tolerance", w.goal.tolerance}};
+  if (!w.goal.waypoints.empty()) {
+    // With a plan, the path it found at load (docs/paths.md).
+    ordered_json points = ordered_json::array();
+    for (const Vec2& p : w.goal.waypoints) points.push_back(vec(p));
+    j["goal"]["waypoints"] = points;
+    j["goal"]["lookahead"] = w.goal.lookahead;
+  }
+  if (w.plan) {
+    ordered_json plan = {{"type", plan_type_name(w.plan->type)}, {"resolution", w.plan->resolution}};
+    if (w.plan->clearance) plan["clearance"] = *w.plan->clearance;
+    else plan["clearance"] = "auto";
+    plan["clearance_used"] = w.planned.clearance;
+    plan["narrowed"] = w.planned.narrowed;
+    plan["replan"] = w.plan->replan;
+    j["plan"] = plan;
+  }
   ordered_json robots = ordered_json::array();
   for (std::size_t i = 0; i < w.robots.size(); ++i) {
     const Robot& r = w.robots[i];
@@ -341,8 +357,22 @@ std::string summary_json(const Summary& s) {
                   {"longest_disconnected", s.network.longest_disconnected},
                   {"first_disconnected_at", opt(s.network.first_disconnected_at)},
                   {"connected_at_end", s.network.connected_at_end}};
+  if (s.plan) {
+    const PathSummary& p = *s.plan;
+    ordered_json block = {{"type", p.type}, {"length", p.length}, {"waypoints", p.waypoints}};
+    if (p.clearance) {
+      block["clearance"] = *p.clearance;
+      block["narrowed"] = p.narrowed;
+      block["cells"] = p.cells;
+    }
+    block["replans"] = p.replans;
+    block["replans_failed"] = p.replans_failed;
+    j["plan"] = block;
+  }
   j["wall_seconds"] = s.wall_seconds;
   j["steps_per_second"] = s.steps_per_second;
+  // Wall-clock figures beyond the run's own (docs/outputs.md): sweeps and pages leave them out.
+  if (s.plan) j["timing"] = {{"plan_wall_seconds", s.plan->seconds}};
   j["expect"] = {{"passed", s.expect_passed}, {"failures", s.expect_failures}};
   return j.dump(2) + "\n";
 }

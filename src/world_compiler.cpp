@@ -4,6 +4,7 @@
 #include "loader/expect_block.hpp"
 #include "loader/map_block.hpp"
 #include "loader/model_block.hpp"
+#include "loader/path_block.hpp"
 #include "loader/safety_block.hpp"
 #include "loader/shape_block.hpp"
 #include "geometry/capsule.hpp"
@@ -168,6 +169,7 @@ class Compiler {
       fail(f_, s_.record_every.at, "record.every must be >= 1, got " + std::to_string(*s_.record_every));
     w.record_every = s_.record_every.get_or(1);
     compile_safety(f_, s_.safety, w);
+    compile_path(f_, s_.path, w, cancelled_);
     compile_expect(f_, s_, w);
     return w;
   }

@@ -5,6 +5,7 @@
 #include "loader/expect_block.hpp"
 #include "loader/map_block.hpp"
 #include "loader/model_block.hpp"
+#include "loader/path_block.hpp"
 #include "loader/safety_block.hpp"
 #include "loader/shape_block.hpp"
 #include "loader/reader.hpp"
@@ -126,6 +127,7 @@ class Parser : public Reader {
       else if (key == "robot_defaults") parse_defaults(v, w);
       else if (key == "map") parse_map(*this, v, file_, w.map);
       else if (key == "safety") parse_safety(*this, v, w.safety);
+      else if (key == "plan") parse_plan(*this, v, w.path);
       else if (key == "robots") {
         w.has_robots = true;
         w.robots_at = loc(v);
@@ -429,7 +431,8 @@ class Parser : public Reader {
     w.goal_at = loc(v);
     for (auto& [k, x] : keys(v, "goal", schema_keys("goal"))) {
       if (k == "position") set(w.goal_position, x, [&](auto& n) { return vec2(n, "goal.position"); });
-      else set(w.goal_tolerance, x, [&](auto& n) { return number(n, "goal.tolerance"); });
+      else if (k == "tolerance") set(w.goal_tolerance, x, [&](auto& n) { return number(n, "goal.tolerance"); });
+      else parse_goal_path(*this, k, x, w.path);
     }
   }
 

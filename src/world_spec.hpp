@@ -90,6 +90,21 @@ struct SafetyBlock {
   Field<std::int64_t> max_neighbors;
 };
 
+// `goal.waypoints`, `goal.lookahead` and `plan:` (docs/paths.md).
+struct PathBlock {
+  bool has_waypoints = false;
+  Loc waypoints_at;
+  std::vector<Vec2> waypoints;
+  std::vector<Loc> waypoint_at;
+  Field<double> lookahead;
+  bool plan = false;
+  Loc plan_at;
+  Field<std::string> type;
+  Field<double> resolution, replan, clearance;  // clearance unset with clearance_auto
+  bool clearance_auto = false;
+  Loc clearance_at;
+};
+
 // One entry of robots: or obstacles: an explicit body.
 struct BodySpec {
   Loc at;
@@ -232,6 +247,7 @@ struct WorldSpec {
   Field<std::int64_t> expect_contacts_at_most;
   Field<std::int64_t> expect_safety_infeasible_below;
   SafetyBlock safety;
+  PathBlock path;
   SensingBlock sensing;
   // communication:
   bool has_communication = false;

@@ -198,6 +198,13 @@ void print_summary(const World& w, const Summary& s, const std::string& out) {
     if (k.type == "orca") std::cout << ", " << k.over_max_accel << " above max_accel";
     std::cout << "\n";
   }
+  if (s.plan) {
+    const PathSummary& p = *s.plan;
+    std::cout << "  path        " << p.type << ": " << fmt(p.length, 4) << " m through " << p.waypoints << " waypoint(s)";
+    if (p.clearance) std::cout << ", clearance " << fmt(*p.clearance, 3) << " m" << (p.narrowed ? " (narrowed: the formation must narrow to pass)" : "");
+    if (p.replans) std::cout << "; " << p.replans << " replan(s), " << p.replans_failed << " without a path";
+    std::cout << "\n";
+  }
   std::cout << "  expect      ";
   if (!w.expect.any()) std::cout << "none given\n";
   else if (s.expect_passed) std::cout << "PASS\n";
@@ -207,7 +214,7 @@ void print_summary(const World& w, const Summary& s, const std::string& out) {
   }
   if (!out.empty())
     std::cout << "  outputs     " << out << "/{summary.json, world.json, trajectory.csv, clearances.csv, contacts.csv, events.csv, network.csv, obstacles.csv"
-              << (w.formation ? ", formation.csv" : "") << (s.safety ? ", safety.csv" : "") << "}\n";
+              << (w.formation ? ", formation.csv" : "") << (s.safety ? ", safety.csv" : "") << (s.plan ? ", path.csv" : "") << "}\n";
 }
 
 #ifdef FORMATION_HAVE_RENDERER

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@ namespace formation {
 namespace detail {
 class Network;
 class Sensing;
+class PathFollower;
 }
 
 /// Single terms of docs/model.md, per unit mass (accelerations, m/s^2), and their potentials
@@ -125,12 +127,27 @@ class Controller {
   const std::string& name() const { return name_; }
 
   /// Escape from a stall: the point the goal term attracts to (the world's goal unless
-  /// an escape moved it), m.
-  void set_goal(const Vec2& goal) { goal_ = goal; }
+  /// an escape moved it), m. While it differs from target(), the escape's aim wins over a
+  /// path (docs/paths.md); once it is the target again, the carrot resumes from the
+  /// leader's projection.
+  void set_goal(const Vec2& goal);
   const Vec2& goal() const { return goal_; }
   /// The goal itself moves (a `goal` event): the goal term's point and the obstacle
-  /// term's rho_g (eq 0.13) both refer to it from now on.
-  void move_goal(const Vec2& goal) { goal_ = goal; target_ = goal; }
+  /// term's rho_g (eq 0.13) both refer to it from now on. A path keeps the waypoints not
+  /// yet passed, and the new goal ends it.
+  void move_goal(const Vec2& goal);
+  /// A new path (a replan, docs/paths.md): start -> waypoints -> target(), m, progress 0.
+  void set_path(const Vec2& start, const std::vector<Vec2>& waypoints);
+  /// The path's vertices, start and goal included (empty without a path, or before the
+  /// first compute()), m.
+  const std::vector<Vec2>& path() const;
+  /// The carrot the goal term points at this step (none without a path, on its last
+  /// lookahead, or while an escape steers), m.
+  std::optional<Vec2> carrot() const;
+  /// The point whose progress along the path is followed: the leader (robot or virtual)
+  /// by default; a law whose goal term pulls another point (virtual_structure's body,
+  /// behavior's unit centre) names it.
+  virtual Vec2 path_point(const State& s) const { return leader_position(s); }
   /// The goal as events have moved it (escapes leave it), m.
   const Vec2& target() const { return target_; }
   /// Escape from a stall: a repulsive disc that only the controller sees (no Box2D body,
@@ -161,6 +178,10 @@ class Controller {
   Vec2 leader_position(const State& s) const { return team_.virtual_leader ? team_.virtual_position : s.position[team_.leader]; }
   Vec2 leader_velocity(const State& s) const { return team_.virtual_leader ? team_.virtual_velocity : s.velocity[team_.leader]; }
   bool member(std::size_t i) const { return team_.member[i] != 0; }
+  /// What the goal term pulls along, in place of (goal - p): goal - p without a path or
+  /// while an escape steers; with one, R unit(c - p), R the path length left and c the
+  /// carrot (docs/paths.md), so its magnitude is the distance still to go.
+  Vec2 goal_vector(const Vec2& p) const;
 
   const World& world_;
   Team team_;
@@ -172,6 +193,15 @@ class Controller {
   std::unique_ptr<detail::Network> network_;
   std::unique_ptr<detail::Sensing> sensing_;
   bool listening_ = false;
+  void follow_path(const State& s);
+  std::unique_ptr<detail::PathFollower> path_;  ///< with goal.waypoints or a plan
+  bool path_started_ = false;  ///< the path starts where the leader stands at the first compute()
+  bool steered_ = false;       ///< an escape's aim holds the goal term
+  bool resume_ = false;        ///< the escape is over: project afresh
+  bool on_carrot_ = false;     ///< this step's goal term points at carrot_
+  Vec2 carrot_ = Vec2::Zero();
+  double left_ = 0;            ///< path length left from the progress, m
+  Vec2 path_at_ = Vec2::Zero();  ///< the path point at the last compute()
 
  protected:
   Reference reference_;

@@ -52,6 +52,11 @@ struct StepView {
   /// are after it) and what it did at this state; both null without one.
   const std::vector<Vec2>* unfiltered = nullptr;
   const SafetyStep* safety = nullptr;
+  /// With a path (docs/paths.md): its vertices, start and goal included, m (null without
+  /// one), and the carrot the goal term pointed at from this state (none on the path's
+  /// last lookahead or while an escape steers).
+  const std::vector<Vec2>* path = nullptr;
+  std::optional<Vec2> carrot;
 };
 
 /// Sees every state of a run in order. An exception thrown from a recorder ends the

@@ -93,6 +93,19 @@ struct SafetySummary {
   std::optional<double> min_barrier;  ///< cbf: the smallest h seen, m/s
 };
 
+/// The path the leader (or virtual leader) followed (docs/paths.md).
+struct PathSummary {
+  std::string type;                 ///< "waypoints" (written by hand) or the planner's, "grid_astar"
+  double length = 0;                ///< the first path, start -> waypoints -> goal, m
+  std::int64_t waypoints = 0;       ///< its vertices between start and goal
+  std::optional<double> clearance;  ///< planner: the clearance it was found with, m
+  bool narrowed = false;            ///< planner: found only at the leader's radius plus one cell
+  std::int64_t cells = 0;           ///< planner: cells the first search expanded
+  std::int64_t replans = 0;         ///< paths planned during the run (plan.replan, goal events)
+  std::int64_t replans_failed = 0;  ///< of those, found none (the path before was kept)
+  double seconds = 0;               ///< planning wall time, load and run, s (not deterministic)
+};
+
 struct Summary {
   std::string world;
   std::string controller;           ///< controller.type
@@ -121,6 +134,7 @@ struct Summary {
   NetworkSummary network;
   std::vector<ModelSummary> models;  ///< per model that ran, in the order double_integrator, unicycle, differential_drive
   std::optional<SafetySummary> safety;  ///< with a safety filter only
+  std::optional<PathSummary> plan;      ///< with goal.waypoints or plan only
   double wall_seconds = 0;          ///< not deterministic
   double steps_per_second = 0;      ///< not deterministic
   bool expect_passed = true;

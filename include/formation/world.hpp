@@ -274,6 +274,34 @@ struct OccupancyMap {
 struct Goal {
   Vec2 position;          ///< m
   double tolerance = 0.5; ///< leader centre within this distance counts as reached, m, > 0
+  /// The path's inner vertices (docs/paths.md), m: the leader follows start -> waypoints ->
+  /// position. Written by hand (`goal.waypoints`) or planned (`plan:`); empty: no path,
+  /// the goal term pulls straight at the goal.
+  std::vector<Vec2> waypoints;
+  double lookahead = 1.0; ///< the carrot's lead along the path, m, > 0
+};
+
+/// How a path is found (`plan:`, docs/paths.md).
+enum class PlanType {
+  GridAstar  ///< 8-connected A* with the octile heuristic on a grid, then string pulling
+};
+
+/// `plan:` (docs/paths.md): the planner the loader runs, and the run again every `replan` s.
+struct PathPlan {
+  PlanType type = PlanType::GridAstar;
+  double resolution = 0.1;          ///< grid cell side, m, > 0
+  std::optional<double> clearance;  ///< m, >= 0; none: `auto`, the formation's radius
+  double replan = 0;                ///< plan again every this many s from the leader; 0: never
+};
+
+/// What the loader's planner found (docs/paths.md); the path is Goal::waypoints.
+struct PlanResult {
+  double length = 0;     ///< start -> waypoints -> goal, m
+  double clearance = 0;  ///< the clearance the path was found with, m
+  bool narrowed = false; ///< none at `auto`: found at the leader's radius plus one cell
+  std::size_t cells = 0; ///< cells the search expanded
+  std::size_t grid_cells = 0;  ///< cells of the grid
+  double seconds = 0;    ///< wall-clock planning time (summary.json `timing` only), s
 };
 
 /// Fixed-step time line.
@@ -443,6 +471,8 @@ struct World {
   std::vector<Event> events;      ///< in the order they apply (by step, then as written)
   Succession succession = Succession::NextInOrder;
   SafetySpec safety;
+  std::optional<PathPlan> plan;  ///< `plan:`; Goal::waypoints then holds its path
+  PlanResult planned;            ///< with `plan`: what the planner found at load
   Expect expect;
   /// What the loader warns about, each "FILE:LINE:COL: warning: MESSAGE" (slots closer
   /// than the robots' discs allow, ...); the world runs as written. Not in world.json.
@@ -465,5 +495,6 @@ const char* shape_name(ShapeKind k);
 const char* safety_type_name(SafetyType t);  ///< "none", "cbf" or "orca"
 const char* fail_mode_name(FailMode m);
 const char* succession_name(Succession s);
+const char* plan_type_name(PlanType t);  ///< "grid_astar"
 
 }  // namespace formation

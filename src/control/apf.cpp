@@ -50,7 +50,7 @@ class Apf final : public Controller {
         a = c.robot_attraction * (sum - count * p);
       }
       avoid_.add(slot, a, virtual_obstacles_);
-      if (team_.leads(i)) a += apf::goal_attraction(c, p, goal_);
+      if (team_.leads(i)) a += c.goal_gain * goal_vector(p);
       a -= c.damping * s.velocity[i];
       u[i] = apf::saturate(c, a, s.velocity[i], w.time.dt);
     });

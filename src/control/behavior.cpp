@@ -23,6 +23,16 @@ class Behavior final : public Controller {
     noise_.assign(w.robots.size(), Vec2::Zero());
   }
 
+  // With the unit centre as reference, every member's goal schema pulls: the centre
+  // follows the path.
+  Vec2 path_point(const State& s) const override {
+    if (world_.controller.strategy.reference != BehaviorReference::UnitCenter) return leader_position(s);
+    Vec2 pbar = Vec2::Zero();
+    for (std::size_t i = 0; i < world_.robots.size(); ++i)
+      if (member(i)) pbar += s.position[i];
+    return pbar / static_cast<double>(std::max<std::size_t>(team_.count, 1));
+  }
+
   void commands(const State& s, std::vector<Vec2>& u) override {
     const World& w = world_;
     const ControllerParams& c = w.controller;
@@ -65,7 +75,7 @@ class Behavior final : public Controller {
       const double ri = w.robots[i].radius;
       Vec2 V = Vec2::Zero();
       if (centered || leads) {
-        const Vec2 g = goal_ - p;
+        const Vec2 g = goal_vector(p);
         V += k.goal_weight * g / std::max(g.norm(), k.goal_slow_radius);
       }
       if (centered || !leads) {
@@ -127,7 +137,7 @@ class Behavior final : public Controller {
   // The move-to-goal schema alone, as the leader would have it with nothing near.
   Vec2 virtual_leader_command(const Vec2& p, const Vec2& v) const override {
     const StrategyParams& k = world_.controller.strategy;
-    const Vec2 g = goal_ - p;
+    const Vec2 g = goal_vector(p);
     const Vec2 V = k.goal_weight * g / std::max(g.norm(), k.goal_slow_radius);
     return k.velocity_gain * (world_.controller.max_speed * V / std::max(1.0, V.norm()) - v);
   }

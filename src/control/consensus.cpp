@@ -94,7 +94,7 @@ class Consensus final : public Controller {
         dv += v - v_v;
       }
       Vec2 a;
-      if (leads) a = c.goal_gain * (goal_ - s.position[i]) - c.damping * v;
+      if (leads) a = c.goal_gain * goal_vector(s.position[i]) - c.damping * v;
       else a = count > 0 ? Vec2(-k.formation_gain * dq - k.velocity_gain * dv) : Vec2(-c.damping * v);
       u[i] = apf::saturate(c, a + rep, v, w.time.dt);
     });

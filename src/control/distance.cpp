@@ -63,7 +63,7 @@ class Distance final : public Controller {
       // A virtual leader is every member's neighbour, in the leader's slot (0, 0).
       if (team_.virtual_leader) term(team_.virtual_position, team_.virtual_velocity, Vec2::Zero());
       Vec2 a;
-      if (leads) a = c.goal_gain * (goal_ - p) - c.damping * v;
+      if (leads) a = c.goal_gain * goal_vector(p) - c.damping * v;
       else a = any ? Vec2(-k.formation_gain * grad - k.velocity_gain * dv) : Vec2(-c.damping * v);
       u[i] = apf::saturate(c, a + rep, v, w.time.dt);
     });

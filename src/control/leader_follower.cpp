@@ -43,7 +43,7 @@ class LeaderFollower final : public Controller {
       const Vec2& v = s.velocity[i];
       Vec2 a;
       if (team_.leads(i)) {
-        a = s_f * c.goal_gain * (goal_ - p) - c.damping * v;
+        a = s_f * c.goal_gain * goal_vector(p) - c.damping * v;
       } else if (net) {
         const LeaderInfo& L = net->leader_info(i);
         a = k.formation_gain * (L.p + rotate(L.theta, team_.slots[i]) - p) + k.velocity_gain * (L.v - v);

@@ -3,6 +3,7 @@
 #include <formation/controller.hpp>
 
 #include "../geometry/assignment.hpp"
+#include "../plan/path.hpp"
 #include "network.hpp"
 #include "sensing.hpp"
 
@@ -34,9 +35,73 @@ Controller::Controller(const World& world)
   const std::size_t n = world.robots.size();
   team_ = Team::whole(n, world.leader);
   team_.slots = world.formation ? world.formation->slots : std::vector<Vec2>(n, Vec2::Zero());
+  if (!world.goal.waypoints.empty()) path_ = std::make_unique<detail::PathFollower>();
 }
 
 Controller::~Controller() = default;
+
+void Controller::set_goal(const Vec2& goal) {
+  goal_ = goal;
+  const bool steered = goal_ != target_;
+  if (steered_ && !steered) resume_ = true;
+  steered_ = steered;
+}
+
+void Controller::move_goal(const Vec2& goal) {
+  goal_ = goal;
+  target_ = goal;
+  steered_ = false;
+  if (path_ && path_started_) path_->reset(path_at_, path_->ahead(), goal);
+}
+
+void Controller::set_path(const Vec2& start, const std::vector<Vec2>& waypoints) {
+  if (!path_) path_ = std::make_unique<detail::PathFollower>();
+  path_->reset(start, waypoints, target_);
+  path_started_ = true;
+  path_at_ = start;
+}
+
+const std::vector<Vec2>& Controller::path() const {
+  static const std::vector<Vec2> none;
+  return path_ && path_started_ ? path_->vertices() : none;
+}
+
+std::optional<Vec2> Controller::carrot() const {
+  if (!on_carrot_) return std::nullopt;
+  return carrot_;
+}
+
+void Controller::follow_path(const State& s) {
+  on_carrot_ = false;
+  if (!path_) return;
+  const Vec2 p = path_point(s);
+  if (!path_started_) {
+    path_->reset(p, world_.goal.waypoints, target_);
+    path_started_ = true;
+  }
+  path_at_ = p;
+  if (steered_) return;
+  if (resume_) {
+    path_->resume(p);
+    resume_ = false;
+  } else {
+    path_->advance(p, world_.goal.lookahead + world_.controller.max_speed * world_.time.dt);
+  }
+  const double sp = path_->progress();
+  // On the last lookahead the carrot is the goal, and the term is the plain one.
+  if (sp + world_.goal.lookahead >= path_->total()) return;
+  carrot_ = path_->at(sp + world_.goal.lookahead);
+  left_ = path_->total() - sp;
+  on_carrot_ = true;
+}
+
+Vec2 Controller::goal_vector(const Vec2& p) const {
+  if (!on_carrot_) return goal_ - p;
+  const Vec2 d = carrot_ - p;
+  const double n = d.norm();
+  if (!(n > 0)) return goal_ - p;
+  return (left_ / n) * d;
+}
 
 void Controller::set_sensing(std::size_t i, const SensingSpec& spec) { sensing_->set(i, spec); }
 
@@ -57,7 +122,7 @@ NetworkStats Controller::network_stats(const State& state) const {
 
 Vec2 Controller::virtual_leader_command(const Vec2& p, const Vec2& v) const {
   const ControllerParams& c = world_.controller;
-  return c.goal_gain * (goal_ - p) - c.damping * v;
+  return c.goal_gain * goal_vector(p) - c.damping * v;
 }
 
 void Controller::compute(const State& state, std::vector<Vec2>& u) {
@@ -68,6 +133,7 @@ void Controller::compute(const State& state, std::vector<Vec2>& u) {
   // The leader broadcasts the heading of the last reference (before the first: the goal's direction).
   if (listening_) network_->exchange(state, team_, reference_.slots.empty() ? first_heading(state) : reference_.theta);
   sensing_->update(state);
+  follow_path(state);
   commands(state, u);
   if (team_.faulted)
     for (std::size_t i = 0; i < u.size(); ++i) {

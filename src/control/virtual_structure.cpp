@@ -14,6 +14,9 @@ class VirtualStructure final : public Controller {
     reference_.virtual_body = true;
   }
 
+  // The body's centre is what the goal term pulls, so it is what follows a path.
+  Vec2 path_point(const State&) const override { return c_; }
+
   void commands(const State& s, std::vector<Vec2>& u) override {
     const World& w = world_;
     const ControllerParams& c = w.controller;
@@ -41,7 +44,7 @@ class VirtualStructure final : public Controller {
       if (member(i)) e += (r[i] - s.position[i]).norm();
     if (team_.count > 0) e /= static_cast<double>(team_.count);
     // 4. the body moves.
-    Vec2 a_c = c.goal_gain * (goal_ - c_) - c.damping * w_;
+    Vec2 a_c = c.goal_gain * goal_vector(c_) - c.damping * w_;
     const double na = a_c.norm();
     if (na > c.max_accel) a_c *= c.max_accel / na;
     w_ += w.time.dt * a_c;

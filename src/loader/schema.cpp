@@ -9,10 +9,11 @@ const std::vector<SchemaBlock>& world_schema() {
   static const std::vector<SchemaBlock> blocks = {
       {"world",
        {"name", "seed", "time", "arena", "controller", "goal", "robot_defaults", "robots", "obstacles", "record",
-        "expect", "formation", "stall", "events", "leadership", "communication", "sensing", "map", "safety"}},
+        "expect", "formation", "stall", "events", "leadership", "communication", "sensing", "map", "safety", "plan"}},
       {"time", {"dt", "duration", "stop_at_goal"}},
       {"arena", {"min", "max", "walls", "wall_thickness"}},
-      {"goal", {"position", "tolerance"}},
+      {"goal", {"position", "tolerance", "waypoints", "lookahead"}},
+      {"plan", {"type", "resolution", "clearance", "replan"}},
       {"controller",
        {"type", "alpha", "beta", "rho0", "sigma", "damping", "max_accel", "max_speed", "obstacle_force", "goal_gain",
         "robot_attraction", "robot_repulsion", "robot_range", "obstacle_repulsion", "obstacle_range", "formation_gain",
