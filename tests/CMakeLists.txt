@@ -16,6 +16,7 @@ add_executable(formation_tests
   strategies_test.cpp
   shape_test.cpp
   stall_test.cpp
+  paths_test.cpp
   hardening_test.cpp
   faults_test.cpp
   network_test.cpp

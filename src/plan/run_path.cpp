@@ -20,7 +20,8 @@ PathModule::PathModule(const World& world, Controller& controller) : w_(world), 
 }
 
 void PathModule::pre_step(const State& s, const State& seen, std::vector<EventRecord>& records) {
-  if (every_ > 0 && s.step > 0 && s.step % every_ == 0) replan(s, seen, records, "replan");
+  // Not at the last state: no step follows it.
+  if (every_ > 0 && s.step > 0 && s.step < w_.time.steps && s.step % every_ == 0) replan(s, seen, records, "replan");
 }
 
 void PathModule::goal_moved(const State& s, const State& seen, std::vector<EventRecord>& records) {
