@@ -36,7 +36,7 @@ Recording run_recorded(const World& world, const RunOptions& run, const FrameOut
     if (v.unfiltered)
       for (std::size_t i = 0; i < v.commands.size(); ++i) corr.push_back(v.commands[i] - (*v.unfiltered)[i]);
     Image frame = renderer.frame(s, {&v.reference, &v.virtual_obstacles, &v.team, nullptr, &v.events, &v.goal,
-                                     v.unfiltered ? &corr : nullptr});
+                                     v.unfiltered ? &corr : nullptr, nullptr, v.path, v.carrot});
     // t as trajectory.csv prints it: the shortest text that reads back as the same double.
     char t[64];
     const auto end = std::to_chars(t, t + sizeof t, s.time).ptr;
@@ -144,11 +144,13 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
   std::vector<State> snapshots;
   std::vector<Team> teams;  // each snapshot's
   std::vector<std::vector<Vec2>> corrections;  // each snapshot's safety corrections (with a filter)
+  std::vector<std::optional<Vec2>> carrots;     // each snapshot's carrot (with a path)
   Reference last_reference;
   std::vector<Obstacle> last_virtual;
   Team last_team;
   std::vector<EventRecord> events;
   Vec2 last_goal = world.goal.position;
+  std::vector<Vec2> last_path;  // the path as the run ended (after any replan)
   // Each state's time and shape error, for the default times' end (the re-forming).
   std::vector<std::pair<double, double>> shape_errors;
   FunctionRecorder keep([&](const StepView& v) {
@@ -162,6 +164,7 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
       last_team = v.team;
       events = v.events;
       last_goal = v.goal;
+      if (v.path) last_path = *v.path;
     }
     auto correction = [&] {
       std::vector<Vec2> c;
@@ -174,6 +177,7 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
         snapshots.push_back(s);
         teams.push_back(v.team);
         corrections.push_back(correction());
+        carrots.push_back(v.carrot);
       }
       return;
     }
@@ -184,6 +188,7 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
       snapshots.push_back(s);
       teams.push_back(v.team);
       corrections.push_back(correction());
+      carrots.push_back(v.carrot);
     }
   });
   RunOptions o = run;
@@ -205,6 +210,7 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
     std::vector<State> picked;
     std::vector<Team> picked_teams;
     std::vector<std::vector<Vec2>> picked_corrections;
+    std::vector<std::optional<Vec2>> picked_carrots;
     for (int k = 0; k <= 4; ++k) {
       const double t = end * k / 4;
       const auto nearest = std::min_element(snapshots.begin(), snapshots.end(), [t](const State& a, const State& b) {
@@ -214,11 +220,13 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
         picked.push_back(*nearest);
         picked_teams.push_back(teams[static_cast<std::size_t>(nearest - snapshots.begin())]);
         picked_corrections.push_back(corrections[static_cast<std::size_t>(nearest - snapshots.begin())]);
+        picked_carrots.push_back(carrots[static_cast<std::size_t>(nearest - snapshots.begin())]);
       }
     }
     snapshots = std::move(picked);
     teams = std::move(picked_teams);
     corrections = std::move(picked_corrections);
+    carrots = std::move(picked_carrots);
   }
   if (drawn) {
     drawn->clear();
@@ -227,7 +235,8 @@ Image run_figure(const World& world, const std::vector<double>& times, const Ren
   Renderer renderer(world, tape.framed(world, options, last_goal));
   tape.replay(renderer);
   Image image = renderer.figure(snapshots, {&last_reference, &last_virtual, &last_team, &teams, &events, &last_goal,
-                                            nullptr, &corrections});
+                                            nullptr, &corrections, last_path.empty() ? nullptr : &last_path,
+                                            std::nullopt, &carrots});
   if (shown) *shown = renderer.shown();
   if (labels) *labels = renderer.figure_labels();
   return image;
@@ -242,6 +251,7 @@ Image run_panel(const World& world, const RenderOptions& options, const RunOptio
   Reference reference;
   std::vector<Obstacle> virtual_obstacles;
   Vec2 goal = world.goal.position;
+  std::vector<Vec2> path;
   FunctionRecorder keep([&](const StepView& v) {
     tape.add(world, v.state, v.last);
     if (!v.last) return;
@@ -249,6 +259,7 @@ Image run_panel(const World& world, const RenderOptions& options, const RunOptio
     reference = v.reference;
     virtual_obstacles = v.virtual_obstacles;
     goal = v.goal;
+    if (v.path) path = *v.path;
   });
   RunOptions o = run;
   o.recorders.push_back(&keep);
@@ -256,7 +267,9 @@ Image run_panel(const World& world, const RenderOptions& options, const RunOptio
   if (summary) *summary = s;
   Renderer renderer(world, tape.framed(world, options, goal));
   tape.replay(renderer);
-  Image image = renderer.figure({last}, {&reference, &virtual_obstacles});
+  Overlay overlay{&reference, &virtual_obstacles};
+  if (!path.empty()) overlay.path = &path;
+  Image image = renderer.figure({last}, overlay);
   if (shown) *shown = renderer.shown();
   return image;
 }

@@ -44,7 +44,7 @@ struct GlyphInstance {
 enum class Align { Left, Center, Right };
 
 // What a legend entry shows.
-enum class Mark { Controller, Leader, Follower, Obstacle, Range, Goal, Trail, Link, Slot, Body, Virtual, Heat, Failed, Cut, Sensing, Correction, Heading };
+enum class Mark { Controller, Leader, Follower, Obstacle, Range, Goal, Trail, Link, Slot, Body, Virtual, Heat, Failed, Cut, Sensing, Correction, Heading, Path, Carrot };
 
 inline std::string format_time(double t) {
   char b[32];
@@ -220,6 +220,8 @@ struct Renderer::Impl {
   void dashed(double x0, double y0, double x1, double y1, double w, Rgba c);
   // Cut links, the sensing ring and a moved goal, over state s.
   void faults(const State& s, const Overlay& o);
+  void path_marks(const Overlay& o);
+  void carrot_marker(double x, double y, double r, double alpha = 1.0);
   // Event labels in the plot's top-left corner.
   void event_labels(const std::vector<EventRecord>& events, double up_to, std::size_t most);
 

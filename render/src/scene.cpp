@@ -74,6 +74,11 @@ std::vector<std::pair<Mark, std::string>> Renderer::Impl::legend_rows_for(const 
   if (fails && world.succession == Succession::Virtual && world.controller.type != ControllerType::VirtualStructure)
     legend_rows.push_back({Mark::Body, "virtual leader"});
   if (cuts) legend_rows.push_back({Mark::Cut, "cut link"});
+  if (!world.goal.waypoints.empty()) {
+    legend_rows.push_back({Mark::Path, world.plan ? std::string("path (") + plan_type_name(world.plan->type) + ")"
+                                                  : std::string("path (waypoints)")});
+    legend_rows.push_back({Mark::Carrot, "carrot"});
+  }
   if (opt.sensing_ring) legend_rows.push_back({Mark::Sensing, "sensing range of " + world.robots[*opt.sensing_ring].name});
   return legend_rows;
 }
@@ -190,6 +195,8 @@ void Renderer::Impl::draw_legend() {
         failed_marker(sx, y, r, kFailed);
         break;
       case Mark::Cut: dashed(sx - legend_symbol * 0.4, y, sx + legend_symbol * 0.4, y, lw * 1.5, kCut); break;
+      case Mark::Path: dashed(sx - legend_symbol * 0.4, y, sx + legend_symbol * 0.4, y, lw * 1.5, kPath); break;
+      case Mark::Carrot: carrot_marker(sx, y, r * 0.6); break;
       case Mark::Sensing: add_disc(sx, y, r, {0, 0, 0, 0}, kSensing, stroke_w()); break;
       case Mark::Heading: {
         // A follower facing right, drawn as headings() draws a robot.
@@ -481,6 +488,35 @@ void Renderer::Impl::faults(const State& s, const Overlay& o) {
     goal_marker(px_x(o.goal->x()), px_y(o.goal->y()), std::max(2.0, world.goal.tolerance * L.scale),
                 std::max(4.0, world.goal.tolerance * L.scale * 0.8));
   flush_all();
+  path_marks(o);
+}
+
+// A small diamond, outlined: where the goal term points (docs/paths.md).
+void Renderer::Impl::carrot_marker(double x, double y, double r, double alpha) {
+  const double w = std::max(1.0, line_w() * 1.2);
+  const Vec2 v[4] = {Vec2(x + r, y), Vec2(x, y + r), Vec2(x - r, y), Vec2(x, y - r)};
+  add_convex({v[0], v[1], v[2], v[3]}, faded(kBackground, alpha));
+  flush_all();
+  for (int k = 0; k < 4; ++k)
+    add_segment(v[k].x(), v[k].y(), v[(k + 1) % 4].x(), v[(k + 1) % 4].y(), w, faded(kCarrot, alpha));
+}
+
+void Renderer::Impl::path_marks(const Overlay& o) {
+  std::vector<Vec2> own;
+  const std::vector<Vec2>* path = o.path;
+  if (!path && !world.goal.waypoints.empty()) {
+    own.push_back(world.robots[world.leader].position);
+    own.insert(own.end(), world.goal.waypoints.begin(), world.goal.waypoints.end());
+    own.push_back(o.goal ? *o.goal : world.goal.position);
+    path = &own;
+  }
+  if (!path || path->size() < 2) return;
+  const double w = std::max(1.0, line_w() * 1.5);
+  for (std::size_t k = 1; k < path->size(); ++k)
+    dashed(px_x((*path)[k - 1].x()), px_y((*path)[k - 1].y()), px_x((*path)[k].x()), px_y((*path)[k].y()), w, kPath);
+  flush_all();
+  if (o.carrot) carrot_marker(px_x(o.carrot->x()), px_y(o.carrot->y()), std::max(3.0, L.tick_px * 0.3));
+  flush_all();
 }
 
 void Renderer::Impl::event_labels(const std::vector<EventRecord>& events, double up_to, std::size_t most) {
@@ -582,6 +618,11 @@ Image Renderer::Impl::figure(const std::vector<State>& snapshots, const Overlay&
     const double alpha = n == 1 ? 1.0 : 0.25 + 0.75 * static_cast<double>(k) / static_cast<double>(n - 1);
     const Team* team = o.snapshot_teams && o.snapshot_teams->size() == n ? &(*o.snapshot_teams)[k] : o.team;
     formation(snapshots[k], alpha, team);
+    if (o.snapshot_carrots && o.snapshot_carrots->size() == n && (*o.snapshot_carrots)[k]) {
+      const Vec2& c = *(*o.snapshot_carrots)[k];
+      carrot_marker(px_x(c.x()), px_y(c.y()), std::max(3.0, L.tick_px * 0.3), alpha);
+      flush_all();
+    }
     if (opt.corrections && o.snapshot_corrections && o.snapshot_corrections->size() == n)
       corrections(snapshots[k], (*o.snapshot_corrections)[k], alpha);
     times += (k ? ", " : "") + format_time(snapshots[k].time);

@@ -33,6 +33,9 @@ inline constexpr Rgba kVirtualFill{200, 120, 40, 40};
 inline constexpr Rgba kVirtualStroke{200, 120, 40, 200};
 inline constexpr Rgba kFailed{60, 60, 60};
 inline constexpr Rgba kCut{200, 40, 40, 200};
+// The leader's path (docs/paths.md), dashed in the leader's red, and its carrot.
+inline constexpr Rgba kPath{214, 39, 40, 200};
+inline constexpr Rgba kCarrot{110, 15, 15};
 inline constexpr Rgba kSensing{40, 130, 90, 150};
 inline constexpr Rgba kLegendFill{255, 255, 255, 235};
 inline constexpr Rgba kLegendStroke{190, 190, 190};

@@ -70,6 +70,13 @@ struct Overlay {
   /// docs/safety.md), drawn as an arrow from the robot; a figure's, one vector per snapshot.
   const std::vector<Vec2>* corrections = nullptr;
   const std::vector<std::vector<Vec2>>* snapshot_corrections = nullptr;
+  /// The path the leader follows (docs/paths.md), start and goal included, m: drawn
+  /// dashed. Null: the world's own (leader's start -> goal.waypoints -> goal), if any.
+  const std::vector<Vec2>* path = nullptr;
+  /// The carrot the goal term points at, m: a small mark on the path.
+  std::optional<Vec2> carrot;
+  /// A figure's snapshots' carrots, one per snapshot, in order (each faded as its snapshot).
+  const std::vector<std::optional<Vec2>>* snapshot_carrots = nullptr;
 };
 
 /// The heat map's values: log(1 + max(0, U)) at the centre of each cell, U the potential
