@@ -175,6 +175,7 @@ Summary run_world(const World& world, const RunOptions& options) {
   std::FILE* contacts_file = nullptr;
   std::FILE* events_file = nullptr;
   std::FILE* path_file = nullptr;
+  std::FILE* carrot_file = nullptr;
   if (!options.out_dir.empty()) {
     if (options.space_check) check_space(world, options.out_dir);
     out = std::make_unique<OutputDir>(options.out_dir, options.force);
@@ -196,7 +197,10 @@ Summary run_world(const World& world, const RunOptions& options) {
     writers.push_back(std::make_unique<detail::ObstacleWriter>(out->open("obstacles.csv"), world));
     if (world.safety.type != SafetyType::None)
       writers.push_back(std::make_unique<detail::SafetyWriter>(out->open("safety.csv")));
-    if (!world.goal.waypoints.empty() || world.plan) path_file = out->open("path.csv");
+    if (!world.goal.waypoints.empty() || world.plan) {
+      path_file = out->open("path.csv");
+      carrot_file = out->open("carrot.csv");
+    }
   }
   std::vector<Recorder*> recorders;
   for (const auto& w : writers) recorders.push_back(w.get());
@@ -253,6 +257,7 @@ Summary run_world(const World& world, const RunOptions& options) {
                         safety.active() ? &safety_step : nullptr,
                         paths.active() ? &controller->path() : nullptr, controller->carrot()};
     metrics.observe(view);
+    paths.observe(view);
     for (std::size_t k : metrics.take_recovered()) {
       const EventSummary& e = metrics.events()[k];
       char after[64];
@@ -370,6 +375,7 @@ Summary run_world(const World& world, const RunOptions& options) {
     const std::string events = detail::events_csv(records);
     detail::write_checked(events_file, events);
     if (path_file) detail::write_checked(path_file, paths.csv());
+    if (carrot_file) detail::write_checked(carrot_file, paths.carrot_csv());
     out->commit();
   }
   return summary;

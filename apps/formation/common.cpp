@@ -214,7 +214,7 @@ void print_summary(const World& w, const Summary& s, const std::string& out) {
   }
   if (!out.empty())
     std::cout << "  outputs     " << out << "/{summary.json, world.json, trajectory.csv, clearances.csv, contacts.csv, events.csv, network.csv, obstacles.csv"
-              << (w.formation ? ", formation.csv" : "") << (s.safety ? ", safety.csv" : "") << (s.plan ? ", path.csv" : "") << "}\n";
+              << (w.formation ? ", formation.csv" : "") << (s.safety ? ", safety.csv" : "") << (s.plan ? ", path.csv, carrot.csv" : "") << "}\n";
 }
 
 #ifdef FORMATION_HAVE_RENDERER

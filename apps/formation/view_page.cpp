@@ -91,6 +91,8 @@ struct Run {
   std::vector<double> dyn;           // per state, per dynamic obstacle x, y, present
   json contacts = json::array(), events = json::array(), escapes = json::array();
   std::vector<double> map_rects;  // x0, y0, x1, y1 of each merged rectangle of the map's cells
+  json paths = json::array();     // path.csv: each path the run followed, [[x, y], ...]
+  std::vector<double> carrot;     // per state: path index, x, y (NaN without a carrot)
 };
 
 // The index of each recorded step.
@@ -277,6 +279,25 @@ Run read_run(const fs::path& dir, const CancelCheck& cancelled) {
       r.dyn[base + 2] = csv_number(row[p], dir / "obstacles.csv");
     }
   }
+  // The path (docs/paths.md): path.csv's paths, and carrot.csv's carrot per state.
+  const CsvTable path = read_csv_table(dir / "path.csv", false, cancelled);
+  if (path.present) {
+    const fs::path pf = dir / "path.csv";
+    const long pc = path.column("plan");
+    const std::size_t x = required_column(path, "x", pf), y = required_column(path, "y", pf);
+    for (const auto& row : path.rows) {
+      const std::size_t k = pc >= 0 ? static_cast<std::size_t>(std::max(0LL, std::atoll(row[static_cast<std::size_t>(pc)].c_str()))) : 0;
+      if (k > r.paths.size() || k > 100000) throw OutputError(pf.string() + ": plan " + row[static_cast<std::size_t>(pc)] + " out of order");
+      if (k == r.paths.size()) r.paths.push_back(json::array());
+      r.paths[k].push_back({csv_number(row[x], pf), csv_number(row[y], pf)});
+    }
+    const CsvTable carrot = read_csv_table(dir / "carrot.csv", false, cancelled);
+    if (carrot.present) {
+      std::vector<double> plan, cx, cy;
+      per_state(carrot, dir / "carrot.csv", {"plan", "x", "y"}, {&plan, &cx, &cy});
+      for (std::size_t k = 0; k < states; ++k) r.carrot.insert(r.carrot.end(), {plan[k], cx[k], cy[k]});
+    }
+  }
   r.contacts = rows_json(dir / "contacts.csv", false, cancelled);
   r.events = rows_json(dir / "events.csv", false, cancelled);
   r.escapes = rows_json(dir / "escapes.csv", true, cancelled);
@@ -305,6 +326,7 @@ std::vector<float> kept(const std::vector<double>& v, std::size_t width, const s
 double state_bytes(const Run& r) {
   const double n = static_cast<double>(r.names.size());
   const double floats = n * 6 + (r.headings ? n : 0) + (r.slots.empty() ? 0 : 2 * n) + (r.ref.empty() ? 0 : 3) +
+                        (r.carrot.empty() ? 0 : 3) +
                         3.0 * static_cast<double>(r.dynamic.size());
   return floats * 4 * 4 / 3 + 60;  // and its time, step and the charts' share
 }
@@ -396,6 +418,8 @@ std::string build_view_page(const ViewOptions& o, ViewReport* report) {
       j["theta"] = r.headings ? json(base64(kept(r.theta, n, idx))) : json(nullptr);
       j["slots"] = r.slots.empty() ? json(nullptr) : json(base64(kept(r.slots, n * 2, idx)));
       j["ref"] = r.ref.empty() ? json(nullptr) : json(base64(kept(r.ref, 3, idx)));
+      j["paths"] = r.paths;
+      j["carrot"] = r.carrot.empty() ? json(nullptr) : json(base64(kept(r.carrot, 3, idx)));
       j["dynamic"] = r.dynamic;
       j["dyn"] = r.dynamic.empty() ? json(nullptr) : json(base64(kept(r.dyn, r.dynamic.size() * 3, idx)));
       // The charts keep every recorded state up to 20,000 points, and are decimated as the

@@ -63,6 +63,19 @@ void PathModule::post_law() {
   if (!p.empty() && (paths_.empty() || paths_.back() != p)) paths_.push_back(p);
 }
 
+void PathModule::observe(const StepView& v) {
+  if (!active_ || !v.recorded || !v.carrot || paths_.empty()) return;
+  carrots_ += std::to_string(v.state.step) + ",";
+  append_number(carrots_, v.state.time);
+  carrots_ += "," + std::to_string(paths_.size() - 1) + ",";
+  append_number(carrots_, v.carrot->x());
+  carrots_ += ",";
+  append_number(carrots_, v.carrot->y());
+  carrots_ += "\n";
+}
+
+std::string PathModule::carrot_csv() const { return "step,t,plan,x,y\n" + carrots_; }
+
 void PathModule::finish(Summary& summary) const {
   if (!active_) return;
   PathSummary p;

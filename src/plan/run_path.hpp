@@ -27,9 +27,17 @@ class PathModule {
   /// After the law's step: keeps the path it followed, when it is new.
   void post_law();
 
+  /// A recorded state (`recorded` true): keeps its carrot for carrot.csv. Called from
+  /// the run's observer, which may be a worker thread; it reads only what post_law()
+  /// wrote before the observer started.
+  void observe(const StepView& v);
+
   void finish(Summary& summary) const;
   /// path.csv: `i,x,y`, or `plan,i,x,y` when the run can change the path.
   std::string csv() const;
+  /// carrot.csv: `step,t,plan,x,y`, a row per recorded state with a carrot (none on the
+  /// path's last lookahead, nor while an escape steers); plan is path.csv's path.
+  std::string carrot_csv() const;
 
  private:
   void replan(const State& s, const State& seen, std::vector<EventRecord>& records, const char* why);
@@ -40,6 +48,7 @@ class PathModule {
   bool changes_ = false;            // replans, or goal events: path.csv names each path
   std::int64_t every_ = 0;          // steps between replans; 0 never
   std::vector<std::vector<Vec2>> paths_;
+  std::string carrots_;             // carrot.csv's rows
   std::int64_t replans_ = 0, failed_ = 0;
   double seconds_ = 0;
 };

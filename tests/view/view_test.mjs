@@ -360,6 +360,33 @@ try {
     await p3.close();
   }
 
+  // ---- a path: the dashed path and the carrot where carrot.csv has them ------------------------
+  {
+    const file = runAndView('paths/door.yaml', 'door');
+    const pathRows = csv(path.join(work, 'door', 'path.csv'));
+    const carrots = csv(path.join(work, 'door', 'carrot.csv'));
+    const { page, errors } = await open(file);
+    const box = [-15, -6, 15, 14];
+    await page.evaluate(b => { window.formationView.setView(...b); window.formationView.seek(20); }, box);
+    const drawn = await page.evaluate(() => window.formationView.path(0));
+    const panel = await page.evaluate(() => window.formationView.panel(0));
+    const ft = await page.evaluate(() => window.formationView.frameTime(0));
+    const row = carrots.find(r => Math.abs(+r.t - ft) < 1e-9);
+    check('the path is drawn with every vertex of path.csv', drawn && drawn.points === pathRows.length, JSON.stringify(drawn));
+    check('carrot.csv has the frame\'s carrot', row !== undefined, 'no row at t=' + ft);
+    if (drawn && drawn.carrot && row) {
+      const [X, Y] = expectedPixel(box, panel.width, panel.height, +row.x, +row.y);
+      check('the carrot is drawn where carrot.csv puts it', Math.hypot(drawn.carrot.px - X, drawn.carrot.py - Y) < 1,
+        drawn.carrot.px + ',' + drawn.carrot.py + ' vs ' + X + ',' + Y);
+    } else {
+      check('the carrot is drawn', false, JSON.stringify(drawn));
+    }
+    await page.evaluate(() => window.formationView.setLayer('path', false));
+    check('the path layer can be turned off', (await page.evaluate(() => window.formationView.path(0))) === null);
+    check('the path page logs no error', errors.length === 0, errors.join('; '));
+    await page.close();
+  }
+
   // ---- the request check can fail: a page that asks the network is caught --------------------
   {
     const leaky = path.join(work, 'leaky.html');

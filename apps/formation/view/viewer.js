@@ -12,7 +12,7 @@
     range: '#eeeeee', goal: '#2ca02c', trail: 'rgba(31, 119, 180, 0.45)', leaderTrail: 'rgba(214, 39, 40, 0.5)',
     slot: 'rgba(110, 60, 160, 0.75)', body: '#6e3ca0', link: 'rgba(90, 90, 90, 0.45)', comm: 'rgba(0, 158, 115, 0.55)',
     cut: 'rgba(200, 40, 40, 0.7)', contact: '#e69f00', escape: 'rgba(200, 120, 40, 0.25)', escapeStroke: 'rgba(200, 120, 40, 0.8)',
-    grid: '#f0f0f0', axis: '#bbbbbb', heading: '#111111'
+    grid: '#f0f0f0', axis: '#bbbbbb', heading: '#111111', path: 'rgba(214, 39, 40, 0.8)', carrot: '#6e0f0f'
   };
 
   // ---- data ---------------------------------------------------------------------------
@@ -116,6 +116,20 @@
       this.mapRects = j.map_rects || [];
       this.events = (j.events || []).map(e => ({ t: +e.t, event: e.event, subject: e.subject, detail: e.detail }));
       this.escapes = j.escapes || [];
+      // The path (docs/paths.md): each path the run followed, and per state the carrot and
+      // which path held (the last one named until then). Without path.csv, the world's own.
+      this.paths = (j.paths || []).filter(q => q.length > 1);
+      const w = j.world.goal || {};
+      if (!this.paths.length && w.waypoints && w.waypoints.length) {
+        const lead = j.world.robots[this.index0] || {};
+        if (lead.position) this.paths = [[lead.position].concat(w.waypoints, [w.position])];
+      }
+      this.carrot = floats(j.carrot);
+      this.planAt = new Int32Array(this.T);
+      for (let k = 0, cur = 0; k < this.T; k++) {
+        if (this.carrot && isFinite(this.carrot[k * 3])) cur = this.carrot[k * 3];
+        this.planAt[k] = Math.min(cur, Math.max(0, this.paths.length - 1));
+      }
       // Faults, leaders and cut links, in time.
       const byName = new Map(this.robots.map((n, i) => [n, i]));
       this.byName = byName;
@@ -284,7 +298,7 @@
     ['obstacles', 'obstacles', true], ['ranges', 'influence ranges', true], ['trails', 'trails', true],
     ['slots', 'slots', true], ['body', 'virtual body', true], ['links', 'leader links', true],
     ['comm', 'communication', true], ['contacts', 'contacts', true], ['escapes', 'escape discs', true],
-    ['headings', 'headings', true], ['names', 'names', false]
+    ['headings', 'headings', true], ['path', 'path and carrot', true], ['names', 'names', false]
   ];
   const layers = {};
   const layerBox = el('div', { id: 'layers' }, document.body);
@@ -626,6 +640,21 @@
         ctx.moveTo(X + r, Y); ctx.arc(X, Y, r, 0, 2 * Math.PI);
       }
       ctx.strokeStyle = C.slot; ctx.lineWidth = 1; ctx.stroke();
+    }
+    // The path, dashed in the leader's red, and the carrot the goal term points at.
+    p.pathDrawn = null;
+    if (layers.path && run.paths.length) {
+      const q = run.paths[run.planAt[k]];
+      ctx.beginPath();
+      q.forEach((v, m) => { const [X, Y] = toPx(p, v[0], v[1]); if (m) ctx.lineTo(X, Y); else ctx.moveTo(X, Y); });
+      ctx.setLineDash([6, 4]); ctx.strokeStyle = C.path; ctx.lineWidth = 1.5; ctx.stroke(); ctx.setLineDash([]);
+      p.pathDrawn = { plan: run.planAt[k], points: q.length, carrot: null };
+      if (run.carrot && isFinite(run.carrot[k * 3 + 1])) {
+        const [X, Y] = toPx(p, run.carrot[k * 3 + 1], run.carrot[k * 3 + 2]);
+        ctx.beginPath(); ctx.moveTo(X + 5, Y); ctx.lineTo(X, Y + 5); ctx.lineTo(X - 5, Y); ctx.lineTo(X, Y - 5); ctx.closePath();
+        ctx.fillStyle = '#ffffff'; ctx.fill(); ctx.strokeStyle = C.carrot; ctx.lineWidth = 1.5; ctx.stroke();
+        p.pathDrawn.carrot = { x: run.carrot[k * 3 + 1], y: run.carrot[k * 3 + 2], px: X, py: Y };
+      }
     }
     let bodyDrawn = null;
     if (layers.body && run.ref && run.ref[k * 3 + 2] > 0.5) {
@@ -974,6 +1003,7 @@
     frame: k => panels[k].frame,
     frameTime: k => panels[k].run.t[panels[k].frame],
     body: k => panels[k].body,
+    path: k => panels[k].pathDrawn,
     contacts: k => panels[k].contactsDrawn,
     obstacles: k => panels[k].obstaclesDrawn,
     layers: () => ({ ...layers }),
