@@ -136,6 +136,11 @@ class ArrayRecorder final : public Recorder {
       tracking_.push_back(*v.tracking_error);
       theta_.push_back(v.reference.theta);
     }
+    if (v.path) {
+      if (paths_.empty() || paths_.back() != *v.path) paths_.push_back(*v.path);
+      carrots_.push_back(v.carrot ? v.carrot->x() : nan);
+      carrots_.push_back(v.carrot ? v.carrot->y() : nan);
+    }
     if (v.last) contacts_ = v.contacts;
   }
 
@@ -163,6 +168,21 @@ class ArrayRecorder final : public Recorder {
       out["theta"] = owned(std::move(theta_));
     }
     out["contacts"] = contacts_dict(w, contacts_);
+    if (!paths_.empty()) {
+      // Each path the run followed (docs/paths.md), (vertices, 2); the carrot per state, NaN where none.
+      py::list paths;
+      for (const std::vector<Vec2>& p : paths_) {
+        std::vector<double> flat;
+        for (const Vec2& q : p) flat.insert(flat.end(), {q.x(), q.y()});
+        auto* heap = new std::vector<double>(std::move(flat));
+        py::capsule free_p(heap, [](void* q) { delete static_cast<std::vector<double>*>(q); });
+        paths.append(py::array_t<double>({static_cast<py::ssize_t>(p.size()), py::ssize_t{2}}, heap->data(), free_p));
+      }
+      out["paths"] = paths;
+      auto* c = new std::vector<double>(std::move(carrots_));
+      py::capsule free_c(c, [](void* q) { delete static_cast<std::vector<double>*>(q); });
+      out["carrots"] = py::array_t<double>({states, py::ssize_t{2}}, c->data(), free_c);
+    }
     return out;
   }
 
@@ -170,6 +190,8 @@ class ArrayRecorder final : public Recorder {
   std::vector<std::int64_t> step_;
   std::vector<double> t_, rows_, rr_, ro_, shape_, tracking_, theta_, motion_;
   std::vector<Contact> contacts_;
+  std::vector<std::vector<Vec2>> paths_;
+  std::vector<double> carrots_;
 };
 
 // What a Python controller sees at one step (valid during its call only).

@@ -167,7 +167,11 @@ class Result:
       in the world (docs/robots.md), else None;
     - ``clearances``: step, t, robot_robot, robot_obstacle (NaN: no such pair);
     - ``formation``: step, t, shape_error, tracking_error, theta (None without a shape);
-    - ``contacts``: step, t, a, b, kind (0 robot-robot, 1 robot-obstacle: b an obstacle).
+    - ``contacts``: step, t, a, b, kind (0 robot-robot, 1 robot-obstacle: b an obstacle);
+    - ``path``: with ``goal.waypoints`` or ``plan`` (docs/paths.md), the path the leader
+      followed at the end, a (vertices, 2) array from its start to the goal, else None;
+      ``paths``: every path it followed, in order (a replan adds one);
+      ``carrots``: (states, 2), the point the goal term pointed at (NaN where none).
     """
 
     def __init__(self, world, raw):
@@ -191,6 +195,9 @@ class Result:
             self.formation = {"step": self.step, "t": self.t, "shape_error": raw["shape_error"],
                               "tracking_error": raw["tracking_error"], "theta": raw["theta"]}
         self.contacts = raw["contacts"]
+        self.paths = list(raw["paths"]) if "paths" in raw else []
+        self.path = self.paths[-1] if self.paths else None
+        self.carrots = raw.get("carrots")
 
     @property
     def trajectory(self):
