@@ -30,6 +30,12 @@ target_link_libraries(formation_rooms_bench PRIVATE formation_core)
 target_compile_definitions(formation_rooms_bench PRIVATE FORMATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FORMATION_BINARY="$<TARGET_FILE:formation>")
 
+# The planner alone (docs/performance.md "Paths"): the warehouse at 0.05 m, and the big map.
+add_executable(formation_paths_bench paths_bench.cpp)
+target_include_directories(formation_paths_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(formation_paths_bench PRIVATE formation_core)
+target_compile_definitions(formation_paths_bench PRIVATE FORMATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # The safety filters against the bare Box2D step (docs/performance.md "Safety filters").
 add_executable(formation_safety_bench safety_bench.cpp ${PROJECT_SOURCE_DIR}/src/box2d_bodies.cpp)
 target_include_directories(formation_safety_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -46,6 +46,10 @@ say "docs/safety_circle.png: RVO2's circle of 20 under orca (a shipped plug-in d
 "$f" figure --plugin "$build/examples/safety/libtraffic.so" examples/safety/circle.yaml --set safety.type=orca \
   -o "$tmp/safety_circle.png" --at 0,30,64 --no-links --size 960x600 --title "RVO2's circle of 20 under orca" --quiet
 
+say "docs/paths_door.png, docs/paths_warehouse.png: a planned path through a door and down a warehouse aisle"
+"$f" figure worlds/paths/door.yaml -o "$tmp/paths_door.png" --at 0,14,27,41,55 --viewport -14,-7,16,14 --size 960x600 --quiet
+"$f" figure worlds/paths/warehouse.yaml -o "$tmp/paths_warehouse.png" --at 0,22,45,67,90 --size 960x600 --quiet
+
 say "docs/plot_consensus.png: time series of one run"
 "$f" run worlds/compare/consensus.yaml --out "$tmp/consensus" --quiet
 "$f" plot "$tmp/consensus" --y shape_error,clearance,speed -o "$tmp/plot_consensus.png" --size 960x300 \
@@ -55,7 +59,7 @@ say "docs/paper_view.html: the paper's run, to replay in a browser"
 "$f" run worlds/paper.yaml --out "$tmp/paper" --quiet
 "$f" view "$tmp/paper" -o "$tmp/paper_view.html" --title "The paper's scene (worlds/paper.yaml)" --quiet
 
-for png in paper_figure compare fault_figure sweep_beta sweep_filters sweep_filters_effort rooms_corridor safety_circle plot_consensus; do
+for png in paper_figure compare fault_figure sweep_beta sweep_filters sweep_filters_effort rooms_corridor safety_circle paths_door paths_warehouse plot_consensus; do
   mv "$tmp/$png.png" "docs/$png.png"
   echo "wrote docs/$png.png"
 done

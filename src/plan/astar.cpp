@@ -14,68 +14,72 @@ constexpr int kPlanDx[8] = {1, 0, -1, 0, 1, -1, -1, 1};
 constexpr int kPlanDy[8] = {0, 1, 0, -1, 1, 1, -1, -1};
 
 // An indexed binary heap of open cells keyed by (f, -g, cell): decrease-key in place, so
-// it never holds a cell twice.
+// it never holds a cell twice. The keys live in the entries, not in per-cell arrays: a
+// 16-million-cell grid then needs only g and the heap's index per cell.
 class PlanOpenList {
  public:
-  PlanOpenList(std::vector<double>& f, std::vector<double>& g, std::vector<std::int32_t>& at) : f_(f), g_(g), at_(at) {}
+  explicit PlanOpenList(std::vector<std::int32_t>& at) : at_(at) {}
   bool empty() const { return heap_.empty(); }
-  void push_or_lower(int c) {
-    if (at_[static_cast<std::size_t>(c)] < 0) {
-      at_[static_cast<std::size_t>(c)] = static_cast<std::int32_t>(heap_.size());
-      heap_.push_back(c);
+  void push_or_lower(int c, double f, double g) {
+    std::int32_t& k = at_[static_cast<std::size_t>(c)];
+    if (k < 0) {
+      k = static_cast<std::int32_t>(heap_.size());
+      heap_.push_back({f, g, c});
+    } else {
+      heap_[static_cast<std::size_t>(k)] = {f, g, c};
     }
-    up(static_cast<std::size_t>(at_[static_cast<std::size_t>(c)]));
+    up(static_cast<std::size_t>(k));
   }
   int pop() {
-    const int top = heap_.front();
+    const int top = heap_.front().cell;
     at_[static_cast<std::size_t>(top)] = -1;
     heap_.front() = heap_.back();
     heap_.pop_back();
     if (!heap_.empty()) {
-      at_[static_cast<std::size_t>(heap_.front())] = 0;
+      at_[static_cast<std::size_t>(heap_.front().cell)] = 0;
       down(0);
     }
     return top;
   }
 
  private:
-  bool before(int a, int b) const {
-    const double fa = f_[static_cast<std::size_t>(a)], fb = f_[static_cast<std::size_t>(b)];
-    if (fa != fb) return fa < fb;
-    const double ga = g_[static_cast<std::size_t>(a)], gb = g_[static_cast<std::size_t>(b)];
-    if (ga != gb) return ga > gb;
-    return a < b;
+  struct Entry {
+    double f, g;
+    int cell;
+  };
+  static bool before(const Entry& a, const Entry& b) {
+    if (a.f != b.f) return a.f < b.f;
+    if (a.g != b.g) return a.g > b.g;
+    return a.cell < b.cell;
   }
-  void place(std::size_t k, int c) {
-    heap_[k] = c;
-    at_[static_cast<std::size_t>(c)] = static_cast<std::int32_t>(k);
+  void place(std::size_t k, const Entry& e) {
+    heap_[k] = e;
+    at_[static_cast<std::size_t>(e.cell)] = static_cast<std::int32_t>(k);
   }
   void up(std::size_t k) {
-    const int c = heap_[k];
+    const Entry e = heap_[k];
     while (k > 0) {
       const std::size_t parent = (k - 1) / 2;
-      if (!before(c, heap_[parent])) break;
+      if (!before(e, heap_[parent])) break;
       place(k, heap_[parent]);
       k = parent;
     }
-    place(k, c);
+    place(k, e);
   }
   void down(std::size_t k) {
-    const int c = heap_[k];
+    const Entry e = heap_[k];
     const std::size_t n = heap_.size();
     for (;;) {
       std::size_t child = 2 * k + 1;
       if (child >= n) break;
       if (child + 1 < n && before(heap_[child + 1], heap_[child])) ++child;
-      if (!before(heap_[child], c)) break;
+      if (!before(heap_[child], e)) break;
       place(k, heap_[child]);
       k = child;
     }
-    place(k, c);
+    place(k, e);
   }
-  std::vector<int> heap_;
-  std::vector<double>& f_;
-  std::vector<double>& g_;
+  std::vector<Entry> heap_;
   std::vector<std::int32_t>& at_;
 };
 
@@ -90,14 +94,13 @@ GridPath astar(const PlanGrid& g, int start, int goal) {
     const double dx = std::abs(c % g.nx - gx), dy = std::abs(c / g.nx - gy);
     return dx + dy + (kPlanDiagonal - 2) * std::min(dx, dy);
   };
-  std::vector<double> cost(n, std::numeric_limits<double>::infinity()), f(n, 0);
+  std::vector<double> cost(n, std::numeric_limits<double>::infinity());
   std::vector<std::int32_t> at(n, -1);
   // Per cell: 0-7 the move that reached it, 8 not reached, +16 once closed.
   std::vector<std::uint8_t> from(n, 8);
-  PlanOpenList open(f, cost, at);
+  PlanOpenList open(at);
   cost[static_cast<std::size_t>(start)] = 0;
-  f[static_cast<std::size_t>(start)] = h(start);
-  open.push_or_lower(start);
+  open.push_or_lower(start, h(start), 0);
   bool found = false;
   while (!open.empty()) {
     const int c = open.pop();
@@ -120,9 +123,8 @@ GridPath astar(const PlanGrid& g, int start, int goal) {
       const std::size_t nu = static_cast<std::size_t>(nb);
       if (through < cost[nu]) {
         cost[nu] = through;
-        f[nu] = through + h(nb);
         from[nu] = static_cast<std::uint8_t>(m);
-        open.push_or_lower(nb);
+        open.push_or_lower(nb, through + h(nb), through);
       }
     }
   }

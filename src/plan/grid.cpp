@@ -95,12 +95,27 @@ PlanGrid plan_grid(const World& w, const Vec2& start, const Vec2& goal, double r
   } else {
     lo = start.cwiseMin(goal);
     hi = start.cwiseMax(goal);
+    // Each static obstacle's own extent: a disc's, or its pieces' and capsules' (a map's
+    // or polygon's `radius` is measured from its reference point, far wider).
     for (std::size_t k = 0; k < w.obstacles.size(); ++k) {
       const Obstacle& o = w.obstacles[k];
       if (o.velocity.x() != 0 || o.velocity.y() != 0) continue;
-      const Vec2 r(o.radius, o.radius);
-      lo = lo.cwiseMin(o.position - r);
-      hi = hi.cwiseMax(o.position + r);
+      if (o.shape == ShapeKind::Disc) {
+        const Vec2 r(o.radius, o.radius);
+        lo = lo.cwiseMin(o.position - r);
+        hi = hi.cwiseMax(o.position + r);
+        continue;
+      }
+      for (const std::vector<Vec2>& piece : o.pieces)
+        for (const Vec2& q : piece) {
+          lo = lo.cwiseMin(o.position + q);
+          hi = hi.cwiseMax(o.position + q);
+        }
+      for (const Capsule& c : o.capsules) {
+        const Vec2 r(c.radius, c.radius);
+        lo = lo.cwiseMin((o.position + c.a).cwiseMin(o.position + c.b) - r);
+        hi = hi.cwiseMax((o.position + c.a).cwiseMax(o.position + c.b) + r);
+      }
     }
     lo -= Vec2(5, 5);
     hi += Vec2(5, 5);
