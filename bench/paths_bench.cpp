@@ -10,6 +10,7 @@
 //
 //     build/bench/formation_paths_bench [--rounds 5]
 #include "median.hpp"
+#include "plan/grid.hpp"
 #include "plan/planner.hpp"
 
 #include <formation/world_loader.hpp>
@@ -43,7 +44,7 @@ long status_kb(const char* key) {
 }
 
 struct Planned {
-  double seconds = 0, extra_mb = 0;
+  double seconds = 0, extra_mb = 0, grid_seconds = 0;
   bool found = false;
   double length = 0;
   std::size_t cells = 0, expanded = 0;
@@ -65,6 +66,11 @@ Planned plan_once(const World& w, double resolution) {
   p.length = out.result.length;
   p.cells = out.result.grid_cells;
   p.expanded = out.result.cells;
+  // Where the time goes: the grid alone (rasterized at the clearance used), after the plan.
+  const auto g0 = std::chrono::steady_clock::now();
+  formation::detail::PlanGrid g = formation::detail::plan_grid(w, w.robots[w.leader].position, w.goal.position, resolution);
+  formation::detail::rasterize(w, nullptr, out.result.clearance, g);
+  p.grid_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
   return p;
 }
 
@@ -95,12 +101,13 @@ Planned in_child(const std::string& world, double resolution) {
 
 void report(const char* what, const std::string& world, double resolution, int rounds, double target_s,
             double target_mb) {
-  std::vector<double> secs, mb;
+  std::vector<double> secs, mb, grid;
   Planned last;
   for (int r = 0; r < rounds; ++r) {
     last = in_child(world, resolution);
     secs.push_back(last.seconds);
     mb.push_back(last.extra_mb);
+    grid.push_back(last.grid_seconds);
     std::fprintf(stderr, "%s round %d of %d: %.3f s, +%.0f MB\n", what, r + 1, rounds, last.seconds, last.extra_mb);
   }
   std::printf("%s at %g m (%zu cells, %zu expanded, path %s %.2f m), median of %d:\n", what, resolution, last.cells,
@@ -108,7 +115,8 @@ void report(const char* what, const std::string& world, double resolution, int r
   std::printf("  %.3f s (target < %g s)", median(secs), target_s);
   if (target_mb > 0) std::printf(", +%.0f MB over the loaded map (target < %g MB)", median(mb), target_mb);
   else std::printf(", +%.0f MB over the loaded map", median(mb));
-  std::printf("\n");
+  std::printf("\n  of which the grid (rasterizing the obstacles at the clearance) %.3f s, the search and string pulling the rest\n",
+              median(grid));
 }
 
 }  // namespace

@@ -173,7 +173,7 @@ Run read_run(const fs::path& dir, const CancelCheck& cancelled) {
   // The wall-clock figures differ from run to run; the page keeps only what the run measured,
   // so that the same runs give the same page.
   if (r.summary.is_object())
-    for (const char* k : {"wall_seconds", "steps_per_second"}) r.summary.erase(k);
+    for (const char* k : {"wall_seconds", "steps_per_second", "timing"}) r.summary.erase(k);
   check_world(r.world, dir / "world.json");
   for (const auto& rb : r.world["robots"]) r.names.push_back(rb.value("name", std::string()));
   const std::size_t n = r.names.size();
