@@ -71,6 +71,10 @@ cli_test(unknown_option 2 "--bogus" run --bogus ${PROJECT_SOURCE_DIR}/worlds/pap
 cli_test(missing_file 2 "no_such_world.yaml:1:1: error: cannot read" run no_such_world.yaml)
 cli_test(bad_world 2 "unknown_key.yaml:7:3: error: unknown key 'alpah' in controller"
          run ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown_key.yaml)
+cli_test(no_path 2 "no_path.yaml:8:7: error: plan: no path from \\(-5, 0\\) to \\(10, 0\\) with clearance 0.7 m"
+         validate ${CMAKE_CURRENT_SOURCE_DIR}/data/no_path.yaml)
+cli_test_path(no_path_writes_nothing 2 "error: plan: no path" ABSENT ${CMAKE_CURRENT_BINARY_DIR}/no_path_out
+              $<TARGET_FILE:formation> run ${CMAKE_CURRENT_SOURCE_DIR}/data/no_path.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/no_path_out)
 cli_test(check_fails 1 "FAIL .*expect_fail.yaml: expected collision_free"
          check ${CMAKE_CURRENT_SOURCE_DIR}/data/expect_fail.yaml)
 cli_test(quiet_failure 1 "expect_fail.yaml: expectation failed: expected collision_free"

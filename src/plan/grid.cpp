@@ -123,9 +123,9 @@ PlanGrid plan_grid(const World& w, const Vec2& start, const Vec2& goal, double r
   PlanGrid g;
   g.res = res;
   const double cx = std::ceil((hi.x() - lo.x()) / res), cy = std::ceil((hi.y() - lo.y()) / res);
-  if (!(cx * cy <= 1e8))
+  if (!(cx * cy <= 2e7))
     throw std::length_error("the plan's grid would have " + std::to_string(static_cast<long long>(cx * cy)) +
-                            " cells (at most 1e8); raise plan.resolution");
+                            " cells (at most 2e7, 280 MB to search); raise plan.resolution");
   g.nx = std::max(1, static_cast<int>(cx));
   g.ny = std::max(1, static_cast<int>(cy));
   g.x0 = lo.x();

@@ -27,7 +27,7 @@ struct PlanGrid {
 
 /// The grid's extent (docs/paths.md): the arena, or with none the bounding box of the
 /// static obstacles, the goal and the start, grown by 5 m. Cells of `res` m; throws
-/// std::length_error past 1e8 cells.
+/// std::length_error past 2e7 cells (the search holds 14 bytes a cell).
 PlanGrid plan_grid(const World& w, const Vec2& start, const Vec2& goal, double res);
 
 /// Marks every cell within `clearance` (m) of an obstacle present and not moving: those
