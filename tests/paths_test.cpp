@@ -221,7 +221,9 @@ TEST(StringPulling, LineOfSightSeesWhatTheSamplesSee) {
     const bool sampled = segment_blocked(g, a, b);
     // The traversal may refuse a segment through a corner the samples pass; it never sees
     // one the samples find blocked.
-    if (sampled) EXPECT_FALSE(formation::detail::line_of_sight(g, a, b)) << a << " " << b;
+    if (sampled) {
+      EXPECT_FALSE(formation::detail::line_of_sight(g, a, b)) << a << " " << b;
+    }
     blocked += sampled;
   }
   EXPECT_GT(blocked, 500);
@@ -459,9 +461,10 @@ TEST(PlanGrid, AMapsCellsAreObstaclesToo) {
       // The planning cell's centre is within half a planning cell of the map cell: blocked
       // when the map cell covers it, which holds at clearance 0 only if it lies inside.
       const Vec2 q = g.centre(c);
-      if (std::abs(q.x() - p.x()) <= m.resolution / 2 && std::abs(q.y() - p.y()) <= m.resolution / 2)
+      if (std::abs(q.x() - p.x()) <= m.resolution / 2 && std::abs(q.y() - p.y()) <= m.resolution / 2) {
         EXPECT_FALSE(g.free(c)) << p.x() << ", " << p.y();
-      ++occupied;
+        ++occupied;
+      }
     }
   EXPECT_GT(occupied, 100);
 }
@@ -644,9 +647,10 @@ TEST(PathRuns, EveryLawPassesWithThePlanAndStallsWithoutIt) {
                                              text.substr(text.find("\nplan:") + 1, text.find('\n', text.find("\nplan:") + 1) -
                                                                                      text.find("\nplan:") - 1));
       const formation::Summary planned = formation::run_world(formation::load_world_string(with));
-      if (std::string(name) == "paths/door" || type == "apf")
+      if (std::string(name) == "paths/door" || type == "apf") {
         EXPECT_TRUE(planned.expect_passed) << name << " " << type << ": "
                                            << (planned.expect_failures.empty() ? "" : planned.expect_failures[0]);
+      }
       EXPECT_TRUE(planned.reached_goal) << name << " " << type;
       EXPECT_EQ(planned.contacts_robot_robot + planned.contacts_robot_obstacle, 0) << name << " " << type;
       ASSERT_TRUE(planned.plan) << name << " " << type;

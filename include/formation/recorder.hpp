@@ -56,7 +56,7 @@ struct StepView {
   /// one), and the carrot the goal term pointed at from this state (none on the path's
   /// last lookahead or while an escape steers).
   const std::vector<Vec2>* path = nullptr;
-  std::optional<Vec2> carrot;
+  std::optional<Vec2> carrot = std::nullopt;
 };
 
 /// Sees every state of a run in order. An exception thrown from a recorder ends the

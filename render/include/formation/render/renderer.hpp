@@ -74,7 +74,7 @@ struct Overlay {
   /// dashed. Null: the world's own (leader's start -> goal.waypoints -> goal), if any.
   const std::vector<Vec2>* path = nullptr;
   /// The carrot the goal term points at, m: a small mark on the path.
-  std::optional<Vec2> carrot;
+  std::optional<Vec2> carrot = std::nullopt;
   /// A figure's snapshots' carrots, one per snapshot, in order (each faded as its snapshot).
   const std::vector<std::optional<Vec2>>* snapshot_carrots = nullptr;
 };
