@@ -312,10 +312,11 @@ std::string detail::mcap::mcap_of(const std::string& run_dir, const McapOptions&
   const std::string ff = (dir / "formation.csv").string(), cf = (dir / "clearances.csv").string(),
                     ef = (dir / "events.csv").string(), sf = (dir / "slots.csv").string(),
                     of = (dir / "obstacles.csv").string(), xf = (dir / "escapes.csv").string(),
-                    nf = (dir / "network.csv").string(), yf = (dir / "safety.csv").string();
+                    nf = (dir / "network.csv").string(), yf = (dir / "safety.csv").string(),
+                    pf = (dir / "path.csv").string(), kf = (dir / "carrot.csv").string();
   const CsvFile formation = optional_csv(ff), clear = optional_csv(cf), events = optional_csv(ef), slots = optional_csv(sf),
                 obstacles = optional_csv(of), escapes = optional_csv(xf), network = optional_csv(nf),
-                safety = optional_csv(yf);
+                safety = optional_csv(yf), path = optional_csv(pf), carrot = optional_csv(kf);
   const auto formation_at = by_step(formation, ff), clear_at = by_step(clear, cf), slots_at = by_step(slots, sf),
              obstacles_at = by_step(obstacles, of), network_at = by_step(network, nf), safety_at = by_step(safety, yf);
   const double tolerance =
@@ -370,6 +371,21 @@ std::string detail::mcap::mcap_of(const std::string& run_dir, const McapOptions&
 
   std::size_t next_escape = 0;
   const std::size_t xs = escapes.head.empty() ? 0 : escapes.column("t", xf);
+  // The path (docs/paths.md): path.csv's paths as line strips, numbered as its `plan`
+  // column (0 alone without it); carrot.csv's carrot per state, and which path held.
+  std::vector<ordered_json> paths;
+  if (!path.head.empty()) {
+    const std::size_t px = path.column("x", pf), py = path.column("y", pf);
+    const bool numbered = path.has("plan");
+    for (const auto& r : path.rows) {
+      const long long k = numbered ? std::atoll(r[path.column("plan", pf)].c_str()) : 0;
+      if (k < 0 || k > static_cast<long long>(paths.size())) throw OutputError(pf + ": its plans are out of order");
+      if (k == static_cast<long long>(paths.size())) paths.push_back(ordered_json::array());
+      paths.back().push_back(point(number(r[px]), number(r[py]), 0.05));
+    }
+  }
+  const auto carrot_at = by_step(carrot, kf);
+  std::size_t path_now = 0;
   bool first = true;
   for (std::size_t k : kept) {
     const auto& row0 = traj.rows[k * n];
@@ -408,6 +424,19 @@ std::string detail::mcap::mcap_of(const std::string& run_dir, const McapOptions&
     goal["cylinders"].push_back(cylinder(g["position"][0].get<double>(), g["position"][1].get<double>(),
                                          g.value("tolerance", 0.5), 0.02, colour(44, 160, 44, 0.5)));
     scene["entities"].push_back(goal);
+    if (!paths.empty()) {
+      ordered_json e = entity("path", ns);
+      if (const auto it = carrot_at.find(step); it != carrot_at.end()) {
+        const auto& r = *it->second.front();
+        path_now = std::min(paths.size() - 1, static_cast<std::size_t>(std::max(0LL, std::atoll(r[carrot.column("plan", kf)].c_str()))));
+        e["spheres"].push_back({{"pose", pose(number(r[carrot.column("x", kf)]), number(r[carrot.column("y", kf)]), 0.05)},
+                                {"size", point(0.2, 0.2, 0.1)}, {"color", colour(110, 15, 15)}});
+      }
+      e["lines"].push_back({{"type", 0}, {"pose", pose(0, 0, 0)}, {"thickness", 2.0}, {"scale_invariant", true},
+                            {"points", paths[path_now]}, {"color", colour(214, 39, 40, 0.8)},
+                            {"colors", ordered_json::array()}, {"indices", ordered_json::array()}});
+      scene["entities"].push_back(e);
+    }
     if (const auto it = slots_at.find(step); it != slots_at.end()) {
       ordered_json e = entity("slots", ns);
       for (const auto* r : it->second) {

@@ -193,5 +193,28 @@ const published = {
     metrics.length === rows.length && metrics.every((m, k) => m.safety_interventions === Number(rows[k].interventions) &&
       m.safety_max_correction === Number(rows[k].max_correction)) && rows.some(r => Number(r.interventions) > 0));
 }
+// ---- a path: the path and its carrot on /scene -------------------------------------------------
+{
+  const { out, file } = run('paths/u_trap.yaml', 'path');
+  const reader = await open(new Uint8Array(fs.readFileSync(file)));
+  const all = await messages(reader);
+  const scenes = all.filter(m => reader.channelsById.get(m.channelId).topic === '/scene').map(m => JSON.parse(dec.decode(m.data)));
+  const pathRows = csv(path.join(out, 'path.csv')), carrots = csv(path.join(out, 'carrot.csv'));
+  const traj = csv(path.join(out, 'trajectory.csv'));
+  const steps = [...new Set(traj.map(r => r.step))];
+  const drawn = scenes.map(s => s.entities.find(e => e.id === 'path'));
+  check('/scene draws the path at every state, with every vertex of path.csv', drawn.every(e => e && e.lines[0].points.length === pathRows.length &&
+    e.lines[0].points.every((q, k) => q.x === Number(pathRows[k].x) && q.y === Number(pathRows[k].y))));
+  let carrotMiss = 0;
+  steps.forEach((step, k) => {
+    const row = carrots.find(r => r.step === step);
+    const sphere = drawn[k] && drawn[k].spheres[0];
+    if (!!row !== !!sphere || (row && (sphere.pose.position.x !== Number(row.x) || sphere.pose.position.y !== Number(row.y)))) carrotMiss++;
+  });
+  check('/scene draws the carrot where carrot.csv has one, and none elsewhere', carrotMiss === 0 && carrots.length > 0, carrotMiss + ' states differ');
+  const bad = scenes.filter(s => !published['foxglove.SceneUpdate'](s));
+  check('the path\'s scenes validate against Foxglove\'s published schema', bad.length === 0,
+    bad.length ? ajv.errorsText(published['foxglove.SceneUpdate'].errors) : '');
+}
 console.log(failures ? failures + ' check(s) failed' : 'every check passed');
 process.exit(failures ? 1 : 0);
