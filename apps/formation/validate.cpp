@@ -56,7 +56,15 @@ void setup_validate(CLI::App& app, int& code) {
         print_warnings(w, *quiet);
         std::cout << "OK " << path << ": " << controller_name(w.controller) << ", " << w.robots.size()
                   << " robots, " << w.obstacles.size() << " obstacles, " << w.time.steps << " steps of "
-                  << fmt(w.time.dt) << " s" << (w.formation ? ", shape " + w.formation->shape : std::string()) << "\n";
+                  << fmt(w.time.dt) << " s" << (w.formation ? ", shape " + w.formation->shape : std::string());
+        // The path the loader planned or was given (docs/paths.md).
+        if (w.plan)
+          std::cout << ", path " << plan_type_name(w.plan->type) << " " << fmt(w.planned.length, 4) << " m through "
+                    << w.goal.waypoints.size() << " waypoint(s) at clearance " << fmt(w.planned.clearance, 3) << " m"
+                    << (w.planned.narrowed ? " (narrowed)" : "");
+        else if (!w.goal.waypoints.empty())
+          std::cout << ", path through " << w.goal.waypoints.size() << " waypoint(s)";
+        std::cout << "\n";
       } catch (const LoadError& e) {
         std::cerr << e.what() << "\n";
         worst = kBadInput;
