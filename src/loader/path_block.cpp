@@ -8,15 +8,6 @@
 #include <stdexcept>
 
 namespace formation::detail {
-namespace {
-
-std::string pair_text(const Vec2& v) {
-  char t[96];
-  std::snprintf(t, sizeof t, "(%.6g, %.6g)", v.x(), v.y());
-  return t;
-}
-
-}  // namespace
 
 void parse_goal_path(const Reader& p, const std::string& key, const YAML::Node& v, PathBlock& b) {
   if (key == "lookahead") {
@@ -70,7 +61,7 @@ void compile_path(const std::string& file, const PathBlock& b, World& w, const C
     if (b.waypoints.empty()) fail(file, b.waypoints_at, "goal.waypoints is empty; give at least one point, or leave it out");
     for (std::size_t k = 0; k < b.waypoints.size(); ++k) {
       const Vec2& p = b.waypoints[k];
-      const std::string where = "goal.waypoints[" + std::to_string(k) + "] " + pair_text(p);
+      const std::string where = "goal.waypoints[" + std::to_string(k) + "] " + point_text(p);
       if (const Obstacle* o = inside(p)) fail(file, b.waypoint_at[k], where + " lies inside obstacle '" + o->name + "'");
       if (w.arena && (p.x() < w.arena->min.x() || p.y() < w.arena->min.y() || p.x() > w.arena->max.x() ||
                       p.y() > w.arena->max.y()))

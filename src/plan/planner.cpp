@@ -8,13 +8,13 @@
 #include <cstdio>
 
 namespace formation::detail {
-namespace {
-
-std::string plan_point(const Vec2& p) {
+std::string point_text(const Vec2& p) {
   char t[96];
   std::snprintf(t, sizeof t, "(%.6g, %.6g)", p.x(), p.y());
   return t;
 }
+
+namespace {
 
 // One search at one clearance; `found` false with the reason in `why`.
 PlanOutcome search_once(const World& w, const PathPlan& plan, const State* s, const Vec2& start, const Vec2& goal,
@@ -26,7 +26,7 @@ PlanOutcome search_once(const World& w, const PathPlan& plan, const State* s, co
   out.result.grid_cells = g.size();
   char c[48];
   std::snprintf(c, sizeof c, "%.6g", clearance);
-  out.why = "no path from " + plan_point(start) + " to " + plan_point(goal) + " with clearance " + c + " m";
+  out.why = "no path from " + point_text(start) + " to " + point_text(goal) + " with clearance " + c + " m";
   const int a = g.cell_of(start), b = g.cell_of(goal);
   if (a < 0 || b < 0) {
     out.why += a < 0 ? " (the start lies outside the plan's grid)" : " (the goal lies outside the plan's grid)";

@@ -25,6 +25,9 @@ double auto_clearance(const World& w);
 /// start when `s` is null), as `plan` says. Throws std::length_error for a grid too large.
 PlanOutcome plan_path(const World& w, const PathPlan& plan, const State* s, const Vec2& start, const Vec2& goal);
 
+/// A point as the planner's messages write it: "(x, y)", six significant digits.
+std::string point_text(const Vec2& p);
+
 /// start -> waypoints -> goal, m.
 double path_length(const Vec2& start, const std::vector<Vec2>& waypoints, const Vec2& goal);
 
