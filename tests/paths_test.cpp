@@ -21,6 +21,7 @@
 #include <queue>
 #include <random>
 #include <sstream>
+#include <tuple>
 #include <string>
 #include <vector>
 
@@ -778,4 +779,43 @@ TEST(PathRuns, AGoalEventWithAPlanPlansAgainFromTheLeader) {
   ASSERT_TRUE(s.plan);
   EXPECT_EQ(s.plan->replans, 1);
   EXPECT_TRUE(s.expect_passed) << s.expect_failures[0];
+}
+
+TEST(PathRuns, AnEscapeSteersAndTheCarrotResumesAfter) {
+  // A hand-written path straight through the block: the team stalls at its face. The
+  // random walk's aim takes the goal term while it lasts (no carrot then), and once it is
+  // over the carrot resumes ahead on the path, and the team gets to the goal. Without the
+  // escape it stays stalled.
+  std::string text = shipped_text("paths/waypoints");
+  text = with_line(text, "goal:", "goal: {position: [20, 0], tolerance: 0.5, waypoints: [[14, 0.5]], lookahead: 1.5}");
+  text = with_line(text, "time:", "time: {dt: 0.01, duration: 300}");
+  text = with_line(text, "expect:", "");
+  auto run_with = [&](const std::string& escape) {
+    const World w = formation::load_world_string(text + "stall: {escape: " + escape + "}\n");
+    std::size_t without = 0, with = 0;
+    bool steered_then_resumed = false, was_steered = false;
+    formation::FunctionRecorder watch([&](const formation::StepView& v) {
+      if (v.carrot) {
+        ++with;
+        if (was_steered) steered_then_resumed = true;
+      } else if (v.state.time > 1 && v.state.time < 100) {
+        ++without;
+        was_steered = true;
+      }
+    });
+    formation::RunOptions o;
+    o.recorders.push_back(&watch);
+    const formation::Summary s = formation::run_world(w, o);
+    return std::make_tuple(s, steered_then_resumed, with);
+  };
+  const auto [escaped, resumed, carrots] = run_with("random_walk");
+  EXPECT_TRUE(escaped.reached_goal);
+  ASSERT_TRUE(escaped.stall);
+  EXPECT_GE(escaped.stall->escapes, 1);
+  EXPECT_TRUE(resumed);
+  EXPECT_GT(carrots, 0u);
+  const auto [held, unused, unused_carrots] = run_with("none");
+  EXPECT_FALSE(held.reached_goal);
+  (void)unused;
+  (void)unused_carrots;
 }
