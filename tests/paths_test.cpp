@@ -819,3 +819,24 @@ TEST(PathRuns, AnEscapeSteersAndTheCarrotResumesAfter) {
   (void)unused;
   (void)unused_carrots;
 }
+
+TEST(PathRuns, AClearLineIsAPathOfTwoVertices) {
+  // Nothing in the way: the plan keeps no waypoint, and the path is start -> goal, still
+  // followed (a carrot on the line) and written.
+  const World w = formation::load_world_string(
+      "time: {dt: 0.01, duration: 2}\ngoal: {position: [20, 0]}\nrobots:\n  - {name: L, position: [0, 0], leader: true}\n"
+      "obstacles:\n  - {name: off, position: [10, 8], radius: 1}\nplan: {resolution: 0.1}\n");
+  EXPECT_TRUE(w.goal.waypoints.empty());
+  const formation::test::TempDir tmp;
+  formation::RunOptions o;
+  o.out_dir = (tmp.path() / "o").string();
+  bool carrot = false;
+  formation::FunctionRecorder watch([&](const formation::StepView& v) { carrot = carrot || v.carrot.has_value(); });
+  o.recorders.push_back(&watch);
+  const formation::Summary s = formation::run_world(w, o);
+  EXPECT_EQ(read_text(o.out_dir + "/path.csv"), "i,x,y\n0,0,0\n1,20,0\n");
+  EXPECT_TRUE(carrot);
+  ASSERT_TRUE(s.plan);
+  EXPECT_EQ(s.plan->waypoints, 0);
+  EXPECT_DOUBLE_EQ(s.plan->length, 20);
+}

@@ -74,7 +74,7 @@ std::vector<std::pair<Mark, std::string>> Renderer::Impl::legend_rows_for(const 
   if (fails && world.succession == Succession::Virtual && world.controller.type != ControllerType::VirtualStructure)
     legend_rows.push_back({Mark::Body, "virtual leader"});
   if (cuts) legend_rows.push_back({Mark::Cut, "cut link"});
-  if (!world.goal.waypoints.empty()) {
+  if (!world.goal.waypoints.empty() || world.plan) {
     legend_rows.push_back({Mark::Path, world.plan ? std::string("path (") + plan_type_name(world.plan->type) + ")"
                                                   : std::string("path (waypoints)")});
     legend_rows.push_back({Mark::Carrot, "carrot"});
@@ -504,7 +504,7 @@ void Renderer::Impl::carrot_marker(double x, double y, double r, double alpha) {
 void Renderer::Impl::path_marks(const Overlay& o) {
   std::vector<Vec2> own;
   const std::vector<Vec2>* path = o.path;
-  if (!path && !world.goal.waypoints.empty()) {
+  if (!path && (!world.goal.waypoints.empty() || world.plan)) {
     own.push_back(world.robots[world.leader].position);
     own.insert(own.end(), world.goal.waypoints.begin(), world.goal.waypoints.end());
     own.push_back(o.goal ? *o.goal : world.goal.position);

@@ -35,7 +35,8 @@ Controller::Controller(const World& world)
   const std::size_t n = world.robots.size();
   team_ = Team::whole(n, world.leader);
   team_.slots = world.formation ? world.formation->slots : std::vector<Vec2>(n, Vec2::Zero());
-  if (!world.goal.waypoints.empty()) path_ = std::make_unique<detail::PathFollower>();
+  // A plan always gives a path, if only start -> goal when the line between is clear.
+  if (!world.goal.waypoints.empty() || world.plan) path_ = std::make_unique<detail::PathFollower>();
 }
 
 Controller::~Controller() = default;
