@@ -488,6 +488,12 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("time", [](const PyView& p) { return p.v().state().time; })
       .def_property_readonly("dt", [](const PyView& p) { return p.v().world().time.dt; })
       .def_property_readonly("goal", [](const PyView& p) { return vec2s({p.v().goal()}).attr("reshape")(2); })
+      .def_property_readonly("carrot",
+                             [](const PyView& p) -> py::object {
+                               const std::optional<Vec2> c = p.v().carrot();
+                               if (!c) return py::none();
+                               return vec2s({*c}).attr("reshape")(2);
+                             })
       .def_property_readonly("leader", [](const PyView& p) -> py::object {
         const Team& t = p.v().team();
         return t.virtual_leader ? py::none() : py::cast(t.leader);

@@ -22,6 +22,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <optional>
 #include <vector>
 
 namespace formation {
@@ -90,6 +91,11 @@ class ControlView {
   /// The present robots j != i whose centres lie within `within` m of robot i's, in
   /// ascending index (true positions; sensing does not apply). `within` >= 0.
   virtual void neighbours(std::size_t i, double within, std::vector<std::size_t>& out) const = 0;
+  /// With a path (docs/paths.md): the carrot the built-in laws' goal term points at this
+  /// step, m; none without a path, on its last lookahead, or while an escape steers. A law
+  /// that should follow the path pulls toward it with its goal term. (Appended last, so
+  /// plug-ins built before it keep working.)
+  virtual std::optional<Vec2> carrot() const = 0;
 };
 
 /// A control law written outside this library. One is made per run; compute() is called

@@ -244,8 +244,9 @@ def run(world, out=None, force=False, controller=None, set=None):
     ``controller``: a function ``f(view) -> (N, 2)`` accelerations, m/s^2, or an object with
     ``compute(view)`` (and optionally ``reset(world)``, called first), instead of the
     world's controller.type. ``view`` has positions, velocities, step, time, dt, goal,
-    leader, leader_position, leader_velocity, members, slots (None without a shape),
-    avoidance() and neighbours(i, within). The commands are then limited to max_accel
+    carrot (with a path, docs/paths.md: the point the built-in laws' goal term pulls at, or
+    None), leader, leader_position, leader_velocity, members, slots (None without a
+    shape), avoidance() and neighbours(i, within). The commands are then limited to max_accel
     and max_speed; an exception in the controller ends the run with it, writing nothing."""
     w = load(world, set=set)
     fn, name = _controller(controller, w)

@@ -326,6 +326,7 @@ class PluginController final : public Controller, private ControlView {
   const Team& team() const override { return team_; }
   const Reference& reference() const override { return reference_; }
   const Vec2& goal() const override { return goal_; }
+  std::optional<Vec2> carrot() const override { return Controller::carrot(); }
   Vec2 leader_position() const override { return Controller::leader_position(*state_); }
   Vec2 leader_velocity() const override { return Controller::leader_velocity(*state_); }
   bool member(std::size_t i) const override { return i < team_.member.size() && team_.member[i] != 0; }

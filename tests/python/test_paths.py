@@ -57,3 +57,28 @@ def test_the_planned_path_keeps_its_clearance(worlds):
 def test_worlds_without_a_path_have_none(worlds):
     r = formation.run(worlds / "paper.yaml", set={"time.duration": 1})
     assert r.path is None and r.paths == [] and r.carrots is None and "plan" not in r.summary
+
+
+def test_a_python_law_sees_the_carrot_and_can_follow_it(worlds):
+    # A leader-only law pulling at view.carrot (at the goal on the last lookahead) gets
+    # round the U trap; the same law pulling at view.goal stalls in the cup.
+    seen = []
+
+    def law(pull_carrot):
+        def compute(view):
+            u = -0.5 * view.velocities
+            target = view.carrot if (pull_carrot and view.carrot is not None) else view.goal
+            seen.append(view.carrot is not None)
+            d = target - view.positions[view.leader]
+            u[view.leader] += 0.1 * 25 * d / max(np.linalg.norm(d), 1e-9) if pull_carrot and view.carrot is not None else 0.1 * d
+            u += view.avoidance()
+            for i in range(len(u)):
+                if i != view.leader:
+                    u[i] += 0.05 * (view.positions[view.leader] - view.positions[i])
+            return u
+        return compute
+
+    following = formation.run(worlds / "paths" / "u_trap.yaml", controller=law(True), set={"time.duration": 200})
+    assert any(seen) and following.summary["reached_goal"], following.summary["final_goal_distance"]
+    straight = formation.run(worlds / "paths" / "u_trap.yaml", controller=law(False), set={"time.duration": 200})
+    assert not straight.summary["reached_goal"]
