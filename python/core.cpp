@@ -61,10 +61,11 @@ py::array_t<double> per_robot(const State& s, int which) {
 
 // A 1-D array that owns `v` (no copy): NumPy frees it with the array.
 template <class T>
-py::array_t<T> owned(std::vector<T>&& v) {
+py::array_t<T> owned(std::vector<T>&& v, std::vector<py::ssize_t> shape = {}) {
   auto* heap = new std::vector<T>(std::move(v));
   py::capsule free(heap, [](void* p) { delete static_cast<std::vector<T>*>(p); });
-  return py::array_t<T>({static_cast<py::ssize_t>(heap->size())}, {sizeof(T)}, heap->data(), free);
+  if (shape.empty()) shape = {static_cast<py::ssize_t>(heap->size())};
+  return py::array_t<T>(shape, heap->data(), free);
 }
 
 // u from an (n, 2) array-like, checked.
@@ -138,8 +139,7 @@ class ArrayRecorder final : public Recorder {
     }
     if (v.path) {
       if (paths_.empty() || paths_.back() != *v.path) paths_.push_back(*v.path);
-      carrots_.push_back(v.carrot ? v.carrot->x() : nan);
-      carrots_.push_back(v.carrot ? v.carrot->y() : nan);
+      carrots_.push_back(v.carrot ? *v.carrot : Vec2(nan, nan));
     }
     if (v.last) contacts_ = v.contacts;
   }
@@ -149,15 +149,9 @@ class ArrayRecorder final : public Recorder {
     const auto n = static_cast<py::ssize_t>(w.robots.size());
     py::dict out;
     // trajectory: (states, robots, 6) = x, y, vx, vy, ux, uy, owned by NumPy, no copy.
-    auto* heap = new std::vector<double>(std::move(rows_));
-    py::capsule free(heap, [](void* p) { delete static_cast<std::vector<double>*>(p); });
-    out["trajectory"] = py::array_t<double>({states, n, py::ssize_t{6}}, heap->data(), free);
-    if (!motion_.empty()) {
-      // motion: (states, robots, 4) = theta, omega, wheel_left, wheel_right.
-      auto* m = new std::vector<double>(std::move(motion_));
-      py::capsule free_m(m, [](void* p) { delete static_cast<std::vector<double>*>(p); });
-      out["motion"] = py::array_t<double>({states, n, py::ssize_t{4}}, m->data(), free_m);
-    }
+    out["trajectory"] = owned(std::move(rows_), {states, n, 6});
+    // motion: (states, robots, 4) = theta, omega, wheel_left, wheel_right.
+    if (!motion_.empty()) out["motion"] = owned(std::move(motion_), {states, n, 4});
     out["step"] = owned(std::move(step_));
     out["t"] = owned(std::move(t_));
     out["robot_robot"] = owned(std::move(rr_));
@@ -171,17 +165,9 @@ class ArrayRecorder final : public Recorder {
     if (!paths_.empty()) {
       // Each path the run followed (docs/paths.md), (vertices, 2); the carrot per state, NaN where none.
       py::list paths;
-      for (const std::vector<Vec2>& p : paths_) {
-        std::vector<double> flat;
-        for (const Vec2& q : p) flat.insert(flat.end(), {q.x(), q.y()});
-        auto* heap = new std::vector<double>(std::move(flat));
-        py::capsule free_p(heap, [](void* q) { delete static_cast<std::vector<double>*>(q); });
-        paths.append(py::array_t<double>({static_cast<py::ssize_t>(p.size()), py::ssize_t{2}}, heap->data(), free_p));
-      }
+      for (const std::vector<Vec2>& p : paths_) paths.append(vec2s(p));
       out["paths"] = paths;
-      auto* c = new std::vector<double>(std::move(carrots_));
-      py::capsule free_c(c, [](void* q) { delete static_cast<std::vector<double>*>(q); });
-      out["carrots"] = py::array_t<double>({states, py::ssize_t{2}}, c->data(), free_c);
+      out["carrots"] = vec2s(carrots_);
     }
     return out;
   }
@@ -191,7 +177,7 @@ class ArrayRecorder final : public Recorder {
   std::vector<double> t_, rows_, rr_, ro_, shape_, tracking_, theta_, motion_;
   std::vector<Contact> contacts_;
   std::vector<std::vector<Vec2>> paths_;
-  std::vector<double> carrots_;
+  std::vector<Vec2> carrots_;
 };
 
 // What a Python controller sees at one step (valid during its call only).
