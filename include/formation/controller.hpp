@@ -143,7 +143,7 @@ class Controller {
   const std::vector<Vec2>& path() const;
   /// The carrot the goal term points at this step (none without a path, on its last
   /// lookahead, or while an escape steers), m.
-  std::optional<Vec2> carrot() const;
+  std::optional<Vec2> carrot() const { return carrot_; }
   /// The point whose progress along the path is followed: the leader (robot or virtual)
   /// by default; a law whose goal term pulls another point (virtual_structure's body,
   /// behavior's unit centre) names it.
@@ -194,13 +194,10 @@ class Controller {
   std::unique_ptr<detail::Sensing> sensing_;
   bool listening_ = false;
   void follow_path(const State& s);
-  std::unique_ptr<detail::PathFollower> path_;  ///< with goal.waypoints or a plan
-  bool path_started_ = false;  ///< the path starts where the leader stands at the first compute()
-  bool steered_ = false;       ///< an escape's aim holds the goal term
-  bool resume_ = false;        ///< the escape is over: project afresh
-  bool on_carrot_ = false;     ///< this step's goal term points at carrot_
-  Vec2 carrot_ = Vec2::Zero();
-  double left_ = 0;            ///< path length left from the progress, m
+  /// With goal.waypoints or a plan; it starts where the leader stands at the first compute().
+  std::unique_ptr<detail::PathFollower> path_;
+  bool resume_ = false;          ///< an escape is over: project afresh
+  std::optional<Vec2> carrot_;   ///< this step's, when the goal term points at it
   Vec2 path_at_ = Vec2::Zero();  ///< the path point at the last compute()
 
  protected:

@@ -21,8 +21,8 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
-#include <string>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace formation {

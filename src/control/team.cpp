@@ -42,66 +42,52 @@ Controller::Controller(const World& world)
 Controller::~Controller() = default;
 
 void Controller::set_goal(const Vec2& goal) {
+  // An escape's aim is a goal away from the target; back on the target, the escape is over.
+  if (goal_ != target_ && goal == target_) resume_ = true;
   goal_ = goal;
-  const bool steered = goal_ != target_;
-  if (steered_ && !steered) resume_ = true;
-  steered_ = steered;
 }
 
 void Controller::move_goal(const Vec2& goal) {
   goal_ = goal;
   target_ = goal;
-  steered_ = false;
-  if (path_ && path_started_) path_->reset(path_at_, path_->ahead(), goal);
+  if (path_ && path_->started()) path_->reset(path_at_, path_->ahead(), goal);
 }
 
 void Controller::set_path(const Vec2& start, const std::vector<Vec2>& waypoints) {
   if (!path_) path_ = std::make_unique<detail::PathFollower>();
   path_->reset(start, waypoints, target_);
-  path_started_ = true;
   path_at_ = start;
 }
 
 const std::vector<Vec2>& Controller::path() const {
   static const std::vector<Vec2> none;
-  return path_ && path_started_ ? path_->vertices() : none;
-}
-
-std::optional<Vec2> Controller::carrot() const {
-  if (!on_carrot_) return std::nullopt;
-  return carrot_;
+  return path_ ? path_->vertices() : none;
 }
 
 void Controller::follow_path(const State& s) {
-  on_carrot_ = false;
+  carrot_.reset();
   if (!path_) return;
   const Vec2 p = path_point(s);
-  if (!path_started_) {
-    path_->reset(p, world_.goal.waypoints, target_);
-    path_started_ = true;
-  }
+  if (!path_->started()) path_->reset(p, world_.goal.waypoints, target_);
   path_at_ = p;
-  if (steered_) return;
+  if (goal_ != target_) return;  // an escape steers
   if (resume_) {
     path_->resume(p);
     resume_ = false;
   } else {
     path_->advance(p, world_.goal.lookahead + world_.controller.max_speed * world_.time.dt);
   }
-  const double sp = path_->progress();
   // On the last lookahead the carrot is the goal, and the term is the plain one.
-  if (sp + world_.goal.lookahead >= path_->total()) return;
-  carrot_ = path_->at(sp + world_.goal.lookahead);
-  left_ = path_->total() - sp;
-  on_carrot_ = true;
+  const double ahead = path_->progress() + world_.goal.lookahead;
+  if (ahead < path_->total()) carrot_ = path_->at(ahead);
 }
 
 Vec2 Controller::goal_vector(const Vec2& p) const {
-  if (!on_carrot_) return goal_ - p;
-  const Vec2 d = carrot_ - p;
+  if (!carrot_) return goal_ - p;
+  const Vec2 d = *carrot_ - p;
   const double n = d.norm();
   if (!(n > 0)) return goal_ - p;
-  return (left_ / n) * d;
+  return ((path_->total() - path_->progress()) / n) * d;  // R, the path length left
 }
 
 void Controller::set_sensing(std::size_t i, const SensingSpec& spec) { sensing_->set(i, spec); }

@@ -19,6 +19,8 @@ class PathFollower {
   /// After an escape: the nearest point of the whole path ahead of the progress.
   void resume(const Vec2& p) { advance(p, total()); }
 
+  /// Whether reset() gave it a path yet.
+  bool started() const { return !v_.empty(); }
   double total() const { return arc_.back(); }
   double progress() const { return s_; }
   /// The path's point at arc length t (clamped to the path), m.
